@@ -1,0 +1,90 @@
+// params.hpp: the one home of blinkspot's C++ constants, twin of rtl/include/bs_defs.vh
+// (docs/interfaces.md). The test params_header_matches_rtl_defs keeps the two equal:
+// every `BS_X` localparam there is `kX` here.
+#pragma once
+
+#include <cstdint>
+
+namespace blinkspot {
+
+// Geometry of the stream and of a cell.
+inline constexpr int kPixelsPerBeat = 4;
+inline constexpr int kCellSize = 4;
+inline constexpr int kMinWidth = 16;
+inline constexpr int kMinHeight = 4;
+
+// Build parameters of the default RTL configuration (blinkspot_top parameters).
+inline constexpr int kDefaultMaxWidth = 512;
+inline constexpr int kDefaultMaxHeight = 512;
+inline constexpr int kDefaultMaxLabels = 2048;
+// The largest build the design supports (and the size the rtl engine is built for).
+inline constexpr int kLargestMaxWidth = 2048;
+inline constexpr int kLargestMaxHeight = 2048;
+
+// Record words (docs/interfaces.md section 2.1).
+inline constexpr std::uint32_t kSyncHeader = 0x4B505342u;   // bytes "BSPK"
+inline constexpr std::uint32_t kSyncTrailer = 0x444E4542u;  // bytes "BEND"
+inline constexpr std::uint32_t kRecordVersion = 1;
+inline constexpr int kHeaderWords = 4;
+inline constexpr int kRegionWords = 5;
+inline constexpr int kTrailerWords = 4;
+inline constexpr std::uint32_t kCrcInit = 0xFFFFFFFFu;
+inline constexpr std::uint32_t kCrcPolyRefl = 0xEDB88320u;
+inline constexpr std::uint32_t kCrcXorout = 0xFFFFFFFFu;
+// An entry's m00 never exceeds this (2048 x 2048 pixels), so it never equals a sync word.
+inline constexpr std::uint32_t kMaxM00 = 1u << 22;
+
+// Trailer flags (T2[15:0]), as bit positions.
+inline constexpr int kFlagMalformed = 0;
+inline constexpr int kFlagLabelsExhausted = 1;
+inline constexpr int kFlagRegionsDropped = 2;
+inline constexpr int kFlagLabelerOverrun = 3;
+
+// Labeler -> record builder item kinds.
+inline constexpr int kItemHeader = 0;
+inline constexpr int kItemRegion = 1;
+inline constexpr int kItemTrailer = 2;
+
+// Output modes (CONTROL.MODE).
+inline constexpr int kModeRecords = 0;
+inline constexpr int kModeRaw = 1;
+inline constexpr int kModeBinary = 2;
+
+// Register map (byte addresses).
+inline constexpr std::uint32_t kRegId = 0x00;
+inline constexpr std::uint32_t kRegVersion = 0x04;
+inline constexpr std::uint32_t kRegMaxSize = 0x08;
+inline constexpr std::uint32_t kRegMaxLabels = 0x0C;
+inline constexpr std::uint32_t kRegControl = 0x10;
+inline constexpr std::uint32_t kRegWidth = 0x14;
+inline constexpr std::uint32_t kRegHeight = 0x18;
+inline constexpr std::uint32_t kRegThetaB = 0x1C;
+inline constexpr std::uint32_t kRegThetaL = 0x20;
+inline constexpr std::uint32_t kRegStatus = 0x24;
+inline constexpr std::uint32_t kRegFrameCount = 0x28;
+inline constexpr std::uint32_t kRegMalformedCount = 0x2C;
+inline constexpr std::uint32_t kRegDroppedRecords = 0x30;
+inline constexpr std::uint32_t kRegExhaustedCount = 0x34;
+inline constexpr std::uint32_t kRegDroppedRegions = 0x38;
+inline constexpr std::uint32_t kRegRecordCount = 0x3C;
+inline constexpr std::uint32_t kRegCommand = 0x40;
+inline constexpr std::uint32_t kIdValue = 0x4B505342u;
+inline constexpr std::uint32_t kVersionValue = 0x00010000u;
+
+// STATUS bits.
+inline constexpr int kStatusMalformed = 0;
+inline constexpr int kStatusLabelsExhausted = 1;
+inline constexpr int kStatusRegionsDropped = 2;
+inline constexpr int kStatusLabelerOverrun = 3;
+inline constexpr int kStatusRecordDropped = 4;
+inline constexpr int kStatusConfigRejected = 5;
+inline constexpr int kStatusInFrame = 8;
+inline constexpr int kStatusActiveEnable = 9;
+
+// Register reset values.
+inline constexpr int kDefaultThetaB = 50;
+inline constexpr int kDefaultThetaL = 1;
+inline constexpr int kDefaultSize = 512;
+inline constexpr int kMaxThetaL = 16;
+
+}  // namespace blinkspot

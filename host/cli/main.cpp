@@ -1,0 +1,59 @@
+// The `blinkspot` command line: dispatches to the registered subcommands.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+
+namespace blinkspot::cli {
+
+std::map<std::string, Command>& commands() {
+  static std::map<std::string, Command> table;
+  return table;
+}
+
+namespace {
+
+void print_usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: blinkspot COMMAND [ARGS...]\n"
+               "       blinkspot COMMAND --help\n\n"
+               "blink-spot projection 3D measurement: pipeline, host software, simulator.\n\n"
+               "commands:\n");
+  for (const auto& [name, cmd] : commands())
+    std::fprintf(to, "  %-12s %s\n", name.c_str(), cmd.summary.c_str());
+}
+
+}  // namespace
+}  // namespace blinkspot::cli
+
+int main(int argc, char** argv) {
+  using namespace blinkspot::cli;
+  if (argc < 2) {
+    print_usage(stderr);
+    return kExitUsage;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage(stdout);
+    return kExitOk;
+  }
+  if (name == "--version") {
+    std::printf("blinkspot 1.0.0\n");
+    return kExitOk;
+  }
+  auto it = commands().find(name);
+  if (it == commands().end()) {
+    std::fprintf(stderr, "blinkspot: unknown command '%s'\n\n", name.c_str());
+    print_usage(stderr);
+    return kExitUsage;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    return it->second.run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "blinkspot %s: error: %s\n", name.c_str(), e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,56 @@
+// bs_sdp_ram: inferred simple dual-port RAM, one write port and one registered read port on
+// one clock.
+//
+// Every memory of blinkspot is an instance of this module, so that there is one place where the
+// RAM style that Yosys maps to ECP5 DP16KD / Xilinx RAMB18 lives (see
+// ../shared/notes/toolchain.md: a single write port, same clock, `no_rw_check` so that no
+// collision-bypass logic is added). Read-during-write to the same address returns the OLD
+// data; the designs that use it never depend on the other case.
+//
+// C++ twin: blinkspot::model::bs_sdp_ram (cmodel/include/blinkspot/model/bs_sdp_ram.hpp).
+`default_nettype none
+
+module bs_sdp_ram #(
+    parameter integer DATA_WIDTH = 16,  // bits per word
+    parameter integer ADDR_WIDTH = 9    // 2**ADDR_WIDTH words
+) (
+    input  wire                  clk,
+    // write port
+    input  wire                  we_i,
+    input  wire [ADDR_WIDTH-1:0] waddr_i,
+    input  wire [DATA_WIDTH-1:0] wdata_i,
+    // read port: rdata_o holds mem[raddr_i] from the cycle re_i was high
+    input  wire                  re_i,
+    input  wire [ADDR_WIDTH-1:0] raddr_i,
+    output reg  [DATA_WIDTH-1:0] rdata_o
+);
+
+  initial begin
+    if (DATA_WIDTH < 1 || ADDR_WIDTH < 1) begin
+      $display("bs_sdp_ram: DATA_WIDTH and ADDR_WIDTH must be at least 1");
+      $finish;
+    end
+  end
+
+  (* no_rw_check *)
+  reg [DATA_WIDTH-1:0] mem_q[0:(1<<ADDR_WIDTH)-1];
+
+  // Zero at start so that simulators agree on never-written words; synthesis keeps it as the
+  // RAM's initial content (DP16KD and RAMB18 both support it).
+  integer i;
+  initial begin
+    for (i = 0; i < (1 << ADDR_WIDTH); i = i + 1) mem_q[i] = {DATA_WIDTH{1'b0}};
+    rdata_o = {DATA_WIDTH{1'b0}};
+  end
+
+  always @(posedge clk) begin
+    if (we_i) mem_q[waddr_i] <= wdata_i;
+  end
+
+  always @(posedge clk) begin
+    if (re_i) rdata_o <= mem_q[raddr_i];
+  end
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,73 @@
+// bs_defs.vh: the one home of blinkspot's RTL constants (docs/interfaces.md).
+// Its C++ twin is cmodel/include/blinkspot/params.hpp; the test
+// params_header_matches_rtl_defs keeps the two equal. Include inside a module body.
+
+// Geometry of the stream and of a cell.
+localparam integer BS_PIXELS_PER_BEAT = 4;   // pixels in one 32-bit beat
+localparam integer BS_CELL_SIZE       = 4;   // a cell is BS_CELL_SIZE x BS_CELL_SIZE pixels
+localparam integer BS_MIN_WIDTH       = 16;  // smallest accepted WIDTH register value
+localparam integer BS_MIN_HEIGHT      = 4;   // smallest accepted HEIGHT register value
+
+// Record words (docs/interfaces.md section 2.1).
+localparam [31:0]  BS_SYNC_HEADER     = 32'h4B505342;  // bytes "BSPK"
+localparam [31:0]  BS_SYNC_TRAILER    = 32'h444E4542;  // bytes "BEND"
+localparam [7:0]   BS_RECORD_VERSION  = 8'd1;
+localparam integer BS_HEADER_WORDS    = 4;
+localparam integer BS_REGION_WORDS    = 5;
+localparam integer BS_TRAILER_WORDS   = 4;
+localparam [31:0]  BS_CRC_INIT        = 32'hFFFFFFFF;
+localparam [31:0]  BS_CRC_POLY_REFL   = 32'hEDB88320;
+localparam [31:0]  BS_CRC_XOROUT      = 32'hFFFFFFFF;
+
+// Trailer flags (T2[15:0]).
+localparam integer BS_FLAG_MALFORMED        = 0;
+localparam integer BS_FLAG_LABELS_EXHAUSTED = 1;
+localparam integer BS_FLAG_REGIONS_DROPPED  = 2;
+localparam integer BS_FLAG_LABELER_OVERRUN  = 3;
+
+// Labeler -> record builder item kinds (docs/architecture.md section 2.2).
+localparam [1:0]   BS_ITEM_HEADER  = 2'd0;
+localparam [1:0]   BS_ITEM_REGION  = 2'd1;
+localparam [1:0]   BS_ITEM_TRAILER = 2'd2;
+
+// Output modes (CONTROL.MODE).
+localparam [1:0]   BS_MODE_RECORDS = 2'd0;
+localparam [1:0]   BS_MODE_RAW     = 2'd1;
+localparam [1:0]   BS_MODE_BINARY  = 2'd2;
+
+// Register map (byte addresses, docs/interfaces.md section 3).
+localparam [7:0]   BS_REG_ID              = 8'h00;
+localparam [7:0]   BS_REG_VERSION         = 8'h04;
+localparam [7:0]   BS_REG_MAX_SIZE        = 8'h08;
+localparam [7:0]   BS_REG_MAX_LABELS      = 8'h0C;
+localparam [7:0]   BS_REG_CONTROL         = 8'h10;
+localparam [7:0]   BS_REG_WIDTH           = 8'h14;
+localparam [7:0]   BS_REG_HEIGHT          = 8'h18;
+localparam [7:0]   BS_REG_THETA_B         = 8'h1C;
+localparam [7:0]   BS_REG_THETA_L         = 8'h20;
+localparam [7:0]   BS_REG_STATUS          = 8'h24;
+localparam [7:0]   BS_REG_FRAME_COUNT     = 8'h28;
+localparam [7:0]   BS_REG_MALFORMED_COUNT = 8'h2C;
+localparam [7:0]   BS_REG_DROPPED_RECORDS = 8'h30;
+localparam [7:0]   BS_REG_EXHAUSTED_COUNT = 8'h34;
+localparam [7:0]   BS_REG_DROPPED_REGIONS = 8'h38;
+localparam [7:0]   BS_REG_RECORD_COUNT    = 8'h3C;
+localparam [7:0]   BS_REG_COMMAND         = 8'h40;
+localparam [31:0]  BS_ID_VALUE            = 32'h4B505342;
+localparam [31:0]  BS_VERSION_VALUE       = 32'h00010000;
+
+// STATUS bits.
+localparam integer BS_STATUS_MALFORMED        = 0;
+localparam integer BS_STATUS_LABELS_EXHAUSTED = 1;
+localparam integer BS_STATUS_REGIONS_DROPPED  = 2;
+localparam integer BS_STATUS_LABELER_OVERRUN  = 3;
+localparam integer BS_STATUS_RECORD_DROPPED   = 4;
+localparam integer BS_STATUS_CONFIG_REJECTED  = 5;
+localparam integer BS_STATUS_IN_FRAME         = 8;
+localparam integer BS_STATUS_ACTIVE_ENABLE    = 9;
+
+// Register reset values.
+localparam [7:0]   BS_DEFAULT_THETA_B     = 8'd50;
+localparam [4:0]   BS_DEFAULT_THETA_L     = 5'd1;
+localparam integer BS_DEFAULT_SIZE        = 512;   // WIDTH/HEIGHT reset value, clipped to the maximum
+localparam integer BS_MAX_THETA_L         = 16;

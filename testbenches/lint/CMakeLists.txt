@@ -1,0 +1,13 @@
+# Lint and style as tests: a Verilator -Wall warning in rtl/ or a clang-format difference in
+# the C++ sources fails CTest.
+add_test(NAME rtl_lint_verilator_wall_clean
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/lint_rtl.sh ${CMAKE_SOURCE_DIR}/rtl)
+add_test(NAME rtl_lint_catches_a_deliberate_warning
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/lint_rtl.sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_rtl)
+set_tests_properties(rtl_lint_catches_a_deliberate_warning PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cpp_clang_format_clean
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME params_header_matches_rtl_defs
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_params.py
+                 ${CMAKE_SOURCE_DIR}/rtl/include/bs_defs.vh
+                 ${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp)

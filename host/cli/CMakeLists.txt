@@ -12,3 +12,8 @@ foreach(optional blinkspot_rtl_engine blinkspot_scene)
   endif()
 endforeach()
 blinkspot_warnings(blinkspot)
+# The cycle-model engine (`blinkspot extract --engine model`) exists once
+# cmodel/src/model_engine.cpp does; until then the command says it was not built.
+if(EXISTS ${PROJECT_SOURCE_DIR}/cmodel/src/model_engine.cpp)
+  target_compile_definitions(blinkspot PRIVATE HAVE_BLINKSPOT_MODEL_ENGINE=1)
+endif()

@@ -1,0 +1,53 @@
+// bs_cell_accumulator: C++ twin of rtl/bs_cell_accumulator.v. Per-cell sums over the 4 lines of
+// a cell row in a bs_sdp_ram line buffer; emits completed cells and the frame events to the
+// labeler (docs/architecture.md 2.1).
+#pragma once
+
+#include <cstdint>
+
+#include "blinkspot/model/bs_binarize.hpp"
+#include "blinkspot/model/bs_sdp_ram.hpp"
+
+namespace blinkspot::model {
+
+class bs_cell_accumulator {
+ public:
+  struct Inputs {
+    TaggedBeat beat;  // from bs_binarize (data, first, last_col unused)
+    bool rec_sof = false;
+    bool rec_abort = false;
+    FrameDescriptor frame;
+  };
+  struct Outputs {
+    bool sof = false;
+    FrameDescriptor frame;
+    bool cell_valid = false;
+    std::uint32_t cell_m00 = 0;
+    std::uint32_t cell_sx = 0;
+    std::uint32_t cell_sy = 0;
+    bool cell_eof = false;
+    bool abort = false;
+  };
+
+  explicit bs_cell_accumulator(int col_width);
+  void reset();
+  Outputs outputs() const;
+  void step(const Inputs& in);
+
+ private:
+  // line buffer word: {sy[5:0], sx[4:0], m00[4:0]}
+  bs_sdp_ram<std::uint32_t> line_buffer_;
+  bool s1_valid_q = false;
+  std::uint32_t s1_m00_q = 0;
+  std::uint32_t s1_sx_q = 0;
+  std::uint32_t s1_sy_q = 0;
+  std::uint32_t s1_line_q = 0;
+  std::uint32_t s1_col_q = 0;
+  bool s1_eof_q = false;
+  bool s1_sof_q = false;
+  bool s1_abort_q = false;
+  FrameDescriptor s1_frame_q;
+  Outputs out_q;
+};
+
+}  // namespace blinkspot::model

@@ -1,0 +1,106 @@
+// bs_fifo: C++ twin of rtl/bs_fifo.v. Synchronous FIFO on a bs_sdp_ram with two prefetch
+// registers (the RAM's read register "mid" and the first-word-fall-through output register).
+// count/free count the words in the RAM only. Word is the stored type (any copyable value).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+
+#include "blinkspot/model/bs_sdp_ram.hpp"
+
+namespace blinkspot::model {
+
+template <typename Word>
+class bs_fifo {
+ public:
+  struct Inputs {
+    bool push = false;
+    Word push_data{};
+    bool pop = false;  // consumer ready
+  };
+  struct Outputs {
+    bool out_valid = false;
+    Word out_data{};
+    std::uint32_t count = 0;
+    std::uint32_t free = 0;
+    bool nonempty = false;
+  };
+
+  explicit bs_fifo(int depth) : depth_(static_cast<std::uint32_t>(depth)), ram_(log2(depth)) {
+    reset();
+  }
+
+  void reset() {
+    wptr_q = rptr_q = 0;
+    mid_valid_q = false;
+    out_valid_q = false;
+    out_data_q = Word{};
+    count_q = 0;
+    free_q = depth_;
+  }
+
+  Outputs outputs() const {
+    Outputs o;
+    o.out_valid = out_valid_q;
+    o.out_data = out_data_q;
+    o.count = count_q;
+    o.free = free_q;
+    o.nonempty = count_q != 0 || mid_valid_q || out_valid_q;
+    return o;
+  }
+
+  void step(const Inputs& in) {
+    const bool pop = out_valid_q && in.pop;
+    const bool move = mid_valid_q && (!out_valid_q || pop);
+    const bool re = count_q != 0 && (!mid_valid_q || move);
+    const bool we = in.push && count_q != depth_;
+    const std::uint32_t count_d = count_q + (we ? 1 : 0) - (re ? 1 : 0);
+    const Word ram_rdata = ram_.rdata();
+    typename bs_sdp_ram<Word>::Inputs ri;
+    ri.we = we;
+    ri.waddr = wptr_q;
+    ri.wdata = in.push_data;
+    ri.re = re;
+    ri.raddr = rptr_q;
+    ram_.step(ri);
+    const std::uint32_t mask = depth_ - 1;
+    if (we) wptr_q = (wptr_q + 1) & mask;
+    if (re) rptr_q = (rptr_q + 1) & mask;
+    if (re)
+      mid_valid_q = true;
+    else if (move)
+      mid_valid_q = false;
+    if (move) {
+      out_valid_q = true;
+      out_data_q = ram_rdata;
+    } else if (pop) {
+      out_valid_q = false;
+    }
+    count_q = count_d;
+    free_q = depth_ - count_d;
+  }
+
+  std::uint32_t depth() const { return depth_; }
+
+ private:
+  static int log2(int depth) {
+    int aw = 0;
+    while ((1 << aw) < depth) ++aw;
+    if (depth < 4 || (1 << aw) != depth)
+      throw std::invalid_argument("bs_fifo: DEPTH must be a power of two >= 4");
+    return aw;
+  }
+
+  std::uint32_t depth_;
+  bs_sdp_ram<Word> ram_;
+  std::uint32_t wptr_q = 0;
+  std::uint32_t rptr_q = 0;
+  bool mid_valid_q = false;
+  bool out_valid_q = false;
+  Word out_data_q{};
+  std::uint32_t count_q = 0;
+  std::uint32_t free_q = 0;
+};
+
+}  // namespace blinkspot::model

@@ -1,0 +1,149 @@
+// bs_labeler: C++ twin of rtl/bs_labeler.v, written by hand from the same design: 4-connected
+// labeling of active cells with label-domain moment sums, completion detection and label
+// recycling. Same registers (same names), same RAMs (bs_sdp_ram), same clock-by-clock outputs.
+// The design, its pipeline and the two-hop argument are described in the RTL header and in
+// docs/labeler.md.
+#pragma once
+
+#include <cstdint>
+
+#include "blinkspot/model/bs_sdp_ram.hpp"
+
+namespace blinkspot::model {
+
+class bs_labeler {
+ public:
+  struct Inputs {
+    bool sof = false;
+    std::uint32_t frame_index = 0;
+    std::uint32_t frame_width = 0;  // 12 bits
+    std::uint32_t frame_height = 0;
+    std::uint32_t frame_theta_b = 0;
+    std::uint32_t frame_theta_l = 0;
+    bool cell_valid = false;
+    std::uint32_t cell_m00 = 0;
+    std::uint32_t cell_sx = 0;
+    std::uint32_t cell_sy = 0;
+    bool cell_eof = false;
+    bool abort = false;
+  };
+
+  struct Outputs {
+    bool item_valid = false;
+    std::uint32_t item_kind = 0;
+    std::uint32_t item_frame_index = 0;
+    std::uint32_t item_width = 0;
+    std::uint32_t item_height = 0;
+    std::uint32_t item_theta_b = 0;
+    std::uint32_t item_theta_l = 0;
+    std::uint32_t item_m00 = 0;
+    std::uint32_t item_m10 = 0;
+    std::uint32_t item_m01 = 0;
+    std::uint32_t item_cell_x0 = 0;
+    std::uint32_t item_cell_y0 = 0;
+    std::uint32_t item_cell_x1 = 0;
+    std::uint32_t item_cell_y1 = 0;
+    std::uint32_t item_flags = 0;
+    bool busy = false;
+  };
+
+  bs_labeler(int max_width, int max_height, int max_labels);
+
+  // The output registers.
+  const Outputs& outputs() const { return out_; }
+  // One rising clock edge.
+  void step(const Inputs& in);
+  // Synchronous reset (as rst_n low for one clock): every register to its reset value.
+  void reset();
+
+  // Instrumentation for tests (not part of the RTL).
+  // Scans whose root v = P[P[l]] was not a root in P (the two-hop argument; must stay 0).
+  std::uint64_t two_hop_violations() const { return two_hop_violations_; }
+  // Most clocks spent between two row starts (row boundary to row boundary) so far.
+  std::uint64_t max_row_cycles() const { return max_row_cycles_; }
+  // The frame FSM state (ST_* of the RTL).
+  std::uint32_t state() const { return state_q; }
+  // Labels in use at most (allocated and not yet back in the free FIFO), this model's life.
+  std::uint64_t max_labels_in_use() const { return max_in_use_; }
+
+ private:
+  struct Desc {
+    std::uint32_t index = 0, width = 0, height = 0, theta_b = 0, theta_l = 0;
+  };
+  struct Acc {
+    std::uint32_t m00 = 0, m10 = 0, m01 = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+
+  // Sizes (derived from the parameters exactly as in the RTL).
+  int max_width_, max_height_, max_labels_;
+  int lb_, cb_, xb_, yb_, rb_, fa_;
+  std::uint32_t lmask_, cmask_, xmask_, ymask_, rmask_, fmask_, qmask_, lpmask_;
+
+  // Input side.
+  bool in_frame_q = false;
+  bool in_overrun_q = false;
+  std::uint32_t cell_wr_ptr_q = 0;
+  std::uint32_t desc_wr_ptr_q = 0;
+  std::uint32_t end_wr_ptr_q = 0;
+  // Frame being labeled.
+  std::uint32_t state_q = 0;
+  std::uint32_t cur_ptr_q = 0;
+  bool desc_seen_q = false;
+  bool end_seen_q = false;
+  std::uint32_t cell_rd_ptr_q = 0;
+  std::uint32_t fr_theta_l_q = 0;
+  std::uint32_t fr_wc_q = 0;
+  std::uint32_t fr_rows_q = 0;
+  bool malformed_q = false;
+  bool exhausted_q = false;
+  std::uint32_t row_q = 0;
+  std::uint32_t idx_q = 0;
+  std::uint32_t live_cnt_cur_q = 0, live_cnt_prev_q = 0;
+  std::uint32_t merge_cnt_cur_q = 0, merge_cnt_prev_q = 0;
+  std::uint32_t alloc_new_q = 0;
+  std::uint32_t free_wr_q = 0, free_rd_q = 0;
+  // Pipeline.
+  bool s1_v_q = false, s2_v_q = false, s3_v_q = false;
+  std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0;
+  std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0;
+  std::uint32_t s2_lab_q = 0, s3_lab_q = 0;
+  bool s2_lab_v_q = false, s3_lab_v_q = false;
+  std::uint32_t s2_m00_q = 0, s3_m00_q = 0;
+  std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
+  std::uint32_t s2_sy_q = 0, s3_sy_q = 0;
+  std::uint32_t s3_p_q = 0;
+  bool wr_prev_we_q = false;
+  std::uint32_t wr_prev_addr_q = 0;
+  std::uint64_t wr_prev_data_q = 0;
+  bool fold_q = false;
+  bool emit_q = false;
+  // Run registers.
+  bool run_q = false;
+  std::uint32_t run_lab_q = 0;
+  std::uint32_t run_col_q = 0;
+  std::uint32_t run_m00_q = 0, run_m10_q = 0, run_m01_q = 0;
+  std::uint32_t run_x0_q = 0, run_y0_q = 0, run_x1_q = 0;
+  // Output registers.
+  Outputs out_;
+
+  // Memories.
+  bs_sdp_ram<std::uint32_t> u_cell_fifo;  // {m00 5, sx 5, sy 6}
+  bs_sdp_ram<Desc> u_desc_q;
+  bs_sdp_ram<std::uint32_t> u_end_q;  // {aborted, overrun, cell write pointer}
+  bs_sdp_ram<std::uint32_t> u_lbuf;   // {valid, label}
+  bs_sdp_ram<std::uint64_t> u_p_a;    // {parent, stamp parity, stamp column}
+  bs_sdp_ram<std::uint64_t> u_p_b;
+  bs_sdp_ram<Acc> u_acc;
+  bs_sdp_ram<std::uint32_t> u_live;
+  bs_sdp_ram<std::uint32_t> u_merge;
+  bs_sdp_ram<std::uint32_t> u_free;
+
+  // Instrumentation.
+  std::uint64_t two_hop_violations_ = 0;
+  std::uint64_t max_row_cycles_ = 0;
+  std::uint64_t row_cycles_ = 0;
+  bool row_timing_ = false;
+  std::uint64_t max_in_use_ = 0;
+};
+
+}  // namespace blinkspot::model

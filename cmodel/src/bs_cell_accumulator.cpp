@@ -1,0 +1,75 @@
+#include "blinkspot/model/bs_cell_accumulator.hpp"
+
+#include "blinkspot/cell_math.hpp"
+#include "blinkspot/params.hpp"
+
+namespace blinkspot::model {
+
+namespace {
+// Line buffer word layout: {sy[5:0], sx[4:0], m00[4:0]}.
+constexpr int kSxShift = 5;
+constexpr int kSyShift = 10;
+constexpr std::uint32_t kM00Mask = 0x1Fu;
+constexpr std::uint32_t kSxMask = 0x1Fu;
+constexpr std::uint32_t kSyMask = 0x3Fu;
+constexpr std::uint32_t kLastLineInCell = kCellSize - 1;
+}  // namespace
+
+bs_cell_accumulator::bs_cell_accumulator(int col_width) : line_buffer_(col_width) { reset(); }
+
+void bs_cell_accumulator::reset() {
+  s1_valid_q = false;
+  s1_m00_q = s1_sx_q = s1_sy_q = s1_line_q = s1_col_q = 0;
+  s1_eof_q = s1_sof_q = s1_abort_q = false;
+  s1_frame_q = FrameDescriptor{};
+  out_q = Outputs{};
+}
+
+bs_cell_accumulator::Outputs bs_cell_accumulator::outputs() const { return out_q; }
+
+void bs_cell_accumulator::step(const Inputs& in) {
+  // stage 0: the beat's own sums (cell_math::add_beat on an empty cell)
+  const bool in_valid = in.beat.valid && in.beat.mode == static_cast<std::uint32_t>(kModeRecords);
+  cell_math::CellSums b;
+  cell_math::add_beat(b, in.beat.mask, in.beat.line);
+
+  // stage 1: add the partial sums read from the line buffer
+  const std::uint32_t rd = line_buffer_.rdata();
+  const bool first_line = s1_line_q == 0;
+  const std::uint32_t sum_m00 = ((first_line ? 0 : rd & kM00Mask) + s1_m00_q) & kM00Mask;
+  const std::uint32_t sum_sx = ((first_line ? 0 : (rd >> kSxShift) & kSxMask) + s1_sx_q) & kSxMask;
+  const std::uint32_t sum_sy = ((first_line ? 0 : (rd >> kSyShift) & kSyMask) + s1_sy_q) & kSyMask;
+  const bool emit = s1_valid_q && s1_line_q == kLastLineInCell;
+
+  bs_sdp_ram<std::uint32_t>::Inputs ri;
+  ri.we = s1_valid_q && s1_line_q != kLastLineInCell;
+  ri.waddr = s1_col_q;
+  ri.wdata = sum_m00 | (sum_sx << kSxShift) | (sum_sy << kSyShift);
+  ri.re = in_valid;
+  ri.raddr = in.beat.col;
+  line_buffer_.step(ri);
+
+  out_q.sof = s1_sof_q;
+  out_q.abort = s1_abort_q;
+  if (s1_sof_q) out_q.frame = s1_frame_q;
+  out_q.cell_valid = emit;
+  out_q.cell_eof = emit && s1_eof_q;
+  if (emit) {
+    out_q.cell_m00 = sum_m00;
+    out_q.cell_sx = sum_sx;
+    out_q.cell_sy = sum_sy;
+  }
+
+  s1_valid_q = in_valid;
+  s1_m00_q = b.m00;
+  s1_sx_q = b.sx;
+  s1_sy_q = b.sy;
+  s1_line_q = in.beat.line;
+  s1_col_q = in.beat.col;
+  s1_eof_q = in.beat.eof;
+  s1_sof_q = in.rec_sof;
+  s1_abort_q = in.rec_abort;
+  if (in.rec_sof) s1_frame_q = in.frame;
+}
+
+}  // namespace blinkspot::model

@@ -1,0 +1,622 @@
+// bs_labeler: C++ twin of rtl/bs_labeler.v (see the header there for the design). Each step()
+// computes every next-state value from the registers and the RAMs' registered read data, then
+// clocks the RAMs and commits the registers: non-blocking semantics.
+#include "blinkspot/model/bs_labeler.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "blinkspot/cell_math.hpp"
+#include "blinkspot/params.hpp"
+
+namespace blinkspot::model {
+
+namespace {
+
+int clog2(int n) {
+  int b = 0;
+  while ((1 << b) < n) ++b;
+  return b;
+}
+
+std::uint32_t ones(int bits) { return bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u; }
+
+// Pipeline operations (OP_* of the RTL).
+constexpr std::uint32_t OP_CELL = 0;
+constexpr std::uint32_t OP_SEND = 1;
+constexpr std::uint32_t OP_FLAT = 2;
+constexpr std::uint32_t OP_COMP = 3;
+constexpr std::uint32_t OP_FREE = 4;
+
+// Frame-level states (ST_* of the RTL).
+constexpr std::uint32_t ST_IDLE = 0;
+constexpr std::uint32_t ST_ROW = 1;
+constexpr std::uint32_t ST_SCAN = 2;
+constexpr std::uint32_t ST_FLAT = 3;
+constexpr std::uint32_t ST_COMP = 4;
+constexpr std::uint32_t ST_FREE = 5;
+constexpr std::uint32_t ST_WSCAN = 6;
+constexpr std::uint32_t ST_WFLAT = 7;
+constexpr std::uint32_t ST_WCOMP = 8;
+constexpr std::uint32_t ST_WFREE = 9;
+constexpr std::uint32_t ST_NEXT = 10;
+constexpr std::uint32_t ST_END = 11;
+
+constexpr int kQueueAddrBits = 2;  // frame queue: 4 frames (QA of the RTL)
+constexpr int kCoordBits = 9;      // cell coordinate bits of the item ports (CO)
+constexpr int kM00Bits = 23;       // item_m00_o width
+constexpr int kCellM00Bits = 5, kCellSxBits = 5, kCellSyBits = 6;
+
+}  // namespace
+
+bs_labeler::bs_labeler(int max_width, int max_height, int max_labels)
+    : max_width_(max_width),
+      max_height_(max_height),
+      max_labels_(max_labels),
+      lb_(clog2(max_labels)),
+      cb_(clog2(max_width / kCellSize)),
+      xb_(cb_ + 1),
+      yb_(clog2(max_height / kCellSize + 1)),
+      rb_(std::max(1, clog2((max_width / kCellSize + 1) / 2))),
+      fa_(cb_ + 1),
+      lmask_(ones(lb_)),
+      cmask_(ones(cb_)),
+      xmask_(ones(xb_)),
+      ymask_(ones(yb_)),
+      rmask_(ones(rb_ + 1)),
+      fmask_(ones(fa_ + 1)),
+      qmask_(ones(kQueueAddrBits + 1)),
+      lpmask_(ones(lb_ + 1)),
+      u_cell_fifo(fa_),
+      u_desc_q(kQueueAddrBits),
+      u_end_q(kQueueAddrBits),
+      u_lbuf(cb_),
+      u_p_a(lb_),
+      u_p_b(lb_),
+      u_acc(lb_),
+      u_live(rb_ + 1),
+      u_merge(rb_ + 1),
+      u_free(lb_) {
+  if (max_width % kCellSize != 0 || max_width < kMinWidth || max_width > kLargestMaxWidth)
+    throw std::invalid_argument("bs_labeler: MAX_WIDTH must be a multiple of 4 in 16 .. 2048");
+  if (max_height % kCellSize != 0 || max_height < kMinHeight || max_height > kLargestMaxHeight)
+    throw std::invalid_argument("bs_labeler: MAX_HEIGHT must be a multiple of 4 in 4 .. 2048");
+  if (max_labels < 4 || max_labels > 65536)
+    throw std::invalid_argument("bs_labeler: MAX_LABELS must be in 4 .. 65536");
+  reset();
+}
+
+void bs_labeler::reset() {
+  in_frame_q = in_overrun_q = false;
+  cell_wr_ptr_q = desc_wr_ptr_q = end_wr_ptr_q = 0;
+  state_q = ST_IDLE;
+  cur_ptr_q = 0;
+  desc_seen_q = end_seen_q = false;
+  cell_rd_ptr_q = 0;
+  fr_theta_l_q = fr_wc_q = fr_rows_q = 0;
+  malformed_q = exhausted_q = false;
+  row_q = idx_q = 0;
+  live_cnt_cur_q = live_cnt_prev_q = merge_cnt_cur_q = merge_cnt_prev_q = 0;
+  alloc_new_q = free_wr_q = free_rd_q = 0;
+  s1_v_q = s2_v_q = s3_v_q = false;
+  s1_op_q = s2_op_q = s3_op_q = OP_CELL;
+  s1_col_q = s2_col_q = s3_col_q = 0;
+  s2_lab_q = s3_lab_q = 0;
+  s2_lab_v_q = s3_lab_v_q = false;
+  s2_m00_q = s3_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
+  s3_p_q = 0;
+  wr_prev_we_q = false;
+  wr_prev_addr_q = 0;
+  wr_prev_data_q = 0;
+  fold_q = emit_q = false;
+  run_q = false;
+  run_lab_q = run_col_q = 0;
+  run_m00_q = run_m10_q = run_m01_q = 0;
+  run_x0_q = run_y0_q = run_x1_q = 0;
+  out_ = Outputs{};
+  row_timing_ = false;
+  row_cycles_ = 0;
+}
+
+void bs_labeler::step(const Inputs& in) {
+  const std::uint32_t fdepth = 1u << fa_;
+  const std::uint32_t qdepth = 1u << kQueueAddrBits;
+  const std::uint32_t max_labels = static_cast<std::uint32_t>(max_labels_);
+  const std::uint32_t coord_mask = ones(kCoordBits);
+  const std::uint32_t m00_mask = ones(kM00Bits);
+
+  // ---- field views of registers and read data
+  const std::uint32_t eq = u_end_q.rdata();
+  const bool end_aborted = (eq >> (fa_ + 2)) & 1u;
+  const bool end_overrun = (eq >> (fa_ + 1)) & 1u;
+  const std::uint32_t end_ptr = eq & fmask_;
+  const Desc dq = u_desc_q.rdata();
+  const std::uint32_t cf_rdata = u_cell_fifo.rdata();
+  const std::uint32_t lbr = u_lbuf.rdata();
+  const std::uint32_t s1_lab = s1_op_q == OP_CELL   ? (lbr & lmask_)
+                               : s1_op_q == OP_COMP ? u_live.rdata()
+                                                    : u_merge.rdata();
+  const bool s1_lab_v = s1_op_q == OP_CELL ? (((lbr >> lb_) & 1u) && row_q != 0) : true;
+  const std::uint64_t p1 =
+      (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q : u_p_a.rdata();
+  const std::uint64_t p2 =
+      (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : u_p_b.rdata();
+  const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
+  const std::uint32_t v_lab = static_cast<std::uint32_t>(p2 >> (1 + cb_)) & lmask_;
+  const std::uint32_t v_par = static_cast<std::uint32_t>(p2 >> cb_) & 1u;
+  const std::uint32_t v_col = static_cast<std::uint32_t>(p2) & cmask_;
+  const std::uint32_t row_par = row_q & 1u;
+  const bool v_touched = v_par == row_par;
+  const Acc a = u_acc.rdata();
+  Acc t;  // run totals: run registers plus the fold arriving now
+  t.m00 = (run_m00_q + (fold_q ? a.m00 : 0)) & m00_mask;
+  t.m10 = run_m10_q + (fold_q ? a.m10 : 0);
+  t.m01 = run_m01_q + (fold_q ? a.m01 : 0);
+  t.x0 = (fold_q && a.x0 < run_x0_q) ? a.x0 : run_x0_q;
+  t.y0 = (fold_q && a.y0 < run_y0_q) ? a.y0 : run_y0_q;
+  t.x1 = (fold_q && a.x1 > run_x1_q) ? a.x1 : run_x1_q;
+  const std::uint32_t c_x = s3_col_q & coord_mask;
+  const std::uint32_t c_y = row_q & coord_mask;
+  cell_math::CellSums cs;
+  cs.m00 = s3_m00_q;
+  cs.sx = s3_sx_q;
+  cs.sy = s3_sy_q;
+  const std::uint32_t c_m10 = cell_math::cell_m10(cs, c_x);
+  const std::uint32_t c_m01 = cell_math::cell_m01(cs, c_y);
+  const bool s3_active = s3_op_q == OP_CELL && cell_math::cell_active(s3_m00_q, fr_theta_l_q);
+  const std::uint32_t cells_avail =
+      ((end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q) & fmask_;
+  const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
+  const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q;
+  const std::uint32_t free_cnt = (free_wr_q - free_rd_q) & lpmask_;
+  const bool final_row = row_q == fr_rows_q;
+
+  const std::uint32_t after_free = final_row ? ST_END : ST_NEXT;
+  const std::uint32_t after_comp = (!final_row && merge_cnt_prev_q != 0) ? ST_FREE : after_free;
+  const std::uint32_t after_flat = live_cnt_prev_q != 0 ? ST_COMP : after_comp;
+  const std::uint32_t after_scan = merge_cnt_cur_q != 0 ? ST_FLAT : after_flat;
+  const std::uint32_t kCell = static_cast<std::uint32_t>(kCellSize);
+  const bool size_bad = dq.width < kCell || dq.width > static_cast<std::uint32_t>(max_width_) ||
+                        (dq.width & 3u) != 0 || dq.height < kCell ||
+                        dq.height > static_cast<std::uint32_t>(max_height_) ||
+                        (dq.height & 3u) != 0;
+
+  // ---- input side
+  bool in_frame_d = in_frame_q, in_overrun_d = in_overrun_q;
+  std::uint32_t cell_wr_ptr_d = cell_wr_ptr_q, desc_wr_ptr_d = desc_wr_ptr_q,
+                end_wr_ptr_d = end_wr_ptr_q;
+  bs_sdp_ram<std::uint32_t>::Inputs cf_in;
+  bs_sdp_ram<Desc>::Inputs dq_in;
+  bs_sdp_ram<std::uint32_t>::Inputs eq_in;
+  if (in_frame_q && in.cell_valid && !in_overrun_q) {
+    if (cells_used == fdepth) {
+      in_overrun_d = true;
+    } else {
+      cf_in.we = true;
+      cf_in.waddr = cell_wr_ptr_q & (fdepth - 1);
+      cf_in.wdata = ((in.cell_m00 & ones(kCellM00Bits)) << (kCellSxBits + kCellSyBits)) |
+                    ((in.cell_sx & ones(kCellSxBits)) << kCellSyBits) |
+                    (in.cell_sy & ones(kCellSyBits));
+      cell_wr_ptr_d = (cell_wr_ptr_q + 1) & fmask_;
+    }
+  }
+  eq_in.waddr = end_wr_ptr_q & (qdepth - 1);
+  eq_in.wdata = (static_cast<std::uint32_t>(!(in.cell_valid && in.cell_eof)) << (fa_ + 2)) |
+                (static_cast<std::uint32_t>(in_overrun_d) << (fa_ + 1)) | cell_wr_ptr_d;
+  if (in_frame_q && (in.abort || in.sof || (in.cell_valid && in.cell_eof))) {
+    eq_in.we = true;
+    end_wr_ptr_d = (end_wr_ptr_q + 1) & qmask_;
+    in_frame_d = false;
+  }
+  if (in.sof) {
+    if (((desc_wr_ptr_q - cur_ptr_q) & qmask_) != qdepth) {
+      dq_in.we = true;
+      dq_in.waddr = desc_wr_ptr_q & (qdepth - 1);
+      dq_in.wdata = Desc{in.frame_index, in.frame_width & 0xFFFu, in.frame_height & 0xFFFu,
+                         in.frame_theta_b & 0xFFu, in.frame_theta_l & 0x1Fu};
+      desc_wr_ptr_d = (desc_wr_ptr_q + 1) & qmask_;
+      in_frame_d = true;
+      in_overrun_d = false;
+    }
+  }
+
+  // ---- frame FSM and S0 issue
+  std::uint32_t state_d = state_q, cur_ptr_d = cur_ptr_q, cell_rd_ptr_d = cell_rd_ptr_q;
+  bool malformed_d = malformed_q;
+  std::uint32_t row_d = row_q, idx_d = idx_q;
+  std::uint32_t live_cnt_cur_d = live_cnt_cur_q, live_cnt_prev_d = live_cnt_prev_q;
+  std::uint32_t merge_cnt_cur_d = merge_cnt_cur_q, merge_cnt_prev_d = merge_cnt_prev_q;
+  bool s1_v_d = false;
+  std::uint32_t s1_op_d = OP_CELL;
+  const std::uint32_t s1_col_d = idx_q & cmask_;
+  std::uint32_t cf_raddr = cell_rd_ptr_q & (fdepth - 1);
+  const std::uint32_t lb_raddr = idx_q & cmask_;
+  const std::uint32_t rb_mask = ones(rb_);
+  const std::uint32_t live_raddr = (((~row_q) & 1u) << rb_) | (idx_q & rb_mask);
+  std::uint32_t mrg_raddr = ((row_q & 1u) << rb_) | (idx_q & rb_mask);
+  bool hdr_now = false, trl_now = false, setup_now = false;
+  std::uint32_t trl_flags = 0;
+  switch (state_q) {
+    case ST_IDLE:
+      if (desc_seen_q) {
+        hdr_now = setup_now = true;
+        malformed_d = size_bad;
+        row_d = 0;
+        live_cnt_cur_d = live_cnt_prev_d = merge_cnt_cur_d = merge_cnt_prev_d = 0;
+        state_d = size_bad ? ST_END : ST_ROW;
+      }
+      break;
+    case ST_ROW:
+      idx_d = 0;
+      if (final_row) {
+        state_d = after_flat;
+      } else if (end_seen_q && (end_aborted || end_overrun)) {
+        state_d = ST_END;
+      } else if (cells_avail >= fr_wc_q) {
+        state_d = ST_SCAN;
+        live_cnt_cur_d = merge_cnt_cur_d = 0;
+      } else if (end_seen_q) {
+        malformed_d = true;
+        state_d = ST_END;
+      }
+      break;
+    case ST_SCAN:
+      if (exhausted_q) {
+        state_d = ST_WSCAN;
+      } else {
+        s1_v_d = true;
+        idx_d = (idx_q + 1) & xmask_;
+        if (idx_q == fr_wc_q) {
+          s1_op_d = OP_SEND;
+          state_d = ST_WSCAN;
+        } else {
+          s1_op_d = OP_CELL;
+          cell_rd_ptr_d = (cell_rd_ptr_q + 1) & fmask_;
+        }
+      }
+      break;
+    case ST_WSCAN:
+      if (pipe_empty) {
+        state_d = exhausted_q ? ST_END : after_scan;
+        idx_d = after_scan == ST_FLAT ? ((merge_cnt_cur_q - 1) & xmask_) : 0;
+      }
+      break;
+    case ST_FLAT:
+      s1_v_d = true;
+      s1_op_d = OP_FLAT;
+      idx_d = (idx_q - 1) & xmask_;
+      if (idx_q == 0) state_d = ST_WFLAT;
+      break;
+    case ST_WFLAT:
+      idx_d = 0;
+      if (pipe_empty) state_d = after_flat;
+      break;
+    case ST_COMP:
+      s1_v_d = true;
+      s1_op_d = OP_COMP;
+      idx_d = (idx_q + 1) & xmask_;
+      if (((idx_q + 1) & xmask_) == live_cnt_prev_q) state_d = ST_WCOMP;
+      break;
+    case ST_WCOMP:
+      idx_d = 0;
+      if (pipe_empty) state_d = after_comp;
+      break;
+    case ST_FREE:
+      s1_v_d = true;
+      s1_op_d = OP_FREE;
+      mrg_raddr = (((~row_q) & 1u) << rb_) | (idx_q & rb_mask);
+      idx_d = (idx_q + 1) & xmask_;
+      if (((idx_q + 1) & xmask_) == merge_cnt_prev_q) state_d = ST_WFREE;
+      break;
+    case ST_WFREE:
+      if (pipe_empty) state_d = after_free;
+      break;
+    case ST_NEXT:
+      row_d = (row_q + 1) & ymask_;
+      live_cnt_prev_d = live_cnt_cur_q;
+      merge_cnt_prev_d = merge_cnt_cur_q;
+      state_d = ST_ROW;
+      break;
+    case ST_END:
+      // Until the frame's end is known, every cell in the FIFO is this frame's: drop them.
+      if (!end_seen_q) {
+        cell_rd_ptr_d = cell_wr_ptr_q;
+      } else {
+        trl_now = true;
+        if (end_aborted || malformed_q) trl_flags |= 1u << kFlagMalformed;
+        if (exhausted_q) trl_flags |= 1u << kFlagLabelsExhausted;
+        if (end_overrun) trl_flags |= 1u << kFlagLabelerOverrun;
+        cell_rd_ptr_d = end_ptr;
+        cur_ptr_d = (cur_ptr_q + 1) & qmask_;
+        state_d = ST_IDLE;
+      }
+      break;
+    default:
+      state_d = ST_IDLE;
+      break;
+  }
+
+  // ---- S2
+  const std::uint32_t pb_raddr = p1_parent;
+
+  // ---- S3 and S4
+  bool exhausted_d = exhausted_q;
+  std::uint32_t alloc_new_d = alloc_new_q, free_wr_d = free_wr_q, free_rd_d = free_rd_q;
+  bool fold_d = false, emit_d = false;
+  bool run_d = run_q;
+  std::uint32_t run_lab_d = run_lab_q, run_col_d = run_col_q;
+  std::uint32_t run_m00_d = t.m00, run_m10_d = t.m10, run_m01_d = t.m01;
+  std::uint32_t run_x0_d = t.x0, run_y0_d = t.y0, run_x1_d = t.x1;
+  auto pent = [&](std::uint32_t parent, std::uint32_t par, std::uint32_t col) {
+    return (static_cast<std::uint64_t>(parent) << (1 + cb_)) |
+           (static_cast<std::uint64_t>(par) << cb_) | col;
+  };
+  bs_sdp_ram<std::uint64_t>::Inputs p_in;
+  p_in.waddr = v_lab;
+  p_in.wdata = pent(v_lab, row_par, s3_col_q);
+  bs_sdp_ram<Acc>::Inputs acc_in;
+  acc_in.waddr = run_lab_q;
+  acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
+  acc_in.raddr = v_lab;
+  bs_sdp_ram<std::uint32_t>::Inputs live_in;
+  live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
+  live_in.wdata = run_lab_q;
+  bs_sdp_ram<std::uint32_t>::Inputs mrg_in;
+  mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
+  mrg_in.wdata = v_lab;
+  bs_sdp_ram<std::uint32_t>::Inputs lb_in;
+  lb_in.waddr = s3_col_q;
+  lb_in.wdata = (1u << lb_) | run_lab_q;
+  bs_sdp_ram<std::uint32_t>::Inputs fr_in;
+  fr_in.waddr = free_wr_q & lmask_;
+  fr_in.wdata = s3_p_q;
+  bool alloc_ok = false, alloc_pop = false;
+  std::uint32_t alloc_lab = alloc_new_q & lmask_;
+  if (alloc_new_q != max_labels) {
+    alloc_ok = true;
+  } else if (free_cnt != 0) {
+    alloc_ok = alloc_pop = true;
+    alloc_lab = u_free.rdata();
+  }
+
+  if (s3_v_q && !exhausted_q && (s3_op_q == OP_CELL || s3_op_q == OP_SEND)) {
+    lb_in.we = s3_op_q == OP_CELL;
+    if (!s3_active) {
+      lb_in.wdata = 0;
+      if (run_q) {
+        acc_in.we = true;
+        live_in.we = true;
+        live_cnt_cur_d = (live_cnt_cur_q + 1) & rmask_;
+      }
+      run_d = false;
+    } else {
+      if (!run_q) {
+        run_m00_d = s3_m00_q;
+        run_m10_d = c_m10;
+        run_m01_d = c_m01;
+        run_x0_d = c_x;
+        run_y0_d = c_y;
+        run_x1_d = c_x;
+        run_d = true;
+        if (s3_lab_v_q) {
+          // Simulation check of the two-hop argument: v must be a root in P.
+          if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
+          run_lab_d = v_lab;
+          fold_d = true;
+          if (!v_touched) {
+            p_in.we = true;
+            run_col_d = s3_col_q;
+          } else {
+            run_col_d = v_col;
+          }
+        } else if (alloc_ok) {
+          run_lab_d = alloc_lab;
+          run_col_d = s3_col_q;
+          p_in.we = true;
+          p_in.waddr = alloc_lab;
+          p_in.wdata = pent(alloc_lab, row_par, s3_col_q);
+          if (alloc_pop)
+            free_rd_d = (free_rd_q + 1) & lpmask_;
+          else
+            alloc_new_d = (alloc_new_q + 1) & lpmask_;
+        } else {
+          exhausted_d = true;
+          lb_in.we = false;
+          run_d = false;
+        }
+      } else {
+        run_m00_d = (t.m00 + s3_m00_q) & m00_mask;
+        run_m10_d = t.m10 + c_m10;
+        run_m01_d = t.m01 + c_m01;
+        run_x1_d = c_x > t.x1 ? c_x : t.x1;
+        if (s3_lab_v_q) {
+          if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
+        }
+        if (s3_lab_v_q && v_lab != run_lab_q) {
+          fold_d = true;
+          p_in.we = true;
+          mrg_in.we = true;
+          merge_cnt_cur_d = (merge_cnt_cur_q + 1) & rmask_;
+          if (v_touched && v_col < run_col_q) {
+            p_in.waddr = run_lab_q;
+            p_in.wdata = pent(v_lab, row_par, v_col);
+            mrg_in.wdata = run_lab_q;
+            run_lab_d = v_lab;
+            run_col_d = v_col;
+          } else {
+            p_in.wdata = pent(run_lab_q, row_par, run_col_q);
+          }
+        }
+      }
+      lb_in.wdata = (1u << lb_) | run_lab_d;
+    }
+  }
+
+  if (s3_v_q && s3_op_q == OP_FLAT) {
+    p_in.we = true;
+    p_in.waddr = s3_lab_q;
+    p_in.wdata = p2;
+  }
+
+  if (s3_v_q && s3_op_q == OP_COMP && v_lab == s3_p_q && v_par != row_par) {
+    p_in.we = true;
+    p_in.waddr = s3_p_q;
+    p_in.wdata = pent(s3_p_q, row_par, 0);
+    acc_in.raddr = s3_p_q;
+    emit_d = true;
+    fr_in.we = true;
+  }
+  if (s1_v_q && s1_op_q == OP_FREE) {
+    fr_in.we = true;
+    fr_in.wdata = u_merge.rdata();
+  }
+  if (fr_in.we) free_wr_d = (free_wr_q + 1) & lpmask_;
+
+  if (setup_now) {
+    exhausted_d = false;
+    alloc_new_d = free_wr_d = free_rd_d = 0;
+    run_d = false;
+  }
+
+  // ---- outputs (registered)
+  Outputs out_d = out_;
+  out_d.item_valid = hdr_now || trl_now || emit_q;
+  if (hdr_now) {
+    out_d.item_kind = static_cast<std::uint32_t>(kItemHeader);
+    out_d.item_frame_index = dq.index;
+    out_d.item_width = dq.width;
+    out_d.item_height = dq.height;
+    out_d.item_theta_b = dq.theta_b;
+    out_d.item_theta_l = dq.theta_l;
+  }
+  if (emit_q) out_d.item_kind = static_cast<std::uint32_t>(kItemRegion);
+  if (trl_now) out_d.item_kind = static_cast<std::uint32_t>(kItemTrailer);
+  if (hdr_now || trl_now || emit_q) {
+    out_d.item_m00 = emit_q ? a.m00 : 0;
+    out_d.item_m10 = emit_q ? a.m10 : 0;
+    out_d.item_m01 = emit_q ? a.m01 : 0;
+    out_d.item_cell_x0 = emit_q ? a.x0 : 0;
+    out_d.item_cell_y0 = emit_q ? a.y0 : 0;
+    out_d.item_cell_x1 = emit_q ? a.x1 : 0;
+    out_d.item_cell_y1 = emit_q ? a.y1 : 0;
+    out_d.item_flags = trl_now ? trl_flags : 0;
+  }
+  out_d.busy = desc_wr_ptr_d != cur_ptr_d || trl_now;
+
+  // ---- instrumentation: clocks from a row's scan start to the next row boundary
+  if (state_q == ST_ROW && state_d == ST_SCAN) {
+    row_timing_ = true;
+    row_cycles_ = 0;
+  }
+  if (row_timing_) {
+    ++row_cycles_;
+    if (state_d == ST_ROW || state_d == ST_END) {
+      row_timing_ = false;
+      max_row_cycles_ = std::max(max_row_cycles_, row_cycles_);
+    }
+  }
+  {
+    const std::uint64_t in_use =
+        alloc_new_q - ((free_wr_q - free_rd_q) & lpmask_);  // allocated, not free
+    max_in_use_ = std::max(max_in_use_, in_use);
+  }
+
+  // ---- clock the RAMs (all reads enabled every clock, as in the RTL)
+  cf_in.re = true;
+  cf_in.raddr = cf_raddr;
+  u_cell_fifo.step(cf_in);
+  dq_in.re = true;
+  dq_in.raddr = cur_ptr_d & (qdepth - 1);
+  u_desc_q.step(dq_in);
+  eq_in.re = true;
+  eq_in.raddr = cur_ptr_d & (qdepth - 1);
+  u_end_q.step(eq_in);
+  lb_in.re = true;
+  lb_in.raddr = lb_raddr;
+  u_lbuf.step(lb_in);
+  bs_sdp_ram<std::uint64_t>::Inputs pa_in = p_in, pb_in = p_in;
+  pa_in.re = true;
+  pa_in.raddr = s1_lab;
+  pb_in.re = true;
+  pb_in.raddr = pb_raddr;
+  u_p_a.step(pa_in);
+  u_p_b.step(pb_in);
+  acc_in.re = true;
+  u_acc.step(acc_in);
+  live_in.re = true;
+  live_in.raddr = live_raddr;
+  u_live.step(live_in);
+  mrg_in.re = true;
+  mrg_in.raddr = mrg_raddr;
+  u_merge.step(mrg_in);
+  fr_in.re = true;
+  fr_in.raddr = free_rd_d & lmask_;
+  u_free.step(fr_in);
+
+  // ---- commit the registers
+  in_frame_q = in_frame_d;
+  in_overrun_q = in_overrun_d;
+  cell_wr_ptr_q = cell_wr_ptr_d;
+  // Seen flags: the pointers as of this clock against the slot read this clock.
+  desc_seen_q = desc_wr_ptr_q != cur_ptr_d;
+  end_seen_q = end_wr_ptr_q != cur_ptr_d;
+  desc_wr_ptr_q = desc_wr_ptr_d;
+  end_wr_ptr_q = end_wr_ptr_d;
+  state_q = state_d;
+  cur_ptr_q = cur_ptr_d;
+  cell_rd_ptr_q = cell_rd_ptr_d;
+  if (setup_now) {
+    fr_theta_l_q = dq.theta_l;
+    fr_wc_q = (dq.width >> 2) & xmask_;
+    fr_rows_q = (dq.height >> 2) & ymask_;
+  }
+  malformed_q = malformed_d;
+  exhausted_q = exhausted_d;
+  row_q = row_d;
+  idx_q = idx_d;
+  live_cnt_cur_q = live_cnt_cur_d;
+  live_cnt_prev_q = live_cnt_prev_d;
+  merge_cnt_cur_q = merge_cnt_cur_d;
+  merge_cnt_prev_q = merge_cnt_prev_d;
+  alloc_new_q = alloc_new_d;
+  free_wr_q = free_wr_d;
+  free_rd_q = free_rd_d;
+  // Pipeline: S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
+  s3_v_q = s2_v_q;
+  s3_op_q = s2_op_q;
+  s3_col_q = s2_col_q;
+  s3_lab_q = s2_lab_q;
+  s3_lab_v_q = s2_lab_v_q;
+  s3_m00_q = s2_m00_q;
+  s3_sx_q = s2_sx_q;
+  s3_sy_q = s2_sy_q;
+  s3_p_q = p1_parent;
+  s2_v_q = s1_v_q && s1_op_q != OP_FREE;
+  s2_op_q = s1_op_q;
+  s2_col_q = s1_col_q;
+  s2_lab_q = s1_lab;
+  s2_lab_v_q = s1_lab_v;
+  s2_m00_q = (cf_rdata >> (kCellSxBits + kCellSyBits)) & ones(kCellM00Bits);
+  s2_sx_q = (cf_rdata >> kCellSyBits) & ones(kCellSxBits);
+  s2_sy_q = cf_rdata & ones(kCellSyBits);
+  s1_v_q = s1_v_d;
+  s1_op_q = s1_op_d;
+  s1_col_q = s1_col_d;
+  wr_prev_we_q = p_in.we;
+  wr_prev_addr_q = static_cast<std::uint32_t>(p_in.waddr);
+  wr_prev_data_q = p_in.wdata;
+  fold_q = fold_d;
+  emit_q = emit_d;
+  run_q = run_d;
+  run_lab_q = run_lab_d;
+  run_col_q = run_col_d;
+  run_m00_q = run_m00_d;
+  run_m10_q = run_m10_d;
+  run_m01_q = run_m01_d;
+  run_x0_q = run_x0_d;
+  run_y0_q = run_y0_d;
+  run_x1_q = run_x1_d;
+  out_ = out_d;
+}
+
+}  // namespace blinkspot::model

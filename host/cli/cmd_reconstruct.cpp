@@ -1,0 +1,228 @@
+// blinkspot reconstruct: records -> tracked, identified spots -> 3D points (seed section
+// 4.2.1 (3)), written as the point CSV of docs/interfaces.md 4.3, PLY clouds and overlays.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "blinkspot/host/args.hpp"
+#include "blinkspot/host/calibration.hpp"
+#include "blinkspot/host/config.hpp"
+#include "blinkspot/host/output.hpp"
+#include "blinkspot/host/reconstruct.hpp"
+#include "blinkspot/host/record_reader.hpp"
+#include "command.hpp"
+
+namespace blinkspot::cli {
+namespace {
+
+using namespace blinkspot::host;
+using Clock = std::chrono::steady_clock;
+
+// Reader errors beyond this many are counted, not printed.
+constexpr std::uint64_t kPrintedErrors = 20;
+constexpr double kProgressSeconds = 0.5;
+
+void make_dir(const std::string& path) {
+  ::mkdir(path.c_str(), 0777);
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw std::runtime_error(path + ": cannot create directory");
+}
+
+// "{frame}" -> 123, "{frame:06}" -> 000123.
+std::string frame_path(const std::string& pattern, std::uint32_t frame) {
+  const auto open = pattern.find("{frame");
+  if (open == std::string::npos) return pattern;
+  const auto close = pattern.find('}', open);
+  if (close == std::string::npos) return pattern;
+  const std::string spec = pattern.substr(open + 6, close - open - 6);
+  int width = 0;
+  if (spec.size() > 1 && spec[0] == ':') width = std::atoi(spec.c_str() + 1);
+  std::string n = std::to_string(frame);
+  if (static_cast<int>(n.size()) < width) n.insert(0, static_cast<std::size_t>(width) - n.size(), '0');
+  return pattern.substr(0, open) + n + pattern.substr(close + 1);
+}
+
+int run_reconstruct(const std::vector<std::string>& argv) {
+  Args args("blinkspot reconstruct --records FILE --calib FILE [--config FILE] --out DIR",
+            "Reads frame records (docs/interfaces.md 2.1; from `blinkspot extract` or a board's "
+            "FIFO dump,\n'-' for standard input), tracks the blink spots, decodes their IDs "
+            "and triangulates them.\nWrites DIR/points.csv (frame,xi,eta,x_c,y_c,size,x,y,z,"
+            "residual), DIR/points.ply (all frames)\nor DIR/ply/frame_N.ply, and with --overlay "
+            "DIR/overlay/frame_N.png.");
+  args.option("records", "FILE", "records file, or - for standard input");
+  args.option("calib", "FILE", "calibration, OpenCV FileStorage YAML (docs/interfaces.md 4.4)");
+  args.option("config", "FILE", "host configuration, YAML or JSON (docs/interfaces.md 4.5)");
+  args.option("out", "DIR", "output directory (created if missing)");
+  args.option("ply", "MODE", "merged | per-frame | none (overrides output.ply)");
+  args.flag("no-csv", "do not write points.csv");
+  args.flag("overlay", "write overlay PNGs with each spot's ID");
+  args.option("frames", "PATTERN",
+              "camera frames for the overlays, e.g. frames/{frame:06}.png (default: black)");
+  args.option("k-f", "N", "K_f future frames of the mode filter (0: causal; overrides config)");
+  args.flag("strict", "exit with status 1 if the records stream had any error");
+  args.flag("quiet", "no progress or summary on standard error");
+  try {
+    args.parse(argv);
+    if (args.help_requested()) {
+      std::fputs(args.help().c_str(), stdout);
+      return kExitOk;
+    }
+    const std::string records_path = args.require("records");
+    const std::string calib_path = args.require("calib");
+    const std::string out = args.require("out");
+    HostConfig cfg;
+    if (auto c = args.get("config")) cfg = load_config(*c);
+    if (auto v = args.get("ply")) cfg.output.ply = *v;
+    if (args.has("no-csv")) cfg.output.csv = false;
+    if (args.has("overlay")) cfg.output.overlay = true;
+    if (auto v = args.get_int("k-f")) cfg.tracking.k_f = *v;
+    try {
+      validate(cfg);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    const bool quiet = args.has("quiet");
+    const auto frames_pattern = args.get("frames");
+
+    const Calibration calib = read_calibration(calib_path);
+    Reconstructor rec(cfg, calib);
+    std::uint64_t printed = 0;
+    RecordReader reader(records_path, [&](const ReadError& e) {
+      if (quiet) return;
+      if (printed < kPrintedErrors)
+        std::fprintf(stderr, "\nblinkspot reconstruct: %s: byte %llu: %s\n",
+                     records_path.c_str(), static_cast<unsigned long long>(e.offset),
+                     e.message.c_str());
+      else if (printed == kPrintedErrors)
+        std::fprintf(stderr, "blinkspot reconstruct: further stream errors are only counted\n");
+      ++printed;
+    });
+
+    make_dir(out);
+    std::unique_ptr<PointCsvWriter> csv;
+    if (cfg.output.csv) csv = std::make_unique<PointCsvWriter>(out + "/points.csv");
+    if (cfg.output.ply == "per-frame") make_dir(out + "/ply");
+    if (cfg.output.overlay) make_dir(out + "/overlay");
+    std::vector<PlyPoint> merged, frame_points;
+    std::deque<Record> waiting;  // records whose frames are still pending (overlays)
+    bool theta_warned = false;
+
+    auto emit = [&](std::vector<FrameResult>& frames) {
+      for (FrameResult& f : frames) {
+        if (csv) csv->write(f);
+        if (cfg.output.ply == "merged") append_ply_points(f, merged);
+        if (cfg.output.ply == "per-frame") {
+          frame_points.clear();
+          append_ply_points(f, frame_points);
+          write_ply(out + "/ply/frame_" + std::to_string(f.frame_index) + ".ply", frame_points);
+        }
+        if (cfg.output.overlay) {
+          while (!waiting.empty() && waiting.front().frame_index != f.frame_index)
+            waiting.pop_front();
+          const Record* r = waiting.empty() ? nullptr : &waiting.front();
+          cv::Mat img;
+          if (frames_pattern) img = cv::imread(frame_path(*frames_pattern, f.frame_index),
+                                               cv::IMREAD_GRAYSCALE);
+          const cv::Size size = r ? cv::Size(r->width, r->height) : calib.camera_size;
+          const std::string path =
+              out + "/overlay/frame_" + std::to_string(f.frame_index) + ".png";
+          if (!cv::imwrite(path, draw_overlay(img, size, f, r)))
+            throw std::runtime_error(path + ": cannot write");
+          if (r) waiting.pop_front();
+        }
+      }
+      frames.clear();
+    };
+
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    auto last_progress = Clock::now();
+    const auto started = last_progress;
+    auto progress = [&](bool final_line) {
+      if (quiet) return;
+      const auto& st = rec.stats();
+      const double secs = std::chrono::duration<double>(Clock::now() - started).count();
+      char pct[32] = "";
+      if (reader.size() > 0)
+        std::snprintf(pct, sizeof pct, " (%.0f%%)",
+                      100.0 * static_cast<double>(reader.stats().bytes) /
+                          static_cast<double>(reader.size()));
+      std::fprintf(stderr, "%sblinkspot reconstruct: %llu frames%s, %llu points, %.1f s%s",
+                   tty ? "\r" : "", static_cast<unsigned long long>(st.frames), pct,
+                   static_cast<unsigned long long>(st.points), secs,
+                   (tty && !final_line) ? "" : "\n");
+    };
+
+    std::vector<FrameResult> ready;
+    Record r;
+    while (reader.next(r)) {
+      if (!theta_warned && !quiet && (r.theta_b != cfg.theta_b || r.theta_l != cfg.theta_l)) {
+        std::fprintf(stderr,
+                     "blinkspot reconstruct: warning: records were made with theta_b = %d, "
+                     "theta_l = %d; the configuration says %d, %d\n",
+                     r.theta_b, r.theta_l, cfg.theta_b, cfg.theta_l);
+        theta_warned = true;
+      }
+      if (cfg.output.overlay) waiting.push_back(r);
+      rec.push(r, ready);
+      emit(ready);
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >
+          (tty ? kProgressSeconds : 10 * kProgressSeconds)) {
+        progress(false);
+        last_progress = now;
+      }
+    }
+    rec.flush(ready);
+    emit(ready);
+    if (csv) csv->close();
+    if (cfg.output.ply == "merged") write_ply(out + "/points.ply", merged);
+
+    const auto& st = rec.stats();
+    const auto& rs = reader.stats();
+    if (!quiet) {
+      progress(true);
+      std::fprintf(stderr,
+                   "blinkspot reconstruct: %llu records (%llu incomplete), %llu regions, %llu "
+                   "identified (%.1f%%), %llu points; %llu frames dropped; stream: %llu errors, "
+                   "%llu bytes skipped\n",
+                   static_cast<unsigned long long>(rs.records),
+                   static_cast<unsigned long long>(rs.incomplete),
+                   static_cast<unsigned long long>(st.regions),
+                   static_cast<unsigned long long>(st.identified),
+                   st.regions ? 100.0 * static_cast<double>(st.identified) /
+                                    static_cast<double>(st.regions)
+                              : 0.0,
+                   static_cast<unsigned long long>(st.points),
+                   static_cast<unsigned long long>(st.dropped_frames),
+                   static_cast<unsigned long long>(rs.errors),
+                   static_cast<unsigned long long>(rs.skipped_bytes));
+    }
+    if (rs.records == 0) {
+      std::fprintf(stderr, "blinkspot reconstruct: error: %s holds no valid record\n",
+                   records_path.c_str());
+      return kExitFailure;
+    }
+    if (args.has("strict") && rs.errors > 0) return kExitFailure;
+    return kExitOk;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "blinkspot reconstruct: %s\n(see blinkspot reconstruct --help)\n",
+                 e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "blinkspot reconstruct: error: %s\n", e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+BLINKSPOT_COMMAND(reconstruct, "records -> identified spots -> 3D points (CSV, PLY, overlays)",
+                  run_reconstruct);
+
+}  // namespace blinkspot::cli

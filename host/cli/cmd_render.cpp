@@ -1,0 +1,169 @@
+// blinkspot render: renders what the HFR camera captures of a scene (docs/scene.md), with the
+// ground truth and the module's exact calibration.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+
+#ifdef HAVE_BLINKSPOT_SCENE
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+
+#include "blinkspot/scene/patterns.hpp"
+#include "blinkspot/scene/progress.hpp"
+#include "blinkspot/scene/renderer.hpp"
+#endif
+
+namespace blinkspot::cli {
+namespace {
+
+const char* kUsage =
+    "usage: blinkspot render --scene FILE|NAME --out DIR [options]\n\n"
+    "Renders the camera frames of a scene lit by its projector pattern sequence.\n\n"
+    "  --scene FILE|NAME  scene file (JSON/YAML, docs/scene.md) or built-in (blinkspot scenes)\n"
+    "  --out DIR          output directory (created)\n"
+    "  --pattern TYPE     bsp, msp or gs (default: the scene's)\n"
+    "  --frames N         override the scene's frame count\n"
+    "  --speed MPS        module speed along X_c in m/s (linear motion, centred pass)\n"
+    "  --format png|raw   frames as frame_NNNNNN.png (default) or one frames.raw (8-bit,\n"
+    "                     row-major, frame after frame)\n"
+    "  --truth            also write truth/height_NNNNNN.png (16-bit, 0.01 mm units, 0 = none)\n"
+    "  --seed N           noise seed\n"
+    "  --threads N        render threads (default 1)\n"
+    "  --quiet            no progress bar\n\n"
+    "Always written: calibration.yaml (docs/interfaces.md 4.4), spots.csv (per frame and spot:\n"
+    "true image position, visibility and 3D point), poses.csv (module offset per frame).\n";
+
+#ifdef HAVE_BLINKSPOT_SCENE
+void make_dir(const std::string& d) {
+  if (::mkdir(d.c_str(), 0755) != 0 && errno != EEXIST)
+    throw std::runtime_error("cannot create directory " + d);
+}
+
+int run_render(const std::vector<std::string>& args) {
+  std::string scene_arg, out, pattern, format = "png";
+  int frames = -1, threads = 1;
+  long seed = -1;
+  double speed = NAN;
+  bool truth = false, quiet = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    try {
+      if (a == "--help" || a == "-h") {
+        std::printf("%s", kUsage);
+        return kExitOk;
+      } else if (a == "--scene") {
+        scene_arg = value();
+      } else if (a == "--out") {
+        out = value();
+      } else if (a == "--pattern") {
+        pattern = value();
+      } else if (a == "--frames") {
+        frames = std::stoi(value());
+      } else if (a == "--speed") {
+        speed = std::stod(value());
+      } else if (a == "--format") {
+        format = value();
+      } else if (a == "--seed") {
+        seed = std::stol(value());
+      } else if (a == "--threads") {
+        threads = std::stoi(value());
+      } else if (a == "--truth") {
+        truth = true;
+      } else if (a == "--quiet") {
+        quiet = true;
+      } else {
+        throw std::invalid_argument("unknown option " + a);
+      }
+    } catch (const std::logic_error& e) {
+      std::fprintf(stderr, "blinkspot render: %s\n\n%s", e.what(), kUsage);
+      return kExitUsage;
+    }
+  }
+  if (scene_arg.empty() || out.empty() || (format != "png" && format != "raw") ||
+      (frames != -1 && frames < 1) || threads < 1) {
+    std::fprintf(stderr, "blinkspot render: need --scene and --out (and valid values)\n\n%s",
+                 kUsage);
+    return kExitUsage;
+  }
+  scene::Scene s = scene::resolve_scene(scene_arg);
+  if (frames > 0) s.frames = frames;
+  if (!std::isnan(speed)) s.set_speed(speed);
+  if (seed >= 0) s.render.seed = static_cast<unsigned>(seed);
+  if (!pattern.empty()) s.pattern.type = pattern;
+  s.render.threads = threads;
+  const std::vector<cv::Mat> seq = scene::pattern_sequence(s, s.pattern.type);
+  scene::Renderer r(s);
+  make_dir(out);
+  if (truth) make_dir(out + "/truth");
+  scene::write_calibration(r.module(), out + "/calibration.yaml");
+  std::ofstream spots(out + "/spots.csv"), poses(out + "/poses.csv");
+  spots << "frame,xi,eta,lit,visible,u,v,x,y,z\n";
+  poses << "frame,t,x,y,z\n";
+  std::ofstream raw;
+  if (format == "raw") raw.open(out + "/frames.raw", std::ios::binary);
+  const std::vector<scene::SpotDef> defs =
+      s.pattern.type == "gs" ? std::vector<scene::SpotDef>() : scene::spot_defs(s);
+  scene::Progress bar("render " + s.name, s.frames, !quiet);
+  cv::Mat img;
+  char name[64];
+  double render_s = 0;
+  for (int k = 0; k < s.frames; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.render(k, seq[k % seq.size()], img);
+    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (format == "raw") {
+      raw.write(reinterpret_cast<const char*>(img.data), static_cast<std::streamsize>(img.total()));
+    } else {
+      std::snprintf(name, sizeof name, "/frame_%06d.png", k);
+      // Fast PNG compression: frames are written at the renderer's rate.
+      if (!cv::imwrite(out + name, img, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+        throw std::runtime_error("cannot write " + out + name);
+    }
+    const scene::Vec3 off = r.offset(k);
+    poses << k << ',' << k / s.fps << ',' << off.x() << ',' << off.y() << ',' << off.z() << '\n';
+    for (const auto& t : r.spot_truth(k, defs))
+      spots << k << ',' << t.spot.xi << ',' << t.spot.eta << ',' << t.lit << ',' << t.visible << ','
+            << t.image.x() << ',' << t.image.y() << ',' << t.point.x() << ',' << t.point.y() << ','
+            << t.point.z() << '\n';
+    if (truth) {
+      constexpr double kUnitsPerMm = 100.0;  // 0.01 mm per count: 0 .. 655 mm
+      cv::Mat h = r.height_map(k), h16;
+      cv::patchNaNs(h, -1.0 / kUnitsPerMm);
+      h.convertTo(h16, CV_16U, kUnitsPerMm, 1.0);  // +1 count so that 0 means "no surface"
+      std::snprintf(name, sizeof name, "/truth/height_%06d.png", k);
+      cv::imwrite(out + name, h16);
+    }
+    bar.update(k + 1);
+  }
+  if (!quiet)
+    std::fprintf(stderr,
+                 "rendered %d frames of %dx%d at %.1f fps (rendering alone); last frame: %d "
+                 "pixels area-sampled, %d ray cast per sub-sample\n",
+                 s.frames, img.cols, img.rows, s.frames / render_s, r.last_interpolated(),
+                 r.last_cast());
+  return kExitOk;
+}
+#else
+int run_render(const std::vector<std::string>&) {
+  std::fprintf(stderr, "blinkspot render: built without the scene simulator (blinkspot_scene)\n");
+  return kExitFailure;
+}
+#endif
+
+}  // namespace
+}  // namespace blinkspot::cli
+
+BLINKSPOT_COMMAND(render, "render simulated camera frames of a scene (sim/scene)",
+                  blinkspot::cli::run_render);

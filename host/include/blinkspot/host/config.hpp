@@ -1,0 +1,65 @@
+// config.hpp: every host parameter in one place, with the thesis's defaults (seed, section
+// 4.3.1), loaded from one YAML or JSON file (OpenCV FileStorage; docs/interfaces.md section 4.5).
+// Every `blinkspot` command accepts the same file through --config.
+#pragma once
+
+#include <string>
+
+#include "blinkspot/host/patterns.hpp"
+
+namespace blinkspot::host {
+
+// Section 4.2.1 (3): tracking and ID decoding.
+struct TrackingParams {
+  double theta_d = 15.0;  // θ_D: largest |X - X_c^xi| for a region to join column xi (px)
+  double theta_g = 15.0;  // θ_G: largest |Y - predicted Y| for a frame-to-frame match (px)
+  double theta_s = 0.7;   // θ_S: total-area ratio below which a frame is a start-bit frame
+  double theta_i = 12.0;  // θ_I: largest size difference to a reference size (pixels of area)
+  int k_p = 18;           // K_p: past frames of the temporal mode filter (Eq. 4.23)
+  int k_f = 18;           // K_f: future frames (0: causal, no added latency)
+  // Column positions X_c^xi = column_x0 + column_pitch * xi in camera pixels (Eq. 4.13, D_c and
+  // X_c^0). column_pitch = 0 derives every column from the calibration instead (the epipolar
+  // line of the column's middle spot), which also allows slightly tilted columns.
+  double column_x0 = 0.0;
+  double column_pitch = 0.0;
+  // +1: row IDs grow with Y_c; -1: they fall; 0: derived from the calibration.
+  int row_order = 0;
+  // A track survives this many frames without a region (0: Q - 1, the reach of Eq. 4.15).
+  int max_track_gap = 0;
+  // Predict the next Y from the track's velocity along the column (motion along the columns).
+  bool predict_motion = true;
+  // Weight of the newest frame-to-frame step in the track's velocity estimate (0..1).
+  double velocity_gain = 0.5;
+  // Lens undistortion (the fixed-point iteration of cv::undistortPoints): stop when a step moves
+  // the point by less than undistort_tolerance (normalized image units), or after
+  // undistort_iterations steps.
+  double undistort_tolerance = 1e-9;
+  int undistort_iterations = 20;
+};
+
+// What `blinkspot reconstruct` writes.
+struct OutputParams {
+  bool csv = true;               // points.csv (docs/interfaces.md section 4.3)
+  std::string ply = "merged";    // "merged" (points.ply), "per-frame" (ply/frame_N.ply), "none"
+  bool overlay = false;          // overlay/frame_N.png with each spot's ID
+  double max_residual = 0.0;     // drop points whose residual exceeds this (px); 0 keeps all
+};
+
+struct HostConfig {
+  PatternParams pattern;
+  TrackingParams tracking;
+  OutputParams output;
+  // The pipeline's thresholds (seed, section 4.3.1: θ_B = 50, θ_L = 1); `blinkspot extract`
+  // programs them, `blinkspot reconstruct` warns when the records say otherwise.
+  int theta_b = 50;
+  int theta_l = 1;
+};
+
+// Reads a YAML (.yaml/.yml) or JSON (.json) file; absent keys keep their defaults. Throws
+// std::runtime_error naming the file and the bad key; unknown keys are errors too (typos).
+HostConfig load_config(const std::string& path);
+void save_config(const std::string& path, const HostConfig& c);
+// Throws std::invalid_argument naming the first out-of-range parameter.
+void validate(const HostConfig& c);
+
+}  // namespace blinkspot::host

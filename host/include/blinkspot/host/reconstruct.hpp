@@ -1,0 +1,93 @@
+// reconstruct.hpp: the host pipeline of seed section 4.2.1 (3), frame by frame: column
+// assignment, tracking, frame order, blink states, ID decoding, space- and time-domain checks,
+// triangulation. Feed records (or spot lists) in frame order; each frame comes back once its
+// IDs are final, K_f frames later (K_f = 0: at once).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "blinkspot/host/calibration.hpp"
+#include "blinkspot/host/config.hpp"
+#include "blinkspot/record.hpp"
+
+namespace blinkspot::host {
+
+// One region as the tracker sees it: centroid (Eq. 4.12) as measured, in camera pixels
+// (distorted), and size S = M00 (Eq. 4.11).
+struct Spot {
+  double x = 0.0;
+  double y = 0.0;
+  double size = 0.0;
+};
+
+// Spot from a record entry: (m10 / m00, m01 / m00), m00.
+Spot spot_from_region(const Region& r);
+
+struct SpotResult {
+  int region = -1;      // index of the region in its frame's record (or spot list)
+  double x_c = 0.0;     // measured centroid, camera pixels
+  double y_c = 0.0;
+  double size = 0.0;    // S (m00)
+  int xi = -1;          // column (Eq. 4.13); -1: in no column
+  int eta = -1;         // row ID q* (Eq. 4.23); -1: not identified
+  bool has_point = false;
+  cv::Vec3d point;        // (x, y, z) in mm, calibration world frame
+  double residual = 0.0;  // RMS reprojection error of the point, pixels
+  bool identified() const { return xi >= 0 && eta >= 0; }
+};
+
+struct FrameResult {
+  std::uint32_t frame_index = 0;
+  int tau = -1;           // frame order τ(k) (Eq. 4.17); -1 before the first start-bit frame
+  bool complete = true;   // the record had no trailer flag
+  std::vector<SpotResult> spots;  // every region of the frame, in record order
+  std::size_t identified_count() const;
+};
+
+struct ReconstructStats {
+  std::uint64_t frames = 0;
+  std::uint64_t regions = 0;
+  std::uint64_t identified = 0;          // regions with an ID
+  std::uint64_t points = 0;              // of those, triangulated
+  std::uint64_t dropped_frames = 0;      // gaps in frame_index
+  std::uint64_t start_frames = 0;        // start-bit frames detected (Eq. 4.17)
+  std::uint64_t missed_starts = 0;       // cycles whose start-bit frame was not detected
+  std::uint64_t duplicate_ids = 0;       // IDs withdrawn because two regions claimed them
+};
+
+class Reconstructor {
+ public:
+  // Full pipeline with triangulation. Columns and row order come from the configuration, or
+  // from the calibration where the configuration says "derive" (column_pitch = 0, row_order =
+  // 0). Throws std::invalid_argument on an inconsistent configuration.
+  Reconstructor(const HostConfig& config, const Calibration& calibration);
+  // IDs only (no 3D points): needs column_pitch > 0 and row_order != 0 in the configuration.
+  explicit Reconstructor(const HostConfig& config);
+  ~Reconstructor();
+  Reconstructor(Reconstructor&&) noexcept;
+  Reconstructor& operator=(Reconstructor&&) noexcept;
+
+  // Appends to `out` the frames whose IDs are now final (none, one, or several after a gap).
+  void push(const Record& record, std::vector<FrameResult>& out);
+  void push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots, bool complete,
+                  std::vector<FrameResult>& out);
+  // End of stream: the frames still waiting for their future frames, with what there is.
+  void flush(std::vector<FrameResult>& out);
+
+  // X_c^xi of every column at camera row y (undistorted pixels).
+  double column_x(int xi, double y) const;
+  int row_order() const;
+  int latency_frames() const;
+  const ReconstructStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace blinkspot::host

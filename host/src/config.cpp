@@ -1,0 +1,200 @@
+#include "blinkspot/host/config.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+namespace blinkspot::host {
+namespace {
+
+// A section of the file: key -> how to read it into the struct.
+using Reader = std::function<void(const cv::FileNode&, const std::string& where)>;
+
+double read_number(const cv::FileNode& n, const std::string& where) {
+  if (!n.isInt() && !n.isReal()) throw std::runtime_error(where + " must be a number");
+  const double v = n.real();
+  if (!std::isfinite(v)) throw std::runtime_error(where + " must be finite");
+  return v;
+}
+
+int read_int(const cv::FileNode& n, const std::string& where) {
+  const double v = read_number(n, where);
+  if (v != std::floor(v) || std::fabs(v) > 1e9)
+    throw std::runtime_error(where + " must be an integer");
+  return static_cast<int>(v);
+}
+
+bool read_bool(const cv::FileNode& n, const std::string& where) {
+  if (n.isInt()) return static_cast<int>(n) != 0;
+  if (n.isString()) {
+    const std::string s = n.string();
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+  }
+  throw std::runtime_error(where + " must be true/false (or 1/0)");
+}
+
+std::string read_string(const cv::FileNode& n, const std::string& where) {
+  if (!n.isString()) throw std::runtime_error(where + " must be a string");
+  return n.string();
+}
+
+void read_section(const cv::FileNode& node, const std::string& where,
+                  const std::map<std::string, Reader>& keys) {
+  if (node.empty() || node.isNone()) return;
+  if (!node.isMap()) throw std::runtime_error(where + " must be a mapping");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const cv::FileNode child = *it;
+    const std::string key = child.name();
+    const auto k = keys.find(key);
+    if (k == keys.end()) {
+      std::string known;
+      for (const auto& kv : keys) known += (known.empty() ? "" : ", ") + kv.first;
+      throw std::runtime_error(where + "." + key + " is not a known key (known: " + known + ")");
+    }
+    k->second(child, where + "." + key);
+  }
+}
+
+}  // namespace
+
+HostConfig load_config(const std::string& path) {
+  // Checked first: OpenCV would also log its own error line for a missing file.
+  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) {
+    std::fclose(probe);
+  } else {
+    throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  }
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": not a readable YAML/JSON file (" + e.msg + ")");
+  }
+  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open configuration file");
+  HostConfig c;
+  auto num = [](double& v) {
+    return [&v](const cv::FileNode& n, const std::string& w) { v = read_number(n, w); };
+  };
+  auto integer = [](int& v) {
+    return [&v](const cv::FileNode& n, const std::string& w) { v = read_int(n, w); };
+  };
+  auto opt_int = [](std::optional<int>& v) {
+    return [&v](const cv::FileNode& n, const std::string& w) { v = read_int(n, w); };
+  };
+  auto boolean = [](bool& v) {
+    return [&v](const cv::FileNode& n, const std::string& w) { v = read_bool(n, w); };
+  };
+  PatternParams& p = c.pattern;
+  TrackingParams& t = c.tracking;
+  OutputParams& o = c.output;
+  try {
+    const cv::FileNode root = fs.root();
+    read_section(root, path,
+                 {{"pattern",
+                   [&](const cv::FileNode& n, const std::string& w) {
+                     read_section(n, w,
+                                  {{"spots_x", integer(p.spots_x)},
+                                   {"spots_y", integer(p.spots_y)},
+                                   {"w_small", integer(p.w_small)},
+                                   {"w_large", integer(p.w_large)},
+                                   {"interval_x", integer(p.interval_x)},
+                                   {"interval_y", integer(p.interval_y)},
+                                   {"first_x", opt_int(p.first_x)},
+                                   {"first_y", opt_int(p.first_y)},
+                                   {"projector_width", integer(p.projector_width)},
+                                   {"projector_height", integer(p.projector_height)}});
+                   }},
+                  {"tracking",
+                   [&](const cv::FileNode& n, const std::string& w) {
+                     read_section(n, w,
+                                  {{"theta_d", num(t.theta_d)},
+                                   {"theta_g", num(t.theta_g)},
+                                   {"theta_s", num(t.theta_s)},
+                                   {"theta_i", num(t.theta_i)},
+                                   {"k_p", integer(t.k_p)},
+                                   {"k_f", integer(t.k_f)},
+                                   {"column_x0", num(t.column_x0)},
+                                   {"column_pitch", num(t.column_pitch)},
+                                   {"row_order", integer(t.row_order)},
+                                   {"max_track_gap", integer(t.max_track_gap)},
+                                   {"predict_motion", boolean(t.predict_motion)}});
+                   }},
+                  {"output",
+                   [&](const cv::FileNode& n, const std::string& w) {
+                     read_section(n, w,
+                                  {{"csv", boolean(o.csv)},
+                                   {"ply",
+                                    [&](const cv::FileNode& m, const std::string& ww) {
+                                      o.ply = read_string(m, ww);
+                                    }},
+                                   {"overlay", boolean(o.overlay)},
+                                   {"max_residual", num(o.max_residual)}});
+                   }},
+                  {"pipeline", [&](const cv::FileNode& n, const std::string& w) {
+                     read_section(n, w, {{"theta_b", integer(c.theta_b)},
+                                         {"theta_l", integer(c.theta_l)}});
+                   }}});
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": " + e.msg);
+  }
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return c;
+}
+
+void save_config(const std::string& path, const HostConfig& c) {
+  cv::FileStorage fs(path, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot write configuration file");
+  const PatternParams& p = c.pattern;
+  const TrackingParams& t = c.tracking;
+  fs << "pattern" << "{";
+  fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y << "w_small" << p.w_small << "w_large"
+     << p.w_large << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
+  if (p.first_x) fs << "first_x" << *p.first_x;
+  if (p.first_y) fs << "first_y" << *p.first_y;
+  fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
+  fs << "}";
+  fs << "tracking" << "{";
+  fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_s" << t.theta_s << "theta_i"
+     << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0" << t.column_x0
+     << "column_pitch" << t.column_pitch << "row_order" << t.row_order << "max_track_gap"
+     << t.max_track_gap << "predict_motion" << static_cast<int>(t.predict_motion);
+  fs << "}";
+  fs << "output" << "{";
+  fs << "csv" << static_cast<int>(c.output.csv) << "ply" << c.output.ply << "overlay"
+     << static_cast<int>(c.output.overlay) << "max_residual" << c.output.max_residual;
+  fs << "}";
+  fs << "pipeline" << "{" << "theta_b" << c.theta_b << "theta_l" << c.theta_l << "}";
+}
+
+void validate(const HostConfig& c) {
+  validate(c.pattern);
+  const TrackingParams& t = c.tracking;
+  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
+  if (t.theta_d <= 0) fail("tracking.theta_d (θ_D) must be positive");
+  if (t.theta_g <= 0) fail("tracking.theta_g (θ_G) must be positive");
+  if (t.theta_s <= 0 || t.theta_s >= 1) fail("tracking.theta_s (θ_S) must be in (0, 1)");
+  if (t.theta_i <= 0) fail("tracking.theta_i (θ_I) must be positive");
+  if (t.k_p < 0) fail("tracking.k_p (K_p) must be >= 0");
+  if (t.k_f < 0) fail("tracking.k_f (K_f) must be >= 0");
+  if (t.column_pitch < 0) fail("tracking.column_pitch must be >= 0 (0: from the calibration)");
+  if (t.row_order < -1 || t.row_order > 1) fail("tracking.row_order must be -1, 0 or 1");
+  if (t.max_track_gap < 0) fail("tracking.max_track_gap must be >= 0");
+  if (c.output.ply != "merged" && c.output.ply != "per-frame" && c.output.ply != "none")
+    fail("output.ply must be merged, per-frame or none (is '" + c.output.ply + "')");
+  if (c.output.max_residual < 0) fail("output.max_residual must be >= 0");
+  if (c.theta_b < 0 || c.theta_b > 255) fail("pipeline.theta_b (θ_B) must be in 0..255");
+  if (c.theta_l < 1 || c.theta_l > 16) fail("pipeline.theta_l (θ_L) must be in 1..16");
+}
+
+}  // namespace blinkspot::host

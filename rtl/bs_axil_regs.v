@@ -1,0 +1,275 @@
+// bs_axil_regs: the AXI4-Lite slave with the register map of docs/interfaces.md section 3:
+// identification, configuration (validated at write time: an invalid value answers SLVERR,
+// keeps the register and sets CONFIG_REJECTED), sticky RW1C status, the event counters and
+// COMMAND.CLEAR_COUNTERS.
+//
+// Why the configuration is only stored here: bs_frame_sync latches cfg_*_o at each start of
+// frame, so a write takes effect at the next start of frame and never in the middle of one.
+// FRAME_COUNT lives in bs_frame_sync (it is the header's frame_index and must be exact at a
+// start of frame that follows another by one clock); clear_o tells it to clear.
+//
+// Handshake: awready / wready are high while the address / data slot is empty; a write is done
+// once both slots are full and no response is pending; one read at a time (arready = !rvalid).
+//
+// C++ twin: blinkspot::model::bs_axil_regs.
+`default_nettype none
+
+module bs_axil_regs #(
+    parameter integer MAX_WIDTH  = 512,  // largest WIDTH accepted (reported in MAX_SIZE)
+    parameter integer MAX_HEIGHT = 512,  // largest HEIGHT accepted
+    parameter integer MAX_LABELS = 2048  // reported in MAX_LABELS
+) (
+    input  wire        clk,
+    input  wire        rst_n,
+    // AXI4-Lite slave
+    input  wire [ 7:0] s_axil_awaddr,
+    input  wire        s_axil_awvalid,
+    output wire        s_axil_awready,
+    input  wire [31:0] s_axil_wdata,
+    input  wire [ 3:0] s_axil_wstrb,
+    input  wire        s_axil_wvalid,
+    output wire        s_axil_wready,
+    output reg  [ 1:0] s_axil_bresp,
+    output reg         s_axil_bvalid,
+    input  wire        s_axil_bready,
+    // verilator lint_off UNUSEDSIGNAL
+    input  wire [ 7:0] s_axil_araddr,  // [1:0] ignored (word aligned)
+    // verilator lint_on UNUSEDSIGNAL
+    input  wire        s_axil_arvalid,
+    output wire        s_axil_arready,
+    output reg  [31:0] s_axil_rdata,
+    output reg  [ 1:0] s_axil_rresp,
+    output reg         s_axil_rvalid,
+    input  wire        s_axil_rready,
+    // configuration as written
+    output reg         cfg_enable_o,
+    output reg  [ 1:0] cfg_mode_o,
+    output reg  [11:0] cfg_width_o,
+    output reg  [11:0] cfg_height_o,
+    output reg  [ 7:0] cfg_theta_b_o,
+    output reg  [ 4:0] cfg_theta_l_o,
+    output reg         clear_o,             // COMMAND.CLEAR_COUNTERS (one clock)
+    // status and events
+    input  wire [31:0] frame_count_i,       // bs_frame_sync
+    input  wire        in_frame_i,
+    input  wire        active_enable_i,
+    input  wire        malformed_i,
+    input  wire [ 1:0] rec_drop_i,          // bs_record_builder
+    input  wire [ 1:0] region_drop_i,
+    input  wire        record_done_i,
+    input  wire [ 3:0] record_flags_i,
+    input  wire        img_drop_i           // bs_data_selector
+);
+  // verilator lint_off UNUSEDPARAM
+`include "bs_defs.vh"
+  // verilator lint_on UNUSEDPARAM
+
+  localparam [1:0] RESP_OKAY = 2'b00;  // AXI response codes
+  localparam [1:0] RESP_SLVERR = 2'b10;
+  localparam integer STATUS_STICKY_BITS = 6;  // STATUS bits 5:0 are sticky RW1C
+  localparam [11:0] RESET_WIDTH = (MAX_WIDTH < BS_DEFAULT_SIZE) ? MAX_WIDTH[11:0] :
+      BS_DEFAULT_SIZE[11:0];
+  localparam [11:0] RESET_HEIGHT = (MAX_HEIGHT < BS_DEFAULT_SIZE) ? MAX_HEIGHT[11:0] :
+      BS_DEFAULT_SIZE[11:0];
+
+  initial begin
+    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048 || MAX_WIDTH % 4 != 0 ||
+        MAX_HEIGHT < BS_MIN_HEIGHT || MAX_HEIGHT > 2048 || MAX_HEIGHT % 4 != 0) begin
+      $display("bs_axil_regs: MAX_WIDTH/MAX_HEIGHT must be multiples of 4 up to 2048");
+      $finish;
+    end
+  end
+
+  reg        aw_full_q;
+  reg [ 7:0] aw_addr_q;  // [1:0] ignored (word aligned)
+  // verilator lint_off UNUSEDSIGNAL
+  wire [1:0] aw_addr_unused = aw_addr_q[1:0];
+  // verilator lint_on UNUSEDSIGNAL
+  reg        w_full_q;
+  reg [31:0] w_data_q;
+  reg [ 3:0] w_strb_q;
+  reg [STATUS_STICKY_BITS-1:0] status_q;
+  reg [31:0] malformed_count_q;
+  reg [31:0] dropped_records_q;
+  reg [31:0] exhausted_count_q;
+  reg [31:0] dropped_regions_q;
+  reg [31:0] record_count_q;
+
+  assign s_axil_awready = ~aw_full_q;
+  assign s_axil_wready  = ~w_full_q;
+  assign s_axil_arready = ~s_axil_rvalid;
+
+  // ---------------------------------------------------------------- write decode
+  wire       do_write = aw_full_q & w_full_q & ~s_axil_bvalid;
+  wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};
+  wire       strb_ok = (w_strb_q == 4'hF);
+  wire [1:0] w_mode = w_data_q[2:1];
+  wire       width_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_WIDTH) &&
+      (w_data_q <= MAX_WIDTH);
+  wire       height_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_HEIGHT) &&
+      (w_data_q <= MAX_HEIGHT);
+  wire       theta_l_ok = (w_data_q >= 32'd1) && (w_data_q <= BS_MAX_THETA_L);
+  reg        w_mapped;
+  reg        w_valid_value;
+  always @* begin
+    w_mapped = 1'b1;
+    w_valid_value = 1'b1;
+    case (waddr)
+      BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS, BS_REG_THETA_B,
+      BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
+      BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
+      BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
+      BS_REG_WIDTH: w_valid_value = width_ok;
+      BS_REG_HEIGHT: w_valid_value = height_ok;
+      BS_REG_THETA_L: w_valid_value = theta_l_ok;
+      default: w_mapped = 1'b0;
+    endcase
+  end
+  wire w_ok = do_write & strb_ok & w_mapped & w_valid_value;
+  wire w_rejected = do_write & strb_ok & w_mapped & ~w_valid_value;
+  wire w_clear = w_ok & (waddr == BS_REG_COMMAND) & w_data_q[0];
+  wire [STATUS_STICKY_BITS-1:0] w1c = (w_ok && waddr == BS_REG_STATUS) ?
+      w_data_q[STATUS_STICKY_BITS-1:0] : {STATUS_STICKY_BITS{1'b0}};
+
+  // ---------------------------------------------------------------- status set events
+  reg [STATUS_STICKY_BITS-1:0] status_set;
+  always @* begin
+    status_set = {STATUS_STICKY_BITS{1'b0}};
+    status_set[BS_STATUS_MALFORMED] = malformed_i;
+    status_set[BS_STATUS_LABELS_EXHAUSTED] = record_done_i & record_flags_i[BS_FLAG_LABELS_EXHAUSTED];
+    status_set[BS_STATUS_REGIONS_DROPPED] = (region_drop_i != 2'd0);
+    status_set[BS_STATUS_LABELER_OVERRUN] = record_done_i & record_flags_i[BS_FLAG_LABELER_OVERRUN];
+    status_set[BS_STATUS_RECORD_DROPPED] = (rec_drop_i != 2'd0) | img_drop_i;
+    status_set[BS_STATUS_CONFIG_REJECTED] = w_rejected;
+  end
+
+  // ---------------------------------------------------------------- read decode
+  wire [7:0] raddr = {s_axil_araddr[7:2], 2'b00};
+  reg [31:0] rdata;
+  reg        r_mapped;
+  always @* begin
+    r_mapped = 1'b1;
+    rdata = 32'd0;
+    case (raddr)
+      BS_REG_ID: rdata = BS_ID_VALUE;
+      BS_REG_VERSION: rdata = BS_VERSION_VALUE;
+      BS_REG_MAX_SIZE: rdata = {MAX_HEIGHT[15:0], MAX_WIDTH[15:0]};
+      BS_REG_MAX_LABELS: rdata = MAX_LABELS;
+      BS_REG_CONTROL: rdata = {29'd0, cfg_mode_o, cfg_enable_o};
+      BS_REG_WIDTH: rdata = {20'd0, cfg_width_o};
+      BS_REG_HEIGHT: rdata = {20'd0, cfg_height_o};
+      BS_REG_THETA_B: rdata = {24'd0, cfg_theta_b_o};
+      BS_REG_THETA_L: rdata = {27'd0, cfg_theta_l_o};
+      BS_REG_STATUS: rdata = {22'd0, active_enable_i, in_frame_i, 2'd0, status_q};
+      BS_REG_FRAME_COUNT: rdata = frame_count_i;
+      BS_REG_MALFORMED_COUNT: rdata = malformed_count_q;
+      BS_REG_DROPPED_RECORDS: rdata = dropped_records_q;
+      BS_REG_EXHAUSTED_COUNT: rdata = exhausted_count_q;
+      BS_REG_DROPPED_REGIONS: rdata = dropped_regions_q;
+      BS_REG_RECORD_COUNT: rdata = record_count_q;
+      BS_REG_COMMAND: rdata = 32'd0;
+      default: r_mapped = 1'b0;
+    endcase
+  end
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      aw_full_q         <= 1'b0;
+      aw_addr_q         <= 8'd0;
+      w_full_q          <= 1'b0;
+      w_data_q          <= 32'd0;
+      w_strb_q          <= 4'd0;
+      s_axil_bvalid     <= 1'b0;
+      s_axil_bresp      <= RESP_OKAY;
+      s_axil_rvalid     <= 1'b0;
+      s_axil_rresp      <= RESP_OKAY;
+      s_axil_rdata      <= 32'd0;
+      cfg_enable_o      <= 1'b0;
+      cfg_mode_o        <= BS_MODE_RECORDS;
+      cfg_width_o       <= RESET_WIDTH;
+      cfg_height_o      <= RESET_HEIGHT;
+      cfg_theta_b_o     <= BS_DEFAULT_THETA_B;
+      cfg_theta_l_o     <= BS_DEFAULT_THETA_L;
+      clear_o           <= 1'b0;
+      status_q          <= {STATUS_STICKY_BITS{1'b0}};
+      malformed_count_q <= 32'd0;
+      dropped_records_q <= 32'd0;
+      exhausted_count_q <= 32'd0;
+      dropped_regions_q <= 32'd0;
+      record_count_q    <= 32'd0;
+    end else begin
+      // write channel
+      if (s_axil_awvalid && !aw_full_q) begin
+        aw_full_q <= 1'b1;
+        aw_addr_q <= s_axil_awaddr;
+      end
+      if (s_axil_wvalid && !w_full_q) begin
+        w_full_q <= 1'b1;
+        w_data_q <= s_axil_wdata;
+        w_strb_q <= s_axil_wstrb;
+      end
+      if (do_write) begin
+        aw_full_q     <= 1'b0;
+        w_full_q      <= 1'b0;
+        s_axil_bvalid <= 1'b1;
+        s_axil_bresp  <= (w_ok) ? RESP_OKAY : RESP_SLVERR;
+      end else if (s_axil_bvalid && s_axil_bready) begin
+        s_axil_bvalid <= 1'b0;
+      end
+      if (w_ok) begin
+        case (waddr)
+          BS_REG_CONTROL: begin
+            cfg_enable_o <= w_data_q[0];
+            cfg_mode_o   <= w_mode;
+          end
+          BS_REG_WIDTH: cfg_width_o <= w_data_q[11:0];
+          BS_REG_HEIGHT: cfg_height_o <= w_data_q[11:0];
+          BS_REG_THETA_B: cfg_theta_b_o <= w_data_q[7:0];
+          BS_REG_THETA_L: cfg_theta_l_o <= w_data_q[4:0];
+          default: ;
+        endcase
+      end
+      // read channel
+      if (s_axil_arvalid && !s_axil_rvalid) begin
+        s_axil_rvalid <= 1'b1;
+        s_axil_rdata  <= rdata;
+        s_axil_rresp  <= r_mapped ? RESP_OKAY : RESP_SLVERR;
+      end else if (s_axil_rvalid && s_axil_rready) begin
+        s_axil_rvalid <= 1'b0;
+      end
+      // status and counters (a clear wins over this clock's events)
+      status_q <= (status_q & ~w1c) | status_set;
+      clear_o  <= w_clear;
+      if (w_clear) begin
+        malformed_count_q <= 32'd0;
+        dropped_records_q <= 32'd0;
+        exhausted_count_q <= 32'd0;
+        dropped_regions_q <= 32'd0;
+        record_count_q    <= 32'd0;
+      end else begin
+        malformed_count_q <= malformed_count_q + {31'd0, malformed_i};
+        dropped_records_q <= dropped_records_q + {30'd0, rec_drop_i} + {31'd0, img_drop_i};
+        exhausted_count_q <= exhausted_count_q +
+            {31'd0, record_done_i & record_flags_i[BS_FLAG_LABELS_EXHAUSTED]};
+        dropped_regions_q <= dropped_regions_q + {30'd0, region_drop_i};
+        record_count_q <= record_count_q + {31'd0, record_done_i};
+      end
+    end
+  end
+
+`ifdef FORMAL
+  // AXI: a response stays valid and stable until taken.
+  reg past_valid_q = 1'b0;
+  always @(posedge clk) past_valid_q <= 1'b1;
+  always @(*) if (!past_valid_q) assume (!rst_n);
+  always @(posedge clk) begin
+    if (past_valid_q && rst_n && $past(rst_n)) begin
+      if ($past(s_axil_bvalid && !s_axil_bready)) assert (s_axil_bvalid && s_axil_bresp == $past(s_axil_bresp));
+      if ($past(s_axil_rvalid && !s_axil_rready)) assert (s_axil_rvalid && s_axil_rdata == $past(s_axil_rdata));
+    end
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,185 @@
+// bs_cell_accumulator: per-cell sums (m00, sx, sy) of 4 x 4-pixel cells (seed Eq. 4.7) over the
+// 4 lines of a cell row, in a line buffer of MAX_WIDTH/4 partial sums (one bs_sdp_ram word per
+// cell column). Line 0 of a cell row writes the beat's sums, lines 1 and 2 read-modify-write,
+// line 3 reads and emits the completed cell to the labeler (docs/architecture.md 2.1).
+//
+// Pipeline: stage 0 (the beat from bs_binarize) computes the beat's sums and issues the line
+// buffer read; stage 1 (s1_*) adds the read partial sums and writes back or emits. A column is
+// read again only a whole line (>= 4 beats) after it was written, so there is no hazard.
+// Events travel with the beats through both stages, so the labeler sees sof, cells and abort in
+// input order: at most one cell per clock, sof never with a cell (a cell row's first line
+// completes none), abort never with a cell (the aborting beat is never forwarded by
+// bs_frame_sync); abort and sof may coincide (abort first).
+//
+// C++ twin: blinkspot::model::bs_cell_accumulator.
+`default_nettype none
+
+module bs_cell_accumulator #(
+    parameter integer COL_WIDTH = 7  // bits of a cell column index: $clog2(MAX_WIDTH/4)
+) (
+    input  wire                 clk,
+    input  wire                 rst_n,
+    // from bs_binarize
+    input  wire                 beat_valid_i,
+    input  wire [          3:0] beat_mask_i,
+    input  wire                 beat_eof_i,
+    input  wire [          1:0] beat_line_i,
+    input  wire [COL_WIDTH-1:0] beat_col_i,
+    input  wire [          1:0] beat_mode_i,
+    input  wire                 rec_sof_i,
+    input  wire                 rec_abort_i,
+    input  wire [         31:0] frame_index_i,
+    input  wire [         11:0] frame_width_i,
+    input  wire [         11:0] frame_height_i,
+    input  wire [          7:0] frame_theta_b_i,
+    input  wire [          4:0] frame_theta_l_i,
+    // to bs_labeler (docs/architecture.md 2.1)
+    output reg                  sof_o,
+    output reg  [         31:0] frame_index_o,
+    output reg  [         11:0] frame_width_o,
+    output reg  [         11:0] frame_height_o,
+    output reg  [          7:0] frame_theta_b_o,
+    output reg  [          4:0] frame_theta_l_o,
+    output reg                  cell_valid_o,
+    output reg  [          4:0] cell_m00_o,
+    output reg  [          4:0] cell_sx_o,
+    output reg  [          5:0] cell_sy_o,
+    output reg                  cell_eof_o,
+    output reg                  abort_o
+);
+  // verilator lint_off UNUSEDPARAM
+`include "bs_defs.vh"
+  // verilator lint_on UNUSEDPARAM
+
+  initial begin
+    if (COL_WIDTH < 2) begin
+      $display("bs_cell_accumulator: COL_WIDTH must be at least 2");
+      $finish;
+    end
+  end
+
+  // stage 0: the beat's own sums
+  wire       in_valid = beat_valid_i & (beat_mode_i == BS_MODE_RECORDS);
+  wire [2:0] b_m00 = {2'b00, beat_mask_i[0]} + {2'b00, beat_mask_i[1]} + {2'b00, beat_mask_i[2]} +
+                     {2'b00, beat_mask_i[3]};
+  wire [2:0] b_sx = {2'b00, beat_mask_i[1]} + {1'b0, beat_mask_i[2], 1'b0} +
+                    {1'b0, beat_mask_i[3], beat_mask_i[3]};
+  wire [3:0] b_sy = {1'b0, b_m00} * {2'b00, beat_line_i};
+
+  // stage 1 registers
+  reg                 s1_valid_q;
+  reg [          2:0] s1_m00_q;
+  reg [          2:0] s1_sx_q;
+  reg [          3:0] s1_sy_q;
+  reg [          1:0] s1_line_q;
+  reg [COL_WIDTH-1:0] s1_col_q;
+  reg                 s1_eof_q;
+  reg                 s1_sof_q;
+  reg                 s1_abort_q;
+  reg [         31:0] s1_frame_index_q;
+  reg [         11:0] s1_frame_width_q;
+  reg [         11:0] s1_frame_height_q;
+  reg [          7:0] s1_frame_theta_b_q;
+  reg [          4:0] s1_frame_theta_l_q;
+
+  // line buffer: {sy[5:0], sx[4:0], m00[4:0]} per cell column
+  wire [15:0] lb_rdata;
+  wire [ 4:0] prev_m00 = (s1_line_q == 2'd0) ? 5'd0 : lb_rdata[4:0];
+  wire [ 4:0] prev_sx = (s1_line_q == 2'd0) ? 5'd0 : lb_rdata[9:5];
+  wire [ 5:0] prev_sy = (s1_line_q == 2'd0) ? 6'd0 : lb_rdata[15:10];
+  wire [ 4:0] sum_m00 = prev_m00 + {2'b00, s1_m00_q};
+  wire [ 4:0] sum_sx = prev_sx + {2'b00, s1_sx_q};
+  wire [ 5:0] sum_sy = prev_sy + {2'b00, s1_sy_q};
+  wire        lb_we = s1_valid_q & (s1_line_q != 2'd3);
+
+  bs_sdp_ram #(
+      .DATA_WIDTH(16),
+      .ADDR_WIDTH(COL_WIDTH)
+  ) u_line_buffer (
+      .clk    (clk),
+      .we_i   (lb_we),
+      .waddr_i(s1_col_q),
+      .wdata_i({sum_sy, sum_sx, sum_m00}),
+      .re_i   (in_valid),
+      .raddr_i(beat_col_i),
+      .rdata_o(lb_rdata)
+  );
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      s1_valid_q         <= 1'b0;
+      s1_m00_q           <= 3'd0;
+      s1_sx_q            <= 3'd0;
+      s1_sy_q            <= 4'd0;
+      s1_line_q          <= 2'd0;
+      s1_col_q           <= {COL_WIDTH{1'b0}};
+      s1_eof_q           <= 1'b0;
+      s1_sof_q           <= 1'b0;
+      s1_abort_q         <= 1'b0;
+      s1_frame_index_q   <= 32'd0;
+      s1_frame_width_q   <= 12'd0;
+      s1_frame_height_q  <= 12'd0;
+      s1_frame_theta_b_q <= 8'd0;
+      s1_frame_theta_l_q <= 5'd0;
+      sof_o              <= 1'b0;
+      frame_index_o      <= 32'd0;
+      frame_width_o      <= 12'd0;
+      frame_height_o     <= 12'd0;
+      frame_theta_b_o    <= 8'd0;
+      frame_theta_l_o    <= 5'd0;
+      cell_valid_o       <= 1'b0;
+      cell_m00_o         <= 5'd0;
+      cell_sx_o          <= 5'd0;
+      cell_sy_o          <= 6'd0;
+      cell_eof_o         <= 1'b0;
+      abort_o            <= 1'b0;
+    end else begin
+      s1_valid_q <= in_valid;
+      s1_m00_q   <= b_m00;
+      s1_sx_q    <= b_sx;
+      s1_sy_q    <= b_sy;
+      s1_line_q  <= beat_line_i;
+      s1_col_q   <= beat_col_i;
+      s1_eof_q   <= beat_eof_i;
+      s1_sof_q   <= rec_sof_i;
+      s1_abort_q <= rec_abort_i;
+      if (rec_sof_i) begin
+        s1_frame_index_q   <= frame_index_i;
+        s1_frame_width_q   <= frame_width_i;
+        s1_frame_height_q  <= frame_height_i;
+        s1_frame_theta_b_q <= frame_theta_b_i;
+        s1_frame_theta_l_q <= frame_theta_l_i;
+      end
+      sof_o   <= s1_sof_q;
+      abort_o <= s1_abort_q;
+      if (s1_sof_q) begin
+        frame_index_o   <= s1_frame_index_q;
+        frame_width_o   <= s1_frame_width_q;
+        frame_height_o  <= s1_frame_height_q;
+        frame_theta_b_o <= s1_frame_theta_b_q;
+        frame_theta_l_o <= s1_frame_theta_l_q;
+      end
+      cell_valid_o <= s1_valid_q & (s1_line_q == 2'd3);
+      cell_eof_o   <= s1_valid_q & (s1_line_q == 2'd3) & s1_eof_q;
+      if (s1_valid_q && s1_line_q == 2'd3) begin
+        cell_m00_o <= sum_m00;
+        cell_sx_o  <= sum_sx;
+        cell_sy_o  <= sum_sy;
+      end
+    end
+  end
+
+`ifdef FORMAL
+  // The labeler interface rules of docs/architecture.md 2.1.
+  always @(posedge clk) begin
+    if (rst_n) begin
+      assert (!(sof_o && cell_valid_o));
+      assert (!(abort_o && cell_valid_o));
+      assert (!cell_eof_o || cell_valid_o);
+    end
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

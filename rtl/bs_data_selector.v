@@ -1,0 +1,111 @@
+// bs_data_selector: the one writer of the output FIFO. It chooses, each clock, either the record
+// builder's next word or the next image-mode beat (raw, or binary: 0xFF for a set pixel, 0x00
+// otherwise), never interleaving records and images (docs/interfaces.md 2.2).
+//
+// Why this way: an image frame is accepted at its first beat only if no record is in progress
+// (labeler busy, record builder busy or holding a word) and the output FIFO has room; it then
+// owns the output (hold_o, and rec_ready_o low) until its last beat or its abort. A beat that
+// finds the FIFO full drops the rest of the frame. Each dropped image frame is one
+// RECORD_DROPPED event. Record words need no room check here: the record builder reserves their
+// room before it emits them. The room check for an image beat is exact: fifo_free_i counts
+// every push before this clock except the word in this module's own output register.
+//
+// C++ twin: blinkspot::model::bs_data_selector.
+`default_nettype none
+
+module bs_data_selector #(
+    parameter integer FREE_WIDTH = 11  // bits of the output FIFO's free count
+) (
+    input  wire                  clk,
+    input  wire                  rst_n,
+    // image beats (bs_binarize)
+    input  wire                  beat_valid_i,
+    input  wire [          31:0] beat_data_i,
+    input  wire [           3:0] beat_mask_i,
+    input  wire                  beat_first_i,
+    input  wire                  beat_last_col_i,
+    input  wire                  beat_eof_i,
+    input  wire [           1:0] beat_mode_i,
+    input  wire                  img_abort_i,
+    // records (bs_record_builder, bs_labeler)
+    input  wire                  rec_valid_i,
+    input  wire [          31:0] rec_data_i,
+    input  wire                  rec_last_i,
+    input  wire                  rec_busy_i,    // record builder busy
+    input  wire                  lab_busy_i,    // labeler busy
+    // output FIFO
+    input  wire [FREE_WIDTH-1:0] fifo_free_i,
+    output reg                   out_valid_o,   // push into the output FIFO
+    output reg  [          31:0] out_data_o,
+    output reg                   out_last_o,
+    output reg                   out_user_o,
+    output reg                   rec_ready_o,   // the record word is taken this clock
+    output wire                  hold_o,        // an image frame owns the output
+    output reg                   img_drop_o     // an image frame was dropped (one clock)
+);
+  // verilator lint_off UNUSEDPARAM
+`include "bs_defs.vh"
+  // verilator lint_on UNUSEDPARAM
+
+  reg img_active_q;  // an accepted image frame is being sent
+  assign hold_o = img_active_q;
+
+  wire is_image = beat_valid_i & (beat_mode_i != BS_MODE_RECORDS);
+  wire active = img_active_q & ~img_abort_i;
+  wire room = fifo_free_i > {{(FREE_WIDTH - 1) {1'b0}}, out_valid_o};
+  wire rec_pending = rec_busy_i | lab_busy_i | rec_valid_i;
+  wire first_ok = is_image & beat_first_i & ~rec_pending & room;
+  wire first_drop = is_image & beat_first_i & ~first_ok;
+  wire cont = is_image & ~beat_first_i & active;
+  wire cont_ok = cont & room;
+  wire cont_drop = cont & ~room;
+  wire img_write = first_ok | cont_ok;
+  wire rec_take = rec_ready_o & rec_valid_i;  // never together with img_write (see header)
+
+  wire [31:0] binary = {{8{beat_mask_i[3]}}, {8{beat_mask_i[2]}}, {8{beat_mask_i[1]}},
+                        {8{beat_mask_i[0]}}};
+
+  reg active_d;
+  always @* begin
+    active_d = active;
+    if (first_ok) active_d = ~beat_eof_i;
+    else if (first_drop) active_d = 1'b0;
+    else if (cont_ok && beat_eof_i) active_d = 1'b0;
+    else if (cont_drop) active_d = 1'b0;
+  end
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      img_active_q <= 1'b0;
+      out_valid_o  <= 1'b0;
+      out_data_o   <= 32'd0;
+      out_last_o   <= 1'b0;
+      out_user_o   <= 1'b0;
+      rec_ready_o  <= 1'b1;
+      img_drop_o   <= 1'b0;
+    end else begin
+      img_active_q <= active_d;
+      rec_ready_o  <= ~active_d;
+      img_drop_o   <= first_drop | cont_drop;
+      out_valid_o  <= img_write | rec_take;
+      if (img_write) begin
+        out_data_o <= (beat_mode_i == BS_MODE_BINARY) ? binary : beat_data_i;
+        out_last_o <= beat_last_col_i;
+        out_user_o <= beat_first_i;
+      end else if (rec_take) begin
+        out_data_o <= rec_data_i;
+        out_last_o <= rec_last_i;
+        out_user_o <= 1'b0;
+      end
+    end
+  end
+
+`ifdef FORMAL
+  always @(posedge clk) begin
+    if (rst_n) assert (!(img_write && rec_take));
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

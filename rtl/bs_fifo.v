@@ -1,0 +1,115 @@
+// bs_fifo: synchronous FIFO on a bs_sdp_ram with a first-word-fall-through output register.
+//
+// Why this shape: the RAM has a registered read port (the block-RAM form), so a word needs two
+// clocks from the RAM to the output. Two prefetch registers (the RAM's read register, "mid",
+// and the output register) keep one word per clock flowing while the consumer takes one word
+// per clock, and let the consumer stall at any time. count_o / free_o count the words in the
+// RAM only (the two prefetch registers are extra capacity); they are registers, exact for the
+// pushes of every clock before the current one, which is what the producers' room checks use.
+// A push into a full RAM is ignored (producers never do it; see the FORMAL property).
+//
+// C++ twin: blinkspot::model::bs_fifo.
+`default_nettype none
+
+module bs_fifo #(
+    parameter integer DATA_WIDTH = 34,   // bits per word
+    parameter integer DEPTH      = 1024  // words in the RAM, a power of two >= 4
+) (
+    input  wire                      clk,
+    input  wire                      rst_n,
+    input  wire                      push_i,
+    input  wire [    DATA_WIDTH-1:0] push_data_i,
+    input  wire                      pop_i,        // consumer ready: takes out_data_o if out_valid_o
+    output reg                       out_valid_o,
+    output reg  [    DATA_WIDTH-1:0] out_data_o,
+    output reg  [$clog2(DEPTH):0]    count_o,      // words in the RAM
+    output reg  [$clog2(DEPTH):0]    free_o,       // DEPTH - count_o
+    output wire                      nonempty_o    // any word anywhere in the FIFO
+);
+  localparam integer AW = $clog2(DEPTH);  // RAM address bits
+
+  initial begin
+    if (DEPTH < 4 || (1 << AW) != DEPTH) begin
+      $display("bs_fifo: DEPTH must be a power of two >= 4");
+      $finish;
+    end
+  end
+
+  reg  [AW-1:0] wptr_q;
+  reg  [AW-1:0] rptr_q;
+  reg           mid_valid_q;  // the RAM's read register holds a word
+  wire [DATA_WIDTH-1:0] ram_rdata;
+
+  wire          pop = out_valid_o & pop_i;
+  wire          move = mid_valid_q & (~out_valid_o | pop);
+  wire          re = (count_o != 0) & (~mid_valid_q | move);
+  wire          we = push_i & (count_o != DEPTH[AW:0]);
+  wire [AW:0]   count_d = count_o + {{AW{1'b0}}, we} - {{AW{1'b0}}, re};
+
+  assign nonempty_o = (count_o != 0) | mid_valid_q | out_valid_o;
+
+  bs_sdp_ram #(
+      .DATA_WIDTH(DATA_WIDTH),
+      .ADDR_WIDTH(AW)
+  ) u_ram (
+      .clk    (clk),
+      .we_i   (we),
+      .waddr_i(wptr_q),
+      .wdata_i(push_data_i),
+      .re_i   (re),
+      .raddr_i(rptr_q),
+      .rdata_o(ram_rdata)
+  );
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      wptr_q      <= {AW{1'b0}};
+      rptr_q      <= {AW{1'b0}};
+      mid_valid_q <= 1'b0;
+      out_valid_o <= 1'b0;
+      out_data_o  <= {DATA_WIDTH{1'b0}};
+      count_o     <= {(AW + 1) {1'b0}};
+      free_o      <= DEPTH[AW:0];
+    end else begin
+      if (we) wptr_q <= wptr_q + 1'b1;
+      if (re) rptr_q <= rptr_q + 1'b1;
+      if (re) mid_valid_q <= 1'b1;
+      else if (move) mid_valid_q <= 1'b0;
+      if (move) begin
+        out_valid_o <= 1'b1;
+        out_data_o  <= ram_rdata;
+      end else if (pop) begin
+        out_valid_o <= 1'b0;
+      end
+      count_o <= count_d;
+      free_o  <= DEPTH[AW:0] - count_d;
+    end
+  end
+
+`ifdef FORMAL
+  // The producers' contract: never push into a full RAM (checked as an assertion where the
+  // producer is in the design, assumed when this module is proven on its own). The counts are
+  // consistent; the output is AXI-stable while the consumer stalls.
+  reg past_valid_q = 1'b0;
+  always @(posedge clk) past_valid_q <= 1'b1;
+  always @(*) if (!past_valid_q) assume (!rst_n);
+  always @(posedge clk) begin
+    if (past_valid_q && rst_n) begin
+`ifdef BS_FIFO_STANDALONE
+      assume (!(push_i && count_o == DEPTH[AW:0]));
+`else
+      assert (!(push_i && count_o == DEPTH[AW:0]));
+`endif
+      assert (count_o + free_o == DEPTH[AW:0]);
+      assert (count_o <= DEPTH[AW:0]);
+      if ($past(rst_n) && $past(out_valid_o && !pop_i)) begin
+        assert (out_valid_o);
+        assert (out_data_o == $past(out_data_o));
+      end
+    end
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,204 @@
+// bs_frame_sync: the input side of the pipeline. Takes the AXI4-Stream video beats, latches the
+// configuration at each start of frame, counts beats and lines, enforces the malformed-frame
+// rules of docs/interfaces.md section 1 and tags each beat with its position.
+//
+// Why here: one place decides what a frame is. Everything after it sees only well-positioned
+// beats of accepted frames plus two kinds of events: a records-mode start of frame (rec_sof_o,
+// with the latched descriptor) and an abort (rec_abort_o / img_abort_o). Image-mode frames
+// carry beat_mode_o != RECORDS so that the cell accumulator ignores them and the data selector
+// takes them.
+//
+// States: WAIT (discard until tuser, no events: after reset, an abort, a disabled start of
+// frame or a missing start of frame), FRAME (receiving), DONE (a complete frame was received:
+// the next beat must carry tuser; one that does not is one malformed event, then WAIT).
+// A start-of-frame beat that is itself malformed (tlast on the first beat) starts the frame and
+// aborts it one clock later (abort_pend_q) so that sof and the frame's own abort never coincide.
+//
+// C++ twin: blinkspot::model::bs_frame_sync.
+`default_nettype none
+
+module bs_frame_sync #(
+    parameter integer COL_WIDTH = 7  // bits of a beat's column index: $clog2(MAX_WIDTH/4)
+) (
+    input  wire                 clk,
+    input  wire                 rst_n,
+    // input stream (s_axis_*; tready is always 1)
+    input  wire [         31:0] s_tdata_i,
+    input  wire                 s_tvalid_i,
+    input  wire                 s_tuser_i,
+    input  wire                 s_tlast_i,
+    // configuration as written (bs_axil_regs), latched here at start of frame
+    input  wire                 cfg_enable_i,
+    input  wire [          1:0] cfg_mode_i,
+    input  wire [         11:0] cfg_width_i,
+    input  wire [         11:0] cfg_height_i,
+    input  wire [          7:0] cfg_theta_b_i,
+    input  wire [          4:0] cfg_theta_l_i,
+    input  wire                 clear_counters_i,
+    // tagged beats of accepted frames
+    output reg                  beat_valid_o,
+    output reg  [         31:0] beat_data_o,
+    output reg                  beat_first_o,     // first beat of the frame
+    output reg                  beat_last_col_o,  // last beat of a line
+    output reg                  beat_eof_o,       // last beat of the frame
+    output reg  [          1:0] beat_line_o,      // line mod 4
+    output reg  [COL_WIDTH-1:0] beat_col_o,       // beat (= cell column) index in the line
+    output wire [          1:0] beat_mode_o,      // the frame's mode
+    // frame events
+    output reg                  rec_sof_o,        // a records-mode frame starts
+    output reg                  rec_abort_o,      // the records-mode frame in progress is aborted
+    output reg                  img_abort_o,      // the image-mode frame in progress is aborted
+    // the latched frame descriptor (valid from the clock of the frame's first beat on)
+    output reg  [         31:0] frame_index_o,
+    output reg  [         11:0] frame_width_o,
+    output reg  [         11:0] frame_height_o,
+    output reg  [          7:0] frame_theta_b_o,
+    output reg  [          4:0] frame_theta_l_o,
+    // to the registers
+    output reg  [         31:0] frame_count_o,    // FRAME_COUNT
+    output reg                  malformed_o,      // one malformed event
+    output wire                 in_frame_o,       // STATUS.IN_FRAME
+    output reg                  active_enable_o   // STATUS.ACTIVE_ENABLE
+);
+  // verilator lint_off UNUSEDPARAM
+`include "bs_defs.vh"
+  // verilator lint_on UNUSEDPARAM
+
+  localparam [1:0] ST_WAIT = 2'd0;  // discard until tuser
+  localparam [1:0] ST_FRAME = 2'd1;  // receiving a frame
+  localparam [1:0] ST_DONE = 2'd2;  // a complete frame was received
+
+  initial begin
+    if (COL_WIDTH < 2 || COL_WIDTH > 10) begin
+      $display("bs_frame_sync: COL_WIDTH must be in 2..10");
+      $finish;
+    end
+  end
+
+  reg  [          1:0] state_q;
+  reg  [          1:0] mode_q;
+  reg  [COL_WIDTH-1:0] col_q;
+  reg  [         11:0] line_q;
+  reg  [COL_WIDTH-1:0] last_col_q;  // width/4 - 1
+  reg  [         11:0] last_line_q;  // height - 1
+  reg                  abort_pend_q;  // abort the frame just started on the next clock
+  reg                  abort_pend_img_q;  // ... and it is an image-mode frame
+
+  assign in_frame_o  = (state_q == ST_FRAME);
+  assign beat_mode_o = mode_q;
+
+  wire at_last_col = (col_q == last_col_q);
+  wire at_last_line = (line_q == last_line_q);
+  wire cfg_records = (cfg_mode_i == BS_MODE_RECORDS);
+  wire cur_records = (mode_q == BS_MODE_RECORDS);
+  wire [COL_WIDTH-1:0] cfg_last_col = cfg_width_i[COL_WIDTH+1:2] - 1'b1;  // width/4 - 1
+  wire [31:0] count_base = clear_counters_i ? 32'd0 : frame_count_o;
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      state_q          <= ST_WAIT;
+      mode_q           <= BS_MODE_RECORDS;
+      col_q            <= {COL_WIDTH{1'b0}};
+      line_q           <= 12'd0;
+      last_col_q       <= {COL_WIDTH{1'b0}};
+      last_line_q      <= 12'd0;
+      abort_pend_q     <= 1'b0;
+      abort_pend_img_q <= 1'b0;
+      beat_valid_o     <= 1'b0;
+      beat_data_o      <= 32'd0;
+      beat_first_o     <= 1'b0;
+      beat_last_col_o  <= 1'b0;
+      beat_eof_o       <= 1'b0;
+      beat_line_o      <= 2'd0;
+      beat_col_o       <= {COL_WIDTH{1'b0}};
+      rec_sof_o        <= 1'b0;
+      rec_abort_o      <= 1'b0;
+      img_abort_o      <= 1'b0;
+      frame_index_o    <= 32'd0;
+      frame_width_o    <= 12'd0;
+      frame_height_o   <= 12'd0;
+      frame_theta_b_o  <= 8'd0;
+      frame_theta_l_o  <= 5'd0;
+      frame_count_o    <= 32'd0;
+      malformed_o      <= 1'b0;
+      active_enable_o  <= 1'b0;
+    end else begin
+      beat_valid_o <= 1'b0;
+      rec_sof_o    <= 1'b0;
+      // a pending abort of a frame started (and found malformed) on the previous clock
+      rec_abort_o  <= abort_pend_q & ~abort_pend_img_q;
+      img_abort_o  <= abort_pend_q & abort_pend_img_q;
+      malformed_o  <= abort_pend_q;
+      abort_pend_q <= 1'b0;
+      if (clear_counters_i) frame_count_o <= 32'd0;
+      if (s_tvalid_i) begin
+        if (state_q == ST_FRAME && (s_tuser_i || s_tlast_i != at_last_col)) begin
+          // early start of frame, short line or long line: abort the frame in progress
+          rec_abort_o <= cur_records;
+          img_abort_o <= ~cur_records;
+          malformed_o <= 1'b1;
+          state_q     <= ST_WAIT;
+        end else if (state_q == ST_FRAME) begin
+          beat_valid_o    <= 1'b1;
+          beat_data_o     <= s_tdata_i;
+          beat_first_o    <= 1'b0;
+          beat_last_col_o <= at_last_col;
+          beat_eof_o      <= at_last_col & at_last_line;
+          beat_line_o     <= line_q[1:0];
+          beat_col_o      <= col_q;
+          if (at_last_col) begin
+            col_q  <= {COL_WIDTH{1'b0}};
+            line_q <= line_q + 12'd1;
+            if (at_last_line) state_q <= ST_DONE;
+          end else begin
+            col_q <= col_q + 1'b1;
+          end
+        end else if (!s_tuser_i) begin
+          // a beat outside a frame: after a complete frame it is a missing start of frame
+          if (state_q == ST_DONE) begin
+            malformed_o <= 1'b1;
+            state_q     <= ST_WAIT;
+          end
+        end
+        if (s_tuser_i) begin
+          active_enable_o <= cfg_enable_i;
+          if (!cfg_enable_i) begin
+            state_q <= ST_WAIT;
+          end else begin
+            mode_q          <= cfg_mode_i;
+            last_col_q      <= cfg_last_col;
+            last_line_q     <= cfg_height_i - 12'd1;
+            frame_index_o   <= count_base;
+            frame_count_o   <= count_base + 32'd1;
+            frame_width_o   <= cfg_width_i;
+            frame_height_o  <= cfg_height_i;
+            frame_theta_b_o <= cfg_theta_b_i;
+            frame_theta_l_o <= cfg_theta_l_i;
+            rec_sof_o       <= cfg_records;
+            line_q          <= 12'd0;
+            if (s_tlast_i) begin
+              // the first beat ends a line: a short line, aborted on the next clock
+              abort_pend_q     <= 1'b1;
+              abort_pend_img_q <= ~cfg_records;
+              state_q          <= ST_WAIT;
+              col_q            <= {COL_WIDTH{1'b0}};
+            end else begin
+              state_q         <= ST_FRAME;
+              col_q           <= {{(COL_WIDTH - 1) {1'b0}}, 1'b1};
+              beat_valid_o    <= 1'b1;
+              beat_data_o     <= s_tdata_i;
+              beat_first_o    <= 1'b1;
+              beat_last_col_o <= 1'b0;
+              beat_eof_o      <= 1'b0;
+              beat_line_o     <= 2'd0;
+              beat_col_o      <= {COL_WIDTH{1'b0}};
+            end
+          end
+        end
+      end
+    end
+  end
+
+endmodule
+
+`default_nettype wire

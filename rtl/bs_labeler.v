@@ -1,0 +1,943 @@
+// bs_labeler: 4-connected labeling of active cells, label-domain moment sums, completion
+// detection and label recycling (docs/architecture.md 2.3, docs/labeler.md).
+//
+// Input: the cells of bs_cell_accumulator (one per clock at most, no ready). They go into a cell
+// FIFO of two cell rows, and each frame's descriptor (at sof_i) and end record (at cell_eof_i or
+// abort_i) go into two small queues, so that the labeler may still work on frame n while frame
+// n+1 arrives. Output: per frame one HEADER, its REGION items (sorted by cell_y1, then by the
+// column of the region's leftmost active cell in row cell_y1) and one TRAILER.
+//
+// The labeler works on one cell row r at a time, once the whole row is in the cell FIFO, so the
+// scan never stalls mid-row. Every phase feeds one item per clock into one shared pipeline:
+//   S0  issue: cell FIFO + label row buffer (scan) or a list RAM (other phases) are read
+//   S1  the label x (provisional label above, or list entry) is known: read P_a[x]
+//   S2  p = P[x] (forwarded) is known: read P_b[p.parent]
+//   S3  e = P[p] (forwarded) is known: act (merge decision, P write, list writes, acc read)
+//   S4  acc read data is folded into the run accumulator (scan) or output as REGION (complete)
+// A RAM read returns the memory before the write of the same clock; that write is the only
+// one a read can miss, so every P read is forwarded from the P write of the clock it was issued
+// in (wr_prev_*_q). Between phases the pipeline drains.
+//
+// Phases of row r:
+//   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
+//          fresh label. Meeting a root v != L merges the classes; the winner is the class
+//          touched first in this row (smaller stamp column; a class touched now has stamp = the
+//          current column, so L wins over it). Loser: P[loser] <- {winner, winner's stamp},
+//          pushed on the row's merge list. Every class that joins the run has its accumulator
+//          read once and folded into the run registers, so acc[L] <- run is a plain write at
+//          run end, and L is appended to the row's live list.
+//   FLAT   the row's merge list in reverse order: P[x] <- P[P[x]].
+//   COMP   the previous row's live list: rho = P[l]; if rho is a root not touched in row r,
+//          its region has ended: REGION from acc[rho], rho stamped as touched (so that
+//          duplicates in the list do not emit again) and pushed on the free FIFO.
+//   FREE   the labels merged in row r-1 go to the free FIFO (nothing refers to them any more).
+// After the last row, COMP runs once more for the last row's live list (a virtual empty row).
+//
+// Why two reads of P suffice (v = P[P[u]] is a root whenever the scan uses it). Let u be a
+// label in the row buffer and y = P[u] its root at the end of row r-1 (flattened; y = u when u
+// is a root). During the scan of row r, y may lose a merge to z (y -> z), and z may later lose
+// to w (y -> z -> w). Two hops from u reach the root as long as y's chain has at most one hop
+// (u != y) or two hops (u == y). Claim: once y's chain has two hops, no label of y's class
+// occurs in the row buffer at or right of the scan position, so it is never looked up again.
+//  - The labels of row r-1 never interleave: two components of the image above row r that
+//    alternate a...b...a...b along row r-1 would have to cross.
+//  - "Earlier-touched class wins": z beat y, so z was first touched in this row left of y's
+//    first touch; w beat z, so w was touched left of z's first touch.
+//  - The merge z -> w happens at the current run, right of the run that put u's class into z.
+//    After it, w's class connects, through the rows above and through row r, a point left of
+//    y's class with the current scan position: y's row r-1 cells are enclosed between them, and
+//    a cell of y's class right of the scan position would have to cross w's class.
+// So a label read from the row buffer is at most two hops from its root. With
+// BS_LABELER_CHECKS defined the RTL checks it on every use (stops otherwise); the C++ twin
+// counts the same check in two_hop_violations(), asserted 0 by every test.
+//
+// Label exhaustion (no free label): LABELS_EXHAUSTED, the rest of the frame is drained. Cell
+// FIFO overflow: LABELER_OVERRUN, the input stops storing cells of that frame, the labeler
+// drains it. abort_i: the frame's remaining cells are discarded, TRAILER with MALFORMED.
+//
+// C++ twin: blinkspot::model::bs_labeler (cmodel/src/bs_labeler.cpp), same register names.
+`default_nettype none
+
+module bs_labeler #(
+    parameter integer MAX_WIDTH  = 512,  // pixels, multiple of 4, 16 ... 2048
+    parameter integer MAX_HEIGHT = 512,  // pixels, multiple of 4, 4 ... 2048
+    parameter integer MAX_LABELS = 2048  // label slots (parent table and accumulator depth)
+) (
+    input  wire        clk,
+    input  wire        rst_n,
+    input  wire        sof_i,
+    input  wire [31:0] frame_index_i,
+    input  wire [11:0] frame_width_i,
+    input  wire [11:0] frame_height_i,
+    input  wire [ 7:0] frame_theta_b_i,
+    input  wire [ 4:0] frame_theta_l_i,
+    input  wire        cell_valid_i,
+    input  wire [ 4:0] cell_m00_i,
+    input  wire [ 4:0] cell_sx_i,
+    input  wire [ 5:0] cell_sy_i,
+    input  wire        cell_eof_i,
+    input  wire        abort_i,
+    output reg         item_valid_o,
+    output reg  [ 1:0] item_kind_o,
+    output reg  [31:0] item_frame_index_o,
+    output reg  [11:0] item_width_o,
+    output reg  [11:0] item_height_o,
+    output reg  [ 7:0] item_theta_b_o,
+    output reg  [ 4:0] item_theta_l_o,
+    output reg  [22:0] item_m00_o,
+    output reg  [31:0] item_m10_o,
+    output reg  [31:0] item_m01_o,
+    output reg  [ 8:0] item_cell_x0_o,
+    output reg  [ 8:0] item_cell_y0_o,
+    output reg  [ 8:0] item_cell_x1_o,
+    output reg  [ 8:0] item_cell_y1_o,
+    output reg  [ 3:0] item_flags_o,
+    output reg         busy_o
+);
+
+  // The shared constants file defines more than this module uses.
+  /* verilator lint_off UNUSEDPARAM */
+  `include "bs_defs.vh"
+  /* verilator lint_on UNUSEDPARAM */
+
+  // ---------------------------------------------------------------------------------------------
+  // Sizes, all derived from the parameters.
+  localparam integer MAX_CELLS_X = MAX_WIDTH / BS_CELL_SIZE;  // cells per row
+  localparam integer MAX_CELLS_Y = MAX_HEIGHT / BS_CELL_SIZE;  // cell rows
+  localparam integer LB = $clog2(MAX_LABELS);  // label bits
+  localparam integer CB = $clog2(MAX_CELLS_X);  // column bits (stamp, row buffer address)
+  localparam integer XB = CB + 1;  // column counter bits (holds MAX_CELLS_X)
+  localparam integer YB = $clog2(MAX_CELLS_Y + 1);  // row counter bits (holds MAX_CELLS_Y)
+  localparam integer MAX_RUNS = (MAX_CELLS_X + 1) / 2;  // runs (and merges) per row, at most
+  localparam integer RB = (MAX_RUNS > 1) ? $clog2(MAX_RUNS) : 1;  // list index bits
+  localparam integer FA = CB + 1;  // cell FIFO address bits: two cell rows
+  localparam integer QA = 2;  // frame queue address bits: 4 frames queued at most
+  localparam integer QDEPTH = 1 << QA;  // frames in the descriptor / end queues
+  localparam integer FDEPTH = 1 << FA;  // cells in the cell FIFO
+  localparam integer PW = LB + 1 + CB;  // P entry: {parent, stamp parity, stamp column}
+  localparam integer CELL_W = 16;  // cell FIFO word: {m00 5, sx 5, sy 6}
+  localparam integer DESC_W = 69;  // {index 32, width 12, height 12, theta_b 8, theta_l 5}
+  localparam integer END_W = FA + 3;  // {aborted, overrun, cell write pointer FA+1}
+  localparam integer ACC_W = 23 + 32 + 32 + 4 * 9;  // {m00, m10, m01, x0, y0, x1, y1}
+  localparam integer CO = 9;  // cell coordinate bits of the item ports
+
+  // Pipeline operations.
+  localparam [2:0] OP_CELL = 3'd0;  // scan: one cell
+  localparam [2:0] OP_SEND = 3'd1;  // scan: end of row (closes an open run)
+  localparam [2:0] OP_FLAT = 3'd2;  // flatten one merged label
+  localparam [2:0] OP_COMP = 3'd3;  // complete one live-list entry
+  localparam [2:0] OP_FREE = 3'd4;  // free one label merged in the previous row
+
+  // Frame-level states.
+  localparam [3:0] ST_IDLE = 4'd0;  // waiting for a queued frame
+  localparam [3:0] ST_ROW = 4'd1;  // row boundary: wait for a full row or the frame's end
+  localparam [3:0] ST_SCAN = 4'd2;
+  localparam [3:0] ST_FLAT = 4'd3;
+  localparam [3:0] ST_COMP = 4'd4;
+  localparam [3:0] ST_FREE = 4'd5;
+  localparam [3:0] ST_WSCAN = 4'd6;  // drain after the phase
+  localparam [3:0] ST_WFLAT = 4'd7;
+  localparam [3:0] ST_WCOMP = 4'd8;
+  localparam [3:0] ST_WFREE = 4'd9;
+  localparam [3:0] ST_NEXT = 4'd10;  // advance to the next row
+  localparam [3:0] ST_END = 4'd11;  // wait for the frame's end record, emit TRAILER
+
+  initial begin
+    if (MAX_WIDTH % BS_CELL_SIZE != 0 || MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048) begin
+      $display("bs_labeler: MAX_WIDTH must be a multiple of 4 in 16 .. 2048");
+      $finish;
+    end
+    if (MAX_HEIGHT % BS_CELL_SIZE != 0 || MAX_HEIGHT < BS_MIN_HEIGHT || MAX_HEIGHT > 2048) begin
+      $display("bs_labeler: MAX_HEIGHT must be a multiple of 4 in 4 .. 2048");
+      $finish;
+    end
+    if (MAX_LABELS < 4 || MAX_LABELS > 65536) begin
+      $display("bs_labeler: MAX_LABELS must be in 4 .. 65536");
+      $finish;
+    end
+  end
+
+  // ---------------------------------------------------------------------------------------------
+  // Registers.
+  // Input side.
+  reg in_frame_q;  // a queued frame is being received
+  reg in_overrun_q;  // that frame lost a cell to a full cell FIFO
+  reg [FA:0] cell_wr_ptr_q;
+  reg [QA:0] desc_wr_ptr_q;  // descriptors written
+  reg [QA:0] end_wr_ptr_q;  // end records written
+  // Frame being labeled.
+  reg [3:0] state_q;
+  reg [QA:0] cur_ptr_q;  // queue slot of the frame being labeled
+  reg desc_seen_q;  // descriptor of cur_ptr_q present and desc_rdata valid for it
+  reg end_seen_q;  // end record of cur_ptr_q present and end_rdata valid for it
+  reg [FA:0] cell_rd_ptr_q;
+  reg [4:0] fr_theta_l_q;
+  reg [XB-1:0] fr_wc_q;  // cells per row
+  reg [YB-1:0] fr_rows_q;  // cell rows
+  reg malformed_q;  // frame size out of range, or ended short
+  reg exhausted_q;
+  reg [YB-1:0] row_q;  // current cell row r (== fr_rows_q: the final completion)
+  reg [XB-1:0] idx_q;  // item counter of the issuing phase
+  reg [RB:0] live_cnt_cur_q, live_cnt_prev_q;  // run labels of rows r, r-1
+  reg [RB:0] merge_cnt_cur_q, merge_cnt_prev_q;  // merged labels of rows r, r-1
+  reg [LB:0] alloc_new_q;  // never-used labels handed out this frame
+  reg [LB:0] free_wr_q, free_rd_q;  // free FIFO pointers
+  // Pipeline.
+  reg s1_v_q, s2_v_q, s3_v_q;
+  reg [2:0] s1_op_q, s2_op_q, s3_op_q;
+  reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q;
+  reg [LB-1:0] s2_lab_q, s3_lab_q;
+  reg s2_lab_v_q, s3_lab_v_q;
+  reg [4:0] s2_m00_q, s3_m00_q;
+  reg [4:0] s2_sx_q, s3_sx_q;
+  reg [5:0] s2_sy_q, s3_sy_q;
+  reg [LB-1:0] s3_p_q;  // P[x].parent, forwarded
+  reg wr_prev_we_q;  // the P write of the previous clock
+  reg [LB-1:0] wr_prev_addr_q;
+  reg [PW-1:0] wr_prev_data_q;
+  reg fold_q;  // acc read data arrives now and belongs to the run
+  reg emit_q;  // acc read data arrives now and is a REGION
+  // Run registers.
+  reg run_q;  // inside a run
+  reg [LB-1:0] run_lab_q;  // L
+  reg [CB-1:0] run_col_q;  // L's stamp column (first touch in this row)
+  reg [22:0] run_m00_q;
+  reg [31:0] run_m10_q;
+  reg [31:0] run_m01_q;
+  reg [CO-1:0] run_x0_q, run_y0_q, run_x1_q;
+
+  // ---------------------------------------------------------------------------------------------
+  // Memories (all bs_sdp_ram, registered read, read enable always on).
+  reg cf_we;
+  reg [FA-1:0] cf_raddr;
+  wire [CELL_W-1:0] cf_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(CELL_W),
+      .ADDR_WIDTH(FA)
+  ) u_cell_fifo (
+      .clk(clk),
+      .we_i(cf_we),
+      .waddr_i(cell_wr_ptr_q[FA-1:0]),
+      .wdata_i({cell_m00_i, cell_sx_i, cell_sy_i}),
+      .re_i(1'b1),
+      .raddr_i(cf_raddr),
+      .rdata_o(cf_rdata)
+  );
+
+  reg dq_we;
+  reg [QA:0] cur_ptr_d;
+  wire [DESC_W-1:0] dq_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(DESC_W),
+      .ADDR_WIDTH(QA)
+  ) u_desc_q (
+      .clk(clk),
+      .we_i(dq_we),
+      .waddr_i(desc_wr_ptr_q[QA-1:0]),
+      .wdata_i({frame_index_i, frame_width_i, frame_height_i, frame_theta_b_i, frame_theta_l_i}),
+      .re_i(1'b1),
+      .raddr_i(cur_ptr_d[QA-1:0]),
+      .rdata_o(dq_rdata)
+  );
+
+  reg eq_we;
+  reg [END_W-1:0] eq_wdata;
+  wire [END_W-1:0] eq_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(END_W),
+      .ADDR_WIDTH(QA)
+  ) u_end_q (
+      .clk(clk),
+      .we_i(eq_we),
+      .waddr_i(end_wr_ptr_q[QA-1:0]),
+      .wdata_i(eq_wdata),
+      .re_i(1'b1),
+      .raddr_i(cur_ptr_d[QA-1:0]),
+      .rdata_o(eq_rdata)
+  );
+
+  reg lb_we;
+  reg [LB:0] lb_wdata;
+  reg [CB-1:0] lb_raddr;
+  wire [LB:0] lb_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(LB + 1),
+      .ADDR_WIDTH(CB)
+  ) u_lbuf (
+      .clk(clk),
+      .we_i(lb_we),
+      .waddr_i(s3_col_q),
+      .wdata_i(lb_wdata),
+      .re_i(1'b1),
+      .raddr_i(lb_raddr),
+      .rdata_o(lb_rdata)
+  );
+
+  // Two copies of P, written identically: P_a serves S1, P_b serves S2.
+  reg p_we;
+  reg [LB-1:0] p_waddr;
+  reg [PW-1:0] p_wdata;
+  wire [PW-1:0] pa_rdata, pb_rdata;
+  reg [LB-1:0] pb_raddr;
+  bs_sdp_ram #(
+      .DATA_WIDTH(PW),
+      .ADDR_WIDTH(LB)
+  ) u_p_a (
+      .clk(clk),
+      .we_i(p_we),
+      .waddr_i(p_waddr),
+      .wdata_i(p_wdata),
+      .re_i(1'b1),
+      .raddr_i(s1_lab),
+      .rdata_o(pa_rdata)
+  );
+  bs_sdp_ram #(
+      .DATA_WIDTH(PW),
+      .ADDR_WIDTH(LB)
+  ) u_p_b (
+      .clk(clk),
+      .we_i(p_we),
+      .waddr_i(p_waddr),
+      .wdata_i(p_wdata),
+      .re_i(1'b1),
+      .raddr_i(pb_raddr),
+      .rdata_o(pb_rdata)
+  );
+
+  reg acc_we;
+  reg [LB-1:0] acc_waddr, acc_raddr;
+  reg [ACC_W-1:0] acc_wdata;
+  wire [ACC_W-1:0] acc_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(ACC_W),
+      .ADDR_WIDTH(LB)
+  ) u_acc (
+      .clk(clk),
+      .we_i(acc_we),
+      .waddr_i(acc_waddr),
+      .wdata_i(acc_wdata),
+      .re_i(1'b1),
+      .raddr_i(acc_raddr),
+      .rdata_o(acc_rdata)
+  );
+
+  // Live list and merge list: two banks (row parity) of MAX_RUNS entries each.
+  reg live_we;
+  reg [RB:0] live_waddr, live_raddr;
+  wire [LB-1:0] live_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(LB),
+      .ADDR_WIDTH(RB + 1)
+  ) u_live (
+      .clk(clk),
+      .we_i(live_we),
+      .waddr_i(live_waddr),
+      .wdata_i(run_lab_q),
+      .re_i(1'b1),
+      .raddr_i(live_raddr),
+      .rdata_o(live_rdata)
+  );
+
+  reg mrg_we;
+  reg [RB:0] mrg_waddr, mrg_raddr;
+  reg [LB-1:0] mrg_wdata;
+  wire [LB-1:0] mrg_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(LB),
+      .ADDR_WIDTH(RB + 1)
+  ) u_merge (
+      .clk(clk),
+      .we_i(mrg_we),
+      .waddr_i(mrg_waddr),
+      .wdata_i(mrg_wdata),
+      .re_i(1'b1),
+      .raddr_i(mrg_raddr),
+      .rdata_o(mrg_rdata)
+  );
+
+  reg fr_we;  // free FIFO push
+  reg [LB-1:0] fr_wdata;
+  reg [LB:0] free_rd_d;
+  wire [LB-1:0] fr_rdata;
+  bs_sdp_ram #(
+      .DATA_WIDTH(LB),
+      .ADDR_WIDTH(LB)
+  ) u_free (
+      .clk(clk),
+      .we_i(fr_we),
+      .waddr_i(free_wr_q[LB-1:0]),
+      .wdata_i(fr_wdata),
+      .re_i(1'b1),
+      .raddr_i(free_rd_d[LB-1:0]),
+      .rdata_o(fr_rdata)
+  );
+
+  // ---------------------------------------------------------------------------------------------
+  // Field views.
+  wire end_aborted = eq_rdata[END_W-1];
+  wire end_overrun = eq_rdata[END_W-2];
+  wire [FA:0] end_ptr = eq_rdata[FA:0];
+  wire [LB-1:0] s1_lab = (s1_op_q == OP_CELL) ? lb_rdata[LB-1:0] :
+                         (s1_op_q == OP_COMP) ? live_rdata : mrg_rdata;
+  wire s1_lab_v = (s1_op_q == OP_CELL) ? (lb_rdata[LB] && row_q != {YB{1'b0}}) : 1'b1;
+  // Forwarded P reads.
+  // Only the parent field of the first read is used; of the cell coordinates only CO bits.
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q : pa_rdata;
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : pb_rdata;
+  wire [LB-1:0] v_lab = p2[PW-1-:LB];
+  wire v_par = p2[CB];
+  wire [CB-1:0] v_col = p2[CB-1:0];
+  wire row_par = row_q[0];
+  wire v_touched = (v_par == row_par);
+  // Acc read data.
+  wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
+  wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
+  wire [31:0] a_m01 = acc_rdata[ACC_W-56-:32];
+  wire [CO-1:0] a_x0 = acc_rdata[4*CO-1-:CO];
+  wire [CO-1:0] a_y0 = acc_rdata[3*CO-1-:CO];
+  wire [CO-1:0] a_x1 = acc_rdata[2*CO-1-:CO];
+  wire [CO-1:0] a_y1 = acc_rdata[CO-1:0];
+  // Run totals: run registers plus the fold arriving now.
+  wire [22:0] t_m00 = run_m00_q + (fold_q ? a_m00 : 23'd0);
+  wire [31:0] t_m10 = run_m10_q + (fold_q ? a_m10 : 32'd0);
+  wire [31:0] t_m01 = run_m01_q + (fold_q ? a_m01 : 32'd0);
+  wire [CO-1:0] t_x0 = (fold_q && a_x0 < run_x0_q) ? a_x0 : run_x0_q;
+  wire [CO-1:0] t_y0 = (fold_q && a_y0 < run_y0_q) ? a_y0 : run_y0_q;
+  wire [CO-1:0] t_x1 = (fold_q && a_x1 > run_x1_q) ? a_x1 : run_x1_q;
+  // The cell at S3 in frame coordinates.
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [15:0] col_ext = {{(16 - CB) {1'b0}}, s3_col_q};
+  wire [15:0] row_ext = {{(16 - YB) {1'b0}}, row_q};
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [CO-1:0] c_x = col_ext[CO-1:0];
+  wire [CO-1:0] c_y = row_ext[CO-1:0];
+  wire [31:0] c_m10 = {21'd0, c_x, 2'b00} * {27'd0, s3_m00_q} + {27'd0, s3_sx_q};
+  wire [31:0] c_m01 = {21'd0, c_y, 2'b00} * {27'd0, s3_m00_q} + {26'd0, s3_sy_q};
+  wire s3_active = (s3_op_q == OP_CELL) && (s3_m00_q >= fr_theta_l_q);
+  wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
+  wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
+  wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q;
+  wire [LB:0] free_cnt = free_wr_q - free_rd_q;
+  wire final_row = (row_q == fr_rows_q);
+
+  // ---------------------------------------------------------------------------------------------
+  // Next state.
+  reg [3:0] state_d;
+  reg in_frame_d, in_overrun_d;
+  reg [FA:0] cell_wr_ptr_d, cell_rd_ptr_d;
+  reg [QA:0] desc_wr_ptr_d, end_wr_ptr_d;
+  reg malformed_d, exhausted_d;
+  reg [YB-1:0] row_d;
+  reg [XB-1:0] idx_d;
+  reg [RB:0] live_cnt_cur_d, live_cnt_prev_d, merge_cnt_cur_d, merge_cnt_prev_d;
+  reg [LB:0] alloc_new_d, free_wr_d;
+  reg s1_v_d;
+  reg [2:0] s1_op_d;
+  reg [CB-1:0] s1_col_d;
+  reg fold_d, emit_d;
+  reg run_d;
+  reg [LB-1:0] run_lab_d;
+  reg [CB-1:0] run_col_d;
+  reg [22:0] run_m00_d;
+  reg [31:0] run_m10_d, run_m01_d;
+  reg [CO-1:0] run_x0_d, run_y0_d, run_x1_d;
+  reg hdr_now, trl_now, setup_now;
+  reg [3:0] trl_flags;
+  reg [3:0] after_scan, after_flat, after_comp, after_free;
+  reg [LB-1:0] alloc_lab;
+  reg alloc_ok, alloc_pop;
+  reg size_bad;
+
+  always @* begin
+    // Phase successors: each phase is skipped when it has nothing to do.
+    after_free = final_row ? ST_END : ST_NEXT;
+    after_comp = (!final_row && merge_cnt_prev_q != {(RB + 1) {1'b0}}) ? ST_FREE : after_free;
+    after_flat = (live_cnt_prev_q != {(RB + 1) {1'b0}}) ? ST_COMP : after_comp;
+    after_scan = (merge_cnt_cur_q != {(RB + 1) {1'b0}}) ? ST_FLAT : after_flat;
+    size_bad = ({20'd0, dq_rdata[36:25]} < BS_CELL_SIZE) ||
+               ({20'd0, dq_rdata[36:25]} > MAX_WIDTH) || (dq_rdata[26:25] != 2'b00) ||
+               ({20'd0, dq_rdata[24:13]} < BS_CELL_SIZE) ||
+               ({20'd0, dq_rdata[24:13]} > MAX_HEIGHT) || (dq_rdata[14:13] != 2'b00);
+
+    // ---- input side
+    in_frame_d = in_frame_q;
+    in_overrun_d = in_overrun_q;
+    cell_wr_ptr_d = cell_wr_ptr_q;
+    desc_wr_ptr_d = desc_wr_ptr_q;
+    end_wr_ptr_d = end_wr_ptr_q;
+    cf_we = 1'b0;
+    dq_we = 1'b0;
+    eq_we = 1'b0;
+    if (in_frame_q && cell_valid_i && !in_overrun_q) begin
+      if (cells_used == FDEPTH[FA:0]) in_overrun_d = 1'b1;
+      else begin
+        cf_we = 1'b1;
+        cell_wr_ptr_d = cell_wr_ptr_q + 1'b1;
+      end
+    end
+    // A frame ends with its last cell, with abort_i, or (defensively) with a new sof_i.
+    eq_wdata = {!(cell_valid_i && cell_eof_i), in_overrun_d, cell_wr_ptr_d};
+    if (in_frame_q && (abort_i || sof_i || (cell_valid_i && cell_eof_i))) begin
+      eq_we = 1'b1;
+      end_wr_ptr_d = end_wr_ptr_q + 1'b1;
+      in_frame_d = 1'b0;
+    end
+    if (sof_i) begin
+      // A frame that finds the descriptor queue full is not labeled at all (docs/labeler.md).
+      if (desc_wr_ptr_q - cur_ptr_q != QDEPTH[QA:0]) begin
+        dq_we = 1'b1;
+        desc_wr_ptr_d = desc_wr_ptr_q + 1'b1;
+        in_frame_d = 1'b1;
+        in_overrun_d = 1'b0;
+      end
+    end
+
+    // ---- frame FSM and S0 issue
+    state_d = state_q;
+    cur_ptr_d = cur_ptr_q;
+    cell_rd_ptr_d = cell_rd_ptr_q;
+    malformed_d = malformed_q;
+    row_d = row_q;
+    idx_d = idx_q;
+    live_cnt_cur_d = live_cnt_cur_q;
+    live_cnt_prev_d = live_cnt_prev_q;
+    merge_cnt_cur_d = merge_cnt_cur_q;
+    merge_cnt_prev_d = merge_cnt_prev_q;
+    s1_v_d = 1'b0;
+    s1_op_d = OP_CELL;
+    s1_col_d = idx_q[CB-1:0];
+    cf_raddr = cell_rd_ptr_q[FA-1:0];
+    lb_raddr = idx_q[CB-1:0];
+    live_raddr = {~row_q[0], idx_q[RB-1:0]};
+    mrg_raddr = {row_q[0], idx_q[RB-1:0]};
+    hdr_now = 1'b0;
+    trl_now = 1'b0;
+    setup_now = 1'b0;
+    trl_flags = 4'd0;
+    case (state_q)
+      ST_IDLE: begin
+        if (desc_seen_q) begin
+          hdr_now = 1'b1;
+          setup_now = 1'b1;
+          malformed_d = size_bad;
+          row_d = {YB{1'b0}};
+          live_cnt_cur_d = {(RB + 1) {1'b0}};
+          live_cnt_prev_d = {(RB + 1) {1'b0}};
+          merge_cnt_cur_d = {(RB + 1) {1'b0}};
+          merge_cnt_prev_d = {(RB + 1) {1'b0}};
+          state_d = size_bad ? ST_END : ST_ROW;
+        end
+      end
+      ST_ROW: begin
+        idx_d = {XB{1'b0}};
+        if (final_row) state_d = after_flat;
+        else if (end_seen_q && (end_aborted || end_overrun)) state_d = ST_END;
+        else if (cells_avail >= {{(FA - CB) {1'b0}}, fr_wc_q}) begin
+          state_d = ST_SCAN;
+          live_cnt_cur_d = {(RB + 1) {1'b0}};
+          merge_cnt_cur_d = {(RB + 1) {1'b0}};
+        end else if (end_seen_q) begin
+          malformed_d = 1'b1;  // the frame ended short of its size
+          state_d = ST_END;
+        end
+      end
+      ST_SCAN: begin
+        if (exhausted_q) state_d = ST_WSCAN;
+        else begin
+          s1_v_d = 1'b1;
+          idx_d = idx_q + 1'b1;
+          if (idx_q == fr_wc_q) begin
+            s1_op_d = OP_SEND;
+            state_d = ST_WSCAN;
+          end else begin
+            s1_op_d = OP_CELL;
+            cell_rd_ptr_d = cell_rd_ptr_q + 1'b1;
+          end
+        end
+      end
+      ST_WSCAN: begin
+        if (pipe_empty) begin
+          state_d = exhausted_q ? ST_END : after_scan;
+          // FLAT walks the merge list backwards, the others forwards.
+          idx_d = (after_scan == ST_FLAT) ? {{(XB - RB - 1) {1'b0}}, merge_cnt_cur_q} - 1'b1 :
+                                            {XB{1'b0}};
+        end
+      end
+      ST_FLAT: begin
+        s1_v_d = 1'b1;
+        s1_op_d = OP_FLAT;
+        idx_d = idx_q - 1'b1;
+        if (idx_q == {XB{1'b0}}) state_d = ST_WFLAT;
+      end
+      ST_WFLAT: begin
+        idx_d = {XB{1'b0}};
+        if (pipe_empty) state_d = after_flat;
+      end
+      ST_COMP: begin
+        s1_v_d = 1'b1;
+        s1_op_d = OP_COMP;
+        idx_d = idx_q + 1'b1;
+        if (idx_q + 1'b1 == {{(XB - RB - 1) {1'b0}}, live_cnt_prev_q}) state_d = ST_WCOMP;
+      end
+      ST_WCOMP: begin
+        idx_d = {XB{1'b0}};
+        if (pipe_empty) state_d = after_comp;
+      end
+      ST_FREE: begin
+        s1_v_d = 1'b1;
+        s1_op_d = OP_FREE;
+        mrg_raddr = {~row_q[0], idx_q[RB-1:0]};
+        idx_d = idx_q + 1'b1;
+        if (idx_q + 1'b1 == {{(XB - RB - 1) {1'b0}}, merge_cnt_prev_q}) state_d = ST_WFREE;
+      end
+      ST_WFREE: begin
+        if (pipe_empty) state_d = after_free;
+      end
+      ST_NEXT: begin
+        row_d = row_q + 1'b1;
+        live_cnt_prev_d = live_cnt_cur_q;
+        merge_cnt_prev_d = merge_cnt_cur_q;
+        state_d = ST_ROW;
+      end
+      ST_END: begin
+        // Until the frame's end is known, every cell in the FIFO is this frame's: drop them so
+        // that a frame drained after exhaustion does not overflow the FIFO.
+        if (!end_seen_q) cell_rd_ptr_d = cell_wr_ptr_q;
+        else begin
+          trl_now = 1'b1;
+          trl_flags[BS_FLAG_MALFORMED] = end_aborted | malformed_q;
+          trl_flags[BS_FLAG_LABELS_EXHAUSTED] = exhausted_q;
+          trl_flags[BS_FLAG_LABELER_OVERRUN] = end_overrun;
+          cell_rd_ptr_d = end_ptr;
+          cur_ptr_d = cur_ptr_q + 1'b1;
+          state_d = ST_IDLE;
+        end
+      end
+      default: state_d = ST_IDLE;
+    endcase
+
+    // ---- S2: read P_b at p.parent
+    pb_raddr = p1[PW-1-:LB];
+
+    // ---- S3 and S4
+    exhausted_d = exhausted_q;
+    alloc_new_d = alloc_new_q;
+    free_wr_d = free_wr_q;
+    free_rd_d = free_rd_q;
+    fold_d = 1'b0;
+    emit_d = 1'b0;
+    run_d = run_q;
+    run_lab_d = run_lab_q;
+    run_col_d = run_col_q;
+    run_m00_d = t_m00;
+    run_m10_d = t_m10;
+    run_m01_d = t_m01;
+    run_x0_d = t_x0;
+    run_y0_d = t_y0;
+    run_x1_d = t_x1;
+    p_we = 1'b0;
+    p_waddr = v_lab;
+    p_wdata = {v_lab, row_par, s3_col_q};
+    acc_we = 1'b0;
+    acc_waddr = run_lab_q;
+    acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
+    acc_raddr = v_lab;
+    live_we = 1'b0;
+    live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
+    mrg_we = 1'b0;
+    mrg_waddr = {row_q[0], merge_cnt_cur_q[RB-1:0]};
+    mrg_wdata = v_lab;
+    lb_we = 1'b0;
+    lb_wdata = {1'b1, run_lab_q};
+    fr_we = 1'b0;
+    fr_wdata = s3_p_q;
+    alloc_ok = 1'b0;
+    alloc_pop = 1'b0;
+    alloc_lab = alloc_new_q[LB-1:0];
+    if (alloc_new_q != MAX_LABELS[LB:0]) alloc_ok = 1'b1;
+    else if (free_cnt != {(LB + 1) {1'b0}}) begin
+      alloc_ok = 1'b1;
+      alloc_pop = 1'b1;
+      alloc_lab = fr_rdata;
+    end
+
+    if (s3_v_q && !exhausted_q && (s3_op_q == OP_CELL || s3_op_q == OP_SEND)) begin
+      lb_we = (s3_op_q == OP_CELL);
+      if (!s3_active) begin
+        lb_wdata = {(LB + 1) {1'b0}};
+        if (run_q) begin
+          // Run end: the run registers hold the whole class.
+          acc_we = 1'b1;
+          live_we = 1'b1;
+          live_cnt_cur_d = live_cnt_cur_q + 1'b1;
+        end
+        run_d = 1'b0;
+      end else begin
+        if (!run_q) begin
+          run_m00_d = {18'd0, s3_m00_q};
+          run_m10_d = c_m10;
+          run_m01_d = c_m01;
+          run_x0_d = c_x;
+          run_y0_d = c_y;
+          run_x1_d = c_x;
+          run_d = 1'b1;
+          if (s3_lab_v_q) begin
+            run_lab_d = v_lab;
+            fold_d = 1'b1;
+            if (!v_touched) begin
+              p_we = 1'b1;  // first touch of v in this row: stamp it
+              run_col_d = s3_col_q;
+            end else run_col_d = v_col;
+          end else if (alloc_ok) begin
+            run_lab_d = alloc_lab;
+            run_col_d = s3_col_q;
+            p_we = 1'b1;
+            p_waddr = alloc_lab;
+            p_wdata = {alloc_lab, row_par, s3_col_q};
+            if (alloc_pop) free_rd_d = free_rd_q + 1'b1;
+            else alloc_new_d = alloc_new_q + 1'b1;
+          end else begin
+            exhausted_d = 1'b1;
+            lb_we = 1'b0;
+            run_d = 1'b0;
+          end
+        end else begin
+          run_m00_d = t_m00 + {18'd0, s3_m00_q};
+          run_m10_d = t_m10 + c_m10;
+          run_m01_d = t_m01 + c_m01;
+          run_x1_d = (c_x > t_x1) ? c_x : t_x1;
+          if (s3_lab_v_q && v_lab != run_lab_q) begin
+            fold_d = 1'b1;
+            p_we = 1'b1;
+            mrg_we = 1'b1;
+            merge_cnt_cur_d = merge_cnt_cur_q + 1'b1;
+            if (v_touched && v_col < run_col_q) begin
+              // v was touched first: L loses.
+              p_waddr = run_lab_q;
+              p_wdata = {v_lab, row_par, v_col};
+              mrg_wdata = run_lab_q;
+              run_lab_d = v_lab;
+              run_col_d = v_col;
+            end else begin
+              p_wdata = {run_lab_q, row_par, run_col_q};
+            end
+          end
+        end
+        lb_wdata = {1'b1, run_lab_d};
+      end
+    end
+
+    if (s3_v_q && s3_op_q == OP_FLAT) begin
+      p_we = 1'b1;
+      p_waddr = s3_lab_q;
+      p_wdata = p2;
+    end
+
+    if (s3_v_q && s3_op_q == OP_COMP && v_lab == s3_p_q && v_par != row_par) begin
+      // A root not touched in row r: its region has ended.
+      p_we = 1'b1;
+      p_waddr = s3_p_q;
+      p_wdata = {s3_p_q, row_par, {CB{1'b0}}};
+      acc_raddr = s3_p_q;
+      emit_d = 1'b1;
+      fr_we = 1'b1;
+    end
+    if (s1_v_q && s1_op_q == OP_FREE) begin
+      fr_we = 1'b1;
+      fr_wdata = mrg_rdata;
+    end
+    if (fr_we) free_wr_d = free_wr_q + 1'b1;
+
+    if (setup_now) begin
+      exhausted_d = 1'b0;
+      alloc_new_d = {(LB + 1) {1'b0}};
+      free_wr_d = {(LB + 1) {1'b0}};
+      free_rd_d = {(LB + 1) {1'b0}};
+      run_d = 1'b0;
+    end
+  end
+
+  // ---------------------------------------------------------------------------------------------
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      in_frame_q <= 1'b0;
+      in_overrun_q <= 1'b0;
+      cell_wr_ptr_q <= {(FA + 1) {1'b0}};
+      desc_wr_ptr_q <= {(QA + 1) {1'b0}};
+      end_wr_ptr_q <= {(QA + 1) {1'b0}};
+      state_q <= ST_IDLE;
+      cur_ptr_q <= {(QA + 1) {1'b0}};
+      desc_seen_q <= 1'b0;
+      end_seen_q <= 1'b0;
+      cell_rd_ptr_q <= {(FA + 1) {1'b0}};
+      fr_theta_l_q <= 5'd0;
+      fr_wc_q <= {XB{1'b0}};
+      fr_rows_q <= {YB{1'b0}};
+      malformed_q <= 1'b0;
+      exhausted_q <= 1'b0;
+      row_q <= {YB{1'b0}};
+      idx_q <= {XB{1'b0}};
+      live_cnt_cur_q <= {(RB + 1) {1'b0}};
+      live_cnt_prev_q <= {(RB + 1) {1'b0}};
+      merge_cnt_cur_q <= {(RB + 1) {1'b0}};
+      merge_cnt_prev_q <= {(RB + 1) {1'b0}};
+      alloc_new_q <= {(LB + 1) {1'b0}};
+      free_wr_q <= {(LB + 1) {1'b0}};
+      free_rd_q <= {(LB + 1) {1'b0}};
+      s1_v_q <= 1'b0;
+      s2_v_q <= 1'b0;
+      s3_v_q <= 1'b0;
+      s1_op_q <= OP_CELL;
+      s2_op_q <= OP_CELL;
+      s3_op_q <= OP_CELL;
+      s1_col_q <= {CB{1'b0}};
+      s2_col_q <= {CB{1'b0}};
+      s3_col_q <= {CB{1'b0}};
+      s2_lab_q <= {LB{1'b0}};
+      s3_lab_q <= {LB{1'b0}};
+      s2_lab_v_q <= 1'b0;
+      s3_lab_v_q <= 1'b0;
+      s2_m00_q <= 5'd0;
+      s3_m00_q <= 5'd0;
+      s2_sx_q <= 5'd0;
+      s3_sx_q <= 5'd0;
+      s2_sy_q <= 6'd0;
+      s3_sy_q <= 6'd0;
+      s3_p_q <= {LB{1'b0}};
+      wr_prev_we_q <= 1'b0;
+      wr_prev_addr_q <= {LB{1'b0}};
+      wr_prev_data_q <= {PW{1'b0}};
+      fold_q <= 1'b0;
+      emit_q <= 1'b0;
+      run_q <= 1'b0;
+      run_lab_q <= {LB{1'b0}};
+      run_col_q <= {CB{1'b0}};
+      run_m00_q <= 23'd0;
+      run_m10_q <= 32'd0;
+      run_m01_q <= 32'd0;
+      run_x0_q <= {CO{1'b0}};
+      run_y0_q <= {CO{1'b0}};
+      run_x1_q <= {CO{1'b0}};
+      item_valid_o <= 1'b0;
+      item_kind_o <= BS_ITEM_HEADER;
+      item_frame_index_o <= 32'd0;
+      item_width_o <= 12'd0;
+      item_height_o <= 12'd0;
+      item_theta_b_o <= 8'd0;
+      item_theta_l_o <= 5'd0;
+      item_m00_o <= 23'd0;
+      item_m10_o <= 32'd0;
+      item_m01_o <= 32'd0;
+      item_cell_x0_o <= {CO{1'b0}};
+      item_cell_y0_o <= {CO{1'b0}};
+      item_cell_x1_o <= {CO{1'b0}};
+      item_cell_y1_o <= {CO{1'b0}};
+      item_flags_o <= 4'd0;
+      busy_o <= 1'b0;
+    end else begin
+      in_frame_q <= in_frame_d;
+      in_overrun_q <= in_overrun_d;
+      cell_wr_ptr_q <= cell_wr_ptr_d;
+      desc_wr_ptr_q <= desc_wr_ptr_d;
+      end_wr_ptr_q <= end_wr_ptr_d;
+      state_q <= state_d;
+      cur_ptr_q <= cur_ptr_d;
+      // Seen flags use the pointers as of this clock and the slot read this clock, so that
+      // they rise together with the read data of that slot.
+      desc_seen_q <= (desc_wr_ptr_q != cur_ptr_d);
+      end_seen_q <= (end_wr_ptr_q != cur_ptr_d);
+      cell_rd_ptr_q <= cell_rd_ptr_d;
+      if (setup_now) begin
+                fr_theta_l_q <= dq_rdata[4:0];
+        fr_wc_q <= dq_rdata[25+2+:XB];
+        fr_rows_q <= dq_rdata[13+2+:YB];
+      end
+      malformed_q <= malformed_d;
+      exhausted_q <= exhausted_d;
+      row_q <= row_d;
+      idx_q <= idx_d;
+      live_cnt_cur_q <= live_cnt_cur_d;
+      live_cnt_prev_q <= live_cnt_prev_d;
+      merge_cnt_cur_q <= merge_cnt_cur_d;
+      merge_cnt_prev_q <= merge_cnt_prev_d;
+      alloc_new_q <= alloc_new_d;
+      free_wr_q <= free_wr_d;
+      free_rd_q <= free_rd_d;
+      // Pipeline advance: S1 <- S0, S2 <- S1, S3 <- S2 (FREE ends in S1).
+      s1_v_q <= s1_v_d;
+      s1_op_q <= s1_op_d;
+      s1_col_q <= s1_col_d;
+      s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
+      s2_op_q <= s1_op_q;
+      s2_col_q <= s1_col_q;
+      s2_lab_q <= s1_lab;
+      s2_lab_v_q <= s1_lab_v;
+      s2_m00_q <= cf_rdata[15:11];
+      s2_sx_q <= cf_rdata[10:6];
+      s2_sy_q <= cf_rdata[5:0];
+      s3_v_q <= s2_v_q;
+      s3_op_q <= s2_op_q;
+      s3_col_q <= s2_col_q;
+      s3_lab_q <= s2_lab_q;
+      s3_lab_v_q <= s2_lab_v_q;
+      s3_m00_q <= s2_m00_q;
+      s3_sx_q <= s2_sx_q;
+      s3_sy_q <= s2_sy_q;
+      s3_p_q <= p1[PW-1-:LB];
+      wr_prev_we_q <= p_we;
+      wr_prev_addr_q <= p_waddr;
+      wr_prev_data_q <= p_wdata;
+      fold_q <= fold_d;
+      emit_q <= emit_d;
+      run_q <= run_d;
+      run_lab_q <= run_lab_d;
+      run_col_q <= run_col_d;
+      run_m00_q <= run_m00_d;
+      run_m10_q <= run_m10_d;
+      run_m01_q <= run_m01_d;
+      run_x0_q <= run_x0_d;
+      run_y0_q <= run_y0_d;
+      run_x1_q <= run_x1_d;
+      // Items: at most one source per clock (HEADER in IDLE, REGION from S4 of COMP, TRAILER in
+      // END; the pipeline is empty in IDLE and END).
+      item_valid_o <= hdr_now | trl_now | emit_q;
+      if (hdr_now) begin
+        item_kind_o <= BS_ITEM_HEADER;
+        item_frame_index_o <= dq_rdata[68:37];
+        item_width_o <= dq_rdata[36:25];
+        item_height_o <= dq_rdata[24:13];
+        item_theta_b_o <= dq_rdata[12:5];
+        item_theta_l_o <= dq_rdata[4:0];
+      end
+      if (emit_q) item_kind_o <= BS_ITEM_REGION;
+      if (trl_now) item_kind_o <= BS_ITEM_TRAILER;
+      if (hdr_now | trl_now | emit_q) begin
+        item_m00_o <= emit_q ? a_m00 : 23'd0;
+        item_m10_o <= emit_q ? a_m10 : 32'd0;
+        item_m01_o <= emit_q ? a_m01 : 32'd0;
+        item_cell_x0_o <= emit_q ? a_x0 : {CO{1'b0}};
+        item_cell_y0_o <= emit_q ? a_y0 : {CO{1'b0}};
+        item_cell_x1_o <= emit_q ? a_x1 : {CO{1'b0}};
+        item_cell_y1_o <= emit_q ? a_y1 : {CO{1'b0}};
+        item_flags_o <= trl_now ? trl_flags : 4'd0;
+      end
+      busy_o <= (desc_wr_ptr_d != cur_ptr_d) | trl_now;
+    end
+  end
+
+`ifdef BS_LABELER_CHECKS
+  // Two-hop check (see the header): every root a scan uses is a root in P.
+  always @(posedge clk) begin
+    if (rst_n && s3_v_q && !exhausted_q && s3_op_q == OP_CELL && s3_active && s3_lab_v_q &&
+        u_p_a.mem_q[v_lab][PW-1-:LB] != v_lab) begin
+      $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s3_col_q);
+      $stop;
+    end
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

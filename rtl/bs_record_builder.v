@@ -1,0 +1,333 @@
+// bs_record_builder: turns the labeler's items (docs/architecture.md 2.2) into the 32-bit words
+// of the frame record (docs/interfaces.md 2.1): header 4 words, 5 per region, trailer 4 with
+// the CRC-32 of H0 .. T2 (bs_crc32).
+//
+// Why an item FIFO: the labeler never stalls, but the output may. Every item is taken in the
+// clock it arrives and queued (bs_fifo, ITEM_FIFO_DEPTH items); a REGION is queued only if the
+// queue keeps a slot for its frame's TRAILER, else it is dropped and counted (dropped_regions,
+// REGIONS_DROPPED); a HEADER without room for itself and its trailer drops the whole frame at
+// this level (RECORD_DROPPED). So the queue never loses a header or a trailer.
+//
+// Drop policy at the output (docs/interfaces.md 2.1), decided when an item leaves the queue:
+// the room is the output FIFO's free words minus every word already committed but not yet in
+// it (avail = fifo_free_i - sel_valid_i - out_valid_q - owed_q). A HEADER needs room for 4 + 4
+// words (its trailer is reserved at once, in owed_q), else the whole record is dropped; a
+// REGION needs 5, else it is dropped and counted; a TRAILER always has its reserved room.
+// No item leaves the queue while hold_i (an image frame owns the output).
+//
+// C++ twin: blinkspot::model::bs_record_builder.
+`default_nettype none
+
+module bs_record_builder #(
+    parameter integer ITEM_FIFO_DEPTH = 256,  // items queued between labeler and serializer
+    parameter integer FREE_WIDTH      = 11    // bits of the output FIFO's free count
+) (
+    input  wire                  clk,
+    input  wire                  rst_n,
+    // items from bs_labeler
+    input  wire                  item_valid_i,
+    input  wire [           1:0] item_kind_i,
+    input  wire [          31:0] item_frame_index_i,
+    input  wire [          11:0] item_width_i,
+    input  wire [          11:0] item_height_i,
+    input  wire [           7:0] item_theta_b_i,
+    input  wire [           4:0] item_theta_l_i,
+    input  wire [          22:0] item_m00_i,
+    input  wire [          31:0] item_m10_i,
+    input  wire [          31:0] item_m01_i,
+    input  wire [           8:0] item_cell_x0_i,
+    input  wire [           8:0] item_cell_y0_i,
+    input  wire [           8:0] item_cell_x1_i,
+    input  wire [           8:0] item_cell_y1_i,
+    // verilator lint_off UNUSEDSIGNAL
+    input  wire [           3:0] item_flags_i,  // bit 2 is this module's own (REGIONS_DROPPED)
+    // verilator lint_on UNUSEDSIGNAL
+    // output side (bs_data_selector, output bs_fifo)
+    input  wire [FREE_WIDTH-1:0] fifo_free_i,   // output FIFO free words (its register)
+    input  wire                  sel_valid_i,   // the selector's output register holds a word
+    input  wire                  sel_ready_i,   // the selector takes out_data_o this clock
+    input  wire                  hold_i,        // an image frame owns the output
+    output reg                   out_valid_o,
+    output reg  [          31:0] out_data_o,
+    output reg                   out_last_o,    // last word of a record (T3)
+    output wire                  busy_o,        // a record is in progress or items are queued
+    // events for bs_axil_regs (one clock each)
+    output reg  [           1:0] rec_drop_o,     // whole records dropped this clock (0..2)
+    output reg  [           1:0] region_drop_o,  // region entries dropped this clock (0..2)
+    output reg                   record_done_o,  // a trailer was completed
+    output reg  [           3:0] record_flags_o  // its flags
+);
+  // verilator lint_off UNUSEDPARAM
+`include "bs_defs.vh"
+  // verilator lint_on UNUSEDPARAM
+
+  localparam integer PAYLOAD_W = 123;  // widest item payload (REGION)
+  localparam integer ITEM_W = PAYLOAD_W + 2;  // {kind, payload}
+  localparam integer IAW = $clog2(ITEM_FIFO_DEPTH);  // item FIFO address bits
+  localparam [15:0] DROP_MAX = 16'hFFFF;  // dropped_regions saturates here
+
+  initial begin
+    if (FREE_WIDTH < 4 || FREE_WIDTH > 20) begin
+      $display("bs_record_builder: FREE_WIDTH must be in 4..20");
+      $finish;
+    end
+  end
+
+  // ---------------------------------------------------------------- enqueue side
+  reg         in_drop_frame_q;  // the current frame's header found no room: drop its items
+  reg  [15:0] in_dropped_q;  // regions dropped at the queue in the current frame (saturating)
+  reg         in_drop_flag_q;  // ... at least one
+
+  wire [IAW:0] ififo_free;
+  // verilator lint_off UNUSEDSIGNAL
+  wire [IAW:0] ififo_count;  // (not needed: free and nonempty say it all)
+  // verilator lint_on UNUSEDSIGNAL
+  wire         ififo_valid;
+  wire [ITEM_W-1:0] ififo_data;
+  wire         ififo_nonempty;
+  wire         ififo_room2 = (ififo_free >= 2);
+
+  wire [PAYLOAD_W-1:0] hdr_payload = {
+    54'd0, item_theta_l_i, item_theta_b_i, item_height_i, item_width_i, item_frame_index_i
+  };
+  wire [PAYLOAD_W-1:0] reg_payload = {
+    item_cell_y1_i, item_cell_x1_i, item_cell_y0_i, item_cell_x0_i, item_m01_i, item_m10_i,
+    item_m00_i
+  };
+  wire [PAYLOAD_W-1:0] trl_payload = {103'd0, in_dropped_q, item_flags_i[3], in_drop_flag_q,
+                                      item_flags_i[1:0]};
+
+  reg push;
+  reg [PAYLOAD_W-1:0] push_payload;
+  always @* begin
+    push = 1'b0;
+    push_payload = reg_payload;
+    if (item_valid_i) begin
+      if (item_kind_i == BS_ITEM_HEADER) begin
+        push = ififo_room2;
+        push_payload = hdr_payload;
+      end else if (item_kind_i == BS_ITEM_REGION) begin
+        push = ~in_drop_frame_q & ififo_room2;
+      end else if (item_kind_i == BS_ITEM_TRAILER) begin
+        push = ~in_drop_frame_q;
+        push_payload = trl_payload;
+      end
+    end
+  end
+
+  wire in_hdr_drop = item_valid_i & (item_kind_i == BS_ITEM_HEADER) & ~ififo_room2;
+  wire in_reg_drop = item_valid_i & (item_kind_i == BS_ITEM_REGION) & ~in_drop_frame_q &
+      ~ififo_room2;
+
+  // ---------------------------------------------------------------- serializer
+  reg                  seq_active_q;  // words of the current item are being emitted
+  reg [           1:0] seq_kind_q;
+  reg [           2:0] wcnt_q;  // next word of the item
+  reg [PAYLOAD_W-1:0]  cur_q;  // the item being emitted
+  reg                  in_record_q;  // header committed, trailer not yet emitted
+  reg                  rec_drop_q;  // the current record is dropped: discard its items
+  reg [FREE_WIDTH-1:0] owed_q;  // words committed, not yet in the output register
+  reg [          31:0] region_count_q;
+  reg [          15:0] drop_count_q;  // regions dropped at the output (saturating)
+  reg                  drop_flag_q;
+
+  wire [1:0] head_kind = ififo_data[ITEM_W-1:PAYLOAD_W];
+  wire [PAYLOAD_W-1:0] head_payload = ififo_data[PAYLOAD_W-1:0];
+  wire can_take = ~seq_active_q & ififo_valid & ~hold_i;
+  wire [FREE_WIDTH+1:0] committed = {2'b00, owed_q} + {{(FREE_WIDTH + 1) {1'b0}}, out_valid_o} +
+      {{(FREE_WIDTH + 1) {1'b0}}, sel_valid_i};
+  wire [FREE_WIDTH+1:0] free_ext = {2'b00, fifo_free_i};
+  localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
+  localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
+  wire room_hdr = free_ext >= committed + NEED_HDR[FREE_WIDTH+1:0];
+  wire room_reg = free_ext >= committed + NEED_REG[FREE_WIDTH+1:0];
+
+  wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
+  wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
+  wire take_trl = can_take & (head_kind == BS_ITEM_TRAILER);
+  wire take_other = can_take & (head_kind == 2'd3);
+  wire commit_hdr = take_hdr & room_hdr;
+  wire commit_reg = take_reg & ~rec_drop_q & in_record_q & room_reg;
+  wire out_reg_drop = take_reg & ~rec_drop_q & in_record_q & ~room_reg;
+  wire commit_trl = take_trl & ~rec_drop_q & in_record_q;
+  wire pop_item = take_hdr | take_reg | take_trl | take_other;
+
+  wire out_accept = out_valid_o & sel_ready_i;
+  wire load = seq_active_q & (~out_valid_o | out_accept);
+
+  // trailer fields
+  wire [16:0] drop_sum = {1'b0, cur_q[19:4]} + {1'b0, drop_count_q};
+  wire [15:0] drop_total = drop_sum[16] ? DROP_MAX : drop_sum[15:0];
+  wire [3:0] trl_flags = cur_q[3:0] | {1'b0, drop_flag_q, 2'b00};
+  wire [31:0] crc;
+
+  reg [31:0] word;
+  reg last_of_item;
+  always @* begin
+    word = 32'd0;
+    last_of_item = 1'b0;
+    case (seq_kind_q)
+      BS_ITEM_HEADER: begin
+        last_of_item = (wcnt_q == 3'd3);
+        case (wcnt_q)
+          3'd0: word = BS_SYNC_HEADER;
+          3'd1: word = cur_q[31:0];
+          3'd2: word = {4'd0, cur_q[55:44], 4'd0, cur_q[43:32]};
+          default: word = {11'd0, cur_q[68:64], cur_q[63:56], BS_RECORD_VERSION};
+        endcase
+      end
+      BS_ITEM_REGION: begin
+        last_of_item = (wcnt_q == 3'd4);
+        case (wcnt_q)
+          3'd0: word = {9'd0, cur_q[22:0]};
+          3'd1: word = cur_q[54:23];
+          3'd2: word = cur_q[86:55];
+          3'd3: word = {7'd0, cur_q[104:96], 7'd0, cur_q[95:87]};
+          default: word = {7'd0, cur_q[122:114], 7'd0, cur_q[113:105]};
+        endcase
+      end
+      default: begin
+        last_of_item = (wcnt_q == 3'd3);
+        case (wcnt_q)
+          3'd0: word = BS_SYNC_TRAILER;
+          3'd1: word = region_count_q;
+          3'd2: word = {drop_total, 12'd0, trl_flags};
+          default: word = crc ^ BS_CRC_XOROUT;
+        endcase
+      end
+    endcase
+  end
+
+  wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
+
+  bs_fifo #(
+      .DATA_WIDTH(ITEM_W),
+      .DEPTH     (ITEM_FIFO_DEPTH)
+  ) u_item_fifo (
+      .clk        (clk),
+      .rst_n      (rst_n),
+      .push_i     (push),
+      .push_data_i({item_kind_i, push_payload}),
+      .pop_i      (pop_item),
+      .out_valid_o(ififo_valid),
+      .out_data_o (ififo_data),
+      .count_o    (ififo_count),
+      .free_o     (ififo_free),
+      .nonempty_o (ififo_nonempty)
+  );
+
+  bs_crc32 u_crc (
+      .clk   (clk),
+      .rst_n (rst_n),
+      .init_i(load & (seq_kind_q == BS_ITEM_HEADER) & (wcnt_q == 3'd0)),
+      .en_i  (load & ~is_t3),
+      .data_i(word),
+      .crc_o (crc)
+  );
+
+  assign busy_o = in_record_q | out_valid_o | ififo_nonempty;
+
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      in_drop_frame_q <= 1'b0;
+      in_dropped_q    <= 16'd0;
+      in_drop_flag_q  <= 1'b0;
+      seq_active_q    <= 1'b0;
+      seq_kind_q      <= BS_ITEM_HEADER;
+      wcnt_q          <= 3'd0;
+      cur_q           <= {PAYLOAD_W{1'b0}};
+      in_record_q     <= 1'b0;
+      rec_drop_q      <= 1'b0;
+      owed_q          <= {FREE_WIDTH{1'b0}};
+      region_count_q  <= 32'd0;
+      drop_count_q    <= 16'd0;
+      drop_flag_q     <= 1'b0;
+      out_valid_o     <= 1'b0;
+      out_data_o      <= 32'd0;
+      out_last_o      <= 1'b0;
+      rec_drop_o      <= 2'd0;
+      region_drop_o   <= 2'd0;
+      record_done_o   <= 1'b0;
+      record_flags_o  <= 4'd0;
+    end else begin
+      // enqueue side
+      if (item_valid_i && item_kind_i == BS_ITEM_HEADER) begin
+        in_drop_frame_q <= ~ififo_room2;
+        in_dropped_q    <= 16'd0;
+        in_drop_flag_q  <= 1'b0;
+      end else if (in_reg_drop) begin
+        if (in_dropped_q != DROP_MAX) in_dropped_q <= in_dropped_q + 16'd1;
+        in_drop_flag_q <= 1'b1;
+      end else if (item_valid_i && item_kind_i == BS_ITEM_TRAILER) begin
+        in_drop_frame_q <= 1'b0;
+      end
+      // serializer: take an item
+      if (commit_hdr) begin
+        seq_active_q   <= 1'b1;
+        seq_kind_q     <= BS_ITEM_HEADER;
+        wcnt_q         <= 3'd0;
+        cur_q          <= head_payload;
+        in_record_q    <= 1'b1;
+        rec_drop_q     <= 1'b0;
+        region_count_q <= 32'd0;
+        drop_count_q   <= 16'd0;
+        drop_flag_q    <= 1'b0;
+      end else if (take_hdr) begin
+        rec_drop_q  <= 1'b1;
+        in_record_q <= 1'b0;
+      end
+      if (commit_reg) begin
+        seq_active_q   <= 1'b1;
+        seq_kind_q     <= BS_ITEM_REGION;
+        wcnt_q         <= 3'd0;
+        cur_q          <= head_payload;
+        region_count_q <= region_count_q + 32'd1;
+      end
+      if (out_reg_drop) begin
+        if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 16'd1;
+        drop_flag_q <= 1'b1;
+      end
+      if (commit_trl) begin
+        seq_active_q <= 1'b1;
+        seq_kind_q   <= BS_ITEM_TRAILER;
+        wcnt_q       <= 3'd0;
+        cur_q        <= head_payload;
+      end else if (take_trl) begin
+        rec_drop_q <= 1'b0;
+      end
+      // owed words: reserved at commit, paid as each word is loaded
+      if (commit_hdr) owed_q <= owed_q + BS_HEADER_WORDS[FREE_WIDTH-1:0] +
+          BS_TRAILER_WORDS[FREE_WIDTH-1:0];
+      else if (commit_reg) owed_q <= owed_q + BS_REGION_WORDS[FREE_WIDTH-1:0];
+      else if (load) owed_q <= owed_q - 1'b1;
+      // serializer: emit a word
+      if (load) begin
+        out_valid_o <= 1'b1;
+        out_data_o  <= word;
+        out_last_o  <= is_t3;
+        wcnt_q      <= wcnt_q + 3'd1;
+        if (last_of_item) seq_active_q <= 1'b0;
+        if (is_t3) in_record_q <= 1'b0;
+      end else if (out_accept) begin
+        out_valid_o <= 1'b0;
+      end
+      // events
+      rec_drop_o     <= {1'b0, in_hdr_drop} + {1'b0, take_hdr & ~room_hdr};
+      region_drop_o  <= {1'b0, in_reg_drop} + {1'b0, out_reg_drop};
+      record_done_o  <= load & is_t3;
+      record_flags_o <= trl_flags;
+    end
+  end
+
+`ifdef FORMAL
+  always @(posedge clk) begin
+    if (rst_n) begin
+      // a committed word always has its room: the output FIFO never overflows
+      assert (free_ext + 1 >= committed);
+    end
+  end
+`endif
+
+endmodule
+
+`default_nettype wire

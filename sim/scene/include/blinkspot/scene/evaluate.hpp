@@ -1,0 +1,82 @@
+// evaluate.hpp: the end-to-end evaluation (seed section 4.3): render a scene, run the pipeline
+// on every frame, reconstruct 3D points with BSP (the host), MSP or GS (baselines here), and
+// score them against the renderer's ground truth.
+//
+// Scoring (docs/scene.md): a point is inaccurate when |z - z_true| >= 1.0 mm (seed Fig. 4.14),
+// z_true being the height of the surface the camera sees along the point's own image ray
+// (for BSP/MSP the measured centroid, for GS the pixel centre). An identified spot has the
+// wrong ID when the visible true spot nearest to its centroid has another (xi, eta); for GS a
+// pixel's code is wrong when it differs from the true projector row by more than one row.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "blinkspot/engine.hpp"
+#include "blinkspot/scene/scene.hpp"
+
+namespace blinkspot::scene {
+
+struct EvalResult {
+  std::string method;
+  double speed_mps = 0;
+  std::string engine;
+  int frames = 0;
+  long points = 0;  // scored 3D points
+  double inaccurate_pct = 0;
+  double rms_mm = 0;         // over all scored points
+  double rms_inlier_mm = 0;  // over the accurate ones
+  double max_abs_mm = 0;
+  double mean_top_mm = 0;  // mean z of points whose true height is above 1 mm (object tops)
+  long visible = 0;        // visible spots (GS: lit and seen pixels), summed over scored frames
+  long identified = 0;     // of those, identified with a point
+  double identified_pct = 0;
+  long wrong = 0;           // identified points with a wrong ID (GS: wrong code)
+  double wrong_id_pct = 0;  // of the identified points
+  double seconds = 0;       // wall time of the run
+};
+
+// A measured point for the profile plots: module-frame x, measured z and true z.
+struct ProfilePoint {
+  double x, z, z_true;
+};
+
+struct EvalOptions {
+  std::vector<std::string> methods = {"bsp", "msp", "gs"};
+  std::vector<double> speeds;  // empty: the scene's own motion
+  int frames = -1;             // override the scene's frame count
+  bool progress = true;
+  // Points of the frame (GS: cycle) nearest the sequence's middle within this distance of the
+  // module-frame line y = 0 go to the profile (mm; BSP/MSP rows are ~5 mm apart).
+  double profile_band_mm = 2.6;
+  // If set, every scored BSP/MSP point and every missed visible spot is written here as CSV
+  // (frame, xi, eta, x_c, y_c, z, z_true, status) for diagnosis.
+  std::string detail_csv;
+};
+
+using EngineFactory = std::function<std::unique_ptr<Engine>()>;
+
+// Runs one method at one speed (NaN: the scene's own motion).
+EvalResult evaluate_one(const Scene& scene, const std::string& method, double speed,
+                        const EngineFactory& engine, const EvalOptions& opt,
+                        std::vector<ProfilePoint>* profile = nullptr);
+
+// JSON array of results (the `blinkspot eval --json` format).
+std::string results_json(const std::vector<EvalResult>& r);
+
+// A line/marker plot as PNG (OpenCV drawing).
+struct PlotSeries {
+  std::string name;
+  cv::Scalar colour;
+  std::vector<cv::Point2d> points;
+  bool line = true;     // connect the points
+  bool markers = true;  // draw a marker at each point
+  bool dashed = false;
+};
+void write_plot(const std::string& path, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<PlotSeries>& series);
+
+}  // namespace blinkspot::scene

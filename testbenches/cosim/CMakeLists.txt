@@ -1,0 +1,33 @@
+# testbenches/cosim: lockstep co-simulation of the Verilated blinkspot_top and its C++ model
+# (directed and random), the long regression driver (scripts/regress.sh) and the Icarus run.
+if(NOT TARGET blinkspot_cosim)
+  return()
+endif()
+
+blinkspot_catch_test(NAME test_cosim_directed SOURCES test_cosim_directed.cpp
+                     LIBS blinkspot_cosim blinkspot_cmodel)
+blinkspot_catch_test(NAME test_cosim_random SOURCES test_cosim_random.cpp
+                     LIBS blinkspot_cosim blinkspot_cmodel)
+
+blinkspot_catch_test(NAME test_engines SOURCES test_engines.cpp
+                     LIBS blinkspot_rtl_engine blinkspot_cosim blinkspot_cmodel)
+
+# scripts/regress.sh FRAMES SEED: the long random regression (and its coverage build).
+add_executable(cosim_regress regress_main.cpp)
+target_link_libraries(cosim_regress PRIVATE blinkspot_cosim blinkspot_cmodel)
+blinkspot_warnings(cosim_regress)
+add_executable(cosim_regress_cov EXCLUDE_FROM_ALL regress_main.cpp)
+target_link_libraries(cosim_regress_cov PRIVATE blinkspot_cosim_cov blinkspot_cmodel)
+blinkspot_warnings(cosim_regress_cov)
+
+# Icarus Verilog simulates the RTL on a few frames; its pins are compared with the C++ model.
+find_program(IVERILOG iverilog)
+if(IVERILOG)
+  add_executable(icarus_gen icarus/icarus_gen.cpp)
+  target_link_libraries(icarus_gen PRIVATE blinkspot_cosim blinkspot_cmodel)
+  blinkspot_warnings(icarus_gen)
+  add_test(NAME icarus_rtl_equals_model_on_a_few_frames
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/icarus/run_icarus.sh $<TARGET_FILE:icarus_gen>
+                   ${BLINKSPOT_RTL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/icarus)
+  set_tests_properties(icarus_rtl_equals_model_on_a_few_frames PROPERTIES TIMEOUT 900)
+endif()

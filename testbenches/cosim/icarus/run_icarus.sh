@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# run_icarus.sh GEN RTL_DIR WORK: stimulus and expected pins from the C++ model (GEN =
+# icarus_gen), blinkspot_top under Icarus Verilog (tb_blinkspot.v), outputs compared clock by
+# clock. Exits non-zero on the first difference.
+set -euo pipefail
+gen=${1:?GEN}; rtl=${2:?RTL_DIR}; work=${3:?WORK}
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$work"
+"$gen" "$work/stim.txt" "$work/expected.txt"
+iverilog -g2005 -o "$work/tb.vvp" -I "$rtl/include" -y "$rtl" -s tb_blinkspot "$here/tb_blinkspot.v"
+vvp -n "$work/tb.vvp" +stim="$work/stim.txt" +out="$work/actual.txt"
+if ! cmp -s "$work/expected.txt" "$work/actual.txt"; then
+  line=$(cmp "$work/expected.txt" "$work/actual.txt" | sed -n 's/.*line \([0-9]*\).*/\1/p')
+  echo "run_icarus.sh: first difference at clock ${line:-?}:"
+  echo "  model : $(sed -n "${line:-1}p" "$work/expected.txt")"
+  echo "  icarus: $(sed -n "${line:-1}p" "$work/actual.txt")"
+  exit 1
+fi
+echo "run_icarus.sh: $(wc -l < "$work/actual.txt") clocks, Icarus equals the C++ model"

@@ -1,0 +1,178 @@
+// random_scenario: random frames through blinkspot_top in lockstep: random sizes, thresholds
+// and modes, random tvalid bubbles, random m_axis backpressure with long stalls, AXI-Lite writes
+// in the middle of frames, malformed frames of every kind. Pins are compared every clock by the
+// Lockstep target; every record is checked (sync words, CRC) and, when complete, compared with
+// the fast path; registers are read (and so compared) at frame ends.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "cosim_helpers.hpp"
+
+namespace blinkspot::cosim::test {
+
+struct RandomStats {
+  std::uint64_t frames = 0;
+  std::uint64_t records = 0;
+  std::uint64_t exact = 0;       // complete records equal to the fast path
+  std::uint64_t incomplete = 0;  // records with flags (entries checked where defined)
+  std::uint64_t image_frames = 0;
+  std::uint64_t malformed = 0;
+  std::uint64_t cycles = 0;
+};
+
+inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames,
+                                   std::uint64_t seed, RandomStats& st) {
+  std::mt19937_64 rng(seed);
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  auto coin = [&](double p) { return std::bernoulli_distribution(p)(rng); };
+  d.reset();
+  Config c;
+  auto new_geometry = [&] {
+    c.width = coin(0.05) ? kDefaultMaxWidth : kCellSize * pick(4, 32);
+    c.height = kCellSize * pick(1, coin(0.1) ? 64 : 12);
+  };
+  auto new_thresholds = [&] {
+    c.theta_b = coin(0.8) ? pick(30, 200) : pick(0, 255);
+    c.theta_l = coin(0.7) ? pick(1, 4) : pick(1, kMaxThetaL);
+  };
+  new_geometry();
+  new_thresholds();
+  program(d, c);
+  std::map<std::uint32_t, std::pair<Frame, int>> sent;  // frame index -> (frame, mode)
+  std::uint32_t next_index = 0;
+  const std::size_t from = d.received.size();
+
+  for (int i = 0; i < frames; ++i) {
+    ls.frame = i;
+    // pin timing for this frame
+    d.timing.in_valid_prob = coin(0.5) ? 1.0 : (coin(0.5) ? 0.7 : 0.25);
+    d.timing.out_ready_prob = coin(0.5) ? 1.0 : (coin(0.5) ? 0.8 : 0.2);
+    d.timing.stall_start_prob = coin(0.2) ? 0.0005 : 0.0;
+    d.timing.stall_min = 50;
+    d.timing.stall_max = coin(0.3) ? 6000 : 800;
+    d.timing.axil_ready_prob = coin(0.7) ? 1.0 : 0.5;
+    // configuration between frames (all beats sent: takes effect at this frame's SOF)
+    if (coin(0.15)) {
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      if (coin(0.5)) new_geometry();
+      new_thresholds();
+      c.mode = coin(0.85) ? kModeRecords : (coin(0.5) ? kModeRaw : kModeBinary);
+      program(d, c);
+    }
+    Frame f;
+    const int kind = pick(0, 9);
+    if (kind < 6)
+      f = random_spots(rng, c.width, c.height, pick(0, c.width * c.height / 64 + 1));
+    else if (kind < 8)
+      f = random_noise(rng, c.width, c.height, coin(0.5) ? 0.1 : 0.5);
+    else if (kind < 9)
+      f = cell_checkerboard(c.width, c.height);
+    else
+      f = Frame(c.width, c.height, static_cast<std::uint8_t>(pick(0, 255)));
+    auto beats = model::frame_beats(f.px.data(), c.width, c.height);
+    const std::size_t bpl = static_cast<std::size_t>(c.width / kPixelsPerBeat);
+    bool malformed = false;
+    if (coin(0.06)) {
+      malformed = true;
+      const std::size_t at = static_cast<std::size_t>(pick(0, static_cast<int>(beats.size()) - 1));
+      switch (pick(0, 3)) {
+        case 0:
+          beats[at].last = !beats[at].last;
+          break;  // short or long line
+        case 1:
+          beats.resize(at + 1);
+          break;  // early start of the next frame
+        case 2:   // missing SOF after a complete frame
+          for (int k = pick(1, 20); k > 0; --k) beats.push_back(model::StreamBeat{0, false, false});
+          break;
+        default:
+          beats[0].last = true;
+          break;  // tlast on the first beat
+      }
+      (void)bpl;
+    }
+    sent[next_index] = {f, malformed ? -1 : c.mode};
+    ++next_index;
+    ++st.frames;
+    if (c.mode != kModeRecords) ++st.image_frames;
+    if (malformed) ++st.malformed;
+    d.queue_beats(beats);
+    // an AXI-Lite write in the middle of the frame (thresholds: the header tells what applied)
+    if (coin(0.2)) {
+      d.run(static_cast<std::uint64_t>(pick(1, static_cast<int>(beats.size()))));
+      new_thresholds();
+      d.post_write(kRegThetaB, static_cast<std::uint32_t>(c.theta_b));
+      d.post_write(kRegThetaL, static_cast<std::uint32_t>(c.theta_l));
+      if (coin(0.3)) d.post_write(kRegStatus, 0x3Fu);  // RW1C of every sticky bit
+      if (coin(0.2)) d.post_write(kRegWidth, 13u);     // rejected
+    }
+    if (coin(0.3)) {
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      d.run(static_cast<std::uint64_t>(pick(0, 3000)));
+      (void)read_all_registers(d);
+    }
+    if (ls.mismatch()) return "";
+  }
+  d.timing = model::DriverTiming{};
+  drain(d, 20000);
+  (void)read_all_registers(d);
+  st.cycles += d.cycle();
+  if (ls.mismatch()) return "";
+
+  // records
+  std::vector<model::OutWord> recwords;
+  for (std::size_t i = from; i < d.received.size(); ++i)
+    if (!d.received[i].user && !(i > from && false)) recwords.push_back(d.received[i]);
+  // image words are not records: keep only words between records-mode headers and trailers
+  std::vector<std::vector<std::uint32_t>> recs;
+  bool in_rec = false;
+  for (std::size_t i = from; i < d.received.size(); ++i) {
+    const auto& w = d.received[i];
+    if (!in_rec && !w.user && w.data == kSyncHeader) {
+      in_rec = true;
+      recs.emplace_back();
+    }
+    if (in_rec) {
+      recs.back().push_back(w.data);
+      if (w.last) in_rec = false;
+    }
+  }
+  for (const auto& words : recs) {
+    Record r;
+    const std::string pe = parse_record(words, r);
+    if (!pe.empty()) return "invalid record: " + pe;
+    ++st.records;
+    const auto it = sent.find(r.frame_index);
+    if (it == sent.end()) return "record with unknown frame_index " + std::to_string(r.frame_index);
+    const Frame& f = it->second.first;
+    if (it->second.second < 0 || r.width != f.width || r.height != f.height) {
+      if (!(r.flags & (1u << kFlagMalformed)) && it->second.second < 0 &&
+          (r.width != f.width || r.height != f.height))
+        return "geometry differs";
+      ++st.incomplete;
+      continue;
+    }
+    Config rc;
+    rc.width = r.width;
+    rc.height = r.height;
+    rc.theta_b = r.theta_b;
+    rc.theta_l = r.theta_l;
+    const Record want = expected_record(f, rc, r.frame_index);
+    if (r.flags == 0) {
+      const std::string e = diff_words(words, serialize_words(want));
+      if (!e.empty()) return "frame " + std::to_string(r.frame_index) + ": " + e;
+      ++st.exact;
+    } else {
+      ++st.incomplete;
+      if (r.flags == (1u << kFlagRegionsDropped)) {
+        if (r.regions.size() + r.dropped_regions != want.regions.size())
+          return "frame " + std::to_string(r.frame_index) + ": sent + dropped != regions";
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace blinkspot::cosim::test

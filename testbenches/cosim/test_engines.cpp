@@ -1,0 +1,94 @@
+// The model engine (C++ cycle model of blinkspot_top) and the rtl engine (Verilated MAX 2048 x
+// 2048 build) give byte-identical records to the fast path; the twins of bs_crc32 and bs_fifo
+// behave as their contracts say.
+#include <catch2/catch.hpp>
+#include <deque>
+
+#include "blinkspot/cosim/rtl_engine.hpp"
+#include "blinkspot/engine.hpp"
+#include "blinkspot/model/bs_crc32.hpp"
+#include "blinkspot/model/bs_fifo.hpp"
+#include "cosim_helpers.hpp"
+
+using namespace blinkspot;
+using namespace blinkspot::cosim::test;
+
+TEST_CASE("the bs_crc32 twin equals record.hpp's crc32_update_word word by word", "[model]") {
+  model::bs_crc32 c;
+  std::mt19937_64 rng(1);
+  std::uint32_t ref = kCrcInit;
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint32_t w = static_cast<std::uint32_t>(rng());
+    const bool init = i % 97 == 0;
+    if (init) ref = kCrcInit;
+    ref = crc32_update_word(ref, w);
+    c.step({init, true, w});
+    REQUIRE(c.outputs().crc == ref);
+  }
+}
+
+TEST_CASE("the bs_fifo twin keeps order under random push and pop and counts exactly", "[model]") {
+  constexpr int kDepth = 16;
+  model::bs_fifo<std::uint64_t> f(kDepth);
+  std::deque<std::uint64_t> ref;
+  std::mt19937_64 rng(2);
+  std::uint64_t next = 0;
+  std::size_t inflight = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const auto o = f.outputs();
+    REQUIRE(o.count + o.free == kDepth);
+    model::bs_fifo<std::uint64_t>::Inputs in;
+    in.push = (rng() % 3 != 0) && o.free > 0;
+    in.push_data = next;
+    in.pop = rng() % 2 == 0;
+    if (o.out_valid && in.pop) {
+      REQUIRE(!ref.empty());
+      REQUIRE(o.out_data == ref.front());
+      ref.pop_front();
+    }
+    if (in.push) ref.push_back(next++);
+    f.step(in);
+    inflight = ref.size();
+  }
+  REQUIRE(inflight == ref.size());
+}
+
+namespace {
+void engines_agree(Engine& e, const EngineConfig& c, int frames, std::uint64_t seed) {
+  auto fast = make_fast_engine();
+  fast->configure(c);
+  e.configure(c);
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < frames; ++i) {
+    const Frame f = i % 3 == 2 ? cell_checkerboard(c.width, c.height)
+                               : random_spots(rng, c.width, c.height, c.width * c.height / 256);
+    std::vector<std::uint32_t> a, b;
+    e.process_frame(f.px.data(), a);
+    fast->process_frame(f.px.data(), b);
+    INFO("frame " << i << ": " << diff_words(a, b));
+    REQUIRE(a == b);
+  }
+}
+}  // namespace
+
+TEST_CASE("the model engine gives byte-identical records to the fast path", "[model]") {
+  auto m = make_model_engine(kLargestMaxWidth, kLargestMaxHeight, kDefaultMaxLabels);
+  REQUIRE(m->name() == "model");
+  EngineConfig c;
+  c.width = 320;
+  c.height = 96;
+  c.theta_b = 80;
+  c.theta_l = 2;
+  engines_agree(*m, c, 6, 1);
+  REQUIRE_THROWS_AS(m->configure(EngineConfig{18, 16, 50, 1}), std::invalid_argument);
+}
+
+TEST_CASE("the rtl engine gives byte-identical records to the fast path up to 2048x2048",
+          "[cosim]") {
+  auto r = cosim::make_rtl_engine();
+  REQUIRE(r->name() == "rtl");
+  REQUIRE(r->max_width() == kLargestMaxWidth);
+  engines_agree(*r, EngineConfig{64, 32, 50, 1}, 6, 2);
+  auto r2 = cosim::make_rtl_engine();
+  engines_agree(*r2, EngineConfig{kLargestMaxWidth, kLargestMaxHeight, 50, 1}, 2, 3);
+}

@@ -1,0 +1,291 @@
+// `blinkspot extract` end to end: the built binary on small generated files (PGM, PNG, raw),
+// its CSV and records output against the fast path, and its error exits.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "blinkspot/fast_path.hpp"
+#include "blinkspot/record.hpp"
+
+namespace fs = std::filesystem;
+using namespace blinkspot;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A fresh folder per test case (CTest may run them in parallel).
+std::string work_dir(const std::string& name) {
+  const fs::path d = fs::path(EXTRACT_TEST_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+Result run(const std::string& dir, const std::string& args) {
+  const std::string out = dir + "/stdout.bin", err = dir + "/stderr.txt";
+  const std::string cmd = std::string("'") + BLINKSPOT_EXE + "' extract " + args + " >'" + out +
+                          "' 2>'" + err + "' </dev/null";
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
+}
+
+// A frame with a few bright blobs.
+cv::Mat spots(int w, int h, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  cv::Mat f(h, w, CV_8UC1);
+  cv::randu(f, cv::Scalar(0), cv::Scalar(30));
+  std::uniform_int_distribution<int> px(0, w - 1), py(0, h - 1), r(1, 5), v(60, 255);
+  for (int k = 0; k < 6; ++k)
+    cv::circle(f, cv::Point(px(rng), py(rng)), r(rng), cv::Scalar(v(rng)), cv::FILLED);
+  return f;
+}
+
+Record fast_record(const cv::Mat& f, int theta_b, int theta_l, std::uint32_t index) {
+  return fast::extract_frame(f.data, f.cols, f.rows, static_cast<std::ptrdiff_t>(f.step[0]),
+                             theta_b, theta_l, index);
+}
+
+std::string csv_of(const std::vector<Record>& recs) {
+  std::ostringstream s;
+  s << "frame,m00,m10,m01,cell_x0,cell_y0,cell_x1,cell_y1\n";
+  for (const Record& r : recs)
+    for (const Region& g : r.regions)
+      s << r.frame_index << ',' << g.m00 << ',' << g.m10 << ',' << g.m01 << ',' << g.cell_x0 << ','
+        << g.cell_y0 << ',' << g.cell_x1 << ',' << g.cell_y1 << '\n';
+  return s.str();
+}
+
+std::string bytes_of(const std::vector<Record>& recs) {
+  std::vector<std::uint8_t> b;
+  for (const Record& r : recs) append_bytes(b, serialize_words(r));
+  return std::string(b.begin(), b.end());
+}
+
+void write_raw(const std::string& path, const std::vector<cv::Mat>& frames, std::size_t extra = 0) {
+  std::ofstream o(path, std::ios::binary);
+  for (const cv::Mat& f : frames)
+    o.write(reinterpret_cast<const char*>(f.data), static_cast<std::streamsize>(f.total()));
+  for (std::size_t i = 0; i < extra; ++i) o.put('\x7f');
+}
+
+}  // namespace
+
+TEST_CASE("extract --format csv on a PGM: header and one line per region with exact values") {
+  const std::string d = work_dir("csv_pgm");
+  cv::Mat f(32, 64, CV_8UC1, cv::Scalar(0));
+  f(cv::Rect(8, 8, 6, 4)).setTo(200);  // one region: cells (2,2)..(3,2)
+  f.at<std::uint8_t>(31, 63) = 51;     // one pixel in the last cell
+  REQUIRE(cv::imwrite(d + "/a.pgm", f));
+  const Result r = run(d, "--format csv " + d + "/a.pgm");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out ==
+          "frame,m00,m10,m01,cell_x0,cell_y0,cell_x1,cell_y1\n"
+          "0,24,252,228,2,2,3,2\n"
+          "0,1,63,31,15,7,15,7\n");
+  REQUIRE(r.err.empty());
+}
+
+TEST_CASE("extract on a folder of PNGs takes them in name order and numbers frames from 0") {
+  const std::string d = work_dir("png_folder");
+  fs::create_directories(d + "/in");
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 3; ++k) frames.push_back(spots(96, 48, 10 + k));
+  // Written out of order; name order is f0, f1, f2.
+  REQUIRE(cv::imwrite(d + "/in/f2.png", frames[2]));
+  REQUIRE(cv::imwrite(d + "/in/f0.png", frames[0]));
+  REQUIRE(cv::imwrite(d + "/in/f1.png", frames[1]));
+  std::ofstream(d + "/in/notes.txt") << "not an image\n";
+  std::vector<Record> want;
+  for (int k = 0; k < 3; ++k) want.push_back(fast_record(frames[k], 40, 2, k));
+  const Result csv = run(d, "--theta-b 40 --theta-l 2 --format csv " + d + "/in");
+  REQUIRE(csv.status == 0);
+  REQUIRE(csv.out == csv_of(want));
+  const Result rec = run(d, "--theta-b=40 --theta-l=2 --out " + d + "/r.bin " + d + "/in");
+  REQUIRE(rec.status == 0);
+  REQUIRE(rec.out.empty());
+  REQUIRE(read_file(d + "/r.bin") == bytes_of(want));
+}
+
+TEST_CASE(
+    "extract --format records writes the records as little-endian words, default thresholds") {
+  const std::string d = work_dir("records");
+  const cv::Mat f = spots(128, 64, 3);
+  REQUIRE(cv::imwrite(d + "/x.pgm", f));
+  const Result r = run(d, "--engine fast --format records --out - " + d + "/x.pgm");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out == bytes_of({fast_record(f, 50, 1, 0)}));
+  // H3 holds theta_B 50 and theta_L 1.
+  REQUIRE(static_cast<unsigned char>(r.out[13]) == 50);
+  REQUIRE(static_cast<unsigned char>(r.out[14]) == 1);
+}
+
+TEST_CASE("extract --raw reads concatenated frames from several files") {
+  const std::string d = work_dir("raw");
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 5; ++k) frames.push_back(spots(16, 8, 20 + k));
+  write_raw(d + "/a.raw", {frames[0], frames[1], frames[2]});
+  write_raw(d + "/b.raw", {frames[3], frames[4]});
+  std::vector<Record> want;
+  for (int k = 0; k < 5; ++k) want.push_back(fast_record(frames[k], 50, 1, k));
+  const Result r = run(d, "--raw 16x8 --format csv " + d + "/a.raw " + d + "/b.raw");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out == csv_of(want));
+  const Result e = run(d, "--raw 16x8 " + d + "/a.raw " + d + "/b.raw");
+  REQUIRE(e.status == 0);
+  REQUIRE(e.out == bytes_of(want));
+}
+
+TEST_CASE("extract --raw rejects a truncated file, saying how many bytes are left over") {
+  const std::string d = work_dir("raw_trunc");
+  write_raw(d + "/t.raw", {spots(16, 8, 1), spots(16, 8, 2)}, 5);
+  const Result r = run(d, "--raw 16x8 " + d + "/t.raw");
+  REQUIRE(r.status == 1);
+  REQUIRE(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("261 bytes") && Catch::Contains("5 bytes left over"));
+}
+
+TEST_CASE("extract rejects frame sizes that are not multiples of 4 or too large") {
+  const std::string d = work_dir("bad_size");
+  REQUIRE(cv::imwrite(d + "/w30.pgm", cv::Mat(20, 30, CV_8UC1, cv::Scalar(0))));
+  Result r = run(d, d + "/w30.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("30x20") && Catch::Contains("width 30"));
+  REQUIRE(cv::imwrite(d + "/h6.pgm", cv::Mat(6, 16, CV_8UC1, cv::Scalar(0))));
+  r = run(d, d + "/h6.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("height 6"));
+  REQUIRE(cv::imwrite(d + "/w12.pgm", cv::Mat(4, 12, CV_8UC1, cv::Scalar(0))));
+  r = run(d, d + "/w12.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("width 12"));
+  write_raw(d + "/big.raw", {cv::Mat(4, 2052, CV_8UC1, cv::Scalar(0))});
+  r = run(d, "--raw 2052x4 " + d + "/big.raw");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("2052"));
+}
+
+TEST_CASE("extract rejects frames of different sizes in one run") {
+  const std::string d = work_dir("mixed");
+  REQUIRE(cv::imwrite(d + "/a.pgm", cv::Mat(16, 32, CV_8UC1, cv::Scalar(0))));
+  REQUIRE(cv::imwrite(d + "/b.pgm", cv::Mat(16, 16, CV_8UC1, cv::Scalar(0))));
+  const Result r = run(d, d + "/a.pgm " + d + "/b.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("same size") && Catch::Contains("b.pgm"));
+}
+
+TEST_CASE("extract rejects colour and 16-bit images with a clear message") {
+  const std::string d = work_dir("not8bit");
+  REQUIRE(cv::imwrite(d + "/c.png", cv::Mat(16, 16, CV_8UC3, cv::Scalar(1, 2, 3))));
+  Result r = run(d, d + "/c.png");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("3 channels"));
+  REQUIRE(cv::imwrite(d + "/w.png", cv::Mat(16, 16, CV_16UC1, cv::Scalar(1000))));
+  r = run(d, d + "/w.png");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("16-bit"));
+}
+
+TEST_CASE("extract fails on missing or unreadable inputs and empty folders") {
+  const std::string d = work_dir("missing");
+  Result r = run(d, d + "/nope.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("nope.pgm"));
+  std::ofstream(d + "/junk.pgm") << "this is not a PGM";
+  r = run(d, d + "/junk.pgm");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("junk.pgm"));
+  fs::create_directories(d + "/empty");
+  r = run(d, d + "/empty");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("no image files"));
+  std::ofstream(d + "/zero.raw").close();
+  r = run(d, "--raw 16x4 " + d + "/zero.raw");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("no frames"));
+}
+
+TEST_CASE("extract rejects bad flags with exit status 2") {
+  const std::string d = work_dir("flags");
+  REQUIRE(cv::imwrite(d + "/a.pgm", cv::Mat(16, 16, CV_8UC1, cv::Scalar(0))));
+  const std::string in = " " + d + "/a.pgm";
+  for (const std::string& args :
+       {std::string("--theta-b 256"), std::string("--theta-b -1"), std::string("--theta-b x"),
+        std::string("--theta-l 0"), std::string("--theta-l 17"), std::string("--format xml"),
+        std::string("--engine gpu"), std::string("--bogus"), std::string("--raw 16"),
+        std::string("--raw 0x4"), std::string("--out"), std::string("--theta-b")}) {
+    INFO(args);
+    const Result r = run(d, args + (args == "--out" || args == "--theta-b" ? "" : in));
+    REQUIRE(r.status == 2);
+    REQUIRE(r.out.empty());
+    REQUIRE_FALSE(r.err.empty());
+  }
+  const Result none = run(d, "");
+  REQUIRE(none.status == 2);
+  CHECK_THAT(none.err, Catch::Contains("no INPUT"));
+}
+
+TEST_CASE("extract --help prints the usage and exits 0") {
+  const std::string d = work_dir("help");
+  const Result r = run(d, "--help");
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("--engine fast|model|rtl") && Catch::Contains("--raw"));
+}
+
+TEST_CASE("extract --engine model and rtl give the fast path's bytes, or say they are not built") {
+  const std::string d = work_dir("engines");
+  std::vector<cv::Mat> frames;
+  std::vector<Record> recs;
+  for (int k = 0; k < 4; ++k) {
+    frames.push_back(spots(96, 48, 30 + k));
+    recs.push_back(fast_record(frames.back(), 45, 2, k));
+  }
+  write_raw(d + "/a.raw", frames);
+  const std::string want = bytes_of(recs);
+  for (const std::string engine : {"model", "rtl"}) {
+    INFO(engine);
+    const Result r =
+        run(d, "--engine " + engine + " --theta-b 45 --theta-l 2 --raw 96x48 " + d + "/a.raw");
+#if defined(HAVE_BLINKSPOT_MODEL_ENGINE)
+    const bool model_built = true;
+#else
+    const bool model_built = false;
+#endif
+#if defined(HAVE_BLINKSPOT_RTL_ENGINE)
+    const bool rtl_built = true;
+#else
+    const bool rtl_built = false;
+#endif
+    if (engine == "model" ? model_built : rtl_built) {
+      REQUIRE(r.status == 0);
+      REQUIRE(r.out == want);
+    } else {
+      REQUIRE(r.status == 1);
+      CHECK_THAT(r.err, Catch::Contains("not built"));
+    }
+  }
+}

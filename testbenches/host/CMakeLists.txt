@@ -1,0 +1,40 @@
+# Host software tests (Catch2). The benchmark and the fuzzer's replay are built here too.
+blinkspot_catch_test(NAME test_host_roundtrip SOURCES test_roundtrip.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_patterns SOURCES test_patterns.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_decode SOURCES test_decode.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_record_reader SOURCES test_record_reader.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_triangulation SOURCES test_triangulation.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_config_output SOURCES test_config_output.cpp LIBS blinkspot_host)
+
+# CLI tests: the built `blinkspot` on a synthetic measurement made by make_fixture.
+add_executable(make_host_fixture make_fixture.cpp)
+target_link_libraries(make_host_fixture PRIVATE blinkspot_host)
+blinkspot_warnings(make_host_fixture)
+set(FIX ${CMAKE_CURRENT_BINARY_DIR}/cli_fixture)
+add_test(NAME host_cli_fixture
+         COMMAND sh -c "mkdir -p '${FIX}' && '$<TARGET_FILE:make_host_fixture>' '${FIX}' 240")
+set_tests_properties(host_cli_fixture PROPERTIES FIXTURES_SETUP host_cli)
+set(BS $<TARGET_FILE:blinkspot>)
+function(host_cli_test name script)
+  add_test(NAME ${name} COMMAND sh -c "${script}")
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED host_cli TIMEOUT 120)
+endfunction()
+host_cli_test(host_cli_reconstruct_writes_csv_and_ply
+  "rm -rf '${FIX}/out' && '${BS}' reconstruct --records '${FIX}/records.bin' --calib '${FIX}/calib.yaml' --config '${FIX}/config.yaml' --out '${FIX}/out' --quiet && head -1 '${FIX}/out/points.csv' | grep -qx 'frame,xi,eta,x_c,y_c,size,x,y,z,residual' && [ $(wc -l < '${FIX}/out/points.csv') -gt 50000 ] && head -2 '${FIX}/out/points.ply' | grep -q binary_little_endian")
+host_cli_test(host_cli_reconstruct_reads_stdin_per_frame_ply_and_overlays
+  "rm -rf '${FIX}/out2' && '${BS}' reconstruct --records - --calib '${FIX}/calib.yaml' --config '${FIX}/config.yaml' --out '${FIX}/out2' --ply per-frame --overlay --quiet < '${FIX}/records.bin' && [ -f '${FIX}/out2/ply/frame_100.ply' ] && [ -f '${FIX}/out2/overlay/frame_100.png' ]")
+host_cli_test(host_cli_reconstruct_survives_corrupt_stream_and_reports_offsets
+  "rm -rf '${FIX}/out3' && '${BS}' reconstruct --records '${FIX}/bad_records.bin' --calib '${FIX}/calib.yaml' --config '${FIX}/config.yaml' --out '${FIX}/out3' 2> '${FIX}/err3.txt' && grep -q 'byte [0-9]*: .*garbage' '${FIX}/err3.txt' && grep -q 'CRC mismatch' '${FIX}/err3.txt' && ! '${BS}' reconstruct --records '${FIX}/bad_records.bin' --calib '${FIX}/calib.yaml' --out '${FIX}/out3' --strict --quiet")
+host_cli_test(host_cli_reconstruct_rejects_bad_files_and_arguments
+  "'${BS}' reconstruct --records '${FIX}/garbage.bin' --calib '${FIX}/calib.yaml' --out '${FIX}/out4' --quiet; [ $? -eq 1 ] && '${BS}' reconstruct --records '${FIX}/records.bin' --calib '${FIX}/records.bin' --out '${FIX}/out4' 2>&1 | grep -q 'calib\\|FileStorage\\|YAML' ; '${BS}' reconstruct --records '${FIX}/records.bin' --out x; [ $? -eq 2 ] && '${BS}' reconstruct --bogus 2>&1 | grep -q \"unknown option '--bogus'\" && '${BS}' reconstruct --records /nonexistent --calib '${FIX}/calib.yaml' --out '${FIX}/out4' 2>&1 | grep -q 'cannot open'")
+host_cli_test(host_cli_help
+  "'${BS}' reconstruct --help | grep -q -- --records && '${BS}' patterns --help | grep -q -- --spots")
+host_cli_test(host_cli_patterns_writes_q_pngs_and_json
+  "rm -rf '${FIX}/pat' && '${BS}' patterns --out '${FIX}/pat' --spots 9x9 && [ $(ls '${FIX}/pat'/pattern_*.png | wc -l) -eq 6 ] && grep -q '\"pattern_count\": 6' '${FIX}/pat/patterns.json'")
+host_cli_test(host_cli_patterns_rejects_overlap_with_message
+  "'${BS}' patterns --out '${FIX}/pat2' --interval-x 0 2>&1 | grep -q 'spots (0, 0) and (1, 0) would overlap'; r=$?; '${BS}' patterns --out '${FIX}/pat2' --interval-x 0 2>/dev/null; [ $? -eq 2 ] && [ $r -eq 0 ]")
+
+# The benchmark (docs/results/performance.md, "Host"): built, not registered as a test.
+add_executable(bench_host bench_host.cpp)
+target_link_libraries(bench_host PRIVATE blinkspot_host)
+blinkspot_warnings(bench_host)

@@ -1,0 +1,253 @@
+// Tracking and ID decoding (seed section 4.2.1 (3), Eq. 4.13-4.23) on small hand-computed
+// cases: first the per-equation functions, then the same behaviour through Reconstructor.
+#include <catch2/catch.hpp>
+
+#include "blinkspot/host/decode.hpp"
+#include "blinkspot/host/patterns.hpp"
+#include "blinkspot/host/reconstruct.hpp"
+
+using namespace blinkspot::host;
+using bsp::kUnknown;
+
+TEST_CASE("Eq. 4.13: a region joins the nearest column within theta_D, else none") {
+  const std::vector<double> cols = {100, 140, 180};
+  REQUIRE(bsp::assign_column(100, cols, 15) == 0);
+  REQUIRE(bsp::assign_column(114.9, cols, 15) == 0);
+  REQUIRE(bsp::assign_column(115.1, cols, 15) == kUnknown);
+  REQUIRE(bsp::assign_column(126, cols, 15) == 1);
+  REQUIRE(bsp::assign_column(84.9, cols, 15) == kUnknown);
+  REQUIRE(bsp::assign_column(190, cols, 15) == 2);
+}
+
+TEST_CASE("Eq. 4.15-4.16: the nearest region along the column, unless farther than theta_G") {
+  const std::vector<double> ys = {10, 36, 62};
+  REQUIRE(bsp::nearest_within(30, ys, 15) == 1);
+  REQUIRE(bsp::nearest_within(48, ys, 15) == 1);
+  REQUIRE(bsp::nearest_within(49.5, ys, 15) == 2);
+  REQUIRE(bsp::nearest_within(80, ys, 15) == kUnknown);
+  REQUIRE(bsp::nearest_within(5, {}, 15) == kUnknown);
+}
+
+TEST_CASE("Eq. 4.17: tau restarts when the total area falls below theta_S of the last frame") {
+  // End bit (all large, area 256 * 90) -> start bit (all small, 256 * 28): ratio 0.31.
+  REQUIRE(bsp::frame_order(5, 256 * 28, 256 * 90, 0.7) == 0);
+  REQUIRE(bsp::frame_order(0, 256 * 60, 256 * 28, 0.7) == 1);
+  REQUIRE(bsp::frame_order(2, 100, 140, 0.7) == 3);  // ratio 0.714: not a start
+  REQUIRE(bsp::frame_order(2, 97, 140, 0.7) == 0);   // ratio 0.693
+  REQUIRE(bsp::frame_order(kUnknown, 100, 100, 0.7) == kUnknown);
+}
+
+TEST_CASE("Eq. 4.18: small, large or unknown against the start- and end-bit sizes") {
+  REQUIRE(bsp::blink_state(30, 28, 90, 12) == 0);
+  REQUIRE(bsp::blink_state(39.9, 28, 90, 12) == 0);
+  REQUIRE(bsp::blink_state(40.1, 28, 90, 12) == kUnknown);
+  REQUIRE(bsp::blink_state(85, 28, 90, 12) == 1);
+  REQUIRE(bsp::blink_state(60, 28, 90, 12) == kUnknown);
+  // References closer than 2 theta_I: the nearer wins.
+  REQUIRE(bsp::blink_state(33, 28, 40, 12) == 0);
+  REQUIRE(bsp::blink_state(36, 28, 40, 12) == 1);
+  // No blink seen (a saturated or occluded spot): unknown.
+  REQUIRE(bsp::blink_state(50, 50, 50, 12) == kUnknown);
+}
+
+TEST_CASE("Eq. 4.19-4.20: the blink states of one cycle decode to the row") {
+  // 16 rows: row 3 = gray 0010, odd: inverted 1101.
+  REQUIRE(bsp::decode_states({1, 1, 0, 1}, 16) == 3);
+  REQUIRE(bsp::decode_states({0, 0, 0, 0}, 16) == 0);
+  REQUIRE(bsp::decode_states({1, 1, 1, 0}, 16) == 1);
+  REQUIRE(bsp::decode_states({0, 1, 1, 1}, 16) == 15);
+  REQUIRE(bsp::decode_states({1, kUnknown, 0, 1}, 16) == kUnknown);
+  // 12 rows: words of rows 12..15 are no row.
+  REQUIRE(bsp::decode_states({0, 1, 1, 1}, 12) == kUnknown);
+  for (int eta = 0; eta < 16; ++eta) {
+    std::vector<int> s;
+    for (int i = 3; i >= 0; --i) s.push_back(static_cast<int>((blink_word(eta, 4) >> i) & 1u));
+    REQUIRE(bsp::decode_states(s, 16) == eta);
+  }
+}
+
+TEST_CASE("Eq. 4.21: IDs off the rising order along the column become unknown") {
+  using V = std::vector<int>;
+  REQUIRE(bsp::space_check(V{0, 1, 2, 3}, 1) == V{0, 1, 2, 3});
+  // One wrong ID early does not wipe the column out (the literal running maximum would).
+  REQUIRE(bsp::space_check(V{14, 1, 2, 3, 4}, 1) == V{kUnknown, 1, 2, 3, 4});
+  REQUIRE(bsp::space_check(V{0, 1, 9, 3, 4}, 1) == V{0, 1, kUnknown, 3, 4});
+  REQUIRE(bsp::space_check(V{0, kUnknown, 2, 2, 3}, 1)[1] == kUnknown);
+  const V dup = bsp::space_check(V{0, 2, 2, 3}, 1);
+  REQUIRE((dup[1] == kUnknown) != (dup[2] == kUnknown));  // equal IDs: only one survives
+  // Falling order (camera upside down relative to the projector rows).
+  REQUIRE(bsp::space_check(V{5, 4, 9, 2}, -1) == V{5, 4, kUnknown, 2});
+}
+
+TEST_CASE("Eq. 4.22: unknown IDs take the neighbour's + 1, or the next one's - 1") {
+  using V = std::vector<int>;
+  REQUIRE(bsp::interpolate(V{3, kUnknown, 5}, 1, 16) == V{3, 4, 5});
+  REQUIRE(bsp::interpolate(V{kUnknown, 7, 8}, 1, 16) == V{6, 7, 8});
+  REQUIRE(bsp::interpolate(V{3, kUnknown, kUnknown, 8}, 1, 16) == V{3, 4, 7, 8});
+  // No room between the neighbours: stays unknown (a ghost between two rows).
+  REQUIRE(bsp::interpolate(V{3, kUnknown, 4}, 1, 16) == V{3, kUnknown, 4});
+  // Off the grid: stays unknown.
+  REQUIRE(bsp::interpolate(V{15, kUnknown}, 1, 16) == V{15, kUnknown});
+  REQUIRE(bsp::interpolate(V{kUnknown, 0}, 1, 16) == V{kUnknown, 0});
+  REQUIRE(bsp::interpolate(V{kUnknown, kUnknown}, 1, 16) == V{kUnknown, kUnknown});
+  REQUIRE(bsp::interpolate(V{4, kUnknown}, -1, 16) == V{4, 3});
+}
+
+TEST_CASE("Eq. 4.23: the mode of the known IDs; ties prefer the given value") {
+  REQUIRE(bsp::mode({3, 3, 4, kUnknown, kUnknown, kUnknown}) == 3);
+  REQUIRE(bsp::mode({kUnknown, kUnknown}) == kUnknown);
+  REQUIRE(bsp::mode({5, 4}) == 4);
+  REQUIRE(bsp::mode({5, 4}, 5) == 5);
+}
+
+namespace {
+
+// One column of spots, IDs-only pipeline: X = 100 + 40 xi, rows 30 px apart from Y = 50.
+HostConfig column_config(int rows, int k_p, int k_f) {
+  HostConfig c;
+  c.pattern.spots_x = 2;
+  c.pattern.spots_y = rows;
+  c.tracking.column_x0 = 100;
+  c.tracking.column_pitch = 40;
+  c.tracking.row_order = 1;
+  c.tracking.k_p = k_p;
+  c.tracking.k_f = k_f;
+  return c;
+}
+
+std::vector<Spot> frame_spots(const HostConfig& c, int k, double dy = 0) {
+  std::vector<Spot> s;
+  const int q = pattern_count(c.pattern);
+  for (int eta = 0; eta < c.pattern.spots_y; ++eta)
+    for (int xi = 0; xi < c.pattern.spots_x; ++xi)
+      s.push_back({100.0 + 40 * xi, 50.0 + 30 * eta + dy,
+                   blink_state(c.pattern, k % q, eta) ? 90.0 : 28.0});
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Reconstructor: tau found at the first end->start transition, IDs after one cycle") {
+  const HostConfig c = column_config(8, 0, 0);  // Q = 5, causal
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 20; ++k) rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+  REQUIRE(out.size() == 20);
+  // Frame 0 is a start bit but there is no previous frame; frame 5 is the first start seen.
+  for (int k = 0; k < 5; ++k) REQUIRE(out[k].tau == -1);
+  for (int k = 5; k < 20; ++k) REQUIRE(out[k].tau == k % 5);
+  // The sizes at the start bit (5) and the end bit before it (4, picked up when τ is found)
+  // classify frames 6-8; all three ID bits are known from frame 8 on.
+  for (int k = 0; k < 8; ++k) REQUIRE(out[k].identified_count() == 0);
+  for (int k = 8; k < 20; ++k) {
+    INFO("frame " << k);
+    REQUIRE(out[k].identified_count() == 16);
+    for (const SpotResult& s : out[k].spots) {
+      REQUIRE(s.eta == static_cast<int>((s.y_c - 50) / 30 + 0.5));
+      REQUIRE(s.xi == static_cast<int>((s.x_c - 100) / 40 + 0.5));
+    }
+  }
+}
+
+TEST_CASE("Reconstructor: K_f future frames delay each frame by exactly K_f frames") {
+  const HostConfig c = column_config(8, 4, 3);
+  Reconstructor rec(c);
+  REQUIRE(rec.latency_frames() == 3);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 10; ++k) {
+    rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+    REQUIRE(out.size() == static_cast<std::size_t>(std::max(0, k - 2)));
+  }
+  rec.flush(out);
+  REQUIRE(out.size() == 10);
+  for (std::size_t i = 0; i < out.size(); ++i) REQUIRE(out[i].frame_index == i);
+}
+
+TEST_CASE("Reconstructor: spot lists in any order give the same IDs (Eq. 4.14 sorts)") {
+  const HostConfig c = column_config(16, 3, 0);
+  Reconstructor a(c), b(c);
+  std::vector<FrameResult> oa, ob;
+  for (int k = 0; k < 30; ++k) {
+    auto s = frame_spots(c, k);
+    a.push_spots(static_cast<std::uint32_t>(k), s, true, oa);
+    std::reverse(s.begin(), s.end());
+    b.push_spots(static_cast<std::uint32_t>(k), s, true, ob);
+  }
+  REQUIRE(oa.size() == ob.size());
+  for (std::size_t f = 0; f < oa.size(); ++f) {
+    const auto& sa = oa[f].spots;
+    const auto& sb = ob[f].spots;
+    for (std::size_t i = 0; i < sa.size(); ++i) REQUIRE(sa[i].eta == sb[sb.size() - 1 - i].eta);
+  }
+  REQUIRE(oa.back().identified_count() == 32);
+}
+
+TEST_CASE("Reconstructor: a spot moving along its column keeps its ID; a jump beyond theta_G "
+          "loses it for a cycle") {
+  HostConfig c = column_config(4, 0, 0);  // Q = 4
+  c.tracking.predict_motion = false;
+  c.tracking.theta_g = 15;
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  double dy = 0;
+  for (int k = 0; k < 24; ++k) {
+    dy += 1.0;  // slow drift along Y
+    rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k, dy), true, out);
+  }
+  REQUIRE(out.back().identified_count() == 8);
+  dy += 15;  // a jump of theta_G, to the middle of two rows: no track matches, all restart
+  rec.push_spots(24, frame_spots(c, 24, dy), true, out);
+  REQUIRE(out.back().identified_count() == 0);
+}
+
+TEST_CASE("Reconstructor: a dropped frame keeps tau in step with the projector") {
+  const HostConfig c = column_config(8, 2, 0);
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 40; ++k) {
+    if (k == 17) continue;  // frame 17 never arrives
+    rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+  }
+  REQUIRE(rec.stats().dropped_frames == 1);
+  for (const FrameResult& f : out)
+    if (f.frame_index >= 5) REQUIRE(f.tau == static_cast<int>(f.frame_index % 5));
+  REQUIRE(out.back().identified_count() == 16);
+}
+
+TEST_CASE("Reconstructor: two regions claiming one ID both lose it") {
+  const HostConfig c = column_config(4, 0, 0);
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 16; ++k) rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+  REQUIRE(out.back().identified_count() == 8);
+  // A ghost right under spot (0, 1), inside the gap: interpolation alone would give it row 2.
+  auto s = frame_spots(c, 16);
+  s.push_back({100, 50 + 30 + 14, 28});
+  rec.push_spots(16, s, true, out);
+  const FrameResult& f = out.back();
+  REQUIRE(f.spots.back().eta == -1);
+  REQUIRE(f.identified_count() >= 7);
+}
+
+TEST_CASE("Reconstructor: regions outside every column and empty regions are never identified") {
+  const HostConfig c = column_config(4, 0, 0);
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 16; ++k) {
+    auto s = frame_spots(c, k);
+    s.push_back({300, 60, 50});  // far right of every column
+    s.push_back({100, 60, 0});   // m00 = 0
+    rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+  }
+  const FrameResult& f = out.back();
+  REQUIRE(f.spots[f.spots.size() - 2].xi == -1);
+  REQUIRE(f.spots.back().xi == -1);
+  REQUIRE(f.identified_count() == 8);
+}
+
+TEST_CASE("Reconstructor needs columns and row order from somewhere") {
+  HostConfig c;
+  REQUIRE_THROWS_WITH(Reconstructor(c), Catch::Contains("column_pitch"));
+  c.tracking.column_pitch = 24;
+  REQUIRE_THROWS_WITH(Reconstructor(c), Catch::Contains("row_order"));
+}

@@ -1,0 +1,169 @@
+// Triangulation (seed Eq. 3.8-3.9) against exact synthetic geometry and against OpenCV's
+// cv::triangulatePoints on the same data; undistortion against cv::undistortPoints; the
+// calibration file (docs/interfaces.md 4.4).
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include <opencv2/calib3d.hpp>
+
+#include "blinkspot/host/calibration.hpp"
+#include "blinkspot/host/triangulation.hpp"
+#include "synthetic.hpp"
+
+using namespace blinkspot::host;
+
+namespace {
+
+// A general rig: rotated projector, baseline with X, Y and Z parts, distorted camera.
+Calibration oblique_rig() {
+  Calibration c = synth::make_rig().calib;
+  cv::Matx33d r;
+  cv::Rodrigues(cv::Vec3d(0.12, -0.05, 0.02), r);
+  c.projector_rotation = r;
+  c.projector_translation = cv::Vec3d(8, 45, -5);
+  cv::Rodrigues(cv::Vec3d(-0.02, 0.03, 0.01), r);
+  c.camera_rotation = r;
+  c.camera_translation = cv::Vec3d(1, -2, 3);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("P = K [R | t] for both devices (Eq. 3.8-3.9)") {
+  const Calibration c = oblique_rig();
+  const cv::Matx34d p = c.camera_projection();
+  const cv::Vec3d X(10, -20, 350);
+  const cv::Vec3d cam = c.camera_matrix * (c.camera_rotation * X + c.camera_translation);
+  const cv::Vec3d viaP = p * cv::Vec4d(X(0), X(1), X(2), 1);
+  REQUIRE(cv::norm(cam - viaP) < 1e-9);
+  REQUIRE(cv::norm(c.camera_rotation * c.camera_center() + c.camera_translation) < 1e-9);
+  REQUIRE(cv::norm(c.projector_rotation * c.projector_center() + c.projector_translation) < 1e-9);
+}
+
+TEST_CASE("triangulation recovers exact synthetic points with zero residual") {
+  const Calibration c = oblique_rig();
+  const Triangulator t(c);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(-40, 40), uz(300, 400);
+  for (int i = 0; i < 500; ++i) {
+    const cv::Vec3d X(ux(rng), ux(rng), uz(rng));
+    cv::Vec3d got;
+    double res = -1;
+    REQUIRE(t.triangulate(t.project_camera(X), t.project_projector(X), got, res));
+    REQUIRE(cv::norm(got - X) < 1e-7);
+    REQUIRE(res < 1e-7);
+  }
+}
+
+TEST_CASE("triangulation equals cv::triangulatePoints on exact data and agrees within noise") {
+  const Calibration c = oblique_rig();
+  const Triangulator t(c);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> ux(-40, 40), uz(300, 400), noise(-0.5, 0.5);
+  const int n = 300;
+  for (double amp : {0.0, 1.0}) {
+    cv::Mat cam(2, n, CV_64F), prj(2, n, CV_64F), out;
+    std::vector<cv::Vec3d> ours(n), truth(n);
+    std::vector<double> residuals(n);
+    for (int i = 0; i < n; ++i) {
+      truth[i] = cv::Vec3d(ux(rng), ux(rng), uz(rng));
+      const cv::Point2d a = t.project_camera(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
+      const cv::Point2d b = t.project_projector(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
+      cam.at<double>(0, i) = a.x;
+      cam.at<double>(1, i) = a.y;
+      prj.at<double>(0, i) = b.x;
+      prj.at<double>(1, i) = b.y;
+      REQUIRE(t.triangulate(a, b, ours[i], residuals[i]));
+    }
+    cv::triangulatePoints(cv::Mat(c.camera_projection()), cv::Mat(c.projector_projection()), cam,
+                          prj, out);
+    double worst = 0, worst_truth_ours = 0, worst_truth_cv = 0;
+    for (int i = 0; i < n; ++i) {
+      const cv::Vec3d cvp(out.at<double>(0, i) / out.at<double>(3, i),
+                          out.at<double>(1, i) / out.at<double>(3, i),
+                          out.at<double>(2, i) / out.at<double>(3, i));
+      worst = std::max(worst, cv::norm(cvp - ours[i]));
+      worst_truth_ours = std::max(worst_truth_ours, cv::norm(ours[i] - truth[i]));
+      worst_truth_cv = std::max(worst_truth_cv, cv::norm(cvp - truth[i]));
+    }
+    INFO("noise amplitude " << amp << " px: max |ours - OpenCV| = " << worst << " mm");
+    if (amp == 0.0) {
+      REQUIRE(worst < 1e-6);
+    } else {
+      // Both solve the same four equations (ours inhomogeneous, OpenCV's by SVD): with noise
+      // they differ by far less than either differs from the truth.
+      REQUIRE(worst < 0.2 * worst_truth_cv);
+      REQUIRE(worst_truth_ours < 1.2 * worst_truth_cv);
+    }
+  }
+}
+
+TEST_CASE("the residual is the RMS reprojection error over the four image coordinates") {
+  const Calibration c = synth::make_rig(PatternParams(), false).calib;
+  const Triangulator t(c);
+  const cv::Vec3d X(5, 5, 340);
+  cv::Vec3d got;
+  double res = 0;
+  // Moving the camera point along X only (the baseline is along Y, so X is over-determined).
+  REQUIRE(t.triangulate(t.project_camera(X) + cv::Point2d(2, 0), t.project_projector(X), got, res));
+  const cv::Point2d ec = t.project_camera(got) - (t.project_camera(X) + cv::Point2d(2, 0));
+  const cv::Point2d ep = t.project_projector(got) - t.project_projector(X);
+  REQUIRE(res == Approx(std::sqrt((ec.dot(ec) + ep.dot(ep)) / 4)).epsilon(1e-9));
+  REQUIRE(res > 0.3);
+}
+
+TEST_CASE("undistortion matches cv::undistortPoints and inverts the distortion model") {
+  const Calibration c = oblique_rig();
+  const Triangulator t(c);
+  std::vector<cv::Point2d> pts;
+  for (int y = 0; y < 512; y += 37)
+    for (int x = 0; x < 512; x += 41) pts.emplace_back(x, y);
+  std::vector<cv::Point2d> ref;
+  cv::undistortPoints(pts, ref, cv::Mat(c.camera_matrix), cv::Mat(c.camera_distortion), cv::noArray(),
+                      cv::Mat(c.camera_matrix),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const cv::Point2d u = t.undistort(pts[i]);
+    REQUIRE(cv::norm(u - ref[i]) < 1e-6);
+    REQUIRE(cv::norm(t.distort(u) - pts[i]) < 1e-6);
+  }
+}
+
+TEST_CASE("calibration YAML: written and read back with the keys of docs/interfaces.md 4.4") {
+  const Calibration c = oblique_rig();
+  const std::string path = "test_calibration_tmp.yaml";
+  write_calibration(path, c);
+  std::ifstream f(path);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  for (const char* key : {"camera_image_size", "camera_matrix", "camera_distortion", "camera_rotation",
+                          "camera_translation", "projector_image_size", "projector_matrix",
+                          "projector_rotation", "projector_translation"})
+    REQUIRE(text.find(std::string(key) + ": !!opencv-matrix") != std::string::npos);
+  const Calibration r = read_calibration(path);
+  REQUIRE(r.camera_size == c.camera_size);
+  REQUIRE(cv::norm(r.camera_matrix - c.camera_matrix) < 1e-9);
+  REQUIRE(cv::norm(r.camera_distortion - c.camera_distortion) < 1e-12);
+  REQUIRE(cv::norm(r.projector_rotation - c.projector_rotation) < 1e-12);
+  REQUIRE(cv::norm(r.projector_translation - c.projector_translation) < 1e-12);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("calibration YAML: missing keys and wrong shapes are named in the error") {
+  const std::string path = "test_calibration_bad.yaml";
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "camera_image_size" << cv::Mat(cv::Matx12d(512, 512));
+    fs << "camera_matrix" << cv::Mat(cv::Matx22d(1, 0, 0, 1));
+  }
+  REQUIRE_THROWS_WITH(read_calibration(path), Catch::Contains("'camera_matrix' must be 3x3"));
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "camera_image_size" << cv::Mat(cv::Matx12d(512, 512));
+  }
+  REQUIRE_THROWS_WITH(read_calibration(path), Catch::Contains("'camera_matrix' is missing"));
+  std::remove(path.c_str());
+  REQUIRE_THROWS_WITH(read_calibration("/nonexistent.yaml"), Catch::Contains("/nonexistent.yaml"));
+}

@@ -1,0 +1,271 @@
+// The renderer against closed-form geometry, scene files and determinism.
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+
+#include "blinkspot/host/calibration.hpp"
+#include "blinkspot/scene/patterns.hpp"
+#include "blinkspot/scene/renderer.hpp"
+
+using namespace blinkspot::scene;
+
+namespace {
+
+// Where the projector ray through (u, v) meets the plane z = h, by hand from K_p, R_p, t_p.
+Vec3 ray_plane(const Pinhole& p, double u, double v, double h) {
+  const Vec3 c = -p.R.transpose() * p.t;
+  const Vec3 d = p.R.transpose() * p.K.inverse() * Vec3(u, v, 1);
+  return c + d * ((h - c.z()) / d.z());
+}
+
+Vec2 project(const Pinhole& p, const Vec3& x) {
+  const Vec3 q = p.K * (p.R * x + p.t);
+  return Vec2(q.x() / q.z(), q.y() / q.z());
+}
+
+// Grey-level centroid (intensity above the dark level) of the bright blob (I > 50, the
+// pipeline's theta_B) nearest to `near`: partial pixels make it sub-pixel exact, unlike the
+// binary centroid, whose edges move in whole pixels.
+Vec2 blob_near(const cv::Mat& img, const Vec2& near, double dark) {
+  cv::Mat bin = img > 50, labels, stats, cents;
+  const int n = cv::connectedComponentsWithStats(bin, labels, stats, cents, 4);
+  int best = -1;
+  double best_d = 1e9;
+  for (int i = 1; i < n; ++i) {
+    const double d =
+        std::hypot(cents.at<double>(i, 0) - near.x(), cents.at<double>(i, 1) - near.y());
+    if (d < best_d) best_d = d, best = i;
+  }
+  if (best < 0) return Vec2(1e9, 1e9);
+  // Weighted over the blob's box grown by one pixel, so the partial edge pixels count.
+  const int x0 = std::max(0, stats.at<int>(best, 0) - 1),
+            y0 = std::max(0, stats.at<int>(best, 1) - 1);
+  const int x1 = std::min(img.cols, stats.at<int>(best, 0) + stats.at<int>(best, 2) + 1);
+  const int y1 = std::min(img.rows, stats.at<int>(best, 1) + stats.at<int>(best, 3) + 1);
+  double sw = 0, sx = 0, sy = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const double w = std::max(0.0, img.at<std::uint8_t>(y, x) - dark);
+      sw += w, sx += w * x, sy += w * y;
+    }
+  return Vec2(sx / sw, sy / sw);
+}
+
+Scene empty_static() {
+  Scene s;
+  s.frames = 1;
+  s.render.noise_sigma_dn = 0;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("spot on the level plane lands where the projection matrices say") {
+  Scene s = empty_static();
+  Renderer r(s);
+  const auto defs = spot_defs(s);
+  const auto truth = r.spot_truth(0, defs);
+  cv::Mat img;
+  r.render(0, msp_pattern(s), img);
+  const double dark = s.render.ambient_dn * s.plane_albedo;
+  int checked = 0;
+  for (const auto& t : truth) {
+    if (!t.visible) continue;
+    const Vec3 p = ray_plane(r.module().projector, t.spot.u, t.spot.v, 0);
+    const Vec2 expect = project(r.module().camera, p);
+    REQUIRE((t.image - expect).norm() < 1e-6);
+    REQUIRE(std::abs(t.point.z()) < 1e-9);
+    // The rendered spot's grey-level centroid: the projected centre, to a twentieth of a pixel
+    // (the spot is a perspective image of a rectangle, its edges partial pixels).
+    REQUIRE((blob_near(img, expect, dark) - expect).norm() < 0.05);
+    ++checked;
+  }
+  REQUIRE(checked == static_cast<int>(defs.size()));  // the pattern fits in the camera view
+}
+
+TEST_CASE("a known step shifts a spot along Y_c by the predicted amount, columns stay put") {
+  constexpr double kStep = 15.6;
+  Scene s = empty_static();
+  s.objects.push_back(make_box(Vec3(200, 200, kStep), Vec3::Zero(), Mat3::Identity(), 0.8));
+  Renderer r(s);
+  Renderer flat(empty_static());
+  cv::Mat img, img0;
+  r.render(0, msp_pattern(s), img);
+  flat.render(0, msp_pattern(s), img0);
+  const auto defs = spot_defs(s);
+  const auto truth = r.spot_truth(0, defs);
+  const auto truth0 = flat.spot_truth(0, defs);
+  int checked = 0;
+  for (size_t i = 0; i < defs.size(); ++i) {
+    if (!truth[i].visible) continue;
+    const Vec2 on_plane =
+        project(r.module().camera, ray_plane(r.module().projector, defs[i].u, defs[i].v, 0));
+    const Vec2 on_step =
+        project(r.module().camera, ray_plane(r.module().projector, defs[i].u, defs[i].v, kStep));
+    REQUIRE((truth[i].image - on_step).norm() < 1e-6);
+    REQUIRE(truth[i].point.z() == Approx(kStep).margin(1e-9));
+    const double dark = s.render.ambient_dn * s.plane_albedo;
+    const Vec2 shift = blob_near(img, on_step, dark) - blob_near(img0, on_plane, dark);
+    const Vec2 predicted = on_step - on_plane;
+    REQUIRE(std::abs(predicted.y()) > 10);  // about 12 pixels for 15.6 mm
+    REQUIRE(std::abs(shift.y() - predicted.y()) < 0.1);
+    REQUIRE(std::abs(shift.x() - predicted.x()) < 0.1);
+    REQUIRE(std::abs(predicted.x()) < 1.0);  // depth moves spots along Y_c
+    ++checked;
+  }
+  REQUIRE(checked > 200);
+}
+
+TEST_CASE("a blocked projector ray gives no spot behind the object") {
+  Scene s = empty_static();
+  // A 60 mm wall across the view on the far side from the projector (the projector sits at
+  // world y = -50): it shadows the plane behind it.
+  s.objects.push_back(make_box(Vec3(150, 4, 60), Vec3(0, 10, 0), Mat3::Identity(), 0.8));
+  Renderer r(s);
+  const auto truth = r.spot_truth(0, spot_defs(s));
+  cv::Mat img;
+  r.render(0, msp_pattern(s), img);
+  int blocked = 0;
+  for (const auto& t : truth) {
+    const Vec3 p = ray_plane(r.module().projector, t.spot.u, t.spot.v, 0);
+    if (t.point.z() < 1e-6) {
+      REQUIRE((t.point - p).norm() < 1e-6);  // nothing in the way: lands on the plane
+      continue;
+    }
+    // The wall took the ray: where it would have met the plane (seen by the camera beyond the
+    // wall), the image stays dark.
+    if (p.y() < 16) continue;
+    const Vec2 where = project(r.module().camera, p);
+    const int x = static_cast<int>(std::lround(where.x())),
+              y = static_cast<int>(std::lround(where.y()));
+    if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) continue;
+    REQUIRE(img.at<std::uint8_t>(y, x) < 50);
+    ++blocked;
+  }
+  REQUIRE(blocked > 0);
+}
+
+TEST_CASE("a spot the camera cannot see is lit but not visible") {
+  Scene s = empty_static();
+  // A wall on the projector's side: the camera, right above the origin, cannot see the plane
+  // just beyond it, which the projector still lights.
+  s.objects.push_back(make_box(Vec3(150, 4, 60), Vec3(0, -30, 0), Mat3::Identity(), 0.8));
+  Renderer r(s);
+  int hidden = 0;
+  for (const auto& t : r.spot_truth(0, spot_defs(s)))
+    if (t.lit && !t.visible && t.point.z() < 1e-6) ++hidden;
+  REQUIRE(hidden > 0);
+}
+
+TEST_CASE("same scene and seed give identical frames, another seed does not") {
+  Scene s = builtin_scene("cuboid_moving");
+  s.frames = 3;
+  const auto seq = pattern_sequence(s, "bsp");
+  Renderer a(s), b(s);
+  Scene s2 = s;
+  s2.render.seed = s.render.seed + 1;
+  Renderer c(s2);
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat ia, ib, ic;
+    a.render(k, seq[k % seq.size()], ia);
+    b.render(k, seq[k % seq.size()], ib);
+    c.render(k, seq[k % seq.size()], ic);
+    REQUIRE(cv::countNonZero(ia != ib) == 0);
+    REQUIRE(cv::countNonZero(ia != ic) > 0);
+  }
+  // Threads split the work, never change it.
+  Scene st = s;
+  st.render.threads = 2;
+  Renderer t(st);
+  cv::Mat i1, i2;
+  a.render(1, seq[1], i1);
+  t.render(1, seq[1], i2);
+  REQUIRE(cv::countNonZero(i1 != i2) == 0);
+}
+
+TEST_CASE("spot edges are partial pixels: intensity grows smoothly with coverage") {
+  Scene s = empty_static();
+  Renderer r(s);
+  cv::Mat img;
+  r.render(0, msp_pattern(s), img);
+  // Some pixels lie strictly between the dark and the lit level.
+  const double dark = s.render.ambient_dn * s.plane_albedo;
+  int partial = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const int v = img.at<std::uint8_t>(y, x);
+      if (v > dark + 20 && v < 150) ++partial;
+    }
+  REQUIRE(partial > 256);
+}
+
+TEST_CASE("scene files in YAML and JSON load objects, materials and motion") {
+  ::mkdir(SCENE_TEST_DIR, 0755);
+  const std::string yaml = std::string(SCENE_TEST_DIR) + "/s.yaml";
+  std::ofstream(yaml) << "name: test\nframes: 7\nfps: 1000\n"
+                         "materials:\n  dark: {albedo: 0.3}\n"
+                         "motion: {type: linear, speed_mps: 0.5}\n"
+                         "objects:\n"
+                         "  - {type: box, size_mm: [10, 20, 5], position_mm: [1, 2], yaw_deg: "
+                         "10, material: dark}\n"
+                         "  - {type: cylinder_section, width_mm: 50, length_mm: 60, height_mm: "
+                         "10}\n"
+                         "  - {type: heightmap, shape: mountain, size_mm: [30, 30], height_mm: "
+                         "12, position_mm: [40, 0]}\n";
+  Scene s = load_scene(yaml);
+  REQUIRE(s.name == "test");
+  REQUIRE(s.frames == 7);
+  REQUIRE(s.fps == 1000);
+  REQUIRE(s.objects.size() == 3);
+  REQUIRE(s.motion.type == Motion::Type::Linear);
+  // Centred pass: over the origin mid-sequence, 0.5 mm per ms.
+  REQUIRE(s.motion.offset(s.duration() / 2, s.duration()).norm() < 1e-9);
+  REQUIRE(s.motion.offset(s.duration() / 2 + 0.002, s.duration()).x() == Approx(1.0));
+  Renderer r(s);
+  REQUIRE(r.height_at(0, 255.5, 255.5) >= 0);
+  const std::string json = std::string(SCENE_TEST_DIR) + "/s.json";
+  std::ofstream(json) << R"({"name": "j", "pattern": {"type": "gs"},
+    "motion": {"type": "arc", "radius_mm": 340, "period_s": 2.4},
+    "objects": [{"type": "box", "size_mm": [10, 10, 10]}]})";
+  Scene j = load_scene(json);
+  REQUIRE(j.pattern.type == "gs");
+  REQUIRE(j.motion.type == Motion::Type::Arc);
+  // Mid-swing the arc passes the world origin.
+  REQUIRE(j.motion.offset(0, 1).norm() < 1e-9);
+  std::ofstream(json) << R"({"objects": [{"type": "sphere"}]})";
+  REQUIRE_THROWS_WITH(load_scene(json), Catch::Contains("unknown object type"));
+}
+
+TEST_CASE("the calibration file holds the renderer's exact projection matrices") {
+  Scene s = empty_static();
+  Renderer r(s);
+  const std::string path = std::string(SCENE_TEST_DIR) + "/calibration.yaml";
+  ::mkdir(SCENE_TEST_DIR, 0755);
+  write_calibration(r.module(), path);
+  const blinkspot::host::Calibration c = blinkspot::host::read_calibration(path);
+  const cv::Matx34d pc = c.camera_projection();
+  for (const Vec3& x : {Vec3(0, 0, 0), Vec3(20, -30, 15.6), Vec3(-40, 10, 80)}) {
+    const cv::Vec4d X(x.x(), x.y(), x.z(), 1);
+    const cv::Vec3d q = pc * X;
+    const Vec2 uv = project(r.module().camera, x);
+    REQUIRE(q[0] / q[2] == Approx(uv.x()).margin(1e-9));
+    REQUIRE(q[1] / q[2] == Approx(uv.y()).margin(1e-9));
+  }
+  REQUIRE(c.camera_size == cv::Size(512, 512));
+  REQUIRE(c.projector_size == cv::Size(608, 684));
+}
+
+TEST_CASE("every built-in scene renders, with its objects in view at some frame") {
+  for (const auto& [name, desc] : builtin_scenes()) {
+    Scene s = builtin_scene(name);
+    Renderer r(s);
+    bool seen = false;
+    for (int k = 0; k < s.frames && !seen; k += std::max(1, s.frames / 8))
+      seen = r.height_at(k, 255.5, 255.5) > 1.0;
+    INFO(name);
+    REQUIRE(seen);
+  }
+}

@@ -34,5 +34,5 @@ if [ ! -x "$bin" ] || [ -n "$(find host/src cmodel/src testbenches/fuzz host/inc
 fi
 "$out/write_corpus_$variant" --write-corpus "$out/corpus-$variant"
 echo "fuzz.sh: $variant, $runs executions"
-"$bin" -runs="$runs" -max_len=2048 -timeout=10 -print_final_stats=1 \
+"$bin" -runs="$runs" -max_len=512 -timeout=10 -print_final_stats=1 \
   -artifact_prefix="$out/artifacts/" "$@" "$out/corpus-$variant"

@@ -4,6 +4,7 @@
 # nextpnr-ecp5 (LFE5U-85F, CABGA381, speed 8, 200 MHz target) and writes the resource and Fmax
 # table to OUT_MD (default docs/results/synth.md) beside the thesis's Table 4.1.
 # Work files go to build-synth/. Takes many minutes; run it in the background.
+# REPORT_ONLY=1 rewrites OUT_MD from the files already in build-synth/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/docs/results/synth.md}
@@ -18,6 +19,7 @@ mapfile -t srcs < <(ls "$root"/rtl/*.v)
 read_cmd="read_verilog -I$root/rtl/include ${srcs[*]}; hierarchy -check -top blinkspot_top"
 
 start=$(date +%s)
+if [ -z "${REPORT_ONLY:-}" ]; then
 echo "synth.sh: ECP5 synthesis" >&2
 "${YOSYS[@]}" -q -l ecp5.log -p "$read_cmd; synth_ecp5 -top blinkspot_top -json ecp5.json; \
   tee -q -o ecp5_stat.txt stat"
@@ -26,14 +28,16 @@ echo "synth.sh: Xilinx 7-series synthesis" >&2
   tee -q -o xc7_stat.txt stat"
 echo "synth.sh: nextpnr-ecp5 place and route" >&2
 "$NEXTPNR" --85k --package CABGA381 --speed 8 --freq 200 --json ecp5.json \
-  --report ecp5_report.json --log nextpnr.log --seed 1 >/dev/null 2>&1 || echo "nextpnr failed (see build-synth/nextpnr.log)" >&2
-end=$(date +%s)
+  --report ecp5_report.json --log nextpnr.log --seed 1 --timing-allow-fail >/dev/null 2>&1 ||
+  echo "nextpnr failed (see build-synth/nextpnr.log)" >&2
+echo $(( $(date +%s) - start )) > run_seconds.txt
+fi
 
 yosys_version=$("${YOSYS[@]}" -V 2>/dev/null | head -1)
 nextpnr_version=$("$NEXTPNR" --version 2>&1 | head -1)
 machine="$(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 
-python3 - "$out" "$work" "$yosys_version" "$nextpnr_version" "$machine" "$((end - start))" <<'PY'
+python3 - "$out" "$work" "$yosys_version" "$nextpnr_version" "$machine" "$(cat run_seconds.txt 2>/dev/null || echo '?')" <<'PY'
 import json, os, re, sys
 out, work, yv, nv, machine, secs = sys.argv[1:7]
 
@@ -69,6 +73,7 @@ x_carry = s(x, lambda k: k.startswith("CARRY"))
 
 fmax = "n/a"
 util = {}
+crit = "n/a"
 try:
     rep = json.load(open(os.path.join(work, "ecp5_report.json")))
     fm = rep.get("fmax", {})
@@ -76,6 +81,12 @@ try:
         k = next(iter(fm))
         fmax = "%.1f MHz (constraint %.0f MHz)" % (fm[k]["achieved"], fm[k]["constraint"])
     util = rep.get("utilization", {})
+    for cp in rep.get("critical_paths", []):
+        if cp["from"] == cp["to"] and cp["path"]:
+            path = cp["path"]
+            crit = "%s -> %s, %.2f ns" % (path[0]["from"]["cell"], path[-1]["to"]["cell"],
+                                          sum(x["delay"] for x in path))
+            break
 except Exception:
     pass
 def u(name):
@@ -97,11 +108,28 @@ lines.append("| multipliers / DSP | 4 MULT18X18 | %d | %d DSP48 |" % (e_dsp, x_d
 lines.append("| Fmax | 151.2 MHz | %s | not placed and routed (no open 7-series P&R here) |" % fmax)
 lines.append("")
 if util:
+    lines.append("Critical register-to-register path (nextpnr-ecp5): %s.\n" % crit)
     lines.append("nextpnr-ecp5 utilization: LUT4/FF slices (TRELLIS_COMB) %s, TRELLIS_FF %s, DP16KD %s, I/O %s.\n" % (u("TRELLIS_COMB"), u("TRELLIS_FF"), u("DP16KD"), u("TRELLIS_IO")))
-lines.append("Every memory is a `bs_sdp_ram`; the cell counts per memory are in build-synth/*_stat.txt.")
-lines.append("Check that each intended RAM became a block RAM: the DP16KD / RAMB count above against")
-lines.append("the list of memories in docs/pipeline.md.\n")
-lines.append("Tools: %s; %s. Machine: %s. Run time %s s.\n" % (yv, nv, machine, secs))
+def mapping(log):
+    m = {}
+    try:
+        for line in open(os.path.join(work, log)):
+            r = re.match(r"^mapping memory blinkspot_top\.(\S+)\.mem_q via \$__(\S+?)_?$", line.strip())
+            if r:
+                m[r.group(1)] = r.group(2)
+    except OSError:
+        pass
+    return m
+me, mx = mapping("ecp5.log"), mapping("xc7.log")
+lines.append("How every memory (each a `bs_sdp_ram` instance) was mapped, from the Yosys logs:\n")
+lines.append("| memory | ECP5 | Xilinx 7-series |")
+lines.append("| --- | --- | --- |")
+for k in sorted(set(me) | set(mx)):
+    lines.append("| `%s` | %s | %s |" % (k, me.get(k, "?"), mx.get(k, "?")))
+lines.append("")
+lines.append("Block RAM where intended; the small memories (a few words, or the 128-word line")
+lines.append("buffer on 7-series) go to distributed RAM, which Yosys judged cheaper.\n")
+lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200`; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")
 print("synth.sh: wrote", out)

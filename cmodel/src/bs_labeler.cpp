@@ -45,7 +45,9 @@ constexpr std::uint32_t ST_END = 11;
 constexpr int kQueueAddrBits = 2;  // frame queue: 4 frames (QA of the RTL)
 constexpr int kCoordBits = 9;      // cell coordinate bits of the item ports (CO)
 constexpr int kM00Bits = 23;       // item_m00_o width
-constexpr int kCellM00Bits = 5, kCellSxBits = 5, kCellSyBits = 6;
+constexpr int kCellM00Bits = 5, kCellSxBits = 5, kCellSyBits = 6;  // cell_*_i widths
+constexpr int kSizeBits = 12;                                      // frame_width_i, _height_i
+constexpr int kThetaBBits = 8, kThetaLBits = 5;                    // frame_theta_*_i
 
 }  // namespace
 
@@ -177,9 +179,9 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t after_scan = merge_cnt_cur_q != 0 ? ST_FLAT : after_flat;
   const std::uint32_t kCell = static_cast<std::uint32_t>(kCellSize);
   const bool size_bad = dq.width < kCell || dq.width > static_cast<std::uint32_t>(max_width_) ||
-                        (dq.width & 3u) != 0 || dq.height < kCell ||
+                        dq.width % kCell != 0 || dq.height < kCell ||
                         dq.height > static_cast<std::uint32_t>(max_height_) ||
-                        (dq.height & 3u) != 0;
+                        dq.height % kCell != 0;
 
   // ---- input side
   bool in_frame_d = in_frame_q, in_overrun_d = in_overrun_q;
@@ -212,8 +214,9 @@ void bs_labeler::step(const Inputs& in) {
     if (((desc_wr_ptr_q - cur_ptr_q) & qmask_) != qdepth) {
       dq_in.we = true;
       dq_in.waddr = desc_wr_ptr_q & (qdepth - 1);
-      dq_in.wdata = Desc{in.frame_index, in.frame_width & 0xFFFu, in.frame_height & 0xFFFu,
-                         in.frame_theta_b & 0xFFu, in.frame_theta_l & 0x1Fu};
+      dq_in.wdata =
+          Desc{in.frame_index, in.frame_width & ones(kSizeBits), in.frame_height & ones(kSizeBits),
+               in.frame_theta_b & ones(kThetaBBits), in.frame_theta_l & ones(kThetaLBits)};
       desc_wr_ptr_d = (desc_wr_ptr_q + 1) & qmask_;
       in_frame_d = true;
       in_overrun_d = false;
@@ -567,8 +570,8 @@ void bs_labeler::step(const Inputs& in) {
   cell_rd_ptr_q = cell_rd_ptr_d;
   if (setup_now) {
     fr_theta_l_q = dq.theta_l;
-    fr_wc_q = (dq.width >> 2) & xmask_;
-    fr_rows_q = (dq.height >> 2) & ymask_;
+    fr_wc_q = (dq.width / kCell) & xmask_;
+    fr_rows_q = (dq.height / kCell) & ymask_;
   }
   malformed_q = malformed_d;
   exhausted_q = exhausted_d;

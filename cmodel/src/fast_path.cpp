@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <climits>
+#include <cstddef>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -121,6 +122,14 @@ namespace {
 constexpr int kVec = static_cast<int>(sizeof(__m128i));
 constexpr int kAllBytes = (1 << kVec) - 1;  // _mm_movemask_epi8 of an all-ones vector
 constexpr int kHalfVec = kVec / 2;
+
+// kVec bytes of 0xFF, then kVec zeros: a load at kVec - n keeps the first n bytes.
+constexpr std::array<std::uint8_t, 2 * kVec> make_keep_table() {
+  std::array<std::uint8_t, 2 * kVec> t{};
+  for (int i = 0; i < kVec; ++i) t[i] = std::numeric_limits<std::uint8_t>::max();
+  return t;
+}
+alignas(kVec) constexpr std::array<std::uint8_t, 2 * kVec> kKeepTable = make_keep_table();
 }  // namespace
 #endif
 
@@ -256,13 +265,13 @@ void Extractor::Impl::run_moments(Run& r, int a, int b) const {
 #if defined(BLINKSPOT_FAST_SSE2)
   // 16 columns at a time; colc/colw have kVec bytes of padding, masked off here.
   const __m128i zero = _mm_setzero_si128();
-  const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m128i lane16_lo = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i lane16_hi = _mm_add_epi16(lane16_lo, _mm_set1_epi16(kHalfVec));
   __m128i sum_c = zero, sum_w = zero, sum_xc = zero;
   for (int x = x_begin; x < x_end; x += kVec) {
     const int left = std::min(x_end - x, kVec);
-    const __m128i keep = _mm_cmpgt_epi8(_mm_set1_epi8(static_cast<char>(left)), lane);
+    const __m128i keep =
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(kKeepTable.data() + kVec - left));
     const __m128i c =
         _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc.data() + x)), keep);
     const __m128i w =
@@ -278,7 +287,8 @@ void Extractor::Impl::run_moments(Run& r, int a, int b) const {
   sum_c = _mm_add_epi64(sum_c, _mm_unpackhi_epi64(sum_c, sum_c));
   sum_w = _mm_add_epi64(sum_w, _mm_unpackhi_epi64(sum_w, sum_w));
   sum_xc = _mm_add_epi32(sum_xc, _mm_unpackhi_epi64(sum_xc, sum_xc));
-  sum_xc = _mm_add_epi32(sum_xc, _mm_srli_epi64(sum_xc, 2 * kByteBits * 2));
+  sum_xc =
+      _mm_add_epi32(sum_xc, _mm_srli_epi64(sum_xc, std::numeric_limits<std::uint32_t>::digits));
   s.m00 = static_cast<std::uint32_t>(_mm_cvtsi128_si32(sum_c));
   s.sy = static_cast<std::uint32_t>(_mm_cvtsi128_si32(sum_w));
   m10 = static_cast<std::uint32_t>(_mm_cvtsi128_si32(sum_xc));
@@ -545,7 +555,53 @@ bool have_clmul() {
 }  // namespace
 #endif
 
+namespace {
+
+inline std::uint32_t load_le32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << kByteBits) |
+         (static_cast<std::uint32_t>(p[2]) << (2 * kByteBits)) |
+         (static_cast<std::uint32_t>(p[3]) << (3 * kByteBits));
+}
+
+// CRC-32 register update over `len` bytes: carry-less multiply for the bulk where the CPU has
+// it, slicing by 8, then byte by byte.
+std::uint32_t crc32_update_bytes(std::uint32_t crc, const std::uint8_t* p, std::size_t len) {
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+  if (len >= kFoldBlock && have_clmul()) {
+    const std::size_t folded = len & ~(sizeof(__m128i) - 1);
+    crc = crc32_clmul(crc, p, folded);
+    p += folded;
+    len -= folded;
+  }
+#endif
+  const CrcTables& t = crc_tables();
+  constexpr std::size_t kStep = 2 * sizeof(std::uint32_t);
+  for (; len >= kStep; p += kStep, len -= kStep) {
+    const std::uint32_t lo = crc ^ load_le32(p);
+    const std::uint32_t hi = load_le32(p + sizeof(std::uint32_t));
+    crc = t[7][byte_of(lo, 0)] ^ t[6][byte_of(lo, 1)] ^ t[5][byte_of(lo, 2)] ^
+          t[4][byte_of(lo, 3)] ^ t[3][byte_of(hi, 0)] ^ t[2][byte_of(hi, 1)] ^
+          t[1][byte_of(hi, 2)] ^ t[0][byte_of(hi, 3)];
+  }
+  for (; len > 0; ++p, --len) crc = t[0][(crc ^ *p) & kByteMask] ^ (crc >> kByteBits);
+  return crc;
+}
+
+// On little-endian machines a Region's bytes are its 5 record words (R0..R4).
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+constexpr bool kRegionIsItsWords =
+    sizeof(Region) == kRegionWords * sizeof(std::uint32_t) && offsetof(Region, m10) == 4 &&
+    offsetof(Region, m01) == 8 && offsetof(Region, cell_x0) == 12 &&
+    offsetof(Region, cell_y0) == 14 && offsetof(Region, cell_x1) == 16 &&
+    offsetof(Region, cell_y1) == 18;
+#else
+constexpr bool kRegionIsItsWords = false;
+#endif
+
+}  // namespace
+
 std::uint32_t crc32_update_words(std::uint32_t crc, const std::uint32_t* words, std::size_t n) {
+  const CrcTables& t = crc_tables();
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
   // Words are little-endian in memory on x86: their bytes are the record's bytes.
   const std::size_t bytes = n * sizeof(std::uint32_t);
@@ -556,7 +612,6 @@ std::uint32_t crc32_update_words(std::uint32_t crc, const std::uint32_t* words, 
     n -= folded / sizeof(std::uint32_t);
   }
 #endif
-  const CrcTables& t = crc_tables();
   std::size_t i = 0;
   for (; i + 2 <= n; i += 2) {
     const std::uint32_t lo = crc ^ words[i];
@@ -574,6 +629,8 @@ std::uint32_t crc32_update_words(std::uint32_t crc, const std::uint32_t* words, 
 
 Extractor::Extractor() : impl_(std::make_unique<Impl>()) {}
 Extractor::~Extractor() = default;
+
+std::size_t Extractor::last_run_count() const { return static_cast<std::size_t>(impl_->nruns); }
 
 namespace {
 Record make_header(int width, int height, int theta_b, int theta_l, std::uint32_t frame_index) {
@@ -601,20 +658,52 @@ Record Extractor::extract(const std::uint8_t* pixels, int width, int height, std
   Record r = make_header(width, height, theta_b, theta_l, frame_index);
   std::vector<std::uint32_t>& w = impl_->words;
   w.clear();
-  extract_words(pixels, width, height, stride, theta_b, theta_l, frame_index, w);
-  r.regions.resize(impl_->order.size());
-  for (std::size_t k = 0; k < r.regions.size(); ++k) {
-    const std::uint32_t* e = w.data() + kHeaderWords + kRegionWords * k;
-    Region& g = r.regions[k];
-    g.m00 = e[0];
-    g.m10 = e[1];
-    g.m01 = e[2];
-    g.cell_x0 = static_cast<std::uint16_t>(e[3]);
-    g.cell_y0 = static_cast<std::uint16_t>(e[3] >> (2 * kByteBits));
-    g.cell_x1 = static_cast<std::uint16_t>(e[4]);
-    g.cell_y1 = static_cast<std::uint16_t>(e[4] >> (2 * kByteBits));
+  if (!kRegionIsItsWords) {
+    extract_words(pixels, width, height, stride, theta_b, theta_l, frame_index, w);
+    r.regions.resize(impl_->order.size());
+    for (std::size_t k = 0; k < r.regions.size(); ++k) {
+      const std::uint32_t* e = w.data() + kHeaderWords + kRegionWords * k;
+      Region& g = r.regions[k];
+      g.m00 = e[0];
+      g.m10 = e[1];
+      g.m01 = e[2];
+      g.cell_x0 = static_cast<std::uint16_t>(e[3]);
+      g.cell_y0 = static_cast<std::uint16_t>(e[3] >> (2 * kByteBits));
+      g.cell_x1 = static_cast<std::uint16_t>(e[4]);
+      g.cell_y1 = static_cast<std::uint16_t>(e[4] >> (2 * kByteBits));
+    }
+    r.crc = w.back();
+    return r;
   }
-  r.crc = w.back();
+  // The regions straight from the runs; the CRC over header words, the regions' own bytes and
+  // the trailer words (the same bytes as the serialized record).
+  validate_frame_args(width, height, stride, theta_b, theta_l);
+  impl_->label(pixels, width, height, stride, theta_b, theta_l);
+  impl_->finish();
+  const std::vector<std::int32_t>& order = impl_->order;
+  r.regions.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Run& g = impl_->runs[order[k]];
+    Region& e = r.regions[k];
+    e.m00 = g.m00;
+    e.m10 = g.m10;
+    e.m01 = g.m01;
+    e.cell_x0 = g.bx0;
+    e.cell_y0 = g.y;
+    e.cell_x1 = g.bx1;
+    e.cell_y1 = g.y1;
+  }
+  append_header_words(w, r);
+  w.push_back(kSyncTrailer);
+  w.push_back(static_cast<std::uint32_t>(order.size()));
+  w.push_back(0);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(w.data());
+  std::uint32_t crc = crc32_update_bytes(kCrcInit, bytes, kHeaderWords * sizeof(std::uint32_t));
+  crc = crc32_update_bytes(crc, reinterpret_cast<const std::uint8_t*>(r.regions.data()),
+                           r.regions.size() * sizeof(Region));
+  crc = crc32_update_bytes(crc, bytes + kHeaderWords * sizeof(std::uint32_t),
+                           (kTrailerWords - 1) * sizeof(std::uint32_t));
+  r.crc = crc ^ kCrcXorout;
   return r;
 }
 

@@ -10,6 +10,7 @@
 #define BLINKSPOT_EVAL 1
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -39,6 +40,7 @@ const char* kUsage =
     "  --profile-png FILE centre-line profile (z against x) of the middle frame, per method,\n"
     "                     at the first speed\n"
     "  --speed-png FILE   inaccurate points (%) against speed, per method\n"
+    "  --track-png FILE   z of BSP spot (7, 7) against time (seed Fig. 4.17)\n"
     "  --detail-csv FILE  every scored spot point and missed spot (diagnosis)\n"
     "  --quiet            no progress bars\n";
 
@@ -76,7 +78,7 @@ cv::Scalar method_colour(const std::string& m) {
 }
 
 int run_eval(const std::vector<std::string>& args) {
-  std::string scene_arg, json, engine = "fast", profile_png, speed_png;
+  std::string scene_arg, json, engine = "fast", profile_png, speed_png, track_png;
   scene::EvalOptions opt;
   bool speeds_given = false;
   try {
@@ -109,6 +111,8 @@ int run_eval(const std::vector<std::string>& args) {
         profile_png = value();
       } else if (a == "--speed-png") {
         speed_png = value();
+      } else if (a == "--track-png") {
+        track_png = value();
       } else if (a == "--detail-csv") {
         opt.detail_csv = value();
       } else if (a == "--quiet") {
@@ -124,11 +128,13 @@ int run_eval(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   const scene::EngineFactory factory = engine_factory(engine);
+  std::vector<scene::ProfilePoint> track;
+  if (!track_png.empty()) opt.track = &track;
   const scene::Scene s = scene::resolve_scene(scene_arg);
   std::vector<double> speeds = opt.speeds;
   if (!speeds_given) speeds = {NAN};
   std::vector<scene::EvalResult> results;
-  std::vector<scene::PlotSeries> profiles;
+  std::map<std::string, std::vector<scene::ProfilePoint>> profile_points;
   for (size_t si = 0; si < speeds.size(); ++si)
     for (const std::string& m : opt.methods) {
       std::vector<scene::ProfilePoint> prof;
@@ -136,25 +142,36 @@ int run_eval(const std::vector<std::string>& args) {
                                             si == 0 && !profile_png.empty() ? &prof : nullptr));
       const scene::EvalResult& r = results.back();
       std::printf(
-          "%-4s %4.1f m/s  points %7ld  inaccurate %6.2f %%  rms %6.3f mm  (inliers %5.3f)  "
+          "%-4s %4.1f m/s  frames %4d  points %7ld  inaccurate %6.2f %%  rms %6.3f mm  (inliers "
+          "%5.3f)  "
           "identified %6.2f %%  wrong ids %5.2f %%  [%.1f s]\n",
-          r.method.c_str(), r.speed_mps, r.points, r.inaccurate_pct, r.rms_mm, r.rms_inlier_mm,
-          r.identified_pct, r.wrong_id_pct, r.seconds);
+          r.method.c_str(), r.speed_mps, r.scored_frames, r.points, r.inaccurate_pct, r.rms_mm,
+          r.rms_inlier_mm, r.identified_pct, r.wrong_id_pct, r.seconds);
       std::fflush(stdout);
       if (!prof.empty()) {
         std::sort(prof.begin(), prof.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-        scene::PlotSeries ps{m, method_colour(m), {}, m == "gs", true, false};
-        scene::PlotSeries truth{
-            "truth (" + m + ")", cv::Scalar(120, 120, 120), {}, true, false, true};
-        for (const auto& p : prof) {
-          ps.points.emplace_back(p.x, p.z);
-          truth.points.emplace_back(p.x, p.z_true);
-        }
-        if (m == "gs") ps.markers = false;
-        profiles.push_back(ps);
-        if (profiles.size() == 1) profiles.push_back(truth);
+        profile_points[m] = prof;
       }
     }
+  // Dense GS line at the back, then the truth (densest available), MSP, BSP markers on top.
+  std::vector<scene::PlotSeries> profiles;
+  const char* order[] = {"gs", "msp", "bsp"};
+  std::string truth_from;
+  for (const char* m : order)
+    if (truth_from.empty() && profile_points.count(m)) truth_from = m;
+  for (const char* m : order) {
+    if (!profile_points.count(m)) continue;
+    const bool gs = std::string(m) == "gs";
+    scene::PlotSeries ps{m, method_colour(m), {}, gs, !gs, false};
+    ps.marker = std::string(m) == "bsp" ? 5 : 3;
+    for (const auto& p : profile_points[m]) ps.points.emplace_back(p.x, p.z);
+    profiles.push_back(ps);
+    if (truth_from == m) {
+      scene::PlotSeries truth{"truth", cv::Scalar(110, 110, 110), {}, true, false, true};
+      for (const auto& p : profile_points[m]) truth.points.emplace_back(p.x, p.z_true);
+      profiles.push_back(truth);
+    }
+  }
   if (!json.empty()) {
     std::ofstream out(json);
     out << scene::results_json(results);
@@ -163,6 +180,18 @@ int run_eval(const std::vector<std::string>& args) {
   if (!profile_png.empty())
     scene::write_plot(profile_png, "centre-line profile: " + s.name, "x (mm, module frame)",
                       "z (mm)", profiles);
+  if (!track_png.empty()) {
+    scene::PlotSeries meas{"bsp z of spot (7, 7)", method_colour("bsp"), {}, false, true, false};
+    scene::PlotSeries truth{"truth", cv::Scalar(110, 110, 110), {}, false, true, false};
+    truth.marker = 1;
+    meas.marker = 2;
+    for (const auto& p : track) {
+      meas.points.emplace_back(p.x, p.z);
+      truth.points.emplace_back(p.x, p.z_true);
+    }
+    scene::write_plot(track_png, "spot (7, 7) over time: " + s.name, "t (s)", "z (mm)",
+                      {meas, truth});
+  }
   if (!speed_png.empty()) {
     std::vector<scene::PlotSeries> series;
     for (const std::string& m : opt.methods) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,8 @@ constexpr const char* kUsage =
 // than kProgressEvery frames, one line every kProgressEvery frames.
 constexpr std::size_t kProgressEvery = 1000;
 constexpr auto kProgressPeriod = std::chrono::milliseconds(250);
+// Longest CSV line: 8 numbers of at most 10 digits and their separators.
+constexpr std::size_t kCsvLineMax = 96;
 
 struct Options {
   std::string engine = "fast";
@@ -119,7 +122,7 @@ bool parse(const std::vector<std::string>& args, Options& o) {
         throw UsageError("--engine '" + value + "' is not fast, model or rtl");
       o.engine = value;
     } else if (a == "--theta-b") {
-      o.theta_b = parse_int(a, value, 0, 255);
+      o.theta_b = parse_int(a, value, 0, std::numeric_limits<std::uint8_t>::max());
     } else if (a == "--theta-l") {
       o.theta_l = parse_int(a, value, 1, kMaxThetaL);
     } else if (a == "--raw") {
@@ -210,13 +213,14 @@ void append_csv(std::string& csv, const std::vector<std::uint32_t>& w, const std
       w[n - kTrailerWords] != kSyncTrailer)
     throw std::runtime_error(origin + ": the engine's output is not one frame record");
   const std::uint32_t frame = w[1];
-  const std::uint32_t half_mask = 0xFFFFu;
-  const int half_shift = 16;
-  char line[160];
+  // R3/R4 hold two 16-bit fields each.
+  constexpr std::uint32_t kHalfMask = std::numeric_limits<std::uint16_t>::max();
+  constexpr int kHalfShift = std::numeric_limits<std::uint16_t>::digits;
+  char line[kCsvLineMax];
   for (std::size_t e = kHeaderWords; e + kTrailerWords < n; e += kRegionWords) {
     const int len = std::snprintf(line, sizeof line, "%u,%u,%u,%u,%u,%u,%u,%u\n", frame, w[e],
-                                  w[e + 1], w[e + 2], w[e + 3] & half_mask, w[e + 3] >> half_shift,
-                                  w[e + 4] & half_mask, w[e + 4] >> half_shift);
+                                  w[e + 1], w[e + 2], w[e + 3] & kHalfMask, w[e + 3] >> kHalfShift,
+                                  w[e + 4] & kHalfMask, w[e + 4] >> kHalfShift);
     csv.append(line, static_cast<std::size_t>(len));
   }
 }

@@ -74,7 +74,6 @@ int run_patterns(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-BLINKSPOT_COMMAND(patterns, "write the blink-spot projection patterns (PNG + JSON)",
-                  run_patterns);
+BLINKSPOT_COMMAND(patterns, "write the blink-spot projection patterns (PNG + JSON)", run_patterns);
 
 }  // namespace blinkspot::cli

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdio>
 #include <deque>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "blinkspot/host/args.hpp"
@@ -44,7 +43,8 @@ std::string frame_path(const std::string& pattern, std::uint32_t frame) {
   int width = 0;
   if (spec.size() > 1 && spec[0] == ':') width = std::atoi(spec.c_str() + 1);
   std::string n = std::to_string(frame);
-  if (static_cast<int>(n.size()) < width) n.insert(0, static_cast<std::size_t>(width) - n.size(), '0');
+  if (static_cast<int>(n.size()) < width)
+    n.insert(0, static_cast<std::size_t>(width) - n.size(), '0');
   return pattern.substr(0, open) + n + pattern.substr(close + 1);
 }
 
@@ -96,9 +96,8 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     RecordReader reader(records_path, [&](const ReadError& e) {
       if (quiet) return;
       if (printed < kPrintedErrors)
-        std::fprintf(stderr, "\nblinkspot reconstruct: %s: byte %llu: %s\n",
-                     records_path.c_str(), static_cast<unsigned long long>(e.offset),
-                     e.message.c_str());
+        std::fprintf(stderr, "\nblinkspot reconstruct: %s: byte %llu: %s\n", records_path.c_str(),
+                     static_cast<unsigned long long>(e.offset), e.message.c_str());
       else if (printed == kPrintedErrors)
         std::fprintf(stderr, "blinkspot reconstruct: further stream errors are only counted\n");
       ++printed;
@@ -127,11 +126,10 @@ int run_reconstruct(const std::vector<std::string>& argv) {
             waiting.pop_front();
           const Record* r = waiting.empty() ? nullptr : &waiting.front();
           cv::Mat img;
-          if (frames_pattern) img = cv::imread(frame_path(*frames_pattern, f.frame_index),
-                                               cv::IMREAD_GRAYSCALE);
+          if (frames_pattern)
+            img = cv::imread(frame_path(*frames_pattern, f.frame_index), cv::IMREAD_GRAYSCALE);
           const cv::Size size = r ? cv::Size(r->width, r->height) : calib.camera_size;
-          const std::string path =
-              out + "/overlay/frame_" + std::to_string(f.frame_index) + ".png";
+          const std::string path = out + "/overlay/frame_" + std::to_string(f.frame_index) + ".png";
           if (!cv::imwrite(path, draw_overlay(img, size, f, r)))
             throw std::runtime_error(path + ": cannot write");
           if (r) waiting.pop_front();
@@ -149,9 +147,9 @@ int run_reconstruct(const std::vector<std::string>& argv) {
       const double secs = std::chrono::duration<double>(Clock::now() - started).count();
       char pct[32] = "";
       if (reader.size() > 0)
-        std::snprintf(pct, sizeof pct, " (%.0f%%)",
-                      100.0 * static_cast<double>(reader.stats().bytes) /
-                          static_cast<double>(reader.size()));
+        std::snprintf(
+            pct, sizeof pct, " (%.0f%%)",
+            100.0 * static_cast<double>(reader.stats().bytes) / static_cast<double>(reader.size()));
       std::fprintf(stderr, "%sblinkspot reconstruct: %llu frames%s, %llu points, %.1f s%s",
                    tty ? "\r" : "", static_cast<unsigned long long>(st.frames), pct,
                    static_cast<unsigned long long>(st.points), secs,
@@ -187,21 +185,21 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     const auto& rs = reader.stats();
     if (!quiet) {
       progress(true);
-      std::fprintf(stderr,
-                   "blinkspot reconstruct: %llu records (%llu incomplete), %llu regions, %llu "
-                   "identified (%.1f%%), %llu points; %llu frames dropped; stream: %llu errors, "
-                   "%llu bytes skipped\n",
-                   static_cast<unsigned long long>(rs.records),
-                   static_cast<unsigned long long>(rs.incomplete),
-                   static_cast<unsigned long long>(st.regions),
-                   static_cast<unsigned long long>(st.identified),
-                   st.regions ? 100.0 * static_cast<double>(st.identified) /
-                                    static_cast<double>(st.regions)
-                              : 0.0,
-                   static_cast<unsigned long long>(st.points),
-                   static_cast<unsigned long long>(st.dropped_frames),
-                   static_cast<unsigned long long>(rs.errors),
-                   static_cast<unsigned long long>(rs.skipped_bytes));
+      std::fprintf(
+          stderr,
+          "blinkspot reconstruct: %llu records (%llu incomplete), %llu regions, %llu "
+          "identified (%.1f%%), %llu points; %llu frames dropped; stream: %llu errors, "
+          "%llu bytes skipped\n",
+          static_cast<unsigned long long>(rs.records),
+          static_cast<unsigned long long>(rs.incomplete),
+          static_cast<unsigned long long>(st.regions),
+          static_cast<unsigned long long>(st.identified),
+          st.regions ? 100.0 * static_cast<double>(st.identified) / static_cast<double>(st.regions)
+                     : 0.0,
+          static_cast<unsigned long long>(st.points),
+          static_cast<unsigned long long>(st.dropped_frames),
+          static_cast<unsigned long long>(rs.errors),
+          static_cast<unsigned long long>(rs.skipped_bytes));
     }
     if (rs.records == 0) {
       std::fprintf(stderr, "blinkspot reconstruct: error: %s holds no valid record\n",

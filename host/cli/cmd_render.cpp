@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -118,11 +119,13 @@ int run_render(const std::vector<std::string>& args) {
   scene::Progress bar("render " + s.name, s.frames, !quiet);
   cv::Mat img;
   char name[64];
-  double render_s = 0;
+  double render_s = 0, render_cpu_s = 0;  // wall and CPU time of rendering alone
   for (int k = 0; k < s.frames; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     r.render(k, seq[k % seq.size()], img);
     render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    render_cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (format == "raw") {
       raw.write(reinterpret_cast<const char*>(img.data), static_cast<std::streamsize>(img.total()));
     } else {
@@ -149,10 +152,10 @@ int run_render(const std::vector<std::string>& args) {
   }
   if (!quiet)
     std::fprintf(stderr,
-                 "rendered %d frames of %dx%d at %.1f fps (rendering alone); last frame: %d "
-                 "pixels area-sampled, %d ray cast per sub-sample\n",
-                 s.frames, img.cols, img.rows, s.frames / render_s, r.last_interpolated(),
-                 r.last_cast());
+                 "rendered %d frames of %dx%d at %.1f fps (rendering alone; %.1f fps of CPU "
+                 "time); last frame: %d pixels area-sampled, %d ray cast per sub-sample\n",
+                 s.frames, img.cols, img.rows, s.frames / render_s, s.frames / render_cpu_s,
+                 r.last_interpolated(), r.last_cast());
   return kExitOk;
 }
 #else

@@ -54,8 +54,10 @@ std::string Args::help() const {
   for (const std::string& name : order_) {
     const Spec& sp = specs_.at(name);
     std::string left = "  --" + name + (sp.metavar.empty() ? "" : " " + sp.metavar);
-    if (left.size() < 26) left.resize(26, ' ');
-    else left += "\n" + std::string(26, ' ');
+    if (left.size() < 26)
+      left.resize(26, ' ');
+    else
+      left += "\n" + std::string(26, ' ');
     s += left + sp.help + "\n";
   }
   return s;
@@ -100,8 +102,7 @@ std::optional<std::pair<int, int>> Args::get_pair(const std::string& name) const
   if (!v) return std::nullopt;
   const auto sep = v->find_first_of("x,");
   auto bad = [&]() {
-    return UsageError("option '--" + name + "' needs two integers as AxB or A,B, got '" + *v +
-                      "'");
+    return UsageError("option '--" + name + "' needs two integers as AxB or A,B, got '" + *v + "'");
   };
   if (sep == std::string::npos) throw bad();
   const std::string a = v->substr(0, sep), b = v->substr(sep + 1);

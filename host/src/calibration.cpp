@@ -64,9 +64,7 @@ cv::Matx34d Calibration::camera_projection() const {
 cv::Matx34d Calibration::projector_projection() const {
   return projection(projector_matrix, projector_rotation, projector_translation);
 }
-cv::Vec3d Calibration::camera_center() const {
-  return -(camera_rotation.t() * camera_translation);
-}
+cv::Vec3d Calibration::camera_center() const { return -(camera_rotation.t() * camera_translation); }
 cv::Vec3d Calibration::projector_center() const {
   return -(projector_rotation.t() * projector_translation);
 }
@@ -97,8 +95,9 @@ Calibration read_calibration(const std::string& path) {
   read_matrix(fs, path, "projector_translation", 3, 1, c.projector_translation.val);
   if (c.camera_matrix(0, 0) <= 0 || c.camera_matrix(1, 1) <= 0 || c.projector_matrix(0, 0) <= 0 ||
       c.projector_matrix(1, 1) <= 0)
-    throw std::runtime_error(path + ": focal lengths in camera_matrix/projector_matrix must be "
-                                    "positive");
+    throw std::runtime_error(path +
+                             ": focal lengths in camera_matrix/projector_matrix must be "
+                             "positive");
   return c;
 }
 

@@ -2,13 +2,16 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <map>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 
-#include <opencv2/core.hpp>
+#include "blinkspot/params.hpp"
 
 namespace blinkspot::host {
 namespace {
@@ -96,51 +99,53 @@ HostConfig load_config(const std::string& path) {
   OutputParams& o = c.output;
   try {
     const cv::FileNode root = fs.root();
-    read_section(root, path,
-                 {{"pattern",
-                   [&](const cv::FileNode& n, const std::string& w) {
-                     read_section(n, w,
-                                  {{"spots_x", integer(p.spots_x)},
-                                   {"spots_y", integer(p.spots_y)},
-                                   {"w_small", integer(p.w_small)},
-                                   {"w_large", integer(p.w_large)},
-                                   {"interval_x", integer(p.interval_x)},
-                                   {"interval_y", integer(p.interval_y)},
-                                   {"first_x", opt_int(p.first_x)},
-                                   {"first_y", opt_int(p.first_y)},
-                                   {"projector_width", integer(p.projector_width)},
-                                   {"projector_height", integer(p.projector_height)}});
-                   }},
-                  {"tracking",
-                   [&](const cv::FileNode& n, const std::string& w) {
-                     read_section(n, w,
-                                  {{"theta_d", num(t.theta_d)},
-                                   {"theta_g", num(t.theta_g)},
-                                   {"theta_s", num(t.theta_s)},
-                                   {"theta_i", num(t.theta_i)},
-                                   {"k_p", integer(t.k_p)},
-                                   {"k_f", integer(t.k_f)},
-                                   {"column_x0", num(t.column_x0)},
-                                   {"column_pitch", num(t.column_pitch)},
-                                   {"row_order", integer(t.row_order)},
-                                   {"max_track_gap", integer(t.max_track_gap)},
-                                   {"predict_motion", boolean(t.predict_motion)}});
-                   }},
-                  {"output",
-                   [&](const cv::FileNode& n, const std::string& w) {
-                     read_section(n, w,
-                                  {{"csv", boolean(o.csv)},
-                                   {"ply",
-                                    [&](const cv::FileNode& m, const std::string& ww) {
-                                      o.ply = read_string(m, ww);
-                                    }},
-                                   {"overlay", boolean(o.overlay)},
-                                   {"max_residual", num(o.max_residual)}});
-                   }},
-                  {"pipeline", [&](const cv::FileNode& n, const std::string& w) {
-                     read_section(n, w, {{"theta_b", integer(c.theta_b)},
-                                         {"theta_l", integer(c.theta_l)}});
-                   }}});
+    read_section(
+        root, path,
+        {{"pattern",
+          [&](const cv::FileNode& n, const std::string& w) {
+            read_section(n, w,
+                         {{"spots_x", integer(p.spots_x)},
+                          {"spots_y", integer(p.spots_y)},
+                          {"w_small", integer(p.w_small)},
+                          {"w_large", integer(p.w_large)},
+                          {"interval_x", integer(p.interval_x)},
+                          {"interval_y", integer(p.interval_y)},
+                          {"first_x", opt_int(p.first_x)},
+                          {"first_y", opt_int(p.first_y)},
+                          {"projector_width", integer(p.projector_width)},
+                          {"projector_height", integer(p.projector_height)}});
+          }},
+         {"tracking",
+          [&](const cv::FileNode& n, const std::string& w) {
+            read_section(n, w,
+                         {{"theta_d", num(t.theta_d)},
+                          {"theta_g", num(t.theta_g)},
+                          {"theta_s", num(t.theta_s)},
+                          {"theta_i", num(t.theta_i)},
+                          {"k_p", integer(t.k_p)},
+                          {"k_f", integer(t.k_f)},
+                          {"column_x0", num(t.column_x0)},
+                          {"column_pitch", num(t.column_pitch)},
+                          {"row_order", integer(t.row_order)},
+                          {"max_track_gap", integer(t.max_track_gap)},
+                          {"predict_motion", boolean(t.predict_motion)},
+                          {"velocity_gain", num(t.velocity_gain)},
+                          {"undistort_tolerance", num(t.undistort_tolerance)},
+                          {"undistort_iterations", integer(t.undistort_iterations)},
+                          {"undistort_grid", integer(t.undistort_grid)}});
+          }},
+         {"output",
+          [&](const cv::FileNode& n, const std::string& w) {
+            read_section(n, w,
+                         {{"csv", boolean(o.csv)},
+                          {"ply", [&](const cv::FileNode& m,
+                                      const std::string& ww) { o.ply = read_string(m, ww); }},
+                          {"overlay", boolean(o.overlay)},
+                          {"max_residual", num(o.max_residual)}});
+          }},
+         {"pipeline", [&](const cv::FileNode& n, const std::string& w) {
+            read_section(n, w, {{"theta_b", integer(c.theta_b)}, {"theta_l", integer(c.theta_l)}});
+          }}});
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": " + e.msg);
   }
@@ -157,24 +162,31 @@ void save_config(const std::string& path, const HostConfig& c) {
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot write configuration file");
   const PatternParams& p = c.pattern;
   const TrackingParams& t = c.tracking;
-  fs << "pattern" << "{";
+  fs << "pattern"
+     << "{";
   fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y << "w_small" << p.w_small << "w_large"
      << p.w_large << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
   if (p.first_x) fs << "first_x" << *p.first_x;
   if (p.first_y) fs << "first_y" << *p.first_y;
   fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
   fs << "}";
-  fs << "tracking" << "{";
+  fs << "tracking"
+     << "{";
   fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_s" << t.theta_s << "theta_i"
      << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0" << t.column_x0
      << "column_pitch" << t.column_pitch << "row_order" << t.row_order << "max_track_gap"
-     << t.max_track_gap << "predict_motion" << static_cast<int>(t.predict_motion);
+     << t.max_track_gap << "predict_motion" << static_cast<int>(t.predict_motion) << "velocity_gain"
+     << t.velocity_gain << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
+     << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
   fs << "}";
-  fs << "output" << "{";
+  fs << "output"
+     << "{";
   fs << "csv" << static_cast<int>(c.output.csv) << "ply" << c.output.ply << "overlay"
      << static_cast<int>(c.output.overlay) << "max_residual" << c.output.max_residual;
   fs << "}";
-  fs << "pipeline" << "{" << "theta_b" << c.theta_b << "theta_l" << c.theta_l << "}";
+  fs << "pipeline"
+     << "{"
+     << "theta_b" << c.theta_b << "theta_l" << c.theta_l << "}";
 }
 
 void validate(const HostConfig& c) {
@@ -190,11 +202,19 @@ void validate(const HostConfig& c) {
   if (t.column_pitch < 0) fail("tracking.column_pitch must be >= 0 (0: from the calibration)");
   if (t.row_order < -1 || t.row_order > 1) fail("tracking.row_order must be -1, 0 or 1");
   if (t.max_track_gap < 0) fail("tracking.max_track_gap must be >= 0");
+  if (t.velocity_gain < 0 || t.velocity_gain > 1) fail("tracking.velocity_gain must be in 0..1");
+  if (t.undistort_tolerance < 0) fail("tracking.undistort_tolerance must be >= 0");
+  if (t.undistort_iterations < 1) fail("tracking.undistort_iterations must be >= 1");
+  if (t.undistort_grid < 0) fail("tracking.undistort_grid must be >= 0 (0: no table)");
+  // The mode filter's window counts votes in 8 bits.
+  if (t.k_p + t.k_f + 1 > std::numeric_limits<std::uint8_t>::max())
+    fail("tracking.k_p + tracking.k_f must be below 255");
   if (c.output.ply != "merged" && c.output.ply != "per-frame" && c.output.ply != "none")
     fail("output.ply must be merged, per-frame or none (is '" + c.output.ply + "')");
   if (c.output.max_residual < 0) fail("output.max_residual must be >= 0");
-  if (c.theta_b < 0 || c.theta_b > 255) fail("pipeline.theta_b (θ_B) must be in 0..255");
-  if (c.theta_l < 1 || c.theta_l > 16) fail("pipeline.theta_l (θ_L) must be in 1..16");
+  if (c.theta_b < 0 || c.theta_b > std::numeric_limits<std::uint8_t>::max())
+    fail("pipeline.theta_b (θ_B) must be in 0..255");
+  if (c.theta_l < 1 || c.theta_l > kMaxThetaL) fail("pipeline.theta_l (θ_L) must be in 1..16");
 }
 
 }  // namespace blinkspot::host

@@ -74,7 +74,8 @@ void space_check(const std::vector<int>& q, int order, std::vector<int>& out) {
   for (std::size_t i = 0; i < q.size(); ++i)
     if (q[i] != kUnknown) idx.push_back(static_cast<int>(i));
   for (std::size_t n = 0; n < idx.size(); ++n) {
-    const int v = order > 0 ? q[static_cast<std::size_t>(idx[n])] : -q[static_cast<std::size_t>(idx[n])];
+    const int v =
+        order > 0 ? q[static_cast<std::size_t>(idx[n])] : -q[static_cast<std::size_t>(idx[n])];
     std::size_t lo = 0, hi = tail.size();
     while (lo < hi) {
       const std::size_t mid = (lo + hi) / 2;

@@ -3,9 +3,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "blinkspot/params.hpp"
 
@@ -43,12 +42,11 @@ void PointCsvWriter::close() {
 void append_ply_points(const FrameResult& frame, std::vector<PlyPoint>& points) {
   for (const SpotResult& s : frame.spots) {
     if (!s.identified() || !s.has_point) continue;
-    points.push_back(PlyPoint{cv::Vec3f(static_cast<float>(s.point(0)),
-                                        static_cast<float>(s.point(1)),
-                                        static_cast<float>(s.point(2))),
-                              frame.frame_index, static_cast<std::uint8_t>(s.xi),
-                              static_cast<std::uint8_t>(s.eta),
-                              static_cast<float>(s.residual)});
+    points.push_back(
+        PlyPoint{cv::Vec3f(static_cast<float>(s.point(0)), static_cast<float>(s.point(1)),
+                           static_cast<float>(s.point(2))),
+                 frame.frame_index, static_cast<std::uint8_t>(s.xi),
+                 static_cast<std::uint8_t>(s.eta), static_cast<float>(s.residual)});
   }
 }
 
@@ -109,10 +107,9 @@ cv::Mat draw_overlay(const cv::Mat& frame, cv::Size size, const FrameResult& res
       cv::putText(bgr, std::to_string(s.xi) + "," + std::to_string(s.eta), c + cv::Point(4, -3),
                   cv::FONT_HERSHEY_PLAIN, 0.7, identified, 1, cv::LINE_AA);
   }
-  cv::putText(bgr, "frame " + std::to_string(result.frame_index) + " tau " +
-                       std::to_string(result.tau),
-              cv::Point(4, 12), cv::FONT_HERSHEY_PLAIN, 0.9, cv::Scalar(255, 255, 255), 1,
-              cv::LINE_AA);
+  cv::putText(
+      bgr, "frame " + std::to_string(result.frame_index) + " tau " + std::to_string(result.tau),
+      cv::Point(4, 12), cv::FONT_HERSHEY_PLAIN, 0.9, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return bgr;
 }
 

@@ -1,12 +1,10 @@
 #include "blinkspot/host/patterns.hpp"
 
-#include <sstream>
-#include <stdexcept>
-
 #include <cstdio>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
 
 namespace blinkspot::host {
 namespace {
@@ -101,8 +99,8 @@ void validate(const PatternParams& p) {
          std::to_string(kMaxSpotsPerAxis));
   if (p.w_small < 0) fail("w_S (w_small) = " + std::to_string(p.w_small) + " is negative");
   if (p.w_large <= p.w_small)
-    fail("w_L (w_large) = " + std::to_string(p.w_large) + " must exceed w_S (w_small) = " +
-         std::to_string(p.w_small) + ", or no spot would blink");
+    fail("w_L (w_large) = " + std::to_string(p.w_large) +
+         " must exceed w_S (w_small) = " + std::to_string(p.w_small) + ", or no spot would blink");
   if (p.projector_width < 1 || p.projector_height < 1)
     fail("projector size " + std::to_string(p.projector_width) + "x" +
          std::to_string(p.projector_height) + " is empty");
@@ -111,15 +109,13 @@ void validate(const PatternParams& p) {
   if (p.spots_x > 1 && p.interval_x < 1)
     fail("spots " + spot_name(0, 0) + " and " + spot_name(1, 0) +
          " would overlap: D_Xp (interval_x) = " + std::to_string(p.interval_x) +
-         " leaves no dark pixel between large spots (centre pitch " +
-         std::to_string(p.pitch_x()) + " < edge 2 w_L + 1 + 1 = " +
-         std::to_string(2 * p.w_large + 2) + ")");
+         " leaves no dark pixel between large spots (centre pitch " + std::to_string(p.pitch_x()) +
+         " < edge 2 w_L + 1 + 1 = " + std::to_string(2 * p.w_large + 2) + ")");
   if (p.spots_y > 1 && p.interval_y < 1)
     fail("spots " + spot_name(0, 0) + " and " + spot_name(0, 1) +
          " would overlap: D_Yp (interval_y) = " + std::to_string(p.interval_y) +
-         " leaves no dark pixel between large spots (centre pitch " +
-         std::to_string(p.pitch_y()) + " < edge 2 w_L + 1 + 1 = " +
-         std::to_string(2 * p.w_large + 2) + ")");
+         " leaves no dark pixel between large spots (centre pitch " + std::to_string(p.pitch_y()) +
+         " < edge 2 w_L + 1 + 1 = " + std::to_string(2 * p.w_large + 2) + ")");
   const cv::Point2d first = spot_center(p, 0, 0);
   const cv::Point2d last = spot_center(p, p.spots_x - 1, p.spots_y - 1);
   auto outside = [&](const cv::Point2d& c) {
@@ -143,8 +139,7 @@ cv::Mat render_pattern(const PatternParams& p, int pattern) {
     const int w = spot_half_size(p, pattern, eta);
     for (int xi = 0; xi < p.spots_x; ++xi) {
       const cv::Point2d c = spot_center(p, xi, eta);
-      const cv::Rect r(static_cast<int>(c.x) - w, static_cast<int>(c.y) - w, 2 * w + 1,
-                       2 * w + 1);
+      const cv::Rect r(static_cast<int>(c.x) - w, static_cast<int>(c.y) - w, 2 * w + 1, 2 * w + 1);
       img(r & cv::Rect(0, 0, img.cols, img.rows)).setTo(255);
     }
   }
@@ -181,7 +176,8 @@ std::vector<std::string> write_pattern_set(const std::string& dir, const Pattern
   cv::FileStorage fs(desc, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
   if (!fs.isOpened()) throw std::runtime_error(desc + ": cannot write");
   const cv::Point first = first_spot_center(p);
-  fs << "format" << "blinkspot-patterns-1";
+  fs << "format"
+     << "blinkspot-patterns-1";
   fs << "pattern_count" << q << "id_bits" << bits;
   fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
   fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y;
@@ -191,7 +187,8 @@ std::vector<std::string> write_pattern_set(const std::string& dir, const Pattern
   fs << "first_x" << first.x << "first_y" << first.y;
   fs << "odd_inversion_mask" << static_cast<int>(odd_inversion_mask(bits));
   fs << "lit_value" << 255 << "dark_value" << 0;
-  fs << "images" << "[";
+  fs << "images"
+     << "[";
   for (int i = 0; i < q; ++i) {
     fs << "{";
     char name[32];
@@ -203,11 +200,13 @@ std::vector<std::string> write_pattern_set(const std::string& dir, const Pattern
     fs << "}";
   }
   fs << "]";
-  fs << "spots" << "[";
+  fs << "spots"
+     << "[";
   for (int eta = 0; eta < p.spots_y; ++eta) {
     for (int xi = 0; xi < p.spots_x; ++xi) {
       const cv::Point2d c = spot_center(p, xi, eta);
-      fs << "{:" << "xi" << xi << "eta" << eta << "x" << static_cast<int>(c.x) << "y"
+      fs << "{:"
+         << "xi" << xi << "eta" << eta << "x" << static_cast<int>(c.x) << "y"
          << static_cast<int>(c.y) << "word" << static_cast<int>(blink_word(eta, bits)) << "}";
     }
   }

@@ -21,68 +21,98 @@ constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min() / 4;
 constexpr int kMaxIdBits = 6;
 // A frame_index jump beyond this is a restarted stream (counters cleared), not dropped frames.
 constexpr std::int64_t kMaxFrameGap = 1 << 20;
+// A column's camera line a x + b y + c = 0 must be steeper than 30 degrees from horizontal
+// (|a| >= 0.5 |(a, b)|) for X to tell the columns apart.
+constexpr double kMinColumnSteepness = 0.5;
+// Camera and projector axes closer to parallel than this (squared sine): no closest point.
+constexpr double kParallelAxes = 1e-12;
+// Then the row order is probed at this many baselines in front of the projector.
+constexpr double kFallbackDepthPerBaseline = 10.0;
 
-// The temporal mode filter of Eq. 4.23 over one track: the q'' values of the frames in the
-// window, with a histogram so that each frame costs O(1) (a rescan of L_Y counters only when
-// the current mode loses a vote).
+// The temporal mode filter of Eq. 4.23 over one track: the q'' votes of the last `capacity`
+// frames in a ring indexed by frame, with a histogram so that each frame costs O(1) (a rescan
+// of the L_Y counters only when the current mode loses a vote).
 class ModeWindow {
  public:
-  void reset(int values) {
+  void reset(int values, int capacity) {
     counts_.assign(static_cast<std::size_t>(values), 0);
-    frames_.clear();
-    ids_.clear();
-    mode_ = kNone;
-    mode_count_ = 0;
-    dirty_ = false;
+    ring_.assign(static_cast<std::size_t>(capacity), kNone);
+    last_ = kNever;
+    clear_counts();
   }
-  void add(std::int64_t frame, int id) {
-    frames_.push_back(frame);
-    ids_.push_back(id);
-    const int c = ++counts_[static_cast<std::size_t>(id)];
-    if (c > mode_count_ && !dirty_) {
-      mode_ = id;
-      mode_count_ = c;
-    } else if (id == mode_) {
-      mode_count_ = c;
+  // Moves the window's end to frame k, dropping the votes that fall out of it.
+  void advance(std::int64_t k) {
+    const std::int64_t cap = static_cast<std::int64_t>(ring_.size());
+    if (last_ == kNever || k - last_ >= cap) {
+      std::fill(ring_.begin(), ring_.end(), kNone);
+      std::fill(counts_.begin(), counts_.end(), 0);
+      clear_counts();
+      last_ = k;
+      head_ = 0;
+      return;
+    }
+    // head_ is the slot of frame last_; a cursor instead of k % cap (a 64-bit division).
+    for (; last_ < k; ++last_) {
+      if (++head_ == ring_.size()) head_ = 0;
+      int& slot = ring_[head_];
+      if (slot != kNone) bump(slot, -1);
+      slot = kNone;
     }
   }
-  // Drops the votes of frames before `oldest`.
-  void evict(std::int64_t oldest) {
-    while (!frames_.empty() && frames_.front() < oldest) {
-      const int id = ids_.front();
-      --counts_[static_cast<std::size_t>(id)];
-      if (id == mode_) dirty_ = true;
-      frames_.pop_front();
-      ids_.pop_front();
-    }
+  // The vote of frame k (the newest frame).
+  void add(std::int64_t k, int id) {
+    advance(k);
+    ring_[head_] = id;
+    bump(id, 1);
   }
   int mode() {
-    if (dirty_) rescan();
-    return mode_;
+    if (bound_ > mode_count_) rescan();
+    return mode_count_ > 0 ? mode_ : kNone;
   }
 
  private:
+  void clear_counts() {
+    mode_ = kNone;
+    mode_count_ = 0;
+    bound_ = 0;
+  }
+  // bound_ is an upper bound on every other value's count, so the mode needs a rescan only
+  // when it may have been overtaken, not each time the window slides past one of its votes.
+  void bump(int id, int delta) {
+    const int c = counts_[static_cast<std::size_t>(id)] += delta;
+    if (id == mode_)
+      mode_count_ = c;
+    else if (c > bound_)
+      bound_ = c;
+  }
   void rescan() {
     // Ties keep the previous mode (hysteresis), else the smaller ID.
     int best = kNone, best_count = 0;
+    if (mode_ != kNone) {
+      best = mode_;
+      best_count = counts_[static_cast<std::size_t>(mode_)];
+    }
     for (std::size_t v = 0; v < counts_.size(); ++v) {
-      const int c = counts_[v];
-      if (c > best_count || (c == best_count && c > 0 && static_cast<int>(v) == mode_)) {
+      if (counts_[v] > best_count) {
         best = static_cast<int>(v);
-        best_count = c;
+        best_count = counts_[v];
       }
     }
+    int second = 0;
+    for (std::size_t v = 0; v < counts_.size(); ++v)
+      if (static_cast<int>(v) != best && counts_[v] > second) second = counts_[v];
     mode_ = best;
     mode_count_ = best_count;
-    dirty_ = false;
+    bound_ = second;
   }
 
-  std::vector<int> counts_;
-  std::deque<std::int64_t> frames_;
-  std::deque<int> ids_;
+  std::vector<std::uint8_t> counts_;
+  std::vector<int> ring_;
+  std::int64_t last_ = kNever;
+  std::size_t head_ = 0;
   int mode_ = kNone;
   int mode_count_ = 0;
-  bool dirty_ = false;
+  int bound_ = 0;
 };
 
 struct Track {
@@ -113,9 +143,9 @@ struct WorkSpot {
   int column = kNone;
   int track = kNone;
   int near = kNone;  // nearest track slot during matching
-  int q = kNone;  // Eq. 4.19-4.20
-  int q1 = kNone;  // q' (Eq. 4.21)
-  int q2 = kNone;  // q'' (Eq. 4.22)
+  int q = kNone;     // Eq. 4.19-4.20
+  int q1 = kNone;    // q' (Eq. 4.21)
+  int q2 = kNone;    // q'' (Eq. 4.22)
 };
 
 struct Pending {
@@ -132,8 +162,9 @@ Spot spot_from_region(const Region& r) {
   Spot s;
   s.size = r.m00;
   if (r.m00 > 0) {
-    s.x = static_cast<double>(r.m10) / r.m00;
-    s.y = static_cast<double>(r.m01) / r.m00;
+    const double inv = 1.0 / r.m00;
+    s.x = static_cast<double>(r.m10) * inv;
+    s.y = static_cast<double>(r.m01) * inv;
   }
   return s;
 }
@@ -146,8 +177,8 @@ std::size_t FrameResult::identified_count() const {
 
 struct Reconstructor::Impl {
   HostConfig cfg;
-  int q_count = 0;   // Q
-  int bits = 0;      // Q - 2
+  int q_count = 0;  // Q
+  int bits = 0;     // Q - 2
   int lx = 0, ly = 0;
   int max_gap = 0;
   std::optional<Triangulator> tri;
@@ -155,14 +186,15 @@ struct Reconstructor::Impl {
   std::vector<double> col_x, col_slope;
   double y_ref = 0.0;
   double mean_pitch = 1.0;
+  double inv_pitch = 1.0;
   int order = 1;
-  std::vector<cv::Point2d> proj;  // projector centre of spot (xi, eta), index eta * lx + xi
+  std::vector<cv::Point2d> proj;         // projector centre of spot (xi, eta), index eta * lx + xi
   std::vector<ProjectorRows> proj_rows;  // its triangulation equations, same index
 
   // Stream state.
   bool started = false;
   std::uint32_t last_index = 0;
-  std::int64_t k = 0;           // unwrapped frame counter
+  std::int64_t k = 0;  // unwrapped frame counter
   int tau = kNone;
   int missed_in_row = 0;
   double last_total = 0.0;
@@ -201,7 +233,8 @@ struct Reconstructor::Impl {
     col_x.assign(lx, 0.0);
     col_slope.assign(lx, 0.0);
     if (calib) {
-      tri.emplace(*calib, cfg.tracking.undistort_tolerance, cfg.tracking.undistort_iterations);
+      tri.emplace(*calib, cfg.tracking.undistort_tolerance, cfg.tracking.undistort_iterations,
+                  cfg.tracking.undistort_grid);
       proj_rows.reserve(proj.size());
       for (const cv::Point2d& pp : proj) proj_rows.push_back(tri->prepare(pp));
     }
@@ -217,6 +250,7 @@ struct Reconstructor::Impl {
     }
     if (lx > 1) {
       mean_pitch = (col_x[lx - 1] - col_x[0]) / (lx - 1);
+      inv_pitch = 1.0 / mean_pitch;
       for (int xi = 1; xi < lx; ++xi)
         if ((col_x[xi] - col_x[xi - 1]) * mean_pitch <= 0)
           throw std::invalid_argument("camera columns X_c^xi are not monotone in xi (column " +
@@ -255,10 +289,10 @@ struct Reconstructor::Impl {
       const cv::Vec3d line = epipole.cross(vanish);
       const double norm = std::hypot(line(0), line(1));
       // |a| small: the line runs along X, and X no longer tells the columns apart.
-      if (norm == 0 || std::fabs(line(0)) < 0.5 * norm)
+      if (norm == 0 || std::fabs(line(0)) < kMinColumnSteepness * norm)
         throw std::invalid_argument(
             "the calibration puts the projector's columns on camera lines closer to horizontal "
-            "than 45 degrees: blink-spot columns need a camera-projector baseline along Y_c");
+            "than 30 degrees: blink-spot columns need a camera-projector baseline along Y_c");
       col_x[xi] = -(line(1) * y_ref + line(2)) / line(0);
       col_slope[xi] = -line(1) / line(0);
     }
@@ -281,8 +315,8 @@ struct Reconstructor::Impl {
     const double a = dm.dot(dm), b = dm.dot(axis), cc2 = axis.dot(axis), d = dm.dot(w),
                  e = axis.dot(w);
     const double den = a * cc2 - b * b;
-    double s = den > 1e-12 ? (b * e - cc2 * d) / den : 0.0;
-    if (!(s > 0)) s = 10.0 * cv::norm(w) / std::sqrt(a);
+    double s = den > kParallelAxes ? (b * e - cc2 * d) / den : 0.0;
+    if (!(s > 0)) s = kFallbackDepthPerBaseline * cv::norm(w) / std::sqrt(a);
     const Triangulator t(c);
     const cv::Vec3d d0 = ray(0), d1 = ray(ly - 1);
     // Same depth along the projector axis for both rays.
@@ -298,11 +332,11 @@ struct Reconstructor::Impl {
   // Eq. 4.13: the nearest column within θ_D, or kNone.
   int assign_column(double x, double y) const {
     if (lx == 1) return std::fabs(x - column_x(0, y)) <= cfg.tracking.theta_d ? 0 : kNone;
-    const double guess = (x - column_x(0, y)) / mean_pitch;
+    const double guess = (x - column_x(0, y)) * inv_pitch;
     if (!(guess > -1.5 && guess < lx + 0.5)) return kNone;
     int best = kNone;
     double best_d = cfg.tracking.theta_d;
-    const int g = static_cast<int>(std::lround(guess));
+    const int g = static_cast<int>(std::floor(guess + 0.5));
     for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
       const double d = std::fabs(x - column_x(xi, y));
       if (d <= best_d) {
@@ -330,7 +364,7 @@ struct Reconstructor::Impl {
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
     t.bit_frame.fill(kNever);
-    t.votes.reset(ly);
+    t.votes.reset(ly, cfg.tracking.k_p + cfg.tracking.k_f + 1);
     return id;
   }
 
@@ -480,7 +514,8 @@ struct Reconstructor::Impl {
       }
       Track& t = tracks[s.track];
       if (t.last_frame != kNever) {
-        const double step = (s.uy - t.y) / static_cast<double>(k - t.last_frame);
+        const std::int64_t dt = k - t.last_frame;
+        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
         t.vy += cfg.tracking.velocity_gain * (step - t.vy);
       }
       t.y = s.uy;
@@ -520,8 +555,8 @@ struct Reconstructor::Impl {
   void triangulate(SpotResult& r, double ux, double uy) {
     if (!tri || !r.identified()) return;
     double res = 0;
-    if (tri->triangulate({ux, uy}, proj_rows[static_cast<std::size_t>(r.eta * lx + r.xi)],
-                         r.point, res)) {
+    if (tri->triangulate({ux, uy}, proj_rows[static_cast<std::size_t>(r.eta * lx + r.xi)], r.point,
+                         res)) {
       if (cfg.output.max_residual > 0 && res > cfg.output.max_residual) return;
       r.has_point = true;
       r.residual = res;
@@ -536,7 +571,7 @@ struct Reconstructor::Impl {
       SpotResult& r = fr.spots[i];
       if (pf.track[i] == kNone || r.xi == kNone) continue;
       Track& t = tracks[pf.track[i]];
-      t.votes.evict(pf.k - cfg.tracking.k_p);
+      t.votes.advance(k);
       r.eta = t.votes.mode();
     }
     // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
@@ -610,7 +645,7 @@ struct Reconstructor::Impl {
       w.size = spots[i].size;
       if (!(spots[i].size > 0)) continue;
       cv::Point2d u(spots[i].x, spots[i].y);
-      if (tri) u = tri->undistort(u);
+      if (tri) u = tri->undistort_fast(u);
       w.ux = u.x;
       w.uy = u.y;
       w.column = assign_column(u.x, u.y);
@@ -652,8 +687,10 @@ struct Reconstructor::Impl {
       check_column(cs);
       for (int si : cs) {
         const WorkSpot& s = work[si];
-        if (s.q2 != kNone) tracks[s.track].votes.add(k, s.q2);
-        tracks[s.track].votes.evict(k - cfg.tracking.k_p - cfg.tracking.k_f);
+        if (s.q2 != kNone)
+          tracks[s.track].votes.add(k, s.q2);
+        else
+          tracks[s.track].votes.advance(k);
       }
     }
 

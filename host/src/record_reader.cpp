@@ -89,8 +89,8 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
     return Step::kBad;
   }
   if (h3 & kHeaderReservedMask) {
-    err = {at + 12, "record at offset " + std::to_string(at) + ": reserved header bits set (H3 = " +
-                        hex(h3) + ")"};
+    err = {at + 12, "record at offset " + std::to_string(at) +
+                        ": reserved header bits set (H3 = " + hex(h3) + ")"};
     return Step::kBad;
   }
   const int width = static_cast<int>(h2 & 0xFFFFu);
@@ -127,8 +127,7 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
     if (++entries > max_entries) {
       err = {at + p, "record at offset " + std::to_string(at) + ": more than " +
                          std::to_string(max_entries) + " entries, more than a " +
-                         std::to_string(width) + "x" + std::to_string(height) +
-                         " frame can hold"};
+                         std::to_string(width) + "x" + std::to_string(height) + " frame can hold"};
       return Step::kBad;
     }
     p += kRegionBytes;
@@ -187,10 +186,9 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
 void RecordParser::parse(bool at_end) {
   // After an error the bytes up to the next good header are one event, not one per byte.
   bool resyncing = false;
-  const std::uint8_t sync[4] = {static_cast<std::uint8_t>(kSyncHeader),
-                                static_cast<std::uint8_t>(kSyncHeader >> 8),
-                                static_cast<std::uint8_t>(kSyncHeader >> 16),
-                                static_cast<std::uint8_t>(kSyncHeader >> 24)};
+  const std::uint8_t sync[4] = {
+      static_cast<std::uint8_t>(kSyncHeader), static_cast<std::uint8_t>(kSyncHeader >> 8),
+      static_cast<std::uint8_t>(kSyncHeader >> 16), static_cast<std::uint8_t>(kSyncHeader >> 24)};
   for (;;) {
     const std::size_t size = buf_.size();
     std::size_t h = pos_;
@@ -201,14 +199,16 @@ void RecordParser::parse(bool at_end) {
       const std::size_t drop = size - pos_ - keep;
       if (drop > 0 && !resyncing && !in_garbage_)
         report(buf_offset_ + pos_, "no record header in " + std::to_string(drop) +
-                                       " byte(s) from offset " + std::to_string(buf_offset_ + pos_));
+                                       " byte(s) from offset " +
+                                       std::to_string(buf_offset_ + pos_));
       if (drop > 0) in_garbage_ = true;
       skip(drop);
       break;
     }
     if (h > pos_) {
       if (!resyncing && !in_garbage_)
-        report(buf_offset_ + pos_, std::to_string(h - pos_) + " byte(s) of garbage before the header at offset " +
+        report(buf_offset_ + pos_, std::to_string(h - pos_) +
+                                       " byte(s) of garbage before the header at offset " +
                                        std::to_string(buf_offset_ + h));
       skip(h - pos_);
     }

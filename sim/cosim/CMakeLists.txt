@@ -42,6 +42,7 @@ target_link_libraries(blinkspot_cosim PUBLIC blinkspot_cmodel)
 blinkspot_verilate_top(blinkspot_cosim Vblinkspot_top)
 blinkspot_verilate_top(blinkspot_cosim Vblinkspot_top_lab PARAMS -GMAX_LABELS=8)
 blinkspot_verilate_top(blinkspot_cosim Vblinkspot_top_2k PARAMS -GMAX_WIDTH=2048 -GMAX_HEIGHT=2048)
+blinkspot_verilate_top(blinkspot_cosim Vblinkspot_top_fifo PARAMS -GOUT_FIFO_DEPTH=16 -GITEM_FIFO_DEPTH=4)
 
 add_library(blinkspot_rtl_engine STATIC src/rtl_engine.cpp)
 target_include_directories(blinkspot_rtl_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -53,7 +54,8 @@ blinkspot_cosim_warnings(${BLINKSPOT_COSIM_SOURCES} src/rtl_engine.cpp)
 add_library(blinkspot_cosim_cov STATIC EXCLUDE_FROM_ALL ${BLINKSPOT_COSIM_SOURCES})
 target_include_directories(blinkspot_cosim_cov PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(blinkspot_cosim_cov PUBLIC blinkspot_cmodel)
+# Only the builds the regression runs on are instrumented.
+target_compile_definitions(blinkspot_cosim_cov PRIVATE BLINKSPOT_COSIM_DEFAULT_ONLY=1)
 blinkspot_verilate_top(blinkspot_cosim_cov Vblinkspot_top COVERAGE)
-blinkspot_verilate_top(blinkspot_cosim_cov Vblinkspot_top_lab COVERAGE PARAMS -GMAX_LABELS=8)
-blinkspot_verilate_top(blinkspot_cosim_cov Vblinkspot_top_2k COVERAGE
-                       PARAMS -GMAX_WIDTH=2048 -GMAX_HEIGHT=2048)
+blinkspot_verilate_top(blinkspot_cosim_cov Vblinkspot_top_fifo COVERAGE
+                       PARAMS -GOUT_FIFO_DEPTH=16 -GITEM_FIFO_DEPTH=4)

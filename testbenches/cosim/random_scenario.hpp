@@ -5,6 +5,8 @@
 // the fast path; registers are read (and so compared) at frame ends.
 #pragma once
 
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -44,8 +46,86 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
   std::uint32_t next_index = 0;
   const std::size_t from = d.received.size();
 
+  // Checks the records received since the last check (image words are not records: only the
+  // words from a header sync to a tlast count).
+  // A frame cut short by an "early start of frame" is only closed by the next start of frame:
+  // its record may still be open at a check (it is checked at the next one).
+  std::size_t checked = from;
+  bool last_truncated = false;
+  auto check_records = [&]() -> std::string {
+    std::vector<std::vector<std::uint32_t>> recs;
+    bool in_rec = false;
+    std::size_t open_at = 0;
+    for (std::size_t i = checked; i < d.received.size(); ++i) {
+      const auto& w = d.received[i];
+      if (!in_rec && !w.user && w.data == kSyncHeader) {
+        in_rec = true;
+        open_at = i;
+        recs.emplace_back();
+      }
+      if (in_rec) {
+        recs.back().push_back(w.data);
+        if (w.last) in_rec = false;
+      }
+    }
+    checked = d.received.size();
+    if (in_rec) {
+      if (!last_truncated) return std::string("a record without its trailer");
+      checked = open_at;
+      recs.pop_back();
+    }
+    for (const auto& words : recs) {
+      Record r;
+      const std::string pe = parse_record(words, r);
+      if (!pe.empty()) return "invalid record: " + pe;
+      ++st.records;
+      const auto it = sent.find(r.frame_index);
+      if (it == sent.end())
+        return "record with unknown frame_index " + std::to_string(r.frame_index);
+      const Frame& f = it->second.first;
+      if (it->second.second < 0 || r.width != f.width || r.height != f.height) {
+        if (!(r.flags & (1u << kFlagMalformed)) && it->second.second < 0 &&
+            (r.width != f.width || r.height != f.height))
+          return "geometry differs";
+        ++st.incomplete;
+        continue;
+      }
+      Config rc;
+      rc.width = r.width;
+      rc.height = r.height;
+      rc.theta_b = r.theta_b;
+      rc.theta_l = r.theta_l;
+      const Record want = expected_record(f, rc, r.frame_index);
+      if (r.flags == 0) {
+        const std::string e = diff_words(words, serialize_words(want));
+        if (!e.empty()) return "frame " + std::to_string(r.frame_index) + ": " + e;
+        ++st.exact;
+      } else {
+        ++st.incomplete;
+        if (r.flags == (1u << kFlagRegionsDropped)) {
+          if (r.regions.size() + r.dropped_regions != want.regions.size())
+            return "frame " + std::to_string(r.frame_index) + ": sent " +
+                   std::to_string(r.regions.size()) + " + dropped " +
+                   std::to_string(r.dropped_regions) + " != regions " +
+                   std::to_string(want.regions.size());
+        }
+      }
+    }
+    return "";
+  };
+
   for (int i = 0; i < frames; ++i) {
     ls.frame = i;
+    // COMMAND.CLEAR_COUNTERS (frame indices restart at 0) or a frame while disabled
+    if (coin(0.02) && !last_truncated) {
+      d.timing = model::DriverTiming{};
+      drain(d, 5000);
+      const std::string e = check_records();
+      if (!e.empty() || ls.mismatch()) return e;
+      d.write(kRegCommand, 1);
+      sent.clear();
+      next_index = 0;
+    }
     // pin timing for this frame
     d.timing.in_valid_prob = coin(0.5) ? 1.0 : (coin(0.5) ? 0.7 : 0.25);
     d.timing.out_ready_prob = coin(0.5) ? 1.0 : (coin(0.5) ? 0.8 : 0.2);
@@ -61,6 +141,15 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
       c.mode = coin(0.85) ? kModeRecords : (coin(0.5) ? kModeRaw : kModeBinary);
       program(d, c);
     }
+    // a frame while disabled (after any configuration change above, which enables)
+    bool disabled = false;
+    if (coin(0.02)) {
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      Config off = c;
+      off.enable = false;
+      d.write(kRegControl, control_value(off));
+      disabled = true;
+    }
     Frame f;
     const int kind = pick(0, 9);
     if (kind < 6)
@@ -74,6 +163,7 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
     auto beats = model::frame_beats(f.px.data(), c.width, c.height);
     const std::size_t bpl = static_cast<std::size_t>(c.width / kPixelsPerBeat);
     bool malformed = false;
+    bool truncated = false;
     if (coin(0.06)) {
       malformed = true;
       const std::size_t at = static_cast<std::size_t>(pick(0, static_cast<int>(beats.size()) - 1));
@@ -83,6 +173,7 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
           break;  // short or long line
         case 1:
           beats.resize(at + 1);
+          truncated = true;
           break;  // early start of the next frame
         case 2:   // missing SOF after a complete frame
           for (int k = pick(1, 20); k > 0; --k) beats.push_back(model::StreamBeat{0, false, false});
@@ -93,8 +184,13 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
       }
       (void)bpl;
     }
-    sent[next_index] = {f, malformed ? -1 : c.mode};
-    ++next_index;
+    if (std::getenv("BS_RANDOM_DEBUG"))
+      std::fprintf(stderr, "frame %d: %dx%d mode %d disabled %d malformed %d beats %zu\n", i,
+                   c.width, c.height, c.mode, disabled, malformed, beats.size());
+    if (!disabled) {
+      sent[next_index] = {f, malformed ? -1 : c.mode};
+      ++next_index;
+    }
     ++st.frames;
     if (c.mode != kModeRecords) ++st.image_frames;
     if (malformed) ++st.malformed;
@@ -108,10 +204,25 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
       if (coin(0.3)) d.post_write(kRegStatus, 0x3Fu);  // RW1C of every sticky bit
       if (coin(0.2)) d.post_write(kRegWidth, 13u);     // rejected
     }
+    // every register read at the frame's end (compared pin by pin): blocking after the last
+    // beat, or posted so that the reads overlap the next frame
     if (coin(0.3)) {
       d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
       d.run(static_cast<std::uint64_t>(pick(0, 3000)));
       (void)read_all_registers(d);
+      const std::uint32_t fc = d.read(kRegFrameCount);
+      if (fc != next_index)
+        return "FRAME_COUNT " + std::to_string(fc) + ", expected " + std::to_string(next_index) +
+               " after frame " + std::to_string(i) + (disabled ? " (disabled)" : "") +
+               (malformed ? " (malformed)" : "");
+    } else {
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      for (std::uint32_t a = kRegId; a <= kRegCommand; a += 4) d.post_read(a);
+    }
+    d.axil_results.clear();
+    if (disabled) {
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      d.write(kRegControl, control_value(c));
     }
     if (ls.mismatch()) return "";
   }
@@ -121,58 +232,7 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
   st.cycles += d.cycle();
   if (ls.mismatch()) return "";
 
-  // records
-  std::vector<model::OutWord> recwords;
-  for (std::size_t i = from; i < d.received.size(); ++i)
-    if (!d.received[i].user && !(i > from && false)) recwords.push_back(d.received[i]);
-  // image words are not records: keep only words between records-mode headers and trailers
-  std::vector<std::vector<std::uint32_t>> recs;
-  bool in_rec = false;
-  for (std::size_t i = from; i < d.received.size(); ++i) {
-    const auto& w = d.received[i];
-    if (!in_rec && !w.user && w.data == kSyncHeader) {
-      in_rec = true;
-      recs.emplace_back();
-    }
-    if (in_rec) {
-      recs.back().push_back(w.data);
-      if (w.last) in_rec = false;
-    }
-  }
-  for (const auto& words : recs) {
-    Record r;
-    const std::string pe = parse_record(words, r);
-    if (!pe.empty()) return "invalid record: " + pe;
-    ++st.records;
-    const auto it = sent.find(r.frame_index);
-    if (it == sent.end()) return "record with unknown frame_index " + std::to_string(r.frame_index);
-    const Frame& f = it->second.first;
-    if (it->second.second < 0 || r.width != f.width || r.height != f.height) {
-      if (!(r.flags & (1u << kFlagMalformed)) && it->second.second < 0 &&
-          (r.width != f.width || r.height != f.height))
-        return "geometry differs";
-      ++st.incomplete;
-      continue;
-    }
-    Config rc;
-    rc.width = r.width;
-    rc.height = r.height;
-    rc.theta_b = r.theta_b;
-    rc.theta_l = r.theta_l;
-    const Record want = expected_record(f, rc, r.frame_index);
-    if (r.flags == 0) {
-      const std::string e = diff_words(words, serialize_words(want));
-      if (!e.empty()) return "frame " + std::to_string(r.frame_index) + ": " + e;
-      ++st.exact;
-    } else {
-      ++st.incomplete;
-      if (r.flags == (1u << kFlagRegionsDropped)) {
-        if (r.regions.size() + r.dropped_regions != want.regions.size())
-          return "frame " + std::to_string(r.frame_index) + ": sent + dropped != regions";
-      }
-    }
-  }
-  return "";
+  return check_records();
 }
 
 }  // namespace blinkspot::cosim::test

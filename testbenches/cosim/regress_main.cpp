@@ -1,9 +1,11 @@
 // cosim_regress FRAMES SEED [--speed]: the long random lockstep regression of
-// scripts/regress.sh, in runs of kFramesPerRun frames (seed SEED*100000 + run). With --speed it
+// scripts/regress.sh, in runs of kFramesPerRun frames (seed SEED*100000 + run; every 4th run on
+// the build with a 16-word output FIFO and a 4-item item FIFO). With --speed it
 // instead measures the Verilated RTL alone (clocks per second on one core) on 512x512 frames.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 
 #include "random_scenario.hpp"
@@ -28,15 +30,19 @@ int speed() {
   std::mt19937_64 rng(1);
   const std::uint64_t c0 = d.cycle();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t k0 = std::clock();
   constexpr int kFrames = 20;
   for (int i = 0; i < kFrames; ++i) {
     const Frame f = random_spots(rng, c.width, c.height, 256);
     model::run_record_frame(d, f.px.data(), f.width, f.height);
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double ks = static_cast<double>(std::clock() - k0) / CLOCKS_PER_SEC;
   const double clocks = static_cast<double>(d.cycle() - c0);
-  std::printf("verilated RTL: %d frames of 512x512, %.0f clocks in %.2f s: %.0f clocks/s\n",
-              kFrames, clocks, s, clocks / s);
+  std::printf(
+      "verilated RTL: %d frames of 512x512, %.0f clocks in %.2f s wall / %.2f s CPU: %.0f "
+      "clocks/s wall, %.0f clocks per CPU second\n",
+      kFrames, clocks, s, ks, clocks / s, clocks / ks);
   // the model alone, for comparison
   model::ModelPinTarget m(model::TopParams{});
   model::TopDriver dm(m, 1);
@@ -45,14 +51,18 @@ int speed() {
   std::mt19937_64 rng2(1);
   const std::uint64_t m0 = dm.cycle();
   const auto u0 = std::chrono::steady_clock::now();
+  const std::clock_t j0 = std::clock();
   for (int i = 0; i < kFrames; ++i) {
     const Frame f = random_spots(rng2, c.width, c.height, 256);
     model::run_record_frame(dm, f.px.data(), f.width, f.height);
   }
   const double sm = std::chrono::duration<double>(std::chrono::steady_clock::now() - u0).count();
+  const double js = static_cast<double>(std::clock() - j0) / CLOCKS_PER_SEC;
   const double cm = static_cast<double>(dm.cycle() - m0);
-  std::printf("C++ model:     %d frames of 512x512, %.0f clocks in %.2f s: %.0f clocks/s\n",
-              kFrames, cm, sm, cm / sm);
+  std::printf(
+      "C++ model:     %d frames of 512x512, %.0f clocks in %.2f s wall / %.2f s CPU: %.0f "
+      "clocks/s wall, %.0f clocks per CPU second\n",
+      kFrames, cm, sm, js, cm / sm, cm / js);
   return 0;
 }
 
@@ -72,8 +82,10 @@ int main(int argc, char** argv) {
   for (long done = 0; done < frames; done += kFramesPerRun, ++runs) {
     const int n = static_cast<int>(std::min<long>(kFramesPerRun, frames - done));
     const std::uint64_t s = seed * kSeedStride + static_cast<std::uint64_t>(runs);
+    // every 4th run on the build with tiny output and item FIFOs (drops at both levels)
+    const Build b = runs % 4 == 3 ? Build::SmallFifos : Build::Default;
     const ScenarioResult r = run_lockstep(
-        "regress_" + std::to_string(s), Build::Default, s,
+        "regress_" + std::to_string(s), b, s,
         [&](model::TopDriver& d, Lockstep& ls) { return random_scenario(d, ls, n, s, st); });
     if (!r.ok) {
       std::printf("FAIL seed %llu: %s\n  trace: %s\n", static_cast<unsigned long long>(s),

@@ -1,4 +1,4 @@
-// Random co-simulation (the CI subset of scripts/regress.sh): 600 random frames in 4 runs.
+// Random co-simulation (the CI subset of scripts/regress.sh): 750 random frames in 4 runs.
 #include <catch2/catch.hpp>
 
 #include "random_scenario.hpp"
@@ -8,15 +8,16 @@ using namespace blinkspot::cosim;
 using namespace blinkspot::cosim::test;
 
 TEST_CASE(
-    "600 random frames with bubbles, backpressure, mid-frame writes and malformed input: "
+    "750 random frames with bubbles, backpressure, mid-frame writes and malformed input: "
     "RTL equals model every clock, complete records equal the fast path",
     "[cosim][random]") {
-  constexpr int kRuns = 4;
+  constexpr int kRuns = 5;  // the last one on the build with tiny FIFOs
   constexpr int kFramesPerRun = 150;
   RandomStats st;
   for (int run = 0; run < kRuns; ++run) {
     const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(run);
-    const ScenarioResult r = run_lockstep("random_" + std::to_string(seed), Build::Default, seed,
+    const Build b = run == kRuns - 1 ? Build::SmallFifos : Build::Default;
+    const ScenarioResult r = run_lockstep("random_" + std::to_string(seed), b, seed,
                                           [&](model::TopDriver& d, Lockstep& ls) {
                                             return random_scenario(d, ls, kFramesPerRun, seed, st);
                                           });

@@ -70,10 +70,18 @@ int main(int argc, char** argv) {
     for (int e = 0; e < edits && !d.empty(); ++e) {
       const std::size_t at = rng() % d.size();
       switch (rng() % 5) {
-        case 0: d[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;  // bit flip
-        case 1: d.resize(at + 1); break;                                        // truncate
-        case 2: d.erase(d.begin() + static_cast<long>(at)); break;              // drop a byte
-        case 3: d.insert(d.begin() + static_cast<long>(at), static_cast<std::uint8_t>(rng())); break;
+        case 0:
+          d[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+          break;  // bit flip
+        case 1:
+          d.resize(at + 1);
+          break;  // truncate
+        case 2:
+          d.erase(d.begin() + static_cast<long>(at));
+          break;  // drop a byte
+        case 3:
+          d.insert(d.begin() + static_cast<long>(at), static_cast<std::uint8_t>(rng()));
+          break;
         default: {  // duplicate a slice (glued, repeated data)
           const std::size_t len = std::min<std::size_t>(d.size() - at, 1 + rng() % 64);
           std::vector<std::uint8_t> slice(d.begin() + static_cast<long>(at),

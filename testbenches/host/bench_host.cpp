@@ -1,12 +1,13 @@
 // bench_host [FRAMES]: per-frame cost of the host pipeline (tracking, ID decoding,
 // triangulation: Reconstructor::push on a record) at 16x16, 32x32 and 64x64 spots, on the
 // synthetic moving-plane scene of synthetic.hpp with the thesis's parameters (K_p = K_f = 18).
-// bench_host [FRAMES [SPOTS]] runs one case only. Prints the median and the 90th percentile over FRAMES frames, after a warm-up. Not a test:
-// docs/results/performance.md quotes its output.
+// bench_host [FRAMES [SPOTS]] runs one case only. Prints the median and the 90th percentile over
+// FRAMES frames, after a warm-up. Not a test: docs/results/performance.md quotes its output.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 #include "synthetic.hpp"
 
@@ -20,6 +21,13 @@ struct Case {
   double fov;     // projector image width = height at z0 (mm); 0: the thesis's 188 x 106
 };
 
+// Thread CPU time: on a shared machine, wall time also counts other processes' turns.
+double cpu_us() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,8 +37,8 @@ int main(int argc, char** argv) {
   // Optional: only the case with this many spots per axis.
   const int only = argc > 2 ? std::atoi(argv[2]) : 0;
   const Case cases[] = {{16, 512, 7, 0, 0}, {32, 1024, 8, 0, 100}, {64, 2048, 8, 1140, 100}};
-  std::printf("%-8s %8s %10s %10s %10s %12s %9s\n", "spots", "regions", "median_us", "p90_us",
-              "ns/spot", "identified", "frames");
+  std::printf("%-8s %8s %10s %10s %10s %10s %12s %7s\n", "spots", "regions", "cpu_med_us",
+              "cpu_p90_us", "ns/spot", "wall_med_us", "identified", "frames");
   for (const Case& c : cases) {
     if (only && c.spots != only) continue;
     PatternParams p;
@@ -55,26 +63,30 @@ int main(int argc, char** argv) {
     Reconstructor rec(cfg, rig.calib);
     std::vector<FrameResult> out;
     out.reserve(64);
-    std::vector<double> us;
+    std::vector<double> us, wall;
     std::size_t regions = 0;
     for (int k = 0; k < warm + frames; ++k) {
       const auto t0 = Clock::now();
+      const double c0 = cpu_us();
       rec.push(recs[static_cast<std::size_t>(k)], out);
+      const double c1 = cpu_us();
       const auto t1 = Clock::now();
       if (k >= warm) {
-        us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+        us.push_back(c1 - c0);
+        wall.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
         regions += recs[static_cast<std::size_t>(k)].regions.size();
       }
       out.clear();
     }
     std::sort(us.begin(), us.end());
+    std::sort(wall.begin(), wall.end());
     const double median = us[us.size() / 2], p90 = us[us.size() * 9 / 10];
     const double per_frame_regions = static_cast<double>(regions) / frames;
     const auto& st = rec.stats();
-    std::printf("%2dx%-5d %8.0f %10.2f %10.2f %10.1f %11.1f%% %9d\n", c.spots, c.spots,
-                per_frame_regions, median, p90, 1000.0 * median / per_frame_regions,
-                100.0 * static_cast<double>(st.identified) / static_cast<double>(st.regions),
-                frames);
+    std::printf(
+        "%2dx%-5d %8.0f %10.2f %10.2f %10.1f %10.2f %11.1f%% %7d\n", c.spots, c.spots,
+        per_frame_regions, median, p90, 1000.0 * median / per_frame_regions, wall[wall.size() / 2],
+        100.0 * static_cast<double>(st.identified) / static_cast<double>(st.regions), frames);
   }
   return 0;
 }

@@ -37,13 +37,14 @@ int main(int argc, char** argv) {
     append_bytes(bytes, words);
     std::vector<std::uint8_t> one;
     append_bytes(one, words);
-    if (k == 50) bad.insert(bad.end(), 37, 0xAB);              // garbage
-    if (k == 80) one.resize(one.size() / 2);                   // truncated
-    if (k == 120) one[40] ^= 0x10;                             // flipped bit
+    if (k == 50) bad.insert(bad.end(), 37, 0xAB);  // garbage
+    if (k == 80) one.resize(one.size() / 2);       // truncated
+    if (k == 120) one[40] ^= 0x10;                 // flipped bit
     bad.insert(bad.end(), one.begin(), one.end());
   }
   std::ofstream(dir + "/records.bin", std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
   std::ofstream(dir + "/bad_records.bin", std::ios::binary)
       .write(reinterpret_cast<const char*>(bad.data()), static_cast<std::streamsize>(bad.size()));
   std::ofstream(dir + "/garbage.bin", std::ios::binary) << "this is not a records file\n";

@@ -152,8 +152,8 @@ class Generator {
     const int n = faults_.strays > 0 ? strays(rng_) : 0;
     for (int i = 0; i < n; ++i) {
       const double side = rig_.calib.camera_size.width;
-      f.spots.push_back({side * (0.04 + 0.92 * u01(rng_)), side * (0.04 + 0.92 * u01(rng_)),
-                         5 + 80 * u01(rng_)});
+      f.spots.push_back(
+          {side * (0.04 + 0.92 * u01(rng_)), side * (0.04 + 0.92 * u01(rng_)), 5 + 80 * u01(rng_)});
       f.truth.push_back(Truth{});
     }
     sort_raster(f);
@@ -217,7 +217,8 @@ struct Score {
   std::size_t identified_correct = 0;
   std::size_t identified = 0;  // all identified regions (incl. strays and split halves)
   std::size_t wrong = 0;       // identified with a wrong ID (or a stray identified)
-  std::vector<double> errors_mm;  // 3D error of correctly identified unsplit spots
+  std::size_t wrong_stray = 0, wrong_split = 0;  // of those: strays, split halves
+  std::vector<double> errors_mm;                 // 3D error of correctly identified unsplit spots
   double identification_rate() const {
     return true_spots ? static_cast<double>(identified_correct) / true_spots : 0.0;
   }
@@ -250,7 +251,11 @@ inline Score run(const Rig& rig, const HostConfig& cfg, const Motion& motion, co
         if (!s.identified()) continue;
         ++score.identified;
         const bool right = t.xi == s.xi && t.eta == s.eta;
-        if (!right) ++score.wrong;
+        if (!right) {
+          ++score.wrong;
+          if (t.xi < 0) ++score.wrong_stray;
+          if (t.split) ++score.wrong_split;
+        }
         if (right && real) {
           ++score.identified_correct;
           if (s.has_point) score.errors_mm.push_back(cv::norm(s.point - t.point));

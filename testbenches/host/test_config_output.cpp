@@ -1,7 +1,6 @@
 // The host configuration file (docs/interfaces.md 4.5) and the output files (point CSV of
 // section 4.3, PLY).
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -13,9 +12,7 @@ using namespace blinkspot::host;
 
 namespace {
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -58,7 +55,8 @@ TEST_CASE("config: YAML and JSON files set the keys they name and keep the other
   REQUIRE_FALSE(y.tracking.predict_motion);
   REQUIRE(y.output.ply == "per-frame");
   REQUIRE(y.theta_b == 60);
-  write_text("cfg_tmp.json", R"({"tracking": {"k_p": 5, "column_pitch": 23.9}, "output": {"overlay": 1}})");
+  write_text("cfg_tmp.json",
+             R"({"tracking": {"k_p": 5, "column_pitch": 23.9}, "output": {"overlay": 1}})");
   const HostConfig j = load_config("cfg_tmp.json");
   REQUIRE(j.tracking.k_p == 5);
   REQUIRE(j.tracking.column_pitch == 23.9);
@@ -86,9 +84,11 @@ TEST_CASE("config: save then load gives the same configuration") {
 
 TEST_CASE("config: unknown keys, wrong types and out-of-range values are named") {
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  theta_q: 3\n");
-  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("tracking.theta_q is not a known key"));
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"),
+                      Catch::Contains("tracking.theta_q is not a known key"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  k_f: fast\n");
-  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("tracking.k_f must be a number"));
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"),
+                      Catch::Contains("tracking.k_f must be a number"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  theta_s: 1.5\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("theta_s"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\npattern:\n  interval_x: 0\n");
@@ -127,8 +127,9 @@ TEST_CASE("point CSV: the header of docs/interfaces.md 4.3 and one line per iden
     w.close();
   }
   const std::string text = read_text("points_tmp.csv");
-  REQUIRE(text == "frame,xi,eta,x_c,y_c,size,x,y,z,residual\n"
-                  "42,3,7,100.2500,60.5000,90,1.5000,-2.2500,340.1250,0.01250\n");
+  REQUIRE(text ==
+          "frame,xi,eta,x_c,y_c,size,x,y,z,residual\n"
+          "42,3,7,100.2500,60.5000,90,1.5000,-2.2500,340.1250,0.01250\n");
   std::remove("points_tmp.csv");
 }
 

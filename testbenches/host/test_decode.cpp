@@ -131,7 +131,8 @@ TEST_CASE("Reconstructor: tau found at the first end->start transition, IDs afte
   const HostConfig c = column_config(8, 0, 0);  // Q = 5, causal
   Reconstructor rec(c);
   std::vector<FrameResult> out;
-  for (int k = 0; k < 20; ++k) rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+  for (int k = 0; k < 20; ++k)
+    rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
   REQUIRE(out.size() == 20);
   // Frame 0 is a start bit but there is no previous frame; frame 5 is the first start seen.
   for (int k = 0; k < 5; ++k) REQUIRE(out[k].tau == -1);
@@ -182,8 +183,9 @@ TEST_CASE("Reconstructor: spot lists in any order give the same IDs (Eq. 4.14 so
   REQUIRE(oa.back().identified_count() == 32);
 }
 
-TEST_CASE("Reconstructor: a spot moving along its column keeps its ID; a jump beyond theta_G "
-          "loses it for a cycle") {
+TEST_CASE(
+    "Reconstructor: a spot moving along its column keeps its ID; a jump beyond theta_G "
+    "loses it for a cycle") {
   HostConfig c = column_config(4, 0, 0);  // Q = 4
   c.tracking.predict_motion = false;
   c.tracking.theta_g = 15;
@@ -218,7 +220,8 @@ TEST_CASE("Reconstructor: two regions claiming one ID both lose it") {
   const HostConfig c = column_config(4, 0, 0);
   Reconstructor rec(c);
   std::vector<FrameResult> out;
-  for (int k = 0; k < 16; ++k) rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+  for (int k = 0; k < 16; ++k)
+    rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
   REQUIRE(out.back().identified_count() == 8);
   // A ghost right under spot (0, 1), inside the gap: interpolation alone would give it row 2.
   auto s = frame_spots(c, 16);

@@ -1,6 +1,5 @@
 // Patterns (seed Eq. 4.1-4.4) on small hand-computed cases.
 #include <catch2/catch.hpp>
-
 #include <set>
 
 #include "blinkspot/host/patterns.hpp"
@@ -9,8 +8,8 @@ using namespace blinkspot::host;
 
 TEST_CASE("Q = ceil(log2 L_Y) + 2 patterns (thesis: 9x9 and 16x16 give Q = 6)") {
   PatternParams p;
-  const std::pair<int, int> cases[] = {{1, 2}, {2, 3}, {3, 4}, {4, 4}, {5, 5}, {8, 5}, {9, 6},
-                                       {16, 6}, {17, 7}, {32, 7}, {33, 8}, {64, 8}};
+  const std::pair<int, int> cases[] = {{1, 2}, {2, 3},  {3, 4},  {4, 4},  {5, 5},  {8, 5},
+                                       {9, 6}, {16, 6}, {17, 7}, {32, 7}, {33, 8}, {64, 8}};
   for (const auto& [ly, q] : cases) {
     p.spots_y = ly;
     INFO("L_Y = " << ly);
@@ -28,13 +27,14 @@ TEST_CASE("Gray code: adjacent values differ in one bit and decoding inverts enc
   REQUIRE(gray_encode(4) == 6u);
 }
 
-TEST_CASE("Eq. 4.4 odd inversion for 16 rows: hand-computed words, adjacent rows differ in Q-3 "
-          "bits") {
+TEST_CASE(
+    "Eq. 4.4 odd inversion for 16 rows: hand-computed words, adjacent rows differ in Q-3 "
+    "bits") {
   // n = 4: even rows keep their Gray code, odd rows invert all four bits.
   REQUIRE(blink_word(0, 4) == 0b0000u);
-  REQUIRE(blink_word(1, 4) == 0b1110u);  // gray 0001 inverted
-  REQUIRE(blink_word(2, 4) == 0b0011u);  // gray 0011
-  REQUIRE(blink_word(3, 4) == 0b1101u);  // gray 0010 inverted
+  REQUIRE(blink_word(1, 4) == 0b1110u);   // gray 0001 inverted
+  REQUIRE(blink_word(2, 4) == 0b0011u);   // gray 0011
+  REQUIRE(blink_word(3, 4) == 0b1101u);   // gray 0010 inverted
   REQUIRE(blink_word(15, 4) == 0b0111u);  // gray 1000 inverted
   for (int eta = 0; eta + 1 < 16; ++eta)
     REQUIRE(__builtin_popcount(blink_word(eta, 4) ^ blink_word(eta + 1, 4)) == 3);

@@ -2,7 +2,6 @@
 // format can suffer: truncation at each byte, flipped bits, wrong counts, glued records,
 // garbage, wrong versions.
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
 
@@ -43,8 +42,7 @@ std::size_t size_of(const Record& r) { return 4 * serialize_words(r).size(); }
 
 TEST_CASE("reader: a clean stream gives back every record, flags and all, without errors") {
   const std::vector<Record> in = {make_record(0, 3), make_record(1, 0),
-                                  make_record(2, 5, 1u << kFlagLabelsExhausted),
-                                  make_record(3, 1)};
+                                  make_record(2, 5, 1u << kFlagLabelsExhausted), make_record(3, 1)};
   ReaderStats st;
   std::vector<ReadError> errs;
   const auto out = parse_records(bytes_of(in), &st, &errs);
@@ -86,7 +84,8 @@ TEST_CASE("reader: truncation at every byte position keeps the complete records 
     INFO("truncated to " << len << " bytes");
     ReaderStats st;
     std::vector<ReadError> errs;
-    const auto out = parse_records(std::vector<std::uint8_t>(b.begin(), b.begin() + len), &st, &errs);
+    const auto out =
+        parse_records(std::vector<std::uint8_t>(b.begin(), b.begin() + len), &st, &errs);
     std::size_t expect = 0, boundary = 0;
     for (std::size_t end : ends)
       if (end <= len) ++expect, boundary = end;
@@ -99,8 +98,9 @@ TEST_CASE("reader: truncation at every byte position keeps the complete records 
   }
 }
 
-TEST_CASE("reader: a record cut short at any byte inside the stream is skipped and the next one "
-          "is found") {
+TEST_CASE(
+    "reader: a record cut short at any byte inside the stream is skipped and the next one "
+    "is found") {
   const Record a = make_record(0, 2), mid = make_record(1, 3), c = make_record(2, 2);
   const auto ba = bytes_of({a}), bm = bytes_of({mid}), bc = bytes_of({c});
   for (std::size_t cut = 1; cut < bm.size(); ++cut) {

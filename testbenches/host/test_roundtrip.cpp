@@ -10,20 +10,29 @@ using namespace synth;
 namespace {
 
 void print(const char* name, Score& s) {
-  std::printf("%-40s identified %.4f wrong %.5f (of %zu spots, %zu IDs) median error %.3f mm\n",
-              name, s.identification_rate(), s.wrong_rate(), s.true_spots, s.identified,
-              s.median_error());
+  std::printf(
+      "%-40s identified %.4f wrong %.5f (of %zu spots, %zu IDs; wrong: %zu strays, %zu split "
+      "halves) median error %.3f mm\n",
+      name, s.identification_rate(), s.wrong_rate(), s.true_spots, s.identified, s.wrong_stray,
+      s.wrong_split, s.median_error());
 }
 
 }  // namespace
 
 TEST_CASE("clean static scene: every spot identified, no wrong ID, points exact") {
   const Rig rig = make_rig();
-  Score s = run(rig, config_for(rig), Motion{}, Faults{}, 200, 60, false);
-  print("clean static", s);
+  HostConfig cfg = config_for(rig);
+  cfg.tracking.undistort_grid = 0;  // iterate to convergence: exact
+  Score s = run(rig, cfg, Motion{}, Faults{}, 200, 60, false);
+  print("clean static, exact undistortion", s);
   REQUIRE(s.identification_rate() == 1.0);
   REQUIRE(s.wrong == 0);
   REQUIRE(s.median_error() < 1e-6);
+  // The default undistortion table costs less than a micrometre.
+  Score t = run(rig, config_for(rig), Motion{}, Faults{}, 200, 60, false);
+  print("clean static, undistortion table", t);
+  REQUIRE(t.identification_rate() == 1.0);
+  REQUIRE(t.median_error() < 1e-3);
 }
 
 TEST_CASE("surface moving along the columns, through records: all identified, no wrong ID") {
@@ -56,8 +65,12 @@ TEST_CASE("all faults at once: identification above 95 %, wrong IDs below 0.5 %"
   f.occ_k0 = 200;
   f.occ_k1 = 260;
   f.dropped_frames = {123, 321, 322, 555};
-  Score s = run(rig, config_for(rig), m, f, 800, 60, true);
+  HostConfig cfg = config_for(rig);
+  Score s = run(rig, cfg, m, f, 800, 60, true);
   print("all faults", s);
+  cfg.tracking.undistort_grid = 0;
+  Score e = run(rig, cfg, m, f, 800, 60, true);
+  print("all faults, exact undistortion", e);
   CHECK(s.identification_rate() > 0.95);
   CHECK(s.wrong_rate() < 0.005);
   CHECK(s.median_error() < 0.5);

@@ -2,12 +2,10 @@
 // cv::triangulatePoints on the same data; undistortion against cv::undistortPoints; the
 // calibration file (docs/interfaces.md 4.4).
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
-#include <random>
-
 #include <opencv2/calib3d.hpp>
+#include <random>
 
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/host/triangulation.hpp"
@@ -70,8 +68,10 @@ TEST_CASE("triangulation equals cv::triangulatePoints on exact data and agrees w
     std::vector<double> residuals(n);
     for (int i = 0; i < n; ++i) {
       truth[i] = cv::Vec3d(ux(rng), ux(rng), uz(rng));
-      const cv::Point2d a = t.project_camera(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
-      const cv::Point2d b = t.project_projector(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
+      const cv::Point2d a =
+          t.project_camera(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
+      const cv::Point2d b =
+          t.project_projector(truth[i]) + cv::Point2d(amp * noise(rng), amp * noise(rng));
       cam.at<double>(0, i) = a.x;
       cam.at<double>(1, i) = a.y;
       prj.at<double>(0, i) = b.x;
@@ -122,9 +122,10 @@ TEST_CASE("undistortion matches cv::undistortPoints and inverts the distortion m
   for (int y = 0; y < 512; y += 37)
     for (int x = 0; x < 512; x += 41) pts.emplace_back(x, y);
   std::vector<cv::Point2d> ref;
-  cv::undistortPoints(pts, ref, cv::Mat(c.camera_matrix), cv::Mat(c.camera_distortion), cv::noArray(),
-                      cv::Mat(c.camera_matrix),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  cv::undistortPoints(
+      pts, ref, cv::Mat(c.camera_matrix), cv::Mat(c.camera_distortion), cv::noArray(),
+      cv::Mat(c.camera_matrix),
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const cv::Point2d u = t.undistort(pts[i]);
     REQUIRE(cv::norm(u - ref[i]) < 1e-6);
@@ -138,9 +139,9 @@ TEST_CASE("calibration YAML: written and read back with the keys of docs/interfa
   write_calibration(path, c);
   std::ifstream f(path);
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  for (const char* key : {"camera_image_size", "camera_matrix", "camera_distortion", "camera_rotation",
-                          "camera_translation", "projector_image_size", "projector_matrix",
-                          "projector_rotation", "projector_translation"})
+  for (const char* key : {"camera_image_size", "camera_matrix", "camera_distortion",
+                          "camera_rotation", "camera_translation", "projector_image_size",
+                          "projector_matrix", "projector_rotation", "projector_translation"})
     REQUIRE(text.find(std::string(key) + ": !!opencv-matrix") != std::string::npos);
   const Calibration r = read_calibration(path);
   REQUIRE(r.camera_size == c.camera_size);
@@ -166,4 +167,24 @@ TEST_CASE("calibration YAML: missing keys and wrong shapes are named in the erro
   REQUIRE_THROWS_WITH(read_calibration(path), Catch::Contains("'camera_matrix' is missing"));
   std::remove(path.c_str());
   REQUIRE_THROWS_WITH(read_calibration("/nonexistent.yaml"), Catch::Contains("/nonexistent.yaml"));
+}
+
+TEST_CASE("columns and row order derived from the calibration match the projected spots") {
+  const synth::Rig rig = synth::make_rig();
+  const Reconstructor rec(synth::config_for(rig), rig.calib);
+  REQUIRE(rec.row_order() == 1);
+  const Triangulator t(rig.calib);
+  for (int xi = 0; xi < rig.pattern.spots_x; ++xi) {
+    for (double z : {320.0, 340.0, 360.0}) {
+      const cv::Point2d p = t.project_camera(synth::spot_on_plane(rig, xi, 7, z));
+      REQUIRE(rec.column_x(xi, p.y) == Approx(p.x).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("a calibration with the baseline along X_c is rejected: columns would not separate") {
+  synth::Rig rig = synth::make_rig();
+  rig.calib.projector_translation = cv::Vec3d(-50, 0, 0);
+  REQUIRE_THROWS_WITH(Reconstructor(synth::config_for(rig), rig.calib),
+                      Catch::Contains("baseline along Y_c"));
 }

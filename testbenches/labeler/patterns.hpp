@@ -72,23 +72,24 @@ inline cv::Mat staircases_left(int wc, int hc, int pitch = 6) {
   return g;
 }
 
-// A square spiral of line width 1 and gap 1, centred.
+// A square spiral: one path of width 1, arms 1 cell apart, walked inwards from the top-left
+// corner. One region whose arms the scan sees as many separate classes that merge.
 inline cv::Mat spiral(int wc, int hc) {
   cv::Mat f = blank(wc, hc);
-  int x0 = 0, y0 = 0, x1 = wc - 1, y1 = hc - 1;
-  while (x0 <= x1 && y0 <= y1) {
-    for (int x = x0; x <= x1; ++x) set(f, x, y0);
-    for (int y = y0; y <= y1; ++y) set(f, x1, y);
-    if (y1 > y0 + 1)
-      for (int x = x0; x <= x1; ++x) set(f, x, y1);
-    if (x1 > x0 + 1)
-      for (int y = y0 + 2; y <= y1; ++y) set(f, x0, y);
-    if (x0 + 2 <= x1) set(f, x0 + 1, y0 + 2);
-    x0 += 2;
-    y0 += 4;
-    x1 -= 2;
-    y1 -= 2;
-    if (x0 > x1 || y0 > y1) break;
+  int x = 0, y = 0, l = 0, t = 0, r = wc - 1, b = hc - 1;
+  set(f, x, y);
+  while (l <= r && t <= b) {
+    while (x < r) set(f, ++x, y);
+    t += 2;
+    if (t > b) break;
+    while (y < b) set(f, x, ++y);
+    r -= 2;
+    if (l > r) break;
+    while (x > l) set(f, --x, y);
+    b -= 2;
+    if (t > b) break;
+    while (y > t) set(f, x, --y);
+    l += 2;
   }
   return f;
 }

@@ -66,8 +66,15 @@ void check_run(const RunResult& r, const std::vector<FrameSpec>& frames,
     CHECK(it.header.item_frame_index == f.index);
     CHECK(it.header.item_theta_b == f.theta_b);
     CHECK(it.header.item_theta_l == f.theta_l);
-    const std::uint32_t want_flags = i < flags.size() ? flags[i] : 0u;
+    const std::uint32_t want_flags =
+        i < flags.size() ? flags[i] : (f.abort_after >= 0 ? kFlagMalformed : 0u);
     REQUIRE(it.trailer.item_flags == want_flags);
+    if (want_flags == kFlagMalformed && f.abort_after >= 0) {
+      // Aborted: the rows received whole are labeled (the timing here lets the labeler keep
+      // up), so the regions that ended before the last of them are reported, in order.
+      const int rows = f.abort_after / f.img.wc;
+      REQUIRE(it.regions == oracle_regions(f.img, static_cast<int>(f.theta_l), rows, rows - 2));
+    }
     if (want_flags == 0) {
       const auto want = oracle_regions(f.img, static_cast<int>(f.theta_l));
       REQUIRE(it.regions.size() == want.size());
@@ -226,7 +233,25 @@ TEST_CASE("back-to-back frames without blanking, an abort in the same clock as t
   frames[2].abort_after = 48 * 5 + 7;
   Timing tm;
   tm.vblank = 0;
-  check_run(run_frames(frames, tm, rng), frames, {0, 0, kFlagMalformed, 0, 0, 0});
+  const Schedule s = make_schedule(frames, tm, rng);
+  auto rtl = make_rtl();
+  const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
+  check_run(r, frames, {0, 0, kFlagMalformed, 0, 0, 0});
+  // A frame queued behind another one gets its HEADER in the clock after the previous TRAILER.
+  std::size_t queued = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    std::size_t sof = 0, seen = 0;
+    for (std::size_t c = 0; c < s.clocks.size(); ++c)
+      if (s.clocks[c].sof && seen++ == i) {
+        sof = c;
+        break;
+      }
+    if (sof + 2 <= r.frames[i - 1].trailer_clock) {
+      ++queued;
+      CHECK(r.frames[i].header_clock == r.frames[i - 1].trailer_clock + 1);
+    }
+  }
+  CHECK(queued > 0);
 }
 
 TEST_CASE(
@@ -303,7 +328,9 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("stress: many random frames of every pattern kind, back to back with random gaps") {
+TEST_CASE(
+    "stress: many random frames of every pattern kind, some aborted at random cells, back "
+    "to back with random gaps") {
   std::mt19937 rng(15);
   std::vector<FrameSpec> frames;
   std::uniform_int_distribution<int> uw(4, 128), uh(1, 48), ul(1, 16), ukind(0, 5);
@@ -332,6 +359,8 @@ TEST_CASE("stress: many random frames of every pattern kind, back to back with r
         break;
     }
     frames.push_back(frame_of(f, static_cast<std::uint32_t>(i), 1, rng));
+    if (i % 7 == 3)
+      frames.back().abort_after = std::uniform_int_distribution<int>(0, wc * hc - 1)(rng);
   }
   Timing tm;
   tm.gap_prob = 0.1;
@@ -418,6 +447,8 @@ TEST_CASE("long random regression (not in CI: run with [.long])", "[.long]") {
           break;
       }
       frames.push_back(frame_of(f, static_cast<std::uint32_t>(i), ul(rng), rng));
+      if (i % 5 == 2)
+        frames.back().abort_after = std::uniform_int_distribution<int>(0, wc * hc - 1)(rng);
     }
     Timing tm;
     tm.gap_prob = up(rng) * 0.3;
@@ -495,4 +526,44 @@ TEST_CASE(
   auto rtl = make_rtl();
   const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
   check_run(r, frames, {kFlagMalformed, 0});
+}
+
+namespace {
+
+// Every flag map of wc x hc cells (2^(wc*hc) of them), batched into back-to-back schedules.
+void exhaustive(int wc, int hc, bool with_rtl) {
+  std::mt19937 rng(40);
+  const std::uint32_t n = 1u << (wc * hc);
+  const std::uint32_t batch = 512;
+  Timing tm;
+  tm.hblank = 2;
+  tm.vblank = 4;
+  for (std::uint32_t base = 0; base < n; base += batch) {
+    std::vector<FrameSpec> frames;
+    for (std::uint32_t m = base; m < base + batch && m < n; ++m) {
+      cv::Mat f = blank(wc, hc);
+      for (int k = 0; k < wc * hc; ++k)
+        if (m & (1u << k)) set(f, k % wc, k / wc);
+      frames.push_back(frame_of(f, m, 1, rng));
+    }
+    const Schedule s = make_schedule(frames, tm, rng);
+    auto rtl = with_rtl ? make_rtl() : nullptr;
+    const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
+    INFO("maps from " << base);
+    check_run(r, frames);
+  }
+}
+
+}  // namespace
+
+TEST_CASE(
+    "exhaustive: every 4x4-cell flag map (65536 frames of 16x16 pixels) is exact, RTL equal "
+    "to the twin") {
+  exhaustive(4, 4, true);
+}
+
+TEST_CASE("exhaustive: every 5x4- and 4x5-cell flag map on the twin (not in CI: [.long])",
+          "[.long]") {
+  exhaustive(5, 4, false);
+  exhaustive(4, 5, false);
 }

@@ -103,3 +103,73 @@ TEST_CASE(
             oracle_regions(frames[i].img, static_cast<int>(frames[i].theta_l)));
   }
 }
+
+namespace {
+
+// Dense random frames that often exhaust 16 labels, some aborted: every record is exact when
+// its flags are 0, and otherwise its REGIONs are the exact first entries of the full record.
+void random_exhaustion_batches(int batches, int frames_per_batch, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> uw(4, kMaxW / 4), uh(1, kMaxH / 4), ul(1, 16);
+  std::uniform_real_distribution<double> up(0.15, 0.5);  // salt: many small regions
+  int exhausted = 0;
+  for (int b = 0; b < batches; ++b) {
+    std::vector<FrameSpec> frames;
+    for (int i = 0; i < frames_per_batch; ++i) {
+      const int wc = uw(rng), hc = uh(rng);
+      cv::Mat f = random_blobs(wc, hc, 3, 3, up(rng), rng);
+      if (i % 2) {
+        // Isolated cells on the checkerboard lattice: one label each, many open at once.
+        const double p = 0.5 + up(rng);
+        std::bernoulli_distribution on(p > 1.0 ? 1.0 : p);
+        f = blank(wc, hc);
+        for (int y = 0; y < hc; ++y)
+          for (int x = (y & 1); x < wc; x += 2)
+            if (on(rng)) set(f, x, y);
+      }
+      frames.push_back(frame_of(f, static_cast<std::uint32_t>(i), 1 + ul(rng) % 4, rng));
+      if (i % 6 == 5)
+        frames.back().abort_after = std::uniform_int_distribution<int>(0, wc * hc - 1)(rng);
+    }
+    Timing tm;
+    tm.gap_prob = up(rng) * 0.3;
+    tm.vblank = b % 2 ? 0 : 12;
+    const Schedule s = make_schedule(frames, tm, rng);
+    auto rtl = make_rtl();
+    const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
+    INFO("batch " << b << " first mismatch: " << r.mismatch);
+    REQUIRE(r.mismatch.empty());
+    REQUIRE(r.protocol_error.empty());
+    REQUIRE(r.two_hop_violations == 0);
+    REQUIRE(r.frames.size() == frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      INFO("frame " << i);
+      const auto want = oracle_regions(frames[i].img, static_cast<int>(frames[i].theta_l));
+      const auto& got = r.frames[i].regions;
+      const std::uint32_t fl = r.frames[i].trailer.item_flags;
+      if (fl & kFlagExhausted) ++exhausted;
+      if (frames[i].abort_after < 0 && !(fl & kFlagExhausted)) {
+        REQUIRE(fl == 0);
+        REQUIRE(got == want);
+      } else {
+        REQUIRE(got.size() <= want.size());
+        for (std::size_t k = 0; k < got.size(); ++k) REQUIRE(got[k] == want[k]);
+      }
+    }
+  }
+  INFO("exhausted frames: " << exhausted);
+  CHECK(exhausted > batches);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "small build: dense random frames (often exhausted, some aborted) give exact records "
+    "or exact first entries") {
+  random_exhaustion_batches(4, 25, 23);
+}
+
+TEST_CASE("small build: long random exhaustion regression (not in CI: run with [.long])",
+          "[.long]") {
+  random_exhaustion_batches(300, 25, 24);
+}

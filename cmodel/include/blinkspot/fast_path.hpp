@@ -45,6 +45,9 @@ class Extractor {
                      int theta_b, int theta_l, std::uint32_t frame_index,
                      std::vector<std::uint32_t>& out);
 
+  // Runs of active cells in the last frame (a measure of its labeling work).
+  std::size_t last_run_count() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -8,8 +8,11 @@
 #include "blinkspot/cosim/rtl_target.hpp"
 // The Verilated builds.
 #include "Vblinkspot_top.h"
+#include "Vblinkspot_top_fifo.h"
+#if !BLINKSPOT_COSIM_DEFAULT_ONLY
 #include "Vblinkspot_top_2k.h"
 #include "Vblinkspot_top_lab.h"
+#endif
 #include "blinkspot/params.hpp"
 
 namespace blinkspot::cosim {
@@ -33,6 +36,10 @@ class Traceable : public TraceableTarget {
 model::TopParams build_params(Build b) {
   model::TopParams p;
   if (b == Build::SmallLabels) p.max_labels = kSmallMaxLabels;
+  if (b == Build::SmallFifos) {
+    p.out_fifo_depth = kSmallOutFifo;
+    p.item_fifo_depth = kSmallItemFifo;
+  }
   if (b == Build::Max2k) {
     p.max_width = kLargestMaxWidth;
     p.max_height = kLargestMaxHeight;
@@ -44,10 +51,17 @@ std::unique_ptr<TraceableTarget> make_rtl_target(Build b) {
   switch (b) {
     case Build::Default:
       return std::make_unique<Traceable<Vblinkspot_top>>();
+    case Build::SmallFifos:
+      return std::make_unique<Traceable<Vblinkspot_top_fifo>>();
+#if !BLINKSPOT_COSIM_DEFAULT_ONLY
     case Build::SmallLabels:
       return std::make_unique<Traceable<Vblinkspot_top_lab>>();
     case Build::Max2k:
       return std::make_unique<Traceable<Vblinkspot_top_2k>>();
+#else
+    default:
+      break;  // the coverage build instruments the default build only
+#endif
   }
   throw std::invalid_argument("unknown build");
 }

@@ -215,6 +215,13 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
     detail = std::make_unique<std::ofstream>(opt.detail_csv);
     *detail << "frame,xi,eta,x_c,y_c,z,z_true,status\n";
   }
+  // Frames that count (see EvalOptions::window_mm).
+  auto scored = [&](int k) {
+    if (s.motion.type != Motion::Type::Linear || opt.window_mm <= 0) return true;
+    const Vec3 o = rend.offset(k);
+    return std::hypot(o.x() - s.motion.start_mm.x(), o.y() - s.motion.start_mm.y()) <=
+           opt.window_mm;
+  };
   host::RecordParser parser;
   std::vector<std::uint32_t> words;
   cv::Mat img;
@@ -233,6 +240,11 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
       }
       if (bit == bits - 1) {
         const int k_ref = k - bits / 2;  // truth at the middle of the cycle
+        if (!scored(k_ref)) {
+          bar.update(k + 1);
+          continue;
+        }
+        ++res.scored_frames;
         cv::Mat h, lit, pv;
         rend.truth_maps(k_ref, h, lit, pv);
         const bool prof_cycle = profile && k_mid >= k - bits + 1 && k_mid <= k;
@@ -283,6 +295,8 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
           if (best >= 0) cols[best].push_back(sp);
         }
         const int kk = static_cast<int>(record.frame_index);
+        if (!scored(kk)) continue;
+        ++res.scored_frames;
         std::vector<SpotPoint> pts;
         for (size_t xi = 0; xi < cols.size(); ++xi) {
           auto& c = cols[xi];
@@ -309,12 +323,20 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
     rec->flush(done);
     for (const host::FrameResult& fr : done) {
       const int k = static_cast<int>(fr.frame_index);
-      if (k < warmup || k >= s.frames) continue;
+      if (k < warmup || k >= s.frames || !scored(k)) continue;
+      ++res.scored_frames;
       std::vector<SpotPoint> pts;
       for (const host::SpotResult& sr : fr.spots)
         if (sr.identified() && sr.has_point)
           pts.push_back(
               {sr.x_c, sr.y_c, sr.xi, sr.eta, Vec3(sr.point[0], sr.point[1], sr.point[2])});
+      if (opt.track)
+        for (const SpotPoint& p : pts)
+          if (p.xi == opt.track_xi && p.eta == opt.track_eta) {
+            Vec3 surf;
+            opt.track->push_back({k / s.fps, p.point.z(),
+                                  rend.surface_point(k, p.x_c, p.y_c, surf) ? surf.z() : NAN});
+          }
       score_spots(rend, k, truths[k], pts, sc, k == k_mid ? profile : nullptr, opt.profile_band_mm,
                   detail.get(), reach);
     }
@@ -332,13 +354,13 @@ std::string results_json(const std::vector<EvalResult>& rs) {
     const EvalResult& r = rs[i];
     o << "  {\"method\": \"" << r.method << "\", \"speed_mps\": " << r.speed_mps
       << ", \"engine\": \"" << r.engine << "\", \"frames\": " << r.frames
-      << ", \"points\": " << r.points << ", \"inaccurate_pct\": " << r.inaccurate_pct
-      << ", \"rms_mm\": " << r.rms_mm << ", \"rms_inlier_mm\": " << r.rms_inlier_mm
-      << ", \"max_abs_mm\": " << r.max_abs_mm << ", \"mean_top_mm\": " << r.mean_top_mm
-      << ", \"visible\": " << r.visible << ", \"identified\": " << r.identified
-      << ", \"identified_pct\": " << r.identified_pct << ", \"wrong_ids\": " << r.wrong
-      << ", \"wrong_id_pct\": " << r.wrong_id_pct << ", \"seconds\": " << r.seconds << "}"
-      << (i + 1 < rs.size() ? "," : "") << "\n";
+      << ", \"scored_frames\": " << r.scored_frames << ", \"points\": " << r.points
+      << ", \"inaccurate_pct\": " << r.inaccurate_pct << ", \"rms_mm\": " << r.rms_mm
+      << ", \"rms_inlier_mm\": " << r.rms_inlier_mm << ", \"max_abs_mm\": " << r.max_abs_mm
+      << ", \"mean_top_mm\": " << r.mean_top_mm << ", \"visible\": " << r.visible
+      << ", \"identified\": " << r.identified << ", \"identified_pct\": " << r.identified_pct
+      << ", \"wrong_ids\": " << r.wrong << ", \"wrong_id_pct\": " << r.wrong_id_pct
+      << ", \"seconds\": " << r.seconds << "}" << (i + 1 < rs.size() ? "," : "") << "\n";
   }
   o << "]\n";
   return o.str();

@@ -169,13 +169,14 @@ class Heightmap final : public Object {
       throw std::invalid_argument("height map needs a grid of at least 2 x 2 and a footprint");
     half_ = Vec2(width / 2, length / 2);
     cell_ = Vec2(width / (cols - 1), length / (rows - 1));
+    inv_cell_ = cell_.cwiseInverse();
     hmax_ = std::max(1e-6, static_cast<double>(*std::max_element(h_.begin(), h_.end())));
     rot_ = rotation_ypr(yaw, 0, 0);
     inv_ = rot_.transpose();
     centre_ = Vec3(centre.x(), centre.y(), 0);
   }
   double height(double x, double y) const {
-    const double gx = (x + half_.x()) / cell_.x(), gy = (y + half_.y()) / cell_.y();
+    const double gx = (x + half_.x()) * inv_cell_.x(), gy = (y + half_.y()) * inv_cell_.y();
     if (gx < 0 || gy < 0 || gx > cols_ - 1 || gy > rows_ - 1) return 0;
     const int ix = std::min(static_cast<int>(gx), cols_ - 2);
     const int iy = std::min(static_cast<int>(gy), rows_ - 2);
@@ -201,7 +202,9 @@ class Heightmap final : public Object {
     };
     // Step so that neither the footprint nor the height moves more than a fraction of a cell.
     const double step_len = std::min(cell_.x(), cell_.y()) / defaults::kHeightmapStepsPerCell;
-    const double dt = step_len / std::max(ld.norm(), 1e-12);
+    // A height field only changes with x, y: a near-vertical ray crosses few cells however
+    // tall the object is, so the step is bounded by the horizontal travel alone.
+    const double dt = step_len / std::max(std::hypot(ld.x(), ld.y()), 1e-12);
     double ta = t0, fa = f(ta);
     if (fa <= 0) {
       // Entered through a side wall of a footprint whose border is not at zero height.
@@ -244,7 +247,7 @@ class Heightmap final : public Object {
   std::vector<float> h_;
   int cols_, rows_;
   double albedo_, hmax_;
-  Vec2 half_, cell_;
+  Vec2 half_, cell_, inv_cell_;
   Mat3 rot_, inv_;
   Vec3 centre_;
 };

@@ -12,7 +12,7 @@ namespace blinkspot::scene {
 namespace {
 
 // Canvas layout in pixels.
-constexpr int kW = 900, kH = 560, kLeft = 80, kRight = 200, kTop = 50, kBottom = 60;
+constexpr int kW = 900, kH = 580, kLeft = 80, kRight = 200, kTop = 70, kBottom = 60;
 constexpr int kTicks = 6;
 const cv::Scalar kInk(0, 0, 0), kGrid(225, 225, 225), kPaper(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -66,10 +66,10 @@ void write_plot(const std::string& path, const std::string& title, const std::st
     cv::putText(img, fmt(y), a + cv::Point(-50, 5), kFont, kFontScale, kInk);
   }
   cv::rectangle(img, cv::Point(kLeft, kTop), cv::Point(kLeft + pw, kTop + ph), kInk);
-  cv::putText(img, title, cv::Point(kLeft, kTop - 18), kFont, 0.6, kInk, 1, cv::LINE_AA);
+  cv::putText(img, title, cv::Point(kLeft, kTop - 40), kFont, 0.6, kInk, 1, cv::LINE_AA);
   cv::putText(img, x_label, cv::Point(kLeft + pw / 2 - 60, kH - 15), kFont, kFontScale, kInk, 1,
               cv::LINE_AA);
-  cv::putText(img, y_label, cv::Point(8, kTop - 18 + 0), kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  cv::putText(img, y_label, cv::Point(8, kTop - 12), kFont, kFontScale, kInk, 1, cv::LINE_AA);
   int legend_y = kTop + 10;
   for (const auto& s : series) {
     std::vector<cv::Point> pts;
@@ -91,9 +91,14 @@ void write_plot(const std::string& path, const std::string& title, const std::st
         }
       }
     if (s.markers)
-      for (const auto& p : pts) cv::circle(img, p, 3, s.colour, cv::FILLED, cv::LINE_AA);
+      for (const auto& p : pts) cv::circle(img, p, s.marker, s.colour, cv::FILLED, cv::LINE_AA);
     const cv::Point l(kLeft + pw + 15, legend_y);
-    cv::line(img, l, l + cv::Point(25, 0), s.colour, 2, cv::LINE_AA);
+    if (s.dashed) {
+      cv::line(img, l, l + cv::Point(8, 0), s.colour, 2, cv::LINE_AA);
+      cv::line(img, l + cv::Point(16, 0), l + cv::Point(25, 0), s.colour, 2, cv::LINE_AA);
+    } else if (s.line) {
+      cv::line(img, l, l + cv::Point(25, 0), s.colour, 2, cv::LINE_AA);
+    }
     if (s.markers) cv::circle(img, l + cv::Point(12, 0), 3, s.colour, cv::FILLED);
     cv::putText(img, s.name, l + cv::Point(32, 5), kFont, kFontScale, kInk, 1, cv::LINE_AA);
     legend_y += 22;

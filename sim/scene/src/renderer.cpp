@@ -216,14 +216,16 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
   const int B = kBlock;
   const int bw = (W + B - 1) / B, bh = (H + B - 1) / B;
   corners_.resize(static_cast<size_t>(CW) * (H + 1));
-  std::vector<Sample> coarse(static_cast<size_t>(bw + 1) * (bh + 1));
+  std::vector<Sample>& coarse = coarse_;
+  coarse.resize(static_cast<size_t>(bw + 1) * (bh + 1));
   parallel_rows(bh + 1, scene_.render.threads, [&](int j0, int j1, int) {
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i <= bw; ++i)
         coarse[static_cast<size_t>(j) * (bw + 1) + i] =
             trace(off, c, std::min(i * B, W) - 0.5, std::min(j * B, H) - 0.5);
   });
-  std::vector<std::uint8_t> exact(static_cast<size_t>(bw) * bh);
+  std::vector<std::uint8_t>& exact = block_exact_;
+  exact.assign(static_cast<size_t>(bw) * bh, 0);
   const double step = scene_.render.depth_step_mm;
   parallel_rows(bh, scene_.render.threads, [&](int j0, int j1, int) {
     for (int by = j0; by < j1; ++by)
@@ -298,7 +300,55 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
   cv::dilate(pattern, pmax, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   cv::erode(pattern, pmin, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
 
-  trace_corners(off, c);
+  // The corner rays depend on the module pose only (the scene is rigid): a module that has not
+  // moved since the last frame (static scenes, the turning points of an arc) reuses them.
+  if (!corners_valid_ || off != corners_offset_) {
+    trace_corners(off, c);
+    corners_valid_ = true;
+    corners_offset_ = off;
+  }
+
+  // Interpolated blocks whose whole projector footprint is uniform (most of the dark
+  // background, the inside of large spots): every pixel in them would pass the per-pixel
+  // uniform test with the same value, so settle them per block.
+  const int B = kBlock, bw = (W + B - 1) / B, bh = (H + B - 1) / B;
+  std::vector<float> block_p(static_cast<size_t>(bw) * bh, -1.0f);
+  for (int by = 0; by < bh; ++by)
+    for (int bx = 0; bx < bw; ++bx) {
+      if (block_exact_[static_cast<size_t>(by) * bw + bx]) continue;
+      const Sample* q00 = &coarse_[static_cast<size_t>(by) * (bw + 1) + bx];
+      const Sample* q[4] = {q00, q00 + 1, q00 + bw + 1, q00 + bw + 2};
+      if (!q00->lit) {
+        block_p[static_cast<size_t>(by) * bw + bx] = 0;
+        continue;
+      }
+      float umin = q00->up, umax = q00->up, vmin = q00->vp, vmax = q00->vp;
+      for (const Sample* t : q) {
+        umin = std::min(umin, t->up), umax = std::max(umax, t->up);
+        vmin = std::min(vmin, t->vp), vmax = std::max(vmax, t->vp);
+      }
+      const int x0 = static_cast<int>(std::floor(umin + 0.5f));
+      const int x1 = static_cast<int>(std::floor(umax + 0.5f));
+      const int y0 = static_cast<int>(std::floor(vmin + 0.5f));
+      const int y1 = static_cast<int>(std::floor(vmax + 0.5f));
+      const int cx0 = std::max(x0, 0), cx1 = std::min(x1, pattern.cols - 1);
+      const int cy0 = std::max(y0, 0), cy1 = std::min(y1, pattern.rows - 1);
+      if (cx0 > cx1 || cy0 > cy1) {
+        block_p[static_cast<size_t>(by) * bw + bx] = 0;  // outside the pattern
+        continue;
+      }
+      const std::int64_t area = static_cast<std::int64_t>(cx1 - cx0 + 1) * (cy1 - cy0 + 1);
+      const std::int64_t total = sum.at<int>(cy1 + 1, cx1 + 1) - sum.at<int>(cy0, cx1 + 1) -
+                                 sum.at<int>(cy1 + 1, cx0) + sum.at<int>(cy0, cx0);
+      const auto total_sq =
+          static_cast<std::int64_t>(sq.at<double>(cy1 + 1, cx1 + 1) - sq.at<double>(cy0, cx1 + 1) -
+                                    sq.at<double>(cy1 + 1, cx0) + sq.at<double>(cy0, cx0));
+      const bool full = cx0 == x0 && cx1 == x1 && cy0 == y0 && cy1 == y1;
+      if (total == 0)
+        block_p[static_cast<size_t>(by) * bw + bx] = 0;
+      else if (full && total_sq * area == total * total)
+        block_p[static_cast<size_t>(by) * bw + bx] = static_cast<float>(total) / area;
+    }
 
   cv::Mat img(H, W, CV_32F);
   const double amb = rp.ambient_dn, gain = rp.projector_gain_dn / kMaxDn;
@@ -312,6 +362,15 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
         const Sample* s10 = s00 + 1;
         const Sample* s01 = s00 + CW;
         const Sample* s11 = s01 + 1;
+        const float bp = block_p[static_cast<size_t>(y / B) * bw + x / B];
+        if (bp >= 0) {
+          const double alb = (s00->albedo + s10->albedo + s01->albedo + s11->albedo) / 4;
+          double value = alb * amb;
+          if (s00->lit && bp > 0)
+            value += gain * bp * ((s00->shade + s10->shade + s01->shade + s11->shade) / 4);
+          row[x] = static_cast<float>(value);
+          continue;
+        }
         const Sample* q[4] = {s00, s10, s01, s11};
         bool same = true;
         float hmin = s00->height, hmax = s00->height;

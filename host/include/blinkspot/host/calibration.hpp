@@ -2,22 +2,21 @@
 // from and written to OpenCV FileStorage YAML, and the projection matrices of Eq. 3.8-3.9.
 #pragma once
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace blinkspot::host {
 
 struct Calibration {
-  cv::Size camera_size;            // camera_image_size
-  cv::Matx33d camera_matrix;       // K_c
-  cv::Vec<double, 5> camera_distortion;  // k1, k2, p1, p2, k3
-  cv::Matx33d camera_rotation = cv::Matx33d::eye();  // R_c: world -> camera
-  cv::Vec3d camera_translation;                      // t_c (mm)
-  cv::Size projector_size;                           // projector_image_size
-  cv::Matx33d projector_matrix;                      // K_p
+  cv::Size camera_size;                                 // camera_image_size
+  cv::Matx33d camera_matrix;                            // K_c
+  cv::Vec<double, 5> camera_distortion;                 // k1, k2, p1, p2, k3
+  cv::Matx33d camera_rotation = cv::Matx33d::eye();     // R_c: world -> camera
+  cv::Vec3d camera_translation;                         // t_c (mm)
+  cv::Size projector_size;                              // projector_image_size
+  cv::Matx33d projector_matrix;                         // K_p
   cv::Matx33d projector_rotation = cv::Matx33d::eye();  // R_p: world -> projector
-  cv::Vec3d projector_translation;                       // t_p (mm)
+  cv::Vec3d projector_translation;                      // t_p (mm)
 
   // P_c = K_c [R_c | t_c] and P_p = K_p [R_p | t_p].
   cv::Matx34d camera_projection() const;

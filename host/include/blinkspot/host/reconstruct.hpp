@@ -7,9 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/host/config.hpp"
@@ -29,12 +28,12 @@ struct Spot {
 Spot spot_from_region(const Region& r);
 
 struct SpotResult {
-  int region = -1;      // index of the region in its frame's record (or spot list)
-  double x_c = 0.0;     // measured centroid, camera pixels
+  int region = -1;   // index of the region in its frame's record (or spot list)
+  double x_c = 0.0;  // measured centroid, camera pixels
   double y_c = 0.0;
-  double size = 0.0;    // S (m00)
-  int xi = -1;          // column (Eq. 4.13); -1: in no column
-  int eta = -1;         // row ID q* (Eq. 4.23); -1: not identified
+  double size = 0.0;  // S (m00)
+  int xi = -1;        // column (Eq. 4.13); -1: in no column
+  int eta = -1;       // row ID q* (Eq. 4.23); -1: not identified
   bool has_point = false;
   cv::Vec3d point;        // (x, y, z) in mm, calibration world frame
   double residual = 0.0;  // RMS reprojection error of the point, pixels
@@ -43,8 +42,8 @@ struct SpotResult {
 
 struct FrameResult {
   std::uint32_t frame_index = 0;
-  int tau = -1;           // frame order τ(k) (Eq. 4.17); -1 before the first start-bit frame
-  bool complete = true;   // the record had no trailer flag
+  int tau = -1;          // frame order τ(k) (Eq. 4.17); -1 before the first start-bit frame
+  bool complete = true;  // the record had no trailer flag
   std::vector<SpotResult> spots;  // every region of the frame, in record order
   std::size_t identified_count() const;
 };
@@ -52,12 +51,12 @@ struct FrameResult {
 struct ReconstructStats {
   std::uint64_t frames = 0;
   std::uint64_t regions = 0;
-  std::uint64_t identified = 0;          // regions with an ID
-  std::uint64_t points = 0;              // of those, triangulated
-  std::uint64_t dropped_frames = 0;      // gaps in frame_index
-  std::uint64_t start_frames = 0;        // start-bit frames detected (Eq. 4.17)
-  std::uint64_t missed_starts = 0;       // cycles whose start-bit frame was not detected
-  std::uint64_t duplicate_ids = 0;       // IDs withdrawn because two regions claimed them
+  std::uint64_t identified = 0;      // regions with an ID
+  std::uint64_t points = 0;          // of those, triangulated
+  std::uint64_t dropped_frames = 0;  // gaps in frame_index
+  std::uint64_t start_frames = 0;    // start-bit frames detected (Eq. 4.17)
+  std::uint64_t missed_starts = 0;   // cycles whose start-bit frame was not detected
+  std::uint64_t duplicate_ids = 0;   // IDs withdrawn because two regions claimed them
 };
 
 class Reconstructor {

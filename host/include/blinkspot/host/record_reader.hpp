@@ -58,8 +58,8 @@ class RecordParser {
 
   ErrorFn on_error_;
   std::vector<std::uint8_t> buf_;
-  std::size_t pos_ = 0;            // parse position in buf_
-  std::uint64_t buf_offset_ = 0;   // stream offset of buf_[0]
+  std::size_t pos_ = 0;           // parse position in buf_
+  std::uint64_t buf_offset_ = 0;  // stream offset of buf_[0]
   std::deque<Record> ready_;
   std::vector<ReadError> errors_;
   ReaderStats stats_;

@@ -2,9 +2,8 @@
 // the four linear equations of P_c and P_p in (x, y, z), solved by least squares.
 #pragma once
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "blinkspot/host/calibration.hpp"
 
@@ -22,9 +21,15 @@ struct ProjectorRows {
 class Triangulator {
  public:
   // Undistortion stops after `iterations` steps or a step below `tolerance` (normalized units).
-  explicit Triangulator(const Calibration& c, double tolerance = 1e-10, int iterations = 20);
-  // Removes lens distortion: measured camera pixel -> ideal (pinhole) camera pixel.
+  // grid > 0 also builds the interpolation table of undistort_fast with nodes `grid` pixels
+  // apart over the camera image.
+  explicit Triangulator(const Calibration& c, double tolerance = 1e-12, int iterations = 50,
+                        int grid = 0);
+  // Removes lens distortion: measured camera pixel -> ideal (pinhole) camera pixel, iterated
+  // to convergence.
   cv::Point2d undistort(cv::Point2d measured) const;
+  // The same by bilinear interpolation in the table (undistort() outside it or without one).
+  cv::Point2d undistort_fast(cv::Point2d measured) const;
   // Point from an ideal camera pixel and a projector pixel; returns the RMS reprojection error
   // over the four image coordinates (pixels). False if the rays are degenerate.
   bool triangulate(cv::Point2d camera, cv::Point2d projector, cv::Vec3d& point,
@@ -47,11 +52,11 @@ class Triangulator {
   bool has_distortion_ = false;
   double tolerance_;
   int iterations_;
-  // Undistorted normalized coordinates on a grid of camera pixels: the starting point of the
-  // iteration, which then converges in one or two steps instead of five to ten.
+  // Ideal minus measured pixel position at nodes `grid_step_` pixels apart, row-major.
   int grid_step_ = 0;
   int grid_w_ = 0, grid_h_ = 0;
-  std::vector<double> grid_;  // (x, y) per node, row-major
+  double grid_inv_ = 0.0;
+  std::vector<float> grid_;  // (dx, dy) per node
   void undistort_normalized(double x0, double y0, double& x, double& y) const;
 };
 

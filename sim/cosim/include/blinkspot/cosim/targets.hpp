@@ -21,8 +21,11 @@ enum class Build {
   Default,      // MAX 512 x 512, MAX_LABELS 2048, OUT_FIFO_DEPTH 1024
   SmallLabels,  // MAX 512 x 512, MAX_LABELS kSmallMaxLabels (label exhaustion tests)
   Max2k,        // MAX 2048 x 2048, MAX_LABELS 2048 (the rtl engine)
+  SmallFifos,   // MAX 512 x 512, OUT_FIFO_DEPTH kSmallOutFifo, ITEM_FIFO_DEPTH kSmallItemFifo
 };
 inline constexpr int kSmallMaxLabels = 8;
+inline constexpr int kSmallOutFifo = 16;
+inline constexpr int kSmallItemFifo = 4;
 
 model::TopParams build_params(Build b);
 std::unique_ptr<TraceableTarget> make_rtl_target(Build b);

@@ -55,8 +55,8 @@ inline constexpr double kObjectAlbedo = 0.8;
 // step and ray cast per sub-sample instead of interpolated (mm).
 inline constexpr double kDepthStepMm = 0.5;
 // Height-map ray marching: steps per cell and bisection refinements.
-inline constexpr int kHeightmapStepsPerCell = 2;
-inline constexpr int kHeightmapBisections = 10;
+inline constexpr int kHeightmapStepsPerCell = 1;
+inline constexpr int kHeightmapBisections = 14;
 inline constexpr double kHeightmapCellMm = 0.5;  // procedural shapes' sampling
 inline constexpr unsigned kSeed = 1;
 // A shadow ray counts as blocked only by a hit more than this short of its target (mm): the

@@ -25,7 +25,8 @@ struct EvalResult {
   double speed_mps = 0;
   std::string engine;
   int frames = 0;
-  long points = 0;  // scored 3D points
+  int scored_frames = 0;  // frames (GS: cycles) that were scored
+  long points = 0;        // scored 3D points
   double inaccurate_pct = 0;
   double rms_mm = 0;         // over all scored points
   double rms_inlier_mm = 0;  // over the accurate ones
@@ -52,9 +53,17 @@ struct EvalOptions {
   // Points of the frame (GS: cycle) nearest the sequence's middle within this distance of the
   // module-frame line y = 0 go to the profile (mm; BSP/MSP rows are ~5 mm apart).
   double profile_band_mm = 2.6;
+  // Linear passes: only frames with the module within this distance of the pass centre are
+  // scored (mm; 0: every frame), so that every speed is scored over the same stretch of scene
+  // (the cuboid in view) instead of being diluted by empty level plane at high speeds.
+  double window_mm = 30.0;
   // If set, every scored BSP/MSP point and every missed visible spot is written here as CSV
   // (frame, xi, eta, x_c, y_c, z, z_true, status) for diagnosis.
   std::string detail_csv;
+  // If non-null: time (s), measured z and true z of spot (track_xi, track_eta) in every scored
+  // frame it was identified in (seed Fig. 4.17 follows the (7, 7)-th spot).
+  std::vector<ProfilePoint>* track = nullptr;
+  int track_xi = 7, track_eta = 7;
 };
 
 using EngineFactory = std::function<std::unique_ptr<Engine>()>;
@@ -75,6 +84,7 @@ struct PlotSeries {
   bool line = true;     // connect the points
   bool markers = true;  // draw a marker at each point
   bool dashed = false;
+  int marker = 3;  // radius in pixels
 };
 void write_plot(const std::string& path, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<PlotSeries>& series);

@@ -106,6 +106,10 @@ class Renderer {
   Vec3 cam_centre_, proj_centre_;
   double d0_;  // nominal projector distance to the level plane
   std::vector<Sample> corners_;
+  std::vector<Sample> coarse_;  // block-corner rays of the last frame
+  bool corners_valid_ = false;
+  Vec3 corners_offset_ = Vec3::Zero();     // module offset the corner rays were traced for
+  std::vector<std::uint8_t> block_exact_;  // blocks traced corner by corner
   std::vector<float> noise_table_;
   int stat_interp_ = 0, stat_cast_ = 0;
 };

@@ -181,7 +181,7 @@ int run_eval(const std::vector<std::string>& args) {
     scene::write_plot(profile_png, "centre-line profile: " + s.name, "x (mm, module frame)",
                       "z (mm)", profiles);
   if (!track_png.empty()) {
-    scene::PlotSeries meas{"bsp z of spot (7, 7)", method_colour("bsp"), {}, false, true, false};
+    scene::PlotSeries meas{"bsp (7, 7)", method_colour("bsp"), {}, false, true, false};
     scene::PlotSeries truth{"truth", cv::Scalar(110, 110, 110), {}, false, true, false};
     truth.marker = 1;
     meas.marker = 2;

@@ -188,8 +188,10 @@ inline bool wait_records(model::TopDriver& d, std::size_t from, std::size_t n,
       limit);
 }
 
-// Runs until nothing more comes out (idle clocks in a row with no word).
+// Ends any sink stall and runs until nothing more comes out (idle clocks in a row with no word;
+// the sink's tready follows d.timing).
 inline void drain(model::TopDriver& d, std::uint64_t idle = 3000) {
+  d.end_stall();
   std::size_t n = d.received.size();
   std::uint64_t quiet = 0;
   while (quiet < idle || d.beats_pending() != 0 || !d.axil_idle()) {

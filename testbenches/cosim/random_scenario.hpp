@@ -195,6 +195,7 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
     if (c.mode != kModeRecords) ++st.image_frames;
     if (malformed) ++st.malformed;
     d.queue_beats(beats);
+    last_truncated = truncated && !disabled;
     // an AXI-Lite write in the middle of the frame (thresholds: the header tells what applied)
     if (coin(0.2)) {
       d.run(static_cast<std::uint64_t>(pick(1, static_cast<int>(beats.size()))));
@@ -232,6 +233,9 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
   st.cycles += d.cycle();
   if (ls.mismatch()) return "";
 
+  if (ls.model().out_fifo().lost_pushes() != 0 ||
+      ls.model().record_builder().item_fifo().lost_pushes() != 0)
+    return "a push into a full FIFO (the drop policy let a word or an item overflow)";
   return check_records();
 }
 

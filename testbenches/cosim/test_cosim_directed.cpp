@@ -1,6 +1,7 @@
 // Directed co-simulation tests: the Verilated blinkspot_top and its C++ model in lockstep
 // (every output pin compared every clock, an FST of the window around the first mismatch), and
 // the records compared with the fast path.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include "cosim_helpers.hpp"
@@ -337,6 +338,7 @@ TEST_CASE(
     CHECK_OR_RETURN(d.read(kRegDroppedRegions) == r0.dropped_regions, "DROPPED_REGIONS");
     CHECK_OR_RETURN(d.read(kRegRecordCount) == 2u, "RECORD_COUNT != 2");
     CHECK_OR_RETURN(d.read(kRegFrameCount) == 3u, "FRAME_COUNT != 3");
+    CHECK_OR_RETURN(ls.model().out_fifo().lost_pushes() == 0, "a push into a full FIFO");
     const std::uint32_t st = d.read(kRegStatus);
     CHECK_OR_RETURN(
         (st & status_bit(kStatusRegionsDropped)) && (st & status_bit(kStatusRecordDropped)),
@@ -475,4 +477,55 @@ TEST_CASE("a disabled core discards frames and enable and CLEAR_COUNTERS act at 
                      ls.frame = 3;
                      return frame_exact(d, f, c, 0);
                    });
+}
+
+TEST_CASE("tiny item and output FIFOs drop entries and records with counters that add up",
+          "[cosim]") {
+  REQUIRE_LOCKSTEP("small_fifos", Build::SmallFifos, kSeed, [](model::TopDriver& d, Lockstep& ls) {
+    d.reset();
+    Config c;
+    c.width = kDefaultMaxWidth;
+    c.height = 32;
+    program(d, c);
+    constexpr int kFrames = 6;
+    std::vector<Frame> frames;
+    std::mt19937_64 rng(17);
+    for (int i = 0; i < kFrames; ++i)
+      frames.push_back(i % 2 == 0 ? cell_checkerboard(c.width, c.height)
+                                  : random_spots(rng, c.width, c.height, 40));
+    d.timing.out_ready_prob = 0.5;
+    for (int i = 0; i < kFrames; ++i) {
+      ls.frame = i;
+      d.queue_beats(model::frame_beats(frames[i].px.data(), c.width, c.height));
+    }
+    drain(d);
+    std::uint32_t dropped_regions = 0, records = 0;
+    std::vector<bool> seen(kFrames, false);
+    for (const auto& words : split_records(d.received)) {
+      Record r;
+      const std::string pe = parse_record(words, r);
+      if (!pe.empty()) return pe;
+      CHECK_OR_RETURN(r.frame_index < kFrames, "bad frame_index");
+      seen[r.frame_index] = true;
+      ++records;
+      dropped_regions += r.dropped_regions;
+      const Record want = expected_record(frames[r.frame_index], c, r.frame_index);
+      CHECK_OR_RETURN((r.flags & ~(1u << kFlagRegionsDropped)) == 0, "unexpected flags");
+      if (r.regions.size() + r.dropped_regions != want.regions.size())
+        return "frame " + std::to_string(r.frame_index) + ": sent + dropped != regions";
+      if (r.flags == 0 && serialize_words(want) != words)
+        return "frame " + std::to_string(r.frame_index) + " not exact";
+    }
+    const std::uint32_t missing =
+        static_cast<std::uint32_t>(std::count(seen.begin(), seen.end(), false));
+    CHECK_OR_RETURN(dropped_regions > 0, "nothing dropped: the test does not test drops");
+    CHECK_OR_RETURN(d.read(kRegDroppedRegions) == dropped_regions, "DROPPED_REGIONS");
+    CHECK_OR_RETURN(d.read(kRegDroppedRecords) == missing, "DROPPED_RECORDS");
+    CHECK_OR_RETURN(d.read(kRegRecordCount) == records, "RECORD_COUNT");
+    CHECK_OR_RETURN(d.read(kRegFrameCount) == kFrames, "FRAME_COUNT");
+    CHECK_OR_RETURN(ls.model().out_fifo().lost_pushes() == 0 &&
+                        ls.model().record_builder().item_fifo().lost_pushes() == 0,
+                    "a push into a full FIFO");
+    return std::string();
+  });
 }

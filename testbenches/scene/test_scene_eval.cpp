@@ -56,3 +56,31 @@ TEST_CASE("BSP on the moving oblique cuboid stays mostly correct at 0.6 m/s") {
   CHECK(r.inaccurate_pct < 10.0);
   CHECK(r.identified_pct > 90.0);
 }
+
+TEST_CASE("the cycle model engine gives the fast path's results in the harness") {
+  EvalOptions opt;
+  opt.frames = 2;
+  opt.progress = false;
+  const Scene s = builtin_scene("cuboid_oblique");
+  const EvalResult fast = evaluate_one(
+      s, "msp", 0, [] { return blinkspot::make_fast_engine(); }, opt);
+  const EvalResult model = evaluate_one(
+      s, "msp", 0, [] { return blinkspot::make_model_engine(2048, 2048, 2048); }, opt);
+  CHECK(model.engine == "model");
+  CHECK(model.points == fast.points);
+  CHECK(model.inaccurate_pct == fast.inaccurate_pct);
+  CHECK(model.rms_mm == fast.rms_mm);
+}
+
+TEST_CASE("eval JSON carries the fields of the issue's contract") {
+  EvalResult r;
+  r.method = "bsp";
+  r.speed_mps = 0.6;
+  const std::string j = results_json({r, r});
+  for (const char* key :
+       {"\"method\": \"bsp\"", "\"speed_mps\": 0.6", "\"points\":", "\"inaccurate_pct\":",
+        "\"rms_mm\":", "\"identified_pct\":", "\"wrong_id_pct\":"})
+    CHECK(j.find(key) != std::string::npos);
+  CHECK(j.front() == '[');
+  CHECK(j.find("},\n") != std::string::npos);
+}

@@ -373,6 +373,10 @@ Scene builtin_scene(const std::string& name) {
 Scene resolve_scene(const std::string& file_or_name) {
   for (const auto& [n, desc] : builtin_scenes())
     if (n == file_or_name) return builtin_scene(n);
+  if (!std::ifstream(file_or_name))
+    throw std::runtime_error(
+        "'" + file_or_name +
+        "' is neither a built-in scene (blinkspot scenes) nor a readable file");
   return load_scene(file_or_name);
 }
 

@@ -72,6 +72,10 @@ class blinkspot_top {
   const TopParams& params() const { return params_; }
   // Submodules, for tests and debugging.
   const bs_labeler& labeler() const { return u_labeler; }
+  const bs_frame_sync& frame_sync() const { return u_frame_sync; }
+  const bs_cell_accumulator& cell_accumulator() const { return u_cell_accumulator; }
+  const bs_record_builder& record_builder() const { return u_record_builder; }
+  const bs_data_selector& data_selector() const { return u_data_selector; }
   const bs_fifo<std::uint64_t>& out_fifo() const { return u_out_fifo; }
 
  private:

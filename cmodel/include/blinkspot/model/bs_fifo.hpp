@@ -55,6 +55,7 @@ class bs_fifo {
     const bool move = mid_valid_q && (!out_valid_q || pop);
     const bool re = count_q != 0 && (!mid_valid_q || move);
     const bool we = in.push && count_q != depth_;
+    if (in.push && !we) ++lost_pushes_;
     const std::uint32_t count_d = count_q + (we ? 1 : 0) - (re ? 1 : 0);
     const Word ram_rdata = ram_.rdata();
     typename bs_sdp_ram<Word>::Inputs ri;
@@ -82,6 +83,9 @@ class bs_fifo {
   }
 
   std::uint32_t depth() const { return depth_; }
+  // Instrumentation (not in the RTL): pushes into a full RAM, which the producers must never
+  // make (the FORMAL assertion of rtl/bs_fifo.v); the co-simulation checks that it stays 0.
+  std::uint64_t lost_pushes() const { return lost_pushes_; }
 
  private:
   static int log2(int depth) {
@@ -101,6 +105,7 @@ class bs_fifo {
   Word out_data_q{};
   std::uint32_t count_q = 0;
   std::uint32_t free_q = 0;
+  std::uint64_t lost_pushes_ = 0;
 };
 
 }  // namespace blinkspot::model

@@ -59,6 +59,8 @@ class bs_record_builder {
   void reset();
   Outputs outputs() const;
   void step(const Inputs& in);
+  // The item FIFO, for tests.
+  const bs_fifo<RecordItem>& item_fifo() const { return item_fifo_; }
 
  private:
   bs_fifo<RecordItem> item_fifo_;

@@ -101,6 +101,8 @@ class TopDriver {
   // Sink: every word taken from m_axis, in order.
   std::vector<OutWord> received;
 
+  // Ends a long m_axis_tready stall now (timing changes apply only to stalls started later).
+  void end_stall() { stall_left_ = 0; }
   std::uint64_t cycle() const { return cycle_; }
   PinTarget& target() { return target_; }
 

@@ -120,6 +120,7 @@ HostConfig load_config(const std::string& path) {
             read_section(n, w,
                          {{"theta_d", num(t.theta_d)},
                           {"theta_g", num(t.theta_g)},
+                          {"theta_j", num(t.theta_j)},
                           {"theta_s", num(t.theta_s)},
                           {"theta_i", num(t.theta_i)},
                           {"k_p", integer(t.k_p)},
@@ -128,6 +129,8 @@ HostConfig load_config(const std::string& path) {
                           {"column_pitch", num(t.column_pitch)},
                           {"row_order", integer(t.row_order)},
                           {"max_track_gap", integer(t.max_track_gap)},
+                          {"check_blink_state", integer(t.check_blink_state)},
+                          {"min_size_ratio", num(t.min_size_ratio)},
                           {"predict_motion", boolean(t.predict_motion)},
                           {"velocity_gain", num(t.velocity_gain)},
                           {"undistort_tolerance", num(t.undistort_tolerance)},
@@ -172,11 +175,12 @@ void save_config(const std::string& path, const HostConfig& c) {
   fs << "}";
   fs << "tracking"
      << "{";
-  fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_s" << t.theta_s << "theta_i"
-     << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0" << t.column_x0
-     << "column_pitch" << t.column_pitch << "row_order" << t.row_order << "max_track_gap"
-     << t.max_track_gap << "predict_motion" << static_cast<int>(t.predict_motion) << "velocity_gain"
-     << t.velocity_gain << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
+  fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_j" << t.theta_j << "theta_s"
+     << t.theta_s << "theta_i" << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0"
+     << t.column_x0 << "column_pitch" << t.column_pitch << "row_order" << t.row_order
+     << "max_track_gap" << t.max_track_gap << "check_blink_state" << t.check_blink_state
+     << "predict_motion" << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
+     << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
      << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
   fs << "}";
   fs << "output"
@@ -195,6 +199,11 @@ void validate(const HostConfig& c) {
   auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
   if (t.theta_d <= 0) fail("tracking.theta_d (θ_D) must be positive");
   if (t.theta_g <= 0) fail("tracking.theta_g (θ_G) must be positive");
+  if (t.theta_j < 0) fail("tracking.theta_j (θ_J) must be >= 0 (0: off)");
+  if (t.check_blink_state < 0 || t.check_blink_state > 2)
+    fail("tracking.check_blink_state must be 0, 1 or 2");
+  if (t.min_size_ratio < 0 || t.min_size_ratio >= 1)
+    fail("tracking.min_size_ratio must be in [0, 1) (0: off)");
   if (t.theta_s <= 0 || t.theta_s >= 1) fail("tracking.theta_s (θ_S) must be in (0, 1)");
   if (t.theta_i <= 0) fail("tracking.theta_i (θ_I) must be positive");
   if (t.k_p < 0) fail("tracking.k_p (K_p) must be >= 0");

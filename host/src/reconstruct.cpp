@@ -16,6 +16,10 @@ namespace blinkspot::host {
 namespace {
 
 constexpr int kNone = -1;  // φ: no column, no track, no blink state, no ID
+// A region whose blink state cannot be checked (no reference sizes yet, or τ unknown).
+constexpr int kNoCheck = -2;
+// Smaller than the track's small reference by more than θ_I: a fragment (T13).
+constexpr int kTooSmall = -3;
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min() / 4;
 // Blink words have at most this many bits (64 rows).
 constexpr int kMaxIdBits = 6;
@@ -142,10 +146,11 @@ struct WorkSpot {
   double size = 0.0;
   int column = kNone;
   int track = kNone;
-  int near = kNone;  // nearest track slot during matching
-  int q = kNone;     // Eq. 4.19-4.20
-  int q1 = kNone;    // q' (Eq. 4.21)
-  int q2 = kNone;    // q'' (Eq. 4.22)
+  int near = kNone;    // nearest track slot during matching
+  int q = kNone;       // Eq. 4.19-4.20
+  int q1 = kNone;      // q' (Eq. 4.21)
+  int q2 = kNone;      // q'' (Eq. 4.22)
+  int obs = kNoCheck;  // observed blink state for the consistency check (T13)
 };
 
 struct Pending {
@@ -153,7 +158,9 @@ struct Pending {
   std::int64_t k = 0;
   std::vector<int> track;  // per spot of result.spots
   std::vector<double> ux, uy;
-  std::vector<int> q2;  // q'' of each spot in its own frame
+  std::vector<int> q2;                  // q'' of each spot in its own frame
+  std::vector<int> obs;                 // observed blink state of each spot (T13)
+  double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
 };
 
 }  // namespace
@@ -199,6 +206,9 @@ struct Reconstructor::Impl {
   int missed_in_row = 0;
   double last_total = 0.0;
   bool last_complete = false;
+  // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
+  double med_small = 0.0, med_large = 0.0;
+  std::vector<double> size_scratch;
 
   std::vector<Track> tracks;
   std::vector<int> free_tracks;
@@ -398,11 +408,29 @@ struct Reconstructor::Impl {
     if (tau == 0) ++stats.start_frames;
   }
 
+  // Whether the track has the reference sizes of Eq. 4.18 for this frame.
+  bool refs_valid(const Track& t) const {
+    return t.small_frame >= k - tau - q_count && t.large_frame >= k - tau - 1 - q_count;
+  }
   // Eq. 4.18, against the start-bit frame of this cycle and the end-bit frame before it (or,
   // when the track missed those, the ones a cycle earlier).
   int blink_state(const Track& t, double size) const {
-    if (t.small_frame < k - tau - q_count || t.large_frame < k - tau - 1 - q_count) return kNone;
+    if (!refs_valid(t)) return kNone;
     return bsp::blink_state(size, t.small_ref, t.large_ref, cfg.tracking.theta_i);
+  }
+  // T13: the region's blink state against the track's references from before this frame (at
+  // the start and end bits, the previous cycle's); kNoCheck when there are none.
+  int observed_state(const Track& t, double size) const {
+    if (tau == kNone || cfg.tracking.check_blink_state == 0) return kNoCheck;
+    if (tau == 0) {
+      if (t.small_frame != k - q_count || t.large_frame < k - 1 - q_count) return kNoCheck;
+    } else if (tau == q_count - 1) {
+      if (t.small_frame != k - tau || t.large_frame != k - q_count) return kNoCheck;
+    } else if (!refs_valid(t)) {
+      return kNoCheck;
+    }
+    const int b = bsp::blink_state(size, t.small_ref, t.large_ref, cfg.tracking.theta_i);
+    return b == kNone && size < t.small_ref - cfg.tracking.theta_i ? kTooSmall : b;
   }
 
   // Eq. 4.19-4.20 with L(): the blink states of the last Q frames, as one odd-inverted Gray
@@ -449,11 +477,19 @@ struct Reconstructor::Impl {
     // Candidates: tracks seen within the last max_gap frames (Eq. 4.15: i = 1..Q-1).
     cand.clear();
     cand_y.clear();
+    cand_gate.clear();
     for (int id : list) {
       const Track& t = tracks[id];
       if (k - t.last_frame <= max_gap) {
         cand.push_back(id);
         cand_y.push_back(predicted_y(t));
+        // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction
+        // has jumped at a depth edge and starts a track of its own rather than risk continuing
+        // the neighbouring row's. A track seen once has no velocity yet: θ_G.
+        const bool established = t.prev_frame != kNever;
+        cand_gate.push_back(established && cfg.tracking.theta_j > 0
+                                ? std::min(cfg.tracking.theta_g, cfg.tracking.theta_j)
+                                : cfg.tracking.theta_g);
       }
     }
     const std::size_t nt = cand.size();
@@ -479,7 +515,7 @@ struct Reconstructor::Impl {
         }
       }
       s.near = static_cast<int>(best);
-      if (bd >= tg) continue;
+      if (bd >= cand_gate[best]) continue;
       if (claim[best] == kNone || bd < claim_d[best]) {
         if (claim[best] != kNone) work[claim[best]].track = kNone;
         claim[best] = si;
@@ -497,7 +533,7 @@ struct Reconstructor::Impl {
       double bd = tg;
       for (std::size_t c = lo; c < hi; ++c) {
         const double d = std::fabs(cand_y[c] - s.uy);
-        if (claim[c] == kNone && d < bd) {
+        if (claim[c] == kNone && d < bd && d < cand_gate[c]) {
           bd = d;
           s.track = static_cast<int>(c);
         }
@@ -537,7 +573,7 @@ struct Reconstructor::Impl {
     }
   }
   std::vector<int> cand;
-  std::vector<double> cand_y;
+  std::vector<double> cand_y, cand_gate;
 
   // Eq. 4.21-4.22 over one column, spots in Y order.
   void check_column(const std::vector<int>& spots) {
@@ -573,6 +609,23 @@ struct Reconstructor::Impl {
       Track& t = tracks[pf.track[i]];
       t.votes.advance(k);
       r.eta = t.votes.mode();
+      // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
+      // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
+      const int obs = pf.obs[i];
+      if (r.eta != kNone && fr.tau != kNone) {
+        const int expected = host::blink_state(cfg.pattern, fr.tau, r.eta);
+        const double med = expected ? pf.med_large : pf.med_small;
+        // T14: a fragment, smaller than spots in its expected state are.
+        const bool fragment = cfg.tracking.min_size_ratio > 0 && med > 0 &&
+                              r.size < cfg.tracking.min_size_ratio * med;
+        // Level 1: only a definite contradiction; level 2: also a size of neither state.
+        const bool contradicts =
+            obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
+        if (contradicts || fragment) {
+          ++stats.inconsistent_ids;
+          r.eta = kNone;
+        }
+      }
     }
     // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
     // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
@@ -635,6 +688,16 @@ struct Reconstructor::Impl {
     ++stats.frames;
     stats.regions += spots.size();
 
+    if (tau == 0 || tau == q_count - 1) {
+      size_scratch.clear();
+      for (const Spot& s : spots)
+        if (s.size > 0) size_scratch.push_back(s.size);
+      if (!size_scratch.empty()) {
+        auto mid = size_scratch.begin() + static_cast<std::ptrdiff_t>(size_scratch.size() / 2);
+        std::nth_element(size_scratch.begin(), mid, size_scratch.end());
+        (tau == 0 ? med_small : med_large) = *mid;
+      }
+    }
     // Undistort, assign columns, bucket.
     work.resize(spots.size());
     for (auto& c : column_spots) c.clear();
@@ -667,6 +730,7 @@ struct Reconstructor::Impl {
       for (int si : cs) {
         WorkSpot& s = work[si];
         Track& t = tracks[s.track];
+        s.obs = observed_state(t, s.size);
         if (tau == 0) {
           t.small_ref = s.size;
           t.small_frame = k;
@@ -679,7 +743,7 @@ struct Reconstructor::Impl {
           t.large_ref = s.size;
           t.large_frame = k;
         } else if (tau > 0) {
-          t.bit[tau] = blink_state(t, s.size);
+          t.bit[tau] = s.obs >= 0 ? s.obs : s.obs == kNoCheck ? blink_state(t, s.size) : kNone;
           t.bit_frame[tau] = k;
         }
         s.q = tau == kNone ? kNone : decode(t);
@@ -704,6 +768,7 @@ struct Reconstructor::Impl {
     pf.ux.resize(spots.size());
     pf.uy.resize(spots.size());
     pf.q2.resize(spots.size());
+    pf.obs.resize(spots.size());
     for (std::size_t i = 0; i < spots.size(); ++i) {
       SpotResult& r = pf.result.spots[i];
       const WorkSpot& w = work[i];
@@ -716,7 +781,10 @@ struct Reconstructor::Impl {
       pf.ux[i] = w.ux;
       pf.uy[i] = w.uy;
       pf.q2[i] = w.column == kNone ? kNone : w.q2;
+      pf.obs[i] = w.column == kNone ? kNoCheck : w.obs;
     }
+    pf.med_small = med_small;
+    pf.med_large = med_large;
     pending.push_back(std::move(pf));
     while (!pending.empty() && pending.front().k <= k - cfg.tracking.k_f) {
       finalize(pending.front(), out);
@@ -736,6 +804,7 @@ struct Reconstructor::Impl {
     tau = kNone;
     missed_in_row = 0;
     last_total = 0;
+    med_small = med_large = 0;
     for (auto& l : column_tracks) {
       for (int id : l) {
         tracks[id].live = false;

@@ -75,3 +75,85 @@ TEST_CASE("all faults at once: identification above 95 %, wrong IDs below 0.5 %"
   CHECK(s.wrong_rate() < 0.005);
   CHECK(s.median_error() < 0.5);
 }
+
+namespace {
+
+// One column of 8 rows 26 px apart (Q = 5), as spot lists: the spot of row 3 crosses a depth
+// edge at frame 40 and jumps 12.5 px along the column (about half the row pitch, toward row
+// 4), the thesis-geometry case of a 15.6 mm step. Optionally row 4 is hidden behind the edge
+// meanwhile (its track is free to be taken) and a fragment of row 3 stays behind for one frame
+// (it takes row 3's track).
+struct EdgeJump {
+  bool hide_neighbour = false;
+  bool fragment = false;
+  bool old_tracker = false;  // θ_J, blink-state and size checks off: the tracker before T12-T14
+};
+
+// Returns the wrong IDs; with the current tracker, requires the jumped spot's ID throughout.
+std::size_t edge_jump(const EdgeJump& e) {
+  HostConfig c;
+  c.pattern.spots_x = 1;
+  c.pattern.spots_y = 8;
+  c.tracking.column_x0 = 100;
+  c.tracking.column_pitch = 40;
+  c.tracking.row_order = 1;
+  if (e.old_tracker) {
+    c.tracking.theta_j = 0;
+    c.tracking.check_blink_state = 0;
+    c.tracking.min_size_ratio = 0;
+  }
+  const int q = pattern_count(c.pattern);
+  constexpr int kJump = 40, kFrames = 120;
+  constexpr double kPitch = 26, kStep = 12.5;
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  std::vector<std::vector<int>> truth;  // row of each spot, per frame
+  for (int k = 0; k < kFrames; ++k) {
+    std::vector<Spot> s;
+    std::vector<int> rows;
+    for (int eta = 0; eta < c.pattern.spots_y; ++eta) {
+      const double size = blink_state(c.pattern, k % q, eta) ? 90.0 : 28.0;
+      double y = 50 + kPitch * eta;
+      if (eta == 3 && k >= kJump) y += kStep;
+      if (eta == 4 && e.hide_neighbour && k >= kJump && k < kJump + 20) continue;
+      if (eta == 3 && e.fragment && k == kJump) {
+        s.push_back({100.0, 50 + kPitch * eta - 1.0, 10.0});
+        rows.push_back(3);
+      }
+      s.push_back({100.0, y, size});
+      rows.push_back(eta);
+    }
+    rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    truth.push_back(rows);
+  }
+  rec.flush(out);
+  REQUIRE(out.size() == static_cast<std::size_t>(kFrames));
+  std::size_t wrong = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const FrameResult& f = out[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < f.spots.size(); ++i) {
+      const SpotResult& r = f.spots[i];
+      const int row = truth[static_cast<std::size_t>(k)][i];
+      if (r.identified() && r.eta != row) ++wrong;
+      // The jumped spot keeps its ID in every frame once its row was known.
+      if (!e.old_tracker && row == 3 && k >= 2 * q && r.size > 20) {
+        INFO("frame " << k << " y " << r.y_c);
+        REQUIRE(r.eta == 3);
+      }
+    }
+  }
+  return wrong;
+}
+
+}  // namespace
+
+TEST_CASE("a spot jumping half a row pitch at a depth edge keeps its ID (docs/host.md T12)") {
+  SECTION("neighbour visible") { REQUIRE(edge_jump({false, false}) == 0); }
+  SECTION("neighbour hidden behind the edge") { REQUIRE(edge_jump({true, false}) == 0); }
+  SECTION("neighbour hidden, fragment left behind") { REQUIRE(edge_jump({true, true}) == 0); }
+  SECTION("the case reproduces the fault of the tracker before T12-T14") {
+    const std::size_t wrong = edge_jump({true, true, true});
+    std::printf("edge jump, old tracker: %zu wrong IDs\n", wrong);
+    REQUIRE(wrong > 0);
+  }
+}

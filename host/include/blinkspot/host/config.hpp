@@ -13,6 +13,11 @@ namespace blinkspot::host {
 struct TrackingParams {
   double theta_d = 15.0;  // θ_D: largest |X - X_c^xi| for a region to join column xi (px)
   double theta_g = 15.0;  // θ_G: largest |Y - predicted Y| for a frame-to-frame match (px)
+  // θ_J: a spot further than this from an established track's predicted Y (but within θ_G) has
+  // jumped (a depth edge) and starts a new track instead of continuing that one; well below half
+  // the camera row pitch, a jumped spot can then not continue the neighbouring row's track
+  // (docs/host.md T12). 0: θ_G alone.
+  double theta_j = 8.0;
   double theta_s = 0.7;   // θ_S: total-area ratio below which a frame is a start-bit frame
   double theta_i = 12.0;  // θ_I: largest size difference to a reference size (pixels of area)
   int k_p = 18;           // K_p: past frames of the temporal mode filter (Eq. 4.23)
@@ -26,6 +31,15 @@ struct TrackingParams {
   int row_order = 0;
   // A track survives this many frames without a region (0: Q - 1, the reach of Eq. 4.15).
   int max_track_gap = 0;
+  // Withdraw a region's ID when its size contradicts the blink state that ID has in the
+  // region's frame (Eq. 4.18 against the track's reference sizes; docs/host.md T13): 0 never,
+  // 1 when the size is the other state, 2 also when it is neither state within θ_I.
+  int check_blink_state = 1;
+  // Withdraw a region's ID when its size is below this fraction of the frame's median size of
+  // the spots in the blink state its ID expects (medians of the latest start- and end-bit
+  // frames): a fragment of a spot cut by a depth edge, whose centroid is displaced (docs/host.md
+  // T14). 0: off.
+  double min_size_ratio = 0.5;
   // Predict the next Y from the track's velocity along the column (motion along the columns).
   bool predict_motion = true;
   // Weight of the newest frame-to-frame step in the track's velocity estimate (0..1).

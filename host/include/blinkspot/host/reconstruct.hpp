@@ -57,6 +57,9 @@ struct ReconstructStats {
   std::uint64_t start_frames = 0;    // start-bit frames detected (Eq. 4.17)
   std::uint64_t missed_starts = 0;   // cycles whose start-bit frame was not detected
   std::uint64_t duplicate_ids = 0;   // IDs withdrawn because two regions claimed them
+  // IDs withdrawn because the region's size contradicts the blink state its ID expects in its
+  // frame (a fragment cut by a depth edge, a neighbour's spot on the track; docs/host.md T13)
+  std::uint64_t inconsistent_ids = 0;
 };
 
 class Reconstructor {

@@ -12,11 +12,16 @@
 //   S0  issue: cell FIFO + label row buffer (scan) or a list RAM (other phases) are read
 //   S1  the label x (provisional label above, or list entry) is known: read P_a[x]
 //   S2  p = P[x] (forwarded) is known: read P_b[p.parent]
-//   S3  e = P[p] (forwarded) is known: act (merge decision, P write, list writes, acc read)
-//   S4  acc read data is folded into the run accumulator (scan) or output as REGION (complete)
+//   S3  e = P[p] (forwarded) is registered (s4_e_q), with the cell's moments (s4_m10_q, ...)
+//   S4  e is forwarded once more from the P write of the clock before (one more hop when that
+//       write hit e's parent): act (merge decision, P write, list writes, acc read)
+//   S5  acc read data is registered (facc_q) for the fold (scan) or output as REGION (complete)
+//   S6  the registered fold is added into the run totals (t_*)
 // A RAM read returns the memory before the write of the same clock; that write is the only
 // one a read can miss, so every P read is forwarded from the P write of the clock it was issued
-// in (wr_prev_*_q). Between phases the pipeline drains.
+// in (wr_prev_*_q), and the registered e of S4 from the write of S3's clock. S3 exists only to
+// cut the path from the P_b read data to the P write address (timing). Between phases the
+// pipeline drains.
 //
 // Phases of row r:
 //   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
@@ -24,8 +29,10 @@
 //          touched first in this row (smaller stamp column; a class touched now has stamp = the
 //          current column, so L wins over it). Loser: P[loser] <- {winner, winner's stamp},
 //          pushed on the row's merge list. Every class that joins the run has its accumulator
-//          read once and folded into the run registers, so acc[L] <- run is a plain write at
-//          run end, and L is appended to the row's live list.
+//          read once and folded into the run registers, so acc[L] <- run is a plain write in
+//          the clock after the run's end (from registers only; a run starting in that clock on
+//          the same class continues from the run totals instead of reading acc),
+//          and L is appended to the row's live list.
 //   FLAT   the row's merge list in reverse order: P[x] <- P[P[x]].
 //   COMP   the previous row's live list: rho = P[l]; if rho is a root not touched in row r,
 //          its region has ended: REGION from acc[rho], rho stamped as touched (so that
@@ -47,7 +54,9 @@
 //    After it, w's class connects, through the rows above and through row r, a point left of
 //    y's class with the current scan position: y's row r-1 cells are enclosed between them, and
 //    a cell of y's class right of the scan position would have to cross w's class.
-// So a label read from the row buffer is at most two hops from its root. With
+// So a label read from the row buffer is at most two hops from its root. With S3 (timing) the
+// two reads are one clock older than the decision; only roots are ever written, so the extra
+// forwarding hop of S4 (the write of S3's clock, at e's parent) restores what they miss. With
 // BS_LABELER_CHECKS defined the RTL checks it on every use (stops otherwise); the C++ twin
 // counts the same check in two_hop_violations(), asserted 0 by every test.
 //
@@ -183,19 +192,24 @@ module bs_labeler #(
   reg [LB:0] alloc_new_q;  // never-used labels handed out this frame
   reg [LB:0] free_wr_q, free_rd_q;  // free FIFO pointers
   // Pipeline.
-  reg s1_v_q, s2_v_q, s3_v_q;
-  reg [2:0] s1_op_q, s2_op_q, s3_op_q;
-  reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q;
-  reg [LB-1:0] s2_lab_q, s3_lab_q;
-  reg s2_lab_v_q, s3_lab_v_q;
-  reg [4:0] s2_m00_q, s3_m00_q;
+  reg s1_v_q, s2_v_q, s3_v_q, s4_v_q;
+  reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q;
+  reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q;
+  reg [LB-1:0] s2_lab_q, s3_lab_q, s4_lab_q;
+  reg s2_lab_v_q, s3_lab_v_q, s4_lab_v_q;
+  reg [4:0] s2_m00_q, s3_m00_q, s4_m00_q;
   reg [4:0] s2_sx_q, s3_sx_q;
   reg [5:0] s2_sy_q, s3_sy_q;
-  reg [LB-1:0] s3_p_q;  // P[x].parent, forwarded
+  reg [LB-1:0] s3_p_q, s4_p_q;  // P[x].parent, forwarded
+  reg [PW-1:0] s4_e_q;  // P[p], forwarded from the write of S2's clock
+  reg s4_active_q;  // the cell at S4 is active
+  reg [31:0] s4_m10_q, s4_m01_q;  // the cell's moments
   reg wr_prev_we_q;  // the P write of the previous clock
   reg [LB-1:0] wr_prev_addr_q;
   reg [PW-1:0] wr_prev_data_q;
   reg fold_q;  // acc read data arrives now and belongs to the run
+  reg accw_q;  // the run that ended in the clock before: write acc[run_lab_q] <- run totals
+  reg ffold_q;  // facc_q holds a fold for the run (the acc read data of the clock before)
   reg emit_q;  // acc read data arrives now and is a REGION
   // Run registers.
   reg run_q;  // inside a run
@@ -266,7 +280,7 @@ module bs_labeler #(
   ) u_lbuf (
       .clk(clk),
       .we_i(lb_we),
-      .waddr_i(s3_col_q),
+      .waddr_i(s4_col_q),
       .wdata_i(lb_wdata),
       .re_i(1'b1),
       .raddr_i(lb_raddr),
@@ -308,6 +322,10 @@ module bs_labeler #(
   reg [LB-1:0] acc_waddr, acc_raddr;
   reg [ACC_W-1:0] acc_wdata;
   wire [ACC_W-1:0] acc_rdata;
+  // acc read data, registered for the fold (timing); its y1 field is not used
+  /* verilator lint_off UNUSEDSIGNAL */
+  reg [ACC_W-1:0] facc_q;
+  /* verilator lint_on UNUSEDSIGNAL */
   bs_sdp_ram #(
       .DATA_WIDTH(ACC_W),
       .ADDR_WIDTH(LB)
@@ -386,11 +404,20 @@ module bs_labeler #(
   wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q : pa_rdata;
   /* verilator lint_on UNUSEDSIGNAL */
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : pb_rdata;
-  wire [LB-1:0] v_lab = p2[PW-1-:LB];
-  wire v_par = p2[CB];
-  wire [CB-1:0] v_col = p2[CB-1:0];
+  // S4: e forwarded from the write of the clock before, when it hit the address read by S2
+  // (s4_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
+  // forwarding selects the result (timing).
   wire row_par = row_q[0];
-  wire v_touched = (v_par == row_par);
+  wire [LB-1:0] e_lab = s4_e_q[PW-1-:LB];
+  wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
+  wire fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
+  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;
+  wire [LB-1:0] v_lab = p3[PW-1-:LB];
+  wire [CB-1:0] v_col = p3[CB-1:0];
+  wire v_touched = fwd4 ? (wr_prev_data_q[CB] == row_par) : (s4_e_q[CB] == row_par);
+  wire v_ne_run = fwd4 ? (w_lab != run_lab_q) : (e_lab != run_lab_q);
+  wire v_col_lt = fwd4 ? (wr_prev_data_q[CB-1:0] < run_col_q) : (s4_e_q[CB-1:0] < run_col_q);
+  wire v_is_p = fwd4 ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
   // Acc read data.
   wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
   wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
@@ -399,26 +426,44 @@ module bs_labeler #(
   wire [CO-1:0] a_y0 = acc_rdata[3*CO-1-:CO];
   wire [CO-1:0] a_x1 = acc_rdata[2*CO-1-:CO];
   wire [CO-1:0] a_y1 = acc_rdata[CO-1:0];
-  // Run totals: run registers plus the fold arriving now.
-  wire [22:0] t_m00 = run_m00_q + (fold_q ? a_m00 : 23'd0);
-  wire [31:0] t_m10 = run_m10_q + (fold_q ? a_m10 : 32'd0);
-  wire [31:0] t_m01 = run_m01_q + (fold_q ? a_m01 : 32'd0);
-  wire [CO-1:0] t_x0 = (fold_q && a_x0 < run_x0_q) ? a_x0 : run_x0_q;
-  wire [CO-1:0] t_y0 = (fold_q && a_y0 < run_y0_q) ? a_y0 : run_y0_q;
-  wire [CO-1:0] t_x1 = (fold_q && a_x1 > run_x1_q) ? a_x1 : run_x1_q;
-  // The cell at S3 in frame coordinates.
+  // Registered fold data (a fold requested in S4 of clock n is in facc_q in clock n + 2).
+  wire [22:0] fa_m00 = facc_q[ACC_W-1-:23];
+  wire [31:0] fa_m10 = facc_q[ACC_W-24-:32];
+  wire [31:0] fa_m01 = facc_q[ACC_W-56-:32];
+  wire [CO-1:0] fa_x0 = facc_q[4*CO-1-:CO];
+  wire [CO-1:0] fa_y0 = facc_q[3*CO-1-:CO];
+  wire [CO-1:0] fa_x1 = facc_q[2*CO-1-:CO];
+  // Run totals: run registers plus the registered fold (registers only).
+  wire [22:0] f_m00 = ffold_q ? fa_m00 : 23'd0;
+  wire [31:0] f_m10 = ffold_q ? fa_m10 : 32'd0;
+  wire [31:0] f_m01 = ffold_q ? fa_m01 : 32'd0;
+  wire [22:0] t_m00 = run_m00_q + f_m00;
+  wire [31:0] t_m10 = run_m10_q + f_m10;
+  wire [31:0] t_m01 = run_m01_q + f_m01;
+  wire [CO-1:0] t_x0 = (ffold_q && fa_x0 < run_x0_q) ? fa_x0 : run_x0_q;
+  wire [CO-1:0] t_y0 = (ffold_q && fa_y0 < run_y0_q) ? fa_y0 : run_y0_q;
+  wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
+  // The cell at S3 (moments, registered for S4) and at S4 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [15:0] col_ext = {{(16 - CB) {1'b0}}, s3_col_q};
+  wire [15:0] col3_ext = {{(16 - CB) {1'b0}}, s3_col_q};
+  wire [15:0] col_ext = {{(16 - CB) {1'b0}}, s4_col_q};
   wire [15:0] row_ext = {{(16 - YB) {1'b0}}, row_q};
   /* verilator lint_on UNUSEDSIGNAL */
+  wire [CO-1:0] c3_x = col3_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
-  wire [31:0] c_m10 = {21'd0, c_x, 2'b00} * {27'd0, s3_m00_q} + {27'd0, s3_sx_q};
-  wire [31:0] c_m01 = {21'd0, c_y, 2'b00} * {27'd0, s3_m00_q} + {26'd0, s3_sy_q};
+  wire [31:0] c3_m10 = {21'd0, c3_x, 2'b00} * {27'd0, s3_m00_q} + {27'd0, s3_sx_q};
+  wire [31:0] c3_m01 = {21'd0, c_y, 2'b00} * {27'd0, s3_m00_q} + {26'd0, s3_sy_q};
   wire s3_active = (s3_op_q == OP_CELL) && (s3_m00_q >= fr_theta_l_q);
+  wire [31:0] c_m10 = s4_m10_q;
+  wire [31:0] c_m01 = s4_m01_q;
+  wire s4_active = s4_active_q;
+  // max(cell, t_x1) as max(fold, max(cell, run)): one comparison after the acc read data.
+  wire [CO-1:0] rc_x1 = (c_x > run_x1_q) ? c_x : run_x1_q;
+  wire [CO-1:0] tc_x1 = (ffold_q && fa_x1 > rc_x1) ? fa_x1 : rc_x1;
   wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
-  wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q;
+  wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   wire [LB:0] free_cnt = free_wr_q - free_rd_q;
   wire final_row = (row_q == fr_rows_q);
 
@@ -436,7 +481,7 @@ module bs_labeler #(
   reg s1_v_d;
   reg [2:0] s1_op_d;
   reg [CB-1:0] s1_col_d;
-  reg fold_d, emit_d;
+  reg fold_d, emit_d, accw_d;
   reg run_d;
   reg [LB-1:0] run_lab_d;
   reg [CB-1:0] run_col_d;
@@ -448,6 +493,7 @@ module bs_labeler #(
   reg [3:0] after_scan, after_flat, after_comp, after_free;
   reg [LB-1:0] alloc_lab;
   reg alloc_ok, alloc_pop;
+  reg use_free;  // S4 takes a label from the free FIFO (a register-only condition)
   reg size_bad;
 
   always @* begin
@@ -628,6 +674,7 @@ module bs_labeler #(
     free_rd_d = free_rd_q;
     fold_d = 1'b0;
     emit_d = 1'b0;
+    accw_d = 1'b0;
     run_d = run_q;
     run_lab_d = run_lab_q;
     run_col_d = run_col_q;
@@ -639,8 +686,10 @@ module bs_labeler #(
     run_x1_d = t_x1;
     p_we = 1'b0;
     p_waddr = v_lab;
-    p_wdata = {v_lab, row_par, s3_col_q};
-    acc_we = 1'b0;
+    p_wdata = {v_lab, row_par, s4_col_q};
+    // In the clock after the run's end the run totals hold the whole class (the last fold, of
+    // the run's last active cell, is in facc_q): the acc write is built from registers only.
+    acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
     acc_raddr = v_lab;
@@ -652,7 +701,7 @@ module bs_labeler #(
     lb_we = 1'b0;
     lb_wdata = {1'b1, run_lab_q};
     fr_we = 1'b0;
-    fr_wdata = s3_p_q;
+    fr_wdata = s4_p_q;
     alloc_ok = 1'b0;
     alloc_pop = 1'b0;
     alloc_lab = alloc_new_q[LB-1:0];
@@ -663,39 +712,49 @@ module bs_labeler #(
       alloc_lab = fr_rdata;
     end
 
-    if (s3_v_q && !exhausted_q && (s3_op_q == OP_CELL || s3_op_q == OP_SEND)) begin
-      lb_we = (s3_op_q == OP_CELL);
-      if (!s3_active) begin
+    if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) begin
+      lb_we = (s4_op_q == OP_CELL);
+      if (!s4_active) begin
         lb_wdata = {(LB + 1) {1'b0}};
         if (run_q) begin
-          // Run end: the run registers hold the whole class.
-          acc_we = 1'b1;
+          // Run end: the run registers hold the whole class in the next clock, acc write then.
+          accw_d = 1'b1;
           live_we = 1'b1;
           live_cnt_cur_d = live_cnt_cur_q + 1'b1;
         end
         run_d = 1'b0;
       end else begin
         if (!run_q) begin
-          run_m00_d = {18'd0, s3_m00_q};
+          run_m00_d = {18'd0, s4_m00_q};
           run_m10_d = c_m10;
           run_m01_d = c_m01;
           run_x0_d = c_x;
           run_y0_d = c_y;
           run_x1_d = c_x;
           run_d = 1'b1;
-          if (s3_lab_v_q) begin
+          if (s4_lab_v_q) begin
             run_lab_d = v_lab;
-            fold_d = 1'b1;
+            if (accw_q && !v_ne_run) begin
+              // v is the class of the run that ended in the clock before, whose acc write is
+              // this clock's (the read would miss it): its totals are the run totals t_*,
+              // continue from them instead of folding.
+              run_m00_d = (run_m00_q + {18'd0, s4_m00_q}) + f_m00;
+              run_m10_d = (run_m10_q + c_m10) + f_m10;
+              run_m01_d = (run_m01_q + c_m01) + f_m01;
+              run_x0_d = t_x0;
+              run_y0_d = t_y0;
+              run_x1_d = tc_x1;
+            end else fold_d = 1'b1;
             if (!v_touched) begin
               p_we = 1'b1;  // first touch of v in this row: stamp it
-              run_col_d = s3_col_q;
+              run_col_d = s4_col_q;
             end else run_col_d = v_col;
           end else if (alloc_ok) begin
             run_lab_d = alloc_lab;
-            run_col_d = s3_col_q;
+            run_col_d = s4_col_q;
             p_we = 1'b1;
             p_waddr = alloc_lab;
-            p_wdata = {alloc_lab, row_par, s3_col_q};
+            p_wdata = {alloc_lab, row_par, s4_col_q};
             if (alloc_pop) free_rd_d = free_rd_q + 1'b1;
             else alloc_new_d = alloc_new_q + 1'b1;
           end else begin
@@ -704,16 +763,17 @@ module bs_labeler #(
             run_d = 1'b0;
           end
         end else begin
-          run_m00_d = t_m00 + {18'd0, s3_m00_q};
-          run_m10_d = t_m10 + c_m10;
-          run_m01_d = t_m01 + c_m01;
-          run_x1_d = (c_x > t_x1) ? c_x : t_x1;
-          if (s3_lab_v_q && v_lab != run_lab_q) begin
+          // (run + cell) + fold: one adder after the acc read data (timing); same sums.
+          run_m00_d = (run_m00_q + {18'd0, s4_m00_q}) + f_m00;
+          run_m10_d = (run_m10_q + c_m10) + f_m10;
+          run_m01_d = (run_m01_q + c_m01) + f_m01;
+          run_x1_d = tc_x1;
+          if (s4_lab_v_q && v_ne_run) begin
             fold_d = 1'b1;
             p_we = 1'b1;
             mrg_we = 1'b1;
             merge_cnt_cur_d = merge_cnt_cur_q + 1'b1;
-            if (v_touched && v_col < run_col_q) begin
+            if (v_touched && v_col_lt) begin
               // v was touched first: L loses.
               p_waddr = run_lab_q;
               p_wdata = {v_lab, row_par, v_col};
@@ -729,18 +789,18 @@ module bs_labeler #(
       end
     end
 
-    if (s3_v_q && s3_op_q == OP_FLAT) begin
+    if (s4_v_q && s4_op_q == OP_FLAT) begin
       p_we = 1'b1;
-      p_waddr = s3_lab_q;
-      p_wdata = p2;
+      p_waddr = s4_lab_q;
+      p_wdata = p3;
     end
 
-    if (s3_v_q && s3_op_q == OP_COMP && v_lab == s3_p_q && v_par != row_par) begin
+    if (s4_v_q && s4_op_q == OP_COMP && v_is_p && !v_touched) begin
       // A root not touched in row r: its region has ended.
       p_we = 1'b1;
-      p_waddr = s3_p_q;
-      p_wdata = {s3_p_q, row_par, {CB{1'b0}}};
-      acc_raddr = s3_p_q;
+      p_waddr = s4_p_q;
+      p_wdata = {s4_p_q, row_par, {CB{1'b0}}};
+      acc_raddr = s4_p_q;
       emit_d = 1'b1;
       fr_we = 1'b1;
     end
@@ -749,6 +809,17 @@ module bs_labeler #(
       fr_wdata = mrg_rdata;
     end
     if (fr_we) free_wr_d = free_wr_q + 1'b1;
+
+    // The same writes again when the label comes from the free FIFO, selected by a register-only
+    // condition, to shorten the path from its read data to the P and row buffer write ports.
+    use_free = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
+               !s4_lab_v_q && alloc_pop;
+    if (use_free) begin
+      p_waddr = fr_rdata;
+      p_wdata = {fr_rdata, row_par, s4_col_q};
+      lb_wdata = {1'b1, fr_rdata};
+      run_lab_d = fr_rdata;
+    end
 
     if (setup_now) begin
       exhausted_d = 1'b0;
@@ -789,28 +860,42 @@ module bs_labeler #(
       s1_v_q <= 1'b0;
       s2_v_q <= 1'b0;
       s3_v_q <= 1'b0;
+      s4_v_q <= 1'b0;
       s1_op_q <= OP_CELL;
       s2_op_q <= OP_CELL;
       s3_op_q <= OP_CELL;
+      s4_op_q <= OP_CELL;
       s1_col_q <= {CB{1'b0}};
       s2_col_q <= {CB{1'b0}};
       s3_col_q <= {CB{1'b0}};
+      s4_col_q <= {CB{1'b0}};
       s2_lab_q <= {LB{1'b0}};
       s3_lab_q <= {LB{1'b0}};
+      s4_lab_q <= {LB{1'b0}};
       s2_lab_v_q <= 1'b0;
       s3_lab_v_q <= 1'b0;
+      s4_lab_v_q <= 1'b0;
       s2_m00_q <= 5'd0;
       s3_m00_q <= 5'd0;
+      s4_m00_q <= 5'd0;
       s2_sx_q <= 5'd0;
       s3_sx_q <= 5'd0;
       s2_sy_q <= 6'd0;
       s3_sy_q <= 6'd0;
       s3_p_q <= {LB{1'b0}};
+      s4_p_q <= {LB{1'b0}};
+      s4_e_q <= {PW{1'b0}};
+      s4_active_q <= 1'b0;
+      s4_m10_q <= 32'd0;
+      s4_m01_q <= 32'd0;
       wr_prev_we_q <= 1'b0;
       wr_prev_addr_q <= {LB{1'b0}};
       wr_prev_data_q <= {PW{1'b0}};
       fold_q <= 1'b0;
       emit_q <= 1'b0;
+      accw_q <= 1'b0;
+      ffold_q <= 1'b0;
+      facc_q <= {ACC_W{1'b0}};
       run_q <= 1'b0;
       run_lab_q <= {LB{1'b0}};
       run_col_q <= {CB{1'b0}};
@@ -865,7 +950,7 @@ module bs_labeler #(
       alloc_new_q <= alloc_new_d;
       free_wr_q <= free_wr_d;
       free_rd_q <= free_rd_d;
-      // Pipeline advance: S1 <- S0, S2 <- S1, S3 <- S2 (FREE ends in S1).
+      // Pipeline advance: S1 <- S0, ..., S4 <- S3 (FREE ends in S1).
       s1_v_q <= s1_v_d;
       s1_op_q <= s1_op_d;
       s1_col_q <= s1_col_d;
@@ -886,11 +971,25 @@ module bs_labeler #(
       s3_sx_q <= s2_sx_q;
       s3_sy_q <= s2_sy_q;
       s3_p_q <= p1[PW-1-:LB];
+      s4_v_q <= s3_v_q;
+      s4_op_q <= s3_op_q;
+      s4_col_q <= s3_col_q;
+      s4_lab_q <= s3_lab_q;
+      s4_lab_v_q <= s3_lab_v_q;
+      s4_m00_q <= s3_m00_q;
+      s4_p_q <= s3_p_q;
+      s4_e_q <= p2;
+      s4_active_q <= s3_active;
+      s4_m10_q <= c3_m10;
+      s4_m01_q <= c3_m01;
       wr_prev_we_q <= p_we;
       wr_prev_addr_q <= p_waddr;
       wr_prev_data_q <= p_wdata;
       fold_q <= fold_d;
       emit_q <= emit_d;
+      accw_q <= accw_d;
+      ffold_q <= fold_q;
+      facc_q <= acc_rdata;
       run_q <= run_d;
       run_lab_q <= run_lab_d;
       run_col_q <= run_col_d;
@@ -930,9 +1029,9 @@ module bs_labeler #(
 `ifdef BS_LABELER_CHECKS
   // Two-hop check (see the header): every root a scan uses is a root in P.
   always @(posedge clk) begin
-    if (rst_n && s3_v_q && !exhausted_q && s3_op_q == OP_CELL && s3_active && s3_lab_v_q &&
+    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
         u_p_a.mem_q[v_lab][PW-1-:LB] != v_lab) begin
-      $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s3_col_q);
+      $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s4_col_q);
       $stop;
     end
   end

@@ -100,17 +100,21 @@ void bs_labeler::reset() {
   row_q = idx_q = 0;
   live_cnt_cur_q = live_cnt_prev_q = merge_cnt_cur_q = merge_cnt_prev_q = 0;
   alloc_new_q = free_wr_q = free_rd_q = 0;
-  s1_v_q = s2_v_q = s3_v_q = false;
-  s1_op_q = s2_op_q = s3_op_q = OP_CELL;
-  s1_col_q = s2_col_q = s3_col_q = 0;
-  s2_lab_q = s3_lab_q = 0;
-  s2_lab_v_q = s3_lab_v_q = false;
-  s2_m00_q = s3_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
-  s3_p_q = 0;
+  s1_v_q = s2_v_q = s3_v_q = s4_v_q = false;
+  s1_op_q = s2_op_q = s3_op_q = s4_op_q = OP_CELL;
+  s1_col_q = s2_col_q = s3_col_q = s4_col_q = 0;
+  s2_lab_q = s3_lab_q = s4_lab_q = 0;
+  s2_lab_v_q = s3_lab_v_q = s4_lab_v_q = false;
+  s2_m00_q = s3_m00_q = s4_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
+  s3_p_q = s4_p_q = 0;
+  s4_e_q = 0;
+  s4_active_q = false;
+  s4_m10_q = s4_m01_q = 0;
   wr_prev_we_q = false;
   wr_prev_addr_q = 0;
   wr_prev_data_q = 0;
-  fold_q = emit_q = false;
+  fold_q = emit_q = accw_q = ffold_q = false;
+  facc_q = Acc{};
   run_q = false;
   run_lab_q = run_col_q = 0;
   run_m00_q = run_m10_q = run_m01_q = 0;
@@ -144,32 +148,44 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint64_t p2 =
       (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : u_p_b.rdata();
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
-  const std::uint32_t v_lab = static_cast<std::uint32_t>(p2 >> (1 + cb_)) & lmask_;
-  const std::uint32_t v_par = static_cast<std::uint32_t>(p2 >> cb_) & 1u;
-  const std::uint32_t v_col = static_cast<std::uint32_t>(p2) & cmask_;
+  // S4: the registered e, forwarded from the write of the clock before when that write hit the
+  // address S2 read (s4_p_q) or e's parent.
+  const std::uint32_t e_lab = static_cast<std::uint32_t>(s4_e_q >> (1 + cb_)) & lmask_;
+  const bool fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
+  const std::uint64_t p3 = fwd4 ? wr_prev_data_q : s4_e_q;
+  const std::uint32_t v_lab = static_cast<std::uint32_t>(p3 >> (1 + cb_)) & lmask_;
+  const std::uint32_t v_par = static_cast<std::uint32_t>(p3 >> cb_) & 1u;
+  const std::uint32_t v_col = static_cast<std::uint32_t>(p3) & cmask_;
   const std::uint32_t row_par = row_q & 1u;
   const bool v_touched = v_par == row_par;
   const Acc a = u_acc.rdata();
-  Acc t;  // run totals: run registers plus the fold arriving now
-  t.m00 = (run_m00_q + (fold_q ? a.m00 : 0)) & m00_mask;
-  t.m10 = run_m10_q + (fold_q ? a.m10 : 0);
-  t.m01 = run_m01_q + (fold_q ? a.m01 : 0);
-  t.x0 = (fold_q && a.x0 < run_x0_q) ? a.x0 : run_x0_q;
-  t.y0 = (fold_q && a.y0 < run_y0_q) ? a.y0 : run_y0_q;
-  t.x1 = (fold_q && a.x1 > run_x1_q) ? a.x1 : run_x1_q;
-  const std::uint32_t c_x = s3_col_q & coord_mask;
+  // Run totals: run registers plus the registered fold (a fold requested in S4 of clock n is in
+  // facc_q in clock n + 2).
+  const Acc& fa = facc_q;
+  Acc t;
+  t.m00 = (run_m00_q + (ffold_q ? fa.m00 : 0)) & m00_mask;
+  t.m10 = run_m10_q + (ffold_q ? fa.m10 : 0);
+  t.m01 = run_m01_q + (ffold_q ? fa.m01 : 0);
+  t.x0 = (ffold_q && fa.x0 < run_x0_q) ? fa.x0 : run_x0_q;
+  t.y0 = (ffold_q && fa.y0 < run_y0_q) ? fa.y0 : run_y0_q;
+  t.x1 = (ffold_q && fa.x1 > run_x1_q) ? fa.x1 : run_x1_q;
+  // The cell at S3 (moments, registered for S4) and at S4.
+  const std::uint32_t c_x = s4_col_q & coord_mask;
   const std::uint32_t c_y = row_q & coord_mask;
   cell_math::CellSums cs;
   cs.m00 = s3_m00_q;
   cs.sx = s3_sx_q;
   cs.sy = s3_sy_q;
-  const std::uint32_t c_m10 = cell_math::cell_m10(cs, c_x);
-  const std::uint32_t c_m01 = cell_math::cell_m01(cs, c_y);
+  const std::uint32_t c3_m10 = cell_math::cell_m10(cs, s3_col_q & coord_mask);
+  const std::uint32_t c3_m01 = cell_math::cell_m01(cs, c_y);
   const bool s3_active = s3_op_q == OP_CELL && cell_math::cell_active(s3_m00_q, fr_theta_l_q);
+  const std::uint32_t c_m10 = s4_m10_q;
+  const std::uint32_t c_m01 = s4_m01_q;
+  const bool s4_active = s4_active_q;
   const std::uint32_t cells_avail =
       ((end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q) & fmask_;
   const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
-  const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q;
+  const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   const std::uint32_t free_cnt = (free_wr_q - free_rd_q) & lpmask_;
   const bool final_row = row_q == fr_rows_q;
 
@@ -345,7 +361,7 @@ void bs_labeler::step(const Inputs& in) {
   // ---- S3 and S4
   bool exhausted_d = exhausted_q;
   std::uint32_t alloc_new_d = alloc_new_q, free_wr_d = free_wr_q, free_rd_d = free_rd_q;
-  bool fold_d = false, emit_d = false;
+  bool fold_d = false, emit_d = false, accw_d = false;
   bool run_d = run_q;
   std::uint32_t run_lab_d = run_lab_q, run_col_d = run_col_q;
   std::uint32_t run_m00_d = t.m00, run_m10_d = t.m10, run_m01_d = t.m01;
@@ -356,8 +372,10 @@ void bs_labeler::step(const Inputs& in) {
   };
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = v_lab;
-  p_in.wdata = pent(v_lab, row_par, s3_col_q);
+  p_in.wdata = pent(v_lab, row_par, s4_col_q);
+  // The acc write of a run comes in the clock after its end, from the run totals (registers).
   bs_sdp_ram<Acc>::Inputs acc_in;
+  acc_in.we = accw_q;
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
   acc_in.raddr = v_lab;
@@ -368,11 +386,11 @@ void bs_labeler::step(const Inputs& in) {
   mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
   mrg_in.wdata = v_lab;
   bs_sdp_ram<std::uint32_t>::Inputs lb_in;
-  lb_in.waddr = s3_col_q;
+  lb_in.waddr = s4_col_q;
   lb_in.wdata = (1u << lb_) | run_lab_q;
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
   fr_in.waddr = free_wr_q & lmask_;
-  fr_in.wdata = s3_p_q;
+  fr_in.wdata = s4_p_q;
   bool alloc_ok = false, alloc_pop = false;
   std::uint32_t alloc_lab = alloc_new_q & lmask_;
   if (alloc_new_q != max_labels) {
@@ -382,42 +400,53 @@ void bs_labeler::step(const Inputs& in) {
     alloc_lab = u_free.rdata();
   }
 
-  if (s3_v_q && !exhausted_q && (s3_op_q == OP_CELL || s3_op_q == OP_SEND)) {
-    lb_in.we = s3_op_q == OP_CELL;
-    if (!s3_active) {
+  if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) {
+    lb_in.we = s4_op_q == OP_CELL;
+    if (!s4_active) {
       lb_in.wdata = 0;
       if (run_q) {
-        acc_in.we = true;
+        accw_d = true;
         live_in.we = true;
         live_cnt_cur_d = (live_cnt_cur_q + 1) & rmask_;
       }
       run_d = false;
     } else {
       if (!run_q) {
-        run_m00_d = s3_m00_q;
+        run_m00_d = s4_m00_q;
         run_m10_d = c_m10;
         run_m01_d = c_m01;
         run_x0_d = c_x;
         run_y0_d = c_y;
         run_x1_d = c_x;
         run_d = true;
-        if (s3_lab_v_q) {
+        if (s4_lab_v_q) {
           // Simulation check of the two-hop argument: v must be a root in P.
           if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
           run_lab_d = v_lab;
-          fold_d = true;
+          if (accw_q && v_lab == run_lab_q) {
+            // v's acc write (the run that just ended) is this clock's: continue from the run
+            // registers, which hold its totals, instead of folding.
+            run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
+            run_m10_d = t.m10 + c_m10;
+            run_m01_d = t.m01 + c_m01;
+            run_x0_d = t.x0;
+            run_y0_d = t.y0;
+            run_x1_d = c_x > t.x1 ? c_x : t.x1;
+          } else {
+            fold_d = true;
+          }
           if (!v_touched) {
             p_in.we = true;
-            run_col_d = s3_col_q;
+            run_col_d = s4_col_q;
           } else {
             run_col_d = v_col;
           }
         } else if (alloc_ok) {
           run_lab_d = alloc_lab;
-          run_col_d = s3_col_q;
+          run_col_d = s4_col_q;
           p_in.we = true;
           p_in.waddr = alloc_lab;
-          p_in.wdata = pent(alloc_lab, row_par, s3_col_q);
+          p_in.wdata = pent(alloc_lab, row_par, s4_col_q);
           if (alloc_pop)
             free_rd_d = (free_rd_q + 1) & lpmask_;
           else
@@ -428,14 +457,14 @@ void bs_labeler::step(const Inputs& in) {
           run_d = false;
         }
       } else {
-        run_m00_d = (t.m00 + s3_m00_q) & m00_mask;
+        run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
         run_m10_d = t.m10 + c_m10;
         run_m01_d = t.m01 + c_m01;
         run_x1_d = c_x > t.x1 ? c_x : t.x1;
-        if (s3_lab_v_q) {
+        if (s4_lab_v_q) {
           if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
         }
-        if (s3_lab_v_q && v_lab != run_lab_q) {
+        if (s4_lab_v_q && v_lab != run_lab_q) {
           fold_d = true;
           p_in.we = true;
           mrg_in.we = true;
@@ -455,17 +484,17 @@ void bs_labeler::step(const Inputs& in) {
     }
   }
 
-  if (s3_v_q && s3_op_q == OP_FLAT) {
+  if (s4_v_q && s4_op_q == OP_FLAT) {
     p_in.we = true;
-    p_in.waddr = s3_lab_q;
-    p_in.wdata = p2;
+    p_in.waddr = s4_lab_q;
+    p_in.wdata = p3;
   }
 
-  if (s3_v_q && s3_op_q == OP_COMP && v_lab == s3_p_q && v_par != row_par) {
+  if (s4_v_q && s4_op_q == OP_COMP && v_lab == s4_p_q && v_par != row_par) {
     p_in.we = true;
-    p_in.waddr = s3_p_q;
-    p_in.wdata = pent(s3_p_q, row_par, 0);
-    acc_in.raddr = s3_p_q;
+    p_in.waddr = s4_p_q;
+    p_in.wdata = pent(s4_p_q, row_par, 0);
+    acc_in.raddr = s4_p_q;
     emit_d = true;
     fr_in.we = true;
   }
@@ -584,7 +613,18 @@ void bs_labeler::step(const Inputs& in) {
   alloc_new_q = alloc_new_d;
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
-  // Pipeline: S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
+  // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
+  s4_v_q = s3_v_q;
+  s4_op_q = s3_op_q;
+  s4_col_q = s3_col_q;
+  s4_lab_q = s3_lab_q;
+  s4_lab_v_q = s3_lab_v_q;
+  s4_m00_q = s3_m00_q;
+  s4_p_q = s3_p_q;
+  s4_e_q = p2;
+  s4_active_q = s3_active;
+  s4_m10_q = c3_m10;
+  s4_m01_q = c3_m01;
   s3_v_q = s2_v_q;
   s3_op_q = s2_op_q;
   s3_col_q = s2_col_q;
@@ -608,8 +648,11 @@ void bs_labeler::step(const Inputs& in) {
   wr_prev_we_q = p_in.we;
   wr_prev_addr_q = static_cast<std::uint32_t>(p_in.waddr);
   wr_prev_data_q = p_in.wdata;
+  ffold_q = fold_q;  // before fold_q is overwritten
+  facc_q = a;
   fold_q = fold_d;
   emit_q = emit_d;
+  accw_q = accw_d;
   run_q = run_d;
   run_lab_q = run_lab_d;
   run_col_q = run_col_d;

@@ -103,20 +103,26 @@ class bs_labeler {
   std::uint32_t alloc_new_q = 0;
   std::uint32_t free_wr_q = 0, free_rd_q = 0;
   // Pipeline.
-  bool s1_v_q = false, s2_v_q = false, s3_v_q = false;
-  std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0;
-  std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0;
-  std::uint32_t s2_lab_q = 0, s3_lab_q = 0;
-  bool s2_lab_v_q = false, s3_lab_v_q = false;
-  std::uint32_t s2_m00_q = 0, s3_m00_q = 0;
+  bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false;
+  std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0;
+  std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0;
+  std::uint32_t s2_lab_q = 0, s3_lab_q = 0, s4_lab_q = 0;
+  bool s2_lab_v_q = false, s3_lab_v_q = false, s4_lab_v_q = false;
+  std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0;
   std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
   std::uint32_t s2_sy_q = 0, s3_sy_q = 0;
-  std::uint32_t s3_p_q = 0;
+  std::uint32_t s3_p_q = 0, s4_p_q = 0;
+  std::uint64_t s4_e_q = 0;  // P[p], forwarded from the write of S2's clock
+  bool s4_active_q = false;
+  std::uint32_t s4_m10_q = 0, s4_m01_q = 0;  // the cell's moments
   bool wr_prev_we_q = false;
   std::uint32_t wr_prev_addr_q = 0;
   std::uint64_t wr_prev_data_q = 0;
   bool fold_q = false;
   bool emit_q = false;
+  bool accw_q = false;   // the run that ended in the clock before: acc write now
+  bool ffold_q = false;  // facc_q holds a fold for the run
+  Acc facc_q;            // acc read data, registered for the fold
   // Run registers.
   bool run_q = false;
   std::uint32_t run_lab_q = 0;

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "file_storage.hpp"
+
 namespace blinkspot::host {
 namespace {
 
@@ -70,19 +72,7 @@ cv::Vec3d Calibration::projector_center() const {
 }
 
 Calibration read_calibration(const std::string& path) {
-  // Checked first: OpenCV would also log its own error line for a missing file.
-  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) {
-    std::fclose(probe);
-  } else {
-    throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  }
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not a readable OpenCV FileStorage file (" + e.msg + ")");
-  }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open calibration file");
+  cv::FileStorage fs = detail::open_file_storage(path, "OpenCV FileStorage file");
   Calibration c;
   c.camera_size = read_size(fs, path, "camera_image_size");
   read_matrix(fs, path, "camera_matrix", 3, 3, c.camera_matrix.val);

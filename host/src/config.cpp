@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "blinkspot/params.hpp"
+#include "file_storage.hpp"
 
 namespace blinkspot::host {
 namespace {
@@ -68,19 +69,7 @@ void read_section(const cv::FileNode& node, const std::string& where,
 }  // namespace
 
 HostConfig load_config(const std::string& path) {
-  // Checked first: OpenCV would also log its own error line for a missing file.
-  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) {
-    std::fclose(probe);
-  } else {
-    throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  }
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not a readable YAML/JSON file (" + e.msg + ")");
-  }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open configuration file");
+  cv::FileStorage fs = detail::open_file_storage(path, "YAML/JSON file");
   HostConfig c;
   auto num = [](double& v) {
     return [&v](const cv::FileNode& n, const std::string& w) { v = read_number(n, w); };

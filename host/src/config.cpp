@@ -119,7 +119,10 @@ HostConfig load_config(const std::string& path) {
                           {"row_order", integer(t.row_order)},
                           {"max_track_gap", integer(t.max_track_gap)},
                           {"check_blink_state", integer(t.check_blink_state)},
+                          {"check_cycle", boolean(t.check_cycle)},
                           {"min_size_ratio", num(t.min_size_ratio)},
+                          {"max_size_ratio", num(t.max_size_ratio)},
+                          {"shift_gate", num(t.shift_gate)},
                           {"predict_motion", boolean(t.predict_motion)},
                           {"velocity_gain", num(t.velocity_gain)},
                           {"undistort_tolerance", num(t.undistort_tolerance)},
@@ -168,7 +171,9 @@ void save_config(const std::string& path, const HostConfig& c) {
      << t.theta_s << "theta_i" << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0"
      << t.column_x0 << "column_pitch" << t.column_pitch << "row_order" << t.row_order
      << "max_track_gap" << t.max_track_gap << "check_blink_state" << t.check_blink_state
-     << "predict_motion" << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
+     << "check_cycle" << static_cast<int>(t.check_cycle) << "min_size_ratio" << t.min_size_ratio
+     << "max_size_ratio" << t.max_size_ratio << "shift_gate" << t.shift_gate << "predict_motion"
+     << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
      << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
      << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
   fs << "}";
@@ -193,6 +198,9 @@ void validate(const HostConfig& c) {
     fail("tracking.check_blink_state must be 0, 1 or 2");
   if (t.min_size_ratio < 0 || t.min_size_ratio >= 1)
     fail("tracking.min_size_ratio must be in [0, 1) (0: off)");
+  if (t.max_size_ratio != 0 && !(t.max_size_ratio > 1))
+    fail("tracking.max_size_ratio must be 0 (off) or above 1");
+  if (t.shift_gate < 0) fail("tracking.shift_gate must be >= 0 (0: off)");
   if (t.theta_s <= 0 || t.theta_s >= 1) fail("tracking.theta_s (θ_S) must be in (0, 1)");
   if (t.theta_i <= 0) fail("tracking.theta_i (θ_I) must be positive");
   if (t.k_p < 0) fail("tracking.k_p (K_p) must be >= 0");

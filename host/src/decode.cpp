@@ -39,14 +39,6 @@ int frame_order(int previous_tau, double total, double previous_total, double th
   return previous_tau == kUnknown ? kUnknown : previous_tau + 1;
 }
 
-int blink_state(double size, double small_ref, double large_ref, double theta_i) {
-  if (!(large_ref > small_ref)) return kUnknown;
-  const double ds = std::fabs(size - small_ref), dl = std::fabs(size - large_ref);
-  if (ds < theta_i && ds <= dl) return 0;
-  if (dl < theta_i) return 1;
-  return kUnknown;
-}
-
 int decode_states(const std::vector<int>& states, int spots_y) {
   const int bits = static_cast<int>(states.size());
   std::uint32_t word = 0;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -32,135 +31,177 @@ constexpr double kMinColumnSteepness = 0.5;
 constexpr double kParallelAxes = 1e-12;
 // Then the row order is probed at this many baselines in front of the projector.
 constexpr double kFallbackDepthPerBaseline = 10.0;
+// T17: this many frames of a region's cycle whose blink state contradicts its ID withdraw it.
+constexpr int kCycleContradictions = 2;
+// An empty slot of a track's vote ring (row IDs are below 64).
+constexpr std::uint8_t kNoVote = 0xFF;
 
-// The temporal mode filter of Eq. 4.23 over one track: the q'' votes of the last `capacity`
-// frames in a ring indexed by frame, with a histogram so that each frame costs O(1) (a rescan
-// of the L_Y counters only when the current mode loses a vote).
-class ModeWindow {
+// A range of spot indices (one column's spots in Y order).
+struct Span {
+  const int* b;
+  const int* e;
+  const int* begin() const { return b; }
+  const int* end() const { return e; }
+};
+
+// The per-track state of the temporal mode filter of Eq. 4.23: the q'' votes of the last
+// `capacity` frames in a ring indexed by frame, with a histogram so that each frame costs O(1)
+// (a rescan of the L_Y counters only when the current mode may have lost its lead). The ring and
+// the histogram of every track live in two pooled arrays of VotePool (no allocation per track).
+struct VoteCursor {
+  std::int64_t last = kNever;  // the frame of ring slot `head`
+  std::uint32_t head = 0;
+  int mode = kNone;
+  int mode_count = 0;
+  // An upper bound on every other value's count, so the mode needs a rescan only when it may
+  // have been overtaken, not each time the window slides past one of its votes.
+  int bound = 0;
+};
+
+class VotePool {
  public:
-  void reset(int values, int capacity) {
-    counts_.assign(static_cast<std::size_t>(values), 0);
-    ring_.assign(static_cast<std::size_t>(capacity), kNone);
-    last_ = kNever;
-    clear_counts();
+  void configure(int values, int capacity) {
+    values_ = static_cast<std::size_t>(values);
+    capacity_ = static_cast<std::size_t>(capacity);
+  }
+  // Storage for tracks 0 .. count - 1.
+  void reserve_tracks(std::size_t count) {
+    if (ring_.size() < count * capacity_) {
+      ring_.resize(count * capacity_, kNoVote);
+      counts_.resize(count * values_, 0);
+    }
   }
   // Moves the window's end to frame k, dropping the votes that fall out of it.
-  void advance(std::int64_t k) {
-    const std::int64_t cap = static_cast<std::int64_t>(ring_.size());
-    if (last_ == kNever || k - last_ >= cap) {
-      std::fill(ring_.begin(), ring_.end(), kNone);
-      std::fill(counts_.begin(), counts_.end(), 0);
-      clear_counts();
-      last_ = k;
-      head_ = 0;
+  void advance(int track, VoteCursor& c, std::int64_t k) {
+    std::uint8_t* ring = ring_.data() + static_cast<std::size_t>(track) * capacity_;
+    std::uint8_t* counts = counts_.data() + static_cast<std::size_t>(track) * values_;
+    const std::int64_t cap = static_cast<std::int64_t>(capacity_);
+    if (c.last == kNever || k - c.last >= cap) {
+      std::fill(ring, ring + capacity_, kNoVote);
+      std::fill(counts, counts + values_, 0);
+      c.mode = kNone;
+      c.mode_count = 0;
+      c.bound = 0;
+      c.last = k;
+      c.head = 0;
       return;
     }
-    // head_ is the slot of frame last_; a cursor instead of k % cap (a 64-bit division).
-    for (; last_ < k; ++last_) {
-      if (++head_ == ring_.size()) head_ = 0;
-      int& slot = ring_[head_];
-      if (slot != kNone) bump(slot, -1);
-      slot = kNone;
+    // head is the slot of frame last; a cursor instead of k % cap (a 64-bit division).
+    for (; c.last < k; ++c.last) {
+      if (++c.head == capacity_) c.head = 0;
+      std::uint8_t& slot = ring[c.head];
+      if (slot != kNoVote) bump(counts, c, slot, -1);
+      slot = kNoVote;
     }
   }
   // The vote of frame k (the newest frame).
-  void add(std::int64_t k, int id) {
-    advance(k);
-    ring_[head_] = id;
-    bump(id, 1);
+  void add(int track, VoteCursor& c, std::int64_t k, int id) {
+    advance(track, c, k);
+    ring_[static_cast<std::size_t>(track) * capacity_ + c.head] = static_cast<std::uint8_t>(id);
+    bump(counts_.data() + static_cast<std::size_t>(track) * values_, c, id, 1);
   }
-  int mode() {
-    if (bound_ > mode_count_) rescan();
-    return mode_count_ > 0 ? mode_ : kNone;
+  int mode(int track, VoteCursor& c) const {
+    if (c.bound > c.mode_count)
+      rescan(counts_.data() + static_cast<std::size_t>(track) * values_, c);
+    return c.mode_count > 0 ? c.mode : kNone;
   }
 
  private:
-  void clear_counts() {
-    mode_ = kNone;
-    mode_count_ = 0;
-    bound_ = 0;
+  static void bump(std::uint8_t* counts, VoteCursor& c, int id, int delta) {
+    const int n = counts[id] = static_cast<std::uint8_t>(counts[id] + delta);
+    if (id == c.mode)
+      c.mode_count = n;
+    else if (n > c.bound)
+      c.bound = n;
   }
-  // bound_ is an upper bound on every other value's count, so the mode needs a rescan only
-  // when it may have been overtaken, not each time the window slides past one of its votes.
-  void bump(int id, int delta) {
-    const int c = counts_[static_cast<std::size_t>(id)] += delta;
-    if (id == mode_)
-      mode_count_ = c;
-    else if (c > bound_)
-      bound_ = c;
-  }
-  void rescan() {
+  void rescan(const std::uint8_t* counts, VoteCursor& c) const {
     // Ties keep the previous mode (hysteresis), else the smaller ID.
     int best = kNone, best_count = 0;
-    if (mode_ != kNone) {
-      best = mode_;
-      best_count = counts_[static_cast<std::size_t>(mode_)];
+    if (c.mode != kNone) {
+      best = c.mode;
+      best_count = counts[c.mode];
     }
-    for (std::size_t v = 0; v < counts_.size(); ++v) {
-      if (counts_[v] > best_count) {
+    for (std::size_t v = 0; v < values_; ++v) {
+      if (counts[v] > best_count) {
         best = static_cast<int>(v);
-        best_count = counts_[v];
+        best_count = counts[v];
       }
     }
     int second = 0;
-    for (std::size_t v = 0; v < counts_.size(); ++v)
-      if (static_cast<int>(v) != best && counts_[v] > second) second = counts_[v];
-    mode_ = best;
-    mode_count_ = best_count;
-    bound_ = second;
+    for (std::size_t v = 0; v < values_; ++v)
+      if (static_cast<int>(v) != best && counts[v] > second) second = counts[v];
+    c.mode = best;
+    c.mode_count = best_count;
+    c.bound = second;
   }
 
-  std::vector<std::uint8_t> counts_;
-  std::vector<int> ring_;
-  std::int64_t last_ = kNever;
-  std::size_t head_ = 0;
-  int mode_ = kNone;
-  int mode_count_ = 0;
-  int bound_ = 0;
+  std::size_t values_ = 0, capacity_ = 0;
+  std::vector<std::uint8_t> ring_;    // capacity_ slots per track
+  std::vector<std::uint8_t> counts_;  // values_ counters per track
 };
 
 struct Track {
-  int column = kNone;
   double y = 0.0;   // last undistorted Y
   double vy = 0.0;  // velocity along the column, pixels per frame
   std::int64_t last_frame = kNever;
-  double last_size = 0.0;
   // The observation before the current one (to pick up the end-bit size retroactively).
   std::int64_t prev_frame = kNever;
+  double last_size = 0.0;
   double prev_size = 0.0;
-  bool live = false;
   // Reference sizes at the latest start-bit and end-bit frames (Eq. 4.18).
   double small_ref = 0.0;
-  std::int64_t small_frame = kNever;
   double large_ref = 0.0;
+  std::int64_t small_frame = kNever;
   std::int64_t large_frame = kNever;
+  int column = kNone;
+  bool live = false;
   // Blink state per frame order τ = 1..Q-2 and the frame it was seen in.
-  std::array<int, kMaxIdBits + 2> bit{};
+  std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
-  ModeWindow votes;
+  VoteCursor votes;
 };
 
+// One region of the frame being tracked (per-frame scratch, reused).
 struct WorkSpot {
-  int region = kNone;
-  double ux = 0.0, uy = 0.0;  // undistorted centroid
+  double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
   double size = 0.0;
   int column = kNone;
   int track = kNone;
-  int near = kNone;    // nearest track slot during matching
-  int q = kNone;       // Eq. 4.19-4.20
-  int q1 = kNone;      // q' (Eq. 4.21)
-  int q2 = kNone;      // q'' (Eq. 4.22)
-  int obs = kNoCheck;  // observed blink state for the consistency check (T13)
+  int near = kNone;      // nearest track slot during matching
+  int q = kNone;         // Eq. 4.19-4.20
+  int q1 = kNone;        // q' (Eq. 4.21)
+  int q2 = kNone;        // q'' (Eq. 4.22)
+  int obs = kNoCheck;    // observed blink state for the consistency check (T13)
+  bool shifted = false;  // off its track's prediction by more than shift_gate (T19)
 };
 
-struct Pending {
-  FrameResult result;
+// A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
+// keep their capacity from frame to frame (a ring of these; no allocation per frame).
+struct PendingFrame {
   std::int64_t k = 0;
-  std::vector<int> track;  // per spot of result.spots
-  std::vector<double> ux, uy;
-  std::vector<int> q2;                  // q'' of each spot in its own frame
-  std::vector<int> obs;                 // observed blink state of each spot (T13)
+  std::uint32_t frame_index = 0;
+  int tau = kNone;
+  bool complete = true;
+  std::size_t n = 0;
+  std::vector<double> x_c, y_c, size;   // measured centroid and size
+  std::vector<double> ux, uy;           // undistorted centroid
+  std::vector<int> xi;                  // column, kNone
+  std::vector<int> track;               // track, kNone when in no column
+  std::vector<std::int8_t> q2;          // q'' of each spot in its own frame
+  std::vector<std::int8_t> obs;         // observed blink state of each spot (T13)
+  std::vector<std::uint8_t> shifted;    // T19
   double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
+  std::int64_t cycle_start = 0;         // T17: the frame's projector cycle
+  std::size_t cycle_slot = 0;
+  void resize(std::size_t count) {
+    n = count;
+    for (auto* v : {&x_c, &y_c, &size, &ux, &uy}) v->resize(count);
+    xi.resize(count);
+    track.resize(count);
+    q2.resize(count);
+    obs.resize(count);
+    shifted.resize(count);
+  }
 };
 
 }  // namespace
@@ -195,8 +236,13 @@ struct Reconstructor::Impl {
   double mean_pitch = 1.0;
   double inv_pitch = 1.0;
   int order = 1;
-  std::vector<cv::Point2d> proj;         // projector centre of spot (xi, eta), index eta * lx + xi
-  std::vector<ProjectorRows> proj_rows;  // its triangulation equations, same index
+  std::vector<cv::Point2d> proj;  // projector centre of spot (xi, eta), index eta * lx + xi
+  // The centres are separable (Eq. 4.2): X_p^xi per column, Y_p^eta per row.
+  std::vector<double> proj_x, proj_y;
+  // Lookup tables: the row of each blink word (Eq. 4.19-4.20 with L(); kNone for no row), and
+  // the blink state b_τ^η of each row in each frame order, index τ * ly + η.
+  std::vector<std::int8_t> row_of_word;
+  std::vector<std::int8_t> state_of;
 
   // Stream state.
   bool started = false;
@@ -211,18 +257,41 @@ struct Reconstructor::Impl {
   std::vector<double> size_scratch;
 
   std::vector<Track> tracks;
+  VotePool votes;
+  // T17: the definite blink states each track showed in the ID frames of its recent projector
+  // cycles, cycle_slots per track, by cycle: bit τ of `known` set when frame τ of the cycle had
+  // one, of `large` when it was large. row_bits[η]: bit τ set where b_τ^η = 1.
+  struct CycleStates {
+    std::int64_t start = kNever;  // the cycle's start-bit frame
+    std::uint32_t known = 0, large = 0;
+  };
+  std::size_t cycle_slots = 0;
+  std::vector<CycleStates> cycle_states;
+  std::vector<std::uint32_t> row_bits;
+  std::int64_t cycle_start = kNever;  // of the current frame (τ known)
+  std::size_t cycle_slot = 0;
   std::vector<int> free_tracks;
   std::vector<std::vector<int>> column_tracks;  // live tracks per column, sorted by y
-  std::deque<Pending> pending;
+  // Frames waiting for their future frames: a ring of K_f + 1 slots.
+  std::vector<PendingFrame> pending;
+  std::size_t pending_head = 0, pending_count = 0;
   ReconstructStats stats;
 
-  // Scratch, reused frame to frame.
+  // Per-frame scratch, reused frame to frame (structure of arrays where a pass is batched).
+  std::vector<double> in_x, in_y, in_size;  // measured centroids and sizes
+  std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<WorkSpot> work;
-  std::vector<std::vector<int>> column_spots;
+  std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
+  std::vector<int> by_column;
   std::vector<int> claim;
   std::vector<double> claim_d;
-  std::vector<int> seq;
-  std::vector<Spot> spot_buffer;
+  std::vector<int> cand;
+  std::vector<double> cand_y, cand_gate;
+  std::vector<int> col_q, col_q1, col_q2;
+  // Batched triangulation of a frame's identified spots.
+  std::vector<int> tri_spot;
+  std::vector<double> tri_cx, tri_cy, tri_px, tri_py, tri_x, tri_y, tri_z, tri_res;
+  std::vector<std::uint8_t> tri_ok;
   // Duplicate-ID detection without clearing a table per frame.
   std::uint64_t serial = 0;
   std::vector<std::uint64_t> id_stamp;
@@ -240,14 +309,30 @@ struct Reconstructor::Impl {
     proj.resize(static_cast<std::size_t>(lx * ly));
     for (int eta = 0; eta < ly; ++eta)
       for (int xi = 0; xi < lx; ++xi) proj[eta * lx + xi] = spot_center(p, xi, eta);
+    proj_x.resize(static_cast<std::size_t>(lx));
+    proj_y.resize(static_cast<std::size_t>(ly));
+    for (int xi = 0; xi < lx; ++xi) proj_x[xi] = proj[xi].x;
+    for (int eta = 0; eta < ly; ++eta) proj_y[eta] = proj[eta * lx].y;
+    row_of_word.resize(std::size_t{1} << bits);
+    for (std::uint32_t w = 0; w < row_of_word.size(); ++w)
+      row_of_word[w] = static_cast<std::int8_t>(decode_blink_word(w, bits, ly));
+    state_of.resize(static_cast<std::size_t>(q_count * ly));
+    for (int t = 0; t < q_count; ++t)
+      for (int eta = 0; eta < ly; ++eta)
+        state_of[t * ly + eta] = static_cast<std::int8_t>(host::blink_state(p, t, eta));
+    votes.configure(ly, cfg.tracking.k_p + cfg.tracking.k_f + 1);
+    // A frame is final K_f frames later, and its cycle began up to Q - 1 frames before it.
+    cycle_slots = static_cast<std::size_t>((cfg.tracking.k_f + q_count) / q_count + 2);
+    row_bits.assign(static_cast<std::size_t>(ly), 0);
+    for (int eta = 0; eta < ly; ++eta)
+      for (int t = 1; t <= bits; ++t)
+        row_bits[eta] |= static_cast<std::uint32_t>(state_of[t * ly + eta]) << t;
+    pending.assign(static_cast<std::size_t>(cfg.tracking.k_f + 1), PendingFrame{});
     col_x.assign(lx, 0.0);
     col_slope.assign(lx, 0.0);
-    if (calib) {
+    if (calib)
       tri.emplace(*calib, cfg.tracking.undistort_tolerance, cfg.tracking.undistort_iterations,
                   cfg.tracking.undistort_grid);
-      proj_rows.reserve(proj.size());
-      for (const cv::Point2d& pp : proj) proj_rows.push_back(tri->prepare(pp));
-    }
     if (cfg.tracking.column_pitch > 0) {
       for (int xi = 0; xi < lx; ++xi)
         col_x[xi] = cfg.tracking.column_x0 + cfg.tracking.column_pitch * xi;
@@ -279,7 +364,7 @@ struct Reconstructor::Impl {
     id_voters.assign(id_stamp.size(), 0);
     id_owner.assign(id_stamp.size(), kNone);
     column_tracks.assign(lx, {});
-    column_spots.assign(lx, {});
+    col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -346,7 +431,9 @@ struct Reconstructor::Impl {
     if (!(guess > -1.5 && guess < lx + 0.5)) return kNone;
     int best = kNone;
     double best_d = cfg.tracking.theta_d;
-    const int g = static_cast<int>(std::floor(guess + 0.5));
+    // floor(guess + 0.5) without the libm call: truncation, one less below zero.
+    const double rounded = guess + 0.5;
+    const int g = static_cast<int>(rounded) - (rounded < static_cast<int>(rounded) ? 1 : 0);
     for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
       const double d = std::fabs(x - column_x(xi, y));
       if (d <= best_d) {
@@ -365,7 +452,11 @@ struct Reconstructor::Impl {
     } else {
       id = static_cast<int>(tracks.size());
       tracks.emplace_back();
+      votes.reserve_tracks(tracks.size());
+      cycle_states.resize(tracks.size() * cycle_slots);
     }
+    std::fill_n(cycle_states.begin() + static_cast<std::ptrdiff_t>(id * cycle_slots), cycle_slots,
+                CycleStates{});
     Track& t = tracks[id];
     t.column = column;
     t.vy = 0.0;
@@ -374,12 +465,21 @@ struct Reconstructor::Impl {
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
     t.bit_frame.fill(kNever);
-    t.votes.reset(ly, cfg.tracking.k_p + cfg.tracking.k_f + 1);
+    t.votes = VoteCursor{};
     return id;
   }
 
   double predicted_y(const Track& t) const {
     return cfg.tracking.predict_motion ? t.y + t.vy * static_cast<double>(k - t.last_frame) : t.y;
+  }
+
+  // T18: whether a region's size may serve as its track's reference size for a blink state
+  // whose median region size in the latest start- or end-bit frame is `median` (0: unknown).
+  bool reference_size_ok(double size, double median) const {
+    if (!(median > 0)) return true;
+    const TrackingParams& tp = cfg.tracking;
+    return !(tp.min_size_ratio > 0 && size < tp.min_size_ratio * median) &&
+           !(tp.max_size_ratio > 0 && size > tp.max_size_ratio * median);
   }
 
   // Frame order τ(k) (Eq. 4.17): acquire the phase from the area ratio, then keep it from the
@@ -434,8 +534,9 @@ struct Reconstructor::Impl {
   }
 
   // Eq. 4.19-4.20 with L(): the blink states of the last Q frames, as one odd-inverted Gray
-  // word, back to the row. One unknown bit is resolved by the track's current mode.
-  int decode(Track& t) {
+  // word, back to the row (a table). One unknown bit is resolved by the track's current mode.
+  int decode(int track) {
+    Track& t = tracks[track];
     std::uint32_t word = 0;
     int unknown = kNone, unknown_count = 0;
     for (int slot = 1; slot <= bits; ++slot) {
@@ -447,19 +548,19 @@ struct Reconstructor::Impl {
       }
       word |= static_cast<std::uint32_t>(b) << (bits - slot);
     }
-    if (unknown_count == 0) return decode_blink_word(word, bits, ly);
+    if (unknown_count == 0) return row_of_word[word];
     if (unknown_count > 1) return kNone;
-    const int a = decode_blink_word(word, bits, ly);
-    const int b = decode_blink_word(word | (1u << (bits - unknown)), bits, ly);
+    const int a = row_of_word[word];
+    const int b = row_of_word[word | (1u << (bits - unknown))];
     if (a == kNone || b == kNone) return a == kNone ? b : a;
-    const int m = t.votes.mode();
+    const int m = votes.mode(track, t.votes);
     return (m == a || m == b) ? m : kNone;
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
   // the column: Y, not X), one to one, nearest predicted position first.
-  void match_column(int col) {
-    std::vector<int>& spots = column_spots[col];
+  void match_column(int col, const int* spots_begin, const int* spots_end) {
+    const Span spots{spots_begin, spots_end};
     std::vector<int>& list = column_tracks[col];
     const std::int64_t keep = std::max<std::int64_t>(max_gap, cfg.tracking.k_f);
     // Forget tracks gone for longer than any pending frame or match can reach back.
@@ -493,15 +594,38 @@ struct Reconstructor::Impl {
       }
     }
     const std::size_t nt = cand.size();
+    // The merge below walks both lists in Y order, so the candidates must be in the order of
+    // their *predicted* Y: a track whose velocity estimate came from a jump (or that was last
+    // seen frames ago) can predict past its neighbours, and left in track order it stopped the
+    // walk there and cut every later spot of the column off its track (they all started new
+    // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
+    for (std::size_t a = 1; a < nt; ++a) {
+      const int id = cand[a];
+      const double y = cand_y[a], gate = cand_gate[a];
+      std::size_t b = a;
+      for (; b > 0 && cand_y[b - 1] > y; --b) {
+        cand[b] = cand[b - 1];
+        cand_y[b] = cand_y[b - 1];
+        cand_gate[b] = cand_gate[b - 1];
+      }
+      cand[b] = id;
+      cand_y[b] = y;
+      cand_gate[b] = gate;
+    }
     claim.assign(nt, kNone);
     claim_d.assign(nt, 0.0);
     const double tg = cfg.tracking.theta_g;
     std::size_t j = 0;
+    // T16: a region larger than any one spot (two merged) continues no track: its centroid
+    // lies between the two spots and would drag a track towards its neighbour's row.
+    const double merged_size = cfg.tracking.max_size_ratio > 0 && med_large > 0
+                                   ? cfg.tracking.max_size_ratio * med_large
+                                   : std::numeric_limits<double>::infinity();
     for (int si : spots) {
       WorkSpot& s = work[si];
       s.track = kNone;
       s.near = kNone;
-      if (nt == 0) continue;
+      if (nt == 0 || s.size > merged_size) continue;
       while (j + 1 < nt && std::fabs(cand_y[j + 1] - s.uy) <= std::fabs(cand_y[j] - s.uy)) ++j;
       // Predictions may cross by a little: look one further on each side.
       std::size_t best = j;
@@ -549,6 +673,9 @@ struct Reconstructor::Impl {
         list.push_back(s.track);
       }
       Track& t = tracks[s.track];
+      // T19: how far an established track's region landed from its prediction.
+      s.shifted = t.prev_frame != kNever && cfg.tracking.shift_gate > 0 &&
+                  std::fabs(s.uy - predicted_y(t)) > cfg.tracking.shift_gate;
       if (t.last_frame != kNever) {
         const std::int64_t dt = k - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
@@ -572,56 +699,79 @@ struct Reconstructor::Impl {
       list[b] = id;
     }
   }
-  std::vector<int> cand;
-  std::vector<double> cand_y, cand_gate;
 
   // Eq. 4.21-4.22 over one column, spots in Y order.
-  void check_column(const std::vector<int>& spots) {
-    col_q.resize(spots.size());
-    for (std::size_t j = 0; j < spots.size(); ++j) col_q[j] = work[spots[j]].q;
-    bsp::space_check(col_q, order, col_q1);
-    bsp::interpolate(col_q1, order, ly, col_q2);
-    for (std::size_t j = 0; j < spots.size(); ++j) {
-      work[spots[j]].q1 = col_q1[j];
-      work[spots[j]].q2 = col_q2[j];
+  void check_column(Span spots) {
+    const std::size_t n = static_cast<std::size_t>(spots.e - spots.b);
+    col_q.resize(n);
+    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q;
+    // Usually the known IDs are already strictly monotone: then the longest monotone
+    // subsequence is all of them and q' = q, without the O(n log n) search.
+    bool monotone = true;
+    int last = kNone;
+    for (std::size_t j = 0; j < n && monotone; ++j) {
+      const int v = col_q[j];
+      if (v == kNone) continue;
+      if (last != kNone && (v - last) * order <= 0) monotone = false;
+      last = v;
     }
-  }
-  std::vector<int> col_q, col_q1, col_q2;
-
-  void triangulate(SpotResult& r, double ux, double uy) {
-    if (!tri || !r.identified()) return;
-    double res = 0;
-    if (tri->triangulate({ux, uy}, proj_rows[static_cast<std::size_t>(r.eta * lx + r.xi)], r.point,
-                         res)) {
-      if (cfg.output.max_residual > 0 && res > cfg.output.max_residual) return;
-      r.has_point = true;
-      r.residual = res;
+    if (monotone)
+      col_q1 = col_q;
+    else
+      bsp::space_check(col_q, order, col_q1);
+    if (std::find(col_q1.begin(), col_q1.end(), kNone) == col_q1.end())
+      col_q2 = col_q1;  // nothing to interpolate (Eq. 4.22 changes only unknown entries)
+    else
+      bsp::interpolate(col_q1, order, ly, col_q2);
+    for (std::size_t j = 0; j < n; ++j) {
+      work[spots.b[j]].q1 = col_q1[j];
+      work[spots.b[j]].q2 = col_q2[j];
     }
   }
 
   // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation.
-  void finalize(Pending& pf, std::vector<FrameResult>& out) {
-    FrameResult& fr = pf.result;
-    const std::size_t n = fr.spots.size();
+  void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
+    out.emplace_back();
+    FrameResult& fr = out.back();
+    fr.frame_index = pf.frame_index;
+    fr.tau = pf.tau;
+    fr.complete = pf.complete;
+    const std::size_t n = pf.n;
+    fr.spots.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = fr.spots[i];
-      if (pf.track[i] == kNone || r.xi == kNone) continue;
-      Track& t = tracks[pf.track[i]];
-      t.votes.advance(k);
-      r.eta = t.votes.mode();
+      fr.spots.emplace_back();
+      SpotResult& r = fr.spots.back();
+      r.region = static_cast<int>(i);
+      r.x_c = pf.x_c[i];
+      r.y_c = pf.y_c[i];
+      r.size = pf.size[i];
+      r.xi = pf.xi[i];
+      const int track = pf.track[i];
+      if (track == kNone || r.xi == kNone) continue;
+      Track& t = tracks[track];
+      votes.advance(track, t.votes, k);
+      r.eta = votes.mode(track, t.votes);
       // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
       // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
       const int obs = pf.obs[i];
       if (r.eta != kNone && fr.tau != kNone) {
-        const int expected = host::blink_state(cfg.pattern, fr.tau, r.eta);
+        const int expected = state_of[static_cast<std::size_t>(fr.tau * ly + r.eta)];
         const double med = expected ? pf.med_large : pf.med_small;
         // T14: a fragment, smaller than spots in its expected state are.
         const bool fragment = cfg.tracking.min_size_ratio > 0 && med > 0 &&
                               r.size < cfg.tracking.min_size_ratio * med;
+        // T16: two spots merged into one region, larger than any one spot in that state.
+        const bool merged = cfg.tracking.max_size_ratio > 0 && med > 0 &&
+                            r.size > cfg.tracking.max_size_ratio * med;
+        // T19: a region that moved off its track's prediction and whose size is neither blink
+        // state: a spot partly hidden by a passing depth edge, its centroid displaced.
+        const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
         // Level 1: only a definite contradiction; level 2: also a size of neither state.
         const bool contradicts =
             obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
-        if (contradicts || fragment) {
+        if (contradicts || fragment || merged || partial ||
+            (r.eta != kNone && cfg.tracking.check_cycle && cfg.tracking.check_blink_state >= 1 &&
+             cycle_contradicts(track, pf, r.eta))) {
           ++stats.inconsistent_ids;
           r.eta = kNone;
         }
@@ -645,6 +795,7 @@ struct Reconstructor::Impl {
         id_owner[id] = static_cast<int>(i);
       }
     }
+    tri_spot.clear();
     for (std::size_t i = 0; i < n; ++i) {
       SpotResult& r = fr.spots[i];
       if (!r.identified()) continue;
@@ -652,20 +803,59 @@ struct Reconstructor::Impl {
       if (id_count[id] > 1 && !(id_voters[id] == 1 && id_owner[id] == static_cast<int>(i))) {
         ++stats.duplicate_ids;
         r.eta = kNone;
+        continue;
       }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = fr.spots[i];
-      if (!r.identified()) continue;
       ++stats.identified;
-      triangulate(r, pf.ux[i], pf.uy[i]);
-      if (r.has_point) ++stats.points;
+      tri_spot.push_back(static_cast<int>(i));
     }
-    out.push_back(std::move(fr));
+    if (tri) triangulate_all(pf, fr);
   }
 
-  void push_spots(std::uint32_t index, const std::vector<Spot>& spots, bool complete,
-                  std::vector<FrameResult>& out) {
+  // T17: whether the track's blink states in the ID frames (τ = 1..Q-2) already seen of the
+  // cycle of the pending frame contradict row `eta` in at least kCycleContradictions
+  // frames and in more frames than they agree with it. Rows next to each other differ in at
+  // least n - 2 of the n bits (docs/host.md P2), so a neighbour's spot on the track contradicts
+  // most frames, while a right ID with a frame or two of a partly hidden spot does not.
+  bool cycle_contradicts(int track, const PendingFrame& pf, int eta) const {
+    const CycleStates& c =
+        cycle_states[static_cast<std::size_t>(track) * cycle_slots + pf.cycle_slot];
+    if (c.start != pf.cycle_start) return false;
+    const int contradictions = __builtin_popcount((c.large ^ row_bits[eta]) & c.known);
+    const int agreements = __builtin_popcount(c.known) - contradictions;
+    return contradictions >= kCycleContradictions && contradictions > agreements;
+  }
+
+  // Triangulation (Eq. 3.8-3.9) of the frame's identified spots in one batch.
+  void triangulate_all(const PendingFrame& pf, FrameResult& fr) {
+    const std::size_t m = tri_spot.size();
+    for (auto* v : {&tri_cx, &tri_cy, &tri_px, &tri_py, &tri_x, &tri_y, &tri_z, &tri_res})
+      v->resize(m);
+    tri_ok.resize(m);
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = static_cast<std::size_t>(tri_spot[j]);
+      const SpotResult& r = fr.spots[i];
+      tri_cx[j] = pf.ux[i];
+      tri_cy[j] = pf.uy[i];
+      tri_px[j] = proj_x[static_cast<std::size_t>(r.xi)];
+      tri_py[j] = proj_y[static_cast<std::size_t>(r.eta)];
+    }
+    tri->triangulate(m, tri_cx.data(), tri_cy.data(), tri_px.data(), tri_py.data(), tri_x.data(),
+                     tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
+    const double max_res = cfg.output.max_residual;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (!tri_ok[j]) continue;
+      SpotResult& r = fr.spots[static_cast<std::size_t>(tri_spot[j])];
+      r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
+      if (max_res > 0 && tri_res[j] > max_res) continue;
+      r.has_point = true;
+      r.residual = tri_res[j];
+      ++stats.points;
+    }
+  }
+
+  // One frame, its spots in in_x, in_y, in_size.
+  void push_frame(std::uint32_t index, bool complete, std::vector<FrameResult>& out) {
+    const std::size_t n = in_size.size();
     std::int64_t gap = 1;
     if (started) {
       gap = static_cast<std::int64_t>(static_cast<std::uint32_t>(index - last_index));
@@ -679,123 +869,159 @@ struct Reconstructor::Impl {
     if (started && gap > 1) stats.dropped_frames += static_cast<std::uint64_t>(gap - 1);
     k += gap;
     double total = 0;
-    for (const Spot& s : spots) total += s.size;
+    for (std::size_t i = 0; i < n; ++i) total += in_size[i];
     update_tau(gap, total, complete);
+    if (tau != kNone) {
+      cycle_start = k - tau;
+      const std::int64_t n = static_cast<std::int64_t>(cycle_slots);
+      cycle_slot = static_cast<std::size_t>(((cycle_start / q_count) % n + n) % n);
+    }
     started = true;
     last_index = index;
     last_total = total;
     last_complete = complete;
     ++stats.frames;
-    stats.regions += spots.size();
+    stats.regions += n;
 
     if (tau == 0 || tau == q_count - 1) {
       size_scratch.clear();
-      for (const Spot& s : spots)
-        if (s.size > 0) size_scratch.push_back(s.size);
+      for (std::size_t i = 0; i < n; ++i)
+        if (in_size[i] > 0) size_scratch.push_back(in_size[i]);
       if (!size_scratch.empty()) {
         auto mid = size_scratch.begin() + static_cast<std::ptrdiff_t>(size_scratch.size() / 2);
         std::nth_element(size_scratch.begin(), mid, size_scratch.end());
         (tau == 0 ? med_small : med_large) = *mid;
       }
     }
-    // Undistort, assign columns, bucket.
-    work.resize(spots.size());
-    for (auto& c : column_spots) c.clear();
-    for (std::size_t i = 0; i < spots.size(); ++i) {
+    // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
+    // record order within each column).
+    in_ux.resize(n);
+    in_uy.resize(n);
+    if (tri) {
+      tri->undistort_fast(n, in_x.data(), in_y.data(), in_ux.data(), in_uy.data());
+    } else {
+      std::copy(in_x.begin(), in_x.end(), in_ux.begin());
+      std::copy(in_y.begin(), in_y.end(), in_uy.begin());
+    }
+    work.resize(n);
+    std::fill(col_begin.begin(), col_begin.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
       WorkSpot& w = work[i];
       w = WorkSpot{};
-      w.region = static_cast<int>(i);
-      w.size = spots[i].size;
-      if (!(spots[i].size > 0)) continue;
-      cv::Point2d u(spots[i].x, spots[i].y);
-      if (tri) u = tri->undistort_fast(u);
-      w.ux = u.x;
-      w.uy = u.y;
-      w.column = assign_column(u.x, u.y);
-      if (w.column != kNone) column_spots[w.column].push_back(static_cast<int>(i));
+      w.size = in_size[i];
+      if (!(in_size[i] > 0)) continue;
+      w.uy = in_uy[i];
+      w.column = assign_column(in_ux[i], in_uy[i]);
+      if (w.column != kNone) ++col_begin[static_cast<std::size_t>(w.column + 1)];
     }
+    for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
+    by_column.resize(static_cast<std::size_t>(col_begin[lx]));
+    for (std::size_t i = 0; i < n; ++i)
+      if (work[i].column != kNone) by_column[col_begin[work[i].column]++] = static_cast<int>(i);
+    // The scatter advanced each column's start to the next column's: shift back.
+    for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
+    col_begin[0] = 0;
     for (int col = 0; col < lx; ++col) {
-      std::vector<int>& cs = column_spots[col];
+      int* const cs = by_column.data() + col_begin[col];
+      int* const ce = by_column.data() + col_begin[col + 1];
       // Eq. 4.14: order along the column by Y.
-      for (std::size_t a = 1; a < cs.size(); ++a) {
-        const int id = cs[a];
-        std::size_t b = a;
-        while (b > 0 && work[cs[b - 1]].uy > work[id].uy) {
-          cs[b] = cs[b - 1];
+      for (int* a = cs + 1; a < ce; ++a) {
+        const int id = *a;
+        int* b = a;
+        while (b > cs && work[b[-1]].uy > work[id].uy) {
+          *b = b[-1];
           --b;
         }
-        cs[b] = id;
+        *b = id;
       }
-      match_column(col);
-      for (int si : cs) {
-        WorkSpot& s = work[si];
+      match_column(col, cs, ce);
+      for (const int* p = cs; p < ce; ++p) {
+        WorkSpot& s = work[*p];
         Track& t = tracks[s.track];
         s.obs = observed_state(t, s.size);
+        if (tau > 0 && tau < q_count - 1 && s.obs >= 0) {
+          CycleStates& c =
+              cycle_states[static_cast<std::size_t>(s.track) * cycle_slots + cycle_slot];
+          if (c.start != cycle_start) c = CycleStates{cycle_start, 0, 0};
+          c.known |= 1u << tau;
+          c.large |= static_cast<std::uint32_t>(s.obs) << tau;
+        }
+        // T18: a fragment or a merged region is no reference size (the track keeps the
+        // previous cycle's, if recent enough).
         if (tau == 0) {
-          t.small_ref = s.size;
-          t.small_frame = k;
+          if (reference_size_ok(s.size, med_small)) {
+            t.small_ref = s.size;
+            t.small_frame = k;
+          }
           // The frame before a start bit is an end bit, also when τ was only now acquired.
-          if (t.prev_frame == k - 1 && t.large_frame != k - 1) {
+          if (t.prev_frame == k - 1 && t.large_frame != k - 1 &&
+              reference_size_ok(t.prev_size, med_large)) {
             t.large_ref = t.prev_size;
             t.large_frame = k - 1;
           }
         } else if (tau == q_count - 1) {
-          t.large_ref = s.size;
-          t.large_frame = k;
+          if (reference_size_ok(s.size, med_large)) {
+            t.large_ref = s.size;
+            t.large_frame = k;
+          }
         } else if (tau > 0) {
-          t.bit[tau] = s.obs >= 0 ? s.obs : s.obs == kNoCheck ? blink_state(t, s.size) : kNone;
+          t.bit[tau] = static_cast<std::int8_t>(s.obs >= 0          ? s.obs
+                                                : s.obs == kNoCheck ? blink_state(t, s.size)
+                                                                    : kNone);
           t.bit_frame[tau] = k;
         }
-        s.q = tau == kNone ? kNone : decode(t);
+        s.q = tau == kNone ? kNone : decode(s.track);
       }
-      check_column(cs);
-      for (int si : cs) {
-        const WorkSpot& s = work[si];
+      check_column({cs, ce});
+      for (const int* p = cs; p < ce; ++p) {
+        const WorkSpot& s = work[*p];
+        Track& t = tracks[s.track];
         if (s.q2 != kNone)
-          tracks[s.track].votes.add(k, s.q2);
+          votes.add(s.track, t.votes, k, s.q2);
         else
-          tracks[s.track].votes.advance(k);
+          votes.advance(s.track, t.votes, k);
       }
     }
 
-    Pending pf;
+    PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];
+    ++pending_count;
     pf.k = k;
-    pf.result.frame_index = index;
-    pf.result.tau = tau;
-    pf.result.complete = complete;
-    pf.result.spots.resize(spots.size());
-    pf.track.resize(spots.size());
-    pf.ux.resize(spots.size());
-    pf.uy.resize(spots.size());
-    pf.q2.resize(spots.size());
-    pf.obs.resize(spots.size());
-    for (std::size_t i = 0; i < spots.size(); ++i) {
-      SpotResult& r = pf.result.spots[i];
+    pf.frame_index = index;
+    pf.tau = tau;
+    pf.complete = complete;
+    pf.resize(n);
+    std::copy(in_x.begin(), in_x.end(), pf.x_c.begin());
+    std::copy(in_y.begin(), in_y.end(), pf.y_c.begin());
+    std::copy(in_size.begin(), in_size.end(), pf.size.begin());
+    std::copy(in_ux.begin(), in_ux.end(), pf.ux.begin());
+    std::copy(in_uy.begin(), in_uy.end(), pf.uy.begin());
+    for (std::size_t i = 0; i < n; ++i) {
       const WorkSpot& w = work[i];
-      r.region = static_cast<int>(i);
-      r.x_c = spots[i].x;
-      r.y_c = spots[i].y;
-      r.size = spots[i].size;
-      r.xi = w.column;
+      pf.xi[i] = w.column;
       pf.track[i] = w.column == kNone ? kNone : w.track;
-      pf.ux[i] = w.ux;
-      pf.uy[i] = w.uy;
-      pf.q2[i] = w.column == kNone ? kNone : w.q2;
-      pf.obs[i] = w.column == kNone ? kNoCheck : w.obs;
+      pf.q2[i] = static_cast<std::int8_t>(w.column == kNone ? kNone : w.q2);
+      pf.obs[i] = static_cast<std::int8_t>(w.column == kNone ? kNoCheck : w.obs);
+      pf.shifted[i] = w.shifted;
     }
     pf.med_small = med_small;
     pf.med_large = med_large;
-    pending.push_back(std::move(pf));
-    while (!pending.empty() && pending.front().k <= k - cfg.tracking.k_f) {
-      finalize(pending.front(), out);
-      pending.pop_front();
+    pf.cycle_start = cycle_start;
+    pf.cycle_slot = cycle_slot;
+    while (pending_count > 0 && pending[pending_head].k <= k - cfg.tracking.k_f) {
+      finalize(pending[pending_head], out);
+      pop_pending();
     }
   }
 
+  void pop_pending() {
+    if (++pending_head == pending.size()) pending_head = 0;
+    --pending_count;
+  }
+
   void flush(std::vector<FrameResult>& out) {
-    while (!pending.empty()) {
-      finalize(pending.front(), out);
-      pending.pop_front();
+    while (pending_count > 0) {
+      finalize(pending[pending_head], out);
+      pop_pending();
     }
   }
 
@@ -827,14 +1053,32 @@ Reconstructor::Reconstructor(Reconstructor&&) noexcept = default;
 Reconstructor& Reconstructor::operator=(Reconstructor&&) noexcept = default;
 
 void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
-  std::vector<Spot>& spots = impl_->spot_buffer;
-  spots.resize(record.regions.size());
-  for (std::size_t i = 0; i < spots.size(); ++i) spots[i] = spot_from_region(record.regions[i]);
-  impl_->push_spots(record.frame_index, spots, record.complete(), out);
+  Impl& m = *impl_;
+  const std::size_t n = record.regions.size();
+  m.in_x.resize(n);
+  m.in_y.resize(n);
+  m.in_size.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Spot s = spot_from_region(record.regions[i]);
+    m.in_x[i] = s.x;
+    m.in_y[i] = s.y;
+    m.in_size[i] = s.size;
+  }
+  m.push_frame(record.frame_index, record.complete(), out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
                                bool complete, std::vector<FrameResult>& out) {
-  impl_->push_spots(frame_index, spots, complete, out);
+  Impl& m = *impl_;
+  const std::size_t n = spots.size();
+  m.in_x.resize(n);
+  m.in_y.resize(n);
+  m.in_size.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.in_x[i] = spots[i].x;
+    m.in_y[i] = spots[i].y;
+    m.in_size[i] = spots[i].size;
+  }
+  m.push_frame(frame_index, complete, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }
 double Reconstructor::column_x(int xi, double y) const { return impl_->column_x(xi, y); }

@@ -2,6 +2,9 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace blinkspot::host {
 
@@ -71,6 +74,36 @@ cv::Point2d Triangulator::undistort_fast(cv::Point2d measured) const {
   const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
   return {measured.x + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2],
           measured.y + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3]};
+}
+
+void Triangulator::undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
+                                  double* uy) const {
+  if (!has_distortion_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      ux[i] = x[i];
+      uy[i] = y[i];
+    }
+    return;
+  }
+  const float* grid = grid_.data();
+  const std::size_t row = static_cast<std::size_t>(2 * grid_w_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double mx = x[i], my = y[i];
+    const double gu = mx * grid_inv_, gv = my * grid_inv_;
+    if (!(grid_step_ > 0 && gu >= 0 && gv >= 0 && gu < grid_w_ - 1 && gv < grid_h_ - 1)) {
+      const cv::Point2d u = undistort({mx, my});
+      ux[i] = u.x;
+      uy[i] = u.y;
+      continue;
+    }
+    const int iu = static_cast<int>(gu), iv = static_cast<int>(gv);
+    const double fu = gu - iu, fv = gv - iv;
+    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * grid_w_ + iu));
+    const float* n10 = n00 + row;
+    const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
+    ux[i] = mx + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2];
+    uy[i] = my + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3];
+  }
 }
 
 cv::Point2d Triangulator::distort(cv::Point2d ideal) const {
@@ -165,6 +198,141 @@ bool Triangulator::triangulate(cv::Point2d camera, const ProjectorRows& pr, cv::
   const double inv = 1.0 / (wc * wp), iwc = wp * inv, iwp = wc * inv;
   residual = std::sqrt(((e1 * e1 + e2 * e2) * iwc * iwc + (e3 * e3 + e4 * e4) * iwp * iwp) / 4.0);
   return std::isfinite(residual);
+}
+
+namespace {
+
+#if defined(__SSE2__)
+// Two doubles in one SSE2 register (every x86-64 CPU has SSE2): the batch kernel below runs on
+// these two lanes at a time. Each operation rounds exactly as its scalar counterpart does.
+struct Lanes2 {
+  __m128d v;
+};
+inline Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
+inline Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
+inline Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
+inline Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
+inline Lanes2 lanes_sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
+inline Lanes2 splat(double x, Lanes2) { return {_mm_set1_pd(x)}; }
+// Lane masks: all ones where the condition holds.
+inline Lanes2 regular_mask(Lanes2 det, Lanes2 bound) {
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+  return {_mm_cmpgt_pd(_mm_and_pd(det.v, abs_mask), bound.v)};
+}
+inline Lanes2 finite_mask(Lanes2 x) {
+  return {_mm_cmpeq_pd(_mm_sub_pd(x.v, x.v), _mm_setzero_pd())};
+}
+inline Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
+#endif
+
+inline double lanes_sqrt(double a) { return std::sqrt(a); }
+inline double splat(double x, double) { return x; }
+inline bool regular_mask(double det, double bound) { return std::fabs(det) > bound; }
+// x - x is 0 only for finite x (the per-point version's allFinite and isfinite).
+inline bool finite_mask(double x) { return (x - x) == 0.0; }
+
+// The per-point triangulate() for one lane type T (double, or two lanes of SSE2): every sum
+// associated as Eigen associates it there (left to right, but for the solve's last row), which
+// keeps the results bitwise equal (tested). The projector's two rows come from its pixel, as in
+// prepare(). Returns the success mask.
+// The entries of P_c and P_p (row-major, 12 each) and the constants of the kernel, broadcast to
+// the lane type once per batch rather than once per point.
+template <class T>
+struct KernelConstants {
+  T pc[12], pp[12];
+  T singular, one, four;
+  KernelConstants(const cv::Matx34d& c, const cv::Matx34d& p) {
+    const T lane{};
+    for (int i = 0; i < 12; ++i) {
+      pc[i] = splat(c.val[i], lane);
+      pp[i] = splat(p.val[i], lane);
+    }
+    singular = splat(kSingular, lane);
+    one = splat(1.0, lane);
+    four = splat(4.0, lane);
+  }
+};
+
+template <class T>
+auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t, T& x0, T& x1, T& x2,
+                       T& res) {
+  auto pc = [&](int row, int col) { return k.pc[4 * row + col]; };
+  auto pp = [&](int row, int col) { return k.pp[4 * row + col]; };
+  // Projector rows (prepare()).
+  const T c0 = s * pp(2, 0) - pp(0, 0), c1 = s * pp(2, 1) - pp(0, 1), c2 = s * pp(2, 2) - pp(0, 2);
+  const T d0 = t * pp(2, 0) - pp(1, 0), d1 = t * pp(2, 1) - pp(1, 1), d2 = t * pp(2, 2) - pp(1, 2);
+  const T bc = pp(0, 3) - s * pp(2, 3), bd = pp(1, 3) - t * pp(2, 3);
+  // Camera rows.
+  const T a0 = u * pc(2, 0) - pc(0, 0), a1 = u * pc(2, 1) - pc(0, 1), a2 = u * pc(2, 2) - pc(0, 2);
+  const T e0 = v * pc(2, 0) - pc(1, 0), e1 = v * pc(2, 1) - pc(1, 1), e2 = v * pc(2, 2) - pc(1, 2);
+  const T ba = pc(0, 3) - u * pc(2, 3), be = pc(1, 3) - v * pc(2, 3);
+  // Normal equations: the projector's share first, then the camera's rows one by one.
+  const T m00 = ((c0 * c0 + d0 * d0) + a0 * a0) + e0 * e0;
+  const T m01 = ((c0 * c1 + d0 * d1) + a0 * a1) + e0 * e1;
+  const T m02 = ((c0 * c2 + d0 * d2) + a0 * a2) + e0 * e2;
+  const T m11 = ((c1 * c1 + d1 * d1) + a1 * a1) + e1 * e1;
+  const T m12 = ((c1 * c2 + d1 * d2) + a1 * a2) + e1 * e2;
+  const T m22 = ((c2 * c2 + d2 * d2) + a2 * a2) + e2 * e2;
+  const T r0 = ((c0 * bc + d0 * bd) + ba * a0) + be * e0;
+  const T r1 = ((c1 * bc + d1 * bd) + ba * a1) + be * e1;
+  const T r2 = ((c2 * bc + d2 * bd) + ba * a2) + be * e2;
+  const T k00 = m11 * m22 - m12 * m12;
+  const T k01 = m02 * m12 - m01 * m22;
+  const T k02 = m01 * m12 - m02 * m11;
+  const T k11 = m00 * m22 - m02 * m02;
+  const T k12 = m01 * m02 - m00 * m12;
+  const T k22 = m00 * m11 - m01 * m01;
+  const T det = m00 * k00 + m01 * k01 + m02 * k02;
+  const auto regular = regular_mask(det, k.singular * m00 * m11 * m22);
+  const T inv_det = k.one / det;
+  x0 = (k00 * r0 + k01 * r1 + k02 * r2) * inv_det;
+  x1 = (k01 * r0 + k11 * r1 + k12 * r2) * inv_det;
+  x2 = (k02 * r0 + (k12 * r1 + k22 * r2)) * inv_det;
+  // Each row's residual is its device's depth times that coordinate's reprojection error.
+  const T wc = (pc(2, 0) * x0 + pc(2, 1) * x1 + pc(2, 2) * x2) + pc(2, 3);
+  const T wp = pp(2, 0) * x0 + pp(2, 1) * x1 + pp(2, 2) * x2 + pp(2, 3);
+  const T f1 = (a0 * x0 + a1 * x1 + a2 * x2) - ba, f2 = (e0 * x0 + e1 * x1 + e2 * x2) - be;
+  const T f3 = (c0 * x0 + c1 * x1 + c2 * x2) - bc, f4 = (d0 * x0 + d1 * x1 + d2 * x2) - bd;
+  const T inv = k.one / (wc * wp), iwc = wp * inv, iwp = wc * inv;
+  res = lanes_sqrt(((f1 * f1 + f2 * f2) * iwc * iwc + (f3 * f3 + f4 * f4) * iwp * iwp) / k.four);
+  return regular & finite_mask(x0) & finite_mask(x1) & finite_mask(x2) & finite_mask(res);
+}
+
+}  // namespace
+
+void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
+                               const double* proj_x, const double* proj_y, double* px, double* py,
+                               double* pz, double* residual, std::uint8_t* ok) const {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const KernelConstants<Lanes2> k2(pc_, pp_);
+  auto pair = [&](std::size_t j) {
+    Lanes2 x0, x1, x2, res;
+    const Lanes2 good = triangulate_lanes(
+        k2, Lanes2{_mm_loadu_pd(cam_x + j)}, Lanes2{_mm_loadu_pd(cam_y + j)},
+        Lanes2{_mm_loadu_pd(proj_x + j)}, Lanes2{_mm_loadu_pd(proj_y + j)}, x0, x1, x2, res);
+    _mm_storeu_pd(px + j, x0.v);
+    _mm_storeu_pd(py + j, x1.v);
+    _mm_storeu_pd(pz + j, x2.v);
+    _mm_storeu_pd(residual + j, res.v);
+    const int mask = _mm_movemask_pd(good.v);
+    ok[j] = static_cast<std::uint8_t>(mask & 1);
+    ok[j + 1] = static_cast<std::uint8_t>((mask >> 1) & 1);
+  };
+  // Two independent pairs per step: the solve is one long chain of dependent operations
+  // (two divisions, a square root), which the second pair's work fills.
+  for (; i + 4 <= n; i += 4) {
+    pair(i);
+    pair(i + 2);
+  }
+  for (; i + 2 <= n; i += 2) pair(i);
+#endif
+  const KernelConstants<double> k1(pc_, pp_);
+  for (; i < n; ++i) {
+    const bool good = triangulate_lanes(k1, cam_x[i], cam_y[i], proj_x[i], proj_y[i], px[i], py[i],
+                                        pz[i], residual[i]);
+    ok[i] = static_cast<std::uint8_t>(good);
+  }
 }
 
 }  // namespace blinkspot::host

@@ -254,3 +254,106 @@ TEST_CASE("Reconstructor needs columns and row order from somewhere") {
   c.tracking.column_pitch = 24;
   REQUIRE_THROWS_WITH(Reconstructor(c), Catch::Contains("row_order"));
 }
+
+TEST_CASE("Reconstructor: a region of two merged spots loses its ID (docs/host.md T16)") {
+  for (const double ratio : {1.3, 0.0}) {
+    HostConfig c = column_config(6, 0, 0);
+    c.tracking.max_size_ratio = ratio;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 20; ++k)
+      rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+    REQUIRE(out.back().identified_count() == 12);
+    // Rows 2 and 3 of column 0 in one region: their summed size, centroid in between.
+    auto s = frame_spots(c, 20);
+    const Spot a = s[4], b = s[6];
+    s.erase(s.begin() + 6);
+    s[4] = {a.x, (a.y + b.y) / 2, a.size + b.size};
+    rec.push_spots(20, s, true, out);
+    INFO("max_size_ratio " << ratio);
+    // Off (0), the merged region takes a row from its neighbours (Eq. 4.22): the fault.
+    REQUIRE(out.back().spots[4].identified() == (ratio == 0.0));
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: fragments at the end and start bits are not taken as reference "
+    "sizes (docs/host.md T18)") {
+  // Rows 1-6 of column 0 are cut by an edge in one end-bit and the next start-bit frame. Taken
+  // as their tracks' reference sizes, those fragments left the tracks without blink states for
+  // a cycle, and the middle rows, with no known neighbour to interpolate from, lost their IDs.
+  for (const bool guard : {true, false}) {
+    HostConfig c = column_config(8, 0, 0);  // Q = 5, causal, K_p = 0: each frame on its own
+    if (!guard) c.tracking.min_size_ratio = 0;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 25; ++k) {
+      auto s = frame_spots(c, k);
+      // Frame 19: τ = Q - 1 (every spot large); frame 20: τ = 0 (every spot small).
+      if (k == 19 || k == 20)
+        for (int eta = 1; eta <= 6; ++eta)
+          s[static_cast<std::size_t>(2 * eta)].size = k == 19 ? 30 : 8;
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    bool middle_identified = true;
+    for (int k = 21; k < 25; ++k)
+      middle_identified =
+          middle_identified && out[static_cast<std::size_t>(k)].spots[6].identified();
+    INFO("min_size_ratio " << c.tracking.min_size_ratio);
+    REQUIRE(middle_identified == guard);
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a region off its track's prediction with a size of neither blink state "
+    "loses its ID (docs/host.md T19)") {
+  for (const double gate : {1.5, 0.0}) {
+    HostConfig c = column_config(6, 0, 0);  // Q = 5
+    c.tracking.shift_gate = gate;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 22; ++k)
+      rec.push_spots(static_cast<std::uint32_t>(k), frame_spots(c, k), true, out);
+    // Frame 22 (τ = 2): row 2 of column 0 is large there. A passing edge hides part of it:
+    // 3 px off (inside θ_J, so it continues its track) and m00 60, between 28 and 90 by more
+    // than θ_I, yet neither a fragment (T14) nor a merged region (T16).
+    auto s = frame_spots(c, 22);
+    s[4].y += 3;
+    s[4].size = 60;
+    rec.push_spots(22, s, true, out);
+    INFO("shift_gate " << gate);
+    REQUIRE(out.back().spots[4].identified() == (gate == 0.0));
+    REQUIRE(out.back().identified_count() == (gate == 0.0 ? 12u : 11u));
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a neighbour's spot on a track at a start-bit frame loses the track's ID "
+    "(docs/host.md T17)") {
+  // From frame 20 (τ = 0) on, row 2's spot of column 0 is hidden and what sits on row 3's track
+  // blinks like row 2 (the neighbour's spot continued the track). At τ = 0 every spot is small,
+  // so the region's own size cannot tell; the mode filter still says row 3. The next frames of
+  // the cycle contradict row 3 in all three ID bits.
+  for (const bool check : {true, false}) {
+    HostConfig c = column_config(8, 18, 4);  // Q = 5; K_f = 4 = Q - 1: the cycle is seen
+    c.tracking.check_cycle = check;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    const int q = pattern_count(c.pattern);
+    for (int k = 0; k < 30; ++k) {
+      auto s = frame_spots(c, k);
+      if (k >= 20) {
+        s[4].size = 0;  // row 2, column 0: hidden
+        s[6].size = blink_state(c.pattern, k % q, 2) ? 90.0 : 28.0;
+      }
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    const SpotResult& r = out[20].spots[6];
+    INFO("check_cycle " << check);
+    REQUIRE(out[20].tau == 0);
+    if (check)
+      REQUIRE_FALSE(r.identified());
+    else
+      REQUIRE(r.eta == 3);  // the fault: row 2's spot reported as row 3
+  }
+}

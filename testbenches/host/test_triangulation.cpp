@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <random>
 
@@ -131,6 +132,77 @@ TEST_CASE("undistortion matches cv::undistortPoints and inverts the distortion m
     REQUIRE(cv::norm(u - ref[i]) < 1e-6);
     REQUIRE(cv::norm(t.distort(u) - pts[i]) < 1e-6);
   }
+}
+
+TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and failures") {
+  const Calibration c = oblique_rig();
+  const Triangulator t(c);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-40, 40), uz(300, 400), noise(-2.0, 2.0);
+  const std::size_t n = 1001;  // odd: a vector loop's scalar remainder runs too
+  std::vector<double> cx(n), cy(n), sx(n), sy(n), px(n), py(n), pz(n), res(n);
+  std::vector<std::uint8_t> ok(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Vec3d X(ux(rng), ux(rng), uz(rng));
+    const cv::Point2d a = t.project_camera(X), b = t.project_projector(X);
+    cx[i] = a.x + noise(rng);
+    cy[i] = a.y + noise(rng);
+    sx[i] = b.x + noise(rng);
+    sy[i] = b.y + noise(rng);
+  }
+  // Failures must agree too: a non-finite camera pixel.
+  cx[7] = std::numeric_limits<double>::quiet_NaN();
+  cy[8] = std::numeric_limits<double>::infinity();
+  t.triangulate(n, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
+                res.data(), ok.data());
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    cv::Vec3d X;
+    double r = 0;
+    const bool good = t.triangulate(cv::Point2d(cx[i], cy[i]), cv::Point2d(sx[i], sy[i]), X, r);
+    INFO("point " << i);
+    REQUIRE(good == (ok[i] != 0));
+    if (!good) {
+      ++failed;
+      continue;
+    }
+    REQUIRE(px[i] == X(0));
+    REQUIRE(py[i] == X(1));
+    REQUIRE(pz[i] == X(2));
+    REQUIRE(res[i] == r);
+  }
+  REQUIRE(failed == 2);
+}
+
+TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 px of OpenCV") {
+  const Calibration c = oblique_rig();
+  const Triangulator t(c, 1e-12, 50, 4);
+  std::mt19937 rng(6);
+  // Inside the table, on its last cells and outside it (the iterated fallback).
+  std::uniform_real_distribution<double> u(-3.0, 515.0);
+  const std::size_t n = 2000;
+  std::vector<cv::Point2d> pts(n);
+  std::vector<double> x(n), y(n), bx(n), by(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pts[i] = {u(rng), u(rng)};
+    x[i] = pts[i].x;
+    y[i] = pts[i].y;
+  }
+  t.undistort_fast(n, x.data(), y.data(), bx.data(), by.data());
+  std::vector<cv::Point2d> ref;
+  cv::undistortPoints(
+      pts, ref, cv::Mat(c.camera_matrix), cv::Mat(c.camera_distortion), cv::noArray(),
+      cv::Mat(c.camera_matrix),
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point2d one = t.undistort_fast(pts[i]);
+    REQUIRE(bx[i] == one.x);
+    REQUIRE(by[i] == one.y);
+    worst = std::max(worst, cv::norm(cv::Point2d(bx[i], by[i]) - ref[i]));
+  }
+  INFO("max |batch - cv::undistortPoints| = " << worst << " px");
+  REQUIRE(worst < 1e-3);
 }
 
 TEST_CASE("calibration YAML: written and read back with the keys of docs/interfaces.md 4.4") {

@@ -48,13 +48,26 @@ TEST_CASE("GS decodes the static cuboid and degrades once the module moves") {
   CHECK(moving.inaccurate_pct > still.inaccurate_pct + 0.5);
 }
 
+TEST_CASE(
+    "BSP on the static oblique cuboid: no inaccurate point, sub-0.3 mm RMS, >= 99 % "
+    "identified (edge fragments and merged spots withdrawn, docs/host.md T14, T16, T18)") {
+  const EvalResult r = run("cuboid_oblique", "bsp", 30);
+  REQUIRE(r.points > 0);
+  CHECK(r.inaccurate_pct == 0.0);
+  CHECK(r.rms_mm <= 0.3);
+  CHECK(r.identified_pct >= 99.0);
+  CHECK(r.wrong_id_pct == 0.0);
+}
+
 TEST_CASE("BSP on the moving oblique cuboid stays mostly correct at 0.6 m/s") {
   const EvalResult r = run("cuboid_moving", "bsp", 60, 0.6);
   REQUIRE(r.points > 0);
-  // Regression bounds on the current chain (docs/results/accuracy.md discusses the gap to the
-  // issue's 0 % target).
-  CHECK(r.inaccurate_pct < 10.0);
-  CHECK(r.identified_pct > 90.0);
+  // Regression bounds on the current chain, about twice the measured 0.14 % inaccurate,
+  // 99.2 % identified and 0.10 % wrong IDs (docs/results/accuracy.md discusses the gap to the
+  // issue's 0 % targets; before docs/host.md T15-T19: 0.33 %, 96.1 % and 0.25 %).
+  CHECK(r.inaccurate_pct < 0.3);
+  CHECK(r.identified_pct > 98.5);
+  CHECK(r.wrong_id_pct < 0.2);
 }
 
 TEST_CASE("the cycle model engine gives the fast path's results in the harness") {

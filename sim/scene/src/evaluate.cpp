@@ -91,6 +91,7 @@ struct SpotPoint {
   double x_c, y_c;
   int xi, eta;
   Vec3 point;
+  double size;  // region area (m00), for the diagnosis CSV
 };
 
 void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& truth,
@@ -120,7 +121,7 @@ void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& trut
               << (wrong                                                ? "wrong_id"
                   : std::abs(p.point.z() - z_true) >= d::kInaccurateMm ? "inaccurate"
                                                                        : "ok")
-              << '\n';
+              << ',' << p.size << '\n';
   }
   for (const SpotTruth& t : truth) {
     if (!t.visible) continue;
@@ -135,7 +136,7 @@ void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& trut
       }
     if (!found && detail)
       *detail << k << ',' << t.spot.xi << ',' << t.spot.eta << ',' << t.image.x() << ','
-              << t.image.y() << ",," << t.point.z() << ",missed\n";
+              << t.image.y() << ",," << t.point.z() << ",missed,\n";
   }
 }
 
@@ -213,7 +214,7 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
   std::unique_ptr<std::ofstream> detail;
   if (!opt.detail_csv.empty()) {
     detail = std::make_unique<std::ofstream>(opt.detail_csv);
-    *detail << "frame,xi,eta,x_c,y_c,z,z_true,status\n";
+    *detail << "frame,xi,eta,x_c,y_c,z,z_true,status,size\n";
   }
   // Frames that count (see EvalOptions::window_mm).
   auto scored = [&](int k) {
@@ -310,7 +311,7 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
             double resid;
             if (!tri.triangulate(cv::Point2d(c[j].x, c[j].y), pc, X, resid)) continue;
             pts.push_back({c[j].x, c[j].y, static_cast<int>(xi), static_cast<int>(j),
-                           Vec3(X[0], X[1], X[2])});
+                           Vec3(X[0], X[1], X[2]), c[j].size});
           }
         }
         score_spots(rend, kk, truths[kk], pts, sc, kk == k_mid ? profile : nullptr,
@@ -328,8 +329,8 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
       std::vector<SpotPoint> pts;
       for (const host::SpotResult& sr : fr.spots)
         if (sr.identified() && sr.has_point)
-          pts.push_back(
-              {sr.x_c, sr.y_c, sr.xi, sr.eta, Vec3(sr.point[0], sr.point[1], sr.point[2])});
+          pts.push_back({sr.x_c, sr.y_c, sr.xi, sr.eta, Vec3(sr.point[0], sr.point[1], sr.point[2]),
+                         sr.size});
       if (opt.track)
         for (const SpotPoint& p : pts)
           if (p.xi == opt.track_xi && p.eta == opt.track_eta) {
@@ -339,6 +340,12 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
           }
       score_spots(rend, k, truths[k], pts, sc, k == k_mid ? profile : nullptr, opt.profile_band_mm,
                   detail.get(), reach);
+      // Regions without a point (no column, no ID, or the ID withdrawn), for the diagnosis.
+      if (detail)
+        for (const host::SpotResult& sr : fr.spots)
+          if (!(sr.identified() && sr.has_point))
+            *detail << k << ',' << sr.xi << ',' << sr.eta << ',' << sr.x_c << ',' << sr.y_c
+                    << ",,,no_id," << sr.size << '\n';
     }
   }
   sc.finish();

@@ -35,11 +35,24 @@ struct TrackingParams {
   // region's frame (Eq. 4.18 against the track's reference sizes; docs/host.md T13): 0 never,
   // 1 when the size is the other state, 2 also when it is neither state within θ_I.
   int check_blink_state = 1;
+  // With check_blink_state >= 1, also withdraw the ID when the region's track, in another frame
+  // of the same projector cycle (those already seen), had the other blink state than the ID has
+  // there: the start- and end-bit frames, where every spot has the same size, and frames whose
+  // own bit happens to agree can then still catch a neighbouring row's spot (docs/host.md T17).
+  bool check_cycle = true;
   // Withdraw a region's ID when its size is below this fraction of the frame's median size of
   // the spots in the blink state its ID expects (medians of the latest start- and end-bit
   // frames): a fragment of a spot cut by a depth edge, whose centroid is displaced (docs/host.md
   // T14). 0: off.
   double min_size_ratio = 0.5;
+  // Withdraw a region's ID when its size is above this multiple of the same median: two
+  // neighbouring spots merged into one region (a spot cut by a depth edge touching the next
+  // one), whose centroid lies between them (docs/host.md T16). 0: off.
+  double max_size_ratio = 1.3;
+  // Withdraw a region's ID when it lies more than this from its established track's predicted
+  // Y (px) and its size is neither blink state within θ_I: a spot that a depth edge is passing
+  // through, partly hidden, its centroid displaced (docs/host.md T19). 0: off.
+  double shift_gate = 1.5;
   // Predict the next Y from the track's velocity along the column (motion along the columns).
   bool predict_motion = true;
   // Weight of the newest frame-to-frame step in the track's velocity estimate (0..1).

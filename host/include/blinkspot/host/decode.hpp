@@ -3,6 +3,7 @@
 // thesis's φ.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,7 +23,14 @@ int frame_order(int previous_tau, double total, double previous_total, double th
 
 // Eq. 4.18: 0 (small) when |size - small_ref| < θ_I, 1 (large) when |size - large_ref| < θ_I;
 // the nearer one when both hold; kUnknown otherwise or when the references do not differ.
-int blink_state(double size, double small_ref, double large_ref, double theta_i);
+// (Inline: the tracker calls it for every region of every frame.)
+inline int blink_state(double size, double small_ref, double large_ref, double theta_i) {
+  if (!(large_ref > small_ref)) return kUnknown;
+  const double ds = std::fabs(size - small_ref), dl = std::fabs(size - large_ref);
+  if (ds < theta_i && ds <= dl) return 0;
+  if (dl < theta_i) return 1;
+  return kUnknown;
+}
 
 // Eq. 4.19-4.20: the blink states of the ID patterns τ = 1..Q-2 (states[τ - 1], MSB first;
 // the start- and end-bit frames carry no bit) to the row ID, undoing the odd inversion and

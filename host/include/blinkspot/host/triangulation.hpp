@@ -2,6 +2,8 @@
 // the four linear equations of P_c and P_p in (x, y, z), solved by least squares.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -38,6 +40,17 @@ class Triangulator {
   ProjectorRows prepare(cv::Point2d projector) const;
   bool triangulate(cv::Point2d camera, const ProjectorRows& rows, cv::Vec3d& point,
                    double& residual) const;
+  // Batch forms for all spots of a frame (structure of arrays, no allocation, vectorizable):
+  // the arithmetic of the per-point functions above in the same order, so the results are
+  // bitwise theirs (tested). undistort_fast over n points: (x, y) measured -> (ux, uy) ideal;
+  // the outputs may alias the inputs.
+  void undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
+                      double* uy) const;
+  // n points from ideal camera pixels (cam_x, cam_y) and projector pixels (proj_x, proj_y):
+  // ok[i] = 0 where the per-point triangulate() returns false (then the point is undefined).
+  void triangulate(std::size_t n, const double* cam_x, const double* cam_y, const double* proj_x,
+                   const double* proj_y, double* px, double* py, double* pz, double* residual,
+                   std::uint8_t* ok) const;
   // Ideal camera pixel of a world point (no distortion).
   cv::Point2d project_camera(const cv::Vec3d& point) const;
   cv::Point2d project_projector(const cv::Vec3d& point) const;

@@ -9,14 +9,16 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "blinkspot/cell_math.hpp"
 #include "blinkspot/engine.hpp"
 #include "blinkspot/params.hpp"
 
-// Code paths: SSE2 wherever the compiler targets it, AVX2 and PCLMUL chosen at run time on
-// x86-64. BLINKSPOT_FAST_SCALAR (plain C++ only) and BLINKSPOT_FAST_NO_DISPATCH (SSE2 only) build
-// the other paths, so that test_fastpath can check all of them on one machine.
+// Code paths: SSE2 wherever the compiler targets it, AVX2 (with POPCNT and BMI1) and PCLMUL
+// chosen at run time on x86-64. BLINKSPOT_FAST_SCALAR (plain C++ only) and
+// BLINKSPOT_FAST_NO_DISPATCH (SSE2 only) build the other paths, so that test_fastpath can check
+// all of them on one machine.
 #if defined(__SSE2__) && !defined(BLINKSPOT_FAST_SCALAR)
 #define BLINKSPOT_FAST_SSE2 1
 #include <emmintrin.h>
@@ -35,6 +37,7 @@ using cell_math::CellSums;
 constexpr int kByteBits = CHAR_BIT;
 constexpr int kBitmapBits = std::numeric_limits<std::uint64_t>::digits;
 constexpr int kMaxThetaB = std::numeric_limits<std::uint8_t>::max();
+constexpr int kHalfWordBits = 2 * kByteBits;  // cell_x in bits 15:0 of R3/R4, cell_y in 31:16
 
 // ---- CRC-32, slicing by 8 (the table is the one of record.cpp, extended) -------------------
 
@@ -64,32 +67,39 @@ const CrcTables& crc_tables() {
 inline std::uint32_t byte_of(std::uint32_t v, int i) { return (v >> (i * kByteBits)) & kByteMask; }
 
 // ---- Labeling -------------------------------------------------------------------------------
+//
+// One pass over the cell rows: pixel pass -> active-cell bitmap -> the row's runs. Each run is
+// linked to the previous row's runs it touches, found by counting run starts in that row's bitmap
+// (popcount) rather than by a merge scan, and added to its class's sums at once. Union-find over
+// runs: a class's root is its first run in raster order (every link goes to a smaller run index)
+// and holds the class's sums; joining classes (a run under two or more) is the rare branch.
+// A region is complete when a row has no run of it: after each row, the previous row's runs are
+// checked in order for being their class's key run, which lists the regions in record order
+// without a sort.
 
-// A run: a maximal horizontal sequence of active cells in one cell row. `parent` is the
-// union-find link, always to a run of smaller index, so that a class's root is its first run in
-// raster order. A root's region fields hold its class's sums so far: moments, bounding box, last
-// row y1 and `key`, the class's first run in row y1 (which orders the regions in the record).
-struct Run {
+// Cell coordinates that no cell has (frames are at most kLargestMaxWidth / kCellSize cells).
+constexpr std::uint16_t kNoCell = std::numeric_limits<std::uint16_t>::max();
+
+// A region's sums, kept at its root run: the fields of a record entry, and `key`, the class's
+// first run in its last row y1 (which orders the regions in the record).
+struct RegionSums {
   std::uint32_t m00;
   std::uint32_t m10;
   std::uint32_t m01;
-  std::int32_t parent;
-  std::int32_t key;
-  std::uint16_t x0;   // first cell of the run
-  std::uint16_t x1;   // last cell of the run (inclusive)
-  std::uint16_t y;    // cell row of the run; for a root, the region's first row
-  std::uint16_t bx0;  // region: bounding box columns, last row
-  std::uint16_t bx1;
+  std::uint16_t x0;
+  std::uint16_t y0;
+  std::uint16_t x1;
   std::uint16_t y1;
+  std::int32_t key;
 };
 
-// Folds the region of root `l` into root `w`.
-inline void fold_region(Run& w, const Run& l) {
+// Folds the region of root `l` into root `w` (w < l, so w's first row y0 is the class's).
+inline void fold_region(RegionSums& w, const RegionSums& l) {
   w.m00 += l.m00;
   w.m10 += l.m10;
   w.m01 += l.m01;
-  w.bx0 = std::min(w.bx0, l.bx0);
-  w.bx1 = std::max(w.bx1, l.bx1);
+  w.x0 = std::min(w.x0, l.x0);
+  w.x1 = std::max(w.x1, l.x1);
   // The later last row wins; in the same row, the run further left (smaller index).
   if (l.y1 > w.y1 || (l.y1 == w.y1 && l.key < w.key)) {
     w.y1 = l.y1;
@@ -97,23 +107,68 @@ inline void fold_region(Run& w, const Run& l) {
   }
 }
 
+// The moments of one run.
+struct RunMoments {
+  std::uint32_t m00;
+  std::uint32_t m10;
+  std::uint32_t m01;
+};
+
+// Set bits 0 .. bit of a bitmap word (bit < kBitmapBits); at bit 63 the shift wraps to 0 and
+// the result is all ones.
+inline std::uint64_t bits_through(int bit) { return (std::uint64_t{2} << bit) - 1; }
+
+// The active cells of one cell row and its run starts (an active cell after an inactive one),
+// with the number of run starts before each bitmap word: the rank of a cell among the row's runs
+// is then one popcount away.
+struct RowBits {
+  std::vector<std::uint64_t> active;
+  std::vector<std::uint64_t> starts;
+  std::vector<std::int32_t> starts_before;
+
+  void reset(int words) {
+    active.assign(static_cast<std::size_t>(words), 0);
+    starts.assign(static_cast<std::size_t>(words), 0);
+    starts_before.assign(static_cast<std::size_t>(words), 0);
+  }
+  // Run starts at cells 0 .. cell.
+  int starts_through(int cell) const {
+    const int w = cell / kBitmapBits;
+    return starts_before[w] + __builtin_popcountll(starts[w] & bits_through(cell % kBitmapBits));
+  }
+  int active_at(int cell) const {
+    return static_cast<int>((active[cell / kBitmapBits] >> (cell % kBitmapBits)) & 1u);
+  }
+};
+
 }  // namespace
 
 struct Extractor::Impl {
-  std::vector<std::uint8_t> colc;   // per pixel column of the cell row: set pixels, 0..4
-  std::vector<std::uint8_t> colw;   // per pixel column: sum of (y mod 4) over set pixels, 0..6
-  std::vector<std::uint64_t> bits;  // active cells of the cell row
-  std::vector<Run> runs;            // the first nruns are this frame's
+  std::vector<std::uint8_t> colc;  // per pixel column of the cell row: set pixels, 0..4
+  std::vector<std::uint8_t> colw;  // per pixel column: sum of (y mod 4) over set pixels, 0..6
+  RowBits cur, prev;               // this cell row and the one above
+  std::vector<std::uint16_t> run_x0, run_x1;  // this row's runs: first and last cell
+  std::vector<std::int32_t> parent;           // union-find link of each run
+  std::vector<RegionSums> regions;            // per run: its region's sums if it is a root
   std::int32_t nruns = 0;
-  std::vector<std::int32_t> key_root;  // per run: the root whose key run it is, or -1
-  std::vector<std::int32_t> order;     // root of each region, in record order
-  std::vector<std::uint32_t> words;    // scratch for Extractor::extract
+  std::vector<std::int32_t> order;  // the first nregions: root of each region, in record order
+  std::int32_t nregions = 0;
+  std::vector<std::uint32_t> words;  // scratch for Extractor::extract
 
+  template <bool kAvx2>
   void cell_row(const std::uint8_t* const* lines, int width, int theta_b, int theta_l);
-  void run_moments(Run& r, int a, int b) const;
+  RunMoments run_moments(int x0, int x1, int y) const;
   void label(const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride, int theta_b,
              int theta_l);
-  void finish();
+  template <bool kAvx2>
+  void label_rows(const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride,
+                  int theta_b, int theta_l);
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+  void label_avx2(const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride,
+                  int theta_b, int theta_l);
+#endif
+  std::int32_t find_root(std::int32_t t);
+  std::int32_t join_above(std::int32_t first, int count, std::int32_t root);
   void append_words(std::vector<std::uint32_t>& out, const Record& header) const;
 };
 
@@ -136,18 +191,22 @@ alignas(kVec) constexpr std::array<std::uint8_t, 2 * kVec> kKeepTable = make_kee
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
 namespace {
 
+__attribute__((target("avx2"))) inline __m256i load_avx2(const std::uint8_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+
 // 1 where pixel_set (I > theta_B), 0 elsewhere, for 32 pixels.
-__attribute__((target("avx2"))) inline __m256i set_pixels_avx2(const std::uint8_t* p, __m256i thb,
+__attribute__((target("avx2"))) inline __m256i set_pixels_avx2(__m256i pixels, __m256i thb,
                                                                __m256i one) {
-  return _mm256_min_epu8(
-      _mm256_subs_epu8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), thb), one);
+  return _mm256_min_epu8(_mm256_subs_epu8(pixels, thb), one);
 }
 
 // The SSE2 loop of cell_row below, 32 pixels (8 cells) at a time with AVX2, for CPUs that have
 // it. Returns the first column it did not process.
-__attribute__((target("avx2"))) int cell_row_avx2(const std::uint8_t* const* lines, int width,
-                                                  int theta_b, int theta_l, std::uint8_t* c_out,
-                                                  std::uint8_t* w_out, std::uint64_t* b_out) {
+__attribute__((target("avx2"))) inline int cell_row_avx2(const std::uint8_t* const* lines,
+                                                         int width, int theta_b, int theta_l,
+                                                         std::uint8_t* c_out, std::uint8_t* w_out,
+                                                         std::uint64_t* b_out) {
   constexpr int kVec256 = static_cast<int>(sizeof(__m256i));
   const __m256i one = _mm256_set1_epi8(1);
   const __m256i thb = _mm256_set1_epi8(static_cast<char>(theta_b));
@@ -155,14 +214,18 @@ __attribute__((target("avx2"))) int cell_row_avx2(const std::uint8_t* const* lin
   const __m256i thl = _mm256_set1_epi32(theta_l - 1);
   int x = 0;
   for (; x + kVec256 <= width; x += kVec256) {
-    const __m256i s0 = set_pixels_avx2(lines[0] + x, thb, one);
-    const __m256i s1 = set_pixels_avx2(lines[1] + x, thb, one);
-    const __m256i s2 = set_pixels_avx2(lines[2] + x, thb, one);
-    const __m256i s3 = set_pixels_avx2(lines[3] + x, thb, one);
+    const __m256i p0 = load_avx2(lines[0] + x), p1 = load_avx2(lines[1] + x),
+                  p2 = load_avx2(lines[2] + x), p3 = load_avx2(lines[3] + x);
+    // Most of a blink-spot frame is dark: test the brightest of the 4 lines first (3 max and
+    // one subtraction instead of the 11 operations of the column sums).
+    const __m256i brightest = _mm256_max_epu8(_mm256_max_epu8(p0, p1), _mm256_max_epu8(p2, p3));
+    const __m256i over = _mm256_subs_epu8(brightest, thb);
+    if (_mm256_testz_si256(over, over)) continue;
+    const __m256i s0 = set_pixels_avx2(p0, thb, one), s1 = set_pixels_avx2(p1, thb, one),
+                  s2 = set_pixels_avx2(p2, thb, one), s3 = set_pixels_avx2(p3, thb, one);
     const __m256i t2 = _mm256_add_epi8(s2, s3);
     const __m256i t1 = _mm256_add_epi8(s1, t2);
     const __m256i c = _mm256_add_epi8(s0, t1);
-    if (_mm256_testz_si256(c, c)) continue;
     const __m256i w = _mm256_add_epi8(_mm256_add_epi8(t1, t2), s3);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(c_out + x), c);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(w_out + x), w);
@@ -177,8 +240,49 @@ __attribute__((target("avx2"))) int cell_row_avx2(const std::uint8_t* const* lin
   return x;
 }
 
+// run_moments (below) with SSSE3, for the AVX2 path: the three sums of a run of at most 16
+// columns in one SAD each, packed into one 64-bit lane. M10 = x_begin * M00 + sum of j * c[j]
+// over the run's columns j; the products j * c[j] (j < 16, c <= 4) are summed in pairs by
+// maddubs and are then below 256, so a SAD adds them up too.
+__attribute__((target("avx2"))) inline RunMoments run_moments_avx2(const std::uint8_t* colc,
+                                                                   const std::uint8_t* colw, int x0,
+                                                                   int x1, int y) {
+  constexpr int kFieldBits = 2 * kByteBits;  // each packed sum is below 2^16
+  constexpr std::uint64_t kFieldMask = (std::uint64_t{1} << kFieldBits) - 1;
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i column = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int x_begin = x0 * kCellSize, x_end = (x1 + 1) * kCellSize;
+  std::uint32_t m00 = 0, sy = 0, m10 = 0;
+  for (int x = x_begin; x < x_end; x += kVec) {
+    const int left = std::min(x_end - x, kVec);
+    const __m128i keep =
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(kKeepTable.data() + kVec - left));
+    const __m128i c =
+        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc + x)), keep);
+    const __m128i w =
+        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colw + x)), keep);
+    const __m128i jc = _mm_maddubs_epi16(c, column);
+    __m128i packed = _mm_or_si128(
+        _mm_or_si128(_mm_sad_epu8(c, zero), _mm_slli_epi64(_mm_sad_epu8(w, zero), kFieldBits)),
+        _mm_slli_epi64(_mm_sad_epu8(jc, zero), 2 * kFieldBits));
+    packed = _mm_add_epi64(packed, _mm_unpackhi_epi64(packed, packed));
+    const auto v = static_cast<std::uint64_t>(_mm_cvtsi128_si64(packed));
+    const auto n = static_cast<std::uint32_t>(v & kFieldMask);
+    m00 += n;
+    sy += static_cast<std::uint32_t>((v >> kFieldBits) & kFieldMask);
+    m10 += static_cast<std::uint32_t>(x) * n + static_cast<std::uint32_t>(v >> (2 * kFieldBits));
+  }
+  CellSums s;
+  s.m00 = m00;
+  s.sy = sy;
+  return {m00, m10, cell_math::cell_m01(s, static_cast<std::uint32_t>(y))};
+}
+
+// The labeling pass compiled for AVX2 also uses POPCNT (run ranks) and BMI1; every AVX2 CPU
+// has both.
 bool have_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") &&
+                          __builtin_cpu_supports("bmi");
   return yes;
 }
 
@@ -186,15 +290,16 @@ bool have_avx2() {
 #endif
 
 // One cell row (`lines` are its 4 pixel lines): the column sums colc/colw (written where some
-// pixel of the 16-pixel group is set) and the active bitmap (bits must be zero on entry).
-void Extractor::Impl::cell_row(const std::uint8_t* const* lines, int width, int theta_b,
-                               int theta_l) {
+// pixel of the 16-pixel group is set) and the active bitmap (cur.active must be zero on entry).
+template <bool kAvx2>
+[[gnu::always_inline]] inline void Extractor::Impl::cell_row(const std::uint8_t* const* lines,
+                                                             int width, int theta_b, int theta_l) {
   std::uint8_t* const c_out = colc.data();
   std::uint8_t* const w_out = colw.data();
-  std::uint64_t* const b_out = bits.data();
+  std::uint64_t* const b_out = cur.active.data();
   int x = 0;
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
-  if (have_avx2()) x = cell_row_avx2(lines, width, theta_b, theta_l, c_out, w_out, b_out);
+  if constexpr (kAvx2) x = cell_row_avx2(lines, width, theta_b, theta_l, c_out, w_out, b_out);
 #endif
 #if defined(BLINKSPOT_FAST_SSE2)
   const __m128i zero = _mm_setzero_si128();
@@ -255,11 +360,11 @@ void Extractor::Impl::cell_row(const std::uint8_t* const* lines, int width, int 
   }
 }
 
-// The moments of the run of cells a .. b-1 of cell row r.y, from the column sums: M00 = sum of
-// the set pixels, M10 = sum of x over them (= sum over the cells of cell_m10), M01 = sum over the
+// The moments of the run of cells x0 .. x1 of cell row y from the column sums: M00 = sum of the
+// set pixels, M10 = sum of x over them (= sum over the cells of cell_m10), M01 = sum over the
 // cells of cell_m01 (linear in the sums, so applied once to the run's sums).
-void Extractor::Impl::run_moments(Run& r, int a, int b) const {
-  const int x_begin = a * kCellSize, x_end = b * kCellSize;
+[[gnu::always_inline]] inline RunMoments Extractor::Impl::run_moments(int x0, int x1, int y) const {
+  const int x_begin = x0 * kCellSize, x_end = (x1 + 1) * kCellSize;
   CellSums s;
   std::uint32_t m10 = 0;
 #if defined(BLINKSPOT_FAST_SSE2)
@@ -299,13 +404,46 @@ void Extractor::Impl::run_moments(Run& r, int a, int b) const {
     m10 += static_cast<std::uint32_t>(x) * colc[x];
   }
 #endif
-  r.m00 = s.m00;
-  r.m10 = m10;
-  r.m01 = cell_math::cell_m01(s, r.y);
+  return {s.m00, m10, cell_math::cell_m01(s, static_cast<std::uint32_t>(y))};
 }
 
-void Extractor::Impl::label(const std::uint8_t* pixels, int width, int height,
-                            std::ptrdiff_t stride, int theta_b, int theta_l) {
+// The root of run t's class, halving the path on the way (only runs whose root was merged into
+// another class have a path longer than one link).
+std::int32_t Extractor::Impl::find_root(std::int32_t t) {
+  std::int32_t* const link = parent.data();
+  while (link[t] != t) {
+    link[t] = link[link[t]];
+    t = link[t];
+  }
+  return t;
+}
+
+// Joins the classes of the `count` (>= 2) runs of the previous row from run `first` on, which
+// all touch the new run; `root` is the class of run `first`. Returns the joined class's root:
+// the smallest, so that every link still goes to a smaller run index; the other roots' sums are
+// folded into it.
+std::int32_t Extractor::Impl::join_above(std::int32_t first, int count, std::int32_t root) {
+  std::int32_t* const link = parent.data();
+  RegionSums* const region = regions.data();
+  for (std::int32_t q = first + 1; q < first + count; ++q) {
+    const std::int32_t t = find_root(q);
+    if (t < root) {
+      link[root] = t;
+      fold_region(region[t], region[root]);
+      root = t;
+    } else if (t > root) {
+      link[t] = root;
+      fold_region(region[root], region[t]);
+    }
+  }
+  return root;
+}
+
+template <bool kAvx2>
+[[gnu::always_inline]] inline void Extractor::Impl::label_rows(const std::uint8_t* pixels,
+                                                               int width, int height,
+                                                               std::ptrdiff_t stride, int theta_b,
+                                                               int theta_l) {
   const int cells_x = width / kCellSize;
   const int cells_y = height / kCellSize;
   const int words = (cells_x + kBitmapBits - 1) / kBitmapBits;
@@ -318,142 +456,161 @@ void Extractor::Impl::label(const std::uint8_t* pixels, int width, int height,
     colc.assign(padded, 0);
     colw.assign(padded, 0);
   }
-  bits.assign(words, 0);
+  cur.reset(words);
+  prev.reset(words);
   // At most (cells_x + 1) / 2 runs per row.
   const std::size_t per_row = static_cast<std::size_t>(cells_x + 1) / 2;
-  if (runs.size() < per_row * static_cast<std::size_t>(cells_y))
-    runs.resize(per_row * static_cast<std::size_t>(cells_y));
-  Run* const run = runs.data();
+  const std::size_t most = per_row * static_cast<std::size_t>(cells_y);
+  if (parent.size() < most) {
+    parent.resize(most);
+    regions.resize(most);
+    order.resize(most);
+  }
+  if (run_x0.size() < per_row) {
+    run_x0.resize(per_row);
+    run_x1.resize(per_row);
+  }
+  std::int32_t* const link = parent.data();
+  RegionSums* const region = regions.data();
+  std::int32_t* const done = order.data();
   std::int32_t n = 0;
+  std::int32_t count = 0;  // regions completed
   std::int32_t prev_begin = 0;
-  std::int32_t prev_end = 0;
+  // The regions whose key run is one of the runs first .. end-1 of the row before the one just
+  // labeled are complete (no run of theirs in that row), in record order.
+  auto complete = [&](std::int32_t first, std::int32_t end) {
+    for (std::int32_t q = first; q < end; ++q) {
+      std::int32_t root = link[q];
+      if (link[root] != root) root = find_root(root);
+      done[count] = root;
+      count += region[root].key == q;
+    }
+  };
   for (int cy = 0; cy < cells_y; ++cy) {
     const std::uint8_t* lines[kCellSize];
     for (int k = 0; k < kCellSize; ++k)
       lines[k] = pixels + (static_cast<std::ptrdiff_t>(cy) * kCellSize + k) * stride;
-    std::fill(bits.begin(), bits.end(), 0);
-    cell_row(lines, width, theta_b, theta_l);
+    std::fill(cur.active.begin(), cur.active.end(), 0);
+    cell_row<kAvx2>(lines, width, theta_b, theta_l);
 
-    const std::int32_t cur_begin = n;
-    std::int32_t j = prev_begin;
-    // Adds the run of cells a .. b-1 of this row and joins it to the previous row's runs.
-    auto add_run = [&](int a, int b) {
-      const std::int32_t i = n++;
-      Run& r = run[i];
-      r.x0 = static_cast<std::uint16_t>(a);
-      r.x1 = static_cast<std::uint16_t>(b - 1);
-      r.y = static_cast<std::uint16_t>(cy);
-      // 4-connectivity: the runs of the previous row whose columns overlap a .. b-1. The root
-      // of a class is its smallest run index; merged classes fold into the winner.
-      while (j < prev_end && run[j].x1 < a) ++j;
-      std::int32_t root = i;
-      for (std::int32_t q = j; q < prev_end && run[q].x0 < b; ++q) {
-        std::int32_t t = q;
-        while (run[t].parent != t) {
-          run[t].parent = run[run[t].parent].parent;
-          t = run[t].parent;
-        }
-        if (root == i) {
-          root = t;
-        } else if (t < root) {
-          run[root].parent = t;
-          fold_region(run[t], run[root]);
-          root = t;
-        } else if (t > root) {
-          run[t].parent = root;
-          fold_region(run[root], run[t]);
-        }
-      }
-      r.parent = root;
-      run_moments(r, a, b);
-      if (root == i) {
-        r.key = i;
-        r.bx0 = r.x0;
-        r.bx1 = r.x1;
-        r.y1 = r.y;
-      } else {
-        Run& g = run[root];
-        g.m00 += r.m00;
-        g.m10 += r.m10;
-        g.m01 += r.m01;
-        g.bx0 = std::min(g.bx0, r.x0);
-        g.bx1 = std::max(g.bx1, r.x1);
-        // i is the class's first run in row cy if the class has not reached row cy yet.
-        const bool first_in_row = r.y > g.y1;
-        g.key = first_in_row ? i : g.key;
-        g.y1 = first_in_row ? r.y : g.y1;
-      }
-    };
-    // Runs of the bitmap: a start is a set bit after a clear one, an end a set bit before one.
-    // Starts and ends alternate; a run may continue into the next words.
+    // The runs of the bitmap: a start is a set bit after a clear one, an end a set bit before a
+    // clear one; a run may continue into the next words.
+    int row_runs = 0, row_ends = 0;
     std::uint64_t carry = 0;  // the previous word's last bit
-    int open = -1;            // start of a run continuing from the previous word
     for (int w = 0; w < words; ++w) {
-      const std::uint64_t v = bits[w];
-      if (v == 0) {
-        carry = 0;
-        continue;
-      }
-      const std::uint64_t next = (w + 1 < words) ? (bits[w + 1] & 1u) : 0;
+      const std::uint64_t v = cur.active[w];
+      const std::uint64_t next = (w + 1 < words) ? (cur.active[w + 1] & 1u) : 0;
       std::uint64_t st = v & ~((v << 1) | carry);
       std::uint64_t en = v & ~((v >> 1) | (next << (kBitmapBits - 1)));
       carry = v >> (kBitmapBits - 1);
+      cur.starts[w] = st;
+      cur.starts_before[w] = row_runs;
       const int base = w * kBitmapBits;
-      if (open >= 0 && en != 0) {
-        add_run(open, base + __builtin_ctzll(en) + 1);
-        en &= en - 1;
-        open = -1;
-      }
-      for (; st != 0; st &= st - 1) {
-        const int a = base + __builtin_ctzll(st);
-        if (en == 0) {
-          open = a;
-          break;
-        }
-        add_run(a, base + __builtin_ctzll(en) + 1);
-        en &= en - 1;
+      for (; st != 0; st &= st - 1)
+        run_x0[row_runs++] = static_cast<std::uint16_t>(base + __builtin_ctzll(st));
+      for (; en != 0; en &= en - 1)
+        run_x1[row_ends++] = static_cast<std::uint16_t>(base + __builtin_ctzll(en));
+    }
+
+    const std::int32_t row_begin = n;
+    const auto row = static_cast<std::uint16_t>(cy);
+    const std::uint64_t* const above_active = prev.active.data();
+    const std::uint64_t* const above_starts = prev.starts.data();
+    const std::int32_t* const above_before = prev.starts_before.data();
+    auto starts_through = [&](int cell) {
+      const int w = cell / kBitmapBits;
+      return above_before[w] +
+             __builtin_popcountll(above_starts[w] & bits_through(cell % kBitmapBits));
+    };
+    for (int k = 0; k < row_runs; ++k) {
+      const std::int32_t i = n++;
+      const int a = run_x0[k], b = run_x1[k];
+      // 4-connectivity: the runs of the previous row that have a cell in a .. b. They are the
+      // one covering cell a (if any) and those starting in a+1 .. b, counted as run starts.
+      const int starts_a = starts_through(a);
+      const int covered_a =
+          static_cast<int>((above_active[a / kBitmapBits] >> (a % kBitmapBits)) & 1u);
+      const int above = starts_through(b) - starts_a + covered_a;
+      const std::int32_t first = prev_begin + starts_a - covered_a;
+      link[i] = i;
+      // A previous-row run links straight to its root unless that root was merged since.
+      std::int32_t root = link[above != 0 ? first : i];
+      if (link[root] != root) root = find_root(root);
+      if (above > 1) root = join_above(first, above, root);
+      link[i] = root;
+      // Add the run to its class; a new class (root i) starts from the run alone.
+      RunMoments m;
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+      if constexpr (kAvx2)
+        m = run_moments_avx2(colc.data(), colw.data(), a, b, cy);
+      else
+        m = run_moments(a, b, cy);
+#else
+      m = run_moments(a, b, cy);
+#endif
+      RegionSums& g = region[root];
+      if (root == i) {
+        g = RegionSums{
+            m.m00, m.m10, m.m01, static_cast<std::uint16_t>(a), row, static_cast<std::uint16_t>(b),
+            row,   i};
+      } else {
+        g.m00 += m.m00;
+        g.m10 += m.m10;
+        g.m01 += m.m01;
+        g.x0 = std::min(g.x0, static_cast<std::uint16_t>(a));
+        g.x1 = std::max(g.x1, static_cast<std::uint16_t>(b));
+        // Raster order: the class's first run in a new row is its key so far.
+        g.key = g.y1 != row ? i : g.key;
+        g.y1 = row;
       }
     }
-    prev_begin = cur_begin;
-    prev_end = n;
+    complete(prev_begin, row_begin);
+    std::swap(cur, prev);
+    prev_begin = row_begin;
   }
+  complete(prev_begin, n);
   nruns = n;
+  nregions = count;
 }
 
-// Lists the regions (their roots) in record order: by the raster position of their key runs.
-void Extractor::Impl::finish() {
-  const std::int32_t n = nruns;
-  // key_root[n] is a dump for the runs that are not roots (branch-free).
-  key_root.assign(static_cast<std::size_t>(n) + 1, -1);
-  for (std::int32_t i = 0; i < n; ++i) key_root[runs[i].parent == i ? runs[i].key : n] = i;
-  order.resize(static_cast<std::size_t>(n));
-  std::size_t count = 0;
-  for (std::int32_t i = 0; i < n; ++i) {
-    order[count] = key_root[i];
-    count += static_cast<std::size_t>(key_root[i] >= 0);
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+__attribute__((target("avx2,popcnt,bmi"))) void Extractor::Impl::label_avx2(
+    const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride, int theta_b,
+    int theta_l) {
+  label_rows<true>(pixels, width, height, stride, theta_b, theta_l);
+}
+#endif
+
+void Extractor::Impl::label(const std::uint8_t* pixels, int width, int height,
+                            std::ptrdiff_t stride, int theta_b, int theta_l) {
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+  if (have_avx2()) {
+    label_avx2(pixels, width, height, stride, theta_b, theta_l);
+    return;
   }
-  order.resize(count);
+#endif
+  label_rows<false>(pixels, width, height, stride, theta_b, theta_l);
 }
 
 void Extractor::Impl::append_words(std::vector<std::uint32_t>& out, const Record& header) const {
   const std::size_t first = out.size();
-  out.reserve(first + kHeaderWords + kTrailerWords + kRegionWords * order.size());
+  const auto count = static_cast<std::size_t>(nregions);
+  out.reserve(first + kHeaderWords + kTrailerWords + kRegionWords * count);
   append_header_words(out, header);
   std::size_t pos = out.size();
-  out.resize(pos + kRegionWords * order.size());
+  out.resize(pos + kRegionWords * count);
   std::uint32_t* e = out.data() + pos;
-  for (const std::int32_t root : order) {
-    const Run& g = runs[root];
+  for (std::size_t k = 0; k < count; ++k) {
+    const RegionSums& g = regions[order[k]];
     e[0] = g.m00;
     e[1] = g.m10;
     e[2] = g.m01;
-    e[3] = static_cast<std::uint32_t>(g.bx0) | (static_cast<std::uint32_t>(g.y) << (2 * kByteBits));
-    e[4] =
-        static_cast<std::uint32_t>(g.bx1) | (static_cast<std::uint32_t>(g.y1) << (2 * kByteBits));
+    e[3] = static_cast<std::uint32_t>(g.x0) | (static_cast<std::uint32_t>(g.y0) << kHalfWordBits);
+    e[4] = static_cast<std::uint32_t>(g.x1) | (static_cast<std::uint32_t>(g.y1) << kHalfWordBits);
     e += kRegionWords;
   }
   out.push_back(kSyncTrailer);
-  out.push_back(static_cast<std::uint32_t>(order.size()));
+  out.push_back(static_cast<std::uint32_t>(count));
   out.push_back(0);  // flags 0, dropped_regions 0: the fast path never loses a region
   const std::uint32_t crc = crc32_update_words(kCrcInit, out.data() + first, out.size() - first);
   out.push_back(crc ^ kCrcXorout);
@@ -649,7 +806,6 @@ void Extractor::extract_words(const std::uint8_t* pixels, int width, int height,
                               std::uint32_t frame_index, std::vector<std::uint32_t>& out) {
   validate_frame_args(width, height, stride, theta_b, theta_l);
   impl_->label(pixels, width, height, stride, theta_b, theta_l);
-  impl_->finish();
   impl_->append_words(out, make_header(width, height, theta_b, theta_l, frame_index));
 }
 
@@ -660,7 +816,7 @@ Record Extractor::extract(const std::uint8_t* pixels, int width, int height, std
   w.clear();
   if (!kRegionIsItsWords) {
     extract_words(pixels, width, height, stride, theta_b, theta_l, frame_index, w);
-    r.regions.resize(impl_->order.size());
+    r.regions.resize(static_cast<std::size_t>(impl_->nregions));
     for (std::size_t k = 0; k < r.regions.size(); ++k) {
       const std::uint32_t* e = w.data() + kHeaderWords + kRegionWords * k;
       Region& g = r.regions[k];
@@ -668,9 +824,9 @@ Record Extractor::extract(const std::uint8_t* pixels, int width, int height, std
       g.m10 = e[1];
       g.m01 = e[2];
       g.cell_x0 = static_cast<std::uint16_t>(e[3]);
-      g.cell_y0 = static_cast<std::uint16_t>(e[3] >> (2 * kByteBits));
+      g.cell_y0 = static_cast<std::uint16_t>(e[3] >> kHalfWordBits);
       g.cell_x1 = static_cast<std::uint16_t>(e[4]);
-      g.cell_y1 = static_cast<std::uint16_t>(e[4] >> (2 * kByteBits));
+      g.cell_y1 = static_cast<std::uint16_t>(e[4] >> kHalfWordBits);
     }
     r.crc = w.back();
     return r;
@@ -679,23 +835,23 @@ Record Extractor::extract(const std::uint8_t* pixels, int width, int height, std
   // the trailer words (the same bytes as the serialized record).
   validate_frame_args(width, height, stride, theta_b, theta_l);
   impl_->label(pixels, width, height, stride, theta_b, theta_l);
-  impl_->finish();
-  const std::vector<std::int32_t>& order = impl_->order;
-  r.regions.resize(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const Run& g = impl_->runs[order[k]];
+  const std::int32_t* const order = impl_->order.data();
+  const auto count = static_cast<std::size_t>(impl_->nregions);
+  r.regions.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const RegionSums& g = impl_->regions[order[k]];
     Region& e = r.regions[k];
     e.m00 = g.m00;
     e.m10 = g.m10;
     e.m01 = g.m01;
-    e.cell_x0 = g.bx0;
-    e.cell_y0 = g.y;
-    e.cell_x1 = g.bx1;
+    e.cell_x0 = g.x0;
+    e.cell_y0 = g.y0;
+    e.cell_x1 = g.x1;
     e.cell_y1 = g.y1;
   }
   append_header_words(w, r);
   w.push_back(kSyncTrailer);
-  w.push_back(static_cast<std::uint32_t>(order.size()));
+  w.push_back(static_cast<std::uint32_t>(count));
   w.push_back(0);
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(w.data());
   std::uint32_t crc = crc32_update_bytes(kCrcInit, bytes, kHeaderWords * sizeof(std::uint32_t));

@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/scene/patterns.hpp"
@@ -268,4 +270,64 @@ TEST_CASE("every built-in scene renders, with its objects in view at some frame"
     INFO(name);
     REQUIRE(seen);
   }
+}
+
+TEST_CASE("a height map meets rays where the closed form says (bilinear surface, yawed)") {
+  // z = a + b x + c y + e x y in the map's local frame is reproduced exactly by the bilinear
+  // interpolant of its samples, so the hit solves a quadratic in t and the finite-difference
+  // normal is the surface's own. Dyadic coefficients on an integer grid: the float samples are
+  // exact, so only double rounding is left.
+  constexpr double kW = 40, kL = 30, kCell = 1, kYawDeg = 30;
+  constexpr double a = 10, b = 0.125, c = 0.0625, e = 1.0 / 256;
+  const int cols = static_cast<int>(kW / kCell) + 1, rows = static_cast<int>(kL / kCell) + 1;
+  std::vector<float> h(static_cast<size_t>(cols) * rows);
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < cols; ++k) {
+      const double x = -kW / 2 + k * kCell, y = -kL / 2 + r * kCell;
+      h[static_cast<size_t>(r) * cols + k] = static_cast<float>(a + b * x + c * y + e * x * y);
+    }
+  const Vec2 centre(7, -3);
+  const auto map = make_heightmap(h, cols, rows, kW, kL, centre, kYawDeg, 0.8);
+  const Mat3 rot = rotation_ypr(kYawDeg, 0, 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> px(-kW / 2 + 1, kW / 2 - 1), py(-kL / 2 + 1, kL / 2 - 1),
+      tilt(-0.3, 0.3);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // A ray from high above towards a point of the footprint, tilted at random.
+    const Vec3 target_local(px(rng), py(rng), 0);
+    const Vec3 d_local = Vec3(tilt(rng), tilt(rng), -1).normalized();
+    const Vec3 o_local = target_local - 300 * d_local;
+    // Closed form in the local frame: z(t) = f(x(t), y(t)), a quadratic A t^2 + B t + C = 0.
+    const double ox = o_local.x(), oy = o_local.y(), oz = o_local.z();
+    const double dx = d_local.x(), dy = d_local.y(), dz = d_local.z();
+    const double A = e * dx * dy;
+    const double B = b * dx + c * dy + e * (ox * dy + oy * dx) - dz;
+    const double C = a + b * ox + c * oy + e * ox * oy - oz;
+    double t_true = std::numeric_limits<double>::infinity();
+    if (std::abs(A) < 1e-15) {
+      t_true = -C / B;
+    } else {
+      const double disc = B * B - 4 * A * C;
+      REQUIRE(disc >= 0);
+      for (const double t : {(-B - std::sqrt(disc)) / (2 * A), (-B + std::sqrt(disc)) / (2 * A)})
+        if (t > 0 && t < t_true) t_true = t;
+    }
+    const Vec3 p_local = o_local + t_true * d_local;
+    if (std::abs(p_local.x()) > kW / 2 - 1 || std::abs(p_local.y()) > kL / 2 - 1) continue;
+    const Vec3 o = Vec3(centre.x(), centre.y(), 0) + rot * o_local, d = rot * d_local;
+    Hit hit;
+    REQUIRE(map->intersect(o, d, 1e9, hit));
+    INFO("ray " << i);
+    REQUIRE(hit.t == Approx(t_true).epsilon(0).margin(1e-9));
+    const Vec3 n_local = Vec3(-(b + e * p_local.y()), -(c + e * p_local.x()), 1).normalized();
+    REQUIRE((hit.normal - rot * n_local).norm() < 1e-9);
+    // The same ray stopped short of the surface does not hit it.
+    REQUIRE_FALSE(map->intersect(o, d, t_true - 1e-6, hit));
+    ++hits;
+  }
+  REQUIRE(hits > 1000);
+  // A ray beside the footprint misses.
+  Hit hit;
+  REQUIRE_FALSE(map->intersect(Vec3(centre.x() + 100, centre.y(), 300), Vec3(0, 0, -1), 1e9, hit));
 }

@@ -29,7 +29,8 @@ bool slab(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& 
       if (o[a] < lo[a] || o[a] > hi[a]) return false;
       continue;
     }
-    double n = (lo[a] - o[a]) / d[a], f = (hi[a] - o[a]) / d[a];
+    const double inv = 1 / d[a];  // one division per axis, not two
+    double n = (lo[a] - o[a]) * inv, f = (hi[a] - o[a]) * inv;
     if (n > f) std::swap(n, f);
     if (n > t0) t0 = n, axis0 = a;
     if (f < t1) t1 = f, axis1 = a;
@@ -174,6 +175,16 @@ class Heightmap final : public Object {
     rot_ = rotation_ypr(yaw, 0, 0);
     inv_ = rot_.transpose();
     centre_ = Vec3(centre.x(), centre.y(), 0);
+    // The bilinear patch of a cell never rises above its highest corner: a ray that stays
+    // above that over the cell cannot hit it.
+    cell_max_.resize(static_cast<size_t>(cols_ - 1) * (rows_ - 1));
+    for (int iy = 0; iy + 1 < rows_; ++iy)
+      for (int ix = 0; ix + 1 < cols_; ++ix) {
+        const float* r0 = &h_[static_cast<size_t>(iy) * cols_ + ix];
+        const float* r1 = r0 + cols_;
+        cell_max_[static_cast<size_t>(iy) * (cols_ - 1) + ix] =
+            std::max({r0[0], r0[1], r1[0], r1[1]});
+      }
   }
   double height(double x, double y) const {
     const double gx = (x + half_.x()) * inv_cell_.x(), gy = (y + half_.y()) * inv_cell_.y();
@@ -185,6 +196,10 @@ class Heightmap final : public Object {
     const float* r1 = r0 + cols_;
     return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
   }
+  // The surface is the bilinear interpolant of the grid. The ray is walked cell by cell over
+  // the footprint (a 2D DDA); a cell whose highest corner is below the ray there is skipped,
+  // otherwise the ray meets the cell's patch where a quadratic in t vanishes: exact, with no
+  // step size to miss a thin ridge and no bisection.
   bool intersect(const Vec3& o, const Vec3& d, double t_max, Hit& hit) const override {
     const Vec3 lo = inv_ * (o - centre_);
     const Vec3 ld = inv_ * d;
@@ -196,40 +211,57 @@ class Heightmap final : public Object {
     t0 = std::max(t0, kMinT);
     t1 = std::min(t1, t_max);
     if (t0 >= t1) return false;
-    auto f = [&](double t) {
-      const Vec3 p = lo + t * ld;
-      return p.z() - height(p.x(), p.y());
-    };
-    // Step so that neither the footprint nor the height moves more than a fraction of a cell.
-    const double step_len = std::min(cell_.x(), cell_.y()) / defaults::kHeightmapStepsPerCell;
-    // A height field only changes with x, y: a near-vertical ray crosses few cells however
-    // tall the object is, so the step is bounded by the horizontal travel alone.
-    const double dt = step_len / std::max(std::hypot(ld.x(), ld.y()), 1e-12);
-    double ta = t0, fa = f(ta);
-    if (fa <= 0) {
-      // Entered through a side wall of a footprint whose border is not at zero height.
-      if (t0 <= kMinT) return false;
-      Vec3 n = Vec3::Zero();
-      n[a0] = ld[a0] > 0 ? -1 : 1;
-      return finish(t0, n, 1, hit);
+    {
+      const Vec3 p = lo + t0 * ld;
+      if (p.z() - height(p.x(), p.y()) <= 0) {
+        // Entered through a side wall of a footprint whose border is not at zero height.
+        if (t0 <= kMinT) return false;
+        Vec3 n = Vec3::Zero();
+        n[a0] = ld[a0] > 0 ? -1 : 1;
+        return finish(t0, n, 1, hit);
+      }
     }
-    while (ta < t1) {
-      double tb = std::min(ta + dt, t1);
-      const double fb = f(tb);
-      if (fb <= 0) {
-        for (int i = 0; i < defaults::kHeightmapBisections; ++i) {
-          const double tm = (ta + tb) / 2;
-          (f(tm) > 0 ? ta : tb) = tm;
+    // Grid coordinates along the ray: g(t) = g0 + t * gd (cells), z(t) = lo.z + t * ld.z.
+    const double g0x = (lo.x() + half_.x()) * inv_cell_.x();
+    const double g0y = (lo.y() + half_.y()) * inv_cell_.y();
+    const double gdx = ld.x() * inv_cell_.x(), gdy = ld.y() * inv_cell_.y();
+    const int last_x = cols_ - 2, last_y = rows_ - 2;
+    auto cell_of = [](double g, int last) {
+      return std::clamp(static_cast<int>(std::floor(g)), 0, last);
+    };
+    int ix = cell_of(g0x + t0 * gdx, last_x), iy = cell_of(g0y + t0 * gdy, last_y);
+    const int sx = gdx > 0 ? 1 : -1, sy = gdy > 0 ? 1 : -1;
+    // t at which the ray crosses the next grid line in x and in y, and between grid lines.
+    const double rgx = gdx == 0 ? kInf : 1 / gdx, rgy = gdy == 0 ? kInf : 1 / gdy;
+    double tx = gdx == 0 ? kInf : (ix + (sx > 0 ? 1 : 0) - g0x) * rgx;
+    double ty = gdy == 0 ? kInf : (iy + (sy > 0 ? 1 : 0) - g0y) * rgy;
+    const double dtx = std::abs(rgx), dty = std::abs(rgy);
+    double ta = t0;
+    while (true) {
+      const double tb = std::min({tx, ty, t1});
+      const double za = lo.z() + ta * ld.z(), zb = lo.z() + tb * ld.z();
+      if (std::min(za, zb) <= cell_max_[static_cast<size_t>(iy) * (cols_ - 1) + ix]) {
+        double t;
+        if (cell_hit(ix, iy, g0x, g0y, gdx, gdy, lo.z(), ld.z(), ta, tb, t)) {
+          const Vec3 p = lo + t * ld;
+          const double e = std::min(cell_.x(), cell_.y()) / 2;
+          const double gx = (height(p.x() + e, p.y()) - height(p.x() - e, p.y())) / (2 * e);
+          const double gy = (height(p.x(), p.y() + e) - height(p.x(), p.y() - e)) / (2 * e);
+          return finish(t, Vec3(-gx, -gy, 1).normalized(), 0, hit);
         }
-        const Vec3 p = lo + tb * ld;
-        const double e = std::min(cell_.x(), cell_.y()) / 2;
-        const double gx = (height(p.x() + e, p.y()) - height(p.x() - e, p.y())) / (2 * e);
-        const double gy = (height(p.x(), p.y() + e) - height(p.x(), p.y() - e)) / (2 * e);
-        return finish(tb, Vec3(-gx, -gy, 1).normalized(), 0, hit);
+      }
+      if (tb >= t1) return false;
+      if (tx < ty) {
+        ix += sx;
+        tx += dtx;
+        if (ix < 0 || ix > last_x) return false;
+      } else {
+        iy += sy;
+        ty += dty;
+        if (iy < 0 || iy > last_y) return false;
       }
       ta = tb;
     }
-    return false;
   }
   void bounds(Vec3& lo, Vec3& hi) const override {
     rotated_bounds(rot_, centre_, Vec3(-half_.x(), -half_.y(), 0),
@@ -237,6 +269,42 @@ class Heightmap final : public Object {
   }
 
  private:
+  // The first t in [ta, tb] where the ray (grid coordinates g0 + t gd, height z0 + t dz) meets
+  // the bilinear patch of cell (ix, iy), the ray being above the patch at ta. On the ray the
+  // patch height is a quadratic in t (fx and fy are linear in it), so ray minus patch is
+  // A s^2 + B s + C with s = t - ta.
+  bool cell_hit(int ix, int iy, double g0x, double g0y, double gdx, double gdy, double z0,
+                double dz, double ta, double tb, double& t) const {
+    const float* r0 = &h_[static_cast<size_t>(iy) * cols_ + ix];
+    const float* r1 = r0 + cols_;
+    const double h00 = r0[0], ex = r0[1] - h00, ey = r1[0] - h00;
+    const double exy = h00 - r0[1] - r1[0] + r1[1];
+    const double px = g0x + ta * gdx - ix, py = g0y + ta * gdy - iy;  // fx, fy at ta
+    const double h0 = h00 + ex * px + ey * py + exy * px * py;
+    const double h1 = ex * gdx + ey * gdy + exy * (px * gdy + py * gdx);
+    const double h2 = exy * gdx * gdy;
+    const double a = -h2, b = dz - h1, c = (z0 + ta * dz) - h0;
+    const double len = tb - ta;
+    if (c <= 0) {  // at the cell's border already: the crossing was right on it
+      t = ta;
+      return t > kMinT;
+    }
+    // Roots a hair outside the cell still belong to it (the neighbour may round the other way).
+    const double slack = kRootSlack * std::max(1.0, len);
+    double s = kInf;
+    if (std::abs(a) <= kLinear * (std::abs(b) + std::abs(c))) {
+      if (b < 0) s = -c / b;
+    } else {
+      const double disc = b * b - 4 * a * c;
+      if (disc < 0) return false;
+      const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+      for (const double r : {q / a, q != 0 ? c / q : kInf})
+        if (r >= -slack && r < s) s = r;
+    }
+    if (!(s >= -slack && s <= len + slack)) return false;
+    t = ta + std::clamp(s, 0.0, len);
+    return t > kMinT;
+  }
   bool finish(double t, const Vec3& n, int surf, Hit& hit) const {
     hit.t = t;
     hit.surface = surface_base + surf;
@@ -244,7 +312,12 @@ class Heightmap final : public Object {
     hit.albedo = albedo_;
     return true;
   }
+  // A quadratic whose s^2 term is this small against the others is solved as linear.
+  static constexpr double kLinear = 1e-12;
+  // Relative tolerance of a root at a cell's border.
+  static constexpr double kRootSlack = 1e-12;
   std::vector<float> h_;
+  std::vector<float> cell_max_;  // per cell: its highest corner
   int cols_, rows_;
   double albedo_, hmax_;
   Vec2 half_, cell_, inv_cell_;

@@ -209,11 +209,13 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
   // block whose four corners see one surface, lit alike and without a depth step, gets its
   // inner corners by bilinear interpolation (camera -> projector is a homography on a plane, so
   // the error is second order in the block size: far below 1e-3 projector pixels); the others
-  // are traced corner by corner. Features smaller than a block that fall between its corners
-  // are missed: documented in docs/scene.md.
+  // are split into B/2 x B/2 quarters, whose corners are traced and which are then treated the
+  // same way (interpolated if they pass the test, traced corner by corner if not). Features
+  // smaller than a block that fall between its corners are missed: documented in
+  // docs/scene.md.
   const Pinhole& cam = module_.camera;
   const int W = cam.width, H = cam.height, CW = W + 1;
-  const int B = kBlock;
+  const int B = kBlock, Q = kBlock / 2;
   const int bw = (W + B - 1) / B, bh = (H + B - 1) / B;
   corners_.resize(static_cast<size_t>(CW) * (H + 1));
   std::vector<Sample>& coarse = coarse_;
@@ -224,60 +226,134 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
         coarse[static_cast<size_t>(j) * (bw + 1) + i] =
             trace(off, c, std::min(i * B, W) - 0.5, std::min(j * B, H) - 0.5);
   });
+  const double step = scene_.render.depth_step_mm;
+  // Four corners (top left, top right, bottom left, bottom right) may be interpolated between
+  // when they see one surface, lit alike, without a depth step.
+  auto smooth = [step](const Sample* const* q) {
+    bool same = q[0]->surface >= 0;
+    float hmin = q[0]->height, hmax = q[0]->height;
+    for (int k = 0; k < 4; ++k) {
+      same = same && q[k]->surface == q[0]->surface && q[k]->lit == q[0]->lit;
+      hmin = std::min(hmin, q[k]->height);
+      hmax = std::max(hmax, q[k]->height);
+    }
+    return same && hmax - hmin <= step;
+  };
+  // The corners of the size x size square at (x0, y0) with corners q, by bilinear
+  // interpolation; with `keep_traced`, corners traced in this frame are left alone.
+  auto interpolate = [&](const Sample* const* q, int x0, int y0, int size, bool keep_traced) {
+    for (int y = y0; y <= y0 + size; ++y) {
+      const float fy = static_cast<float>(y - y0) / size;
+      for (int x = x0; x <= x0 + size; ++x) {
+        const size_t at = static_cast<size_t>(y) * CW + x;
+        if (keep_traced && corner_stamp_[at] == stamp_) continue;
+        const float fx = static_cast<float>(x - x0) / size;
+        const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
+                    w11 = fx * fy;
+        Sample& s = corners_[at];
+        auto mix = [&](float Sample::*f) {
+          return w00 * (q[0]->*f) + w10 * (q[1]->*f) + w01 * (q[2]->*f) + w11 * (q[3]->*f);
+        };
+        s.surface = q[0]->surface;
+        s.lit = q[0]->lit;
+        s.height = mix(&Sample::height);
+        s.up = mix(&Sample::up);
+        s.vp = mix(&Sample::vp);
+        s.shade = mix(&Sample::shade);
+        s.albedo = mix(&Sample::albedo);
+      }
+    }
+  };
   std::vector<std::uint8_t>& exact = block_exact_;
   exact.assign(static_cast<size_t>(bw) * bh, 0);
-  const double step = scene_.render.depth_step_mm;
   parallel_rows(bh, scene_.render.threads, [&](int j0, int j1, int) {
     for (int by = j0; by < j1; ++by)
       for (int bx = 0; bx < bw; ++bx) {
         const Sample* q00 = &coarse[static_cast<size_t>(by) * (bw + 1) + bx];
         const Sample* q[4] = {q00, q00 + 1, q00 + bw + 1, q00 + bw + 2};
-        bool same = q00->surface >= 0;
-        float hmin = q00->height, hmax = q00->height;
-        for (const Sample* s : q) {
-          same = same && s->surface == q00->surface && s->lit == q00->lit;
-          hmin = std::min(hmin, s->height);
-          hmax = std::max(hmax, s->height);
-        }
         const int x0 = bx * B, y0 = by * B;
-        const int x1 = std::min(x0 + B, W), y1 = std::min(y0 + B, H);
-        if (!same || hmax - hmin > step || x1 - x0 != B || y1 - y0 != B) {
+        if (!smooth(q) || x0 + B > W || y0 + B > H) {
           exact[static_cast<size_t>(by) * bw + bx] = 1;
           continue;
         }
-        for (int y = y0; y <= y1; ++y) {
-          const float fy = static_cast<float>(y - y0) / B;
-          for (int x = x0; x <= x1; ++x) {
-            const float fx = static_cast<float>(x - x0) / B;
-            const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
-                        w11 = fx * fy;
-            Sample& s = corners_[static_cast<size_t>(y) * CW + x];
-            auto mix = [&](float Sample::*f) {
-              return w00 * (q[0]->*f) + w10 * (q[1]->*f) + w01 * (q[2]->*f) + w11 * (q[3]->*f);
-            };
-            s.surface = q00->surface;
-            s.lit = q00->lit;
-            s.height = mix(&Sample::height);
-            s.up = mix(&Sample::up);
-            s.vp = mix(&Sample::vp);
-            s.shade = mix(&Sample::shade);
-            s.albedo = mix(&Sample::albedo);
-          }
-        }
+        interpolate(q, x0, y0, B, false);
       }
   });
-  // Exact blocks last, so that their border corners overwrite interpolated neighbours'.
-  parallel_rows(bh, scene_.render.threads, [&](int j0, int j1, int) {
-    for (int by = j0; by < j1; ++by)
-      for (int bx = 0; bx < bw; ++bx) {
-        if (!exact[static_cast<size_t>(by) * bw + bx]) continue;
-        const int x0 = bx * B, y0 = by * B;
-        const int x1 = std::min(x0 + B, W), y1 = std::min(y0 + B, H);
-        for (int y = y0; y <= y1; ++y)
-          for (int x = x0; x <= x1; ++x)
-            corners_[static_cast<size_t>(y) * CW + x] = trace(off, c, x - 0.5, y - 0.5);
+  // Exact blocks last, so that their corners overwrite interpolated neighbours'. Every corner
+  // is traced once: a corner shared by neighbouring blocks is the same ray, and one on the
+  // block grid is a coarse ray already. A corner is queued for this frame when its stamp is
+  // the frame's (no per-frame clearing of a corner-sized array).
+  if (corner_stamp_.size() != corners_.size() || ++stamp_ == 0) {
+    corner_stamp_.assign(corners_.size(), 0);
+    stamp_ = 1;
+  }
+  std::vector<int> blocks;  // the exact blocks
+  for (int b = 0; b < bw * bh; ++b)
+    if (exact[static_cast<size_t>(b)]) blocks.push_back(b);
+  std::vector<int> todo;  // corners to trace, in the order queued
+  // Queues the corners x0..x1, y0..y1 every `spacing` pixels.
+  auto want = [&](int x0, int y0, int x1, int y1, int spacing) {
+    for (int y = y0; y <= y1; y += spacing)
+      for (int x = x0; x <= x1; x += spacing) {
+        const int at = y * CW + x;
+        if (corner_stamp_[static_cast<size_t>(at)] == stamp_) continue;
+        corner_stamp_[static_cast<size_t>(at)] = stamp_;
+        todo.push_back(at);
       }
-  });
+  };
+  auto grid_index = [B](int x, int size, int blocks_across) {  // on the block grid, or -1
+    return x == size ? blocks_across : x % B == 0 ? x / B : -1;
+  };
+  auto trace_todo = [&] {
+    parallel_rows(static_cast<int>(todo.size()), scene_.render.threads, [&](int k0, int k1, int) {
+      for (int k = k0; k < k1; ++k) {
+        const int at = todo[static_cast<size_t>(k)], x = at % CW, y = at / CW;
+        const int i = grid_index(x, W, bw), j = grid_index(y, H, bh);
+        corners_[static_cast<size_t>(at)] = (i >= 0 && j >= 0)
+                                                ? coarse[static_cast<size_t>(j) * (bw + 1) + i]
+                                                : trace(off, c, x - 0.5, y - 0.5);
+      }
+    });
+    todo.clear();
+  };
+  // Pass 1: the quarters' corners of full exact blocks; every corner of border blocks.
+  for (const int b : blocks) {
+    const int x0 = (b % bw) * B, y0 = (b / bw) * B;
+    const int x1 = std::min(x0 + B, W), y1 = std::min(y0 + B, H);
+    const bool full = x1 - x0 == B && y1 - y0 == B;
+    want(x0, y0, x1, y1, full ? Q : 1);
+  }
+  trace_todo();
+  // Pass 2: every corner of the quarters that fail the test.
+  std::vector<std::uint8_t> quarter_ok(blocks.size(), 0);  // per exact block, bit per quarter
+  for (size_t n = 0; n < blocks.size(); ++n) {
+    const int bx = blocks[n] % bw, by = blocks[n] / bw;
+    if (bx * B + B > W || by * B + B > H) continue;
+    for (int k = 0; k < 4; ++k) {
+      const int x0 = bx * B + (k & 1) * Q, y0 = by * B + (k >> 1) * Q;
+      const Sample* s00 = &corners_[static_cast<size_t>(y0) * CW + x0];
+      const Sample* q[4] = {s00, s00 + Q, s00 + static_cast<size_t>(Q) * CW,
+                            s00 + static_cast<size_t>(Q) * CW + Q};
+      if (smooth(q))
+        quarter_ok[n] |= 1u << k;
+      else
+        want(x0, y0, x0 + Q, y0 + Q, 1);
+    }
+  }
+  trace_todo();
+  // Pass 3: the other corners of the quarters that pass, by interpolation.
+  for (size_t n = 0; n < blocks.size(); ++n) {
+    const int bx = blocks[n] % bw, by = blocks[n] / bw;
+    for (int k = 0; k < 4; ++k) {
+      if (!(quarter_ok[n] & (1u << k))) continue;
+      const int x0 = bx * B + (k & 1) * Q, y0 = by * B + (k >> 1) * Q;
+      const Sample* s00 = &corners_[static_cast<size_t>(y0) * CW + x0];
+      const Sample q00 = s00[0], q10 = s00[Q], q01 = s00[static_cast<size_t>(Q) * CW],
+                   q11 = s00[static_cast<size_t>(Q) * CW + Q];
+      const Sample* q[4] = {&q00, &q10, &q01, &q11};
+      interpolate(q, x0, y0, Q, true);
+    }
+  }
 }
 
 void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {

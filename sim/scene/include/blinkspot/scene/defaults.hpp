@@ -54,13 +54,10 @@ inline constexpr double kObjectAlbedo = 0.8;
 // A pixel whose corner rays differ in depth by more than this is treated as straddling a depth
 // step and ray cast per sub-sample instead of interpolated (mm).
 inline constexpr double kDepthStepMm = 0.5;
-// Height-map ray marching: steps per cell and bisection refinements.
-inline constexpr int kHeightmapStepsPerCell = 1;
-inline constexpr int kHeightmapBisections = 14;
 inline constexpr double kHeightmapCellMm = 0.5;  // procedural shapes' sampling
 inline constexpr unsigned kSeed = 1;
 // A shadow ray counts as blocked only by a hit more than this short of its target (mm): the
-// height-map marcher places hits to well under a micrometre, grazing angles magnify that.
+// height-map intersection places hits to well under a micrometre, grazing angles magnify that.
 inline constexpr double kShadowEpsMm = 0.05;
 // Image-space margin (pixels) around an object's projected bounds when culling rays.
 inline constexpr double kCullMarginPx = 2.0;

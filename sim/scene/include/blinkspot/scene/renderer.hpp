@@ -108,8 +108,10 @@ class Renderer {
   std::vector<Sample> corners_;
   std::vector<Sample> coarse_;  // block-corner rays of the last frame
   bool corners_valid_ = false;
-  Vec3 corners_offset_ = Vec3::Zero();     // module offset the corner rays were traced for
-  std::vector<std::uint8_t> block_exact_;  // blocks traced corner by corner
+  Vec3 corners_offset_ = Vec3::Zero();       // module offset the corner rays were traced for
+  std::vector<std::uint8_t> block_exact_;    // blocks traced corner by corner
+  std::vector<std::uint32_t> corner_stamp_;  // per corner: the last stamp_ it was traced in
+  std::uint32_t stamp_ = 0;                  // counts trace_corners calls
   std::vector<float> noise_table_;
   int stat_interp_ = 0, stat_cast_ = 0;
 };

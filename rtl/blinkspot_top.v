@@ -308,6 +308,7 @@ module blinkspot_top #(
       .beat_eof_i     (bz_eof),
       .beat_line_i    (bz_line),
       .beat_col_i     (bz_col),
+      .beat_last_col_i(bz_last_col),
       .beat_mode_i    (bz_mode),
       .rec_sof_i      (bz_rec_sof),
       .rec_abort_i    (bz_rec_abort),

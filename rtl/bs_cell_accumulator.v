@@ -3,9 +3,14 @@
 // cell column). Line 0 of a cell row writes the beat's sums, lines 1 and 2 read-modify-write,
 // line 3 reads and emits the completed cell to the labeler (docs/architecture.md 2.1).
 //
-// Pipeline: stage 0 (the beat from bs_binarize) computes the beat's sums and issues the line
-// buffer read; stage 1 (s1_*) adds the read partial sums and writes back or emits. A column is
-// read again only a whole line (>= 4 beats) after it was written, so there is no hazard.
+// Pipeline: stage 0 (the beat from bs_binarize) computes the beat's sums; stage 1 (s1_*) adds
+// the partial sums read from the line buffer and writes back or emits. For timing the read is
+// issued one clock ahead, for the column the next beat will have (the column after the latest
+// beat's: beats arrive in raster order within a frame), and its data is registered (lb_q)
+// before the add, so that no path runs from the block RAM's output through the adders back into
+// it. A column is read again only a whole line (>= 4 beats) after it was written, so the early
+// read never misses a write. A frame's first beat may find a wrong prefetch (after an abort)
+// but it is line 0, whose partial sums are not read.
 // Events travel with the beats through both stages, so the labeler sees sof, cells and abort in
 // input order: at most one cell per clock, sof never with a cell (a cell row's first line
 // completes none), abort never with a cell (the aborting beat is never forwarded by
@@ -25,6 +30,7 @@ module bs_cell_accumulator #(
     input  wire                 beat_eof_i,
     input  wire [          1:0] beat_line_i,
     input  wire [COL_WIDTH-1:0] beat_col_i,
+    input  wire                 beat_last_col_i,  // the beat ends its line
     input  wire [          1:0] beat_mode_i,
     input  wire                 rec_sof_i,
     input  wire                 rec_abort_i,
@@ -83,10 +89,15 @@ module bs_cell_accumulator #(
   reg [          4:0] s1_frame_theta_l_q;
 
   // line buffer: {sy[5:0], sx[4:0], m00[4:0]} per cell column
+  reg  [COL_WIDTH-1:0] next_col_q;  // the column of the next beat (after the latest beat's)
+  wire [COL_WIDTH-1:0] beat_next_col = beat_last_col_i ? {COL_WIDTH{1'b0}} : beat_col_i + 1'b1;
+  // read one clock ahead: the next beat's column (this beat's read was issued in the clock before)
+  wire [COL_WIDTH-1:0] lb_raddr = in_valid ? beat_next_col : next_col_q;
   wire [15:0] lb_rdata;
-  wire [ 4:0] prev_m00 = (s1_line_q == 2'd0) ? 5'd0 : lb_rdata[4:0];
-  wire [ 4:0] prev_sx = (s1_line_q == 2'd0) ? 5'd0 : lb_rdata[9:5];
-  wire [ 5:0] prev_sy = (s1_line_q == 2'd0) ? 6'd0 : lb_rdata[15:10];
+  reg  [15:0] lb_q;  // lb_rdata registered: the partial sums of s1_col_q
+  wire [ 4:0] prev_m00 = (s1_line_q == 2'd0) ? 5'd0 : lb_q[4:0];
+  wire [ 4:0] prev_sx = (s1_line_q == 2'd0) ? 5'd0 : lb_q[9:5];
+  wire [ 5:0] prev_sy = (s1_line_q == 2'd0) ? 6'd0 : lb_q[15:10];
   wire [ 4:0] sum_m00 = prev_m00 + {2'b00, s1_m00_q};
   wire [ 4:0] sum_sx = prev_sx + {2'b00, s1_sx_q};
   wire [ 5:0] sum_sy = prev_sy + {2'b00, s1_sy_q};
@@ -100,14 +111,16 @@ module bs_cell_accumulator #(
       .we_i   (lb_we),
       .waddr_i(s1_col_q),
       .wdata_i({sum_sy, sum_sx, sum_m00}),
-      .re_i   (in_valid),
-      .raddr_i(beat_col_i),
+      .re_i   (1'b1),
+      .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
   );
 
   always @(posedge clk) begin
     if (!rst_n) begin
       s1_valid_q         <= 1'b0;
+      next_col_q         <= {COL_WIDTH{1'b0}};
+      lb_q               <= 16'd0;
       s1_m00_q           <= 3'd0;
       s1_sx_q            <= 3'd0;
       s1_sy_q            <= 4'd0;
@@ -135,6 +148,8 @@ module bs_cell_accumulator #(
       abort_o            <= 1'b0;
     end else begin
       s1_valid_q <= in_valid;
+      if (in_valid) next_col_q <= beat_next_col;
+      lb_q       <= lb_rdata;
       s1_m00_q   <= b_m00;
       s1_sx_q    <= b_sx;
       s1_sy_q    <= b_sy;

@@ -44,7 +44,14 @@ module bs_fifo #(
   wire          move = mid_valid_q & (~out_valid_o | pop);
   wire          re = (count_o != 0) & (~mid_valid_q | move);
   wire          we = push_i & (count_o != DEPTH[AW:0]);
-  wire [AW:0]   count_d = count_o + {{AW{1'b0}}, we} - {{AW{1'b0}}, re};
+  // Next counts: the +1 / -1 candidates come from the registers, the push / pop decision only
+  // selects (timing: no carry chain after we / re, and free_o is not derived from count_d).
+  wire [AW:0]   count_inc = count_o + 1'b1;
+  wire [AW:0]   count_dec = count_o - 1'b1;
+  wire [AW:0]   free_inc = free_o + 1'b1;
+  wire [AW:0]   free_dec = free_o - 1'b1;
+  wire [AW:0]   count_d = (we & ~re) ? count_inc : (re & ~we) ? count_dec : count_o;
+  wire [AW:0]   free_d = (we & ~re) ? free_dec : (re & ~we) ? free_inc : free_o;
 
   assign nonempty_o = (count_o != 0) | mid_valid_q | out_valid_o;
 
@@ -82,7 +89,7 @@ module bs_fifo #(
         out_valid_o <= 1'b0;
       end
       count_o <= count_d;
-      free_o  <= DEPTH[AW:0] - count_d;
+      free_o  <= free_d;  // = DEPTH - count_d
     end
   end
 

@@ -11,7 +11,7 @@
 // scan never stalls mid-row. Every phase feeds one item per clock into one shared pipeline:
 //   S0  issue: cell FIFO + label row buffer (scan) or a list RAM (other phases) are read
 //   S1  the label x (provisional label above, or list entry) is known: read P_a[x]
-//   S2  p = P[x] (forwarded) is known: read P_b[p.parent]
+//   S2  p = P[x] (forwarded) is known: read P_b[p.parent]; the cell's 4*cx*m00, 4*cy*m00
 //   S3  e = P[p] (forwarded) is registered (s4_e_q), with the cell's moments (s4_m10_q, ...)
 //   S4  e is forwarded once more from the P write of the clock before (one more hop when that
 //       write hit e's parent): act (merge decision, P write, list writes, acc read)
@@ -191,6 +191,18 @@ module bs_labeler #(
   reg [RB:0] merge_cnt_cur_q, merge_cnt_prev_q;  // merged labels of rows r, r-1
   reg [LB:0] alloc_new_q;  // never-used labels handed out this frame
   reg [LB:0] free_wr_q, free_rd_q;  // free FIFO pointers
+  // The free FIFO's head, registered one clock after the RAM's read data (timing: the RAM's
+  // clock-to-output no longer feeds the P / row buffer write ports). It is always the head:
+  // the RAM reads the head continuously; the FIFO is not written during a scan and its head is
+  // stable for >= 6 clocks before the scan's first pop; two pops are >= 2 clocks apart (a pop
+  // starts a run, and the next run can start only after an inactive cell).
+  reg [LB-1:0] free_head_q;
+  // The allocator's state, registered from the allocator's registers (timing: neither the free
+  // count nor the clock's own decisions feed the scan's allocation): a label is available, and it
+  // comes from the free FIFO. One clock old, and exact whenever a label is allocated: the
+  // counters change only by an allocation (never in two consecutive clocks, as above), by a free
+  // FIFO write (never during a scan) or at the frame's setup (>= 5 clocks before the first cell).
+  reg alloc_ok_q, alloc_pop_q;
   // Pipeline.
   reg s1_v_q, s2_v_q, s3_v_q, s4_v_q;
   reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q;
@@ -200,6 +212,9 @@ module bs_labeler #(
   reg [4:0] s2_m00_q, s3_m00_q, s4_m00_q;
   reg [4:0] s2_sx_q, s3_sx_q;
   reg [5:0] s2_sy_q, s3_sy_q;
+  // 4*cx*m00 and 4*cy*m00 of the cell at S3, multiplied in S2 (timing: the multiplier and the
+  // adders of c3_m10 / c3_m01 are in different clocks; row_q is constant during a scan)
+  reg [15:0] s3_pm10_q, s3_pm01_q;
   reg [LB-1:0] s3_p_q, s4_p_q;  // P[x].parent, forwarded
   reg [PW-1:0] s4_e_q;  // P[p], forwarded from the write of S2's clock
   reg s4_active_q;  // the cell at S4 is active
@@ -414,9 +429,13 @@ module bs_labeler #(
   wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;
   wire [LB-1:0] v_lab = p3[PW-1-:LB];
   wire [CB-1:0] v_col = p3[CB-1:0];
-  wire v_touched = fwd4 ? (wr_prev_data_q[CB] == row_par) : (s4_e_q[CB] == row_par);
+  wire w_touched = (wr_prev_data_q[CB] == row_par);
+  wire e_touched = (s4_e_q[CB] == row_par);
+  wire w_col_lt = (wr_prev_data_q[CB-1:0] < run_col_q);
+  wire e_col_lt = (s4_e_q[CB-1:0] < run_col_q);
+  wire v_touched = fwd4 ? w_touched : e_touched;
   wire v_ne_run = fwd4 ? (w_lab != run_lab_q) : (e_lab != run_lab_q);
-  wire v_col_lt = fwd4 ? (wr_prev_data_q[CB-1:0] < run_col_q) : (s4_e_q[CB-1:0] < run_col_q);
+  wire v_col_lt = fwd4 ? w_col_lt : e_col_lt;
   wire v_is_p = fwd4 ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
   // Acc read data.
   wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
@@ -445,15 +464,17 @@ module bs_labeler #(
   wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
   // The cell at S3 (moments, registered for S4) and at S4 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [15:0] col3_ext = {{(16 - CB) {1'b0}}, s3_col_q};
+  wire [15:0] col2_ext = {{(16 - CB) {1'b0}}, s2_col_q};
   wire [15:0] col_ext = {{(16 - CB) {1'b0}}, s4_col_q};
   wire [15:0] row_ext = {{(16 - YB) {1'b0}}, row_q};
   /* verilator lint_on UNUSEDSIGNAL */
-  wire [CO-1:0] c3_x = col3_ext[CO-1:0];
+  wire [CO-1:0] c2_x = col2_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
-  wire [31:0] c3_m10 = {21'd0, c3_x, 2'b00} * {27'd0, s3_m00_q} + {27'd0, s3_sx_q};
-  wire [31:0] c3_m01 = {21'd0, c_y, 2'b00} * {27'd0, s3_m00_q} + {26'd0, s3_sy_q};
+  wire [15:0] c2_pm10 = {5'd0, c2_x, 2'b00} * {11'd0, s2_m00_q};
+  wire [15:0] c2_pm01 = {5'd0, c_y, 2'b00} * {11'd0, s2_m00_q};
+  wire [31:0] c3_m10 = {16'd0, s3_pm10_q} + {27'd0, s3_sx_q};
+  wire [31:0] c3_m01 = {16'd0, s3_pm01_q} + {26'd0, s3_sy_q};
   wire s3_active = (s3_op_q == OP_CELL) && (s3_m00_q >= fr_theta_l_q);
   wire [31:0] c_m10 = s4_m10_q;
   wire [31:0] c_m01 = s4_m01_q;
@@ -464,7 +485,6 @@ module bs_labeler #(
   wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
   wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
-  wire [LB:0] free_cnt = free_wr_q - free_rd_q;
   wire final_row = (row_q == fr_rows_q);
 
   // ---------------------------------------------------------------------------------------------
@@ -685,7 +705,6 @@ module bs_labeler #(
     run_y0_d = t_y0;
     run_x1_d = t_x1;
     p_we = 1'b0;
-    p_waddr = v_lab;
     p_wdata = {v_lab, row_par, s4_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
     // the run's last active cell, is in facc_q): the acc write is built from registers only.
@@ -702,15 +721,10 @@ module bs_labeler #(
     lb_wdata = {1'b1, run_lab_q};
     fr_we = 1'b0;
     fr_wdata = s4_p_q;
-    alloc_ok = 1'b0;
-    alloc_pop = 1'b0;
-    alloc_lab = alloc_new_q[LB-1:0];
-    if (alloc_new_q != MAX_LABELS[LB:0]) alloc_ok = 1'b1;
-    else if (free_cnt != {(LB + 1) {1'b0}}) begin
-      alloc_ok = 1'b1;
-      alloc_pop = 1'b1;
-      alloc_lab = fr_rdata;
-    end
+    // never-used labels first (alloc_new_q < MAX_LABELS), then the free FIFO's head
+    alloc_ok = alloc_ok_q;
+    alloc_pop = alloc_pop_q;
+    alloc_lab = alloc_pop_q ? free_head_q : alloc_new_q[LB-1:0];
 
     if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) begin
       lb_we = (s4_op_q == OP_CELL);
@@ -753,7 +767,6 @@ module bs_labeler #(
             run_lab_d = alloc_lab;
             run_col_d = s4_col_q;
             p_we = 1'b1;
-            p_waddr = alloc_lab;
             p_wdata = {alloc_lab, row_par, s4_col_q};
             if (alloc_pop) free_rd_d = free_rd_q + 1'b1;
             else alloc_new_d = alloc_new_q + 1'b1;
@@ -775,7 +788,6 @@ module bs_labeler #(
             merge_cnt_cur_d = merge_cnt_cur_q + 1'b1;
             if (v_touched && v_col_lt) begin
               // v was touched first: L loses.
-              p_waddr = run_lab_q;
               p_wdata = {v_lab, row_par, v_col};
               mrg_wdata = run_lab_q;
               run_lab_d = v_lab;
@@ -791,14 +803,12 @@ module bs_labeler #(
 
     if (s4_v_q && s4_op_q == OP_FLAT) begin
       p_we = 1'b1;
-      p_waddr = s4_lab_q;
       p_wdata = p3;
     end
 
     if (s4_v_q && s4_op_q == OP_COMP && v_is_p && !v_touched) begin
       // A root not touched in row r: its region has ended.
       p_we = 1'b1;
-      p_waddr = s4_p_q;
       p_wdata = {s4_p_q, row_par, {CB{1'b0}}};
       acc_raddr = s4_p_q;
       emit_d = 1'b1;
@@ -811,15 +821,24 @@ module bs_labeler #(
     if (fr_we) free_wr_d = free_wr_q + 1'b1;
 
     // The same writes again when the label comes from the free FIFO, selected by a register-only
-    // condition, to shorten the path from its read data to the P and row buffer write ports.
+    // condition, to shorten the path from its head register to the P and row buffer write ports.
     use_free = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
                !s4_lab_v_q && alloc_pop;
     if (use_free) begin
-      p_waddr = fr_rdata;
-      p_wdata = {fr_rdata, row_par, s4_col_q};
-      lb_wdata = {1'b1, fr_rdata};
-      run_lab_d = fr_rdata;
+      p_wdata = {free_head_q, row_par, s4_col_q};
+      lb_wdata = {1'b1, free_head_q};
+      run_lab_d = free_head_q;
     end
+
+    // The P write address, written flat (timing): it only matters when p_we is set, so the
+    // register-only cases (flatten, complete, a fresh label) select first and the data-dependent
+    // one (a merge where L loses: run_lab_q, else the root v) is formed for both forwarding
+    // candidates in parallel, fwd4 choosing last. Same address as the cases above whenever p_we.
+    if (s4_op_q == OP_FLAT) p_waddr = s4_lab_q;
+    else if (s4_op_q == OP_COMP) p_waddr = s4_p_q;
+    else if (!run_q && !s4_lab_v_q) p_waddr = alloc_lab;
+    else if (fwd4) p_waddr = (run_q && w_touched && w_col_lt) ? run_lab_q : w_lab;
+    else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
 
     if (setup_now) begin
       exhausted_d = 1'b0;
@@ -857,6 +876,9 @@ module bs_labeler #(
       alloc_new_q <= {(LB + 1) {1'b0}};
       free_wr_q <= {(LB + 1) {1'b0}};
       free_rd_q <= {(LB + 1) {1'b0}};
+      free_head_q <= {LB{1'b0}};
+      alloc_ok_q <= 1'b1;
+      alloc_pop_q <= 1'b0;
       s1_v_q <= 1'b0;
       s2_v_q <= 1'b0;
       s3_v_q <= 1'b0;
@@ -882,6 +904,8 @@ module bs_labeler #(
       s3_sx_q <= 5'd0;
       s2_sy_q <= 6'd0;
       s3_sy_q <= 6'd0;
+      s3_pm10_q <= 16'd0;
+      s3_pm01_q <= 16'd0;
       s3_p_q <= {LB{1'b0}};
       s4_p_q <= {LB{1'b0}};
       s4_e_q <= {PW{1'b0}};
@@ -950,6 +974,9 @@ module bs_labeler #(
       alloc_new_q <= alloc_new_d;
       free_wr_q <= free_wr_d;
       free_rd_q <= free_rd_d;
+      free_head_q <= fr_rdata;
+      alloc_ok_q <= (alloc_new_q != MAX_LABELS[LB:0]) || (free_wr_q != free_rd_q);
+      alloc_pop_q <= (alloc_new_q == MAX_LABELS[LB:0]) && (free_wr_q != free_rd_q);
       // Pipeline advance: S1 <- S0, ..., S4 <- S3 (FREE ends in S1).
       s1_v_q <= s1_v_d;
       s1_op_q <= s1_op_d;
@@ -970,6 +997,8 @@ module bs_labeler #(
       s3_m00_q <= s2_m00_q;
       s3_sx_q <= s2_sx_q;
       s3_sy_q <= s2_sy_q;
+      s3_pm10_q <= c2_pm10;
+      s3_pm01_q <= c2_pm01;
       s3_p_q <= p1[PW-1-:LB];
       s4_v_q <= s3_v_q;
       s4_op_q <= s3_op_q;

@@ -10,9 +10,11 @@
 //
 // Drop policy at the output (docs/interfaces.md 2.1), decided when an item leaves the queue:
 // the room is the output FIFO's free words minus every word already committed but not yet in
-// it (avail = fifo_free_i - sel_valid_i - out_valid_q - owed_q). A HEADER needs room for 4 + 4
-// words (its trailer is reserved at once, in owed_q), else the whole record is dropped; a
-// REGION needs 5, else it is dropped and counted; a TRAILER always has its reserved room.
+// it (avail = fifo_free_i - sel_valid_i - out_valid_o - owed, owed being the words reserved
+// but not yet loaded). A HEADER needs room for 4 + 4 words (its trailer is reserved at once),
+// else the whole record is dropped; a REGION needs 5, else it is dropped and counted; a TRAILER
+// always has its reserved room. For timing, owed + out_valid_o + need is kept in registers
+// (thr_*_q), so the decision is one comparison with fifo_free_i.
 // No item leaves the queue while hold_i (an image frame owns the output).
 //
 // C++ twin: blinkspot::model::bs_record_builder.
@@ -78,14 +80,16 @@ module bs_record_builder #(
   reg  [15:0] in_dropped_q;  // regions dropped at the queue in the current frame (saturating)
   reg         in_drop_flag_q;  // ... at least one
 
-  wire [IAW:0] ififo_free;
+  // verilator lint_off UNUSEDSIGNAL
+  wire [IAW:0] ififo_free;  // (bit 0 not needed: only free >= 2 is asked)
+  // verilator lint_on UNUSEDSIGNAL
   // verilator lint_off UNUSEDSIGNAL
   wire [IAW:0] ififo_count;  // (not needed: free and nonempty say it all)
   // verilator lint_on UNUSEDSIGNAL
   wire         ififo_valid;
   wire [ITEM_W-1:0] ififo_data;
   wire         ififo_nonempty;
-  wire         ififo_room2 = (ififo_free >= 2);
+  wire         ififo_room2 = |ififo_free[IAW:1];  // free >= 2, without a carry chain (timing)
 
   wire [PAYLOAD_W-1:0] hdr_payload = {
     54'd0, item_theta_l_i, item_theta_b_i, item_height_i, item_width_i, item_frame_index_i
@@ -126,21 +130,30 @@ module bs_record_builder #(
   reg [PAYLOAD_W-1:0]  cur_q;  // the item being emitted
   reg                  in_record_q;  // header committed, trailer not yet emitted
   reg                  rec_drop_q;  // the current record is dropped: discard its items
-  reg [FREE_WIDTH-1:0] owed_q;  // words committed, not yet in the output register
+  // Room thresholds, kept as registers so that the room test is one comparison of two registers
+  // (the sum owed + out_valid + sel_valid + need was the critical path, 11.7 ns on ECP5). With
+  // base = owed + out_valid_o (words committed but not yet in the selector: still owed, or in
+  // the output register) every threshold is base + need (+ 1 when the selector holds a word).
+  reg [FREE_WIDTH+1:0] thr_hdr_q;     // base + 4 + 4 (header + its trailer)
+  reg [FREE_WIDTH+1:0] thr_hdr_sv_q;  // base + 4 + 4 + 1
+  reg [FREE_WIDTH+1:0] thr_reg_q;     // base + 5 (one entry)
+  reg [FREE_WIDTH+1:0] thr_reg_sv_q;  // base + 5 + 1
   reg [          31:0] region_count_q;
   reg [          15:0] drop_count_q;  // regions dropped at the output (saturating)
   reg                  drop_flag_q;
+  reg [          15:0] drop_total_q;  // dropped_regions of the trailer (saturating sum)
+  reg                  crc_init_q;  // out_data_o was just loaded with H0: restart the CRC
+  reg                  crc_en_q;  // out_data_o was just loaded with H0 .. T2: fold it
 
   wire [1:0] head_kind = ififo_data[ITEM_W-1:PAYLOAD_W];
   wire [PAYLOAD_W-1:0] head_payload = ififo_data[PAYLOAD_W-1:0];
   wire can_take = ~seq_active_q & ififo_valid & ~hold_i;
-  wire [FREE_WIDTH+1:0] committed = {2'b00, owed_q} + {{(FREE_WIDTH + 1) {1'b0}}, out_valid_o} +
-      {{(FREE_WIDTH + 1) {1'b0}}, sel_valid_i};
   wire [FREE_WIDTH+1:0] free_ext = {2'b00, fifo_free_i};
   localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
   localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
-  wire room_hdr = free_ext >= committed + NEED_HDR[FREE_WIDTH+1:0];
-  wire room_reg = free_ext >= committed + NEED_REG[FREE_WIDTH+1:0];
+  // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy)
+  wire room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
+  wire room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
 
   wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
   wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
@@ -153,11 +166,31 @@ module bs_record_builder #(
   wire pop_item = take_hdr | take_reg | take_trl | take_other;
 
   wire out_accept = out_valid_o & sel_ready_i;
-  wire load = seq_active_q & (~out_valid_o | out_accept);
+  wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
+  // T3 (the CRC) waits while the fold of the word before it (T2) is still pending: the CRC folds
+  // the output register, one clock after the load (crc_en_q), so that the word multiplexer and
+  // the CRC's XOR trees are not one path (timing). One clock per record.
+  wire load = seq_active_q & (~out_valid_o | out_accept) & ~(is_t3 & crc_en_q);
 
-  // trailer fields
+  // Next thresholds: base grows by the words reserved at a commit and shrinks by the word the
+  // selector takes (a load moves one word from owed into the output register: base unchanged).
+  // The three candidates come from registers only; the commit decision just selects one.
+  localparam [FREE_WIDTH+1:0] ADD_HDR = NEED_HDR[FREE_WIDTH+1:0];
+  localparam [FREE_WIDTH+1:0] ADD_REG = NEED_REG[FREE_WIDTH+1:0];
+  wire [FREE_WIDTH+1:0] dec = {{(FREE_WIDTH + 1) {1'b0}}, out_accept};
+  wire [FREE_WIDTH+1:0] thr_hdr_d = commit_hdr ? thr_hdr_q + ADD_HDR - dec :
+      commit_reg ? thr_hdr_q + ADD_REG - dec : thr_hdr_q - dec;
+  wire [FREE_WIDTH+1:0] thr_hdr_sv_d = commit_hdr ? thr_hdr_sv_q + ADD_HDR - dec :
+      commit_reg ? thr_hdr_sv_q + ADD_REG - dec : thr_hdr_sv_q - dec;
+  wire [FREE_WIDTH+1:0] thr_reg_d = commit_hdr ? thr_reg_q + ADD_HDR - dec :
+      commit_reg ? thr_reg_q + ADD_REG - dec : thr_reg_q - dec;
+  wire [FREE_WIDTH+1:0] thr_reg_sv_d = commit_hdr ? thr_reg_sv_q + ADD_HDR - dec :
+      commit_reg ? thr_reg_sv_q + ADD_REG - dec : thr_reg_sv_q - dec;
+
+  // trailer fields; dropped_regions is registered (drop_total_q, timing): the trailer's payload
+  // is in cur_q from the clock after it is taken and T2 is loaded two clocks later at the
+  // earliest; drop_count_q does not change while an item is emitted
   wire [16:0] drop_sum = {1'b0, cur_q[19:4]} + {1'b0, drop_count_q};
-  wire [15:0] drop_total = drop_sum[16] ? DROP_MAX : drop_sum[15:0];
   wire [3:0] trl_flags = cur_q[3:0] | {1'b0, drop_flag_q, 2'b00};
   wire [31:0] crc;
 
@@ -191,14 +224,12 @@ module bs_record_builder #(
         case (wcnt_q)
           3'd0: word = BS_SYNC_TRAILER;
           3'd1: word = region_count_q;
-          3'd2: word = {drop_total, 12'd0, trl_flags};
+          3'd2: word = {drop_total_q, 12'd0, trl_flags};
           default: word = crc ^ BS_CRC_XOROUT;
         endcase
       end
     endcase
   end
-
-  wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
 
   bs_fifo #(
       .DATA_WIDTH(ITEM_W),
@@ -219,9 +250,9 @@ module bs_record_builder #(
   bs_crc32 u_crc (
       .clk   (clk),
       .rst_n (rst_n),
-      .init_i(load & (seq_kind_q == BS_ITEM_HEADER) & (wcnt_q == 3'd0)),
-      .en_i  (load & ~is_t3),
-      .data_i(word),
+      .init_i(crc_init_q),
+      .en_i  (crc_en_q),
+      .data_i(out_data_o),
       .crc_o (crc)
   );
 
@@ -238,10 +269,16 @@ module bs_record_builder #(
       cur_q           <= {PAYLOAD_W{1'b0}};
       in_record_q     <= 1'b0;
       rec_drop_q      <= 1'b0;
-      owed_q          <= {FREE_WIDTH{1'b0}};
+      thr_hdr_q       <= ADD_HDR;
+      thr_hdr_sv_q    <= ADD_HDR + 1'b1;
+      thr_reg_q       <= ADD_REG;
+      thr_reg_sv_q    <= ADD_REG + 1'b1;
       region_count_q  <= 32'd0;
       drop_count_q    <= 16'd0;
       drop_flag_q     <= 1'b0;
+      drop_total_q    <= 16'd0;
+      crc_init_q      <= 1'b0;
+      crc_en_q        <= 1'b0;
       out_valid_o     <= 1'b0;
       out_data_o      <= 32'd0;
       out_last_o      <= 1'b0;
@@ -261,12 +298,16 @@ module bs_record_builder #(
       end else if (item_valid_i && item_kind_i == BS_ITEM_TRAILER) begin
         in_drop_frame_q <= 1'b0;
       end
-      // serializer: take an item
+      // serializer: take an item. The item is loaded whenever one is taken, committed or not,
+      // so that the room decision does not drive the 123-bit register's enable (a dropped
+      // item's payload is never emitted: seq_active_q stays low until the next commit reloads).
+      if (can_take) begin
+        seq_kind_q <= head_kind;
+        wcnt_q     <= 3'd0;
+        cur_q      <= head_payload;
+      end
       if (commit_hdr) begin
         seq_active_q   <= 1'b1;
-        seq_kind_q     <= BS_ITEM_HEADER;
-        wcnt_q         <= 3'd0;
-        cur_q          <= head_payload;
         in_record_q    <= 1'b1;
         rec_drop_q     <= 1'b0;
         region_count_q <= 32'd0;
@@ -278,9 +319,6 @@ module bs_record_builder #(
       end
       if (commit_reg) begin
         seq_active_q   <= 1'b1;
-        seq_kind_q     <= BS_ITEM_REGION;
-        wcnt_q         <= 3'd0;
-        cur_q          <= head_payload;
         region_count_q <= region_count_q + 32'd1;
       end
       if (out_reg_drop) begin
@@ -289,17 +327,14 @@ module bs_record_builder #(
       end
       if (commit_trl) begin
         seq_active_q <= 1'b1;
-        seq_kind_q   <= BS_ITEM_TRAILER;
-        wcnt_q       <= 3'd0;
-        cur_q        <= head_payload;
       end else if (take_trl) begin
         rec_drop_q <= 1'b0;
       end
-      // owed words: reserved at commit, paid as each word is loaded
-      if (commit_hdr) owed_q <= owed_q + BS_HEADER_WORDS[FREE_WIDTH-1:0] +
-          BS_TRAILER_WORDS[FREE_WIDTH-1:0];
-      else if (commit_reg) owed_q <= owed_q + BS_REGION_WORDS[FREE_WIDTH-1:0];
-      else if (load) owed_q <= owed_q - 1'b1;
+      // committed words: reserved at commit, leave when the selector takes them
+      thr_hdr_q    <= thr_hdr_d;
+      thr_hdr_sv_q <= thr_hdr_sv_d;
+      thr_reg_q    <= thr_reg_d;
+      thr_reg_sv_q <= thr_reg_sv_d;
       // serializer: emit a word
       if (load) begin
         out_valid_o <= 1'b1;
@@ -311,6 +346,9 @@ module bs_record_builder #(
       end else if (out_accept) begin
         out_valid_o <= 1'b0;
       end
+      drop_total_q <= drop_sum[16] ? DROP_MAX : drop_sum[15:0];
+      crc_init_q   <= load & (seq_kind_q == BS_ITEM_HEADER) & (wcnt_q == 3'd0);
+      crc_en_q     <= load & ~is_t3;
       // events
       rec_drop_o     <= {1'b0, in_hdr_drop} + {1'b0, take_hdr & ~room_hdr};
       region_drop_o  <= {1'b0, in_reg_drop} + {1'b0, out_reg_drop};
@@ -323,7 +361,10 @@ module bs_record_builder #(
   always @(posedge clk) begin
     if (rst_n) begin
       // a committed word always has its room: the output FIFO never overflows
-      assert (free_ext + 1 >= committed);
+      assert (free_ext + 1 + NEED_REG >= thr_reg_q + {{(FREE_WIDTH + 1) {1'b0}}, sel_valid_i});
+      // the thresholds stay base + need
+      assert (thr_hdr_q == thr_reg_q + NEED_HDR - NEED_REG);
+      assert (thr_hdr_sv_q == thr_hdr_q + 1 && thr_reg_sv_q == thr_reg_q + 1);
     end
   end
 `endif

@@ -15,12 +15,17 @@ constexpr std::uint32_t kSyMask = 0x3Fu;
 constexpr std::uint32_t kLastLineInCell = kCellSize - 1;
 }  // namespace
 
-bs_cell_accumulator::bs_cell_accumulator(int col_width) : line_buffer_(col_width) { reset(); }
+bs_cell_accumulator::bs_cell_accumulator(int col_width)
+    : line_buffer_(col_width), col_mask_((1u << col_width) - 1u) {
+  reset();
+}
 
 void bs_cell_accumulator::reset() {
   s1_valid_q = false;
   s1_m00_q = s1_sx_q = s1_sy_q = s1_line_q = s1_col_q = 0;
   s1_eof_q = s1_sof_q = s1_abort_q = false;
+  next_col_q = 0;
+  lb_q = 0;
   s1_frame_q = FrameDescriptor{};
   out_q = Outputs{};
 }
@@ -33,8 +38,12 @@ void bs_cell_accumulator::step(const Inputs& in) {
   cell_math::CellSums b;
   cell_math::add_beat(b, in.beat.mask, in.beat.line);
 
-  // stage 1: add the partial sums read from the line buffer
-  const std::uint32_t rd = line_buffer_.rdata();
+  // the line buffer is read one clock ahead, for the next beat's column (the RTL's header)
+  const std::uint32_t beat_next_col = in.beat.last_col ? 0u : (in.beat.col + 1) & col_mask_;
+  const std::uint32_t lb_raddr = in_valid ? beat_next_col : next_col_q;
+
+  // stage 1: add the partial sums read from the line buffer (registered: lb_q)
+  const std::uint32_t rd = lb_q;
   const bool first_line = s1_line_q == 0;
   const std::uint32_t sum_m00 = ((first_line ? 0 : rd & kM00Mask) + s1_m00_q) & kM00Mask;
   const std::uint32_t sum_sx = ((first_line ? 0 : (rd >> kSxShift) & kSxMask) + s1_sx_q) & kSxMask;
@@ -45,8 +54,9 @@ void bs_cell_accumulator::step(const Inputs& in) {
   ri.we = s1_valid_q && s1_line_q != kLastLineInCell;
   ri.waddr = s1_col_q;
   ri.wdata = sum_m00 | (sum_sx << kSxShift) | (sum_sy << kSyShift);
-  ri.re = in_valid;
-  ri.raddr = in.beat.col;
+  ri.re = true;
+  ri.raddr = lb_raddr;
+  const std::uint32_t lb_rdata = line_buffer_.rdata();  // before this edge, as lb_q samples
   line_buffer_.step(ri);
 
   out_q.sof = s1_sof_q;
@@ -61,6 +71,8 @@ void bs_cell_accumulator::step(const Inputs& in) {
   }
 
   s1_valid_q = in_valid;
+  if (in_valid) next_col_q = beat_next_col;
+  lb_q = lb_rdata;
   s1_m00_q = b.m00;
   s1_sx_q = b.sx;
   s1_sy_q = b.sy;

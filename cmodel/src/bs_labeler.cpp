@@ -100,12 +100,16 @@ void bs_labeler::reset() {
   row_q = idx_q = 0;
   live_cnt_cur_q = live_cnt_prev_q = merge_cnt_cur_q = merge_cnt_prev_q = 0;
   alloc_new_q = free_wr_q = free_rd_q = 0;
+  free_head_q = 0;
+  alloc_ok_q = true;
+  alloc_pop_q = false;
   s1_v_q = s2_v_q = s3_v_q = s4_v_q = false;
   s1_op_q = s2_op_q = s3_op_q = s4_op_q = OP_CELL;
   s1_col_q = s2_col_q = s3_col_q = s4_col_q = 0;
   s2_lab_q = s3_lab_q = s4_lab_q = 0;
   s2_lab_v_q = s3_lab_v_q = s4_lab_v_q = false;
   s2_m00_q = s3_m00_q = s4_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
+  s3_pm10_q = s3_pm01_q = 0;
   s3_p_q = s4_p_q = 0;
   s4_e_q = 0;
   s4_active_q = false;
@@ -172,12 +176,13 @@ void bs_labeler::step(const Inputs& in) {
   // The cell at S3 (moments, registered for S4) and at S4.
   const std::uint32_t c_x = s4_col_q & coord_mask;
   const std::uint32_t c_y = row_q & coord_mask;
-  cell_math::CellSums cs;
-  cs.m00 = s3_m00_q;
-  cs.sx = s3_sx_q;
-  cs.sy = s3_sy_q;
-  const std::uint32_t c3_m10 = cell_math::cell_m10(cs, s3_col_q & coord_mask);
-  const std::uint32_t c3_m01 = cell_math::cell_m01(cs, c_y);
+  // the products 4*cx*m00, 4*cy*m00 are formed in S2 (s3_pm10_q, s3_pm01_q), the sums in S3
+  cell_math::CellSums cs2;
+  cs2.m00 = s2_m00_q;
+  const std::uint32_t c2_pm10 = cell_math::cell_m10(cs2, s2_col_q & coord_mask);
+  const std::uint32_t c2_pm01 = cell_math::cell_m01(cs2, c_y);
+  const std::uint32_t c3_m10 = s3_pm10_q + s3_sx_q;
+  const std::uint32_t c3_m01 = s3_pm01_q + s3_sy_q;
   const bool s3_active = s3_op_q == OP_CELL && cell_math::cell_active(s3_m00_q, fr_theta_l_q);
   const std::uint32_t c_m10 = s4_m10_q;
   const std::uint32_t c_m01 = s4_m01_q;
@@ -186,7 +191,6 @@ void bs_labeler::step(const Inputs& in) {
       ((end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q) & fmask_;
   const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
   const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
-  const std::uint32_t free_cnt = (free_wr_q - free_rd_q) & lpmask_;
   const bool final_row = row_q == fr_rows_q;
 
   const std::uint32_t after_free = final_row ? ST_END : ST_NEXT;
@@ -391,13 +395,16 @@ void bs_labeler::step(const Inputs& in) {
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
   fr_in.waddr = free_wr_q & lmask_;
   fr_in.wdata = s4_p_q;
-  bool alloc_ok = false, alloc_pop = false;
-  std::uint32_t alloc_lab = alloc_new_q & lmask_;
-  if (alloc_new_q != max_labels) {
-    alloc_ok = true;
-  } else if (free_cnt != 0) {
-    alloc_ok = alloc_pop = true;
-    alloc_lab = u_free.rdata();
+  // never-used labels first, then the free FIFO's head (registered flags, as the RTL)
+  const bool alloc_ok = alloc_ok_q, alloc_pop = alloc_pop_q;
+  const std::uint32_t alloc_lab = alloc_pop_q ? free_head_q : alloc_new_q & lmask_;
+  {
+    // the argument for the one-clock-old flags (rtl/bs_labeler.v): exact at every allocation
+    const bool exact_ok = alloc_new_q != max_labels || free_wr_q != free_rd_q;
+    const bool exact_pop = alloc_new_q == max_labels && free_wr_q != free_rd_q;
+    const bool attempt =
+        s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && !run_q && !s4_lab_v_q;
+    if (attempt && (alloc_ok_q != exact_ok || alloc_pop_q != exact_pop)) ++prefetch_violations_;
   }
 
   if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) {
@@ -447,10 +454,13 @@ void bs_labeler::step(const Inputs& in) {
           p_in.we = true;
           p_in.waddr = alloc_lab;
           p_in.wdata = pent(alloc_lab, row_par, s4_col_q);
-          if (alloc_pop)
+          if (alloc_pop) {
             free_rd_d = (free_rd_q + 1) & lpmask_;
-          else
+            // the prefetch argument (rtl/bs_labeler.v, free_head_q): the register is the head
+            if (free_head_q != u_free.peek(free_rd_q & lmask_)) ++prefetch_violations_;
+          } else {
             alloc_new_d = (alloc_new_q + 1) & lpmask_;
+          }
         } else {
           exhausted_d = true;
           lb_in.we = false;
@@ -503,6 +513,17 @@ void bs_labeler::step(const Inputs& in) {
     fr_in.wdata = u_merge.rdata();
   }
   if (fr_in.we) free_wr_d = (free_wr_q + 1) & lpmask_;
+
+  // The P write address as the RTL forms it (flat, for timing): equal to the cases above
+  // whenever the write is enabled; wr_prev_addr_q holds it either way.
+  if (s4_op_q == OP_FLAT)
+    p_in.waddr = s4_lab_q;
+  else if (s4_op_q == OP_COMP)
+    p_in.waddr = s4_p_q;
+  else if (!run_q && !s4_lab_v_q)
+    p_in.waddr = alloc_lab;
+  else
+    p_in.waddr = (run_q && v_touched && v_col < run_col_q) ? run_lab_q : v_lab;
 
   if (setup_now) {
     exhausted_d = false;
@@ -583,6 +604,7 @@ void bs_labeler::step(const Inputs& in) {
   u_merge.step(mrg_in);
   fr_in.re = true;
   fr_in.raddr = free_rd_d & lmask_;
+  const std::uint32_t fr_rdata = u_free.rdata();  // before this edge, as free_head_q samples
   u_free.step(fr_in);
 
   // ---- commit the registers
@@ -610,9 +632,13 @@ void bs_labeler::step(const Inputs& in) {
   live_cnt_prev_q = live_cnt_prev_d;
   merge_cnt_cur_q = merge_cnt_cur_d;
   merge_cnt_prev_q = merge_cnt_prev_d;
+  // from the allocator's registers before this edge (one clock old: the RTL's header)
+  alloc_ok_q = alloc_new_q != max_labels || free_wr_q != free_rd_q;
+  alloc_pop_q = alloc_new_q == max_labels && free_wr_q != free_rd_q;
   alloc_new_q = alloc_new_d;
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
+  free_head_q = fr_rdata;
   // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
   s4_v_q = s3_v_q;
   s4_op_q = s3_op_q;
@@ -633,6 +659,8 @@ void bs_labeler::step(const Inputs& in) {
   s3_m00_q = s2_m00_q;
   s3_sx_q = s2_sx_q;
   s3_sy_q = s2_sy_q;
+  s3_pm10_q = c2_pm10;
+  s3_pm01_q = c2_pm01;
   s3_p_q = p1_parent;
   s2_v_q = s1_v_q && s1_op_q != OP_FREE;
   s2_op_q = s1_op_q;

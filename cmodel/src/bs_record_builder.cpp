@@ -31,10 +31,16 @@ void bs_record_builder::reset() {
   cur_q = RecordItem{};
   in_record_q = false;
   rec_drop_q = false;
-  owed_q = 0;
+  thr_hdr_q = kHeaderWords + kTrailerWords;
+  thr_hdr_sv_q = kHeaderWords + kTrailerWords + 1;
+  thr_reg_q = kRegionWords;
+  thr_reg_sv_q = kRegionWords + 1;
   region_count_q = 0;
   drop_count_q = 0;
   drop_flag_q = false;
+  drop_total_q = 0;
+  crc_init_q = false;
+  crc_en_q = false;
   out_valid_q = false;
   out_data_q = 0;
   out_last_q = false;
@@ -85,9 +91,9 @@ void bs_record_builder::step(const Inputs& in) {
   // serializer
   const RecordItem& head = fo.out_data;
   const bool can_take = !seq_active_q && fo.out_valid && !in.hold;
-  const std::uint32_t committed = owed_q + (out_valid_q ? 1 : 0) + (in.sel_valid ? 1 : 0);
-  const bool room_hdr = in.fifo_free >= committed + kHeaderWords + kTrailerWords;
-  const bool room_reg = in.fifo_free >= committed + kRegionWords;
+  // room = fifo_free >= owed + out_valid + sel_valid + need, from the threshold registers
+  const bool room_hdr = in.fifo_free >= (in.sel_valid ? thr_hdr_sv_q : thr_hdr_q);
+  const bool room_reg = in.fifo_free >= (in.sel_valid ? thr_reg_sv_q : thr_reg_q);
   const bool take_hdr = can_take && head.kind == kItemHeader;
   const bool take_reg = can_take && head.kind == kItemRegion;
   const bool take_trl = can_take && head.kind == kItemTrailer;
@@ -99,10 +105,11 @@ void bs_record_builder::step(const Inputs& in) {
   const bool pop_item = take_hdr || take_reg || take_trl || take_other;
 
   const bool out_accept = out_valid_q && in.sel_ready;
-  const bool load = seq_active_q && (!out_valid_q || out_accept);
+  const bool is_t3 = seq_kind_q == kItemTrailer && wcnt_q == kTrailerLastWord;
+  // T3 waits while the CRC fold of T2 (from the output register, one clock later) is pending
+  const bool load = seq_active_q && (!out_valid_q || out_accept) && !(is_t3 && crc_en_q);
 
   const std::uint32_t drop_sum = cur_q.dropped + drop_count_q;
-  const std::uint32_t drop_total = drop_sum > kDropMax ? kDropMax : drop_sum;
   const std::uint32_t trl_flags = cur_q.flags | (drop_flag_q ? 1u << kFlagRegionsDropped : 0u);
 
   std::uint32_t word = 0;
@@ -150,13 +157,12 @@ void bs_record_builder::step(const Inputs& in) {
         word = region_count_q;
         break;
       case 2:
-        word = trl_flags | (drop_total << kHalfShift);
+        word = trl_flags | (drop_total_q << kHalfShift);
         break;
       default:
         word = crc ^ kCrcXorout;
     }
   }
-  const bool is_t3 = seq_kind_q == kItemTrailer && wcnt_q == kTrailerLastWord;
 
   // submodules
   bs_fifo<RecordItem>::Inputs fi;
@@ -165,10 +171,13 @@ void bs_record_builder::step(const Inputs& in) {
   fi.pop = pop_item;
   item_fifo_.step(fi);
   bs_crc32::Inputs ci;
-  ci.init = load && seq_kind_q == kItemHeader && wcnt_q == 0;
-  ci.en = load && !is_t3;
-  ci.data = word;
+  ci.init = crc_init_q;
+  ci.en = crc_en_q;
+  ci.data = out_data_q;  // the word loaded in the clock before
   crc_.step(ci);
+  crc_init_q = load && seq_kind_q == kItemHeader && wcnt_q == 0;
+  crc_en_q = load && !is_t3;
+  drop_total_q = drop_sum > kDropMax ? kDropMax : drop_sum;
 
   // registers (all right-hand sides above read the state before this edge)
   if (in.item_valid && kind == kItemHeader) {
@@ -182,15 +191,18 @@ void bs_record_builder::step(const Inputs& in) {
     in_drop_frame_q = false;
   }
 
-  const std::uint32_t owed_old = owed_q;
   const std::uint32_t wcnt_old = wcnt_q;
   const std::uint32_t drop_count_old = drop_count_q;
   const std::uint32_t region_count_old = region_count_q;
-  if (commit_hdr) {
-    seq_active_q = true;
-    seq_kind_q = kItemHeader;
+  // the item is loaded whenever one is taken (as the RTL: the room decision does not drive the
+  // payload register's enable)
+  if (can_take) {
+    seq_kind_q = head.kind;
     wcnt_q = 0;
     cur_q = head;
+  }
+  if (commit_hdr) {
+    seq_active_q = true;
     in_record_q = true;
     rec_drop_q = false;
     region_count_q = 0;
@@ -202,9 +214,6 @@ void bs_record_builder::step(const Inputs& in) {
   }
   if (commit_reg) {
     seq_active_q = true;
-    seq_kind_q = kItemRegion;
-    wcnt_q = 0;
-    cur_q = head;
     region_count_q = region_count_old + 1;
   }
   if (out_reg_drop) {
@@ -213,18 +222,18 @@ void bs_record_builder::step(const Inputs& in) {
   }
   if (commit_trl) {
     seq_active_q = true;
-    seq_kind_q = kItemTrailer;
-    wcnt_q = 0;
-    cur_q = head;
   } else if (take_trl) {
     rec_drop_q = false;
   }
-  if (commit_hdr)
-    owed_q = owed_old + kHeaderWords + kTrailerWords;
-  else if (commit_reg)
-    owed_q = owed_old + kRegionWords;
-  else if (load)
-    owed_q = owed_old - 1;
+  // committed words: reserved at commit, leave when the selector takes them
+  const std::uint32_t add = commit_hdr   ? kHeaderWords + kTrailerWords
+                            : commit_reg ? kRegionWords
+                                         : 0u;
+  const std::uint32_t dec = out_accept ? 1u : 0u;
+  thr_hdr_q = thr_hdr_q + add - dec;
+  thr_hdr_sv_q = thr_hdr_sv_q + add - dec;
+  thr_reg_q = thr_reg_q + add - dec;
+  thr_reg_sv_q = thr_reg_sv_q + add - dec;
   const bool out_valid_old = out_valid_q;
   if (load) {
     out_valid_q = true;

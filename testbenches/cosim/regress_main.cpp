@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <string>
+#include <vector>
 
 #include "random_scenario.hpp"
 
@@ -18,6 +19,7 @@ namespace {
 
 constexpr int kFramesPerRun = 250;
 constexpr std::uint64_t kSeedStride = 100000;
+constexpr int kSpeedSpots = 256;  // spots per frame of the --speed measurement
 
 int speed() {
   auto t = make_rtl_target(Build::Default);
@@ -27,15 +29,17 @@ int speed() {
   c.width = kDefaultMaxWidth;
   c.height = kDefaultMaxHeight;
   program(d, c);
+  // Stimulus is generated before the clock starts: the figure is the simulator's, not the
+  // random frame generator's.
+  constexpr int kFrames = 20;
   std::mt19937_64 rng(1);
+  std::vector<Frame> frames;
+  for (int i = 0; i < kFrames; ++i)
+    frames.push_back(random_spots(rng, c.width, c.height, kSpeedSpots));
   const std::uint64_t c0 = d.cycle();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t k0 = std::clock();
-  constexpr int kFrames = 20;
-  for (int i = 0; i < kFrames; ++i) {
-    const Frame f = random_spots(rng, c.width, c.height, 256);
-    model::run_record_frame(d, f.px.data(), f.width, f.height);
-  }
+  for (const Frame& f : frames) model::run_record_frame(d, f.px.data(), f.width, f.height);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double ks = static_cast<double>(std::clock() - k0) / CLOCKS_PER_SEC;
   const double clocks = static_cast<double>(d.cycle() - c0);
@@ -48,14 +52,10 @@ int speed() {
   model::TopDriver dm(m, 1);
   dm.reset();
   program(dm, c);
-  std::mt19937_64 rng2(1);
   const std::uint64_t m0 = dm.cycle();
   const auto u0 = std::chrono::steady_clock::now();
   const std::clock_t j0 = std::clock();
-  for (int i = 0; i < kFrames; ++i) {
-    const Frame f = random_spots(rng2, c.width, c.height, 256);
-    model::run_record_frame(dm, f.px.data(), f.width, f.height);
-  }
+  for (const Frame& f : frames) model::run_record_frame(dm, f.px.data(), f.width, f.height);
   const double sm = std::chrono::duration<double>(std::chrono::steady_clock::now() - u0).count();
   const double js = static_cast<double>(std::clock() - j0) / CLOCKS_PER_SEC;
   const double cm = static_cast<double>(dm.cycle() - m0);

@@ -274,6 +274,7 @@ struct RunResult {
   std::size_t clocks = 0;
   std::string mismatch;  // empty: RTL and model agreed on every output every clock
   std::uint64_t two_hop_violations = 0;
+  std::uint64_t prefetch_violations = 0;  // the twin's free-FIFO head check
   std::uint64_t max_row_cycles = 0;
   std::uint64_t max_labels_in_use = 0;
   std::string protocol_error;      // item stream not HEADER, REGION*, TRAILER
@@ -369,6 +370,7 @@ inline RunResult run(const Schedule& sch, int max_w, int max_h, int max_labels, 
   }
   r.clocks = clk;
   r.two_hop_violations = model.two_hop_violations();
+  r.prefetch_violations = model.prefetch_violations();
   r.max_row_cycles = model.max_row_cycles();
   r.max_labels_in_use = model.max_labels_in_use();
   return r;

@@ -57,6 +57,7 @@ void check_run(const RunResult& r, const std::vector<FrameSpec>& frames,
   INFO("protocol: " << r.protocol_error);
   REQUIRE(r.protocol_error.empty());
   REQUIRE(r.two_hop_violations == 0);
+  REQUIRE(r.prefetch_violations == 0);
   REQUIRE(r.frames.size() == frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const FrameSpec& f = frames[i];

@@ -65,6 +65,7 @@ TEST_CASE(
   REQUIRE(r.mismatch.empty());
   REQUIRE(r.protocol_error.empty());
   REQUIRE(r.two_hop_violations == 0);
+  REQUIRE(r.prefetch_violations == 0);
   REQUIRE(r.frames.size() == 3);
   for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
     const FrameItems& it = r.frames[i];
@@ -141,6 +142,7 @@ void random_exhaustion_batches(int batches, int frames_per_batch, std::uint32_t 
     REQUIRE(r.mismatch.empty());
     REQUIRE(r.protocol_error.empty());
     REQUIRE(r.two_hop_violations == 0);
+    REQUIRE(r.prefetch_violations == 0);
     REQUIRE(r.frames.size() == frames.size());
     for (std::size_t i = 0; i < frames.size(); ++i) {
       INFO("frame " << i);

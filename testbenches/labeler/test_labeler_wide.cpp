@@ -41,6 +41,7 @@ void check_exact(const RunResult& r, const std::vector<FrameSpec>& frames) {
   REQUIRE(r.mismatch.empty());
   REQUIRE(r.protocol_error.empty());
   REQUIRE(r.two_hop_violations == 0);
+  REQUIRE(r.prefetch_violations == 0);
   REQUIRE(r.frames.size() == frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     INFO("frame " << i);

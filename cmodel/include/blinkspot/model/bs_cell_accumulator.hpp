@@ -13,7 +13,7 @@ namespace blinkspot::model {
 class bs_cell_accumulator {
  public:
   struct Inputs {
-    TaggedBeat beat;  // from bs_binarize (data, first, last_col unused)
+    TaggedBeat beat;  // from bs_binarize (data and first unused)
     bool rec_sof = false;
     bool rec_abort = false;
     FrameDescriptor frame;
@@ -37,6 +37,9 @@ class bs_cell_accumulator {
  private:
   // line buffer word: {sy[5:0], sx[4:0], m00[4:0]}
   bs_sdp_ram<std::uint32_t> line_buffer_;
+  std::uint32_t col_mask_;
+  std::uint32_t next_col_q = 0;  // the column of the next beat (read one clock ahead)
+  std::uint32_t lb_q = 0;        // the line buffer's read data, registered
   bool s1_valid_q = false;
   std::uint32_t s1_m00_q = 0;
   std::uint32_t s1_sx_q = 0;

@@ -59,6 +59,9 @@ class bs_labeler {
   // Instrumentation for tests (not part of the RTL).
   // Scans whose root v = P[P[l]] was not a root in P (the two-hop argument; must stay 0).
   std::uint64_t two_hop_violations() const { return two_hop_violations_; }
+  // Allocations where the registered free-FIFO head was not the FIFO's head, or the registered
+  // allocator flags were not the allocator's current state (must be 0).
+  std::uint64_t prefetch_violations() const { return prefetch_violations_; }
   // Most clocks spent between two row starts (row boundary to row boundary) so far.
   std::uint64_t max_row_cycles() const { return max_row_cycles_; }
   // The frame FSM state (ST_* of the RTL).
@@ -102,6 +105,9 @@ class bs_labeler {
   std::uint32_t merge_cnt_cur_q = 0, merge_cnt_prev_q = 0;
   std::uint32_t alloc_new_q = 0;
   std::uint32_t free_wr_q = 0, free_rd_q = 0;
+  std::uint32_t free_head_q = 0;  // the free FIFO's head, one clock after its read data
+  bool alloc_ok_q = true;         // a label is available for the next allocation
+  bool alloc_pop_q = false;       // ... and it comes from the free FIFO
   // Pipeline.
   bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false;
   std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0;
@@ -111,6 +117,7 @@ class bs_labeler {
   std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0;
   std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
   std::uint32_t s2_sy_q = 0, s3_sy_q = 0;
+  std::uint32_t s3_pm10_q = 0, s3_pm01_q = 0;  // 4*cx*m00, 4*cy*m00 (formed in S2)
   std::uint32_t s3_p_q = 0, s4_p_q = 0;
   std::uint64_t s4_e_q = 0;  // P[p], forwarded from the write of S2's clock
   bool s4_active_q = false;
@@ -146,6 +153,7 @@ class bs_labeler {
 
   // Instrumentation.
   std::uint64_t two_hop_violations_ = 0;
+  std::uint64_t prefetch_violations_ = 0;
   std::uint64_t max_row_cycles_ = 0;
   std::uint64_t row_cycles_ = 0;
   bool row_timing_ = false;

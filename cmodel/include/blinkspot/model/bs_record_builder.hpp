@@ -74,10 +74,17 @@ class bs_record_builder {
   RecordItem cur_q;
   bool in_record_q = false;
   bool rec_drop_q = false;
-  std::uint32_t owed_q = 0;
+  // owed + out_valid + need (+ 1 for sel_valid): the room thresholds, as the RTL's thr_*_q
+  std::uint32_t thr_hdr_q = 0;
+  std::uint32_t thr_hdr_sv_q = 0;
+  std::uint32_t thr_reg_q = 0;
+  std::uint32_t thr_reg_sv_q = 0;
   std::uint32_t region_count_q = 0;
   std::uint32_t drop_count_q = 0;
   bool drop_flag_q = false;
+  std::uint32_t drop_total_q = 0;  // dropped_regions of the trailer (registered)
+  bool crc_init_q = false;         // out_data was just loaded with H0
+  bool crc_en_q = false;           // out_data was just loaded with H0 .. T2: fold it
   bool out_valid_q = false;
   std::uint32_t out_data_q = 0;
   bool out_last_q = false;

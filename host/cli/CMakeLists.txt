@@ -4,7 +4,7 @@
 file(GLOB BLINKSPOT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(blinkspot ${BLINKSPOT_CLI_SOURCES})
 target_link_libraries(blinkspot PRIVATE blinkspot_host blinkspot_cmodel)
-foreach(optional blinkspot_rtl_engine blinkspot_scene)
+foreach(optional blinkspot_rtl_engine blinkspot_scene blinkspot_board)
   if(TARGET ${optional})
     target_link_libraries(blinkspot PRIVATE ${optional})
     string(TOUPPER ${optional} upper)

@@ -73,9 +73,10 @@ inline std::uint32_t byte_of(std::uint32_t v, int i) { return (v >> (i * kByteBi
 // (popcount) rather than by a merge scan, and added to its class's sums at once. Union-find over
 // runs: a class's root is its first run in raster order (every link goes to a smaller run index)
 // and holds the class's sums; joining classes (a run under two or more) is the rare branch.
-// A region is complete when a row has no run of it: after each row, the previous row's runs are
-// checked in order for being their class's key run, which lists the regions in record order
-// without a sort.
+// A region's key run is its leftmost run in its last row, so the order of the key runs (raster
+// order, = run index) is the record order: after the last row, one pass over all runs lists
+// the regions whose key run each is, without a sort. (One pass per row over the previous row's
+// runs does the same work plus a loop exit per row.)
 
 // Cell coordinates that no cell has (frames are at most kLargestMaxWidth / kCellSize cells).
 constexpr std::uint16_t kNoCell = std::numeric_limits<std::uint16_t>::max();
@@ -118,38 +119,46 @@ struct RunMoments {
 // the result is all ones.
 inline std::uint64_t bits_through(int bit) { return (std::uint64_t{2} << bit) - 1; }
 
-// The active cells of one cell row and its run starts (an active cell after an inactive one),
-// with the number of run starts before each bitmap word: the rank of a cell among the row's runs
-// is then one popcount away.
+// Trailing zeros of a bitmap word, kBitmapBits for 0 (one TZCNT where the target has BMI1).
+inline int count_trailing_zeros(std::uint64_t v) {
+  return v == 0 ? kBitmapBits : __builtin_ctzll(v);
+}
+
+// The run starts (an active cell after an inactive one) of one bitmap word and the number of
+// run starts before the word: the rank of a cell among the row's runs is one popcount away.
+// Side by side, so that the labeling loop needs one pointer for both.
+struct StartWord {
+  std::uint64_t starts;
+  std::int64_t before;
+};
+
+// The active cells of one cell row and its run starts.
 struct RowBits {
   std::vector<std::uint64_t> active;
-  std::vector<std::uint64_t> starts;
-  std::vector<std::int32_t> starts_before;
+  std::vector<StartWord> starts;
 
   void reset(int words) {
     active.assign(static_cast<std::size_t>(words), 0);
-    starts.assign(static_cast<std::size_t>(words), 0);
-    starts_before.assign(static_cast<std::size_t>(words), 0);
+    starts.assign(static_cast<std::size_t>(words), StartWord{0, 0});
   }
-  // Run starts at cells 0 .. cell.
-  int starts_through(int cell) const {
-    const int w = cell / kBitmapBits;
-    return starts_before[w] + __builtin_popcountll(starts[w] & bits_through(cell % kBitmapBits));
-  }
-  int active_at(int cell) const {
-    return static_cast<int>((active[cell / kBitmapBits] >> (cell % kBitmapBits)) & 1u);
-  }
+};
+
+// A run of active cells in a row: first and last cell, side by side (one pointer, one load).
+struct RunCells {
+  std::uint16_t x0;
+  std::uint16_t x1;
 };
 
 }  // namespace
 
 struct Extractor::Impl {
-  std::vector<std::uint8_t> colc;  // per pixel column of the cell row: set pixels, 0..4
-  std::vector<std::uint8_t> colw;  // per pixel column: sum of (y mod 4) over set pixels, 0..6
-  RowBits cur, prev;               // this cell row and the one above
-  std::vector<std::uint16_t> run_x0, run_x1;  // this row's runs: first and last cell
-  std::vector<std::int32_t> parent;           // union-find link of each run
-  std::vector<RegionSums> regions;            // per run: its region's sums if it is a root
+  std::vector<std::uint8_t> colc;        // per pixel column of the cell row: set pixels, 0..4
+  std::vector<std::uint8_t> colw;        // per pixel column: sum of (y mod 4) over set pixels, 0..6
+  RowBits cur, prev;                     // this cell row and the one above
+  std::vector<std::uint64_t> cell_bits;  // the pixel pass's active bitmap of the cell row
+  std::vector<RunCells> runs;            // this row's runs
+  std::vector<std::int32_t> parent;      // union-find link of each run
+  std::vector<RegionSums> regions;       // per run: its region's sums if it is a root
   std::int32_t nruns = 0;
   std::vector<std::int32_t> order;  // the first nregions: root of each region, in record order
   std::int32_t nregions = 0;
@@ -201,41 +210,70 @@ __attribute__((target("avx2"))) inline __m256i set_pixels_avx2(__m256i pixels, _
   return _mm256_min_epu8(_mm256_subs_epu8(pixels, thb), one);
 }
 
+// One group of 32 pixel columns (8 cells) of the 4 lines from column x on, with AVX2: stores
+// its column sums and returns its active cells (bit k for cell k of the group). kAnySetPixel:
+// theta_L is 1, so a cell is active when any of its 4 column sums is not 0 (one compare instead
+// of adding them up).
+template <bool kAnySetPixel>
+__attribute__((target("avx2"))) inline unsigned cell_group_avx2(const std::uint8_t* const* lines,
+                                                                int x, __m256i thb, __m256i thl,
+                                                                std::uint8_t* c_out,
+                                                                std::uint8_t* w_out) {
+  constexpr int kCellsPerGroup = static_cast<int>(sizeof(__m256i)) / kCellSize;
+  const __m256i one = _mm256_set1_epi8(1);
+  const __m256i s0 = set_pixels_avx2(load_avx2(lines[0] + x), thb, one),
+                s1 = set_pixels_avx2(load_avx2(lines[1] + x), thb, one),
+                s2 = set_pixels_avx2(load_avx2(lines[2] + x), thb, one),
+                s3 = set_pixels_avx2(load_avx2(lines[3] + x), thb, one);
+  const __m256i t2 = _mm256_add_epi8(s2, s3);
+  const __m256i t1 = _mm256_add_epi8(s1, t2);
+  const __m256i c = _mm256_add_epi8(s0, t1);
+  const __m256i w = _mm256_add_epi8(_mm256_add_epi8(t1, t2), s3);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(c_out + x), c);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(w_out + x), w);
+  if constexpr (kAnySetPixel) {
+    constexpr unsigned kAllCells = (1u << kCellsPerGroup) - 1;
+    return ~static_cast<unsigned>(_mm256_movemask_ps(
+               _mm256_castsi256_ps(_mm256_cmpeq_epi32(c, _mm256_setzero_si256())))) &
+           kAllCells;
+  } else {
+    // m00 of each cell (4 columns = one 32-bit lane) in the lane's low byte.
+    const __m256i low_byte = _mm256_set1_epi32(static_cast<int>(kByteMask));
+    __m256i t = _mm256_add_epi8(c, _mm256_srli_epi16(c, kByteBits));
+    t = _mm256_add_epi8(t, _mm256_srli_epi32(t, 2 * kByteBits));
+    t = _mm256_and_si256(t, low_byte);
+    return static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(t, thl))));
+  }
+}
+
 // The SSE2 loop of cell_row below, 32 pixels (8 cells) at a time with AVX2, for CPUs that have
-// it. Returns the first column it did not process.
+// it. Returns the first column it did not process. No test for dark groups: in a blink-spot
+// frame dark and bright groups alternate at random, and the mispredicted skip cost more than
+// the column sums it saved (-4 us at 32x32). Two groups per step, so that the bitmap word is
+// updated once per 16 cells.
+template <bool kAnySetPixel>
 __attribute__((target("avx2"))) inline int cell_row_avx2(const std::uint8_t* const* lines,
                                                          int width, int theta_b, int theta_l,
                                                          std::uint8_t* c_out, std::uint8_t* w_out,
                                                          std::uint64_t* b_out) {
-  constexpr int kVec256 = static_cast<int>(sizeof(__m256i));
-  const __m256i one = _mm256_set1_epi8(1);
+  constexpr int kGroup = static_cast<int>(sizeof(__m256i));
+  constexpr int kCellsPerGroup = kGroup / kCellSize;
   const __m256i thb = _mm256_set1_epi8(static_cast<char>(theta_b));
-  const __m256i low_byte = _mm256_set1_epi32(static_cast<int>(kByteMask));
   const __m256i thl = _mm256_set1_epi32(theta_l - 1);
-  int x = 0;
-  for (; x + kVec256 <= width; x += kVec256) {
-    const __m256i p0 = load_avx2(lines[0] + x), p1 = load_avx2(lines[1] + x),
-                  p2 = load_avx2(lines[2] + x), p3 = load_avx2(lines[3] + x);
-    // Most of a blink-spot frame is dark: test the brightest of the 4 lines first (3 max and
-    // one subtraction instead of the 11 operations of the column sums).
-    const __m256i brightest = _mm256_max_epu8(_mm256_max_epu8(p0, p1), _mm256_max_epu8(p2, p3));
-    const __m256i over = _mm256_subs_epu8(brightest, thb);
-    if (_mm256_testz_si256(over, over)) continue;
-    const __m256i s0 = set_pixels_avx2(p0, thb, one), s1 = set_pixels_avx2(p1, thb, one),
-                  s2 = set_pixels_avx2(p2, thb, one), s3 = set_pixels_avx2(p3, thb, one);
-    const __m256i t2 = _mm256_add_epi8(s2, s3);
-    const __m256i t1 = _mm256_add_epi8(s1, t2);
-    const __m256i c = _mm256_add_epi8(s0, t1);
-    const __m256i w = _mm256_add_epi8(_mm256_add_epi8(t1, t2), s3);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c_out + x), c);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(w_out + x), w);
-    __m256i t = _mm256_add_epi8(c, _mm256_srli_epi16(c, kByteBits));
-    t = _mm256_add_epi8(t, _mm256_srli_epi32(t, 2 * kByteBits));
-    t = _mm256_and_si256(t, low_byte);
-    const unsigned act =
-        static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(t, thl))));
+  auto bitmap_or = [b_out](int x, std::uint64_t act) {
     const int cell = x / kCellSize;
-    b_out[cell / kBitmapBits] |= static_cast<std::uint64_t>(act) << (cell % kBitmapBits);
+    b_out[cell / kBitmapBits] |= act << (cell % kBitmapBits);
+  };
+  int x = 0;
+  for (; x + 2 * kGroup <= width; x += 2 * kGroup) {
+    const unsigned lo = cell_group_avx2<kAnySetPixel>(lines, x, thb, thl, c_out, w_out);
+    const unsigned hi = cell_group_avx2<kAnySetPixel>(lines, x + kGroup, thb, thl, c_out, w_out);
+    bitmap_or(x, lo | (hi << kCellsPerGroup));
+  }
+  if (x + kGroup <= width) {
+    bitmap_or(x, cell_group_avx2<kAnySetPixel>(lines, x, thb, thl, c_out, w_out));
+    x += kGroup;
   }
   return x;
 }
@@ -289,17 +327,21 @@ bool have_avx2() {
 }  // namespace
 #endif
 
-// One cell row (`lines` are its 4 pixel lines): the column sums colc/colw (written where some
-// pixel of the 16-pixel group is set) and the active bitmap (cur.active must be zero on entry).
+// One cell row (`lines` are its 4 pixel lines): the column sums colc/colw (the AVX2 loop writes
+// all of them, the SSE2 loop only where some pixel of the 16-pixel group is set) and the active
+// bitmap cell_bits (zero on entry).
 template <bool kAvx2>
 [[gnu::always_inline]] inline void Extractor::Impl::cell_row(const std::uint8_t* const* lines,
                                                              int width, int theta_b, int theta_l) {
   std::uint8_t* const c_out = colc.data();
   std::uint8_t* const w_out = colw.data();
-  std::uint64_t* const b_out = cur.active.data();
+  std::uint64_t* const b_out = cell_bits.data();
   int x = 0;
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
-  if constexpr (kAvx2) x = cell_row_avx2(lines, width, theta_b, theta_l, c_out, w_out, b_out);
+  if constexpr (kAvx2) {
+    x = theta_l == 1 ? cell_row_avx2<true>(lines, width, theta_b, theta_l, c_out, w_out, b_out)
+                     : cell_row_avx2<false>(lines, width, theta_b, theta_l, c_out, w_out, b_out);
+  }
 #endif
 #if defined(BLINKSPOT_FAST_SSE2)
   const __m128i zero = _mm_setzero_si128();
@@ -458,6 +500,7 @@ template <bool kAvx2>
   }
   cur.reset(words);
   prev.reset(words);
+  cell_bits.assign(static_cast<std::size_t>(words), 0);
   // At most (cells_x + 1) / 2 runs per row.
   const std::size_t per_row = static_cast<std::size_t>(cells_x + 1) / 2;
   const std::size_t most = per_row * static_cast<std::size_t>(cells_y);
@@ -466,31 +509,21 @@ template <bool kAvx2>
     regions.resize(most);
     order.resize(most);
   }
-  if (run_x0.size() < per_row) {
-    run_x0.resize(per_row);
-    run_x1.resize(per_row);
-  }
+  // One more: the run extraction may write one start or end past the row's last run.
+  if (runs.size() < per_row + 1) runs.resize(per_row + 1);
   std::int32_t* const link = parent.data();
   RegionSums* const region = regions.data();
   std::int32_t* const done = order.data();
+  RunCells* const row_run = runs.data();
+  [[maybe_unused]] const std::uint8_t* const col_c = colc.data();
+  [[maybe_unused]] const std::uint8_t* const col_w = colw.data();
   std::int32_t n = 0;
   std::int32_t count = 0;  // regions completed
   std::int32_t prev_begin = 0;
-  // The regions whose key run is one of the runs first .. end-1 of the row before the one just
-  // labeled are complete (no run of theirs in that row), in record order.
-  auto complete = [&](std::int32_t first, std::int32_t end) {
-    for (std::int32_t q = first; q < end; ++q) {
-      std::int32_t root = link[q];
-      if (link[root] != root) root = find_root(root);
-      done[count] = root;
-      count += region[root].key == q;
-    }
-  };
   for (int cy = 0; cy < cells_y; ++cy) {
     const std::uint8_t* lines[kCellSize];
     for (int k = 0; k < kCellSize; ++k)
       lines[k] = pixels + (static_cast<std::ptrdiff_t>(cy) * kCellSize + k) * stride;
-    std::fill(cur.active.begin(), cur.active.end(), 0);
     cell_row<kAvx2>(lines, width, theta_b, theta_l);
 
     // The runs of the bitmap: a start is a set bit after a clear one, an end a set bit before a
@@ -498,33 +531,46 @@ template <bool kAvx2>
     int row_runs = 0, row_ends = 0;
     std::uint64_t carry = 0;  // the previous word's last bit
     for (int w = 0; w < words; ++w) {
-      const std::uint64_t v = cur.active[w];
-      const std::uint64_t next = (w + 1 < words) ? (cur.active[w + 1] & 1u) : 0;
+      const std::uint64_t v = cell_bits[w];
+      const std::uint64_t next = (w + 1 < words) ? (cell_bits[w + 1] & 1u) : 0;
+      // Zeroed as it is read, for the next row (a memset call per row cost more).
+      cell_bits[w] = 0;
+      cur.active[w] = v;
       std::uint64_t st = v & ~((v << 1) | carry);
       std::uint64_t en = v & ~((v >> 1) | (next << (kBitmapBits - 1)));
       carry = v >> (kBitmapBits - 1);
-      cur.starts[w] = st;
-      cur.starts_before[w] = row_runs;
+      cur.starts[w] = StartWord{st, row_runs};
       const int base = w * kBitmapBits;
-      for (; st != 0; st &= st - 1)
-        run_x0[row_runs++] = static_cast<std::uint16_t>(base + __builtin_ctzll(st));
-      for (; en != 0; en &= en - 1)
-        run_x1[row_ends++] = static_cast<std::uint16_t>(base + __builtin_ctzll(en));
+      // One loop for both: its exit is a mispredicted branch once per word instead of twice.
+      // A word holds as many starts as ends but for a run crossing its edge, so the loop may
+      // write one start or end too many (ctz of 0 is taken as kBitmapBits); the next word
+      // overwrites it, and no run past the row's last is read.
+      const int nst = __builtin_popcountll(st), nen = __builtin_popcountll(en);
+      const int pairs = std::max(nst, nen);
+      for (int k = 0; k < pairs; ++k) {
+        row_run[row_runs + k].x0 = static_cast<std::uint16_t>(base + count_trailing_zeros(st));
+        row_run[row_ends + k].x1 = static_cast<std::uint16_t>(base + count_trailing_zeros(en));
+        st &= st - 1;
+        en &= en - 1;
+      }
+      row_runs += nst;
+      row_ends += nen;
     }
 
     const std::int32_t row_begin = n;
     const auto row = static_cast<std::uint16_t>(cy);
     const std::uint64_t* const above_active = prev.active.data();
-    const std::uint64_t* const above_starts = prev.starts.data();
-    const std::int32_t* const above_before = prev.starts_before.data();
+    const StartWord* const above_starts = prev.starts.data();
+    // Run starts of the previous row at cells 0 .. cell.
     auto starts_through = [&](int cell) {
-      const int w = cell / kBitmapBits;
-      return above_before[w] +
-             __builtin_popcountll(above_starts[w] & bits_through(cell % kBitmapBits));
+      const StartWord& sw = above_starts[cell / kBitmapBits];
+      return static_cast<int>(sw.before) +
+             __builtin_popcountll(sw.starts & bits_through(cell % kBitmapBits));
     };
     for (int k = 0; k < row_runs; ++k) {
       const std::int32_t i = n++;
-      const int a = run_x0[k], b = run_x1[k];
+      const RunCells run = row_run[k];
+      const int a = run.x0, b = run.x1;
       // 4-connectivity: the runs of the previous row that have a cell in a .. b. They are the
       // one covering cell a (if any) and those starting in a+1 .. b, counted as run starts.
       const int starts_a = starts_through(a);
@@ -542,7 +588,7 @@ template <bool kAvx2>
       RunMoments m;
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
       if constexpr (kAvx2)
-        m = run_moments_avx2(colc.data(), colw.data(), a, b, cy);
+        m = run_moments_avx2(col_c, col_w, a, b, cy);
       else
         m = run_moments(a, b, cy);
 #else
@@ -564,11 +610,16 @@ template <bool kAvx2>
         g.y1 = row;
       }
     }
-    complete(prev_begin, row_begin);
     std::swap(cur, prev);
     prev_begin = row_begin;
   }
-  complete(prev_begin, n);
+  // Every class is final: list each region at its key run, in record order.
+  for (std::int32_t q = 0; q < n; ++q) {
+    std::int32_t root = link[q];
+    if (link[root] != root) root = find_root(root);
+    done[count] = root;
+    count += region[root].key == q;
+  }
   nruns = n;
   nregions = count;
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
@@ -36,6 +37,17 @@ constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
 
+// Set bits of a 32-bit word by the classic SWAR reduction (pairs, nibbles, bytes, then a
+// multiply that sums the four byte counts into the top byte). __builtin_popcount is a libgcc
+// call without -mpopcnt, and the T17 check runs it twice per region.
+constexpr int count_bits(std::uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  v = (v + (v >> 4)) & 0x0F0F0F0Fu;
+  return static_cast<int>((v * 0x01010101u) >> 24);
+}
+static_assert(count_bits(0) == 0 && count_bits(0xFFFFFFFFu) == 32 && count_bits(0x50u) == 2);
+
 // A range of spot indices (one column's spots in Y order).
 struct Span {
   const int* b;
@@ -46,8 +58,11 @@ struct Span {
 
 // The per-track state of the temporal mode filter of Eq. 4.23: the q'' votes of the last
 // `capacity` frames in a ring indexed by frame, with a histogram so that each frame costs O(1)
-// (a rescan of the L_Y counters only when the current mode may have lost its lead). The ring and
-// the histogram of every track live in two pooled arrays of VotePool (no allocation per track).
+// (a rescan of the L_Y counters only when the current mode may have lost its lead). Every
+// track's cursor, ring and histogram sit together in one block of VotePool's single array (no
+// allocation per track): a frame's finalization, K_f frames after its tracks were last
+// touched, then loads one or two cache lines per region instead of three or four in as many
+// arrays.
 struct VoteCursor {
   std::int64_t last = kNever;  // the frame of ring slot `head`
   std::uint32_t head = 0;
@@ -57,24 +72,30 @@ struct VoteCursor {
   // have been overtaken, not each time the window slides past one of its votes.
   int bound = 0;
 };
+// The ring and counter bytes live in the storage of the VoteCursor units after each cursor; a
+// unit without padding is copied byte for byte when the pool grows, so they survive it.
+static_assert(std::has_unique_object_representations_v<VoteCursor>);
 
 class VotePool {
  public:
   void configure(int values, int capacity) {
     values_ = static_cast<std::size_t>(values);
     capacity_ = static_cast<std::size_t>(capacity);
+    // A block: the cursor, then the ring's bytes, then the counters', in cursor-sized units.
+    stride_ = 1 + (capacity_ + values_ + sizeof(VoteCursor) - 1) / sizeof(VoteCursor);
   }
   // Storage for tracks 0 .. count - 1.
   void reserve_tracks(std::size_t count) {
-    if (ring_.size() < count * capacity_) {
-      ring_.resize(count * capacity_, kNoVote);
-      counts_.resize(count * values_, 0);
-    }
+    if (blocks_.size() < count * stride_) blocks_.resize(count * stride_);
   }
+  // Forgets the track's votes (a new track in its slot); its ring and counters are cleared by
+  // the next advance().
+  void reset(int track) { cursor(track) = VoteCursor{}; }
   // Moves the window's end to frame k, dropping the votes that fall out of it.
-  void advance(int track, VoteCursor& c, std::int64_t k) {
-    std::uint8_t* ring = ring_.data() + static_cast<std::size_t>(track) * capacity_;
-    std::uint8_t* counts = counts_.data() + static_cast<std::size_t>(track) * values_;
+  void advance(int track, std::int64_t k) {
+    VoteCursor& c = cursor(track);
+    std::uint8_t* ring = ring_of(track);
+    std::uint8_t* counts = ring + capacity_;
     const std::int64_t cap = static_cast<std::int64_t>(capacity_);
     if (c.last == kNever || k - c.last >= cap) {
       std::fill(ring, ring + capacity_, kNoVote);
@@ -95,18 +116,23 @@ class VotePool {
     }
   }
   // The vote of frame k (the newest frame).
-  void add(int track, VoteCursor& c, std::int64_t k, int id) {
-    advance(track, c, k);
-    ring_[static_cast<std::size_t>(track) * capacity_ + c.head] = static_cast<std::uint8_t>(id);
-    bump(counts_.data() + static_cast<std::size_t>(track) * values_, c, id, 1);
+  void add(int track, std::int64_t k, int id) {
+    advance(track, k);
+    VoteCursor& c = cursor(track);
+    std::uint8_t* ring = ring_of(track);
+    ring[c.head] = static_cast<std::uint8_t>(id);
+    bump(ring + capacity_, c, id, 1);
   }
-  int mode(int track, VoteCursor& c) const {
-    if (c.bound > c.mode_count)
-      rescan(counts_.data() + static_cast<std::size_t>(track) * values_, c);
+  int mode(int track) {
+    VoteCursor& c = cursor(track);
+    if (c.bound > c.mode_count) rescan(ring_of(track) + capacity_, c);
     return c.mode_count > 0 ? c.mode : kNone;
   }
 
  private:
+  VoteCursor& cursor(int track) { return blocks_[static_cast<std::size_t>(track) * stride_]; }
+  // The units after the cursor, as bytes (unsigned char may alias any object's storage).
+  std::uint8_t* ring_of(int track) { return reinterpret_cast<std::uint8_t*>(&cursor(track) + 1); }
   static void bump(std::uint8_t* counts, VoteCursor& c, int id, int delta) {
     const int n = counts[id] = static_cast<std::uint8_t>(counts[id] + delta);
     if (id == c.mode)
@@ -136,8 +162,8 @@ class VotePool {
   }
 
   std::size_t values_ = 0, capacity_ = 0;
-  std::vector<std::uint8_t> ring_;    // capacity_ slots per track
-  std::vector<std::uint8_t> counts_;  // values_ counters per track
+  std::size_t stride_ = 1;          // VoteCursor-sized units per track
+  std::vector<VoteCursor> blocks_;  // per track: its cursor, then capacity_ + values_ bytes
 };
 
 struct Track {
@@ -158,7 +184,6 @@ struct Track {
   // Blink state per frame order τ = 1..Q-2 and the frame it was seen in.
   std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
-  VoteCursor votes;
 };
 
 // One region of the frame being tracked (per-frame scratch, reused).
@@ -465,7 +490,7 @@ struct Reconstructor::Impl {
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
     t.bit_frame.fill(kNever);
-    t.votes = VoteCursor{};
+    votes.reset(id);
     return id;
   }
 
@@ -553,7 +578,7 @@ struct Reconstructor::Impl {
     const int a = row_of_word[word];
     const int b = row_of_word[word | (1u << (bits - unknown))];
     if (a == kNone || b == kNone) return a == kNone ? b : a;
-    const int m = votes.mode(track, t.votes);
+    const int m = votes.mode(track);
     return (m == a || m == b) ? m : kNone;
   }
 
@@ -748,9 +773,8 @@ struct Reconstructor::Impl {
       r.xi = pf.xi[i];
       const int track = pf.track[i];
       if (track == kNone || r.xi == kNone) continue;
-      Track& t = tracks[track];
-      votes.advance(track, t.votes, k);
-      r.eta = votes.mode(track, t.votes);
+      votes.advance(track, k);
+      r.eta = votes.mode(track);
       // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
       // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
       const int obs = pf.obs[i];
@@ -820,8 +844,8 @@ struct Reconstructor::Impl {
     const CycleStates& c =
         cycle_states[static_cast<std::size_t>(track) * cycle_slots + pf.cycle_slot];
     if (c.start != pf.cycle_start) return false;
-    const int contradictions = __builtin_popcount((c.large ^ row_bits[eta]) & c.known);
-    const int agreements = __builtin_popcount(c.known) - contradictions;
+    const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
+    const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;
   }
 
@@ -975,11 +999,10 @@ struct Reconstructor::Impl {
       check_column({cs, ce});
       for (const int* p = cs; p < ce; ++p) {
         const WorkSpot& s = work[*p];
-        Track& t = tracks[s.track];
         if (s.q2 != kNone)
-          votes.add(s.track, t.votes, k, s.q2);
+          votes.add(s.track, k, s.q2);
         else
-          votes.advance(s.track, t.votes, k);
+          votes.advance(s.track, k);
       }
     }
 

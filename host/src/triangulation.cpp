@@ -253,9 +253,17 @@ struct KernelConstants {
   }
 };
 
+// Always inlined: as a call (GCC's choice for a body this long) it passed and returned every
+// lane through memory, and it would run as SSE2 code inside the AVX copy of the batch.
+#if defined(__GNUC__)
+#define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define BLINKSPOT_ALWAYS_INLINE inline
+#endif
+
 template <class T>
-auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t, T& x0, T& x1, T& x2,
-                       T& res) {
+BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t,
+                                               T& x0, T& x1, T& x2, T& res) {
   auto pc = [&](int row, int col) { return k.pc[4 * row + col]; };
   auto pp = [&](int row, int col) { return k.pp[4 * row + col]; };
   // Projector rows (prepare()).
@@ -298,15 +306,22 @@ auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t, T& x0, T
   return regular & finite_mask(x0) & finite_mask(x1) & finite_mask(x2) & finite_mask(res);
 }
 
-}  // namespace
-
-void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
-                               const double* proj_x, const double* proj_y, double* px, double* py,
-                               double* pz, double* residual, std::uint8_t* ok) const {
+// The batch solve over n points. Compiled twice, for plain SSE2 and for AVX, and the AVX copy
+// chosen at load time where the CPU has it: AVX's three-operand (VEX) forms of the same 128-bit
+// instructions drop the register copies SSE2's two-operand forms need, which this long chain of
+// operations on many live values is full of. AVX has no fused multiply-add (that is FMA, not
+// enabled here), so every operation still rounds as the per-point version's does.
+#if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx", "default")))
+#endif
+void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t n,
+                       const double* cam_x, const double* cam_y, const double* proj_x,
+                       const double* proj_y, double* px, double* py, double* pz,
+                       double* residual, std::uint8_t* ok) {
   std::size_t i = 0;
 #if defined(__SSE2__)
-  const KernelConstants<Lanes2> k2(pc_, pp_);
-  auto pair = [&](std::size_t j) {
+  const KernelConstants<Lanes2> k2(pc, pp);
+  auto pair = [&](std::size_t j) __attribute__((always_inline)) {
     Lanes2 x0, x1, x2, res;
     const Lanes2 good = triangulate_lanes(
         k2, Lanes2{_mm_loadu_pd(cam_x + j)}, Lanes2{_mm_loadu_pd(cam_y + j)},
@@ -327,12 +342,20 @@ void Triangulator::triangulate(std::size_t n, const double* cam_x, const double*
   }
   for (; i + 2 <= n; i += 2) pair(i);
 #endif
-  const KernelConstants<double> k1(pc_, pp_);
+  const KernelConstants<double> k1(pc, pp);
   for (; i < n; ++i) {
     const bool good = triangulate_lanes(k1, cam_x[i], cam_y[i], proj_x[i], proj_y[i], px[i], py[i],
                                         pz[i], residual[i]);
     ok[i] = static_cast<std::uint8_t>(good);
   }
+}
+
+}  // namespace
+
+void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
+                               const double* proj_x, const double* proj_y, double* px, double* py,
+                               double* pz, double* residual, std::uint8_t* ok) const {
+  triangulate_batch(pc_, pp_, n, cam_x, cam_y, proj_x, proj_y, px, py, pz, residual, ok);
 }
 
 }  // namespace blinkspot::host

@@ -4,13 +4,15 @@
 // docs/interfaces.md section 2.1, the record layout of record.hpp. Never sets a trailer flag: it
 // has no label limit, no output FIFO and no throughput envelope.
 //
-// Written for speed: per cell row, one pass over its 4 pixel lines (AVX2 32 pixels or SSE2 16
-// pixels at a time, dark groups skipped on their brightest pixel) gives the per-pixel-column sums
-// and the active-cell bitmap; the runs of active cells are read from the bitmap, and each run is
-// joined to the previous row's runs it touches (found by popcount on that row's run starts) with
-// a union-find over runs (a class's root is its first run; merged classes fold their sums into
-// the winner), its moments (SAD over the column sums) added to its root at once. A region is
-// complete when a row has none of its runs: the regions come out in record order without a sort.
+// Written for speed: per cell row, one pass over its 4 pixel lines (AVX2 32 pixels at a time
+// without a branch, or SSE2 16 pixels at a time with dark groups skipped) gives the
+// per-pixel-column sums and the active-cell bitmap; the runs of active cells are read from the
+// bitmap (starts and ends in one loop per bitmap word), and each run is joined to the previous
+// row's runs it touches (found by popcount on that row's run starts) with a union-find over runs
+// (a class's root is its first run; merged classes fold their sums into the winner), its moments
+// (SAD over the column sums) added to its root at once. A region's key run is its leftmost run in
+// its last row: one pass over the runs in raster order after the last row lists the regions in
+// record order without a sort.
 // CRC by carry-less multiply where the CPU has it (table otherwise).
 #pragma once
 

@@ -139,20 +139,25 @@ void host_consumer::on_record(const Record& r, std::int64_t arrival_ps) {
   if (rec_) {
     results_.clear();
     rec_->push(r, results_);
-    for (const host::FrameResult& fr : results_) {
-      if (fr.frame_index >= probe_.frames.size()) continue;
-      FrameMeasure& done = probe_.frames[fr.frame_index];
-      std::uint32_t pts = 0;
-      for (const host::SpotResult& s : fr.spots)
-        pts += count_points_ ? s.has_point : s.identified();
-      done.points = pts;
-      done.points_ps = busy_until_;
-      res.host_points += pts;
-    }
+    note_points(busy_until_);
   } else {
     m.points = static_cast<std::uint32_t>(r.regions.size());
     m.points_ps = busy_until_;
     res.host_points += m.points;
+  }
+}
+
+// The reconstructor's finished frames (results_): their points and the time they are ready.
+void host_consumer::note_points(std::int64_t ready_ps) {
+  BoardResult& res = *probe_.result;
+  for (const host::FrameResult& fr : results_) {
+    if (fr.frame_index >= probe_.frames.size()) continue;
+    FrameMeasure& done = probe_.frames[fr.frame_index];
+    std::uint32_t pts = 0;
+    for (const host::SpotResult& s : fr.spots) pts += count_points_ ? s.has_point : s.identified();
+    done.points = pts;
+    done.points_ps = ready_ps;
+    res.host_points += pts;
   }
 }
 
@@ -170,17 +175,7 @@ void host_consumer::finish(const Counters& c) {
   if (rec_) {
     results_.clear();
     rec_->flush(results_);
-    const std::int64_t t = now_ps();
-    for (const host::FrameResult& fr : results_) {
-      if (fr.frame_index >= probe_.frames.size()) continue;
-      FrameMeasure& done = probe_.frames[fr.frame_index];
-      std::uint32_t pts = 0;
-      for (const host::SpotResult& s : fr.spots)
-        pts += count_points_ ? s.has_point : s.identified();
-      done.points = pts;
-      done.points_ps = t;
-      res.host_points += pts;
-    }
+    note_points(now_ps());
   }
 }
 

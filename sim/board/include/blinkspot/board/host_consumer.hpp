@@ -44,6 +44,7 @@ class host_consumer : public sc_core::sc_module {
   void run();
   void on_record(const Record& r, std::int64_t arrival_ps);
   void judge(FrameMeasure& m, const Record& r) const;
+  void note_points(std::int64_t ready_ps);
 
   host_memory& mem_;
   const StallModel& stalls_;

@@ -331,3 +331,107 @@ TEST_CASE("a height map meets rays where the closed form says (bilinear surface,
   Hit hit;
   REQUIRE_FALSE(map->intersect(Vec3(centre.x() + 100, centre.y(), 300), Vec3(0, 0, -1), 1e9, hit));
 }
+
+namespace {
+
+// A height map of zeros over a kW x kL footprint: geometrically the level plane.
+std::shared_ptr<Object> flat_map(const Vec2& centre, double albedo) {
+  constexpr double kW = 40, kL = 30, kCell = 0.5;
+  const int cols = static_cast<int>(kW / kCell) + 1, rows = static_cast<int>(kL / kCell) + 1;
+  return make_heightmap(std::vector<float>(static_cast<size_t>(cols) * rows, 0.0f), cols, rows, kW,
+                        kL, centre, 0, albedo);
+}
+
+int max_abs_diff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  double mx = 0;
+  cv::minMaxLoc(d, nullptr, &mx);
+  return static_cast<int>(mx);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "a height map is the level plane where its heights are 0: its footprint border is no edge") {
+  // The map's top shares the plane's surface, so where it is flat at 0 with the plane's albedo
+  // the image is the plane's: no ray-cast pixels along its border (whose 4 x 4 casts would
+  // quantise the spot edges crossing it to 1/16 pixel).
+  Scene plane = empty_static();
+  Scene s = empty_static();
+  s.objects.push_back(flat_map(Vec2(10, 5), s.plane_albedo));
+  Renderer r(s), r0(plane);
+  cv::Mat img, img0;
+  r.render(0, msp_pattern(s), img);
+  r0.render(0, msp_pattern(plane), img0);
+  REQUIRE(r.last_cast() == 0);
+  REQUIRE(max_abs_diff(img, img0) <= 1);
+}
+
+TEST_CASE("an albedo change at a height map's footprint border gives partial pixels") {
+  // Under uniform white light the border between the plane (albedo 0.8) and a flat map of
+  // albedo 0.4 is an albedo edge; placed a quarter pixel into pixel column kEdgeColumn, that
+  // pixel reads a quarter of the map's value plus three quarters of the plane's.
+  constexpr double kMapAlbedo = 0.4, kMapLength = 40, kEdgeFraction = 0.25;
+  constexpr int kEdgeColumn = 300, kRow = 256;
+  Scene s = empty_static();
+  Renderer probe(s);
+  const Pinhole& cam = probe.module().camera;
+  const double f = cam.K(0, 0), cx = cam.K(0, 2), height = cam.centre().z();
+  const double u_edge = kEdgeColumn + 0.5 - kEdgeFraction;
+  const double x_edge = (u_edge - cx) * height / f;  // world x of the map's left border
+  s.objects.push_back(flat_map(Vec2(x_edge + kMapLength / 2, 0), kMapAlbedo));
+  Renderer r(s);
+  cv::Mat white(s.module.projector_height, s.module.projector_width, CV_8UC1, cv::Scalar(255));
+  cv::Mat img;
+  r.render(0, white, img);
+  const double plane_dn = img.at<std::uint8_t>(kRow, kEdgeColumn - 1);
+  const double map_dn = img.at<std::uint8_t>(kRow, kEdgeColumn + 1);
+  REQUIRE(plane_dn > map_dn + 50);
+  const double expect = (1 - kEdgeFraction) * plane_dn + kEdgeFraction * map_dn;
+  REQUIRE(std::abs(img.at<std::uint8_t>(kRow, kEdgeColumn) - expect) <= 1.5);
+}
+
+TEST_CASE("a steep smooth height map is interpolated exactly enough, a step on it is still found") {
+  // A ramp rising 1.5 mm per mm across local x (bilinear-exact, so every patch is one tilted
+  // plane): its blocks span more than a depth step in height without containing one, so they
+  // are interpolated; the spots on it must still land where the projection says. The same ramp
+  // with a 2 mm cliff across it must still be ray cast along the cliff (its silhouette, walls
+  // and shadows are ray cast in both).
+  constexpr double kW = 30, kL = 60, kCell = 0.5, kSlope = 1.5, kCliffMm = 2;
+  // A spot on a 56 degree slope is strongly foreshortened: the grey-level centroid of its
+  // perspective image sits up to 0.065 px from the projection of its centre, the same with
+  // every block of the ramp traced corner by corner (measured when the interpolation of steep
+  // blocks was introduced), so the bound is looser than on the level plane.
+  constexpr double kSlopeCentroidPx = 0.08;
+  const int cols = static_cast<int>(kW / kCell) + 1, rows = static_cast<int>(kL / kCell) + 1;
+  auto ramp = [&](bool cliff) {
+    std::vector<float> h(static_cast<size_t>(cols) * rows);
+    for (int r = 0; r < rows; ++r)
+      for (int k = 0; k < cols; ++k)
+        h[static_cast<size_t>(r) * cols + k] =
+            static_cast<float>(kSlope * k * kCell + (cliff && r >= rows / 2 ? kCliffMm : 0));
+    Scene s = empty_static();
+    s.objects.push_back(make_heightmap(h, cols, rows, kW, kL, Vec2::Zero(), 0, 0.8));
+    return s;
+  };
+  const Scene smooth = ramp(false);
+  Renderer r(smooth);
+  cv::Mat img;
+  r.render(0, msp_pattern(smooth), img);
+  const double dark = smooth.render.ambient_dn * smooth.plane_albedo;
+  int checked = 0;
+  for (const auto& t : r.spot_truth(0, spot_defs(smooth))) {
+    // Spots well inside the ramp (its footprint is |x| < 15, |y| < 30 mm).
+    if (!t.visible || std::abs(t.point.x()) > 10 || std::abs(t.point.y()) > 25) continue;
+    INFO("spot " << t.spot.xi << ", " << t.spot.eta);
+    REQUIRE((blob_near(img, t.image, dark) - t.image).norm() < kSlopeCentroidPx);
+    ++checked;
+  }
+  REQUIRE(checked > 10);
+  const Scene stepped = ramp(true);
+  Renderer rs(stepped);
+  rs.render(0, msp_pattern(stepped), img);
+  // The cliff crosses the 30 mm wide ramp: about 150 pixels of its image, each ray cast.
+  REQUIRE(rs.last_cast() > r.last_cast() + 100);
+}

@@ -218,7 +218,7 @@ class Heightmap final : public Object {
         if (t0 <= kMinT) return false;
         Vec3 n = Vec3::Zero();
         n[a0] = ld[a0] > 0 ? -1 : 1;
-        return finish(t0, n, 1, hit);
+        return finish(t0, n, surface_base + kSideWallSurface, hit);
       }
     }
     // Grid coordinates along the ray: g(t) = g0 + t * gd (cells), z(t) = lo.z + t * ld.z.
@@ -247,7 +247,7 @@ class Heightmap final : public Object {
           const double e = std::min(cell_.x(), cell_.y()) / 2;
           const double gx = (height(p.x() + e, p.y()) - height(p.x() - e, p.y())) / (2 * e);
           const double gy = (height(p.x(), p.y() + e) - height(p.x(), p.y() - e)) / (2 * e);
-          return finish(t, Vec3(-gx, -gy, 1).normalized(), 0, hit);
+          return finish(t, Vec3(-gx, -gy, 1).normalized(), kLevelPlaneSurface, hit);
         }
       }
       if (tb >= t1) return false;
@@ -305,13 +305,17 @@ class Heightmap final : public Object {
     t = ta + std::clamp(s, 0.0, len);
     return t > kMinT;
   }
-  bool finish(double t, const Vec3& n, int surf, Hit& hit) const {
+  // `surface` is the absolute surface id.
+  bool finish(double t, const Vec3& n, int surface, Hit& hit) const {
     hit.t = t;
-    hit.surface = surface_base + surf;
+    hit.surface = surface;
     hit.normal = rot_ * n;
     hit.albedo = albedo_;
     return true;
   }
+  // The side walls of a footprint whose border is not at zero height (the top is the level
+  // plane's surface, kLevelPlaneSurface).
+  static constexpr int kSideWallSurface = 1;
   // A quadratic whose s^2 term is this small against the others is solved as linear.
   static constexpr double kLinear = 1e-12;
   // Relative tolerance of a root at a cell's border.

@@ -38,10 +38,32 @@ inline std::uint64_t splitmix(std::uint64_t& s) {
   return z ^ (z >> 31);
 }
 
+// Whether the 3 x 3 samples at g[j * stride + i * spacing] (i, j = 0..2) hold no depth step:
+// every edge midpoint and the centre within `tolerance` of the mean of the two samples either
+// side of it.
+template <typename Sample>
+bool free_of_steps(const Sample* g, size_t stride, size_t spacing, float tolerance) {
+  auto h = [&](size_t i, size_t j) { return g[j * stride + i * spacing].height; };
+  auto on_line = [tolerance](float mid, float a, float b) {
+    return std::abs(mid - (a + b) / 2) <= tolerance;
+  };
+  return on_line(h(1, 0), h(0, 0), h(2, 0)) && on_line(h(1, 2), h(0, 2), h(2, 2)) &&
+         on_line(h(0, 1), h(0, 0), h(0, 2)) && on_line(h(2, 1), h(2, 0), h(2, 2)) &&
+         on_line(h(1, 1), h(0, 1), h(2, 1)) && on_line(h(1, 1), h(1, 0), h(1, 2));
+}
+
+// Whether two corner rays see one surface of one albedo, lit alike, without a crease between
+// them: the condition for interpolating between them (besides the absence of a depth step).
+template <typename Sample>
+bool alike(const Sample& a, const Sample& b) {
+  return a.surface == b.surface && a.lit == b.lit && a.albedo == b.albedo &&
+         std::abs(a.shade - b.shade) <= static_cast<float>(defaults::kCreaseShade);
+}
+
 }  // namespace
 
 Renderer::Renderer(const Scene& scene) : scene_(scene), module_(scene.module) {
-  int base = 1;  // surface 0 is the level plane
+  int base = kLevelPlaneSurface + 1;
   constexpr int kSurfacesPerObject = 8;
   for (auto& o : scene_.objects) {
     o->surface_base = base;
@@ -129,7 +151,7 @@ bool Renderer::cast(const Vec3& o, const Vec3& d, const std::vector<Hull>& hulls
   hit.t = std::numeric_limits<double>::infinity();
   if (d.z() < 0 && o.z() > 0) {
     hit.t = -o.z() / d.z();
-    hit.surface = 0;
+    hit.surface = kLevelPlaneSurface;
     hit.normal = Vec3::UnitZ();
     hit.albedo = scene_.plane_albedo;
     any = true;
@@ -228,16 +250,18 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
   });
   const double step = scene_.render.depth_step_mm;
   // Four corners (top left, top right, bottom left, bottom right) may be interpolated between
-  // when they see one surface, lit alike, without a depth step.
-  auto smooth = [step](const Sample* const* q) {
+  // when they see one surface of one albedo (a height map shares the level plane's surface),
+  // lit alike, without a depth step. With `slope_ok` (the surface around them is known to be
+  // free of steps) the height span does not matter.
+  auto smooth = [step](const Sample* const* q, bool slope_ok = false) {
     bool same = q[0]->surface >= 0;
     float hmin = q[0]->height, hmax = q[0]->height;
     for (int k = 0; k < 4; ++k) {
-      same = same && q[k]->surface == q[0]->surface && q[k]->lit == q[0]->lit;
+      same = same && alike(*q[k], *q[0]);
       hmin = std::min(hmin, q[k]->height);
       hmax = std::max(hmax, q[k]->height);
     }
-    return same && hmax - hmin <= step;
+    return same && (slope_ok || hmax - hmin <= step);
   };
   // The corners of the size x size square at (x0, y0) with corners q, by bilinear
   // interpolation; with `keep_traced`, corners traced in this frame are left alone.
@@ -260,19 +284,42 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
         s.up = mix(&Sample::up);
         s.vp = mix(&Sample::vp);
         s.shade = mix(&Sample::shade);
-        s.albedo = mix(&Sample::albedo);
+        s.albedo = q[0]->albedo;  // one albedo (smooth), kept exact for the next test
       }
     }
+  };
+  // A block on a steep but smooth surface (the flanks of a height map) spans more than a depth
+  // step in height without containing one. Three by three corners tell: a step of height s
+  // between two of them moves the sample between them off their mean by s / 2 whatever the
+  // slope, a smooth surface only by its curvature (which also bounds the error of
+  // interpolating inside). So when every edge midpoint and the centre lie within
+  // kSlopeDeviationMm of the mean of their neighbours, the block is interpolated as if level.
+  const float deviation = static_cast<float>(std::min(defaults::kSlopeDeviationMm, step / 2));
+  // Whether block (bx, by) lies in a 2 x 2-block window of the coarse grid whose 3 x 3 corners
+  // see one surface, lit alike, free of steps.
+  const size_t cs = static_cast<size_t>(bw) + 1;  // coarse row stride
+  auto coarse_slope_ok = [&](int bx, int by) {
+    for (int wy = std::max(by - 1, 0); wy <= by; ++wy)
+      for (int wx = std::max(bx - 1, 0); wx <= bx; ++wx) {
+        if ((wx + 2) * B > W || (wy + 2) * B > H) continue;
+        const Sample* g = &coarse[static_cast<size_t>(wy) * cs + wx];
+        bool one_surface = g->surface >= 0;
+        for (int j = 0; j < 3 && one_surface; ++j)
+          for (int i = 0; i < 3 && one_surface; ++i)
+            one_surface = alike(g[static_cast<size_t>(j) * cs + i], *g);
+        if (one_surface && free_of_steps(g, cs, 1, deviation)) return true;
+      }
+    return false;
   };
   std::vector<std::uint8_t>& exact = block_exact_;
   exact.assign(static_cast<size_t>(bw) * bh, 0);
   parallel_rows(bh, scene_.render.threads, [&](int j0, int j1, int) {
     for (int by = j0; by < j1; ++by)
       for (int bx = 0; bx < bw; ++bx) {
-        const Sample* q00 = &coarse[static_cast<size_t>(by) * (bw + 1) + bx];
-        const Sample* q[4] = {q00, q00 + 1, q00 + bw + 1, q00 + bw + 2};
+        const Sample* q00 = &coarse[static_cast<size_t>(by) * cs + bx];
+        const Sample* q[4] = {q00, q00 + 1, q00 + cs, q00 + cs + 1};
         const int x0 = bx * B, y0 = by * B;
-        if (!smooth(q) || x0 + B > W || y0 + B > H) {
+        if (!(smooth(q) || coarse_slope_ok(bx, by)) || x0 + B > W || y0 + B > H) {
           exact[static_cast<size_t>(by) * bw + bx] = 1;
           continue;
         }
@@ -324,17 +371,23 @@ void Renderer::trace_corners(const Vec3& off, const Culling& c) {
     want(x0, y0, x1, y1, full ? Q : 1);
   }
   trace_todo();
+  // An exact block whose 3 x 3 quarter corners are free of steps (see coarse_slope_ok).
+  auto steps_free = [&](int x0, int y0) {
+    return free_of_steps(&corners_[static_cast<size_t>(y0) * CW + x0], static_cast<size_t>(CW),
+                         static_cast<size_t>(Q), deviation);
+  };
   // Pass 2: every corner of the quarters that fail the test.
   std::vector<std::uint8_t> quarter_ok(blocks.size(), 0);  // per exact block, bit per quarter
   for (size_t n = 0; n < blocks.size(); ++n) {
     const int bx = blocks[n] % bw, by = blocks[n] / bw;
     if (bx * B + B > W || by * B + B > H) continue;
+    const bool slope_ok = steps_free(bx * B, by * B);
     for (int k = 0; k < 4; ++k) {
       const int x0 = bx * B + (k & 1) * Q, y0 = by * B + (k >> 1) * Q;
       const Sample* s00 = &corners_[static_cast<size_t>(y0) * CW + x0];
       const Sample* q[4] = {s00, s00 + Q, s00 + static_cast<size_t>(Q) * CW,
                             s00 + static_cast<size_t>(Q) * CW + Q};
-      if (smooth(q))
+      if (smooth(q, slope_ok))
         quarter_ok[n] |= 1u << k;
       else
         want(x0, y0, x0 + Q, y0 + Q, 1);
@@ -366,7 +419,8 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
   Culling c;
   prepare(k, c);
   const Vec3 off = offset(k);
-  cv::Mat sum, sq, pmax, pmin;
+  // Per-frame buffers are members so that their memory is reused, not faulted in every frame.
+  cv::Mat &sum = pattern_sum_, &sq = pattern_sq_, &pmax = pattern_max_, &pmin = pattern_min_;
   cv::integral(pattern, sum, sq, CV_32S, CV_64F);
   // Max and min of the pattern over each pixel's (2R+1)^2 neighbourhood: a camera pixel whose
   // projector footprint fits in that window of its first corner is uniform when they agree,
@@ -388,7 +442,8 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
   // background, the inside of large spots): every pixel in them would pass the per-pixel
   // uniform test with the same value, so settle them per block.
   const int B = kBlock, bw = (W + B - 1) / B, bh = (H + B - 1) / B;
-  std::vector<float> block_p(static_cast<size_t>(bw) * bh, -1.0f);
+  std::vector<float>& block_p = block_p_;
+  block_p.assign(static_cast<size_t>(bw) * bh, -1.0f);
   for (int by = 0; by < bh; ++by)
     for (int bx = 0; bx < bw; ++bx) {
       if (block_exact_[static_cast<size_t>(by) * bw + bx]) continue;
@@ -426,7 +481,8 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
         block_p[static_cast<size_t>(by) * bw + bx] = static_cast<float>(total) / area;
     }
 
-  cv::Mat img(H, W, CV_32F);
+  cv::Mat& img = image_;
+  img.create(H, W, CV_32F);
   const double amb = rp.ambient_dn, gain = rp.projector_gain_dn / kMaxDn;
   const int n = rp.supersample;
   std::vector<int> n_interp(std::max(1, rp.threads), 0), n_cast(n_interp.size(), 0);
@@ -451,7 +507,7 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
         bool same = true;
         float hmin = s00->height, hmax = s00->height;
         for (const Sample* s : q) {
-          same = same && s->surface == s00->surface && s->lit == s00->lit;
+          same = same && alike(*s, *s00);
           hmin = std::min(hmin, s->height);
           hmax = std::max(hmax, s->height);
         }

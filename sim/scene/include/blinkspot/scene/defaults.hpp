@@ -54,6 +54,16 @@ inline constexpr double kObjectAlbedo = 0.8;
 // A pixel whose corner rays differ in depth by more than this is treated as straddling a depth
 // step and ray cast per sub-sample instead of interpolated (mm).
 inline constexpr double kDepthStepMm = 0.5;
+// A block whose height span exceeds that but whose 3 x 3 corners lie this close to straight
+// lines between their neighbours (mm) is a smooth slope, interpolated like a level block: a
+// depth step larger than twice this would show, and the interpolation's height error inside the
+// block stays below a quarter of it (12 um, about 0.01 camera pixel of spot shift).
+inline constexpr double kSlopeDeviationMm = 0.05;
+// Corners of one surface whose shading (albedo x cos x falloff, 1 = full white on albedo 1)
+// differs by more than this straddle a crease, where the normal turns abruptly: a height map
+// rising steeply from the level plane it shares its surface with. Smooth curvature changes the
+// shading across a 4-pixel block by a few hundredths; a crease by far more than this (22 DN).
+inline constexpr double kCreaseShade = 0.1;
 inline constexpr double kHeightmapCellMm = 0.5;  // procedural shapes' sampling
 inline constexpr unsigned kSeed = 1;
 // A shadow ray counts as blocked only by a hit more than this short of its target (mm): the

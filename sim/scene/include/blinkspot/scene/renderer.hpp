@@ -113,6 +113,10 @@ class Renderer {
   std::vector<std::uint32_t> corner_stamp_;  // per corner: the last stamp_ it was traced in
   std::uint32_t stamp_ = 0;                  // counts trace_corners calls
   std::vector<float> noise_table_;
+  // Per-frame work buffers of render(), kept to reuse their memory: the pattern's summed-area
+  // tables, its max/min-filtered copies, each block's uniform pattern value, the float image.
+  cv::Mat pattern_sum_, pattern_sq_, pattern_max_, pattern_min_, image_;
+  std::vector<float> block_p_;
   int stat_interp_ = 0, stat_cast_ = 0;
 };
 

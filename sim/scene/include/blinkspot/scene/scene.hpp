@@ -12,8 +12,14 @@
 
 namespace blinkspot::scene {
 
+// The surface id of the level plane. A height map's top surface shares it: the map is the
+// level plane raised in place (0 outside its footprint and wherever its heights are 0), so the
+// border of its footprint, where nothing changes, is no surface boundary to resolve.
+inline constexpr int kLevelPlaneSurface = 0;
+
 // A ray hit: parameter t along the (unnormalised) direction, a surface id unique per object face
-// (the renderer interpolates only inside one surface), the unit normal and the albedo.
+// (the renderer interpolates only inside one surface of one albedo), the unit normal and the
+// albedo.
 struct Hit {
   double t = 0;
   int surface = -1;

@@ -14,6 +14,8 @@ cmake --build "$build" -j2 --target board_study >/dev/null
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cmd="$build/sim/board/board_study $out --dut rtl --jobs 2 --scene cuboid --latency-frames 200 ${extra[*]:-}"
+# The tree's state is taken before the run: the run itself rewrites the PNGs under docs/results.
+commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' plus uncommitted changes')"
 start=$(date -u '+%Y-%m-%d %H:%M UTC')
 t0=$(date +%s)
 # shellcheck disable=SC2086
@@ -33,7 +35,7 @@ Produced by \`scripts/board_study.sh\` (design of the board: [docs/board.md](../
 
 **Machine**: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) CPUs, shared with other
 engineers' jobs (load average at the end: $load); g++ $(g++ -dumpversion), Verilator
-$(verilator --version | cut -d' ' -f2), SystemC 2.3.4 (Debian). Commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' plus uncommitted changes').
+$(verilator --version | cut -d' ' -f2), SystemC 2.3.4 (Debian). Commit $commit.
 
 ## What is measured
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "blinkspot/board/board_fifo.hpp"
+#include "blinkspot/board/tlm_access.hpp"
 
 namespace blinkspot::board {
 namespace {
@@ -42,15 +43,10 @@ std::int64_t dma_engine::now_ps() const {
 
 void dma_engine::fifo_status(std::uint32_t& count, std::uint32_t& ends) {
   std::uint32_t status[2] = {0, 0};
-  tlm::tlm_generic_payload gp;
   sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-  gp.set_command(tlm::TLM_READ_COMMAND);
-  gp.set_address(kFifoStatusAddr);
-  gp.set_data_ptr(reinterpret_cast<unsigned char*>(status));
-  gp.set_data_length(kFifoStatusBytes);
-  gp.set_streaming_width(kFifoStatusBytes);
-  fifo_socket->b_transport(gp, delay);
-  if (!gp.is_response_ok()) throw std::runtime_error("dma: board FIFO status read failed");
+  if (!blocking_access(fifo_socket, tlm::TLM_READ_COMMAND, kFifoStatusAddr,
+                       reinterpret_cast<unsigned char*>(status), kFifoStatusBytes, delay))
+    throw std::runtime_error("dma: board FIFO status read failed");
   count = status[0];
   ends = status[1];
 }
@@ -78,25 +74,14 @@ void dma_engine::run() {
     const double clocks = std::ceil(bytes / bytes_per_ps_ / clock_.to_seconds() / kPsPerSecond);
     wait(clock_ * std::max(1.0, clocks));
 
-    tlm::tlm_generic_payload rd;
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    rd.set_command(tlm::TLM_READ_COMMAND);
-    rd.set_address(kFifoDataAddr);
-    rd.set_data_ptr(buf_.data());
-    rd.set_data_length(bytes);
-    rd.set_streaming_width(bytes);
-    fifo_socket->b_transport(rd, delay);
-    if (!rd.is_response_ok()) throw std::runtime_error("dma: board FIFO data read failed");
-
-    tlm::tlm_generic_payload wr;
+    if (!blocking_access(fifo_socket, tlm::TLM_READ_COMMAND, kFifoDataAddr, buf_.data(), bytes,
+                         delay))
+      throw std::runtime_error("dma: board FIFO data read failed");
     delay = latency_;
-    wr.set_command(tlm::TLM_WRITE_COMMAND);
-    wr.set_address(write_addr_);
-    wr.set_data_ptr(buf_.data());
-    wr.set_data_length(bytes);
-    wr.set_streaming_width(bytes);
-    mem_socket->b_transport(wr, delay);
-    if (!wr.is_response_ok()) throw std::runtime_error("dma: host memory write failed");
+    if (!blocking_access(mem_socket, tlm::TLM_WRITE_COMMAND, write_addr_, buf_.data(), bytes,
+                         delay))
+      throw std::runtime_error("dma: host memory write failed");
     write_addr_ = (write_addr_ + bytes) % ring_bytes_;
     ++result_.dma_bursts;
     result_.dma_bytes += bytes;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "blinkspot/board/tlm_access.hpp"
 #include "blinkspot/params.hpp"
 
 namespace blinkspot::board {
@@ -36,29 +37,17 @@ void host_driver::fail(const std::string& message) {
 
 std::uint32_t host_driver::read(std::uint32_t addr) {
   std::uint32_t v = 0;
-  tlm::tlm_generic_payload gp;
   sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-  gp.set_command(tlm::TLM_READ_COMMAND);
-  gp.set_address(addr);
-  gp.set_data_ptr(reinterpret_cast<unsigned char*>(&v));
-  gp.set_data_length(sizeof v);
-  gp.set_streaming_width(sizeof v);
-  socket->b_transport(gp, delay);
-  if (!gp.is_response_ok())
+  if (!blocking_access(socket, tlm::TLM_READ_COMMAND, addr, reinterpret_cast<unsigned char*>(&v),
+                       sizeof v, delay))
     throw std::runtime_error("register read at " + hex(addr) + " answered an error");
   return v;
 }
 
 void host_driver::write(std::uint32_t addr, std::uint32_t value) {
-  tlm::tlm_generic_payload gp;
   sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-  gp.set_command(tlm::TLM_WRITE_COMMAND);
-  gp.set_address(addr);
-  gp.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-  gp.set_data_length(sizeof value);
-  gp.set_streaming_width(sizeof value);
-  socket->b_transport(gp, delay);
-  if (!gp.is_response_ok())
+  if (!blocking_access(socket, tlm::TLM_WRITE_COMMAND, addr,
+                       reinterpret_cast<unsigned char*>(&value), sizeof value, delay))
     throw std::runtime_error("register write of " + std::to_string(value) + " to " + hex(addr) +
                              " was rejected (SLVERR)");
 }

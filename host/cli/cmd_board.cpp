@@ -15,6 +15,7 @@
 #include "blinkspot/board/board.hpp"
 #include "blinkspot/board/frame_input.hpp"
 #include "blinkspot/board/report.hpp"
+#include "blinkspot/host/args.hpp"
 #include "blinkspot/host/config.hpp"
 #include "blinkspot/host/frame_source.hpp"
 #include "blinkspot/params.hpp"
@@ -71,38 +72,9 @@ constexpr const char* kUsage =
     "Exit status: 0 ok, 1 bad input, I/O or simulation error, 2 bad arguments.\n";
 
 #ifdef HAVE_BLINKSPOT_BOARD
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-double parse_number(const std::string& flag, const std::string& v, double lo, double hi) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || !std::isfinite(x) || x < lo || x > hi)
-    throw UsageError(flag + " '" + v + "' is not a number in " + std::to_string(lo) + ".." +
-                     std::to_string(hi));
-  return x;
-}
-
-int parse_int(const std::string& flag, const std::string& v, int lo, int hi) {
-  std::size_t used = 0;
-  int n = 0;
-  try {
-    n = std::stoi(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || n < lo || n > hi)
-    throw UsageError(flag + " '" + v + "' is not an integer in " + std::to_string(lo) + ".." +
-                     std::to_string(hi));
-  return n;
-}
+using host::parse_int;
+using host::parse_number;
+using host::UsageError;
 
 struct Options {
   board::BoardConfig cfg;

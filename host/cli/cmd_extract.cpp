@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "blinkspot/engine.hpp"
+#include "blinkspot/host/args.hpp"
 #include "blinkspot/host/frame_source.hpp"
 #include "blinkspot/params.hpp"
 #include "blinkspot/record.hpp"
@@ -69,24 +70,8 @@ struct Options {
   std::vector<std::string> inputs;
 };
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-int parse_int(const std::string& flag, const std::string& v, int lo, int hi) {
-  std::size_t used = 0;
-  int n = 0;
-  try {
-    n = std::stoi(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (v.empty() || used != v.size() || n < lo || n > hi)
-    throw UsageError(flag + " '" + v + "' is not an integer in " + std::to_string(lo) + ".." +
-                     std::to_string(hi));
-  return n;
-}
+using host::parse_int;
+using host::UsageError;
 
 // Returns false if --help was asked for.
 bool parse(const std::vector<std::string>& args, Options& o) {

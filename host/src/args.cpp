@@ -3,8 +3,37 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <string>
 
 namespace blinkspot::host {
+
+int parse_int(const std::string& flag, const std::string& value, int lo, int hi) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (value.empty() || used != value.size() || n < lo || n > hi)
+    throw UsageError(flag + " '" + value + "' is not an integer in " + std::to_string(lo) + ".." +
+                     std::to_string(hi));
+  return n;
+}
+
+double parse_number(const std::string& flag, const std::string& value, double lo, double hi) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (value.empty() || used != value.size() || !std::isfinite(x) || x < lo || x > hi)
+    throw UsageError(flag + " '" + value + "' is not a number in " + std::to_string(lo) + ".." +
+                     std::to_string(hi));
+  return x;
+}
 
 Args::Args(std::string usage, std::string description)
     : usage_(std::move(usage)), description_(std::move(description)) {

@@ -15,6 +15,11 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// One option value checked against a closed range, for commands that parse their own flags:
+// a UsageError "FLAG 'VALUE' is not an integer (a number) in LO..HI" unless it is one.
+int parse_int(const std::string& flag, const std::string& value, int lo, int hi);
+double parse_number(const std::string& flag, const std::string& value, double lo, double hi);
+
 class Args {
  public:
   Args(std::string usage, std::string description);

@@ -281,6 +281,21 @@ struct RunResult {
   std::vector<std::uint8_t> busy;  // busy_o after each clock
 };
 
+// What every run must satisfy whatever its frames: RTL == model on every clock, a well-formed
+// item stream, no breach of the two design arguments the twin checks (two reads of P, the
+// prefetched free-FIFO head), and one item list per frame. Empty, or the first failure.
+inline std::string run_failure(const RunResult& r, std::size_t frames) {
+  if (!r.mismatch.empty()) return "RTL and model differ: " + r.mismatch;
+  if (!r.protocol_error.empty()) return "protocol: " + r.protocol_error;
+  if (r.two_hop_violations != 0)
+    return std::to_string(r.two_hop_violations) + " two-hop violations";
+  if (r.prefetch_violations != 0)
+    return std::to_string(r.prefetch_violations) + " free-FIFO prefetch violations";
+  if (r.frames.size() != frames)
+    return std::to_string(r.frames.size()) + " frames of items, expected " + std::to_string(frames);
+  return {};
+}
+
 inline std::string compare_outputs(const Outputs& e, const Outputs& a) {
   std::ostringstream s;
   auto chk = [&](const char* name, std::uint64_t ev, std::uint64_t av) {

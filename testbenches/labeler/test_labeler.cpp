@@ -52,13 +52,7 @@ FrameSpec frame_of(const cv::Mat& flags, std::uint32_t index, int theta_l, std::
 // regions of every well-formed frame equal to the oracle.
 void check_run(const RunResult& r, const std::vector<FrameSpec>& frames,
                const std::vector<std::uint32_t>& flags = {}) {
-  INFO("first mismatch: " << r.mismatch);
-  REQUIRE(r.mismatch.empty());
-  INFO("protocol: " << r.protocol_error);
-  REQUIRE(r.protocol_error.empty());
-  REQUIRE(r.two_hop_violations == 0);
-  REQUIRE(r.prefetch_violations == 0);
-  REQUIRE(r.frames.size() == frames.size());
+  REQUIRE(run_failure(r, frames.size()) == std::string());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const FrameSpec& f = frames[i];
     const FrameItems& it = r.frames[i];

@@ -61,12 +61,7 @@ TEST_CASE(
   const Schedule s = make_schedule(frames, Timing{}, rng);
   auto rtl = make_rtl();
   const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
-  INFO("first mismatch: " << r.mismatch);
-  REQUIRE(r.mismatch.empty());
-  REQUIRE(r.protocol_error.empty());
-  REQUIRE(r.two_hop_violations == 0);
-  REQUIRE(r.prefetch_violations == 0);
-  REQUIRE(r.frames.size() == 3);
+  REQUIRE(run_failure(r, 3) == std::string());
   for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
     const FrameItems& it = r.frames[i];
     REQUIRE(it.trailer.item_flags == kFlagExhausted);
@@ -138,12 +133,8 @@ void random_exhaustion_batches(int batches, int frames_per_batch, std::uint32_t 
     const Schedule s = make_schedule(frames, tm, rng);
     auto rtl = make_rtl();
     const RunResult r = run(s, kMaxW, kMaxH, kMaxL, rtl.get());
-    INFO("batch " << b << " first mismatch: " << r.mismatch);
-    REQUIRE(r.mismatch.empty());
-    REQUIRE(r.protocol_error.empty());
-    REQUIRE(r.two_hop_violations == 0);
-    REQUIRE(r.prefetch_violations == 0);
-    REQUIRE(r.frames.size() == frames.size());
+    INFO("batch " << b);
+    REQUIRE(run_failure(r, frames.size()) == std::string());
     for (std::size_t i = 0; i < frames.size(); ++i) {
       INFO("frame " << i);
       const auto want = oracle_regions(frames[i].img, static_cast<int>(frames[i].theta_l));

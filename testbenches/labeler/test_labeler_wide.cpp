@@ -37,12 +37,7 @@ FrameSpec frame_of(const cv::Mat& flags, std::uint32_t index, std::mt19937& rng)
 }
 
 void check_exact(const RunResult& r, const std::vector<FrameSpec>& frames) {
-  INFO("first mismatch: " << r.mismatch);
-  REQUIRE(r.mismatch.empty());
-  REQUIRE(r.protocol_error.empty());
-  REQUIRE(r.two_hop_violations == 0);
-  REQUIRE(r.prefetch_violations == 0);
-  REQUIRE(r.frames.size() == frames.size());
+  REQUIRE(run_failure(r, frames.size()) == std::string());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     INFO("frame " << i);
     REQUIRE(r.frames[i].trailer.item_flags == 0);

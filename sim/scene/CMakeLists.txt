@@ -7,3 +7,8 @@ find_package(Threads REQUIRED)
 target_link_libraries(blinkspot_scene PUBLIC blinkspot_host blinkspot_cmodel ${OpenCV_LIBS}
                                              Eigen3::Eigen Threads::Threads)
 blinkspot_warnings(blinkspot_scene)
+
+# scene_reference_check: the renderer against its exact-reference mode (docs/results/renderer.md).
+add_executable(scene_reference_check tools/scene_reference_check.cpp)
+target_link_libraries(scene_reference_check PRIVATE blinkspot_scene)
+blinkspot_warnings(scene_reference_check)

@@ -435,3 +435,71 @@ TEST_CASE("a steep smooth height map is interpolated exactly enough, a step on i
   // The cliff crosses the 30 mm wide ramp: about 150 pixels of its image, each ray cast.
   REQUIRE(rs.last_cast() > r.last_cast() + 100);
 }
+
+namespace {
+
+// |render() - render_reference()| per pixel of `roi` in frame k of `s`, sorted.
+std::vector<float> reference_differences(const Scene& s, int k, const cv::Rect& roi, int samples,
+                                         int* binary_flips) {
+  Renderer r(s);
+  const cv::Mat pattern = pattern_sequence(s, s.pattern.type)[0];
+  cv::Mat img;
+  r.render(k, pattern, img);
+  const cv::Mat fast = r.last_radiance()(roi);
+  const cv::Mat ref = r.render_reference(k, pattern, roi, samples);
+  std::vector<float> d;
+  *binary_flips = 0;
+  constexpr double kThetaB = 50;  // the pipeline's default theta_B
+  for (int y = 0; y < roi.height; ++y)
+    for (int x = 0; x < roi.width; ++x) {
+      const float f = fast.at<float>(y, x), g = ref.at<float>(y, x);
+      d.push_back(std::abs(f - g));
+      if ((std::lround(f) > kThetaB) != (std::lround(g) > kThetaB)) ++*binary_flips;
+    }
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("render's shortcuts give its reference image at the same 8 x 8 samples") {
+  // Interpolated corners, uniform blocks and pixels settled at once must not change the image:
+  // against every pixel ray cast at the same sub-sample positions only sample points that lie
+  // on a projector pixel edge may flip (a row of 8 flips = 1/8 of the edge contrast).
+  const Scene s = resolve_scene("cuboid_oblique");
+  int flips = 0;
+  const cv::Rect roi(192, 192, 128, 128);  // spots on the cuboid's top and edge, and the plane
+  const std::vector<float> d = reference_differences(s, 0, roi, s.render.supersample, &flips);
+  const std::size_t n = d.size();
+  REQUIRE(d[n * 999 / 1000] < 0.5f);
+  double mean = 0;
+  for (float v : d) mean += v;
+  REQUIRE(mean / n < 0.05);
+  REQUIRE(flips <= 2);
+}
+
+TEST_CASE("8 x 8 area samples stay within their sampling error of the 32 x 32 area integral") {
+  // A pixel crossed by a spot edge is 64 point samples: coverage in steps of 1/64, but an edge
+  // parallel to the sample rows moves in steps of 1/8, so up to 1/8 of the contrast (~23 DN).
+  const Scene s = resolve_scene("cuboid_oblique");
+  int flips = 0;
+  const cv::Rect roi(224, 224, 48, 48);
+  const std::vector<float> d = reference_differences(s, 0, roi, 32, &flips);
+  const std::size_t n = d.size();
+  const double contrast = s.render.projector_gain_dn * s.plane_albedo;
+  REQUIRE(d.back() < contrast / 8 + 2.0);
+  REQUIRE(d[n * 99 / 100] < contrast / 16);
+  REQUIRE(flips < static_cast<int>(n / 200));  // under 0.5 % of the pixels change sides
+}
+
+TEST_CASE("the reference renderer rejects a bad region or sample count") {
+  const Scene s = empty_static();
+  Renderer r(s);
+  const cv::Mat pattern = msp_pattern(s);
+  REQUIRE_THROWS_AS(r.render_reference(0, pattern, cv::Rect(500, 0, 20, 10), 4),
+                    std::invalid_argument);
+  REQUIRE_THROWS_AS(r.render_reference(0, pattern, cv::Rect(0, 0, 0, 10), 4),
+                    std::invalid_argument);
+  REQUIRE_THROWS_AS(r.render_reference(0, pattern, cv::Rect(0, 0, 8, 8), 0), std::invalid_argument);
+  REQUIRE(r.render_reference(0, pattern, cv::Rect(0, 0, 8, 8), 2).size() == cv::Size(8, 8));
+}

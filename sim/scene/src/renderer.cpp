@@ -213,8 +213,8 @@ inline int pattern_at(const cv::Mat& p, double u, double v) {
 }  // namespace
 
 double Renderer::shade_pixel_cast(const Vec3& off, const Culling& c, int x, int y,
-                                  const cv::Mat& pattern) const {
-  const int n = scene_.render.edge_supersample;
+                                  const cv::Mat& pattern, int samples) const {
+  const int n = samples;
   const double amb = scene_.render.ambient_dn, gain = scene_.render.projector_gain_dn / kMaxDn;
   double acc = 0;
   for (int sy = 0; sy < n; ++sy)
@@ -512,7 +512,7 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
           hmax = std::max(hmax, s->height);
         }
         if (!same || s00->surface < 0 || hmax - hmin > rp.depth_step_mm) {
-          row[x] = static_cast<float>(shade_pixel_cast(off, c, x, y, pattern));
+          row[x] = static_cast<float>(shade_pixel_cast(off, c, x, y, pattern, rp.edge_supersample));
           ++n_cast[w];
           continue;
         }
@@ -612,6 +612,30 @@ void Renderer::render(int k, const cv::Mat& pattern, cv::Mat& out) {
       }
     }
   }
+}
+
+cv::Mat Renderer::render_reference(int k, const cv::Mat& pattern, const cv::Rect& roi,
+                                   int samples) const {
+  const Pinhole& cam = module_.camera;
+  if (pattern.type() != CV_8UC1 || pattern.cols != module_.projector.width ||
+      pattern.rows != module_.projector.height)
+    throw std::invalid_argument("projector image must be 8-bit, projector-sized");
+  if (roi.width <= 0 || roi.height <= 0 || (roi & cv::Rect(0, 0, cam.width, cam.height)) != roi)
+    throw std::invalid_argument("reference region must be a non-empty part of the image");
+  if (samples < 1) throw std::invalid_argument("reference sub-samples per side must be >= 1");
+  Culling c;
+  prepare(k, c);
+  const Vec3 off = offset(k);
+  cv::Mat out(roi.height, roi.width, CV_32F);
+  parallel_rows(roi.height, scene_.render.threads, [&](int y0, int y1, int) {
+    for (int y = y0; y < y1; ++y) {
+      float* row = out.ptr<float>(y);
+      for (int x = 0; x < roi.width; ++x)
+        row[x] =
+            static_cast<float>(shade_pixel_cast(off, c, roi.x + x, roi.y + y, pattern, samples));
+    }
+  });
+  return out;
 }
 
 cv::Mat Renderer::height_map(int k, cv::Mat* axial_depth) const {

@@ -48,6 +48,15 @@ class Renderer {
   Vec3 offset(int k) const;
   // Renders frame k lit by `pattern` (CV_8UC1 of the projector's size) into `out` (CV_8UC1).
   void render(int k, const cv::Mat& pattern, cv::Mat& out);
+  // The radiance of the last render() (DN, CV_32F, after the optional blur, before noise and
+  // quantisation): what render_reference() is compared with.
+  const cv::Mat& last_radiance() const { return image_; }
+  // The reference image of frame k over `roi` (docs/scene.md, "Reference rendering"): every
+  // pixel ray cast at samples x samples sub-samples, nothing interpolated, nothing settled per
+  // block, no blur or noise. It answers how far render()'s shortcuts are from the area integral
+  // (samples^2 full ray casts per pixel: for checking, not for sequences). Radiance in DN,
+  // CV_32F, roi-sized. Throws std::invalid_argument on a bad pattern, roi or sample count.
+  cv::Mat render_reference(int k, const cv::Mat& pattern, const cv::Rect& roi, int samples) const;
   // Ground truth at frame k: the height (world z, mm) of the surface seen at each pixel centre
   // (CV_32F), its distance along the camera's optical axis if `axial_depth` is given.
   cv::Mat height_map(int k, cv::Mat* axial_depth = nullptr) const;
@@ -97,8 +106,9 @@ class Renderer {
             Hit& hit) const;
   bool occluded(const Vec3& from, const Vec3& to, const Culling& c, double up, double vp) const;
   Sample trace(const Vec3& off, const Culling& c, double u, double v) const;
-  double shade_pixel_cast(const Vec3& off, const Culling& c, int x, int y,
-                          const cv::Mat& pattern) const;
+  // Pixel (x, y) ray cast at samples x samples sub-samples.
+  double shade_pixel_cast(const Vec3& off, const Culling& c, int x, int y, const cv::Mat& pattern,
+                          int samples) const;
 
   Scene scene_;
   Module module_;

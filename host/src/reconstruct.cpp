@@ -37,16 +37,20 @@ constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
 
-// Set bits of a 32-bit word by the classic SWAR reduction (pairs, nibbles, bytes, then a
-// multiply that sums the four byte counts into the top byte). __builtin_popcount is a libgcc
-// call without -mpopcnt, and the T17 check runs it twice per region.
-constexpr int count_bits(std::uint32_t v) {
-  v = v - ((v >> 1) & 0x55555555u);
-  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
-  v = (v + (v >> 4)) & 0x0F0F0F0Fu;
-  return static_cast<int>((v * 0x01010101u) >> 24);
-}
-static_assert(count_bits(0) == 0 && count_bits(0xFFFFFFFFu) == 32 && count_bits(0x50u) == 2);
+// Set bits of a T17 cycle word, whose bits are the frame orders τ = 1..Q-2 (below
+// kSmallWordBits): a table, one load (__builtin_popcount is a libgcc call without -mpopcnt, and
+// the check runs it twice per region).
+constexpr int kSmallWordBits = kMaxIdBits + 2;
+struct BitCounts {
+  std::array<std::uint8_t, std::size_t{1} << kSmallWordBits> n{};
+  constexpr BitCounts() {
+    for (std::size_t v = 1; v < n.size(); ++v)
+      n[v] = static_cast<std::uint8_t>(n[v >> 1] + (v & 1));
+  }
+};
+constexpr BitCounts kBitCounts{};
+inline int count_bits(std::uint32_t small_word) { return kBitCounts.n[small_word]; }
+static_assert(kBitCounts.n[0] == 0 && kBitCounts.n[0xFF] == 8 && kBitCounts.n[0x50] == 2);
 
 // A range of spot indices (one column's spots in Y order).
 struct Span {
@@ -94,6 +98,7 @@ class VotePool {
   // Moves the window's end to frame k, dropping the votes that fall out of it.
   void advance(int track, std::int64_t k) {
     VoteCursor& c = cursor(track);
+    if (c.last == k) return;  // already there (finalize() after this frame's add())
     std::uint8_t* ring = ring_of(track);
     std::uint8_t* counts = ring + capacity_;
     const std::int64_t cap = static_cast<std::int64_t>(capacity_);
@@ -117,11 +122,26 @@ class VotePool {
   }
   // The vote of frame k (the newest frame).
   void add(int track, std::int64_t k, int id) {
-    advance(track, k);
     VoteCursor& c = cursor(track);
     std::uint8_t* ring = ring_of(track);
+    std::uint8_t* counts = ring + capacity_;
+    // The usual case, the track seen in the frame before: the new vote takes the slot of the
+    // one leaving the window. When the two are the same value the -1 and +1 cancel (the mode's
+    // count is restored; any other value's count is at most `bound` before and after, so it
+    // stays), and the counters are left alone.
+    if (c.last != kNever && k == c.last + 1 && capacity_ > 1) {
+      if (++c.head == capacity_) c.head = 0;
+      c.last = k;
+      std::uint8_t& slot = ring[c.head];
+      if (slot == id) return;
+      if (slot != kNoVote) bump(counts, c, slot, -1);
+      slot = static_cast<std::uint8_t>(id);
+      bump(counts, c, id, 1);
+      return;
+    }
+    advance(track, k);
     ring[c.head] = static_cast<std::uint8_t>(id);
-    bump(ring + capacity_, c, id, 1);
+    bump(counts, c, id, 1);
   }
   int mode(int track) {
     VoteCursor& c = cursor(track);
@@ -194,7 +214,6 @@ struct WorkSpot {
   int track = kNone;
   int near = kNone;      // nearest track slot during matching
   int q = kNone;         // Eq. 4.19-4.20
-  int q1 = kNone;        // q' (Eq. 4.21)
   int q2 = kNone;        // q'' (Eq. 4.22)
   int obs = kNoCheck;    // observed blink state for the consistency check (T13)
   bool shifted = false;  // off its track's prediction by more than shift_gate (T19)
@@ -308,19 +327,32 @@ struct Reconstructor::Impl {
   std::vector<WorkSpot> work;
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
-  std::vector<int> claim;
-  std::vector<double> claim_d;
-  std::vector<int> cand;
-  std::vector<double> cand_y, cand_gate;
+  // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
+  // spot that claims it so far (claim, at distance claim_d).
+  struct Candidate {
+    double y = 0.0;
+    double gate = 0.0;
+    double claim_d = 0.0;
+    int id = kNone;
+    int claim = kNone;
+  };
+  std::vector<Candidate> cand;
   std::vector<int> col_q, col_q1, col_q2;
+  std::vector<std::int8_t> eta_of;  // q* of each region of the frame being finalized
   // Batched triangulation of a frame's identified spots.
   std::vector<int> tri_spot;
   std::vector<double> tri_cx, tri_cy, tri_px, tri_py, tri_x, tri_y, tri_z, tri_res;
   std::vector<std::uint8_t> tri_ok;
   // Duplicate-ID detection without clearing a table per frame.
   std::uint64_t serial = 0;
-  std::vector<std::uint64_t> id_stamp;
-  std::vector<int> id_count, id_voters, id_owner;
+  // Per spot ID: the claims in the frame being finalized (valid when stamp == serial).
+  struct IdClaims {
+    std::uint64_t stamp = 0;
+    int count = 0;      // regions with the ID
+    int voters = 0;     // of those, regions whose own frame voted for it (q'' = q*)
+    int owner = kNone;  // the last such region
+  };
+  std::vector<IdClaims> id_claims;
 
   void init(const HostConfig& c, const Calibration* calib) {
     validate(c);
@@ -384,10 +416,7 @@ struct Reconstructor::Impl {
             "given: set tracking.row_order to 1 or -1");
       order = derive_row_order(*calib);
     }
-    id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
-    id_count.assign(id_stamp.size(), 0);
-    id_voters.assign(id_stamp.size(), 0);
-    id_owner.assign(id_stamp.size(), kNone);
+    id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
     col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
   }
@@ -588,57 +617,50 @@ struct Reconstructor::Impl {
     const Span spots{spots_begin, spots_end};
     std::vector<int>& list = column_tracks[col];
     const std::int64_t keep = std::max<std::int64_t>(max_gap, cfg.tracking.k_f);
-    // Forget tracks gone for longer than any pending frame or match can reach back.
+    // One pass over the column's tracks: forget those gone for longer than any pending frame or
+    // match can reach back; the candidates are those seen within the last max_gap frames
+    // (Eq. 4.15: i = 1..Q-1).
+    // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction has
+    // jumped at a depth edge and starts a track of its own rather than risk continuing the
+    // neighbouring row's. A track seen once has no velocity yet: θ_G.
+    const double established_gate = cfg.tracking.theta_j > 0
+                                        ? std::min(cfg.tracking.theta_g, cfg.tracking.theta_j)
+                                        : cfg.tracking.theta_g;
+    // The candidates in one array of records (no push_back per field); sized for the whole list
+    // once, nt of them used.
+    if (cand.size() < list.size()) cand.resize(list.size());
+    std::size_t nt = 0;
     std::size_t w = 0;
     for (int id : list) {
       Track& t = tracks[id];
-      if (k - t.last_frame > keep) {
+      const std::int64_t age = k - t.last_frame;
+      if (age > keep) {
         t.live = false;
         free_tracks.push_back(id);
-      } else {
-        list[w++] = id;
+        continue;
+      }
+      list[w++] = id;
+      if (age <= max_gap) {
+        Candidate& c = cand[nt++];
+        c.id = id;
+        c.y = predicted_y(t);
+        c.gate = t.prev_frame != kNever ? established_gate : cfg.tracking.theta_g;
+        c.claim = kNone;
+        c.claim_d = 0.0;
       }
     }
     list.resize(w);
-    // Candidates: tracks seen within the last max_gap frames (Eq. 4.15: i = 1..Q-1).
-    cand.clear();
-    cand_y.clear();
-    cand_gate.clear();
-    for (int id : list) {
-      const Track& t = tracks[id];
-      if (k - t.last_frame <= max_gap) {
-        cand.push_back(id);
-        cand_y.push_back(predicted_y(t));
-        // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction
-        // has jumped at a depth edge and starts a track of its own rather than risk continuing
-        // the neighbouring row's. A track seen once has no velocity yet: θ_G.
-        const bool established = t.prev_frame != kNever;
-        cand_gate.push_back(established && cfg.tracking.theta_j > 0
-                                ? std::min(cfg.tracking.theta_g, cfg.tracking.theta_j)
-                                : cfg.tracking.theta_g);
-      }
-    }
-    const std::size_t nt = cand.size();
     // The merge below walks both lists in Y order, so the candidates must be in the order of
     // their *predicted* Y: a track whose velocity estimate came from a jump (or that was last
     // seen frames ago) can predict past its neighbours, and left in track order it stopped the
     // walk there and cut every later spot of the column off its track (they all started new
     // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
     for (std::size_t a = 1; a < nt; ++a) {
-      const int id = cand[a];
-      const double y = cand_y[a], gate = cand_gate[a];
+      const Candidate moving = cand[a];
       std::size_t b = a;
-      for (; b > 0 && cand_y[b - 1] > y; --b) {
-        cand[b] = cand[b - 1];
-        cand_y[b] = cand_y[b - 1];
-        cand_gate[b] = cand_gate[b - 1];
-      }
-      cand[b] = id;
-      cand_y[b] = y;
-      cand_gate[b] = gate;
+      for (; b > 0 && cand[b - 1].y > moving.y; --b) cand[b] = cand[b - 1];
+      cand[b] = moving;
     }
-    claim.assign(nt, kNone);
-    claim_d.assign(nt, 0.0);
     const double tg = cfg.tracking.theta_g;
     std::size_t j = 0;
     // T16: a region larger than any one spot (two merged) continues no track: its centroid
@@ -651,24 +673,30 @@ struct Reconstructor::Impl {
       s.track = kNone;
       s.near = kNone;
       if (nt == 0 || s.size > merged_size) continue;
-      while (j + 1 < nt && std::fabs(cand_y[j + 1] - s.uy) <= std::fabs(cand_y[j] - s.uy)) ++j;
+      double dj = std::fabs(cand[j].y - s.uy);
+      for (; j + 1 < nt; ++j) {
+        const double next = std::fabs(cand[j + 1].y - s.uy);
+        if (!(next <= dj)) break;
+        dj = next;
+      }
       // Predictions may cross by a little: look one further on each side.
       std::size_t best = j;
-      double bd = std::fabs(cand_y[j] - s.uy);
+      double bd = dj;
       const std::size_t lo = j > 0 ? j - 1 : 0, hi = std::min(nt, j + 2);
       for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cand_y[c] - s.uy);
+        const double d = std::fabs(cand[c].y - s.uy);
         if (d < bd) {
           bd = d;
           best = c;
         }
       }
       s.near = static_cast<int>(best);
-      if (bd >= cand_gate[best]) continue;
-      if (claim[best] == kNone || bd < claim_d[best]) {
-        if (claim[best] != kNone) work[claim[best]].track = kNone;
-        claim[best] = si;
-        claim_d[best] = bd;
+      Candidate& b = cand[best];
+      if (bd >= b.gate) continue;
+      if (b.claim == kNone || bd < b.claim_d) {
+        if (b.claim != kNone) work[b.claim].track = kNone;
+        b.claim = si;
+        b.claim_d = bd;
         s.track = static_cast<int>(best);
       }
     }
@@ -681,26 +709,29 @@ struct Reconstructor::Impl {
       const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
       double bd = tg;
       for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cand_y[c] - s.uy);
-        if (claim[c] == kNone && d < bd && d < cand_gate[c]) {
+        const double d = std::fabs(cand[c].y - s.uy);
+        if (cand[c].claim == kNone && d < bd && d < cand[c].gate) {
           bd = d;
           s.track = static_cast<int>(c);
         }
       }
-      if (s.track != kNone) claim[static_cast<std::size_t>(s.track)] = si;
+      if (s.track != kNone) cand[static_cast<std::size_t>(s.track)].claim = si;
     }
     for (int si : spots) {
       WorkSpot& s = work[si];
+      // T19: how far an established track's region landed from its prediction (the
+      // candidate's y; a new track is not established).
+      s.shifted = false;
       if (s.track != kNone) {
-        s.track = cand[static_cast<std::size_t>(s.track)];
+        const Candidate& c = cand[static_cast<std::size_t>(s.track)];
+        s.track = c.id;
+        s.shifted = tracks[s.track].prev_frame != kNever && cfg.tracking.shift_gate > 0 &&
+                    std::fabs(s.uy - c.y) > cfg.tracking.shift_gate;
       } else {
         s.track = new_track(col);
         list.push_back(s.track);
       }
       Track& t = tracks[s.track];
-      // T19: how far an established track's region landed from its prediction.
-      s.shifted = t.prev_frame != kNever && cfg.tracking.shift_gate > 0 &&
-                  std::fabs(s.uy - predicted_y(t)) > cfg.tracking.shift_gate;
       if (t.last_frame != kNever) {
         const std::int64_t dt = k - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
@@ -728,18 +759,26 @@ struct Reconstructor::Impl {
   // Eq. 4.21-4.22 over one column, spots in Y order.
   void check_column(Span spots) {
     const std::size_t n = static_cast<std::size_t>(spots.e - spots.b);
-    col_q.resize(n);
-    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q;
-    // Usually the known IDs are already strictly monotone: then the longest monotone
-    // subsequence is all of them and q' = q, without the O(n log n) search.
-    bool monotone = true;
+    // Usually every spot has an ID and the IDs are already strictly monotone: then the longest
+    // monotone subsequence is all of them (q' = q, without the O(n log n) search) and nothing
+    // is left to interpolate (q'' = q').
+    bool monotone = true, complete = true;
     int last = kNone;
-    for (std::size_t j = 0; j < n && monotone; ++j) {
-      const int v = col_q[j];
-      if (v == kNone) continue;
+    for (const int i : spots) {
+      const int v = work[i].q;
+      if (v == kNone) {
+        complete = false;
+        continue;
+      }
       if (last != kNone && (v - last) * order <= 0) monotone = false;
       last = v;
     }
+    if (monotone && complete) {
+      for (const int i : spots) work[i].q2 = work[i].q;
+      return;
+    }
+    col_q.resize(n);
+    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q;
     if (monotone)
       col_q1 = col_q;
     else
@@ -748,91 +787,121 @@ struct Reconstructor::Impl {
       col_q2 = col_q1;  // nothing to interpolate (Eq. 4.22 changes only unknown entries)
     else
       bsp::interpolate(col_q1, order, ly, col_q2);
-    for (std::size_t j = 0; j < n; ++j) {
-      work[spots.b[j]].q1 = col_q1[j];
-      work[spots.b[j]].q2 = col_q2[j];
-    }
+    for (std::size_t j = 0; j < n; ++j) work[spots.b[j]].q2 = col_q2[j];
   }
 
-  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation.
+  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The IDs are
+  // worked out in the compact per-frame array eta_of (one byte per region) and the frame's
+  // SpotResult records written once, at the end, in one sequential pass.
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
+    const std::size_t n = pf.n;
+    eta_of.resize(n);
+    for (std::size_t i = 0; i < n; ++i) eta_of[i] = static_cast<std::int8_t>(final_id(pf, i));
+    withdraw_duplicates(pf);
+    // The identified regions, and their pixels for the triangulation batch.
+    tri_spot.resize(n);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      tri_spot[m] = static_cast<int>(i);
+      m += eta_of[i] != kNone ? 1 : 0;
+    }
+    tri_spot.resize(m);
+    stats.identified += m;
+    if (tri) triangulate_all(pf);
+
     out.emplace_back();
     FrameResult& fr = out.back();
     fr.frame_index = pf.frame_index;
     fr.tau = pf.tau;
     fr.complete = pf.complete;
-    const std::size_t n = pf.n;
-    fr.spots.reserve(n);
+    fr.spots.resize(n);
+    const double max_res = cfg.output.max_residual;
+    std::size_t j = 0;  // next entry of tri_spot
     for (std::size_t i = 0; i < n; ++i) {
-      fr.spots.emplace_back();
-      SpotResult& r = fr.spots.back();
+      SpotResult& r = fr.spots[i];
       r.region = static_cast<int>(i);
       r.x_c = pf.x_c[i];
       r.y_c = pf.y_c[i];
       r.size = pf.size[i];
       r.xi = pf.xi[i];
-      const int track = pf.track[i];
-      if (track == kNone || r.xi == kNone) continue;
-      votes.advance(track, k);
-      r.eta = votes.mode(track);
-      // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
-      // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
-      const int obs = pf.obs[i];
-      if (r.eta != kNone && fr.tau != kNone) {
-        const int expected = state_of[static_cast<std::size_t>(fr.tau * ly + r.eta)];
-        const double med = expected ? pf.med_large : pf.med_small;
-        // T14: a fragment, smaller than spots in its expected state are.
-        const bool fragment = cfg.tracking.min_size_ratio > 0 && med > 0 &&
-                              r.size < cfg.tracking.min_size_ratio * med;
-        // T16: two spots merged into one region, larger than any one spot in that state.
-        const bool merged = cfg.tracking.max_size_ratio > 0 && med > 0 &&
-                            r.size > cfg.tracking.max_size_ratio * med;
-        // T19: a region that moved off its track's prediction and whose size is neither blink
-        // state: a spot partly hidden by a passing depth edge, its centroid displaced.
-        const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
-        // Level 1: only a definite contradiction; level 2: also a size of neither state.
-        const bool contradicts =
-            obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
-        if (contradicts || fragment || merged || partial ||
-            (r.eta != kNone && cfg.tracking.check_cycle && cfg.tracking.check_blink_state >= 1 &&
-             cycle_contradicts(track, pf, r.eta))) {
-          ++stats.inconsistent_ids;
-          r.eta = kNone;
+      r.eta = eta_of[i];
+      if (j == m || tri_spot[j] != static_cast<int>(i)) continue;
+      if (tri && tri_ok[j]) {
+        r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
+        if (!(max_res > 0 && tri_res[j] > max_res)) {
+          r.has_point = true;
+          r.residual = tri_res[j];
+          ++stats.points;
         }
       }
+      ++j;
     }
-    // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
-    // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
+  }
+
+  // q* of region i of the pending frame (Eq. 4.23), withdrawn when the region contradicts it
+  // (T13, T14, T16, T17, T19); kNone when the region is in no column or has no ID.
+  int final_id(const PendingFrame& pf, std::size_t i) {
+    const int track = pf.track[i];
+    if (track == kNone || pf.xi[i] == kNone) return kNone;
+    votes.advance(track, k);
+    const int eta = votes.mode(track);
+    if (eta == kNone || pf.tau == kNone) return eta;
+    const double size = pf.size[i];
+    // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
+    // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
+    const int obs = pf.obs[i];
+    const int expected = state_of[static_cast<std::size_t>(pf.tau * ly + eta)];
+    const double med = expected ? pf.med_large : pf.med_small;
+    // T14: a fragment, smaller than spots in its expected state are.
+    const bool fragment =
+        cfg.tracking.min_size_ratio > 0 && med > 0 && size < cfg.tracking.min_size_ratio * med;
+    // T16: two spots merged into one region, larger than any one spot in that state.
+    const bool merged =
+        cfg.tracking.max_size_ratio > 0 && med > 0 && size > cfg.tracking.max_size_ratio * med;
+    // T19: a region that moved off its track's prediction and whose size is neither blink
+    // state: a spot partly hidden by a passing depth edge, its centroid displaced.
+    const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
+    // Level 1: only a definite contradiction; level 2: also a size of neither state.
+    const bool contradicts =
+        obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
+    if (contradicts || fragment || merged || partial ||
+        (cfg.tracking.check_cycle && cfg.tracking.check_blink_state >= 1 &&
+         cycle_contradicts(track, pf, eta))) {
+      ++stats.inconsistent_ids;
+      return kNone;
+    }
+    return eta;
+  }
+
+  // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
+  // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
+  void withdraw_duplicates(const PendingFrame& pf) {
+    const std::size_t n = pf.n;
     ++serial;
     for (std::size_t i = 0; i < n; ++i) {
-      const SpotResult& r = fr.spots[i];
-      if (!r.identified()) continue;
-      const std::size_t id = static_cast<std::size_t>(r.eta * lx + r.xi);
-      if (id_stamp[id] != serial) {
-        id_stamp[id] = serial;
-        id_count[id] = 0;
-        id_voters[id] = 0;
+      if (eta_of[i] == kNone) continue;
+      const std::size_t id = static_cast<std::size_t>(eta_of[i] * lx + pf.xi[i]);
+      IdClaims& c = id_claims[id];
+      if (c.stamp != serial) {
+        c.stamp = serial;
+        c.count = 0;
+        c.voters = 0;
       }
-      ++id_count[id];
-      if (pf.q2[i] == r.eta) {
-        ++id_voters[id];
-        id_owner[id] = static_cast<int>(i);
+      ++c.count;
+      if (pf.q2[i] == eta_of[i]) {
+        ++c.voters;
+        c.owner = static_cast<int>(i);
       }
     }
-    tri_spot.clear();
     for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = fr.spots[i];
-      if (!r.identified()) continue;
-      const std::size_t id = static_cast<std::size_t>(r.eta * lx + r.xi);
-      if (id_count[id] > 1 && !(id_voters[id] == 1 && id_owner[id] == static_cast<int>(i))) {
+      if (eta_of[i] == kNone) continue;
+      const std::size_t id = static_cast<std::size_t>(eta_of[i] * lx + pf.xi[i]);
+      const IdClaims& c = id_claims[id];
+      if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++stats.duplicate_ids;
-        r.eta = kNone;
-        continue;
+        eta_of[i] = kNone;
       }
-      ++stats.identified;
-      tri_spot.push_back(static_cast<int>(i));
     }
-    if (tri) triangulate_all(pf, fr);
   }
 
   // T17: whether the track's blink states in the ID frames (τ = 1..Q-2) already seen of the
@@ -849,32 +918,21 @@ struct Reconstructor::Impl {
     return contradictions >= kCycleContradictions && contradictions > agreements;
   }
 
-  // Triangulation (Eq. 3.8-3.9) of the frame's identified spots in one batch.
-  void triangulate_all(const PendingFrame& pf, FrameResult& fr) {
+  // Triangulation (Eq. 3.8-3.9) of the frame's identified regions (tri_spot) in one batch.
+  void triangulate_all(const PendingFrame& pf) {
     const std::size_t m = tri_spot.size();
     for (auto* v : {&tri_cx, &tri_cy, &tri_px, &tri_py, &tri_x, &tri_y, &tri_z, &tri_res})
       v->resize(m);
     tri_ok.resize(m);
     for (std::size_t j = 0; j < m; ++j) {
       const std::size_t i = static_cast<std::size_t>(tri_spot[j]);
-      const SpotResult& r = fr.spots[i];
       tri_cx[j] = pf.ux[i];
       tri_cy[j] = pf.uy[i];
-      tri_px[j] = proj_x[static_cast<std::size_t>(r.xi)];
-      tri_py[j] = proj_y[static_cast<std::size_t>(r.eta)];
+      tri_px[j] = proj_x[static_cast<std::size_t>(pf.xi[i])];
+      tri_py[j] = proj_y[static_cast<std::size_t>(eta_of[i])];
     }
     tri->triangulate(m, tri_cx.data(), tri_cy.data(), tri_px.data(), tri_py.data(), tri_x.data(),
                      tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
-    const double max_res = cfg.output.max_residual;
-    for (std::size_t j = 0; j < m; ++j) {
-      if (!tri_ok[j]) continue;
-      SpotResult& r = fr.spots[static_cast<std::size_t>(tri_spot[j])];
-      r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
-      if (max_res > 0 && tri_res[j] > max_res) continue;
-      r.has_point = true;
-      r.residual = tri_res[j];
-      ++stats.points;
-    }
   }
 
   // One frame, its spots in in_x, in_y, in_size.
@@ -1012,18 +1070,21 @@ struct Reconstructor::Impl {
     pf.frame_index = index;
     pf.tau = tau;
     pf.complete = complete;
+    // The frame's input arrays become the pending frame's (a swap, not a copy); the slot's old
+    // arrays, with their capacity, are the next frame's input arrays.
+    pf.x_c.swap(in_x);
+    pf.y_c.swap(in_y);
+    pf.size.swap(in_size);
+    pf.ux.swap(in_ux);
+    pf.uy.swap(in_uy);
     pf.resize(n);
-    std::copy(in_x.begin(), in_x.end(), pf.x_c.begin());
-    std::copy(in_y.begin(), in_y.end(), pf.y_c.begin());
-    std::copy(in_size.begin(), in_size.end(), pf.size.begin());
-    std::copy(in_ux.begin(), in_ux.end(), pf.ux.begin());
-    std::copy(in_uy.begin(), in_uy.end(), pf.uy.begin());
     for (std::size_t i = 0; i < n; ++i) {
       const WorkSpot& w = work[i];
       pf.xi[i] = w.column;
-      pf.track[i] = w.column == kNone ? kNone : w.track;
-      pf.q2[i] = static_cast<std::int8_t>(w.column == kNone ? kNone : w.q2);
-      pf.obs[i] = static_cast<std::int8_t>(w.column == kNone ? kNoCheck : w.obs);
+      // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
+      pf.track[i] = w.track;
+      pf.q2[i] = static_cast<std::int8_t>(w.q2);
+      pf.obs[i] = static_cast<std::int8_t>(w.obs);
       pf.shifted[i] = w.shifted;
     }
     pf.med_small = med_small;

@@ -101,8 +101,21 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     const float* n00 = grid + static_cast<std::size_t>(2 * (iv * grid_w_ + iu));
     const float* n10 = n00 + row;
     const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
+#if defined(__SSE2__)
+    // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
+    // and one conversion give both, and each lane runs the scalar sum below in the same order
+    // (float to double is exact), so the results are bitwise the same.
+    const __m128 top = _mm_loadu_ps(n00), bottom = _mm_loadu_ps(n10);
+    __m128d r = _mm_add_pd(_mm_set_pd(my, mx), _mm_mul_pd(_mm_set1_pd(w00), _mm_cvtps_pd(top)));
+    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w01), _mm_cvtps_pd(_mm_movehl_ps(top, top))));
+    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w10), _mm_cvtps_pd(bottom)));
+    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w11), _mm_cvtps_pd(_mm_movehl_ps(bottom, bottom))));
+    ux[i] = _mm_cvtsd_f64(r);
+    uy[i] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+#else
     ux[i] = mx + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2];
     uy[i] = my + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3];
+#endif
   }
 }
 
@@ -225,6 +238,40 @@ inline Lanes2 finite_mask(Lanes2 x) {
 inline Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
 #endif
 
+#if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
+#define BLINKSPOT_LANES4 1
+// Four doubles in one GCC vector: in the AVX copy of the batch below one 256-bit register and
+// instruction per operation (half the instructions of two SSE2 pairs), in the SSE2 copy two
+// 128-bit ones. Every lane is rounded as its scalar counterpart is (no FMA is enabled).
+typedef double Doubles4 __attribute__((vector_size(32)));
+typedef long long Mask4 __attribute__((vector_size(32)));
+struct Lanes4 {
+  Doubles4 v;
+};
+struct Lanes4Mask {
+  Mask4 v;
+};
+inline Lanes4 operator+(Lanes4 a, Lanes4 b) { return {a.v + b.v}; }
+inline Lanes4 operator-(Lanes4 a, Lanes4 b) { return {a.v - b.v}; }
+inline Lanes4 operator*(Lanes4 a, Lanes4 b) { return {a.v * b.v}; }
+inline Lanes4 operator/(Lanes4 a, Lanes4 b) { return {a.v / b.v}; }
+inline Lanes4 splat(double x, Lanes4) { return {Doubles4{x, x, x, x}}; }
+// The square root two lanes at a time (SSE2's, exactly rounded as std::sqrt is).
+inline Lanes4 lanes_sqrt(Lanes4 a) {
+  const __m128d lo = _mm_sqrt_pd(_mm_set_pd(a.v[1], a.v[0]));
+  const __m128d hi = _mm_sqrt_pd(_mm_set_pd(a.v[3], a.v[2]));
+  return {Doubles4{_mm_cvtsd_f64(lo), _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)), _mm_cvtsd_f64(hi),
+                   _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi))}};
+}
+inline Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
+  const Mask4 abs_bits = {0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF,
+                          0x7FFFFFFFFFFFFFFF};
+  return {reinterpret_cast<Doubles4>(reinterpret_cast<Mask4>(det.v) & abs_bits) > bound.v};
+}
+inline Lanes4Mask finite_mask(Lanes4 x) { return {(x.v - x.v) == Doubles4{0, 0, 0, 0}}; }
+inline Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
+#endif
+
 inline double lanes_sqrt(double a) { return std::sqrt(a); }
 inline double splat(double x, double) { return x; }
 inline bool regular_mask(double det, double bound) { return std::fabs(det) > bound; }
@@ -307,10 +354,11 @@ BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u,
 }
 
 // The batch solve over n points. Compiled twice, for plain SSE2 and for AVX, and the AVX copy
-// chosen at load time where the CPU has it: AVX's three-operand (VEX) forms of the same 128-bit
-// instructions drop the register copies SSE2's two-operand forms need, which this long chain of
-// operations on many live values is full of. AVX has no fused multiply-add (that is FMA, not
-// enabled here), so every operation still rounds as the per-point version's does.
+// chosen at load time where the CPU has it: there the four-lane vectors are single 256-bit
+// registers, and the two-lane code uses AVX's three-operand (VEX) forms, which drop the register
+// copies SSE2's two-operand forms need in this long chain of operations on many live values.
+// AVX has no fused multiply-add (that is FMA, not enabled here), so every operation still rounds
+// as the per-point version's does.
 #if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx", "default")))
 #endif
@@ -334,12 +382,32 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
     ok[j] = static_cast<std::uint8_t>(mask & 1);
     ok[j + 1] = static_cast<std::uint8_t>((mask >> 1) & 1);
   };
+#if defined(BLINKSPOT_LANES4)
+  // Four points per step (the solve is one long chain of dependent operations, two divisions
+  // and a square root, which the other lanes' work fills).
+  const KernelConstants<Lanes4> k4(pc, pp);
+  auto load4 = [](const double* p) { return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}}; };
+  for (; i + 4 <= n; i += 4) {
+    Lanes4 x0, x1, x2, res;
+    const Lanes4Mask good =
+        triangulate_lanes(k4, load4(cam_x + i), load4(cam_y + i), load4(proj_x + i),
+                          load4(proj_y + i), x0, x1, x2, res);
+    for (int l = 0; l < 4; ++l) {
+      px[i + l] = x0.v[l];
+      py[i + l] = x1.v[l];
+      pz[i + l] = x2.v[l];
+      residual[i + l] = res.v[l];
+      ok[i + l] = static_cast<std::uint8_t>(good.v[l] != 0);
+    }
+  }
+#else
   // Two independent pairs per step: the solve is one long chain of dependent operations
   // (two divisions, a square root), which the second pair's work fills.
   for (; i + 4 <= n; i += 4) {
     pair(i);
     pair(i + 2);
   }
+#endif
   for (; i + 2 <= n; i += 2) pair(i);
 #endif
   const KernelConstants<double> k1(pc, pp);

@@ -217,6 +217,7 @@ struct WorkSpot {
   int q2 = kNone;        // q'' (Eq. 4.22)
   int obs = kNoCheck;    // observed blink state for the consistency check (T13)
   bool shifted = false;  // off its track's prediction by more than shift_gate (T19)
+  bool tall = false;     // taller than one spot can be (T20)
 };
 
 // A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
@@ -234,6 +235,7 @@ struct PendingFrame {
   std::vector<std::int8_t> q2;          // q'' of each spot in its own frame
   std::vector<std::int8_t> obs;         // observed blink state of each spot (T13)
   std::vector<std::uint8_t> shifted;    // T19
+  std::vector<std::uint8_t> tall;       // T20
   double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
   std::int64_t cycle_start = 0;         // T17: the frame's projector cycle
   std::size_t cycle_slot = 0;
@@ -245,6 +247,7 @@ struct PendingFrame {
     q2.resize(count);
     obs.resize(count);
     shifted.resize(count);
+    tall.resize(count);
   }
 };
 
@@ -253,6 +256,7 @@ struct PendingFrame {
 Spot spot_from_region(const Region& r) {
   Spot s;
   s.size = r.m00;
+  s.cell_rows = r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0;
   if (r.m00 > 0) {
     const double inv = 1.0 / r.m00;
     s.x = static_cast<double>(r.m10) * inv;
@@ -323,6 +327,7 @@ struct Reconstructor::Impl {
 
   // Per-frame scratch, reused frame to frame (structure of arrays where a pass is batched).
   std::vector<double> in_x, in_y, in_size;  // measured centroids and sizes
+  std::vector<int> in_rows;                 // cell rows of each region's bounding box (0: unknown)
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<WorkSpot> work;
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
@@ -339,6 +344,7 @@ struct Reconstructor::Impl {
   std::vector<Candidate> cand;
   std::vector<int> col_q, col_q1, col_q2;
   std::vector<std::int8_t> eta_of;  // q* of each region of the frame being finalized
+  std::vector<int> col_anchor, col_next, col_interp;  // T21
   // Batched triangulation of a frame's identified spots.
   std::vector<int> tri_spot;
   std::vector<double> tri_cx, tri_cy, tri_px, tri_py, tri_x, tri_y, tri_z, tri_res;
@@ -536,6 +542,13 @@ struct Reconstructor::Impl {
            !(tp.max_size_ratio > 0 && size > tp.max_size_ratio * median);
   }
 
+  // T20: whether a region whose cell bounding box spans `cell_rows` cell rows along Y is taller
+  // than one spot can be: the parts of a spot cut by a depth edge onto two surfaces (or a spot
+  // and its neighbour) joined into one region, its centroid between them. 0 rows: unknown.
+  bool too_tall(int cell_rows) const {
+    return cfg.tracking.max_cell_rows > 0 && cell_rows > cfg.tracking.max_cell_rows;
+  }
+
   // Frame order τ(k) (Eq. 4.17): acquire the phase from the area ratio, then keep it from the
   // projector's period; two missed start-bit frames in a row drop the lock.
   void update_tau(std::int64_t gap, double total, bool complete) {
@@ -672,7 +685,8 @@ struct Reconstructor::Impl {
       WorkSpot& s = work[si];
       s.track = kNone;
       s.near = kNone;
-      if (nt == 0 || s.size > merged_size) continue;
+      // T20: nor does a region taller than one spot, for the same reason.
+      if (nt == 0 || s.size > merged_size || s.tall) continue;
       double dj = std::fabs(cand[j].y - s.uy);
       for (; j + 1 < nt; ++j) {
         const double next = std::fabs(cand[j + 1].y - s.uy);
@@ -783,11 +797,51 @@ struct Reconstructor::Impl {
       col_q1 = col_q;
     else
       bsp::space_check(col_q, order, col_q1);
-    if (std::find(col_q1.begin(), col_q1.end(), kNone) == col_q1.end())
+    if (std::find(col_q1.begin(), col_q1.end(), kNone) == col_q1.end()) {
       col_q2 = col_q1;  // nothing to interpolate (Eq. 4.22 changes only unknown entries)
-    else
+    } else {
       bsp::interpolate(col_q1, order, ly, col_q2);
+      if (cfg.tracking.interpolate_from_modes) interpolate_from_modes(spots);
+    }
     for (std::size_t j = 0; j < n; ++j) work[spots.b[j]].q2 = col_q2[j];
+  }
+
+  // T21: Eq. 4.22 for the spots that it left unknown, with the neighbours' mode-filtered IDs
+  // (Eq. 4.23 so far) as anchors where their own frame decoded none. After a depth edge has
+  // passed down a column, every spot below it is on a new track without a blink word; the
+  // tracks that already have a mode kept their IDs, but Eq. 4.22 on q' alone found no anchor,
+  // and a spot that started its track there (the last row, coming onto the edge) stayed
+  // unknown for a full cycle. The anchors are taken only where they keep the column strictly
+  // monotone; spots that have a mode of their own keep q'' = φ (no self-vote).
+  void interpolate_from_modes(Span spots) {
+    const std::size_t n = static_cast<std::size_t>(spots.e - spots.b);
+    col_anchor.resize(n);
+    col_next.resize(n);
+    // The next known q' below each spot, for the monotonicity of an anchor.
+    int next = kNone;
+    for (std::size_t j = n; j-- > 0;) {
+      col_next[j] = next;
+      if (col_q1[j] != kNone) next = col_q1[j];
+    }
+    bool any = false;
+    int last = kNone;
+    for (std::size_t j = 0; j < n; ++j) {
+      int a = col_q1[j];
+      if (a == kNone) {
+        const int m = votes.mode(work[spots.b[j]].track);
+        if (m != kNone && (last == kNone || (m - last) * order > 0) &&
+            (col_next[j] == kNone || (col_next[j] - m) * order > 0)) {
+          a = m;
+          any = true;
+        }
+      }
+      col_anchor[j] = a;
+      if (a != kNone) last = a;
+    }
+    if (!any) return;
+    bsp::interpolate(col_anchor, order, ly, col_interp);
+    for (std::size_t j = 0; j < n; ++j)
+      if (col_q2[j] == kNone && col_anchor[j] == kNone) col_q2[j] = col_interp[j];
   }
 
   // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The IDs are
@@ -839,7 +893,7 @@ struct Reconstructor::Impl {
   }
 
   // q* of region i of the pending frame (Eq. 4.23), withdrawn when the region contradicts it
-  // (T13, T14, T16, T17, T19); kNone when the region is in no column or has no ID.
+  // (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has no ID.
   int final_id(const PendingFrame& pf, std::size_t i) {
     const int track = pf.track[i];
     if (track == kNone || pf.xi[i] == kNone) return kNone;
@@ -861,10 +915,12 @@ struct Reconstructor::Impl {
     // T19: a region that moved off its track's prediction and whose size is neither blink
     // state: a spot partly hidden by a passing depth edge, its centroid displaced.
     const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
+    // T20: taller than one spot: parts of a cut spot on two surfaces, or two spots.
+    const bool tall = pf.tall[i] != 0;
     // Level 1: only a definite contradiction; level 2: also a size of neither state.
     const bool contradicts =
         obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
-    if (contradicts || fragment || merged || partial ||
+    if (contradicts || fragment || merged || partial || tall ||
         (cfg.tracking.check_cycle && cfg.tracking.check_blink_state >= 1 &&
          cycle_contradicts(track, pf, eta))) {
       ++stats.inconsistent_ids;
@@ -991,6 +1047,7 @@ struct Reconstructor::Impl {
       WorkSpot& w = work[i];
       w = WorkSpot{};
       w.size = in_size[i];
+      w.tall = too_tall(in_rows[i]);
       if (!(in_size[i] > 0)) continue;
       w.uy = in_uy[i];
       w.column = assign_column(in_ux[i], in_uy[i]);
@@ -1086,6 +1143,7 @@ struct Reconstructor::Impl {
       pf.q2[i] = static_cast<std::int8_t>(w.q2);
       pf.obs[i] = static_cast<std::int8_t>(w.obs);
       pf.shifted[i] = w.shifted;
+      pf.tall[i] = w.tall;
     }
     pf.med_small = med_small;
     pf.med_large = med_large;
@@ -1142,11 +1200,13 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_x.resize(n);
   m.in_y.resize(n);
   m.in_size.resize(n);
+  m.in_rows.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Spot s = spot_from_region(record.regions[i]);
     m.in_x[i] = s.x;
     m.in_y[i] = s.y;
     m.in_size[i] = s.size;
+    m.in_rows[i] = s.cell_rows;
   }
   m.push_frame(record.frame_index, record.complete(), out);
 }
@@ -1157,10 +1217,12 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
   m.in_x.resize(n);
   m.in_y.resize(n);
   m.in_size.resize(n);
+  m.in_rows.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     m.in_x[i] = spots[i].x;
     m.in_y[i] = spots[i].y;
     m.in_size[i] = spots[i].size;
+    m.in_rows[i] = spots[i].cell_rows;
   }
   m.push_frame(frame_index, complete, out);
 }

@@ -71,6 +71,8 @@ TEST_CASE("config: save then load gives the same configuration") {
   c.pattern.first_y = 30;
   c.tracking.row_order = -1;
   c.tracking.k_f = 3;
+  c.tracking.max_cell_rows = 6;
+  c.tracking.interpolate_from_modes = false;
   c.output.csv = false;
   save_config("cfg_rt.yaml", c);
   const HostConfig r = load_config("cfg_rt.yaml");
@@ -78,6 +80,8 @@ TEST_CASE("config: save then load gives the same configuration") {
   REQUIRE(r.pattern.first_y == 30);
   REQUIRE(r.tracking.row_order == -1);
   REQUIRE(r.tracking.k_f == 3);
+  REQUIRE(r.tracking.max_cell_rows == 6);
+  REQUIRE_FALSE(r.tracking.interpolate_from_modes);
   REQUIRE_FALSE(r.output.csv);
   std::remove("cfg_rt.yaml");
 }
@@ -91,6 +95,8 @@ TEST_CASE("config: unknown keys, wrong types and out-of-range values are named")
                       Catch::Contains("tracking.k_f must be a number"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  theta_s: 1.5\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("theta_s"));
+  write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  max_cell_rows: -1\n");
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("max_cell_rows"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\npattern:\n  interval_x: 0\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("overlap"));
   std::remove("cfg_bad.yaml");

@@ -357,3 +357,166 @@ TEST_CASE(
       REQUIRE(r.eta == 3);  // the fault: row 2's spot reported as row 3
   }
 }
+
+TEST_CASE(
+    "Reconstructor: candidate tracks are matched in the order of their predicted Y, not their "
+    "last Y (docs/host.md T15)") {
+  // Row 2 of column 0 moves 6 px per frame for two frames (velocity 6 px/frame) and is then
+  // hidden; its track, still a candidate (max_track_gap 14), predicts 206 px after 14 frames:
+  // past rows 3 (140), 4 (170) and 5 (200), although its last Y (122) is above them. Walked in
+  // the order of the last Y, the search stopped at it and row 3's spot, farther than θ_G from
+  // every other candidate it looked at, started a new track and took row 2 from its upper
+  // neighbour by Eq. 4.22.
+  HostConfig c = column_config(6, 0, 0);  // Q = 5, causal
+  c.tracking.velocity_gain = 1.0;
+  c.tracking.max_track_gap = 14;
+  c.tracking.interpolate_from_modes = false;  // Eq. 4.22 from this frame's IDs only
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 36; ++k) {
+    auto s = frame_spots(c, k);
+    if (k == 20 || k == 21) s[4].y += 6.0 * (k - 19);
+    if (k >= 22) s[4].size = 0;  // hidden from frame 22 on
+    rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+  }
+  REQUIRE(out[19].spots[6].eta == 3);
+  // Frame 35: row 2's track predicts 122 + 14 · 6 = 206.
+  for (int k = 22; k < 36; ++k) {
+    INFO("frame " << k);
+    REQUIRE(out[static_cast<std::size_t>(k)].spots[6].eta == 3);
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a merged region continues no track, so it cannot pull the track off its "
+    "spot (docs/host.md T16)") {
+  // Column 0 shows row 2's spot only (no neighbour to interpolate from: its ID is its track's).
+  // Frame 20: it is joined to a cut neighbour, one region (size 130 > 1.3 × 90) 6 px below it
+  // (inside θ_J). Continuing the track, that region moved it to 116 with a velocity of 3 px per
+  // frame; at frame 21 the spot, back at 110, was 9 px off the prediction, beyond θ_J: it
+  // started a new track and had no ID for a cycle. Kept off the track, the merged region leaves
+  // it to the spot.
+  for (const double ratio : {1.3, 0.0}) {
+    HostConfig c = column_config(6, 18, 0);  // Q = 5, causal, K_p = 18
+    c.tracking.max_size_ratio = ratio;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 24; ++k) {
+      auto s = frame_spots(c, k);
+      for (int eta = 0; eta < 6; ++eta)
+        if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
+      if (k == 20) s[4] = {100, 116, 130};
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    INFO("max_size_ratio " << ratio);
+    REQUIRE(out[19].spots[4].eta == 2);
+    if (ratio > 0) REQUIRE_FALSE(out[20].spots[4].identified());
+    for (int k = 21; k < 24; ++k) {
+      INFO("frame " << k);
+      REQUIRE(out[static_cast<std::size_t>(k)].spots[4].identified() == (ratio > 0));
+    }
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a region taller than max_cell_rows cell rows loses its ID "
+    "(docs/host.md T20)") {
+  for (const int rows : {4, 0}) {
+    HostConfig c = column_config(6, 0, 0);
+    c.tracking.max_cell_rows = rows;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 20; ++k) {
+      auto s = frame_spots(c, k);
+      for (Spot& p : s) p.cell_rows = p.size > 50 ? 3 : 2;  // one spot: 2-3 cell rows
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    REQUIRE(out.back().identified_count() == 12);
+    // Row 2 of column 0 cut by a depth edge, its two parts joined: 5 cell rows, one spot's size,
+    // centroid 2 px off (inside θ_J and shift_gate), so no size or shift test sees it.
+    auto s = frame_spots(c, 20);
+    for (Spot& p : s) p.cell_rows = p.size > 50 ? 3 : 2;
+    s[4].cell_rows = 5;
+    s[4].y += 1.0;
+    rec.push_spots(20, s, true, out);
+    INFO("max_cell_rows " << rows);
+    REQUIRE(out.back().spots[4].identified() == (rows == 0));
+    REQUIRE(out.back().identified_count() == (rows == 0 ? 12u : 11u));
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a region taller than max_cell_rows continues no track, so it cannot pull "
+    "the track off its spot (docs/host.md T20)") {
+  // As the T16 case, with a region of one spot's size that is 5 cell rows tall.
+  for (const int rows : {4, 0}) {
+    HostConfig c = column_config(6, 18, 0);
+    c.tracking.max_cell_rows = rows;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 24; ++k) {
+      auto s = frame_spots(c, k);
+      for (int eta = 0; eta < 6; ++eta)
+        if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
+      if (k == 20) s[4] = {100, 116, s[4].size, 5};
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    INFO("max_cell_rows " << rows);
+    REQUIRE(out[19].spots[4].eta == 2);
+    if (rows > 0) REQUIRE_FALSE(out[20].spots[4].identified());
+    for (int k = 21; k < 24; ++k) {
+      INFO("frame " << k);
+      REQUIRE(out[static_cast<std::size_t>(k)].spots[4].identified() == (rows > 0));
+    }
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: Eq. 4.22 takes the neighbours' mode-filtered IDs as anchors where their "
+    "own frame decoded none (docs/host.md T21)") {
+  // Frame 20: rows 1-5 of column 0 jump 12 px (beyond θ_J: a depth edge) and start new tracks
+  // without blink words. Row 1 takes its ID from row 0 (Eq. 4.22); with T21 row 2 takes it from
+  // row 1's mode one frame later, row 3 the frame after, and so on, a row per frame. Without
+  // it rows 2-5 have no anchor until their own blink words are complete (a cycle or two).
+  for (const bool modes : {true, false}) {
+    HostConfig c = column_config(6, 18, 0);  // Q = 5, causal, K_p = 18
+    c.tracking.interpolate_from_modes = modes;
+    Reconstructor rec(c);
+    std::vector<FrameResult> out;
+    for (int k = 0; k < 24; ++k) {
+      auto s = frame_spots(c, k);
+      if (k >= 20)
+        for (int eta = 1; eta < 6; ++eta) s[static_cast<std::size_t>(2 * eta)].y += 12;
+      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+    }
+    INFO("interpolate_from_modes " << modes);
+    REQUIRE(out[20].spots[2].eta == 1);
+    for (int k = 21; k < 24; ++k) {
+      const FrameResult& f = out[static_cast<std::size_t>(k)];
+      INFO("frame " << k);
+      for (int eta = 0; eta < 6; ++eta) {
+        const SpotResult& r = f.spots[static_cast<std::size_t>(2 * eta)];
+        // Never a wrong row.
+        REQUIRE((r.eta == eta || r.eta == -1));
+        if (modes && eta <= 1 + (k - 20)) REQUIRE(r.eta == eta);
+      }
+      if (!modes) REQUIRE(f.spots[6].eta == -1);  // row 3: no anchor yet
+    }
+  }
+}
+
+TEST_CASE("spot_from_region: centroid, size and the cell rows its bounding box spans (T20)") {
+  blinkspot::Region g;
+  g.m00 = 4;
+  g.m10 = 4 * 101;
+  g.m01 = 4 * 57;
+  g.cell_x0 = 24;
+  g.cell_x1 = 26;
+  g.cell_y0 = 13;
+  g.cell_y1 = 17;
+  const Spot s = spot_from_region(g);
+  REQUIRE(s.x == 101.0);
+  REQUIRE(s.y == 57.0);
+  REQUIRE(s.size == 4.0);
+  REQUIRE(s.cell_rows == 5);
+}

@@ -53,6 +53,16 @@ struct TrackingParams {
   // Y (px) and its size is neither blink state within θ_I: a spot that a depth edge is passing
   // through, partly hidden, its centroid displaced (docs/host.md T19). 0: off.
   double shift_gate = 1.5;
+  // Withdraw a region's ID when its cell bounding box spans more than this many cell rows
+  // (4 pixels each) along Y: one spot is at most 3 cells tall (a large spot is about 7 px), so a
+  // taller region holds the parts of a spot that a depth edge cut onto two surfaces, or two
+  // spots, and its centroid lies between them; such a region also continues no track
+  // (docs/host.md T20). Needs the regions' bounding boxes (records); 0: off.
+  int max_cell_rows = 4;
+  // Eq. 4.22 for spots it leaves unknown also from the neighbours' mode-filtered IDs where
+  // their own frame decoded none (a column below a depth edge, all on new tracks; docs/host.md
+  // T21).
+  bool interpolate_from_modes = true;
   // Predict the next Y from the track's velocity along the column (motion along the columns).
   bool predict_motion = true;
   // Weight of the newest frame-to-frame step in the track's velocity estimate (0..1).

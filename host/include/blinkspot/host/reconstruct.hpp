@@ -17,14 +17,16 @@
 namespace blinkspot::host {
 
 // One region as the tracker sees it: centroid (Eq. 4.12) as measured, in camera pixels
-// (distorted), and size S = M00 (Eq. 4.11).
+// (distorted), size S = M00 (Eq. 4.11), and the number of cell rows (4 pixels each) its cell
+// bounding box spans along Y, cell_y1 - cell_y0 + 1 (0: unknown, e.g. a hand-made spot list).
 struct Spot {
   double x = 0.0;
   double y = 0.0;
   double size = 0.0;
+  int cell_rows = 0;
 };
 
-// Spot from a record entry: (m10 / m00, m01 / m00), m00.
+// Spot from a record entry: (m10 / m00, m01 / m00), m00, cell_y1 - cell_y0 + 1.
 Spot spot_from_region(const Region& r);
 
 struct SpotResult {

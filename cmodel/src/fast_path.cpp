@@ -6,6 +6,7 @@
 #include <climits>
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -15,7 +16,7 @@
 #include "blinkspot/engine.hpp"
 #include "blinkspot/params.hpp"
 
-// Code paths: SSE2 wherever the compiler targets it, AVX2 (with POPCNT and BMI1) and PCLMUL
+// Code paths: SSE2 wherever the compiler targets it, AVX2 (with POPCNT, BMI1, BMI2) and PCLMUL
 // chosen at run time on x86-64. BLINKSPOT_FAST_SCALAR (plain C++ only) and
 // BLINKSPOT_FAST_NO_DISPATCH (SSE2 only) build the other paths, so that test_fastpath can check
 // all of them on one machine.
@@ -38,6 +39,11 @@ constexpr int kByteBits = CHAR_BIT;
 constexpr int kBitmapBits = std::numeric_limits<std::uint64_t>::digits;
 constexpr int kMaxThetaB = std::numeric_limits<std::uint8_t>::max();
 constexpr int kHalfWordBits = 2 * kByteBits;  // cell_x in bits 15:0 of R3/R4, cell_y in 31:16
+constexpr int kLaneBits = std::numeric_limits<std::uint32_t>::digits;  // a 32-bit vector lane
+// The column sums of a cell row: kLargestMaxWidth columns and 16 more that 128-bit loads past a
+// run's end may read (masked off).
+constexpr std::ptrdiff_t kColumnPlane = kLargestMaxWidth + 16;
+static_assert(kColumnPlane % 16 == 0);
 
 // ---- CRC-32, slicing by 8 (the table is the one of record.cpp, extended) -------------------
 
@@ -69,43 +75,72 @@ inline std::uint32_t byte_of(std::uint32_t v, int i) { return (v >> (i * kByteBi
 // ---- Labeling -------------------------------------------------------------------------------
 //
 // One pass over the cell rows: pixel pass -> active-cell bitmap -> the row's runs. Each run is
-// linked to the previous row's runs it touches, found by counting run starts in that row's bitmap
-// (popcount) rather than by a merge scan, and added to its class's sums at once. Union-find over
-// runs: a class's root is its first run in raster order (every link goes to a smaller run index)
-// and holds the class's sums; joining classes (a run under two or more) is the rare branch.
-// A region's key run is its leftmost run in its last row, so the order of the key runs (raster
-// order, = run index) is the record order: after the last row, one pass over all runs lists
-// the regions whose key run each is, without a sort. (One pass per row over the previous row's
+// linked to the previous row's runs it touches, found by counting run starts and ends in that
+// row's bitmap (popcount) rather than by a merge scan, and added to its class's sums at once.
+// Union-find over runs: a class's root is its first run in raster order (every link goes to a
+// smaller run index) and holds the class's sums; joining classes (a run under two or more) is
+// the rare branch. A region's key run is its leftmost run in its last row, so the order of the
+// key runs (raster order, = run index) is the record order: after the last row, the key runs of
+// the classes started (and not merged away) are flagged, and the flags read 64 at a time list
+// the regions in record order without a sort. (One pass over all runs, asking each whether it
+// is its class's key, cost about 3 us more at 32x32; one pass per row over the previous row's
 // runs does the same work plus a loop exit per row.)
 
-// Cell coordinates that no cell has (frames are at most kLargestMaxWidth / kCellSize cells).
-constexpr std::uint16_t kNoCell = std::numeric_limits<std::uint16_t>::max();
+// A region's sums, kept at its root run, laid out so that adding a run to a region, or folding
+// one region into another, is an add of `sums` and a lane-wise max of `bounds` (one vector op
+// each, one store each on the AVX2 path). x0 and y0 are kept complemented, so that their max is
+// the min. `last` is (row << kRunIndexBits) | (kRunIndexMask - run index) of each run, so that
+// its max is the class's first run in its last row: the region's key run, whose raster order
+// is the record order, and its last row y1.
+constexpr int kRunIndexBits = 17;
+constexpr std::uint32_t kRunIndexMask = (std::uint32_t{1} << kRunIndexBits) - 1;
+// Runs per frame: at most one per two cells.
+static_assert((kLargestMaxWidth / kCellSize + 1) / 2 * (kLargestMaxHeight / kCellSize) <=
+              static_cast<int>(kRunIndexMask) + 1);
+static_assert(kLargestMaxHeight / kCellSize <= (1 << (32 - kRunIndexBits)));
+constexpr int kRegionAlign = 16;  // each half is one 128-bit vector
 
-// A region's sums, kept at its root run: the fields of a record entry, and `key`, the class's
-// first run in its last row y1 (which orders the regions in the record).
 struct RegionSums {
-  std::uint32_t m00;
+  alignas(kRegionAlign) std::uint32_t m00;
   std::uint32_t m10;
   std::uint32_t m01;
-  std::uint16_t x0;
-  std::uint16_t y0;
-  std::uint16_t x1;
-  std::uint16_t y1;
-  std::int32_t key;
+  std::uint32_t unused;  // 0
+  alignas(kRegionAlign) std::uint32_t not_x0;
+  std::uint32_t x1;
+  std::uint32_t not_y0;
+  std::uint32_t last;
+
+  std::uint16_t x0() const { return static_cast<std::uint16_t>(~not_x0); }
+  std::uint16_t y0() const { return static_cast<std::uint16_t>(~not_y0); }
+  std::uint16_t y1() const { return static_cast<std::uint16_t>(last >> kRunIndexBits); }
+  std::int32_t key() const {
+    return static_cast<std::int32_t>(kRunIndexMask - (last & kRunIndexMask));
+  }
 };
 
-// Folds the region of root `l` into root `w` (w < l, so w's first row y0 is the class's).
-inline void fold_region(RegionSums& w, const RegionSums& l) {
-  w.m00 += l.m00;
-  w.m10 += l.m10;
-  w.m01 += l.m01;
-  w.x0 = std::min(w.x0, l.x0);
-  w.x1 = std::max(w.x1, l.x1);
-  // The later last row wins; in the same row, the run further left (smaller index).
-  if (l.y1 > w.y1 || (l.y1 == w.y1 && l.key < w.key)) {
-    w.y1 = l.y1;
-    w.key = l.key;
-  }
+// `last` of run `index` in cell row `row`.
+inline std::uint32_t run_last(int row, std::int32_t index) {
+  return (static_cast<std::uint32_t>(row) << kRunIndexBits) |
+         (kRunIndexMask - static_cast<std::uint32_t>(index));
+}
+
+// Folds the region `from` into `into` (see RegionSums).
+inline void fold_region(RegionSums& into, const RegionSums& from) {
+  into.m00 += from.m00;
+  into.m10 += from.m10;
+  into.m01 += from.m01;
+  into.not_x0 = std::max(into.not_x0, from.not_x0);
+  into.x1 = std::max(into.x1, from.x1);
+  into.not_y0 = std::max(into.not_y0, from.not_y0);
+  into.last = std::max(into.last, from.last);
+}
+
+// Adds run i, as a region of its own, to its class `root` (i itself for a new class).
+inline void add_run(RegionSums* region, std::int32_t root, std::int32_t i, const RegionSums& run) {
+  if (root == i)
+    region[i] = run;
+  else
+    fold_region(region[root], run);
 }
 
 // The moments of one run.
@@ -119,31 +154,45 @@ struct RunMoments {
 // the result is all ones.
 inline std::uint64_t bits_through(int bit) { return (std::uint64_t{2} << bit) - 1; }
 
+// Set bits 0 .. bit - 1 of a bitmap word (bit < kBitmapBits).
+inline std::uint64_t bits_below(int bit) { return (std::uint64_t{1} << bit) - 1; }
+
+// A flag byte: all ones, so that SSE2 movemask reads it.
+constexpr std::uint8_t kKeyFlag = std::numeric_limits<std::uint8_t>::max();
+
+// Bit k set where flags[k] is kKeyFlag, for k < kBitmapBits (the flags are 0 or kKeyFlag).
+inline std::uint64_t flag_bits(const std::uint8_t* flags) {
+  std::uint64_t bits = 0;
+#if defined(BLINKSPOT_FAST_SSE2)
+  constexpr int kBytes = 16;  // one __m128i
+  for (int k = 0; k < kBitmapBits; k += kBytes)
+    bits |= static_cast<std::uint64_t>(static_cast<unsigned>(
+                _mm_movemask_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(flags + k)))))
+            << k;
+#else
+  for (int k = 0; k < kBitmapBits; ++k) bits |= static_cast<std::uint64_t>(flags[k] & 1u) << k;
+#endif
+  return bits;
+}
+
 // Trailing zeros of a bitmap word, kBitmapBits for 0 (one TZCNT where the target has BMI1).
 inline int count_trailing_zeros(std::uint64_t v) {
   return v == 0 ? kBitmapBits : __builtin_ctzll(v);
 }
 
-// The run starts (an active cell after an inactive one) of one bitmap word and the number of
-// run starts before the word: the rank of a cell among the row's runs is one popcount away.
-// Side by side, so that the labeling loop needs one pointer for both.
-struct StartWord {
+// The run starts (an active cell after an inactive one) and run ends (an active cell before an
+// inactive one) of one bitmap word, and the run index of the first start and of the first end
+// in it (the row's first run index plus the starts or ends before the word): which of the
+// row's runs start up to a cell, or end before it, is one popcount away. Side by side, so that
+// the labeling loop needs one pointer for both; 32 bytes, so that a word's index is one shift.
+struct alignas(32) EdgeWord {
   std::uint64_t starts;
-  std::int64_t before;
+  std::uint64_t ends;
+  std::int32_t starts_before;
+  std::int32_t ends_before;
 };
 
-// The active cells of one cell row and its run starts.
-struct RowBits {
-  std::vector<std::uint64_t> active;
-  std::vector<StartWord> starts;
-
-  void reset(int words) {
-    active.assign(static_cast<std::size_t>(words), 0);
-    starts.assign(static_cast<std::size_t>(words), StartWord{0, 0});
-  }
-};
-
-// A run of active cells in a row: first and last cell, side by side (one pointer, one load).
+// A run of active cells in a row: first and last cell, side by side (one pointer for both).
 struct RunCells {
   std::uint16_t x0;
   std::uint16_t x1;
@@ -152,21 +201,29 @@ struct RunCells {
 }  // namespace
 
 struct Extractor::Impl {
-  std::vector<std::uint8_t> colc;        // per pixel column of the cell row: set pixels, 0..4
-  std::vector<std::uint8_t> colw;        // per pixel column: sum of (y mod 4) over set pixels, 0..6
-  RowBits cur, prev;                     // this cell row and the one above
-  std::vector<std::uint64_t> cell_bits;  // the pixel pass's active bitmap of the cell row
-  std::vector<RunCells> runs;            // this row's runs
-  std::vector<std::int32_t> parent;      // union-find link of each run
-  std::vector<RegionSums> regions;       // per run: its region's sums if it is a root
+  // Per pixel column of the cell row: colc its set pixels (0..4), colw the sum of (y mod 4) over
+  // them (0..6). One buffer, colw at a fixed distance from colc (kColumnPlane), so that the
+  // labeling loop needs one pointer for both.
+  std::vector<std::uint8_t> column_sums;
+  std::uint8_t* colc = nullptr;
+  std::uint8_t* colw = nullptr;
+  std::vector<EdgeWord> cur_edges, prev_edges;  // this cell row and the one above
+  std::vector<std::uint64_t> cell_bits;         // the pixel pass's active bitmap of the cell row
+  std::vector<RunCells> runs;                   // this row's runs
+  std::vector<std::int32_t> parent;             // union-find link of each run
+  std::vector<RegionSums> regions;              // per run: its region's sums if it is a root
   std::int32_t nruns = 0;
-  std::vector<std::int32_t> order;  // the first nregions: root of each region, in record order
+  std::vector<std::int32_t> order;      // the first nregions: root of each region, in record order
+  std::vector<std::int32_t> new_roots;  // the runs that started a class, in raster order
+  std::vector<std::uint8_t> key_flags;  // per run: kKeyFlag if it is a region's key run
+  std::vector<std::int32_t> root_at_key;  // per key run: its region's root
   std::int32_t nregions = 0;
   std::vector<std::uint32_t> words;  // scratch for Extractor::extract
 
   template <bool kAvx2>
   void cell_row(const std::uint8_t* const* lines, int width, int theta_b, int theta_l);
   RunMoments run_moments(int x0, int x1, int y) const;
+  RegionSums run_region(int x0, int x1, int y, std::int32_t i) const;
   void label(const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride, int theta_b,
              int theta_l);
   template <bool kAvx2>
@@ -177,7 +234,7 @@ struct Extractor::Impl {
                   int theta_b, int theta_l);
 #endif
   std::int32_t find_root(std::int32_t t);
-  std::int32_t join_above(std::int32_t first, int count, std::int32_t root);
+  std::int32_t join_above(std::int32_t first, int count);
   void append_words(std::vector<std::uint32_t>& out, const Record& header) const;
 };
 
@@ -219,7 +276,6 @@ __attribute__((target("avx2"))) inline unsigned cell_group_avx2(const std::uint8
                                                                 int x, __m256i thb, __m256i thl,
                                                                 std::uint8_t* c_out,
                                                                 std::uint8_t* w_out) {
-  constexpr int kCellsPerGroup = static_cast<int>(sizeof(__m256i)) / kCellSize;
   const __m256i one = _mm256_set1_epi8(1);
   const __m256i s0 = set_pixels_avx2(load_avx2(lines[0] + x), thb, one),
                 s1 = set_pixels_avx2(load_avx2(lines[1] + x), thb, one),
@@ -232,10 +288,10 @@ __attribute__((target("avx2"))) inline unsigned cell_group_avx2(const std::uint8
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(c_out + x), c);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(w_out + x), w);
   if constexpr (kAnySetPixel) {
-    constexpr unsigned kAllCells = (1u << kCellsPerGroup) - 1;
-    return ~static_cast<unsigned>(_mm256_movemask_ps(
-               _mm256_castsi256_ps(_mm256_cmpeq_epi32(c, _mm256_setzero_si256())))) &
-           kAllCells;
+    // A cell's 4 column sums (each <= 4) as one 32-bit lane are a positive int when not all 0:
+    // a signed compare gives the active mask without inverting it.
+    return static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(c, _mm256_setzero_si256()))));
   } else {
     // m00 of each cell (4 columns = one 32-bit lane) in the lane's low byte.
     const __m256i low_byte = _mm256_set1_epi32(static_cast<int>(kByteMask));
@@ -250,8 +306,8 @@ __attribute__((target("avx2"))) inline unsigned cell_group_avx2(const std::uint8
 // The SSE2 loop of cell_row below, 32 pixels (8 cells) at a time with AVX2, for CPUs that have
 // it. Returns the first column it did not process. No test for dark groups: in a blink-spot
 // frame dark and bright groups alternate at random, and the mispredicted skip cost more than
-// the column sums it saved (-4 us at 32x32). Two groups per step, so that the bitmap word is
-// updated once per 16 cells.
+// the column sums it saved (-4 us at 32x32). Four groups per step, so that the bitmap word is
+// updated once per 32 cells.
 template <bool kAnySetPixel>
 __attribute__((target("avx2"))) inline int cell_row_avx2(const std::uint8_t* const* lines,
                                                          int width, int theta_b, int theta_l,
@@ -259,6 +315,10 @@ __attribute__((target("avx2"))) inline int cell_row_avx2(const std::uint8_t* con
                                                          std::uint64_t* b_out) {
   constexpr int kGroup = static_cast<int>(sizeof(__m256i));
   constexpr int kCellsPerGroup = kGroup / kCellSize;
+  // Groups per bitmap update: 32 cells, half a bitmap word (two groups per update: +0.8 us at
+  // 16x16).
+  constexpr int kGroupsPerUpdate = 4;
+  static_assert(kBitmapBits % (kGroupsPerUpdate * kCellsPerGroup) == 0);
   const __m256i thb = _mm256_set1_epi8(static_cast<char>(theta_b));
   const __m256i thl = _mm256_set1_epi32(theta_l - 1);
   auto bitmap_or = [b_out](int x, std::uint64_t act) {
@@ -266,61 +326,107 @@ __attribute__((target("avx2"))) inline int cell_row_avx2(const std::uint8_t* con
     b_out[cell / kBitmapBits] |= act << (cell % kBitmapBits);
   };
   int x = 0;
-  for (; x + 2 * kGroup <= width; x += 2 * kGroup) {
-    const unsigned lo = cell_group_avx2<kAnySetPixel>(lines, x, thb, thl, c_out, w_out);
-    const unsigned hi = cell_group_avx2<kAnySetPixel>(lines, x + kGroup, thb, thl, c_out, w_out);
-    bitmap_or(x, lo | (hi << kCellsPerGroup));
+  for (; x + kGroupsPerUpdate * kGroup <= width; x += kGroupsPerUpdate * kGroup) {
+    std::uint64_t act = 0;
+    for (int g = 0; g < kGroupsPerUpdate; ++g)
+      act |= static_cast<std::uint64_t>(
+                 cell_group_avx2<kAnySetPixel>(lines, x + g * kGroup, thb, thl, c_out, w_out))
+             << (g * kCellsPerGroup);
+    bitmap_or(x, act);
   }
-  if (x + kGroup <= width) {
+  for (; x + kGroup <= width; x += kGroup)
     bitmap_or(x, cell_group_avx2<kAnySetPixel>(lines, x, thb, thl, c_out, w_out));
-    x += kGroup;
-  }
   return x;
 }
 
-// run_moments (below) with SSSE3, for the AVX2 path: the three sums of a run of at most 16
-// columns in one SAD each, packed into one 64-bit lane. M10 = x_begin * M00 + sum of j * c[j]
-// over the run's columns j; the products j * c[j] (j < 16, c <= 4) are summed in pairs by
-// maddubs and are then below 256, so a SAD adds them up too.
-__attribute__((target("avx2"))) inline RunMoments run_moments_avx2(const std::uint8_t* colc,
-                                                                   const std::uint8_t* colw, int x0,
-                                                                   int x1, int y) {
-  constexpr int kFieldBits = 2 * kByteBits;  // each packed sum is below 2^16
-  constexpr std::uint64_t kFieldMask = (std::uint64_t{1} << kFieldBits) - 1;
+// [sum c, sum of j * c, sum w, 0] over the columns x .. x_end - 1 (at most 16 of them, j
+// counting from x) of the column sums c at colc and w at colc + kColumnPlane. Three SADs; j * c
+// is summed in pairs by SSSE3 maddubs first: j < 16 and c <= 4, so a pair is below 256 and a SAD
+// adds the pairs up too. The columns past x_end are masked off by comparing j with their count
+// (saturated to a byte), which needs no table pointer in the labeling loop.
+__attribute__((target("avx2"))) inline __m128i chunk_sums_avx2(const std::uint8_t* colc, int x,
+                                                               int x_end) {
   const __m128i zero = _mm_setzero_si128();
   const __m128i column = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const int x_begin = x0 * kCellSize, x_end = (x1 + 1) * kCellSize;
-  std::uint32_t m00 = 0, sy = 0, m10 = 0;
-  for (int x = x_begin; x < x_end; x += kVec) {
-    const int left = std::min(x_end - x, kVec);
-    const __m128i keep =
-        _mm_loadu_si128(reinterpret_cast<const __m128i*>(kKeepTable.data() + kVec - left));
-    const __m128i c =
-        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc + x)), keep);
-    const __m128i w =
-        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colw + x)), keep);
-    const __m128i jc = _mm_maddubs_epi16(c, column);
-    __m128i packed = _mm_or_si128(
-        _mm_or_si128(_mm_sad_epu8(c, zero), _mm_slli_epi64(_mm_sad_epu8(w, zero), kFieldBits)),
-        _mm_slli_epi64(_mm_sad_epu8(jc, zero), 2 * kFieldBits));
-    packed = _mm_add_epi64(packed, _mm_unpackhi_epi64(packed, packed));
-    const auto v = static_cast<std::uint64_t>(_mm_cvtsi128_si64(packed));
-    const auto n = static_cast<std::uint32_t>(v & kFieldMask);
-    m00 += n;
-    sy += static_cast<std::uint32_t>((v >> kFieldBits) & kFieldMask);
-    m10 += static_cast<std::uint32_t>(x) * n + static_cast<std::uint32_t>(v >> (2 * kFieldBits));
-  }
-  CellSums s;
-  s.m00 = m00;
-  s.sy = sy;
-  return {m00, m10, cell_math::cell_m01(s, static_cast<std::uint32_t>(y))};
+  const __m128i count = _mm_set1_epi16(static_cast<short>(x_end - x));
+  const __m128i keep = _mm_cmpgt_epi8(_mm_packs_epi16(count, count), column);
+  const __m128i c =
+      _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc + x)), keep);
+  const __m128i w = _mm_and_si128(
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(colc + kColumnPlane + x)), keep);
+  // A SAD leaves one sum per 8 bytes in the low 16 bits of each 64-bit lane: two packs gather the
+  // six halves as 16-bit [c, c, jc, jc, w, w, 0, 0] (all below 2^15), one madd adds the pairs.
+  const __m128i c_jc =
+      _mm_packs_epi32(_mm_sad_epu8(c, zero), _mm_sad_epu8(_mm_maddubs_epi16(c, column), zero));
+  const __m128i halves = _mm_packs_epi32(c_jc, _mm_packs_epi32(_mm_sad_epu8(w, zero), zero));
+  return _mm_madd_epi16(halves, _mm_set1_epi16(1));
 }
 
-// The labeling pass compiled for AVX2 also uses POPCNT (run ranks) and BMI1; every AVX2 CPU
-// has both.
+// A run's region as the two vectors of RegionSums.
+struct RunRegionAvx2 {
+  __m128i sums;
+  __m128i bounds;
+};
+
+// What run_region_avx2 needs of the cell row y, kept in vector registers for its runs.
+struct RowAvx2 {
+  __m128i flip;    // [-1, 0, ~y, last of the next run]: XOR [x0, x1, 0, 0] gives the bounds
+  __m128i origin;  // [0, 0, 4 y, 0]: M01 = 4 y M00 + sum of w
+};
+
+__attribute__((target("avx2"))) inline RowAvx2 row_avx2(int y, std::int32_t first_run) {
+  return {_mm_setr_epi32(-1, 0, static_cast<int>(~static_cast<std::uint32_t>(y)),
+                         static_cast<int>(run_last(y, first_run))),
+          _mm_setr_epi32(0, 0, kCellSize * y, 0)};
+}
+
+// run_region (below) for the AVX2 path: the next run of the row, `run`, as a region of its own.
+// Its sums [M00, M10, M01, 0] come from chunk_sums_avx2 with M10 = x_begin M00 + sum of
+// (x - x_begin) c and M01 = 4 y M00 + sum of w: one multiply for both at the end.
+__attribute__((target("avx2"))) inline RunRegionAvx2 run_region_avx2(const std::uint8_t* colc,
+                                                                     RunCells run, RowAvx2& row) {
+  // [x0, x1, 0, 0] from the two 16-bit loads the labeling loop makes anyway (a 32-bit load of
+  // both, which the run extraction stored as halves, cost 2.5 us at 32x32).
+  const __m128i x0_x1 = _mm_insert_epi32(_mm_cvtsi32_si128(run.x0), run.x1, 1);
+  const __m128i bounds = _mm_xor_si128(x0_x1, row.flip);
+  row.flip = _mm_sub_epi32(row.flip, _mm_setr_epi32(0, 0, 0, 1));  // the next run's `last`
+
+  const int x_begin = run.x0 * kCellSize, x_end = (run.x1 + 1) * kCellSize;
+  __m128i sums = chunk_sums_avx2(colc, x_begin, x_end);
+  // Runs longer than 16 columns (4 cells): j counts from each chunk's start. Marked unlikely, so
+  // that the compiler lays the loop out of the labeling loop's way (-1.5 us at 32x32).
+  for (int x = x_begin + kVec; __builtin_expect(x < x_end, 0); x += kVec) {
+    const __m128i part = chunk_sums_avx2(colc, x, x_end);
+    const __m128i offset = _mm_setr_epi32(0, x - x_begin, 0, 0);
+    sums = _mm_add_epi32(sums,
+                         _mm_add_epi32(part, _mm_mullo_epi32(_mm_shuffle_epi32(part, 0), offset)));
+  }
+  // [0, x_begin, 4 y, 0]: x_begin = 4 x0 moved to lane 1.
+  const __m128i origin = _mm_blend_epi32(
+      row.origin, _mm_slli_si128(_mm_slli_epi32(x0_x1, 2), sizeof(std::uint32_t)), 0b0010);
+  return {_mm_add_epi32(sums, _mm_mullo_epi32(_mm_shuffle_epi32(sums, 0), origin)), bounds};
+}
+
+// add_run (above) for the AVX2 path: two vector stores.
+__attribute__((target("avx2"))) inline void add_run(RegionSums* region, std::int32_t root,
+                                                    std::int32_t i, const RunRegionAvx2& run) {
+  auto* const sums = reinterpret_cast<__m128i*>(&region[root].m00);
+  auto* const bounds = reinterpret_cast<__m128i*>(&region[root].not_x0);
+  if (root == i) {
+    _mm_store_si128(sums, run.sums);
+    _mm_store_si128(bounds, run.bounds);
+  } else {
+    _mm_store_si128(sums, _mm_add_epi32(_mm_load_si128(sums), run.sums));
+    _mm_store_si128(bounds, _mm_max_epu32(_mm_load_si128(bounds), run.bounds));
+  }
+}
+
+// The labeling pass compiled for AVX2 also uses POPCNT (run ranks), BMI1 and BMI2 (shifts by a
+// register other than CL: fewer moves in the labeling loop, -1.5 us at 32x32); every AVX2 CPU
+// has all three.
 bool have_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") &&
-                          __builtin_cpu_supports("bmi");
+                          __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
   return yes;
 }
 
@@ -333,8 +439,8 @@ bool have_avx2() {
 template <bool kAvx2>
 [[gnu::always_inline]] inline void Extractor::Impl::cell_row(const std::uint8_t* const* lines,
                                                              int width, int theta_b, int theta_l) {
-  std::uint8_t* const c_out = colc.data();
-  std::uint8_t* const w_out = colw.data();
+  std::uint8_t* const c_out = colc;
+  std::uint8_t* const w_out = colw;
   std::uint64_t* const b_out = cell_bits.data();
   int x = 0;
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
@@ -420,9 +526,9 @@ template <bool kAvx2>
     const __m128i keep =
         _mm_loadu_si128(reinterpret_cast<const __m128i*>(kKeepTable.data() + kVec - left));
     const __m128i c =
-        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc.data() + x)), keep);
+        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colc + x)), keep);
     const __m128i w =
-        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colw.data() + x)), keep);
+        _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(colw + x)), keep);
     sum_c = _mm_add_epi64(sum_c, _mm_sad_epu8(c, zero));
     sum_w = _mm_add_epi64(sum_w, _mm_sad_epu8(w, zero));
     const __m128i xs = _mm_set1_epi16(static_cast<short>(x));
@@ -449,9 +555,23 @@ template <bool kAvx2>
   return {s.m00, m10, cell_math::cell_m01(s, static_cast<std::uint32_t>(y))};
 }
 
+// The run of cells x0 .. x1 of cell row y, run index i, as a region of its own.
+[[gnu::always_inline]] inline RegionSums Extractor::Impl::run_region(int x0, int x1, int y,
+                                                                     std::int32_t i) const {
+  const RunMoments m = run_moments(x0, x1, y);
+  return RegionSums{m.m00,
+                    m.m10,
+                    m.m01,
+                    0,
+                    ~static_cast<std::uint32_t>(x0),
+                    static_cast<std::uint32_t>(x1),
+                    ~static_cast<std::uint32_t>(y),
+                    run_last(y, i)};
+}
+
 // The root of run t's class, halving the path on the way (only runs whose root was merged into
 // another class have a path longer than one link).
-std::int32_t Extractor::Impl::find_root(std::int32_t t) {
+[[gnu::noinline]] std::int32_t Extractor::Impl::find_root(std::int32_t t) {
   std::int32_t* const link = parent.data();
   while (link[t] != t) {
     link[t] = link[link[t]];
@@ -461,12 +581,13 @@ std::int32_t Extractor::Impl::find_root(std::int32_t t) {
 }
 
 // Joins the classes of the `count` (>= 2) runs of the previous row from run `first` on, which
-// all touch the new run; `root` is the class of run `first`. Returns the joined class's root:
-// the smallest, so that every link still goes to a smaller run index; the other roots' sums are
-// folded into it.
-std::int32_t Extractor::Impl::join_above(std::int32_t first, int count, std::int32_t root) {
+// all touch a new run. Returns the joined class's root: the smallest, so that every link still
+// goes to a smaller run index; the other roots' sums are folded into it. Out of line, like
+// find_root: both are rare, and the labeling loop keeps its registers.
+[[gnu::noinline]] std::int32_t Extractor::Impl::join_above(std::int32_t first, int count) {
   std::int32_t* const link = parent.data();
   RegionSums* const region = regions.data();
+  std::int32_t root = find_root(first);
   for (std::int32_t q = first + 1; q < first + count; ++q) {
     const std::int32_t t = find_root(q);
     if (t < root) {
@@ -489,17 +610,15 @@ template <bool kAvx2>
   const int cells_x = width / kCellSize;
   const int cells_y = height / kCellSize;
   const int words = (cells_x + kBitmapBits - 1) / kBitmapBits;
-#if defined(BLINKSPOT_FAST_SSE2)
-  const std::size_t padded = static_cast<std::size_t>(width + kVec);
-#else
-  const std::size_t padded = static_cast<std::size_t>(width);
-#endif
-  if (colc.size() < padded) {
-    colc.assign(padded, 0);
-    colw.assign(padded, 0);
+  if (column_sums.empty()) {
+    column_sums.assign(2 * kColumnPlane, 0);
+    colc = column_sums.data();
+    colw = colc + kColumnPlane;
   }
-  cur.reset(words);
-  prev.reset(words);
+  cur_edges.assign(static_cast<std::size_t>(words), EdgeWord{0, 0, 0, 0});
+  prev_edges.assign(static_cast<std::size_t>(words), EdgeWord{0, 0, 0, 0});
+  EdgeWord* cur = cur_edges.data();
+  EdgeWord* above_edges = prev_edges.data();
   cell_bits.assign(static_cast<std::size_t>(words), 0);
   // At most (cells_x + 1) / 2 runs per row.
   const std::size_t per_row = static_cast<std::size_t>(cells_x + 1) / 2;
@@ -508,18 +627,20 @@ template <bool kAvx2>
     parent.resize(most);
     regions.resize(most);
     order.resize(most);
+    new_roots.resize(most);
+    root_at_key.resize(most);
+    key_flags.resize(most + kBitmapBits);  // whole blocks of kBitmapBits flags
   }
   // One more: the run extraction may write one start or end past the row's last run.
   if (runs.size() < per_row + 1) runs.resize(per_row + 1);
   std::int32_t* const link = parent.data();
   RegionSums* const region = regions.data();
   std::int32_t* const done = order.data();
+  std::int32_t* roots_end = new_roots.data();
   RunCells* const row_run = runs.data();
-  [[maybe_unused]] const std::uint8_t* const col_c = colc.data();
-  [[maybe_unused]] const std::uint8_t* const col_w = colw.data();
+  [[maybe_unused]] const std::uint8_t* const col_c = colc;
   std::int32_t n = 0;
   std::int32_t count = 0;  // regions completed
-  std::int32_t prev_begin = 0;
   for (int cy = 0; cy < cells_y; ++cy) {
     const std::uint8_t* lines[kCellSize];
     for (int k = 0; k < kCellSize; ++k)
@@ -535,11 +656,10 @@ template <bool kAvx2>
       const std::uint64_t next = (w + 1 < words) ? (cell_bits[w + 1] & 1u) : 0;
       // Zeroed as it is read, for the next row (a memset call per row cost more).
       cell_bits[w] = 0;
-      cur.active[w] = v;
       std::uint64_t st = v & ~((v << 1) | carry);
       std::uint64_t en = v & ~((v >> 1) | (next << (kBitmapBits - 1)));
       carry = v >> (kBitmapBits - 1);
-      cur.starts[w] = StartWord{st, row_runs};
+      cur[w] = EdgeWord{st, en, n + row_runs, n + row_ends};
       const int base = w * kBitmapBits;
       // One loop for both: its exit is a mispredicted branch once per word instead of twice.
       // A word holds as many starts as ends but for a run crossing its edge, so the loop may
@@ -557,75 +677,86 @@ template <bool kAvx2>
       row_ends += nen;
     }
 
-    const std::int32_t row_begin = n;
-    const auto row = static_cast<std::uint16_t>(cy);
-    const std::uint64_t* const above_active = prev.active.data();
-    const StartWord* const above_starts = prev.starts.data();
-    // Run starts of the previous row at cells 0 .. cell.
-    auto starts_through = [&](int cell) {
-      const StartWord& sw = above_starts[cell / kBitmapBits];
-      return static_cast<int>(sw.before) +
-             __builtin_popcountll(sw.starts & bits_through(cell % kBitmapBits));
+#if defined(BLINKSPOT_FAST_X86_DISPATCH)
+    [[maybe_unused]] RowAvx2 row_consts;
+    if constexpr (kAvx2) row_consts = row_avx2(cy, n);  // n: the row's first run
+#endif
+    // The runs of the previous row that start at cells 0 .. cell, or end before cell, as the run
+    // index past them. (Cells unsigned: the word index needs no sign extension, -1.3 us.)
+    auto starts_through = [above_edges](unsigned cell) {
+      const EdgeWord& e = above_edges[cell / kBitmapBits];
+      return e.starts_before +
+             __builtin_popcountll(e.starts & bits_through(static_cast<int>(cell % kBitmapBits)));
+    };
+    auto ends_before = [above_edges](unsigned cell) {
+      const EdgeWord& e = above_edges[cell / kBitmapBits];
+      return e.ends_before +
+             __builtin_popcountll(e.ends & bits_below(static_cast<int>(cell % kBitmapBits)));
     };
     for (int k = 0; k < row_runs; ++k) {
       const std::int32_t i = n++;
       const RunCells run = row_run[k];
-      const int a = run.x0, b = run.x1;
-      // 4-connectivity: the runs of the previous row that have a cell in a .. b. They are the
-      // one covering cell a (if any) and those starting in a+1 .. b, counted as run starts.
-      const int starts_a = starts_through(a);
-      const int covered_a =
-          static_cast<int>((above_active[a / kBitmapBits] >> (a % kBitmapBits)) & 1u);
-      const int above = starts_through(b) - starts_a + covered_a;
-      const std::int32_t first = prev_begin + starts_a - covered_a;
-      link[i] = i;
-      // A previous-row run links straight to its root unless that root was merged since.
-      std::int32_t root = link[above != 0 ? first : i];
-      if (link[root] != root) root = find_root(root);
-      if (above > 1) root = join_above(first, above, root);
-      link[i] = root;
-      // Add the run to its class; a new class (root i) starts from the run alone.
-      RunMoments m;
+      const unsigned a = run.x0, b = run.x1;
+      // 4-connectivity: the runs of the previous row that have a cell in a .. b, i.e. that start
+      // at b or before and do not end before a. The first of them follows those ending before a.
+      const std::int32_t first = ends_before(a);
+      const int above = starts_through(b) - first;
+      // The run as a region of its own (its moments, cells and key), before its class is known:
+      // so computed, its vector work does not wait for the link loads below (after them: +3 us
+      // at 32x32).
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
-      if constexpr (kAvx2)
-        m = run_moments_avx2(col_c, col_w, a, b, cy);
-      else
-        m = run_moments(a, b, cy);
+      const auto alone = [&] {
+        if constexpr (kAvx2)
+          return run_region_avx2(col_c, run, row_consts);
+        else
+          return run_region(a, b, cy, i);
+      }();
 #else
-      m = run_moments(a, b, cy);
+      const RegionSums alone = run_region(a, b, cy, i);
 #endif
-      RegionSums& g = region[root];
-      if (root == i) {
-        g = RegionSums{
-            m.m00, m.m10, m.m01, static_cast<std::uint16_t>(a), row, static_cast<std::uint16_t>(b),
-            row,   i};
+      // The run's class: a new one (the run alone) if no run above touches it.
+      std::int32_t root = i;
+      if (above == 1) {
+        root = link[first];
+        // A previous-row run links straight to its root unless that root was merged since.
+        if (link[root] != root) root = find_root(root);
+      } else if (above > 1) {
+        root = join_above(first, above);
       } else {
-        g.m00 += m.m00;
-        g.m10 += m.m10;
-        g.m01 += m.m01;
-        g.x0 = std::min(g.x0, static_cast<std::uint16_t>(a));
-        g.x1 = std::max(g.x1, static_cast<std::uint16_t>(b));
-        // Raster order: the class's first run in a new row is its key so far.
-        g.key = g.y1 != row ? i : g.key;
-        g.y1 = row;
+        *roots_end++ = i;
       }
+      link[i] = root;
+      add_run(region, root, i, alone);
     }
-    std::swap(cur, prev);
-    prev_begin = row_begin;
+    std::swap(cur, above_edges);  // this row is the next one's above
   }
-  // Every class is final: list each region at its key run, in record order.
-  for (std::int32_t q = 0; q < n; ++q) {
-    std::int32_t root = link[q];
-    if (link[root] != root) root = find_root(root);
-    done[count] = root;
-    count += region[root].key == q;
+  // Every class is final; its key run orders the record. Flag the key runs of the classes that
+  // were not merged into another, then list the regions in key order, 64 runs at a time.
+  std::uint8_t* const is_key = key_flags.data();
+  std::int32_t* const root_of = root_at_key.data();
+  const std::size_t blocks = (static_cast<std::size_t>(n) + kBitmapBits - 1) / kBitmapBits;
+  std::memset(is_key, 0, blocks * kBitmapBits);
+  for (const std::int32_t* r = new_roots.data(); r != roots_end; ++r) {
+    const std::int32_t root = *r;
+    if (link[root] != root) continue;
+    const std::int32_t key = region[root].key();
+    is_key[key] = kKeyFlag;
+    root_of[key] = root;
+  }
+  for (std::size_t block = 0; block < blocks; ++block) {
+    const std::int32_t base = static_cast<std::int32_t>(block * kBitmapBits);
+    for (std::uint64_t keys = flag_bits(is_key + base); keys != 0; keys &= keys - 1)
+      done[count++] = root_of[base + __builtin_ctzll(keys)];
   }
   nruns = n;
   nregions = count;
 }
 
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
-__attribute__((target("avx2,popcnt,bmi"))) void Extractor::Impl::label_avx2(
+// flatten: GCC inlines the target("avx2") helpers of label_rows only into a function with that
+// target; without it, run_region_avx2 was a call per run that returned its vectors through the
+// stack.
+__attribute__((target("avx2,popcnt,bmi,bmi2"), flatten)) void Extractor::Impl::label_avx2(
     const std::uint8_t* pixels, int width, int height, std::ptrdiff_t stride, int theta_b,
     int theta_l) {
   label_rows<true>(pixels, width, height, stride, theta_b, theta_l);
@@ -656,8 +787,9 @@ void Extractor::Impl::append_words(std::vector<std::uint32_t>& out, const Record
     e[0] = g.m00;
     e[1] = g.m10;
     e[2] = g.m01;
-    e[3] = static_cast<std::uint32_t>(g.x0) | (static_cast<std::uint32_t>(g.y0) << kHalfWordBits);
-    e[4] = static_cast<std::uint32_t>(g.x1) | (static_cast<std::uint32_t>(g.y1) << kHalfWordBits);
+    e[3] =
+        static_cast<std::uint32_t>(g.x0()) | (static_cast<std::uint32_t>(g.y0()) << kHalfWordBits);
+    e[4] = g.x1 | (static_cast<std::uint32_t>(g.y1()) << kHalfWordBits);
     e += kRegionWords;
   }
   out.push_back(kSyncTrailer);
@@ -895,10 +1027,10 @@ Record Extractor::extract(const std::uint8_t* pixels, int width, int height, std
     e.m00 = g.m00;
     e.m10 = g.m10;
     e.m01 = g.m01;
-    e.cell_x0 = g.x0;
-    e.cell_y0 = g.y0;
-    e.cell_x1 = g.x1;
-    e.cell_y1 = g.y1;
+    e.cell_x0 = g.x0();
+    e.cell_y0 = g.y0();
+    e.cell_x1 = static_cast<std::uint16_t>(g.x1);
+    e.cell_y1 = g.y1();
   }
   append_header_words(w, r);
   w.push_back(kSyncTrailer);

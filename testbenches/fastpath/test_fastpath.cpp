@@ -1,6 +1,8 @@
 // The fast path (blinkspot::fast) against the oracle (oracle.hpp): random and directed frames,
 // the words variant, the fast engine, bad arguments.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -238,6 +240,55 @@ TEST_CASE("512x512 checkerboard of active cells gives 8192 regions in raster ord
     REQUIRE(r.regions[i].cell_x0 == x);
   }
   check_frame(f, 50, 1);
+}
+
+// The record order comes from each region's key run, kept with the run index in the low 17 bits
+// (fast_path.cpp, RegionSums::last): a 2048x2048 checkerboard has the most runs a frame can have,
+// 256 per cell row, 2^17 in all, the last one at the largest index.
+TEST_CASE("the most runs a frame can have (2^17, a 2048x2048 checkerboard) keep raster order") {
+  constexpr int kCells = 512;
+  cv::Mat cells(kCells, kCells, CV_8UC1);
+  for (int y = 0; y < kCells; ++y)
+    for (int x = 0; x < kCells; ++x) cells.at<std::uint8_t>(y, x) = (x + y) % 2 == 0;
+  std::mt19937 rng(2);
+  const cv::Mat f = frame_from_cells(cells, rng);
+  fast::Extractor ex;
+  const Record r =
+      ex.extract(f.data, f.cols, f.rows, static_cast<std::ptrdiff_t>(f.step[0]), 50, 1, 0);
+  REQUIRE(ex.last_run_count() == (std::size_t{1} << 17));
+  REQUIRE(r.regions.size() == (std::size_t{1} << 17));
+  for (std::size_t i = 0; i < r.regions.size(); ++i) {
+    const int y = static_cast<int>(i) / (kCells / 2);
+    const int x = 2 * (static_cast<int>(i) % (kCells / 2)) + y % 2;
+    REQUIRE(r.regions[i].cell_y1 == y);
+    REQUIRE(r.regions[i].cell_x0 == x);
+  }
+  check_frame(f, 50, 1);
+}
+
+// Runs of up to 70 cells (the AVX2 run moments take 16 columns = 4 cells at a time) at random
+// places in a 1024-pixel-wide frame (256 cells: four 64-cell bitmap words per row), so that runs
+// cross word edges and meet the runs above in every way: at, before and after a word edge.
+TEST_CASE("long runs and runs across 64-cell bitmap words are linked and summed exactly") {
+  std::mt19937 rng(64);
+  constexpr int kCellsX = 256;
+  std::uniform_int_distribution<int> start(0, kCellsX - 1), length(1, 70), per_row(0, 6);
+  for (int frame = 0; frame < 20; ++frame) {
+    cv::Mat cells(48, kCellsX, CV_8UC1, cv::Scalar(0));
+    for (int y = 0; y < cells.rows; ++y) {
+      const int n = per_row(rng);
+      for (int k = 0; k < n; ++k) {
+        // Half of the runs start just before a word edge (cell 64 k - 3 .. 64 k).
+        int x0 = start(rng);
+        if (k % 2 == 0) x0 = (x0 / 64) * 64 + 61 + x0 % 4;
+        const int x1 = std::min(kCellsX - 1, x0 + length(rng) - 1);
+        for (int x = std::min(x0, kCellsX - 1); x <= x1; ++x) cells.at<std::uint8_t>(y, x) = 1;
+      }
+    }
+    const cv::Mat f = frame_from_cells(cells, rng);
+    check_frame(f, 50, 1);
+    check_frame(f, 50, 1 + frame % kMaxThetaL);
+  }
 }
 
 TEST_CASE("a square spiral of cells is one region") {

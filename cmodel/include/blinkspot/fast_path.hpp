@@ -8,11 +8,12 @@
 // without a branch, or SSE2 16 pixels at a time with dark groups skipped) gives the
 // per-pixel-column sums and the active-cell bitmap; the runs of active cells are read from the
 // bitmap (starts and ends in one loop per bitmap word), and each run is joined to the previous
-// row's runs it touches (found by popcount on that row's run starts) with a union-find over runs
-// (a class's root is its first run; merged classes fold their sums into the winner), its moments
-// (SAD over the column sums) added to its root at once. A region's key run is its leftmost run in
-// its last row: one pass over the runs in raster order after the last row lists the regions in
-// record order without a sort.
+// row's runs it touches (found by popcount on that row's run starts and ends) with a union-find
+// over runs (a class's root is its first run; merged classes fold their sums into the winner),
+// its moments (SAD over the column sums) added to its root at once: an add of the sums and a
+// max of the bounds, which also keeps the region's key run (its leftmost run in its last row).
+// After the last row the key runs are flagged, and the regions listed in key order, which is the
+// record order, without a sort.
 // CRC by carry-less multiply where the CPU has it (table otherwise).
 #pragma once
 

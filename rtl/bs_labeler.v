@@ -17,11 +17,17 @@
 //       write hit e's parent): act (merge decision, P write, list writes, acc read)
 //   S5  acc read data is registered (facc_q) for the fold (scan) or output as REGION (complete)
 //   S6  the registered fold is added into the run totals (t_*)
-// A RAM read returns the memory before the write of the same clock; that write is the only
-// one a read can miss, so every P read is forwarded from the P write of the clock it was issued
-// in (wr_prev_*_q), and the registered e of S4 from the write of S3's clock. S3 exists only to
-// cut the path from the P_b read data to the P write address (timing). Between phases the
-// pipeline drains.
+// A RAM read returns the memory before the write of the same clock. The P write port is
+// registered (timing: the S4 decision ends in registers, wr_prev_*_q, and the RAMs are written
+// from them one clock later), so a P read misses the writes decided in the clock it was issued
+// in and in the clock before; every P read is forwarded from both (wr_prev_*_q, newest first,
+// and wr_prev2_*_q), which gives exactly the P as of all writes decided before the read, and
+// the registered e of S4 from the write of S3's clock. S3 exists only to cut the path from the
+// P_b read data to the P write address (timing). The row buffer, merge list and free FIFO
+// write ports are registered too (lb_*_q, mrg_*_q, fr_*_q: the S4 decision does not reach a
+// RAM port); each of them is read at least two clocks after the write lands (row buffer: next
+// row; merge list: after the scan's drain; free FIFO: the argument at free_head_q). Between
+// phases the pipeline drains.
 //
 // Phases of row r:
 //   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
@@ -194,8 +200,9 @@ module bs_labeler #(
   // The free FIFO's head, registered one clock after the RAM's read data (timing: the RAM's
   // clock-to-output no longer feeds the P / row buffer write ports). It is always the head:
   // the RAM reads the head continuously; the FIFO is not written during a scan and its head is
-  // stable for >= 6 clocks before the scan's first pop; two pops are >= 2 clocks apart (a pop
-  // starts a run, and the next run can start only after an inactive cell).
+  // stable for >= 5 clocks before the scan's first pop (the last push reaches the RAM one clock
+  // after it is counted: fr_*_q); two pops are >= 2 clocks apart (a pop starts a run, and the
+  // next run can start only after an inactive cell).
   reg [LB-1:0] free_head_q;
   // The allocator's state, registered from the allocator's registers (timing: neither the free
   // count nor the clock's own decisions feed the scan's allocation): a label is available, and it
@@ -219,9 +226,22 @@ module bs_labeler #(
   reg [PW-1:0] s4_e_q;  // P[p], forwarded from the write of S2's clock
   reg s4_active_q;  // the cell at S4 is active
   reg [31:0] s4_m10_q, s4_m01_q;  // the cell's moments
-  reg wr_prev_we_q;  // the P write of the previous clock
+  reg wr_prev_we_q;  // the P write decided in the previous clock (the P RAMs' write port)
   reg [LB-1:0] wr_prev_addr_q;
   reg [PW-1:0] wr_prev_data_q;
+  reg wr_prev2_we_q;  // the one decided two clocks ago (written to the P RAMs in the clock before)
+  reg [LB-1:0] wr_prev2_addr_q;
+  reg [PW-1:0] wr_prev2_data_q;
+  // Registered write ports of the row buffer, the merge list and the free FIFO (timing).
+  reg lb_we_q;
+  reg [CB-1:0] lb_waddr_q;
+  reg [LB:0] lb_wdata_q;
+  reg mrg_we_q;
+  reg [RB:0] mrg_waddr_q;
+  reg [LB-1:0] mrg_wdata_q;
+  reg fr_we_q;
+  reg [LB-1:0] fr_waddr_q;
+  reg [LB-1:0] fr_wdata_q;
   reg fold_q;  // acc read data arrives now and belongs to the run
   reg accw_q;  // the run that ended in the clock before: write acc[run_lab_q] <- run totals
   reg ffold_q;  // facc_q holds a fold for the run (the acc read data of the clock before)
@@ -294,15 +314,16 @@ module bs_labeler #(
       .ADDR_WIDTH(CB)
   ) u_lbuf (
       .clk(clk),
-      .we_i(lb_we),
-      .waddr_i(s4_col_q),
-      .wdata_i(lb_wdata),
+      .we_i(lb_we_q),
+      .waddr_i(lb_waddr_q),
+      .wdata_i(lb_wdata_q),
       .re_i(1'b1),
       .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
   );
 
-  // Two copies of P, written identically: P_a serves S1, P_b serves S2.
+  // Two copies of P, written identically: P_a serves S1, P_b serves S2. Both are written from
+  // the registered write (wr_prev_*_q), one clock after the S4 decision.
   reg p_we;
   reg [LB-1:0] p_waddr;
   reg [PW-1:0] p_wdata;
@@ -313,9 +334,9 @@ module bs_labeler #(
       .ADDR_WIDTH(LB)
   ) u_p_a (
       .clk(clk),
-      .we_i(p_we),
-      .waddr_i(p_waddr),
-      .wdata_i(p_wdata),
+      .we_i(wr_prev_we_q),
+      .waddr_i(wr_prev_addr_q),
+      .wdata_i(wr_prev_data_q),
       .re_i(1'b1),
       .raddr_i(s1_lab),
       .rdata_o(pa_rdata)
@@ -325,9 +346,9 @@ module bs_labeler #(
       .ADDR_WIDTH(LB)
   ) u_p_b (
       .clk(clk),
-      .we_i(p_we),
-      .waddr_i(p_waddr),
-      .wdata_i(p_wdata),
+      .we_i(wr_prev_we_q),
+      .waddr_i(wr_prev_addr_q),
+      .wdata_i(wr_prev_data_q),
       .re_i(1'b1),
       .raddr_i(pb_raddr),
       .rdata_o(pb_rdata)
@@ -380,9 +401,9 @@ module bs_labeler #(
       .ADDR_WIDTH(RB + 1)
   ) u_merge (
       .clk(clk),
-      .we_i(mrg_we),
-      .waddr_i(mrg_waddr),
-      .wdata_i(mrg_wdata),
+      .we_i(mrg_we_q),
+      .waddr_i(mrg_waddr_q),
+      .wdata_i(mrg_wdata_q),
       .re_i(1'b1),
       .raddr_i(mrg_raddr),
       .rdata_o(mrg_rdata)
@@ -397,9 +418,9 @@ module bs_labeler #(
       .ADDR_WIDTH(LB)
   ) u_free (
       .clk(clk),
-      .we_i(fr_we),
-      .waddr_i(free_wr_q[LB-1:0]),
-      .wdata_i(fr_wdata),
+      .we_i(fr_we_q),
+      .waddr_i(fr_waddr_q),
+      .wdata_i(fr_wdata_q),
       .re_i(1'b1),
       .raddr_i(free_rd_d[LB-1:0]),
       .rdata_o(fr_rdata)
@@ -413,12 +434,15 @@ module bs_labeler #(
   wire [LB-1:0] s1_lab = (s1_op_q == OP_CELL) ? lb_rdata[LB-1:0] :
                          (s1_op_q == OP_COMP) ? live_rdata : mrg_rdata;
   wire s1_lab_v = (s1_op_q == OP_CELL) ? (lb_rdata[LB] && row_q != {YB{1'b0}}) : 1'b1;
-  // Forwarded P reads.
+  // Forwarded P reads: the RAM misses the writes decided in the clock the read was issued in
+  // (wr_prev_*_q now) and in the clock before (wr_prev2_*_q now); the newer one wins.
   // Only the parent field of the first read is used; of the cell coordinates only CO bits.
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q : pa_rdata;
+  wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q :
+                     (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q) ? wr_prev2_data_q : pa_rdata;
   /* verilator lint_on UNUSEDSIGNAL */
-  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : pb_rdata;
+  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
+                     (wr_prev2_we_q && wr_prev2_addr_q == s3_p_q) ? wr_prev2_data_q : pb_rdata;
   // S4: e forwarded from the write of the clock before, when it hit the address read by S2
   // (s4_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
@@ -479,9 +503,13 @@ module bs_labeler #(
   wire [31:0] c_m10 = s4_m10_q;
   wire [31:0] c_m01 = s4_m01_q;
   wire s4_active = s4_active_q;
-  // max(cell, t_x1) as max(fold, max(cell, run)): one comparison after the acc read data.
-  wire [CO-1:0] rc_x1 = (c_x > run_x1_q) ? c_x : run_x1_q;
-  wire [CO-1:0] tc_x1 = (ffold_q && fa_x1 > rc_x1) ? fa_x1 : rc_x1;
+  // max(cell, t_x1) = max(fold, cell, run) from three comparisons of registers in parallel
+  // (timing: no comparison depends on another's result; the fold wins only when it exceeds
+  // both, otherwise the larger of cell and run).
+  wire cx_gt_run = (c_x > run_x1_q);
+  wire fx_gt_run = (fa_x1 > run_x1_q);
+  wire fx_gt_cx = (fa_x1 > c_x);
+  wire [CO-1:0] tc_x1 = (ffold_q && fx_gt_run && fx_gt_cx) ? fa_x1 : cx_gt_run ? c_x : run_x1_q;
   wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
   wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
@@ -598,13 +626,16 @@ module bs_labeler #(
       end
       ST_ROW: begin
         idx_d = {XB{1'b0}};
+        // The row's counters start at 0 in every ROW clock, not only when the scan starts
+        // (timing: the cell count comparison drives the state only). Nothing reads them before
+        // the scan: the final row, an aborted or short frame go on to COMP / FREE / END, which do
+        // not use them, and the next frame's setup clears them.
+        live_cnt_cur_d = {(RB + 1) {1'b0}};
+        merge_cnt_cur_d = {(RB + 1) {1'b0}};
         if (final_row) state_d = after_flat;
         else if (end_seen_q && (end_aborted || end_overrun)) state_d = ST_END;
-        else if (cells_avail >= {{(FA - CB) {1'b0}}, fr_wc_q}) begin
-          state_d = ST_SCAN;
-          live_cnt_cur_d = {(RB + 1) {1'b0}};
-          merge_cnt_cur_d = {(RB + 1) {1'b0}};
-        end else if (end_seen_q) begin
+        else if (cells_avail >= {{(FA - CB) {1'b0}}, fr_wc_q}) state_d = ST_SCAN;
+        else if (end_seen_q) begin
           malformed_d = 1'b1;  // the frame ended short of its size
           state_d = ST_END;
         end
@@ -915,6 +946,18 @@ module bs_labeler #(
       wr_prev_we_q <= 1'b0;
       wr_prev_addr_q <= {LB{1'b0}};
       wr_prev_data_q <= {PW{1'b0}};
+      wr_prev2_we_q <= 1'b0;
+      wr_prev2_addr_q <= {LB{1'b0}};
+      wr_prev2_data_q <= {PW{1'b0}};
+      lb_we_q <= 1'b0;
+      lb_waddr_q <= {CB{1'b0}};
+      lb_wdata_q <= {(LB + 1) {1'b0}};
+      mrg_we_q <= 1'b0;
+      mrg_waddr_q <= {(RB + 1) {1'b0}};
+      mrg_wdata_q <= {LB{1'b0}};
+      fr_we_q <= 1'b0;
+      fr_waddr_q <= {LB{1'b0}};
+      fr_wdata_q <= {LB{1'b0}};
       fold_q <= 1'b0;
       emit_q <= 1'b0;
       accw_q <= 1'b0;
@@ -1014,6 +1057,18 @@ module bs_labeler #(
       wr_prev_we_q <= p_we;
       wr_prev_addr_q <= p_waddr;
       wr_prev_data_q <= p_wdata;
+      wr_prev2_we_q <= wr_prev_we_q;
+      wr_prev2_addr_q <= wr_prev_addr_q;
+      wr_prev2_data_q <= wr_prev_data_q;
+      lb_we_q <= lb_we;
+      lb_waddr_q <= s4_col_q;
+      lb_wdata_q <= lb_wdata;
+      mrg_we_q <= mrg_we;
+      mrg_waddr_q <= mrg_waddr;
+      mrg_wdata_q <= mrg_wdata;
+      fr_we_q <= fr_we;
+      fr_waddr_q <= free_wr_q[LB-1:0];
+      fr_wdata_q <= fr_wdata;
       fold_q <= fold_d;
       emit_q <= emit_d;
       accw_q <= accw_d;
@@ -1056,10 +1111,13 @@ module bs_labeler #(
   end
 
 `ifdef BS_LABELER_CHECKS
-  // Two-hop check (see the header): every root a scan uses is a root in P.
+  // Two-hop check (see the header): every root a scan uses is a root in P (the RAM and the
+  // write decided in the clock before, which it receives in this clock).
+  wire [LB-1:0] chk_parent = (wr_prev_we_q && wr_prev_addr_q == v_lab) ?
+                             wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab][PW-1-:LB];
   always @(posedge clk) begin
     if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
-        u_p_a.mem_q[v_lab][PW-1-:LB] != v_lab) begin
+        chk_parent != v_lab) begin
       $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s4_col_q);
       $stop;
     end

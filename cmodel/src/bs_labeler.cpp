@@ -117,6 +117,11 @@ void bs_labeler::reset() {
   wr_prev_we_q = false;
   wr_prev_addr_q = 0;
   wr_prev_data_q = 0;
+  wr_prev2_we_q = false;
+  wr_prev2_addr_q = 0;
+  wr_prev2_data_q = 0;
+  lb_we_q = mrg_we_q = fr_we_q = false;
+  lb_waddr_q = lb_wdata_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
   facc_q = Acc{};
   run_q = false;
@@ -147,10 +152,15 @@ void bs_labeler::step(const Inputs& in) {
                                : s1_op_q == OP_COMP ? u_live.rdata()
                                                     : u_merge.rdata();
   const bool s1_lab_v = s1_op_q == OP_CELL ? (((lbr >> lb_) & 1u) && row_q != 0) : true;
-  const std::uint64_t p1 =
-      (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q : u_p_a.rdata();
-  const std::uint64_t p2 =
-      (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q : u_p_b.rdata();
+  // P reads miss the writes decided in their own clock (wr_prev_*_q now) and in the clock before
+  // (wr_prev2_*_q now: the P write port is registered); the newer one wins.
+  auto fwd = [&](std::uint32_t addr, std::uint64_t rdata) {
+    if (wr_prev_we_q && wr_prev_addr_q == addr) return wr_prev_data_q;
+    if (wr_prev2_we_q && wr_prev2_addr_q == addr) return wr_prev2_data_q;
+    return rdata;
+  };
+  const std::uint64_t p1 = fwd(s2_lab_q, u_p_a.rdata());
+  const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S4: the registered e, forwarded from the write of the clock before when that write hit the
   // address S2 read (s4_p_q) or e's parent.
@@ -184,6 +194,13 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t c3_m10 = s3_pm10_q + s3_sx_q;
   const std::uint32_t c3_m01 = s3_pm01_q + s3_sy_q;
   const bool s3_active = s3_op_q == OP_CELL && cell_math::cell_active(s3_m00_q, fr_theta_l_q);
+  // max(cell, t.x1) = max(fold, cell, run) from three comparisons in parallel, as the RTL forms
+  // it (timing): the fold wins only when it exceeds both, otherwise the larger of cell and run.
+  const bool cx_gt_run = c_x > run_x1_q;
+  const bool fx_gt_run = fa.x1 > run_x1_q;
+  const bool fx_gt_cx = fa.x1 > c_x;
+  const std::uint32_t tc_x1 =
+      (ffold_q && fx_gt_run && fx_gt_cx) ? fa.x1 : (cx_gt_run ? c_x : run_x1_q);
   const std::uint32_t c_m10 = s4_m10_q;
   const std::uint32_t c_m01 = s4_m01_q;
   const bool s4_active = s4_active_q;
@@ -271,13 +288,15 @@ void bs_labeler::step(const Inputs& in) {
       break;
     case ST_ROW:
       idx_d = 0;
+      // the row's counters start at 0 in every ROW clock (timing, as the RTL): nothing reads them
+      // before the scan
+      live_cnt_cur_d = merge_cnt_cur_d = 0;
       if (final_row) {
         state_d = after_flat;
       } else if (end_seen_q && (end_aborted || end_overrun)) {
         state_d = ST_END;
       } else if (cells_avail >= fr_wc_q) {
         state_d = ST_SCAN;
-        live_cnt_cur_d = merge_cnt_cur_d = 0;
       } else if (end_seen_q) {
         malformed_d = true;
         state_d = ST_END;
@@ -374,6 +393,12 @@ void bs_labeler::step(const Inputs& in) {
     return (static_cast<std::uint64_t>(parent) << (1 + cb_)) |
            (static_cast<std::uint64_t>(par) << cb_) | col;
   };
+  // Simulation check of the two-hop argument: is x a root in P (the RAM plus the write decided in
+  // the clock before, which the RAM receives in this clock)?
+  auto p_is_root = [&](std::uint32_t x) {
+    const std::uint64_t e = (wr_prev_we_q && wr_prev_addr_q == x) ? wr_prev_data_q : u_p_a.peek(x);
+    return ((e >> (1 + cb_)) & lmask_) == x;
+  };
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = v_lab;
   p_in.wdata = pent(v_lab, row_par, s4_col_q);
@@ -428,7 +453,7 @@ void bs_labeler::step(const Inputs& in) {
         run_d = true;
         if (s4_lab_v_q) {
           // Simulation check of the two-hop argument: v must be a root in P.
-          if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
+          if (!p_is_root(v_lab)) ++two_hop_violations_;
           run_lab_d = v_lab;
           if (accw_q && v_lab == run_lab_q) {
             // v's acc write (the run that just ended) is this clock's: continue from the run
@@ -438,7 +463,7 @@ void bs_labeler::step(const Inputs& in) {
             run_m01_d = t.m01 + c_m01;
             run_x0_d = t.x0;
             run_y0_d = t.y0;
-            run_x1_d = c_x > t.x1 ? c_x : t.x1;
+            run_x1_d = tc_x1;
           } else {
             fold_d = true;
           }
@@ -470,9 +495,9 @@ void bs_labeler::step(const Inputs& in) {
         run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
         run_m10_d = t.m10 + c_m10;
         run_m01_d = t.m01 + c_m01;
-        run_x1_d = c_x > t.x1 ? c_x : t.x1;
+        run_x1_d = tc_x1;
         if (s4_lab_v_q) {
-          if (((u_p_a.peek(v_lab) >> (1 + cb_)) & lmask_) != v_lab) ++two_hop_violations_;
+          if (!p_is_root(v_lab)) ++two_hop_violations_;
         }
         if (s4_lab_v_q && v_lab != run_lab_q) {
           fold_d = true;
@@ -584,10 +609,18 @@ void bs_labeler::step(const Inputs& in) {
   eq_in.re = true;
   eq_in.raddr = cur_ptr_d & (qdepth - 1);
   u_end_q.step(eq_in);
-  lb_in.re = true;
-  lb_in.raddr = lb_raddr;
-  u_lbuf.step(lb_in);
-  bs_sdp_ram<std::uint64_t>::Inputs pa_in = p_in, pb_in = p_in;
+  // The row buffer, merge list, free FIFO and P are written from their registered write ports.
+  bs_sdp_ram<std::uint32_t>::Inputs lb_ram;
+  lb_ram.we = lb_we_q;
+  lb_ram.waddr = lb_waddr_q;
+  lb_ram.wdata = lb_wdata_q;
+  lb_ram.re = true;
+  lb_ram.raddr = lb_raddr;
+  u_lbuf.step(lb_ram);
+  bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
+  pa_in.we = pb_in.we = wr_prev_we_q;
+  pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
+  pa_in.wdata = pb_in.wdata = wr_prev_data_q;
   pa_in.re = true;
   pa_in.raddr = s1_lab;
   pb_in.re = true;
@@ -599,13 +632,21 @@ void bs_labeler::step(const Inputs& in) {
   live_in.re = true;
   live_in.raddr = live_raddr;
   u_live.step(live_in);
-  mrg_in.re = true;
-  mrg_in.raddr = mrg_raddr;
-  u_merge.step(mrg_in);
-  fr_in.re = true;
-  fr_in.raddr = free_rd_d & lmask_;
+  bs_sdp_ram<std::uint32_t>::Inputs mrg_ram;
+  mrg_ram.we = mrg_we_q;
+  mrg_ram.waddr = mrg_waddr_q;
+  mrg_ram.wdata = mrg_wdata_q;
+  mrg_ram.re = true;
+  mrg_ram.raddr = mrg_raddr;
+  u_merge.step(mrg_ram);
+  bs_sdp_ram<std::uint32_t>::Inputs fr_ram;
+  fr_ram.we = fr_we_q;
+  fr_ram.waddr = fr_waddr_q;
+  fr_ram.wdata = fr_wdata_q;
+  fr_ram.re = true;
+  fr_ram.raddr = free_rd_d & lmask_;
   const std::uint32_t fr_rdata = u_free.rdata();  // before this edge, as free_head_q samples
-  u_free.step(fr_in);
+  u_free.step(fr_ram);
 
   // ---- commit the registers
   in_frame_q = in_frame_d;
@@ -673,9 +714,21 @@ void bs_labeler::step(const Inputs& in) {
   s1_v_q = s1_v_d;
   s1_op_q = s1_op_d;
   s1_col_q = s1_col_d;
+  wr_prev2_we_q = wr_prev_we_q;
+  wr_prev2_addr_q = wr_prev_addr_q;
+  wr_prev2_data_q = wr_prev_data_q;
   wr_prev_we_q = p_in.we;
   wr_prev_addr_q = static_cast<std::uint32_t>(p_in.waddr);
   wr_prev_data_q = p_in.wdata;
+  lb_we_q = lb_in.we;
+  lb_waddr_q = static_cast<std::uint32_t>(lb_in.waddr);
+  lb_wdata_q = lb_in.wdata;
+  mrg_we_q = mrg_in.we;
+  mrg_waddr_q = static_cast<std::uint32_t>(mrg_in.waddr);
+  mrg_wdata_q = mrg_in.wdata;
+  fr_we_q = fr_in.we;
+  fr_waddr_q = static_cast<std::uint32_t>(fr_in.waddr);
+  fr_wdata_q = fr_in.wdata;
   ffold_q = fold_q;  // before fold_q is overwritten
   facc_q = a;
   fold_q = fold_d;

@@ -122,9 +122,19 @@ class bs_labeler {
   std::uint64_t s4_e_q = 0;  // P[p], forwarded from the write of S2's clock
   bool s4_active_q = false;
   std::uint32_t s4_m10_q = 0, s4_m01_q = 0;  // the cell's moments
-  bool wr_prev_we_q = false;
+  bool wr_prev_we_q = false;  // the P write decided in the clock before (the P RAMs' write port)
   std::uint32_t wr_prev_addr_q = 0;
   std::uint64_t wr_prev_data_q = 0;
+  bool wr_prev2_we_q = false;  // the one decided two clocks ago
+  std::uint32_t wr_prev2_addr_q = 0;
+  std::uint64_t wr_prev2_data_q = 0;
+  // Registered write ports of the row buffer, the merge list and the free FIFO.
+  bool lb_we_q = false;
+  std::uint32_t lb_waddr_q = 0, lb_wdata_q = 0;
+  bool mrg_we_q = false;
+  std::uint32_t mrg_waddr_q = 0, mrg_wdata_q = 0;
+  bool fr_we_q = false;
+  std::uint32_t fr_waddr_q = 0, fr_wdata_q = 0;
   bool fold_q = false;
   bool emit_q = false;
   bool accw_q = false;   // the run that ended in the clock before: acc write now

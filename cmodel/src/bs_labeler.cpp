@@ -610,13 +610,8 @@ void bs_labeler::step(const Inputs& in) {
   eq_in.raddr = cur_ptr_d & (qdepth - 1);
   u_end_q.step(eq_in);
   // The row buffer, merge list, free FIFO and P are written from their registered write ports.
-  bs_sdp_ram<std::uint32_t>::Inputs lb_ram;
-  lb_ram.we = lb_we_q;
-  lb_ram.waddr = lb_waddr_q;
-  lb_ram.wdata = lb_wdata_q;
-  lb_ram.re = true;
-  lb_ram.raddr = lb_raddr;
-  u_lbuf.step(lb_ram);
+  // Ports as {we, waddr, wdata, re, raddr}.
+  u_lbuf.step({lb_we_q, lb_waddr_q, lb_wdata_q, true, lb_raddr});
   bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
   pa_in.we = pb_in.we = wr_prev_we_q;
   pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
@@ -632,21 +627,9 @@ void bs_labeler::step(const Inputs& in) {
   live_in.re = true;
   live_in.raddr = live_raddr;
   u_live.step(live_in);
-  bs_sdp_ram<std::uint32_t>::Inputs mrg_ram;
-  mrg_ram.we = mrg_we_q;
-  mrg_ram.waddr = mrg_waddr_q;
-  mrg_ram.wdata = mrg_wdata_q;
-  mrg_ram.re = true;
-  mrg_ram.raddr = mrg_raddr;
-  u_merge.step(mrg_ram);
-  bs_sdp_ram<std::uint32_t>::Inputs fr_ram;
-  fr_ram.we = fr_we_q;
-  fr_ram.waddr = fr_waddr_q;
-  fr_ram.wdata = fr_wdata_q;
-  fr_ram.re = true;
-  fr_ram.raddr = free_rd_d & lmask_;
+  u_merge.step({mrg_we_q, mrg_waddr_q, mrg_wdata_q, true, mrg_raddr});
   const std::uint32_t fr_rdata = u_free.rdata();  // before this edge, as free_head_q samples
-  u_free.step(fr_ram);
+  u_free.step({fr_we_q, fr_waddr_q, fr_wdata_q, true, free_rd_d & lmask_});
 
   // ---- commit the registers
   in_frame_q = in_frame_d;

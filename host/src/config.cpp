@@ -125,6 +125,7 @@ HostConfig load_config(const std::string& path) {
                           {"shift_gate", num(t.shift_gate)},
                           {"max_cell_rows", integer(t.max_cell_rows)},
                           {"interpolate_from_modes", boolean(t.interpolate_from_modes)},
+                          {"max_id_residual", num(t.max_id_residual)},
                           {"predict_motion", boolean(t.predict_motion)},
                           {"velocity_gain", num(t.velocity_gain)},
                           {"undistort_tolerance", num(t.undistort_tolerance)},
@@ -176,7 +177,8 @@ void save_config(const std::string& path, const HostConfig& c) {
      << "check_cycle" << static_cast<int>(t.check_cycle) << "min_size_ratio" << t.min_size_ratio
      << "max_size_ratio" << t.max_size_ratio << "shift_gate" << t.shift_gate << "max_cell_rows"
      << t.max_cell_rows << "interpolate_from_modes" << static_cast<int>(t.interpolate_from_modes)
-     << "predict_motion" << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
+     << "max_id_residual" << t.max_id_residual << "predict_motion"
+     << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
      << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
      << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
   fs << "}";
@@ -205,6 +207,7 @@ void validate(const HostConfig& c) {
     fail("tracking.max_size_ratio must be 0 (off) or above 1");
   if (t.shift_gate < 0) fail("tracking.shift_gate must be >= 0 (0: off)");
   if (t.max_cell_rows < 0) fail("tracking.max_cell_rows must be >= 0 (0: off)");
+  if (!(t.max_id_residual >= 0)) fail("tracking.max_id_residual must be >= 0 (0: off)");
   if (t.theta_s <= 0 || t.theta_s >= 1) fail("tracking.theta_s (θ_S) must be in (0, 1)");
   if (t.theta_i <= 0) fail("tracking.theta_i (θ_I) must be positive");
   if (t.k_p < 0) fail("tracking.k_p (K_p) must be >= 0");

@@ -861,7 +861,10 @@ struct Reconstructor::Impl {
     }
     tri_spot.resize(m);
     stats.identified += m;
-    if (tri) triangulate_all(pf);
+    if (tri) {
+      triangulate_all(pf);
+      stats.identified -= withdraw_off_epipolar();
+    }
 
     out.emplace_back();
     FrameResult& fr = out.back();
@@ -972,6 +975,26 @@ struct Reconstructor::Impl {
     const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;
+  }
+
+  // T22: an identified region whose triangulation residual exceeds max_id_residual loses its ID
+  // (and its point): its undistorted centroid lies off the epipolar line of the projector spot
+  // its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID names
+  // another spot (where a column's rows do not share one epipolar line) or the region is a
+  // fragment whose centroid a cut moved along X. Returns how many were withdrawn; their tri_ok is
+  // cleared, so they get no point either (tri_spot keeps them, for the output pass's bookkeeping).
+  std::size_t withdraw_off_epipolar() {
+    const double limit = cfg.tracking.max_id_residual;
+    if (!(limit > 0)) return 0;
+    std::size_t withdrawn = 0;
+    for (std::size_t j = 0; j < tri_spot.size(); ++j) {
+      if (!tri_ok[j] || !(tri_res[j] > limit)) continue;
+      tri_ok[j] = 0;
+      eta_of[static_cast<std::size_t>(tri_spot[j])] = kNone;
+      ++withdrawn;
+    }
+    stats.inconsistent_ids += withdrawn;
+    return withdrawn;
   }
 
   // Triangulation (Eq. 3.8-3.9) of the frame's identified regions (tri_spot) in one batch.

@@ -73,6 +73,7 @@ TEST_CASE("config: save then load gives the same configuration") {
   c.tracking.k_f = 3;
   c.tracking.max_cell_rows = 6;
   c.tracking.interpolate_from_modes = false;
+  c.tracking.max_id_residual = 0.8;
   c.output.csv = false;
   save_config("cfg_rt.yaml", c);
   const HostConfig r = load_config("cfg_rt.yaml");
@@ -82,6 +83,7 @@ TEST_CASE("config: save then load gives the same configuration") {
   REQUIRE(r.tracking.k_f == 3);
   REQUIRE(r.tracking.max_cell_rows == 6);
   REQUIRE_FALSE(r.tracking.interpolate_from_modes);
+  REQUIRE(r.tracking.max_id_residual == 0.8);
   REQUIRE_FALSE(r.output.csv);
   std::remove("cfg_rt.yaml");
 }
@@ -97,6 +99,8 @@ TEST_CASE("config: unknown keys, wrong types and out-of-range values are named")
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("theta_s"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  max_cell_rows: -1\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("max_cell_rows"));
+  write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  max_id_residual: -1\n");
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("max_id_residual"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\npattern:\n  interval_x: 0\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("overlap"));
   std::remove("cfg_bad.yaml");

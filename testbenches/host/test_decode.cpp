@@ -5,6 +5,7 @@
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/reconstruct.hpp"
+#include "synthetic.hpp"
 
 using namespace blinkspot::host;
 using bsp::kUnknown;
@@ -501,6 +502,54 @@ TEST_CASE(
         if (modes && eta <= 1 + (k - 20)) REQUIRE(r.eta == eta);
       }
       if (!modes) REQUIRE(f.spots[6].eta == -1);  // row 3: no anchor yet
+    }
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: a region off the epipolar line of the spot its ID names loses its ID "
+    "(docs/host.md T22)") {
+  // The synthetic rig (thesis geometry, lens distortion): every spot exactly on its epipolar
+  // line. In frame 24 one spot's centroid is 6 px off along X (inside θ_D; tracking uses Y only),
+  // its size and Y unchanged, so every tracker test passes it and only the residual tells.
+  for (const double limit : {1.2, 0.0}) {
+    const synth::Rig rig = synth::make_rig();
+    HostConfig c = synth::config_for(rig);
+    c.tracking.k_f = 0;
+    c.tracking.max_id_residual = limit;
+    Reconstructor rec(c, rig.calib);
+    synth::Generator gen(rig, synth::Motion{}, synth::Faults{});
+    std::vector<FrameResult> out;
+    std::size_t moved = 0;
+    for (int k = 0; k <= 24; ++k) {
+      synth::Frame f = gen.frame(k);
+      if (k == 24) {
+        for (moved = 0; moved < f.truth.size(); ++moved)
+          if (f.truth[moved].xi == 7 && f.truth[moved].eta == 7) break;
+        REQUIRE(moved < f.spots.size());
+        f.spots[moved].x += 6.0;
+      }
+      rec.push_spots(f.index, f.spots, true, out);
+    }
+    INFO("max_id_residual " << limit);
+    const FrameResult& f = out.back();
+    REQUIRE(f.spots.size() == 256);
+    for (std::size_t i = 0; i < f.spots.size(); ++i) {
+      if (i == moved) continue;
+      REQUIRE(f.spots[i].has_point);
+      REQUIRE(f.spots[i].residual < 0.1);  // whole spots: on their epipolar lines
+    }
+    const SpotResult& r = f.spots[moved];
+    INFO("residual " << r.residual);
+    if (limit > 0) {
+      REQUIRE_FALSE(r.identified());
+      REQUIRE_FALSE(r.has_point);
+      REQUIRE(f.identified_count() == 255);
+    } else {
+      // Without T22 it keeps its ID, with a residual above the limit.
+      REQUIRE(r.eta == 7);
+      REQUIRE(r.has_point);
+      REQUIRE(r.residual > 1.2);
     }
   }
 }

@@ -63,6 +63,11 @@ struct TrackingParams {
   // their own frame decoded none (a column below a depth edge, all on new tracks; docs/host.md
   // T21).
   bool interpolate_from_modes = true;
+  // Withdraw a region's ID when its triangulation residual (RMS reprojection error over the
+  // camera and projector coordinates, px) exceeds this: the centroid lies off the epipolar line
+  // of the spot its ID names, so the ID names another spot (the neighbouring row's) or the
+  // centroid is not the spot's (docs/host.md T22). Needs a calibration; 0: off.
+  double max_id_residual = 1.2;
   // Predict the next Y from the track's velocity along the column (motion along the columns).
   bool predict_motion = true;
   // Weight of the newest frame-to-frame step in the track's velocity estimate (0..1).

@@ -60,7 +60,8 @@ struct ReconstructStats {
   std::uint64_t missed_starts = 0;   // cycles whose start-bit frame was not detected
   std::uint64_t duplicate_ids = 0;   // IDs withdrawn because two regions claimed them
   // IDs withdrawn because the region's size contradicts the blink state its ID expects in its
-  // frame (a fragment cut by a depth edge, a neighbour's spot on the track; docs/host.md T13)
+  // frame (a fragment cut by a depth edge, a neighbour's spot on the track; docs/host.md T13),
+  // or by the other region tests T14, T16, T17, T19, T20 and T22 (off its spot's epipolar line)
   std::uint64_t inconsistent_ids = 0;
 };
 

@@ -388,6 +388,32 @@ TEST_CASE(
   }
 }
 
+namespace {
+
+// Column 0 shows row 2's spot only (frames 0-23); at frame 20 `intruder` takes its place. With
+// the rule under test on (`rule_on`) the intruder loses the ID and continues no track, so the
+// spot keeps its track and its ID in frames 21-23; with it off the intruder drags the track away
+// and the spot, a new track, has no ID for a cycle.
+void require_track_kept_from(const HostConfig& c, const Spot& intruder, bool rule_on) {
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  for (int k = 0; k < 24; ++k) {
+    auto s = frame_spots(c, k);
+    for (int eta = 0; eta < 6; ++eta)
+      if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
+    if (k == 20) s[4] = intruder;
+    rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+  }
+  REQUIRE(out[19].spots[4].eta == 2);
+  if (rule_on) REQUIRE_FALSE(out[20].spots[4].identified());
+  for (int k = 21; k < 24; ++k) {
+    INFO("frame " << k);
+    REQUIRE(out[static_cast<std::size_t>(k)].spots[4].identified() == rule_on);
+  }
+}
+
+}  // namespace
+
 TEST_CASE(
     "Reconstructor: a merged region continues no track, so it cannot pull the track off its "
     "spot (docs/host.md T16)") {
@@ -400,22 +426,8 @@ TEST_CASE(
   for (const double ratio : {1.3, 0.0}) {
     HostConfig c = column_config(6, 18, 0);  // Q = 5, causal, K_p = 18
     c.tracking.max_size_ratio = ratio;
-    Reconstructor rec(c);
-    std::vector<FrameResult> out;
-    for (int k = 0; k < 24; ++k) {
-      auto s = frame_spots(c, k);
-      for (int eta = 0; eta < 6; ++eta)
-        if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
-      if (k == 20) s[4] = {100, 116, 130};
-      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
-    }
     INFO("max_size_ratio " << ratio);
-    REQUIRE(out[19].spots[4].eta == 2);
-    if (ratio > 0) REQUIRE_FALSE(out[20].spots[4].identified());
-    for (int k = 21; k < 24; ++k) {
-      INFO("frame " << k);
-      REQUIRE(out[static_cast<std::size_t>(k)].spots[4].identified() == (ratio > 0));
-    }
+    require_track_kept_from(c, {100, 116, 130}, ratio > 0);
   }
 }
 
@@ -453,22 +465,9 @@ TEST_CASE(
   for (const int rows : {4, 0}) {
     HostConfig c = column_config(6, 18, 0);
     c.tracking.max_cell_rows = rows;
-    Reconstructor rec(c);
-    std::vector<FrameResult> out;
-    for (int k = 0; k < 24; ++k) {
-      auto s = frame_spots(c, k);
-      for (int eta = 0; eta < 6; ++eta)
-        if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
-      if (k == 20) s[4] = {100, 116, s[4].size, 5};
-      rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
-    }
     INFO("max_cell_rows " << rows);
-    REQUIRE(out[19].spots[4].eta == 2);
-    if (rows > 0) REQUIRE_FALSE(out[20].spots[4].identified());
-    for (int k = 21; k < 24; ++k) {
-      INFO("frame " << k);
-      REQUIRE(out[static_cast<std::size_t>(k)].spots[4].identified() == (rows > 0));
-    }
+    const double size = frame_spots(c, 20)[4].size;
+    require_track_kept_from(c, {100, 116, size, 5}, rows > 0);
   }
 }
 

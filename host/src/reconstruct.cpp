@@ -484,24 +484,60 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // Eq. 4.13: the nearest column within θ_D, or kNone.
-  int assign_column(double x, double y) const {
-    if (lx == 1) return std::fabs(x - column_x(0, y)) <= cfg.tracking.theta_d ? 0 : kNone;
-    const double guess = (x - column_x(0, y)) * inv_pitch;
-    if (!(guess > -1.5 && guess < lx + 0.5)) return kNone;
-    int best = kNone;
-    double best_d = cfg.tracking.theta_d;
-    // floor(guess + 0.5) without the libm call: truncation, one less below zero.
-    const double rounded = guess + 0.5;
-    const int g = static_cast<int>(rounded) - (rounded < static_cast<int>(rounded) ? 1 : 0);
-    for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
-      const double d = std::fabs(x - column_x(xi, y));
-      if (d <= best_d) {
-        best_d = d;
-        best = xi;
+  // Eq. 4.13's column model, copied into a local for the per-frame pass (the stores to the
+  // regions' records would otherwise reload each field from the Impl for every region).
+  struct ColumnModel {
+    const double* x;
+    const double* slope;
+    double y_ref, inv_pitch, theta_d;
+    int lx;
+    double column_x(int xi, double y) const { return x[xi] + slope[xi] * (y - y_ref); }
+    // Eq. 4.13: the nearest column within θ_D, or kNone.
+    int assign(double px, double py) const {
+      if (lx == 1) return std::fabs(px - column_x(0, py)) <= theta_d ? 0 : kNone;
+      const double guess = (px - column_x(0, py)) * inv_pitch;
+      if (!(guess > -1.5 && guess < lx + 0.5)) return kNone;
+      int best = kNone;
+      double best_d = theta_d;
+      // floor(guess + 0.5) without the libm call: truncation, one less below zero.
+      const double rounded = guess + 0.5;
+      const int g = static_cast<int>(rounded) - (rounded < static_cast<int>(rounded) ? 1 : 0);
+      for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
+        const double d = std::fabs(px - column_x(xi, py));
+        if (d <= best_d) {
+          best_d = d;
+          best = xi;
+        }
       }
+      return best;
     }
-    return best;
+  };
+
+  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
+  // regions per column counted into col_begin[column + 1].
+  void assign_columns(std::size_t n) {
+    const ColumnModel cm{col_x.data(), col_slope.data(),     y_ref,
+                         inv_pitch,    cfg.tracking.theta_d, lx};
+    const int max_rows = cfg.tracking.max_cell_rows;
+    const double* const sz = in_size.data();
+    const double* const ux = in_ux.data();
+    const double* const uy = in_uy.data();
+    const int* const rows = in_rows.data();
+    WorkSpot* const ws = work.data();
+    int* const counts = col_begin.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      WorkSpot& w = ws[i];
+      w = WorkSpot{};
+      w.size = sz[i];
+      // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
+      // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
+      // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
+      w.tall = max_rows > 0 && rows[i] > max_rows;
+      if (!(sz[i] > 0)) continue;
+      w.uy = uy[i];
+      w.column = cm.assign(ux[i], uy[i]);
+      if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
+    }
   }
 
   int new_track(int column) {
@@ -529,10 +565,6 @@ struct Reconstructor::Impl {
     return id;
   }
 
-  double predicted_y(const Track& t) const {
-    return cfg.tracking.predict_motion ? t.y + t.vy * static_cast<double>(k - t.last_frame) : t.y;
-  }
-
   // T18: whether a region's size may serve as its track's reference size for a blink state
   // whose median region size in the latest start- or end-bit frame is `median` (0: unknown).
   bool reference_size_ok(double size, double median) const {
@@ -540,13 +572,6 @@ struct Reconstructor::Impl {
     const TrackingParams& tp = cfg.tracking;
     return !(tp.min_size_ratio > 0 && size < tp.min_size_ratio * median) &&
            !(tp.max_size_ratio > 0 && size > tp.max_size_ratio * median);
-  }
-
-  // T20: whether a region whose cell bounding box spans `cell_rows` cell rows along Y is taller
-  // than one spot can be: the parts of a spot cut by a depth edge onto two surfaces (or a spot
-  // and its neighbour) joined into one region, its centroid between them. 0 rows: unknown.
-  bool too_tall(int cell_rows) const {
-    return cfg.tracking.max_cell_rows > 0 && cell_rows > cfg.tracking.max_cell_rows;
   }
 
   // Frame order τ(k) (Eq. 4.17): acquire the phase from the area ratio, then keep it from the
@@ -575,31 +600,6 @@ struct Reconstructor::Impl {
     if (tau == 0) ++stats.start_frames;
   }
 
-  // Whether the track has the reference sizes of Eq. 4.18 for this frame.
-  bool refs_valid(const Track& t) const {
-    return t.small_frame >= k - tau - q_count && t.large_frame >= k - tau - 1 - q_count;
-  }
-  // Eq. 4.18, against the start-bit frame of this cycle and the end-bit frame before it (or,
-  // when the track missed those, the ones a cycle earlier).
-  int blink_state(const Track& t, double size) const {
-    if (!refs_valid(t)) return kNone;
-    return bsp::blink_state(size, t.small_ref, t.large_ref, cfg.tracking.theta_i);
-  }
-  // T13: the region's blink state against the track's references from before this frame (at
-  // the start and end bits, the previous cycle's); kNoCheck when there are none.
-  int observed_state(const Track& t, double size) const {
-    if (tau == kNone || cfg.tracking.check_blink_state == 0) return kNoCheck;
-    if (tau == 0) {
-      if (t.small_frame != k - q_count || t.large_frame < k - 1 - q_count) return kNoCheck;
-    } else if (tau == q_count - 1) {
-      if (t.small_frame != k - tau || t.large_frame != k - q_count) return kNoCheck;
-    } else if (!refs_valid(t)) {
-      return kNoCheck;
-    }
-    const int b = bsp::blink_state(size, t.small_ref, t.large_ref, cfg.tracking.theta_i);
-    return b == kNone && size < t.small_ref - cfg.tracking.theta_i ? kTooSmall : b;
-  }
-
   // Eq. 4.19-4.20 with L(): the blink states of the last Q frames, as one odd-inverted Gray
   // word, back to the row (a table). One unknown bit is resolved by the track's current mode.
   int decode(int track) {
@@ -624,40 +624,122 @@ struct Reconstructor::Impl {
     return (m == a || m == b) ? m : kNone;
   }
 
+  // The blink states, reference sizes and blink word of one column's matched regions (their
+  // tracks' state after Eq. 4.18-4.20 and T13, T17, T18). The frame's constants are read once
+  // into locals: the stores to the tracks' state would otherwise reload them for each region.
+  void update_blink_states(const int* cs, const int* ce) {
+    const std::int64_t kk = k;
+    const int ta = tau, q = q_count;
+    const bool id_frame = ta > 0 && ta < q - 1;
+    const bool check = ta != kNone && cfg.tracking.check_blink_state != 0;
+    const double theta_i = cfg.tracking.theta_i;
+    const double m_small = med_small, m_large = med_large;
+    const std::int64_t c_start = cycle_start;
+    const std::size_t slots = cycle_slots, slot = cycle_slot;
+    // Whether the track has the reference sizes of Eq. 4.18 for this frame: the start-bit
+    // frame of this cycle and the end-bit frame before it (or, when the track missed those, the
+    // ones a cycle earlier).
+    const std::int64_t small_min = kk - ta - q, large_min = kk - ta - 1 - q;
+    for (const int* p = cs; p < ce; ++p) {
+      WorkSpot& s = work[*p];
+      Track& t = tracks[s.track];
+      const double size = s.size;
+      // T13: the region's blink state against the references from before this frame (at the start
+      // and end bits, the previous cycle's); kNoCheck when there are none.
+      int obs = kNoCheck;
+      if (check) {
+        bool refs;
+        if (ta == 0)
+          refs = t.small_frame == kk - q && t.large_frame >= kk - 1 - q;
+        else if (ta == q - 1)
+          refs = t.small_frame == kk - ta && t.large_frame == kk - q;
+        else
+          refs = t.small_frame >= small_min && t.large_frame >= large_min;
+        if (refs) {
+          const int b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
+          obs = b == kNone && size < t.small_ref - theta_i ? kTooSmall : b;
+        }
+      }
+      s.obs = obs;
+      if (id_frame && obs >= 0) {
+        CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * slots + slot];
+        if (c.start != c_start) c = CycleStates{c_start, 0, 0};
+        c.known |= 1u << ta;
+        c.large |= static_cast<std::uint32_t>(obs) << ta;
+      }
+      // T18: a fragment or a merged region is no reference size (the track keeps the
+      // previous cycle's, if recent enough).
+      if (ta == 0) {
+        if (reference_size_ok(size, m_small)) {
+          t.small_ref = size;
+          t.small_frame = kk;
+        }
+        // The frame before a start bit is an end bit, also when τ was only now acquired.
+        if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 &&
+            reference_size_ok(t.prev_size, m_large)) {
+          t.large_ref = t.prev_size;
+          t.large_frame = kk - 1;
+        }
+      } else if (ta == q - 1) {
+        if (reference_size_ok(size, m_large)) {
+          t.large_ref = size;
+          t.large_frame = kk;
+        }
+      } else if (ta > 0) {
+        // Where T13 had no check: Eq. 4.18 when the references are valid.
+        int b = kNone;
+        if (obs >= 0)
+          b = obs;
+        else if (obs == kNoCheck && t.small_frame >= small_min && t.large_frame >= large_min)
+          b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
+        t.bit[ta] = static_cast<std::int8_t>(b);
+        t.bit_frame[ta] = kk;
+      }
+      s.q = ta == kNone ? kNone : decode(s.track);
+    }
+  }
+
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
   // the column: Y, not X), one to one, nearest predicted position first.
   void match_column(int col, const int* spots_begin, const int* spots_end) {
     const Span spots{spots_begin, spots_end};
     std::vector<int>& list = column_tracks[col];
-    const std::int64_t keep = std::max<std::int64_t>(max_gap, cfg.tracking.k_f);
+    // The frame's constants in locals: the stores to the tracks, candidates and regions below
+    // would otherwise reload them from the Impl for each one.
+    const TrackingParams& tp = cfg.tracking;
+    const std::int64_t kk = k;
+    const int gap_max = max_gap;
+    const bool predict = tp.predict_motion;
+    const double tg = tp.theta_g;
+    const std::int64_t keep = std::max<std::int64_t>(gap_max, tp.k_f);
     // One pass over the column's tracks: forget those gone for longer than any pending frame or
     // match can reach back; the candidates are those seen within the last max_gap frames
     // (Eq. 4.15: i = 1..Q-1).
     // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction has
     // jumped at a depth edge and starts a track of its own rather than risk continuing the
     // neighbouring row's. A track seen once has no velocity yet: θ_G.
-    const double established_gate = cfg.tracking.theta_j > 0
-                                        ? std::min(cfg.tracking.theta_g, cfg.tracking.theta_j)
-                                        : cfg.tracking.theta_g;
+    const double established_gate = tp.theta_j > 0 ? std::min(tg, tp.theta_j) : tg;
     // The candidates in one array of records (no push_back per field); sized for the whole list
     // once, nt of them used.
     if (cand.size() < list.size()) cand.resize(list.size());
+    Candidate* const cd = cand.data();
+    WorkSpot* const ws = work.data();
     std::size_t nt = 0;
     std::size_t w = 0;
     for (int id : list) {
       Track& t = tracks[id];
-      const std::int64_t age = k - t.last_frame;
+      const std::int64_t age = kk - t.last_frame;
       if (age > keep) {
         t.live = false;
         free_tracks.push_back(id);
         continue;
       }
       list[w++] = id;
-      if (age <= max_gap) {
-        Candidate& c = cand[nt++];
+      if (age <= gap_max) {
+        Candidate& c = cd[nt++];
         c.id = id;
-        c.y = predicted_y(t);
-        c.gate = t.prev_frame != kNever ? established_gate : cfg.tracking.theta_g;
+        c.y = predict ? t.y + t.vy * static_cast<double>(kk - t.last_frame) : t.y;
+        c.gate = t.prev_frame != kNever ? established_gate : tg;
         c.claim = kNone;
         c.claim_d = 0.0;
       }
@@ -669,46 +751,46 @@ struct Reconstructor::Impl {
     // walk there and cut every later spot of the column off its track (they all started new
     // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
     for (std::size_t a = 1; a < nt; ++a) {
-      const Candidate moving = cand[a];
+      const Candidate moving = cd[a];
       std::size_t b = a;
-      for (; b > 0 && cand[b - 1].y > moving.y; --b) cand[b] = cand[b - 1];
-      cand[b] = moving;
+      for (; b > 0 && cd[b - 1].y > moving.y; --b) cd[b] = cd[b - 1];
+      cd[b] = moving;
     }
-    const double tg = cfg.tracking.theta_g;
     std::size_t j = 0;
     // T16: a region larger than any one spot (two merged) continues no track: its centroid
     // lies between the two spots and would drag a track towards its neighbour's row.
-    const double merged_size = cfg.tracking.max_size_ratio > 0 && med_large > 0
-                                   ? cfg.tracking.max_size_ratio * med_large
+    const double merged_size = tp.max_size_ratio > 0 && med_large > 0
+                                   ? tp.max_size_ratio * med_large
                                    : std::numeric_limits<double>::infinity();
     for (int si : spots) {
-      WorkSpot& s = work[si];
+      WorkSpot& s = ws[si];
       s.track = kNone;
       s.near = kNone;
       // T20: nor does a region taller than one spot, for the same reason.
       if (nt == 0 || s.size > merged_size || s.tall) continue;
-      double dj = std::fabs(cand[j].y - s.uy);
+      double dj = std::fabs(cd[j].y - s.uy);
       for (; j + 1 < nt; ++j) {
-        const double next = std::fabs(cand[j + 1].y - s.uy);
+        const double next = std::fabs(cd[j + 1].y - s.uy);
         if (!(next <= dj)) break;
         dj = next;
       }
-      // Predictions may cross by a little: look one further on each side.
+      // Predictions may cross by a little: look one further on each side. The walk has already
+      // compared the next one (it stopped because that one is not nearer, or there is none), so
+      // only the one before can be nearer (strictly: a tie keeps j).
       std::size_t best = j;
       double bd = dj;
-      const std::size_t lo = j > 0 ? j - 1 : 0, hi = std::min(nt, j + 2);
-      for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cand[c].y - s.uy);
+      if (j > 0) {
+        const double d = std::fabs(cd[j - 1].y - s.uy);
         if (d < bd) {
           bd = d;
-          best = c;
+          best = j - 1;
         }
       }
       s.near = static_cast<int>(best);
-      Candidate& b = cand[best];
+      Candidate& b = cd[best];
       if (bd >= b.gate) continue;
       if (b.claim == kNone || bd < b.claim_d) {
-        if (b.claim != kNone) work[b.claim].track = kNone;
+        if (b.claim != kNone) ws[b.claim].track = kNone;
         b.claim = si;
         b.claim_d = bd;
         s.track = static_cast<int>(best);
@@ -717,56 +799,60 @@ struct Reconstructor::Impl {
     // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
     // take an unclaimed track next to their nearest within θ_G, else start one of their own.
     for (int si : spots) {
-      WorkSpot& s = work[si];
+      WorkSpot& s = ws[si];
       if (s.track != kNone || s.near == kNone) continue;
       const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
       const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
       double bd = tg;
       for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cand[c].y - s.uy);
-        if (cand[c].claim == kNone && d < bd && d < cand[c].gate) {
+        const double d = std::fabs(cd[c].y - s.uy);
+        if (cd[c].claim == kNone && d < bd && d < cd[c].gate) {
           bd = d;
           s.track = static_cast<int>(c);
         }
       }
-      if (s.track != kNone) cand[static_cast<std::size_t>(s.track)].claim = si;
+      if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
+    const double shift_gate = tp.shift_gate, gain = tp.velocity_gain;
     for (int si : spots) {
-      WorkSpot& s = work[si];
+      WorkSpot& s = ws[si];
       // T19: how far an established track's region landed from its prediction (the
       // candidate's y; a new track is not established).
       s.shifted = false;
       if (s.track != kNone) {
-        const Candidate& c = cand[static_cast<std::size_t>(s.track)];
+        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
         s.track = c.id;
-        s.shifted = tracks[s.track].prev_frame != kNever && cfg.tracking.shift_gate > 0 &&
-                    std::fabs(s.uy - c.y) > cfg.tracking.shift_gate;
+        s.shifted = tracks[s.track].prev_frame != kNever && shift_gate > 0 &&
+                    std::fabs(s.uy - c.y) > shift_gate;
       } else {
         s.track = new_track(col);
         list.push_back(s.track);
       }
       Track& t = tracks[s.track];
       if (t.last_frame != kNever) {
-        const std::int64_t dt = k - t.last_frame;
+        const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
-        t.vy += cfg.tracking.velocity_gain * (step - t.vy);
+        t.vy += gain * (step - t.vy);
       }
       t.y = s.uy;
       t.prev_frame = t.last_frame;
       t.prev_size = t.last_size;
-      t.last_frame = k;
+      t.last_frame = kk;
       t.last_size = s.size;
     }
     // Insertion sort by y: the order changes little from frame to frame.
-    for (std::size_t a = 1; a < list.size(); ++a) {
-      const int id = list[a];
-      const double y = tracks[id].y;
+    const Track* const tr = tracks.data();
+    int* const ls = list.data();
+    const std::size_t nl = list.size();
+    for (std::size_t a = 1; a < nl; ++a) {
+      const int id = ls[a];
+      const double y = tr[id].y;
       std::size_t b = a;
-      while (b > 0 && tracks[list[b - 1]].y > y) {
-        list[b] = list[b - 1];
+      while (b > 0 && tr[ls[b - 1]].y > y) {
+        ls[b] = ls[b - 1];
         --b;
       }
-      list[b] = id;
+      ls[b] = id;
     }
   }
 
@@ -849,8 +935,7 @@ struct Reconstructor::Impl {
   // SpotResult records written once, at the end, in one sequential pass.
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
-    eta_of.resize(n);
-    for (std::size_t i = 0; i < n; ++i) eta_of[i] = static_cast<std::int8_t>(final_id(pf, i));
+    final_ids(pf);
     withdraw_duplicates(pf);
     // The identified regions, and their pixels for the triangulation batch.
     tri_spot.resize(n);
@@ -895,72 +980,110 @@ struct Reconstructor::Impl {
     }
   }
 
-  // q* of region i of the pending frame (Eq. 4.23), withdrawn when the region contradicts it
-  // (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has no ID.
-  int final_id(const PendingFrame& pf, std::size_t i) {
-    const int track = pf.track[i];
-    if (track == kNone || pf.xi[i] == kNone) return kNone;
-    votes.advance(track, k);
-    const int eta = votes.mode(track);
-    if (eta == kNone || pf.tau == kNone) return eta;
-    const double size = pf.size[i];
-    // T13: a region whose size contradicts the blink state of its ID in its frame (a fragment
-    // cut by a depth edge, or a neighbouring row's spot continuing the track) loses the ID.
-    const int obs = pf.obs[i];
-    const int expected = state_of[static_cast<std::size_t>(pf.tau * ly + eta)];
-    const double med = expected ? pf.med_large : pf.med_small;
-    // T14: a fragment, smaller than spots in its expected state are.
-    const bool fragment =
-        cfg.tracking.min_size_ratio > 0 && med > 0 && size < cfg.tracking.min_size_ratio * med;
-    // T16: two spots merged into one region, larger than any one spot in that state.
-    const bool merged =
-        cfg.tracking.max_size_ratio > 0 && med > 0 && size > cfg.tracking.max_size_ratio * med;
-    // T19: a region that moved off its track's prediction and whose size is neither blink
-    // state: a spot partly hidden by a passing depth edge, its centroid displaced.
-    const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
-    // T20: taller than one spot: parts of a cut spot on two surfaces, or two spots.
-    const bool tall = pf.tall[i] != 0;
-    // Level 1: only a definite contradiction; level 2: also a size of neither state.
-    const bool contradicts =
-        obs >= 0 ? obs != expected : obs != kNoCheck && cfg.tracking.check_blink_state >= 2;
-    if (contradicts || fragment || merged || partial || tall ||
-        (cfg.tracking.check_cycle && cfg.tracking.check_blink_state >= 1 &&
-         cycle_contradicts(track, pf, eta))) {
-      ++stats.inconsistent_ids;
-      return kNone;
+  // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
+  // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
+  // no ID. The frame's thresholds are worked out once, per expected blink state, and the
+  // frame's arrays read through local pointers (the ID array is bytes, which may alias them).
+  void final_ids(const PendingFrame& pf) {
+    const std::size_t n = pf.n;
+    eta_of.resize(n);
+    std::int8_t* const out = eta_of.data();
+    const int* const track_of = pf.track.data();
+    const int* const xi_of = pf.xi.data();
+    const TrackingParams& tp = cfg.tracking;
+    const int tau_f = pf.tau;
+    // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
+    // median is unknown, gets a limit no size passes (-inf for "<", +inf for ">").
+    const double inf = std::numeric_limits<double>::infinity();
+    double frag_lim[2], merged_lim[2];
+    for (int e = 0; e < 2; ++e) {
+      const double med = e ? pf.med_large : pf.med_small;
+      frag_lim[e] = tp.min_size_ratio > 0 && med > 0 ? tp.min_size_ratio * med : -inf;
+      merged_lim[e] = tp.max_size_ratio > 0 && med > 0 ? tp.max_size_ratio * med : inf;
     }
-    return eta;
+    const bool level2 = tp.check_blink_state >= 2;
+    const bool check_cycle = tp.check_cycle && tp.check_blink_state >= 1;
+    const std::int8_t* const state_row =
+        tau_f == kNone ? nullptr : state_of.data() + static_cast<std::size_t>(tau_f * ly);
+    std::uint64_t inconsistent = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int track = track_of[i];
+      if (track == kNone || xi_of[i] == kNone) {
+        out[i] = static_cast<std::int8_t>(kNone);
+        continue;
+      }
+      votes.advance(track, k);
+      const int eta = votes.mode(track);
+      if (eta == kNone || tau_f == kNone) {
+        out[i] = static_cast<std::int8_t>(eta);
+        continue;
+      }
+      const double size = pf.size[i];
+      // T13: a region whose size contradicts the blink state of its ID in its frame (a
+      // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
+      // the ID.
+      const int obs = pf.obs[i];
+      const int expected = state_row[eta];
+      // T14: a fragment, smaller than spots in its expected state are; T16: two spots merged
+      // into one region, larger than any one spot in that state.
+      const bool fragment = size < frag_lim[expected];
+      const bool merged = size > merged_lim[expected];
+      // T19: a region that moved off its track's prediction and whose size is neither blink
+      // state: a spot partly hidden by a passing depth edge, its centroid displaced.
+      const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
+      // T20: taller than one spot: parts of a cut spot on two surfaces, or two spots.
+      const bool tall = pf.tall[i] != 0;
+      // Level 1: only a definite contradiction; level 2: also a size of neither state.
+      const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
+      if (contradicts || fragment || merged || partial || tall ||
+          (check_cycle && cycle_contradicts(track, pf, eta))) {
+        ++inconsistent;
+        out[i] = static_cast<std::int8_t>(kNone);
+        continue;
+      }
+      out[i] = static_cast<std::int8_t>(eta);
+    }
+    stats.inconsistent_ids += inconsistent;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
   // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
   void withdraw_duplicates(const PendingFrame& pf) {
     const std::size_t n = pf.n;
-    ++serial;
+    const std::uint64_t stamp = ++serial;
+    // Local pointers and constants: the stores below (bytes among them) would otherwise reload
+    // them for each region.
+    std::int8_t* const eta = eta_of.data();
+    const int* const xi = pf.xi.data();
+    const std::int8_t* const q2 = pf.q2.data();
+    IdClaims* const claims = id_claims.data();
+    const int nx = lx;
     for (std::size_t i = 0; i < n; ++i) {
-      if (eta_of[i] == kNone) continue;
-      const std::size_t id = static_cast<std::size_t>(eta_of[i] * lx + pf.xi[i]);
-      IdClaims& c = id_claims[id];
-      if (c.stamp != serial) {
-        c.stamp = serial;
+      if (eta[i] == kNone) continue;
+      const std::size_t id = static_cast<std::size_t>(eta[i] * nx + xi[i]);
+      IdClaims& c = claims[id];
+      if (c.stamp != stamp) {
+        c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
       }
       ++c.count;
-      if (pf.q2[i] == eta_of[i]) {
+      if (q2[i] == eta[i]) {
         ++c.voters;
         c.owner = static_cast<int>(i);
       }
     }
+    std::uint64_t duplicates = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (eta_of[i] == kNone) continue;
-      const std::size_t id = static_cast<std::size_t>(eta_of[i] * lx + pf.xi[i]);
-      const IdClaims& c = id_claims[id];
+      if (eta[i] == kNone) continue;
+      const std::size_t id = static_cast<std::size_t>(eta[i] * nx + xi[i]);
+      const IdClaims& c = claims[id];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
-        ++stats.duplicate_ids;
-        eta_of[i] = kNone;
+        ++duplicates;
+        eta[i] = kNone;
       }
     }
+    stats.duplicate_ids += duplicates;
   }
 
   // T17: whether the track's blink states in the ID frames (τ = 1..Q-2) already seen of the
@@ -1066,16 +1189,7 @@ struct Reconstructor::Impl {
     }
     work.resize(n);
     std::fill(col_begin.begin(), col_begin.end(), 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      WorkSpot& w = work[i];
-      w = WorkSpot{};
-      w.size = in_size[i];
-      w.tall = too_tall(in_rows[i]);
-      if (!(in_size[i] > 0)) continue;
-      w.uy = in_uy[i];
-      w.column = assign_column(in_ux[i], in_uy[i]);
-      if (w.column != kNone) ++col_begin[static_cast<std::size_t>(w.column + 1)];
-    }
+    assign_columns(n);
     for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
     by_column.resize(static_cast<std::size_t>(col_begin[lx]));
     for (std::size_t i = 0; i < n; ++i)
@@ -1097,43 +1211,7 @@ struct Reconstructor::Impl {
         *b = id;
       }
       match_column(col, cs, ce);
-      for (const int* p = cs; p < ce; ++p) {
-        WorkSpot& s = work[*p];
-        Track& t = tracks[s.track];
-        s.obs = observed_state(t, s.size);
-        if (tau > 0 && tau < q_count - 1 && s.obs >= 0) {
-          CycleStates& c =
-              cycle_states[static_cast<std::size_t>(s.track) * cycle_slots + cycle_slot];
-          if (c.start != cycle_start) c = CycleStates{cycle_start, 0, 0};
-          c.known |= 1u << tau;
-          c.large |= static_cast<std::uint32_t>(s.obs) << tau;
-        }
-        // T18: a fragment or a merged region is no reference size (the track keeps the
-        // previous cycle's, if recent enough).
-        if (tau == 0) {
-          if (reference_size_ok(s.size, med_small)) {
-            t.small_ref = s.size;
-            t.small_frame = k;
-          }
-          // The frame before a start bit is an end bit, also when τ was only now acquired.
-          if (t.prev_frame == k - 1 && t.large_frame != k - 1 &&
-              reference_size_ok(t.prev_size, med_large)) {
-            t.large_ref = t.prev_size;
-            t.large_frame = k - 1;
-          }
-        } else if (tau == q_count - 1) {
-          if (reference_size_ok(s.size, med_large)) {
-            t.large_ref = s.size;
-            t.large_frame = k;
-          }
-        } else if (tau > 0) {
-          t.bit[tau] = static_cast<std::int8_t>(s.obs >= 0          ? s.obs
-                                                : s.obs == kNoCheck ? blink_state(t, s.size)
-                                                                    : kNone);
-          t.bit_frame[tau] = k;
-        }
-        s.q = tau == kNone ? kNone : decode(s.track);
-      }
+      update_blink_states(cs, ce);
       check_column({cs, ce});
       for (const int* p = cs; p < ce; ++p) {
         const WorkSpot& s = work[*p];
@@ -1158,15 +1236,23 @@ struct Reconstructor::Impl {
     pf.ux.swap(in_ux);
     pf.uy.swap(in_uy);
     pf.resize(n);
+    // Through local pointers: the byte stores may alias the vectors' own pointers.
+    const WorkSpot* const ws = work.data();
+    int* const xi = pf.xi.data();
+    int* const track = pf.track.data();
+    std::int8_t* const q2 = pf.q2.data();
+    std::int8_t* const obs = pf.obs.data();
+    std::uint8_t* const shifted = pf.shifted.data();
+    std::uint8_t* const tall = pf.tall.data();
     for (std::size_t i = 0; i < n; ++i) {
-      const WorkSpot& w = work[i];
-      pf.xi[i] = w.column;
+      const WorkSpot& w = ws[i];
+      xi[i] = w.column;
       // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
-      pf.track[i] = w.track;
-      pf.q2[i] = static_cast<std::int8_t>(w.q2);
-      pf.obs[i] = static_cast<std::int8_t>(w.obs);
-      pf.shifted[i] = w.shifted;
-      pf.tall[i] = w.tall;
+      track[i] = w.track;
+      q2[i] = static_cast<std::int8_t>(w.q2);
+      obs[i] = static_cast<std::int8_t>(w.obs);
+      shifted[i] = w.shifted;
+      tall[i] = w.tall;
     }
     pf.med_small = med_small;
     pf.med_large = med_large;

@@ -302,6 +302,8 @@ struct Reconstructor::Impl {
   bool last_complete = false;
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
   double med_small = 0.0, med_large = 0.0;
+  int med_rows_large = 0;  // cell rows of the median region of the latest end-bit frame (T20)
+  std::vector<int> rows_scratch;
   std::vector<double> size_scratch;
 
   std::vector<Track> tracks;
@@ -518,7 +520,11 @@ struct Reconstructor::Impl {
   void assign_columns(std::size_t n) {
     const ColumnModel cm{col_x.data(), col_slope.data(),     y_ref,
                          inv_pitch,    cfg.tracking.theta_d, lx};
-    const int max_rows = cfg.tracking.max_cell_rows;
+    // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
+    // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
+    // end-bit frame the spots' height is not known yet: no region counts as tall.
+    int max_rows = cfg.tracking.max_cell_rows;
+    if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
     const double* const sz = in_size.data();
     const double* const ux = in_ux.data();
     const double* const uy = in_uy.data();
@@ -1176,6 +1182,16 @@ struct Reconstructor::Impl {
         std::nth_element(size_scratch.begin(), mid, size_scratch.end());
         (tau == 0 ? med_small : med_large) = *mid;
       }
+      if (tau == q_count - 1) {  // T20: the cell rows a whole large spot spans
+        rows_scratch.clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (in_size[i] > 0) rows_scratch.push_back(in_rows[i]);
+        if (!rows_scratch.empty()) {
+          auto mid = rows_scratch.begin() + static_cast<std::ptrdiff_t>(rows_scratch.size() / 2);
+          std::nth_element(rows_scratch.begin(), mid, rows_scratch.end());
+          med_rows_large = *mid;
+        }
+      }
     }
     // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
     // record order within each column).
@@ -1282,6 +1298,7 @@ struct Reconstructor::Impl {
     missed_in_row = 0;
     last_total = 0;
     med_small = med_large = 0;
+    med_rows_large = 0;
     for (auto& l : column_tracks) {
       for (int id : l) {
         tracks[id].live = false;

@@ -399,6 +399,7 @@ void require_track_kept_from(const HostConfig& c, const Spot& intruder, bool rul
   std::vector<FrameResult> out;
   for (int k = 0; k < 24; ++k) {
     auto s = frame_spots(c, k);
+    for (Spot& p : s) p.cell_rows = p.size > 50 ? 3 : 2;  // a whole spot: 2-3 cell rows
     for (int eta = 0; eta < 6; ++eta)
       if (eta != 2) s[static_cast<std::size_t>(2 * eta)].size = 0;
     if (k == 20) s[4] = intruder;
@@ -455,6 +456,34 @@ TEST_CASE(
     INFO("max_cell_rows " << rows);
     REQUIRE(out.back().spots[4].identified() == (rows == 0));
     REQUIRE(out.back().identified_count() == (rows == 0 ? 12u : 11u));
+  }
+}
+
+TEST_CASE(
+    "Reconstructor: T20's limit grows with the spots: where whole spots span 5-6 cell rows a "
+    "6-row region keeps its ID and a 9-row one loses it, and nothing is tall before the first "
+    "end-bit frame (docs/host.md T20)") {
+  HostConfig c = column_config(6, 0, 0);  // max_cell_rows 4 (the default)
+  Reconstructor rec(c);
+  std::vector<FrameResult> out;
+  auto big = [](std::vector<Spot>& s) {
+    for (Spot& p : s) p.cell_rows = p.size > 50 ? 6 : 5;  // larger spots: 5-6 cell rows
+  };
+  for (int k = 0; k < 20; ++k) {
+    auto s = frame_spots(c, k);
+    big(s);
+    rec.push_spots(static_cast<std::uint32_t>(k), s, true, out);
+  }
+  // With the fixed limit of 4 every region would have lost its ID and no track would have
+  // formed; with the spots' own height (median large 6 rows: limit 7) all are identified.
+  REQUIRE(out.back().identified_count() == 12);
+  for (const int rows : {6, 9}) {
+    auto s = frame_spots(c, 20 + (rows == 9 ? 1 : 0));
+    big(s);
+    s[4].cell_rows = rows;
+    rec.push_spots(static_cast<std::uint32_t>(20 + (rows == 9 ? 1 : 0)), s, true, out);
+    INFO("region of " << rows << " cell rows");
+    REQUIRE(out.back().spots[4].identified() == (rows == 6));
   }
 }
 

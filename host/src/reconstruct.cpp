@@ -1174,24 +1174,10 @@ struct Reconstructor::Impl {
     stats.regions += n;
 
     if (tau == 0 || tau == q_count - 1) {
-      size_scratch.clear();
-      for (std::size_t i = 0; i < n; ++i)
-        if (in_size[i] > 0) size_scratch.push_back(in_size[i]);
-      if (!size_scratch.empty()) {
-        auto mid = size_scratch.begin() + static_cast<std::ptrdiff_t>(size_scratch.size() / 2);
-        std::nth_element(size_scratch.begin(), mid, size_scratch.end());
-        (tau == 0 ? med_small : med_large) = *mid;
-      }
-      if (tau == q_count - 1) {  // T20: the cell rows a whole large spot spans
-        rows_scratch.clear();
-        for (std::size_t i = 0; i < n; ++i)
-          if (in_size[i] > 0) rows_scratch.push_back(in_rows[i]);
-        if (!rows_scratch.empty()) {
-          auto mid = rows_scratch.begin() + static_cast<std::ptrdiff_t>(rows_scratch.size() / 2);
-          std::nth_element(rows_scratch.begin(), mid, rows_scratch.end());
-          med_rows_large = *mid;
-        }
-      }
+      double& med = tau == 0 ? med_small : med_large;
+      med = median_of_regions(in_size.data(), n, size_scratch, med);
+      if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
+        med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
     }
     // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
     // record order within each column).
@@ -1290,6 +1276,19 @@ struct Reconstructor::Impl {
       finalize(pending[pending_head], out);
       pop_pending();
     }
+  }
+
+  // The median of values[i] over the frame's regions with a size (in_size[i] > 0), or `none`
+  // when there is none; `scratch` is reused frame to frame.
+  template <typename T>
+  T median_of_regions(const T* values, std::size_t n, std::vector<T>& scratch, T none) const {
+    scratch.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (in_size[i] > 0) scratch.push_back(values[i]);
+    if (scratch.empty()) return none;
+    const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
+    std::nth_element(scratch.begin(), mid, scratch.end());
+    return *mid;
   }
 
   void reset_stream() {

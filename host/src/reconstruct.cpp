@@ -938,24 +938,19 @@ struct Reconstructor::Impl {
 
   // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The IDs are
   // worked out in the compact per-frame array eta_of (one byte per region) and the frame's
-  // SpotResult records written once, at the end, in one sequential pass.
+  // SpotResult records written once, at the end. The steps share their passes over the regions
+  // (q* and the claims of the duplicate check; the duplicates' withdrawal and the list of
+  // identified regions; T22 and the points), each pass a loop of its own costing about as much
+  // as the work it does.
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
     final_ids(pf);
-    withdraw_duplicates(pf);
     // The identified regions, and their pixels for the triangulation batch.
     tri_spot.resize(n);
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      tri_spot[m] = static_cast<int>(i);
-      m += eta_of[i] != kNone ? 1 : 0;
-    }
+    const std::size_t m = withdraw_duplicates(pf, tri_spot.data());
     tri_spot.resize(m);
     stats.identified += m;
-    if (tri) {
-      triangulate_all(pf);
-      stats.identified -= withdraw_off_epipolar();
-    }
+    if (tri) triangulate_all(pf);
 
     out.emplace_back();
     FrameResult& fr = out.back();
@@ -963,39 +958,57 @@ struct Reconstructor::Impl {
     fr.tau = pf.tau;
     fr.complete = pf.complete;
     fr.spots.resize(n);
-    const double max_res = cfg.output.max_residual;
-    std::size_t j = 0;  // next entry of tri_spot
+    SpotResult* const rs = fr.spots.data();
     for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = fr.spots[i];
+      SpotResult& r = rs[i];
       r.region = static_cast<int>(i);
       r.x_c = pf.x_c[i];
       r.y_c = pf.y_c[i];
       r.size = pf.size[i];
       r.xi = pf.xi[i];
       r.eta = eta_of[i];
-      if (j == m || tri_spot[j] != static_cast<int>(i)) continue;
-      if (tri && tri_ok[j]) {
-        r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
-        if (!(max_res > 0 && tri_res[j] > max_res)) {
-          r.has_point = true;
-          r.residual = tri_res[j];
-          ++stats.points;
-        }
-      }
-      ++j;
     }
+    if (!tri) return;
+    const double max_res = cfg.output.max_residual;
+    // T22: an identified region whose triangulation residual exceeds max_id_residual loses its
+    // ID (and its point): its undistorted centroid lies off the epipolar line of the projector
+    // spot its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID
+    // names another spot (where a column's rows do not share one epipolar line) or the region is
+    // a fragment whose centroid a cut moved along X.
+    const double id_limit = cfg.tracking.max_id_residual;
+    std::size_t withdrawn = 0, points = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (!tri_ok[j]) continue;
+      SpotResult& r = rs[tri_spot[j]];
+      if (id_limit > 0 && tri_res[j] > id_limit) {
+        r.eta = kNone;
+        ++withdrawn;
+        continue;
+      }
+      r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
+      if (!(max_res > 0 && tri_res[j] > max_res)) {
+        r.has_point = true;
+        r.residual = tri_res[j];
+        ++points;
+      }
+    }
+    stats.points += points;
+    stats.identified -= withdrawn;
+    stats.inconsistent_ids += withdrawn;
   }
 
   // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
   // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
-  // no ID. The frame's thresholds are worked out once, per expected blink state, and the
-  // frame's arrays read through local pointers (the ID array is bytes, which may alias them).
+  // no ID. Each ID's claims for the duplicate check are counted in the same pass. The frame's
+  // thresholds are worked out once, per expected blink state, and the frame's arrays read
+  // through local pointers (the ID array is bytes, which may alias them).
   void final_ids(const PendingFrame& pf) {
     const std::size_t n = pf.n;
     eta_of.resize(n);
     std::int8_t* const out = eta_of.data();
     const int* const track_of = pf.track.data();
     const int* const xi_of = pf.xi.data();
+    const std::int8_t* const q2 = pf.q2.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1011,19 +1024,14 @@ struct Reconstructor::Impl {
     const bool check_cycle = tp.check_cycle && tp.check_blink_state >= 1;
     const std::int8_t* const state_row =
         tau_f == kNone ? nullptr : state_of.data() + static_cast<std::size_t>(tau_f * ly);
+    const std::uint64_t stamp = ++serial;
+    IdClaims* const claims = id_claims.data();
+    const int nx = lx;
     std::uint64_t inconsistent = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const int track = track_of[i];
-      if (track == kNone || xi_of[i] == kNone) {
-        out[i] = static_cast<std::int8_t>(kNone);
-        continue;
-      }
+    auto q_star = [&](std::size_t i, int track) {
       votes.advance(track, k);
       const int eta = votes.mode(track);
-      if (eta == kNone || tau_f == kNone) {
-        out[i] = static_cast<std::int8_t>(eta);
-        continue;
-      }
+      if (eta == kNone || tau_f == kNone) return eta;
       const double size = pf.size[i];
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
@@ -1044,52 +1052,60 @@ struct Reconstructor::Impl {
       if (contradicts || fragment || merged || partial || tall ||
           (check_cycle && cycle_contradicts(track, pf, eta))) {
         ++inconsistent;
+        return kNone;
+      }
+      return eta;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const int track = track_of[i];
+      if (track == kNone || xi_of[i] == kNone) {
         out[i] = static_cast<std::int8_t>(kNone);
         continue;
       }
+      const int eta = q_star(i, track);
       out[i] = static_cast<std::int8_t>(eta);
-    }
-    stats.inconsistent_ids += inconsistent;
-  }
-
-  // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
-  // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
-  void withdraw_duplicates(const PendingFrame& pf) {
-    const std::size_t n = pf.n;
-    const std::uint64_t stamp = ++serial;
-    // Local pointers and constants: the stores below (bytes among them) would otherwise reload
-    // them for each region.
-    std::int8_t* const eta = eta_of.data();
-    const int* const xi = pf.xi.data();
-    const std::int8_t* const q2 = pf.q2.data();
-    IdClaims* const claims = id_claims.data();
-    const int nx = lx;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (eta[i] == kNone) continue;
-      const std::size_t id = static_cast<std::size_t>(eta[i] * nx + xi[i]);
-      IdClaims& c = claims[id];
+      if (eta == kNone) continue;
+      IdClaims& c = claims[static_cast<std::size_t>(eta * nx + xi_of[i])];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
       }
       ++c.count;
-      if (q2[i] == eta[i]) {
+      if (q2[i] == eta) {
         ++c.voters;
         c.owner = static_cast<int>(i);
       }
     }
+    stats.inconsistent_ids += inconsistent;
+  }
+
+  // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
+  // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them (the
+  // claims counted by final_ids()). The regions that keep an ID go to `identified`, in order;
+  // returns their count.
+  std::size_t withdraw_duplicates(const PendingFrame& pf, int* identified) {
+    const std::size_t n = pf.n;
+    // Local pointers and constants: the stores below (bytes among them) would otherwise reload
+    // them for each region.
+    std::int8_t* const eta = eta_of.data();
+    const int* const xi = pf.xi.data();
+    const IdClaims* const claims = id_claims.data();
+    const int nx = lx;
+    std::size_t m = 0;
     std::uint64_t duplicates = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (eta[i] == kNone) continue;
-      const std::size_t id = static_cast<std::size_t>(eta[i] * nx + xi[i]);
-      const IdClaims& c = claims[id];
+      const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + xi[i])];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;
         eta[i] = kNone;
+        continue;
       }
+      identified[m++] = static_cast<int>(i);
     }
     stats.duplicate_ids += duplicates;
+    return m;
   }
 
   // T17: whether the track's blink states in the ID frames (τ = 1..Q-2) already seen of the
@@ -1104,26 +1120,6 @@ struct Reconstructor::Impl {
     const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;
-  }
-
-  // T22: an identified region whose triangulation residual exceeds max_id_residual loses its ID
-  // (and its point): its undistorted centroid lies off the epipolar line of the projector spot
-  // its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID names
-  // another spot (where a column's rows do not share one epipolar line) or the region is a
-  // fragment whose centroid a cut moved along X. Returns how many were withdrawn; their tri_ok is
-  // cleared, so they get no point either (tri_spot keeps them, for the output pass's bookkeeping).
-  std::size_t withdraw_off_epipolar() {
-    const double limit = cfg.tracking.max_id_residual;
-    if (!(limit > 0)) return 0;
-    std::size_t withdrawn = 0;
-    for (std::size_t j = 0; j < tri_spot.size(); ++j) {
-      if (!tri_ok[j] || !(tri_res[j] > limit)) continue;
-      tri_ok[j] = 0;
-      eta_of[static_cast<std::size_t>(tri_spot[j])] = kNone;
-      ++withdrawn;
-    }
-    stats.inconsistent_ids += withdrawn;
-    return withdrawn;
   }
 
   // Triangulation (Eq. 3.8-3.9) of the frame's identified regions (tri_spot) in one batch.

@@ -630,79 +630,100 @@ struct Reconstructor::Impl {
     return (m == a || m == b) ? m : kNone;
   }
 
-  // The blink states, reference sizes and blink word of one column's matched regions (their
-  // tracks' state after Eq. 4.18-4.20 and T13, T17, T18). The frame's constants are read once
-  // into locals: the stores to the tracks' state would otherwise reload them for each region.
-  void update_blink_states(const int* cs, const int* ce) {
-    const std::int64_t kk = k;
-    const int ta = tau, q = q_count;
-    const bool id_frame = ta > 0 && ta < q - 1;
-    const bool check = ta != kNone && cfg.tracking.check_blink_state != 0;
-    const double theta_i = cfg.tracking.theta_i;
-    const double m_small = med_small, m_large = med_large;
-    const std::int64_t c_start = cycle_start;
-    const std::size_t slots = cycle_slots, slot = cycle_slot;
+  // The frame's constants of the blink-state step, read once into a local record: the stores
+  // to the tracks' state would otherwise reload them for each region.
+  struct BlinkFrame {
+    std::int64_t k;
+    int tau, q;
+    bool id_frame;  // τ = 1..Q-2
+    bool check;     // T13 runs (τ known, check_blink_state on)
+    double theta_i;
+    double med_small, med_large;
+    std::int64_t cycle_start;
+    std::size_t slots, slot;
     // Whether the track has the reference sizes of Eq. 4.18 for this frame: the start-bit
     // frame of this cycle and the end-bit frame before it (or, when the track missed those, the
     // ones a cycle earlier).
-    const std::int64_t small_min = kk - ta - q, large_min = kk - ta - 1 - q;
-    for (const int* p = cs; p < ce; ++p) {
-      WorkSpot& s = work[*p];
-      Track& t = tracks[s.track];
-      const double size = s.size;
-      // T13: the region's blink state against the references from before this frame (at the start
-      // and end bits, the previous cycle's); kNoCheck when there are none.
-      int obs = kNoCheck;
-      if (check) {
-        bool refs;
-        if (ta == 0)
-          refs = t.small_frame == kk - q && t.large_frame >= kk - 1 - q;
-        else if (ta == q - 1)
-          refs = t.small_frame == kk - ta && t.large_frame == kk - q;
-        else
-          refs = t.small_frame >= small_min && t.large_frame >= large_min;
-        if (refs) {
-          const int b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
-          obs = b == kNone && size < t.small_ref - theta_i ? kTooSmall : b;
-        }
+    std::int64_t small_min, large_min;
+  };
+  BlinkFrame blink_frame() const {
+    BlinkFrame f;
+    f.k = k;
+    f.tau = tau;
+    f.q = q_count;
+    f.id_frame = tau > 0 && tau < q_count - 1;
+    f.check = tau != kNone && cfg.tracking.check_blink_state != 0;
+    f.theta_i = cfg.tracking.theta_i;
+    f.med_small = med_small;
+    f.med_large = med_large;
+    f.cycle_start = cycle_start;
+    f.slots = cycle_slots;
+    f.slot = cycle_slot;
+    f.small_min = k - tau - q_count;
+    f.large_min = k - tau - 1 - q_count;
+    return f;
+  }
+
+  // The blink state, reference sizes and blink word of a matched region (its track's state
+  // after Eq. 4.18-4.20 and T13, T17, T18), right after the matching has moved the track to it.
+  void update_blink_state(WorkSpot& s, const BlinkFrame& f) {
+    Track& t = tracks[s.track];
+    const std::int64_t kk = f.k;
+    const int ta = f.tau, q = f.q;
+    const double theta_i = f.theta_i;
+    const double size = s.size;
+    // T13: the region's blink state against the references from before this frame (at the start
+    // and end bits, the previous cycle's); kNoCheck when there are none.
+    int obs = kNoCheck;
+    if (f.check) {
+      bool refs;
+      if (ta == 0)
+        refs = t.small_frame == kk - q && t.large_frame >= kk - 1 - q;
+      else if (ta == q - 1)
+        refs = t.small_frame == kk - ta && t.large_frame == kk - q;
+      else
+        refs = t.small_frame >= f.small_min && t.large_frame >= f.large_min;
+      if (refs) {
+        const int b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
+        obs = b == kNone && size < t.small_ref - theta_i ? kTooSmall : b;
       }
-      s.obs = obs;
-      if (id_frame && obs >= 0) {
-        CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * slots + slot];
-        if (c.start != c_start) c = CycleStates{c_start, 0, 0};
-        c.known |= 1u << ta;
-        c.large |= static_cast<std::uint32_t>(obs) << ta;
-      }
-      // T18: a fragment or a merged region is no reference size (the track keeps the
-      // previous cycle's, if recent enough).
-      if (ta == 0) {
-        if (reference_size_ok(size, m_small)) {
-          t.small_ref = size;
-          t.small_frame = kk;
-        }
-        // The frame before a start bit is an end bit, also when τ was only now acquired.
-        if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 &&
-            reference_size_ok(t.prev_size, m_large)) {
-          t.large_ref = t.prev_size;
-          t.large_frame = kk - 1;
-        }
-      } else if (ta == q - 1) {
-        if (reference_size_ok(size, m_large)) {
-          t.large_ref = size;
-          t.large_frame = kk;
-        }
-      } else if (ta > 0) {
-        // Where T13 had no check: Eq. 4.18 when the references are valid.
-        int b = kNone;
-        if (obs >= 0)
-          b = obs;
-        else if (obs == kNoCheck && t.small_frame >= small_min && t.large_frame >= large_min)
-          b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
-        t.bit[ta] = static_cast<std::int8_t>(b);
-        t.bit_frame[ta] = kk;
-      }
-      s.q = ta == kNone ? kNone : decode(s.track);
     }
+    s.obs = obs;
+    if (f.id_frame && obs >= 0) {
+      CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
+      if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
+      c.known |= 1u << ta;
+      c.large |= static_cast<std::uint32_t>(obs) << ta;
+    }
+    // T18: a fragment or a merged region is no reference size (the track keeps the
+    // previous cycle's, if recent enough).
+    if (ta == 0) {
+      if (reference_size_ok(size, f.med_small)) {
+        t.small_ref = size;
+        t.small_frame = kk;
+      }
+      // The frame before a start bit is an end bit, also when τ was only now acquired.
+      if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 &&
+          reference_size_ok(t.prev_size, f.med_large)) {
+        t.large_ref = t.prev_size;
+        t.large_frame = kk - 1;
+      }
+    } else if (ta == q - 1) {
+      if (reference_size_ok(size, f.med_large)) {
+        t.large_ref = size;
+        t.large_frame = kk;
+      }
+    } else if (ta > 0) {
+      // Where T13 had no check: Eq. 4.18 when the references are valid.
+      int b = kNone;
+      if (obs >= 0)
+        b = obs;
+      else if (obs == kNoCheck && t.small_frame >= f.small_min && t.large_frame >= f.large_min)
+        b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
+      t.bit[ta] = static_cast<std::int8_t>(b);
+      t.bit_frame[ta] = kk;
+    }
+    s.q = ta == kNone ? kNone : decode(s.track);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -757,6 +778,7 @@ struct Reconstructor::Impl {
     // walk there and cut every later spot of the column off its track (they all started new
     // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
     for (std::size_t a = 1; a < nt; ++a) {
+      if (!(cd[a - 1].y > cd[a].y)) continue;  // in place (the usual case): no copy
       const Candidate moving = cd[a];
       std::size_t b = a;
       for (; b > 0 && cd[b - 1].y > moving.y; --b) cd[b] = cd[b - 1];
@@ -820,21 +842,22 @@ struct Reconstructor::Impl {
       if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
     const double shift_gate = tp.shift_gate, gain = tp.velocity_gain;
+    const BlinkFrame bf = blink_frame();
     for (int si : spots) {
       WorkSpot& s = ws[si];
       // T19: how far an established track's region landed from its prediction (the
       // candidate's y; a new track is not established).
-      s.shifted = false;
+      bool shifted = false;
       if (s.track != kNone) {
         const Candidate& c = cd[static_cast<std::size_t>(s.track)];
         s.track = c.id;
-        s.shifted = tracks[s.track].prev_frame != kNever && shift_gate > 0 &&
-                    std::fabs(s.uy - c.y) > shift_gate;
+        shifted = shift_gate > 0 && std::fabs(s.uy - c.y) > shift_gate;
       } else {
         s.track = new_track(col);
         list.push_back(s.track);
       }
       Track& t = tracks[s.track];
+      s.shifted = shifted && t.prev_frame != kNever;
       if (t.last_frame != kNever) {
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
@@ -845,6 +868,9 @@ struct Reconstructor::Impl {
       t.prev_size = t.last_size;
       t.last_frame = kk;
       t.last_size = s.size;
+      // Each region has a track of its own, so its blink state can follow at once, while its
+      // record and track are at hand.
+      update_blink_state(s, bf);
     }
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();
@@ -862,7 +888,7 @@ struct Reconstructor::Impl {
     }
   }
 
-  // Eq. 4.21-4.22 over one column, spots in Y order.
+  // Eq. 4.21-4.22 over one column, spots in Y order, and the regions' votes (Eq. 4.23).
   void check_column(Span spots) {
     const std::size_t n = static_cast<std::size_t>(spots.e - spots.b);
     // Usually every spot has an ID and the IDs are already strictly monotone: then the longest
@@ -879,8 +905,14 @@ struct Reconstructor::Impl {
       if (last != kNone && (v - last) * order <= 0) monotone = false;
       last = v;
     }
+    // Each region's q'' goes to its track's vote ring (Eq. 4.23) as soon as it is known.
+    const std::int64_t kk = k;
     if (monotone && complete) {
-      for (const int i : spots) work[i].q2 = work[i].q;
+      for (const int i : spots) {
+        WorkSpot& s = work[i];
+        s.q2 = s.q;
+        votes.add(s.track, kk, s.q);
+      }
       return;
     }
     col_q.resize(n);
@@ -895,7 +927,14 @@ struct Reconstructor::Impl {
       bsp::interpolate(col_q1, order, ly, col_q2);
       if (cfg.tracking.interpolate_from_modes) interpolate_from_modes(spots);
     }
-    for (std::size_t j = 0; j < n; ++j) work[spots.b[j]].q2 = col_q2[j];
+    for (std::size_t j = 0; j < n; ++j) {
+      WorkSpot& s = work[spots.b[j]];
+      s.q2 = col_q2[j];
+      if (s.q2 != kNone)
+        votes.add(s.track, kk, s.q2);
+      else
+        votes.advance(s.track, kk);
+    }
   }
 
   // T21: Eq. 4.22 for the spots that it left unknown, with the neighbours' mode-filtered IDs
@@ -1209,15 +1248,7 @@ struct Reconstructor::Impl {
         *b = id;
       }
       match_column(col, cs, ce);
-      update_blink_states(cs, ce);
       check_column({cs, ce});
-      for (const int* p = cs; p < ce; ++p) {
-        const WorkSpot& s = work[*p];
-        if (s.q2 != kNone)
-          votes.add(s.track, k, s.q2);
-        else
-          votes.advance(s.track, k);
-      }
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];

@@ -87,10 +87,15 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
   }
   const float* grid = grid_.data();
   const std::size_t row = static_cast<std::size_t>(2 * grid_w_);
+  // The table's constants in locals: the stores to ux and uy (doubles) may alias the members,
+  // which GCC would otherwise reload for every point.
+  const bool has_grid = grid_step_ > 0;
+  const double inv = grid_inv_;
+  const int gw = grid_w_, last_u = grid_w_ - 1, last_v = grid_h_ - 1;
   for (std::size_t i = 0; i < n; ++i) {
     const double mx = x[i], my = y[i];
-    const double gu = mx * grid_inv_, gv = my * grid_inv_;
-    if (!(grid_step_ > 0 && gu >= 0 && gv >= 0 && gu < grid_w_ - 1 && gv < grid_h_ - 1)) {
+    const double gu = mx * inv, gv = my * inv;
+    if (!(has_grid && gu >= 0 && gv >= 0 && gu < last_u && gv < last_v)) {
       const cv::Point2d u = undistort({mx, my});
       ux[i] = u.x;
       uy[i] = u.y;
@@ -98,7 +103,7 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     }
     const int iu = static_cast<int>(gu), iv = static_cast<int>(gv);
     const double fu = gu - iu, fv = gv - iv;
-    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * grid_w_ + iu));
+    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
     const float* n10 = n00 + row;
     const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
 #if defined(__SSE2__)

@@ -609,22 +609,23 @@ struct Reconstructor::Impl {
   // Eq. 4.19-4.20 with L(): the blink states of the last Q frames, as one odd-inverted Gray
   // word, back to the row (a table). One unknown bit is resolved by the track's current mode.
   int decode(int track) {
-    Track& t = tracks[track];
-    std::uint32_t word = 0;
-    int unknown = kNone, unknown_count = 0;
+    const Track& t = tracks[track];
+    // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it.
+    std::uint32_t word = 0, unknown = 0;
+    const std::int64_t oldest = k - q_count;
     for (int slot = 1; slot <= bits; ++slot) {
-      const int b = (t.bit_frame[slot] > k - q_count) ? t.bit[slot] : kNone;
-      if (b == kNone) {
-        unknown = slot;
-        ++unknown_count;
-        continue;
-      }
-      word |= static_cast<std::uint32_t>(b) << (bits - slot);
+      const int b = (t.bit_frame[slot] > oldest) ? t.bit[slot] : kNone;
+      word <<= 1;
+      unknown <<= 1;
+      if (b == kNone)
+        unknown |= 1;
+      else
+        word |= static_cast<std::uint32_t>(b);
     }
-    if (unknown_count == 0) return row_of_word[word];
-    if (unknown_count > 1) return kNone;
+    if (unknown == 0) return row_of_word[word];
+    if ((unknown & (unknown - 1)) != 0) return kNone;  // more than one
     const int a = row_of_word[word];
-    const int b = row_of_word[word | (1u << (bits - unknown))];
+    const int b = row_of_word[word | unknown];
     if (a == kNone || b == kNone) return a == kNone ? b : a;
     const int m = votes.mode(track);
     return (m == a || m == b) ? m : kNone;
@@ -728,7 +729,15 @@ struct Reconstructor::Impl {
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
   // the column: Y, not X), one to one, nearest predicted position first.
-  void match_column(int col, const int* spots_begin, const int* spots_end) {
+  // Of a column's blink-word IDs q (Eq. 4.19-4.20) in Y order: whether every spot has one,
+  // and whether the known ones are strictly monotone (in the row order).
+  struct ColumnIds {
+    bool complete = true;
+    bool monotone = true;
+  };
+
+  // Returns the column's ColumnIds, worked out in the pass that finds them.
+  ColumnIds match_column(int col, const int* spots_begin, const int* spots_end) {
     const Span spots{spots_begin, spots_end};
     std::vector<int>& list = column_tracks[col];
     // The frame's constants in locals: the stores to the tracks, candidates and regions below
@@ -843,6 +852,9 @@ struct Reconstructor::Impl {
     }
     const double shift_gate = tp.shift_gate, gain = tp.velocity_gain;
     const BlinkFrame bf = blink_frame();
+    const int row_order = order;
+    ColumnIds ids;
+    int last = kNone;
     for (int si : spots) {
       WorkSpot& s = ws[si];
       // T19: how far an established track's region landed from its prediction (the
@@ -871,6 +883,13 @@ struct Reconstructor::Impl {
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       update_blink_state(s, bf);
+      const int v = s.q;
+      if (v == kNone) {
+        ids.complete = false;
+        continue;
+      }
+      if (last != kNone && (v - last) * row_order <= 0) ids.monotone = false;
+      last = v;
     }
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();
@@ -886,25 +905,17 @@ struct Reconstructor::Impl {
       }
       ls[b] = id;
     }
+    return ids;
   }
 
-  // Eq. 4.21-4.22 over one column, spots in Y order, and the regions' votes (Eq. 4.23).
-  void check_column(Span spots) {
+  // Eq. 4.21-4.22 over one column, spots in Y order, and the regions' votes (Eq. 4.23); `ids`
+  // from the matching.
+  void check_column(Span spots, ColumnIds ids) {
     const std::size_t n = static_cast<std::size_t>(spots.e - spots.b);
     // Usually every spot has an ID and the IDs are already strictly monotone: then the longest
     // monotone subsequence is all of them (q' = q, without the O(n log n) search) and nothing
     // is left to interpolate (q'' = q').
-    bool monotone = true, complete = true;
-    int last = kNone;
-    for (const int i : spots) {
-      const int v = work[i].q;
-      if (v == kNone) {
-        complete = false;
-        continue;
-      }
-      if (last != kNone && (v - last) * order <= 0) monotone = false;
-      last = v;
-    }
+    const bool monotone = ids.monotone, complete = ids.complete;
     // Each region's q'' goes to its track's vote ring (Eq. 4.23) as soon as it is known.
     const std::int64_t kk = k;
     if (monotone && complete) {
@@ -1247,8 +1258,7 @@ struct Reconstructor::Impl {
         }
         *b = id;
       }
-      match_column(col, cs, ce);
-      check_column({cs, ce});
+      check_column({cs, ce}, match_column(col, cs, ce));
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];

@@ -504,6 +504,24 @@ struct Reconstructor::Impl {
       // floor(guess + 0.5) without the libm call: truncation, one less below zero.
       const double rounded = guess + 0.5;
       const int g = static_cast<int>(rounded) - (rounded < static_cast<int>(rounded) ? 1 : 0);
+      if (g > 0 && g < lx - 1) {
+        // All three neighbours exist (the usual case): the loop below unrolled, its distances
+        // and comparisons in the same order.
+        const double dy = py - y_ref;
+        const double d0 = std::fabs(px - (x[g - 1] + slope[g - 1] * dy));
+        const double d1 = std::fabs(px - (x[g] + slope[g] * dy));
+        const double d2 = std::fabs(px - (x[g + 1] + slope[g + 1] * dy));
+        if (d0 <= best_d) {
+          best_d = d0;
+          best = g - 1;
+        }
+        if (d1 <= best_d) {
+          best_d = d1;
+          best = g;
+        }
+        if (d2 <= best_d) best = g + 1;
+        return best;
+      }
       for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
         const double d = std::fabs(px - column_x(xi, py));
         if (d <= best_d) {

@@ -206,18 +206,23 @@ struct Track {
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
 };
 
-// One region of the frame being tracked (per-frame scratch, reused).
-struct WorkSpot {
-  double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
-  double size = 0.0;
+// What finalize() needs of a region from its own frame, as one record (copied whole into the
+// pending frame, read whole there).
+struct SpotState {
   int column = kNone;
   int track = kNone;
-  int near = kNone;      // nearest track slot during matching
-  int q = kNone;         // Eq. 4.19-4.20
-  int q2 = kNone;        // q'' (Eq. 4.22)
-  int obs = kNoCheck;    // observed blink state for the consistency check (T13)
-  bool shifted = false;  // off its track's prediction by more than shift_gate (T19)
-  bool tall = false;     // taller than one spot can be (T20)
+  std::int8_t q2 = kNone;      // q'' (Eq. 4.22)
+  std::int8_t obs = kNoCheck;  // observed blink state for the consistency check (T13)
+  bool shifted = false;        // off its track's prediction by more than shift_gate (T19)
+  bool tall = false;           // taller than one spot can be (T20)
+};
+
+// One region of the frame being tracked (per-frame scratch, reused).
+struct WorkSpot : SpotState {
+  double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
+  double size = 0.0;
+  int near = kNone;  // nearest track slot during matching
+  int q = kNone;     // Eq. 4.19-4.20
 };
 
 // A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
@@ -230,24 +235,14 @@ struct PendingFrame {
   std::size_t n = 0;
   std::vector<double> x_c, y_c, size;   // measured centroid and size
   std::vector<double> ux, uy;           // undistorted centroid
-  std::vector<int> xi;                  // column, kNone
-  std::vector<int> track;               // track, kNone when in no column
-  std::vector<std::int8_t> q2;          // q'' of each spot in its own frame
-  std::vector<std::int8_t> obs;         // observed blink state of each spot (T13)
-  std::vector<std::uint8_t> shifted;    // T19
-  std::vector<std::uint8_t> tall;       // T20
+  std::vector<SpotState> state;         // column (xi), track, q'', T13, T19, T20
   double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
   std::int64_t cycle_start = 0;         // T17: the frame's projector cycle
   std::size_t cycle_slot = 0;
   void resize(std::size_t count) {
     n = count;
     for (auto* v : {&x_c, &y_c, &size, &ux, &uy}) v->resize(count);
-    xi.resize(count);
-    track.resize(count);
-    q2.resize(count);
-    obs.resize(count);
-    shifted.resize(count);
-    tall.resize(count);
+    state.resize(count);
   }
 };
 
@@ -707,7 +702,7 @@ struct Reconstructor::Impl {
         obs = b == kNone && size < t.small_ref - theta_i ? kTooSmall : b;
       }
     }
-    s.obs = obs;
+    s.obs = static_cast<std::int8_t>(obs);
     if (f.id_frame && obs >= 0) {
       CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
@@ -939,7 +934,7 @@ struct Reconstructor::Impl {
     if (monotone && complete) {
       for (const int i : spots) {
         WorkSpot& s = work[i];
-        s.q2 = s.q;
+        s.q2 = static_cast<std::int8_t>(s.q);
         votes.add(s.track, kk, s.q);
       }
       return;
@@ -958,7 +953,7 @@ struct Reconstructor::Impl {
     }
     for (std::size_t j = 0; j < n; ++j) {
       WorkSpot& s = work[spots.b[j]];
-      s.q2 = col_q2[j];
+      s.q2 = static_cast<std::int8_t>(col_q2[j]);
       if (s.q2 != kNone)
         votes.add(s.track, kk, s.q2);
       else
@@ -1033,7 +1028,7 @@ struct Reconstructor::Impl {
       r.x_c = pf.x_c[i];
       r.y_c = pf.y_c[i];
       r.size = pf.size[i];
-      r.xi = pf.xi[i];
+      r.xi = pf.state[i].column;
       r.eta = eta_of[i];
     }
     if (!tri) return;
@@ -1074,9 +1069,7 @@ struct Reconstructor::Impl {
     const std::size_t n = pf.n;
     eta_of.resize(n);
     std::int8_t* const out = eta_of.data();
-    const int* const track_of = pf.track.data();
-    const int* const xi_of = pf.xi.data();
-    const std::int8_t* const q2 = pf.q2.data();
+    const SpotState* const st = pf.state.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1104,7 +1097,7 @@ struct Reconstructor::Impl {
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
       // the ID.
-      const int obs = pf.obs[i];
+      const int obs = st[i].obs;
       const int expected = state_row[eta];
       // T14: a fragment, smaller than spots in its expected state are; T16: two spots merged
       // into one region, larger than any one spot in that state.
@@ -1112,9 +1105,9 @@ struct Reconstructor::Impl {
       const bool merged = size > merged_lim[expected];
       // T19: a region that moved off its track's prediction and whose size is neither blink
       // state: a spot partly hidden by a passing depth edge, its centroid displaced.
-      const bool partial = pf.shifted[i] && (obs == kNone || obs == kTooSmall);
+      const bool partial = st[i].shifted && (obs == kNone || obs == kTooSmall);
       // T20: taller than one spot: parts of a cut spot on two surfaces, or two spots.
-      const bool tall = pf.tall[i] != 0;
+      const bool tall = st[i].tall;
       // Level 1: only a definite contradiction; level 2: also a size of neither state.
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
       if (contradicts || fragment || merged || partial || tall ||
@@ -1125,22 +1118,23 @@ struct Reconstructor::Impl {
       return eta;
     };
     for (std::size_t i = 0; i < n; ++i) {
-      const int track = track_of[i];
-      if (track == kNone || xi_of[i] == kNone) {
+      const int track = st[i].track;
+      const int column = st[i].column;
+      if (track == kNone || column == kNone) {
         out[i] = static_cast<std::int8_t>(kNone);
         continue;
       }
       const int eta = q_star(i, track);
       out[i] = static_cast<std::int8_t>(eta);
       if (eta == kNone) continue;
-      IdClaims& c = claims[static_cast<std::size_t>(eta * nx + xi_of[i])];
+      IdClaims& c = claims[static_cast<std::size_t>(eta * nx + column)];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
       }
       ++c.count;
-      if (q2[i] == eta) {
+      if (st[i].q2 == eta) {
         ++c.voters;
         c.owner = static_cast<int>(i);
       }
@@ -1157,14 +1151,14 @@ struct Reconstructor::Impl {
     // Local pointers and constants: the stores below (bytes among them) would otherwise reload
     // them for each region.
     std::int8_t* const eta = eta_of.data();
-    const int* const xi = pf.xi.data();
+    const SpotState* const st = pf.state.data();
     const IdClaims* const claims = id_claims.data();
     const int nx = lx;
     std::size_t m = 0;
     std::uint64_t duplicates = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (eta[i] == kNone) continue;
-      const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + xi[i])];
+      const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;
         eta[i] = kNone;
@@ -1200,7 +1194,7 @@ struct Reconstructor::Impl {
       const std::size_t i = static_cast<std::size_t>(tri_spot[j]);
       tri_cx[j] = pf.ux[i];
       tri_cy[j] = pf.uy[i];
-      tri_px[j] = proj_x[static_cast<std::size_t>(pf.xi[i])];
+      tri_px[j] = proj_x[static_cast<std::size_t>(pf.state[i].column)];
       tri_py[j] = proj_y[static_cast<std::size_t>(eta_of[i])];
     }
     tri->triangulate(m, tri_cx.data(), tri_cy.data(), tri_px.data(), tri_py.data(), tri_x.data(),
@@ -1295,22 +1289,9 @@ struct Reconstructor::Impl {
     pf.resize(n);
     // Through local pointers: the byte stores may alias the vectors' own pointers.
     const WorkSpot* const ws = work.data();
-    int* const xi = pf.xi.data();
-    int* const track = pf.track.data();
-    std::int8_t* const q2 = pf.q2.data();
-    std::int8_t* const obs = pf.obs.data();
-    std::uint8_t* const shifted = pf.shifted.data();
-    std::uint8_t* const tall = pf.tall.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      const WorkSpot& w = ws[i];
-      xi[i] = w.column;
-      // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
-      track[i] = w.track;
-      q2[i] = static_cast<std::int8_t>(w.q2);
-      obs[i] = static_cast<std::int8_t>(w.obs);
-      shifted[i] = w.shifted;
-      tall[i] = w.tall;
-    }
+    // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
+    SpotState* const st = pf.state.data();
+    for (std::size_t i = 0; i < n; ++i) st[i] = ws[i];
     pf.med_small = med_small;
     pf.med_large = med_large;
     pf.cycle_start = cycle_start;

@@ -129,7 +129,8 @@ class VotePool {
     // one leaving the window. When the two are the same value the -1 and +1 cancel (the mode's
     // count is restored; any other value's count is at most `bound` before and after, so it
     // stays), and the counters are left alone.
-    if (c.last != kNever && k == c.last + 1 && capacity_ > 1) {
+    // (A cursor never advanced has last = kNever, far below any frame's k - 1.)
+    if (k == c.last + 1 && capacity_ > 1) {
       if (++c.head == capacity_) c.head = 0;
       c.last = k;
       std::uint8_t& slot = ring[c.head];
@@ -145,6 +146,13 @@ class VotePool {
   }
   int mode(int track) {
     VoteCursor& c = cursor(track);
+    if (c.bound > c.mode_count) rescan(ring_of(track) + capacity_, c);
+    return c.mode_count > 0 ? c.mode : kNone;
+  }
+  // advance(track, k), then mode(track), the track's block located once.
+  int mode_at(int track, std::int64_t k) {
+    VoteCursor& c = cursor(track);
+    if (c.last != k) advance(track, k);
     if (c.bound > c.mode_count) rescan(ring_of(track) + capacity_, c);
     return c.mode_count > 0 ? c.mode : kNone;
   }
@@ -1090,8 +1098,7 @@ struct Reconstructor::Impl {
     const int nx = lx;
     std::uint64_t inconsistent = 0;
     auto q_star = [&](std::size_t i, int track) {
-      votes.advance(track, k);
-      const int eta = votes.mode(track);
+      const int eta = votes.mode_at(track, k);
       if (eta == kNone || tau_f == kNone) return eta;
       const double size = pf.size[i];
       // T13: a region whose size contradicts the blink state of its ID in its frame (a

@@ -820,6 +820,8 @@ struct Reconstructor::Impl {
     const double merged_size = tp.max_size_ratio > 0 && med_large > 0
                                    ? tp.max_size_ratio * med_large
                                    : std::numeric_limits<double>::infinity();
+    // Whether a region near a track lost it (the pass for the losers is skipped without one).
+    bool losers = false;
     for (int si : spots) {
       WorkSpot& s = ws[si];
       s.track = kNone;
@@ -846,17 +848,25 @@ struct Reconstructor::Impl {
       }
       s.near = static_cast<int>(best);
       Candidate& b = cd[best];
-      if (bd >= b.gate) continue;
+      if (bd >= b.gate) {
+        losers = true;
+        continue;
+      }
       if (b.claim == kNone || bd < b.claim_d) {
-        if (b.claim != kNone) ws[b.claim].track = kNone;
+        if (b.claim != kNone) {
+          ws[b.claim].track = kNone;
+          losers = true;
+        }
         b.claim = si;
         b.claim_d = bd;
         s.track = static_cast<int>(best);
+      } else {
+        losers = true;
       }
     }
     // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
     // take an unclaimed track next to their nearest within θ_G, else start one of their own.
-    for (int si : spots) {
+    for (int si : losers ? spots : Span{spots.e, spots.e}) {
       WorkSpot& s = ws[si];
       if (s.track != kNone || s.near == kNone) continue;
       const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
@@ -875,27 +885,27 @@ struct Reconstructor::Impl {
     const BlinkFrame bf = blink_frame();
     const int row_order = order;
     ColumnIds ids;
-    int last = kNone;
+    // The last known q times the row order: the IDs are strictly monotone while it grows.
+    int last_key = std::numeric_limits<int>::min();
     for (int si : spots) {
       WorkSpot& s = ws[si];
-      // T19: how far an established track's region landed from its prediction (the
-      // candidate's y; a new track is not established).
-      bool shifted = false;
       if (s.track != kNone) {
         const Candidate& c = cd[static_cast<std::size_t>(s.track)];
         s.track = c.id;
-        shifted = shift_gate > 0 && std::fabs(s.uy - c.y) > shift_gate;
-      } else {
-        s.track = new_track(col);
-        list.push_back(s.track);
-      }
-      Track& t = tracks[s.track];
-      s.shifted = shifted && t.prev_frame != kNever;
-      if (t.last_frame != kNever) {
+        Track& t = tracks[s.track];
+        // T19: how far an established track's region landed from its prediction (the
+        // candidate's y; a new track is not established).
+        s.shifted = shift_gate > 0 && std::fabs(s.uy - c.y) > shift_gate && t.prev_frame != kNever;
+        // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
         t.vy += gain * (step - t.vy);
+      } else {
+        s.track = new_track(col);
+        list.push_back(s.track);
+        s.shifted = false;
       }
+      Track& t = tracks[s.track];
       t.y = s.uy;
       t.prev_frame = t.last_frame;
       t.prev_size = t.last_size;
@@ -909,8 +919,9 @@ struct Reconstructor::Impl {
         ids.complete = false;
         continue;
       }
-      if (last != kNone && (v - last) * row_order <= 0) ids.monotone = false;
-      last = v;
+      const int key = v * row_order;
+      if (key <= last_key) ids.monotone = false;
+      last_key = key;
     }
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();

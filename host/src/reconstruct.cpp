@@ -337,6 +337,7 @@ struct Reconstructor::Impl {
   std::vector<WorkSpot> work;
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
+  std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
   // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
   // spot that claims it so far (claim, at distance claim_d).
   struct Candidate {
@@ -1270,23 +1271,42 @@ struct Reconstructor::Impl {
     assign_columns(n);
     for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
     by_column.resize(static_cast<std::size_t>(col_begin[lx]));
-    for (std::size_t i = 0; i < n; ++i)
-      if (work[i].column != kNone) by_column[col_begin[work[i].column]++] = static_cast<int>(i);
+    by_column_y.resize(by_column.size());
+    {
+      // Through local pointers (the key stores are doubles, which may alias the vectors').
+      const WorkSpot* const ws = work.data();
+      int* const idx = by_column.data();
+      double* const key = by_column_y.data();
+      int* const next = col_begin.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const int c = ws[i].column;
+        if (c == kNone) continue;
+        const int pos = next[c]++;
+        idx[pos] = static_cast<int>(i);
+        key[pos] = ws[i].uy;
+      }
+    }
     // The scatter advanced each column's start to the next column's: shift back.
     for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
     col_begin[0] = 0;
     for (int col = 0; col < lx; ++col) {
       int* const cs = by_column.data() + col_begin[col];
       int* const ce = by_column.data() + col_begin[col + 1];
-      // Eq. 4.14: order along the column by Y.
-      for (int* a = cs + 1; a < ce; ++a) {
-        const int id = *a;
-        int* b = a;
-        while (b > cs && work[b[-1]].uy > work[id].uy) {
-          *b = b[-1];
-          --b;
+      // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
+      // indices; the regions usually come in Y order already.
+      double* const key = by_column_y.data() + col_begin[col];
+      const std::ptrdiff_t len = ce - cs;
+      for (std::ptrdiff_t a = 1; a < len; ++a) {
+        const double y = key[a];
+        if (!(key[a - 1] > y)) continue;
+        const int id = cs[a];
+        std::ptrdiff_t b = a;
+        for (; b > 0 && key[b - 1] > y; --b) {
+          key[b] = key[b - 1];
+          cs[b] = cs[b - 1];
         }
-        *b = id;
+        key[b] = y;
+        cs[b] = id;
       }
       check_column({cs, ce}, match_column(col, cs, ce));
     }

@@ -928,9 +928,16 @@ struct Reconstructor::Impl {
     const Track* const tr = tracks.data();
     int* const ls = list.data();
     const std::size_t nl = list.size();
+    // `top`: the largest y of the sorted prefix, held across the loop (an insertion below it
+    // leaves it at the prefix's end).
+    double top = nl > 0 ? tr[ls[0]].y : 0.0;
     for (std::size_t a = 1; a < nl; ++a) {
       const int id = ls[a];
       const double y = tr[id].y;
+      if (!(top > y)) {
+        top = y;
+        continue;
+      }
       std::size_t b = a;
       while (b > 0 && tr[ls[b - 1]].y > y) {
         ls[b] = ls[b - 1];

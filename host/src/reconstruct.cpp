@@ -823,24 +823,26 @@ struct Reconstructor::Impl {
                                    : std::numeric_limits<double>::infinity();
     // Whether a region near a track lost it (the pass for the losers is skipped without one).
     bool losers = false;
-    for (int si : spots) {
+    // The regions' track and near are still kNone from assign_columns().
+    for (int si : nt > 0 ? spots : Span{spots.e, spots.e}) {
       WorkSpot& s = ws[si];
-      s.track = kNone;
-      s.near = kNone;
       // T20: nor does a region taller than one spot, for the same reason.
-      if (nt == 0 || s.size > merged_size || s.tall) continue;
+      if (s.size > merged_size || s.tall) continue;
       double dj = std::fabs(cd[j].y - s.uy);
+      bool walked = false;
       for (; j + 1 < nt; ++j) {
         const double next = std::fabs(cd[j + 1].y - s.uy);
         if (!(next <= dj)) break;
         dj = next;
+        walked = true;
       }
       // Predictions may cross by a little: look one further on each side. The walk has already
       // compared the next one (it stopped because that one is not nearer, or there is none), so
-      // only the one before can be nearer (strictly: a tie keeps j).
+      // only the one before can be nearer (strictly: a tie keeps j); and when the walk came
+      // from it, it is not (the walk moved on because this one is at least as near).
       std::size_t best = j;
       double bd = dj;
-      if (j > 0) {
+      if (!walked && j > 0) {
         const double d = std::fabs(cd[j - 1].y - s.uy);
         if (d < bd) {
           bd = d;

@@ -497,12 +497,13 @@ struct Reconstructor::Impl {
     const double* slope;
     double y_ref, inv_pitch, theta_d;
     int lx;
+    double guess_hi;  // lx + 0.5
     double column_x(int xi, double y) const { return x[xi] + slope[xi] * (y - y_ref); }
     // Eq. 4.13: the nearest column within θ_D, or kNone.
     int assign(double px, double py) const {
       if (lx == 1) return std::fabs(px - column_x(0, py)) <= theta_d ? 0 : kNone;
       const double guess = (px - column_x(0, py)) * inv_pitch;
-      if (!(guess > -1.5 && guess < lx + 0.5)) return kNone;
+      if (!(guess > -1.5 && guess < guess_hi)) return kNone;
       int best = kNone;
       double best_d = theta_d;
       // floor(guess + 0.5) without the libm call: truncation, one less below zero.
@@ -540,13 +541,15 @@ struct Reconstructor::Impl {
   // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
   // regions per column counted into col_begin[column + 1].
   void assign_columns(std::size_t n) {
-    const ColumnModel cm{col_x.data(), col_slope.data(),     y_ref,
-                         inv_pitch,    cfg.tracking.theta_d, lx};
+    const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
+                         lx,           lx + 0.5};
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
     int max_rows = cfg.tracking.max_cell_rows;
     if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
+    // No limit (0): one no region exceeds.
+    const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
     const double* const sz = in_size.data();
     const double* const ux = in_ux.data();
     const double* const uy = in_uy.data();
@@ -560,7 +563,7 @@ struct Reconstructor::Impl {
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
-      w.tall = max_rows > 0 && rows[i] > max_rows;
+      w.tall = rows[i] > rows_limit;
       if (!(sz[i] > 0)) continue;
       w.uy = uy[i];
       w.column = cm.assign(ux[i], uy[i]);

@@ -596,13 +596,20 @@ struct Reconstructor::Impl {
     return id;
   }
 
-  // T18: whether a region's size may serve as its track's reference size for a blink state
-  // whose median region size in the latest start- or end-bit frame is `median` (0: unknown).
-  bool reference_size_ok(double size, double median) const {
-    if (!(median > 0)) return true;
+  // T18: the sizes a region may have to serve as its track's reference size for a blink state
+  // whose median region size in the latest start- or end-bit frame is `median` (0: unknown),
+  // worked out once per frame: ok when !(size < lo) && !(size > hi); a check that is off, or
+  // an unknown median, gives a bound no size passes (-inf, +inf).
+  struct SizeRange {
+    double lo, hi;
+    bool ok(double size) const { return !(size < lo) && !(size > hi); }
+  };
+  SizeRange reference_sizes(double median) const {
     const TrackingParams& tp = cfg.tracking;
-    return !(tp.min_size_ratio > 0 && size < tp.min_size_ratio * median) &&
-           !(tp.max_size_ratio > 0 && size > tp.max_size_ratio * median);
+    const double inf = std::numeric_limits<double>::infinity();
+    const bool known = median > 0;
+    return {known && tp.min_size_ratio > 0 ? tp.min_size_ratio * median : -inf,
+            known && tp.max_size_ratio > 0 ? tp.max_size_ratio * median : inf};
   }
 
   // Frame order τ(k) (Eq. 4.17): acquire the phase from the area ratio, then keep it from the
@@ -664,7 +671,7 @@ struct Reconstructor::Impl {
     bool id_frame;  // τ = 1..Q-2
     bool check;     // T13 runs (τ known, check_blink_state on)
     double theta_i;
-    double med_small, med_large;
+    SizeRange small_sizes, large_sizes;  // T18 by the latest start- and end-bit frames
     std::int64_t cycle_start;
     std::size_t slots, slot;
     // Whether the track has the reference sizes of Eq. 4.18 for this frame: the start-bit
@@ -680,8 +687,8 @@ struct Reconstructor::Impl {
     f.id_frame = tau > 0 && tau < q_count - 1;
     f.check = tau != kNone && cfg.tracking.check_blink_state != 0;
     f.theta_i = cfg.tracking.theta_i;
-    f.med_small = med_small;
-    f.med_large = med_large;
+    f.small_sizes = reference_sizes(med_small);
+    f.large_sizes = reference_sizes(med_large);
     f.cycle_start = cycle_start;
     f.slots = cycle_slots;
     f.slot = cycle_slot;
@@ -724,18 +731,17 @@ struct Reconstructor::Impl {
     // T18: a fragment or a merged region is no reference size (the track keeps the
     // previous cycle's, if recent enough).
     if (ta == 0) {
-      if (reference_size_ok(size, f.med_small)) {
+      if (f.small_sizes.ok(size)) {
         t.small_ref = size;
         t.small_frame = kk;
       }
       // The frame before a start bit is an end bit, also when τ was only now acquired.
-      if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 &&
-          reference_size_ok(t.prev_size, f.med_large)) {
+      if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 && f.large_sizes.ok(t.prev_size)) {
         t.large_ref = t.prev_size;
         t.large_frame = kk - 1;
       }
     } else if (ta == q - 1) {
-      if (reference_size_ok(size, f.med_large)) {
+      if (f.large_sizes.ok(size)) {
         t.large_ref = size;
         t.large_frame = kk;
       }

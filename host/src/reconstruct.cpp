@@ -21,6 +21,8 @@ constexpr int kNoCheck = -2;
 // Smaller than the track's small reference by more than θ_I: a fragment (T13).
 constexpr int kTooSmall = -3;
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min() / 4;
+// No run of frames (a start frame later than any frame).
+constexpr std::int64_t kNoRun = std::numeric_limits<std::int64_t>::max();
 // Blink words have at most this many bits (64 rows).
 constexpr int kMaxIdBits = 6;
 // A frame_index jump beyond this is a restarted stream (counters cleared), not dropped frames.
@@ -209,9 +211,14 @@ struct Track {
   std::int64_t large_frame = kNever;
   int column = kNone;
   bool live = false;
+  // The blink states below packed as decode() reads them, bit Q-2-τ for frame order τ: the
+  // known states' values, and the unknown ones (kNone).
+  std::uint8_t word_bits = 0, unknown_bits = 0;
   // Blink state per frame order τ = 1..Q-2 and the frame it was seen in.
   std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
+  // The first frame of the run of consecutive frames the track was seen in, up to its last.
+  std::int64_t seen_since = kNever;
 };
 
 // What finalize() needs of a region from its own frame, as one record (copied whole into the
@@ -301,6 +308,11 @@ struct Reconstructor::Impl {
   std::int64_t k = 0;  // unwrapped frame counter
   int tau = kNone;
   int missed_in_row = 0;
+  // The first frame of the current run of consecutive frames (gap 1) whose τ is known and one
+  // more (mod Q) than the frame before's; kNoRun without one. A track seen in each of the
+  // run's last Q frames has had every blink state τ = 1..Q-2 written within them (decode()).
+  int prev_tau = kNone;
+  std::int64_t tau_since = kNoRun;
   double last_total = 0.0;
   bool last_complete = false;
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
@@ -592,6 +604,8 @@ struct Reconstructor::Impl {
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
     t.bit_frame.fill(kNever);
+    t.word_bits = 0;
+    t.unknown_bits = static_cast<std::uint8_t>((1u << bits) - 1);
     votes.reset(id);
     return id;
   }
@@ -640,19 +654,26 @@ struct Reconstructor::Impl {
 
   // Eq. 4.19-4.20 with L(): the blink states of the last Q frames, as one odd-inverted Gray
   // word, back to the row (a table). One unknown bit is resolved by the track's current mode.
-  int decode(int track) {
+  // `all_recent`: every blink state of the track's word was written within the last Q frames
+  // (it was seen in each of them, in one τ run), so the packed word is its word.
+  int decode(int track, bool all_recent) {
     const Track& t = tracks[track];
-    // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it.
-    std::uint32_t word = 0, unknown = 0;
-    const std::int64_t oldest = k - q_count;
-    for (int slot = 1; slot <= bits; ++slot) {
-      const int b = (t.bit_frame[slot] > oldest) ? t.bit[slot] : kNone;
-      word <<= 1;
-      unknown <<= 1;
-      if (b == kNone)
-        unknown |= 1;
-      else
-        word |= static_cast<std::uint32_t>(b);
+    std::uint32_t word = t.word_bits, unknown = t.unknown_bits;
+    if (!all_recent) {
+      // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it;
+      // a state older than Q frames is unknown.
+      word = 0;
+      unknown = 0;
+      const std::int64_t oldest = k - q_count;
+      for (int slot = 1; slot <= bits; ++slot) {
+        const int b = (t.bit_frame[slot] > oldest) ? t.bit[slot] : kNone;
+        word <<= 1;
+        unknown <<= 1;
+        if (b == kNone)
+          unknown |= 1;
+        else
+          word |= static_cast<std::uint32_t>(b);
+      }
     }
     if (unknown == 0) return row_of_word[word];
     if ((unknown & (unknown - 1)) != 0) return kNone;  // more than one
@@ -678,6 +699,10 @@ struct Reconstructor::Impl {
     // frame of this cycle and the end-bit frame before it (or, when the track missed those, the
     // ones a cycle earlier).
     std::int64_t small_min, large_min;
+    // The first frame of the last Q when they are all in the current τ run, else kNever: a
+    // track seen since then has every blink state of its word within them (decode()).
+    std::int64_t window_start;
+    unsigned bit_pos;  // of τ in the packed word: Q - 2 - τ (ID frames)
   };
   BlinkFrame blink_frame() const {
     BlinkFrame f;
@@ -694,6 +719,8 @@ struct Reconstructor::Impl {
     f.slot = cycle_slot;
     f.small_min = k - tau - q_count;
     f.large_min = k - tau - 1 - q_count;
+    f.window_start = tau_since <= k - q_count + 1 ? k - q_count + 1 : kNever;
+    f.bit_pos = f.id_frame ? static_cast<unsigned>(bits - tau) : 0u;
     return f;
   }
 
@@ -754,8 +781,16 @@ struct Reconstructor::Impl {
         b = bsp::blink_state(size, t.small_ref, t.large_ref, theta_i);
       t.bit[ta] = static_cast<std::int8_t>(b);
       t.bit_frame[ta] = kk;
+      const unsigned pos = 1u << f.bit_pos;
+      if (b == kNone) {
+        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits | pos);
+        t.word_bits = static_cast<std::uint8_t>(t.word_bits & ~pos);
+      } else {
+        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits & ~pos);
+        t.word_bits = static_cast<std::uint8_t>((t.word_bits & ~pos) | (b ? pos : 0u));
+      }
     }
-    s.q = ta == kNone ? kNone : decode(s.track);
+    s.q = ta == kNone ? kNone : decode(s.track, t.seen_since <= f.window_start);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -912,10 +947,12 @@ struct Reconstructor::Impl {
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
         t.vy += gain * (step - t.vy);
+        if (dt != 1) t.seen_since = kk;
       } else {
         s.track = new_track(col);
         list.push_back(s.track);
         s.shifted = false;
+        tracks[s.track].seen_since = kk;
       }
       Track& t = tracks[s.track];
       t.y = s.uy;
@@ -1256,6 +1293,9 @@ struct Reconstructor::Impl {
     double total = 0;
     for (std::size_t i = 0; i < n; ++i) total += in_size[i];
     update_tau(gap, total, complete);
+    if (!(tau != kNone && gap == 1 && prev_tau != kNone && tau == (prev_tau + 1) % q_count))
+      tau_since = tau == kNone ? kNoRun : k;
+    prev_tau = tau;
     if (tau != kNone) {
       cycle_start = k - tau;
       const std::int64_t n = static_cast<std::int64_t>(cycle_slots);
@@ -1386,6 +1426,8 @@ struct Reconstructor::Impl {
   void reset_stream() {
     started = false;
     tau = kNone;
+    prev_tau = kNone;
+    tau_since = kNoRun;
     missed_in_row = 0;
     last_total = 0;
     med_small = med_large = 0;

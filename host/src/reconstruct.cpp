@@ -928,7 +928,10 @@ struct Reconstructor::Impl {
       }
       if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
-    const double shift_gate = tp.shift_gate, gain = tp.velocity_gain;
+    // T19 off (shift_gate 0): a limit no distance exceeds.
+    const double shift_limit =
+        tp.shift_gate > 0 ? tp.shift_gate : std::numeric_limits<double>::infinity();
+    const double gain = tp.velocity_gain;
     const BlinkFrame bf = blink_frame();
     const int row_order = order;
     ColumnIds ids;
@@ -942,7 +945,7 @@ struct Reconstructor::Impl {
         Track& t = tracks[s.track];
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = shift_gate > 0 && std::fabs(s.uy - c.y) > shift_gate && t.prev_frame != kNever;
+        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);

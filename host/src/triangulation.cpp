@@ -91,7 +91,8 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
   // which GCC would otherwise reload for every point.
   const bool has_grid = grid_step_ > 0;
   const double inv = grid_inv_;
-  const int gw = grid_w_, last_u = grid_w_ - 1, last_v = grid_h_ - 1;
+  const int gw = grid_w_;
+  const double last_u = grid_w_ - 1, last_v = grid_h_ - 1;
   for (std::size_t i = 0; i < n; ++i) {
     const double mx = x[i], my = y[i];
     const double gu = mx * inv, gv = my * inv;

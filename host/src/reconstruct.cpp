@@ -518,9 +518,10 @@ struct Reconstructor::Impl {
       if (!(guess > -1.5 && guess < guess_hi)) return kNone;
       int best = kNone;
       double best_d = theta_d;
-      // floor(guess + 0.5) without the libm call: truncation, one less below zero.
+      // floor(guess + 0.5) without the libm call: truncation, one less below zero (rounded > -1
+      // here, so truncation is off by one only below zero).
       const double rounded = guess + 0.5;
-      const int g = static_cast<int>(rounded) - (rounded < static_cast<int>(rounded) ? 1 : 0);
+      const int g = static_cast<int>(rounded) - (rounded < 0 ? 1 : 0);
       if (g > 0 && g < lx - 1) {
         // All three neighbours exist (the usual case): the loop below unrolled, its distances
         // and comparisons in the same order.
@@ -842,8 +843,7 @@ struct Reconstructor::Impl {
         c.id = id;
         c.y = predict ? t.y + t.vy * static_cast<double>(kk - t.last_frame) : t.y;
         c.gate = t.prev_frame != kNever ? established_gate : tg;
-        c.claim = kNone;
-        c.claim_d = 0.0;
+        c.claim = kNone;  // (claim_d is read only with a claim)
       }
     }
     list.resize(w);

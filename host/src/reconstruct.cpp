@@ -561,7 +561,7 @@ struct Reconstructor::Impl {
     // end-bit frame the spots' height is not known yet: no region counts as tall.
     int max_rows = cfg.tracking.max_cell_rows;
     if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
-    // No limit (0): one no region exceeds.
+    // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
     const double* const sz = in_size.data();
     const double* const ux = in_ux.data();

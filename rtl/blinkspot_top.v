@@ -8,6 +8,7 @@
 //
 // C++ twin: blinkspot::model::blinkspot_top, which wires the twins exactly as here.
 `default_nettype none
+`include "bs_widths.vh"
 
 module blinkspot_top #(
     parameter integer MAX_WIDTH       = 512,   // largest frame width in pixels (16..2048, /4)
@@ -70,96 +71,96 @@ module blinkspot_top #(
   assign s_axis_tready = 1'b1;
 
   // configuration
-  wire        cfg_enable;
-  wire [ 1:0] cfg_mode;
-  wire [11:0] cfg_width;
-  wire [11:0] cfg_height;
-  wire [ 7:0] cfg_theta_b;
-  wire [ 4:0] cfg_theta_l;
-  wire        clear;
+  wire                           cfg_enable;
+  wire [      `BS_MODE_BITS-1:0] cfg_mode;
+  wire [`BS_IMAGE_SIZE_BITS-1:0] cfg_width;
+  wire [`BS_IMAGE_SIZE_BITS-1:0] cfg_height;
+  wire [   `BS_THETA_B_BITS-1:0] cfg_theta_b;
+  wire [   `BS_THETA_L_BITS-1:0] cfg_theta_l;
+  wire                           clear;
 
   // bs_frame_sync outputs
-  wire                 fs_valid;
-  wire [         31:0] fs_data;
-  wire                 fs_first;
-  wire                 fs_last_col;
-  wire                 fs_eof;
-  wire [          1:0] fs_line;
-  wire [COL_WIDTH-1:0] fs_col;
-  wire [          1:0] fs_mode;
-  wire                 fs_rec_sof;
-  wire                 fs_rec_abort;
-  wire                 fs_img_abort;
-  wire [         31:0] fs_frame_index;
-  wire [         11:0] fs_frame_width;
-  wire [         11:0] fs_frame_height;
-  wire [          7:0] fs_frame_theta_b;
-  wire [          4:0] fs_frame_theta_l;
-  wire [         31:0] fs_frame_count;
-  wire                 fs_malformed;
-  wire                 fs_in_frame;
-  wire                 fs_active_enable;
+  wire                            fs_valid;
+  wire [                    31:0] fs_data;
+  wire                            fs_first;
+  wire                            fs_last_col;
+  wire                            fs_eof;
+  wire [                     1:0] fs_line;
+  wire [           COL_WIDTH-1:0] fs_col;
+  wire [       `BS_MODE_BITS-1:0] fs_mode;
+  wire                            fs_rec_sof;
+  wire                            fs_rec_abort;
+  wire                            fs_img_abort;
+  wire [`BS_FRAME_INDEX_BITS-1:0] fs_frame_index;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] fs_frame_width;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] fs_frame_height;
+  wire [    `BS_THETA_B_BITS-1:0] fs_frame_theta_b;
+  wire [    `BS_THETA_L_BITS-1:0] fs_frame_theta_l;
+  wire [`BS_FRAME_INDEX_BITS-1:0] fs_frame_count;
+  wire                            fs_malformed;
+  wire                            fs_in_frame;
+  wire                            fs_active_enable;
 
   // bs_binarize outputs
-  wire                 bz_valid;
-  wire [         31:0] bz_data;
-  wire [          3:0] bz_mask;
-  wire                 bz_first;
-  wire                 bz_last_col;
-  wire                 bz_eof;
-  wire [          1:0] bz_line;
-  wire [COL_WIDTH-1:0] bz_col;
-  wire [          1:0] bz_mode;
-  wire                 bz_rec_sof;
-  wire                 bz_rec_abort;
-  wire                 bz_img_abort;
-  wire [         31:0] bz_frame_index;
-  wire [         11:0] bz_frame_width;
-  wire [         11:0] bz_frame_height;
-  wire [          7:0] bz_frame_theta_b;
-  wire [          4:0] bz_frame_theta_l;
+  wire                            bz_valid;
+  wire [                    31:0] bz_data;
+  wire [  `BS_BEAT_MASK_BITS-1:0] bz_mask;
+  wire                            bz_first;
+  wire                            bz_last_col;
+  wire                            bz_eof;
+  wire [                     1:0] bz_line;
+  wire [           COL_WIDTH-1:0] bz_col;
+  wire [       `BS_MODE_BITS-1:0] bz_mode;
+  wire                            bz_rec_sof;
+  wire                            bz_rec_abort;
+  wire                            bz_img_abort;
+  wire [`BS_FRAME_INDEX_BITS-1:0] bz_frame_index;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] bz_frame_width;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] bz_frame_height;
+  wire [    `BS_THETA_B_BITS-1:0] bz_frame_theta_b;
+  wire [    `BS_THETA_L_BITS-1:0] bz_frame_theta_l;
 
   // bs_cell_accumulator outputs
-  wire        ca_sof;
-  wire [31:0] ca_frame_index;
-  wire [11:0] ca_frame_width;
-  wire [11:0] ca_frame_height;
-  wire [ 7:0] ca_frame_theta_b;
-  wire [ 4:0] ca_frame_theta_l;
-  wire        ca_cell_valid;
-  wire [ 4:0] ca_cell_m00;
-  wire [ 4:0] ca_cell_sx;
-  wire [ 5:0] ca_cell_sy;
-  wire        ca_cell_eof;
-  wire        ca_abort;
+  wire                            ca_sof;
+  wire [`BS_FRAME_INDEX_BITS-1:0] ca_frame_index;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] ca_frame_width;
+  wire [ `BS_IMAGE_SIZE_BITS-1:0] ca_frame_height;
+  wire [    `BS_THETA_B_BITS-1:0] ca_frame_theta_b;
+  wire [    `BS_THETA_L_BITS-1:0] ca_frame_theta_l;
+  wire                            ca_cell_valid;
+  wire [   `BS_CELL_M00_BITS-1:0] ca_cell_m00;
+  wire [    `BS_CELL_SX_BITS-1:0] ca_cell_sx;
+  wire [    `BS_CELL_SY_BITS-1:0] ca_cell_sy;
+  wire                            ca_cell_eof;
+  wire                            ca_abort;
 
   // bs_labeler outputs
-  wire        lb_item_valid;
-  wire [ 1:0] lb_item_kind;
-  wire [31:0] lb_item_frame_index;
-  wire [11:0] lb_item_width;
-  wire [11:0] lb_item_height;
-  wire [ 7:0] lb_item_theta_b;
-  wire [ 4:0] lb_item_theta_l;
-  wire [22:0] lb_item_m00;
-  wire [31:0] lb_item_m10;
-  wire [31:0] lb_item_m01;
-  wire [ 8:0] lb_item_cell_x0;
-  wire [ 8:0] lb_item_cell_y0;
-  wire [ 8:0] lb_item_cell_x1;
-  wire [ 8:0] lb_item_cell_y1;
-  wire [ 3:0] lb_item_flags;
-  wire        lb_busy;
+  wire                              lb_item_valid;
+  wire [    `BS_ITEM_KIND_BITS-1:0] lb_item_kind;
+  wire [  `BS_FRAME_INDEX_BITS-1:0] lb_item_frame_index;
+  wire [   `BS_IMAGE_SIZE_BITS-1:0] lb_item_width;
+  wire [   `BS_IMAGE_SIZE_BITS-1:0] lb_item_height;
+  wire [      `BS_THETA_B_BITS-1:0] lb_item_theta_b;
+  wire [      `BS_THETA_L_BITS-1:0] lb_item_theta_l;
+  wire [          `BS_M00_BITS-1:0] lb_item_m00;
+  wire [          `BS_M10_BITS-1:0] lb_item_m10;
+  wire [          `BS_M01_BITS-1:0] lb_item_m01;
+  wire [   `BS_CELL_COORD_BITS-1:0] lb_item_cell_x0;
+  wire [   `BS_CELL_COORD_BITS-1:0] lb_item_cell_y0;
+  wire [   `BS_CELL_COORD_BITS-1:0] lb_item_cell_x1;
+  wire [   `BS_CELL_COORD_BITS-1:0] lb_item_cell_y1;
+  wire [`BS_TRAILER_FLAGS_BITS-1:0] lb_item_flags;
+  wire                              lb_busy;
 
   // bs_record_builder outputs
-  wire        rb_valid;
-  wire [31:0] rb_data;
-  wire        rb_last;
-  wire        rb_busy;
-  wire [ 1:0] rb_rec_drop;
-  wire [ 1:0] rb_region_drop;
-  wire        rb_record_done;
-  wire [ 3:0] rb_record_flags;
+  wire                              rb_valid;
+  wire [                      31:0] rb_data;
+  wire                              rb_last;
+  wire                              rb_busy;
+  wire [                       1:0] rb_rec_drop;
+  wire [                       1:0] rb_region_drop;
+  wire                              rb_record_done;
+  wire [`BS_TRAILER_FLAGS_BITS-1:0] rb_record_flags;
 
   // bs_data_selector outputs
   wire        ds_valid;

@@ -13,52 +13,53 @@
 //
 // C++ twin: blinkspot::model::bs_axil_regs.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_axil_regs #(
     parameter integer MAX_WIDTH  = 512,  // largest WIDTH accepted (reported in MAX_SIZE)
     parameter integer MAX_HEIGHT = 512,  // largest HEIGHT accepted
     parameter integer MAX_LABELS = 2048  // reported in MAX_LABELS
 ) (
-    input  wire        clk,
-    input  wire        rst_n,
+    input  wire                              clk,
+    input  wire                              rst_n,
     // AXI4-Lite slave
-    input  wire [ 7:0] s_axil_awaddr,
-    input  wire        s_axil_awvalid,
-    output wire        s_axil_awready,
-    input  wire [31:0] s_axil_wdata,
-    input  wire [ 3:0] s_axil_wstrb,
-    input  wire        s_axil_wvalid,
-    output wire        s_axil_wready,
-    output reg  [ 1:0] s_axil_bresp,
-    output reg         s_axil_bvalid,
-    input  wire        s_axil_bready,
+    input  wire [                       7:0] s_axil_awaddr,
+    input  wire                              s_axil_awvalid,
+    output wire                              s_axil_awready,
+    input  wire [                      31:0] s_axil_wdata,
+    input  wire [                       3:0] s_axil_wstrb,
+    input  wire                              s_axil_wvalid,
+    output wire                              s_axil_wready,
+    output reg  [                       1:0] s_axil_bresp,
+    output reg                               s_axil_bvalid,
+    input  wire                              s_axil_bready,
     // verilator lint_off UNUSEDSIGNAL
-    input  wire [ 7:0] s_axil_araddr,  // [1:0] ignored (word aligned)
+    input  wire [                       7:0] s_axil_araddr,  // [1:0] ignored (word aligned)
     // verilator lint_on UNUSEDSIGNAL
-    input  wire        s_axil_arvalid,
-    output wire        s_axil_arready,
-    output reg  [31:0] s_axil_rdata,
-    output reg  [ 1:0] s_axil_rresp,
-    output reg         s_axil_rvalid,
-    input  wire        s_axil_rready,
+    input  wire                              s_axil_arvalid,
+    output wire                              s_axil_arready,
+    output reg  [                      31:0] s_axil_rdata,
+    output reg  [                       1:0] s_axil_rresp,
+    output reg                               s_axil_rvalid,
+    input  wire                              s_axil_rready,
     // configuration as written
-    output reg         cfg_enable_o,
-    output reg  [ 1:0] cfg_mode_o,
-    output reg  [11:0] cfg_width_o,
-    output reg  [11:0] cfg_height_o,
-    output reg  [ 7:0] cfg_theta_b_o,
-    output reg  [ 4:0] cfg_theta_l_o,
-    output reg         clear_o,             // COMMAND.CLEAR_COUNTERS (one clock)
+    output reg                               cfg_enable_o,
+    output reg  [         `BS_MODE_BITS-1:0] cfg_mode_o,
+    output reg  [   `BS_IMAGE_SIZE_BITS-1:0] cfg_width_o,
+    output reg  [   `BS_IMAGE_SIZE_BITS-1:0] cfg_height_o,
+    output reg  [      `BS_THETA_B_BITS-1:0] cfg_theta_b_o,
+    output reg  [      `BS_THETA_L_BITS-1:0] cfg_theta_l_o,
+    output reg                               clear_o,  // COMMAND.CLEAR_COUNTERS (one clock)
     // status and events
-    input  wire [31:0] frame_count_i,       // bs_frame_sync
-    input  wire        in_frame_i,
-    input  wire        active_enable_i,
-    input  wire        malformed_i,
-    input  wire [ 1:0] rec_drop_i,          // bs_record_builder
-    input  wire [ 1:0] region_drop_i,
-    input  wire        record_done_i,
-    input  wire [ 3:0] record_flags_i,
-    input  wire        img_drop_i           // bs_data_selector
+    input  wire [  `BS_FRAME_INDEX_BITS-1:0] frame_count_i,  // bs_frame_sync
+    input  wire                              in_frame_i,
+    input  wire                              active_enable_i,
+    input  wire                              malformed_i,
+    input  wire [                       1:0] rec_drop_i,  // bs_record_builder
+    input  wire [                       1:0] region_drop_i,
+    input  wire                              record_done_i,
+    input  wire [`BS_TRAILER_FLAGS_BITS-1:0] record_flags_i,
+    input  wire                              img_drop_i  // bs_data_selector
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -67,10 +68,12 @@ module bs_axil_regs #(
   localparam [1:0] RESP_OKAY = 2'b00;  // AXI response codes
   localparam [1:0] RESP_SLVERR = 2'b10;
   localparam integer STATUS_STICKY_BITS = 6;  // STATUS bits 5:0 are sticky RW1C
-  localparam [11:0] RESET_WIDTH = (MAX_WIDTH < BS_DEFAULT_SIZE) ? MAX_WIDTH[11:0] :
-      BS_DEFAULT_SIZE[11:0];
-  localparam [11:0] RESET_HEIGHT = (MAX_HEIGHT < BS_DEFAULT_SIZE) ? MAX_HEIGHT[11:0] :
-      BS_DEFAULT_SIZE[11:0];
+  localparam integer SIZE_W = `BS_IMAGE_SIZE_BITS;  // WIDTH / HEIGHT
+  localparam integer HALF_W = `BS_HALF_WORD_BITS;  // MAX_SIZE: one half-word each
+  localparam [SIZE_W-1:0] RESET_WIDTH = (MAX_WIDTH < BS_DEFAULT_SIZE) ? MAX_WIDTH[SIZE_W-1:0] :
+      BS_DEFAULT_SIZE[SIZE_W-1:0];
+  localparam [SIZE_W-1:0] RESET_HEIGHT = (MAX_HEIGHT < BS_DEFAULT_SIZE) ?
+      MAX_HEIGHT[SIZE_W-1:0] : BS_DEFAULT_SIZE[SIZE_W-1:0];
 
   initial begin
     if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048 || MAX_WIDTH % 4 != 0 ||
@@ -103,7 +106,7 @@ module bs_axil_regs #(
   wire       do_write = aw_full_q & w_full_q & ~s_axil_bvalid;
   wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};
   wire       strb_ok = (w_strb_q == 4'hF);
-  wire [1:0] w_mode = w_data_q[2:1];
+  wire [`BS_MODE_BITS-1:0] w_mode = w_data_q[`BS_MODE_BITS:1];  // CONTROL[2:1]
   wire       width_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_WIDTH) &&
       (w_data_q <= MAX_WIDTH);
   wire       height_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_HEIGHT) &&
@@ -153,13 +156,13 @@ module bs_axil_regs #(
     case (raddr)
       BS_REG_ID: rdata = BS_ID_VALUE;
       BS_REG_VERSION: rdata = BS_VERSION_VALUE;
-      BS_REG_MAX_SIZE: rdata = {MAX_HEIGHT[15:0], MAX_WIDTH[15:0]};
+      BS_REG_MAX_SIZE: rdata = {MAX_HEIGHT[HALF_W-1:0], MAX_WIDTH[HALF_W-1:0]};
       BS_REG_MAX_LABELS: rdata = MAX_LABELS;
-      BS_REG_CONTROL: rdata = {29'd0, cfg_mode_o, cfg_enable_o};
-      BS_REG_WIDTH: rdata = {20'd0, cfg_width_o};
-      BS_REG_HEIGHT: rdata = {20'd0, cfg_height_o};
-      BS_REG_THETA_B: rdata = {24'd0, cfg_theta_b_o};
-      BS_REG_THETA_L: rdata = {27'd0, cfg_theta_l_o};
+      BS_REG_CONTROL: rdata = {{(31 - `BS_MODE_BITS) {1'b0}}, cfg_mode_o, cfg_enable_o};
+      BS_REG_WIDTH: rdata = {{(32 - SIZE_W) {1'b0}}, cfg_width_o};
+      BS_REG_HEIGHT: rdata = {{(32 - SIZE_W) {1'b0}}, cfg_height_o};
+      BS_REG_THETA_B: rdata = {{(32 - `BS_THETA_B_BITS) {1'b0}}, cfg_theta_b_o};
+      BS_REG_THETA_L: rdata = {{(32 - `BS_THETA_L_BITS) {1'b0}}, cfg_theta_l_o};
       BS_REG_STATUS: rdata = {22'd0, active_enable_i, in_frame_i, 2'd0, status_q};
       BS_REG_FRAME_COUNT: rdata = frame_count_i;
       BS_REG_MALFORMED_COUNT: rdata = malformed_count_q;
@@ -222,10 +225,10 @@ module bs_axil_regs #(
             cfg_enable_o <= w_data_q[0];
             cfg_mode_o   <= w_mode;
           end
-          BS_REG_WIDTH: cfg_width_o <= w_data_q[11:0];
-          BS_REG_HEIGHT: cfg_height_o <= w_data_q[11:0];
-          BS_REG_THETA_B: cfg_theta_b_o <= w_data_q[7:0];
-          BS_REG_THETA_L: cfg_theta_l_o <= w_data_q[4:0];
+          BS_REG_WIDTH: cfg_width_o <= w_data_q[SIZE_W-1:0];
+          BS_REG_HEIGHT: cfg_height_o <= w_data_q[SIZE_W-1:0];
+          BS_REG_THETA_B: cfg_theta_b_o <= w_data_q[`BS_THETA_B_BITS-1:0];
+          BS_REG_THETA_L: cfg_theta_l_o <= w_data_q[`BS_THETA_L_BITS-1:0];
           default: ;
         endcase
       end

@@ -8,48 +8,51 @@
 //
 // C++ twin: blinkspot::model::bs_binarize.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_binarize #(
     parameter integer COL_WIDTH = 7  // bits of a beat's column (cell x) index
 ) (
-    input  wire                 clk,
-    input  wire                 rst_n,
+    input  wire                            clk,
+    input  wire                            rst_n,
     // beat from bs_frame_sync
-    input  wire                 beat_valid_i,
-    input  wire [         31:0] beat_data_i,
-    input  wire                 beat_first_i,
-    input  wire                 beat_last_col_i,
-    input  wire                 beat_eof_i,
-    input  wire [          1:0] beat_line_i,
-    input  wire [COL_WIDTH-1:0] beat_col_i,
-    input  wire [          1:0] beat_mode_i,
-    input  wire [          7:0] theta_b_i,        // the frame's theta_B (bs_frame_sync register)
+    input  wire                            beat_valid_i,
+    input  wire [                    31:0] beat_data_i,
+    input  wire                            beat_first_i,
+    input  wire                            beat_last_col_i,
+    input  wire                            beat_eof_i,
+    input  wire [                     1:0] beat_line_i,
+    input  wire [           COL_WIDTH-1:0] beat_col_i,
+    input  wire [       `BS_MODE_BITS-1:0] beat_mode_i,
+    // the frame's theta_B (bs_frame_sync register)
+    input  wire [    `BS_THETA_B_BITS-1:0] theta_b_i,
     // frame events from bs_frame_sync
-    input  wire                 rec_sof_i,
-    input  wire                 rec_abort_i,
-    input  wire                 img_abort_i,
-    input  wire [         31:0] frame_index_i,
-    input  wire [         11:0] frame_width_i,
-    input  wire [         11:0] frame_height_i,
-    input  wire [          4:0] frame_theta_l_i,
+    input  wire                            rec_sof_i,
+    input  wire                            rec_abort_i,
+    input  wire                            img_abort_i,
+    input  wire [`BS_FRAME_INDEX_BITS-1:0] frame_index_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] frame_width_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] frame_height_i,
+    input  wire [    `BS_THETA_L_BITS-1:0] frame_theta_l_i,
     // the same, one clock later, with the set-pixel mask
-    output reg                  beat_valid_o,
-    output reg  [         31:0] beat_data_o,
-    output reg  [          3:0] beat_mask_o,      // bit i: pixel i (tdata[8i+7:8i]) > theta_B
-    output reg                  beat_first_o,
-    output reg                  beat_last_col_o,
-    output reg                  beat_eof_o,
-    output reg  [          1:0] beat_line_o,
-    output reg  [COL_WIDTH-1:0] beat_col_o,
-    output reg  [          1:0] beat_mode_o,
-    output reg                  rec_sof_o,
-    output reg                  rec_abort_o,
-    output reg                  img_abort_o,
-    output reg  [         31:0] frame_index_o,
-    output reg  [         11:0] frame_width_o,
-    output reg  [         11:0] frame_height_o,
-    output reg  [          7:0] frame_theta_b_o,
-    output reg  [          4:0] frame_theta_l_o
+    output reg                             beat_valid_o,
+    output reg  [                    31:0] beat_data_o,
+    // bit i: pixel i (tdata[8i+7:8i]) > theta_B
+    output reg  [  `BS_BEAT_MASK_BITS-1:0] beat_mask_o,
+    output reg                             beat_first_o,
+    output reg                             beat_last_col_o,
+    output reg                             beat_eof_o,
+    output reg  [                     1:0] beat_line_o,
+    output reg  [           COL_WIDTH-1:0] beat_col_o,
+    output reg  [       `BS_MODE_BITS-1:0] beat_mode_o,
+    output reg                             rec_sof_o,
+    output reg                             rec_abort_o,
+    output reg                             img_abort_o,
+    output reg  [`BS_FRAME_INDEX_BITS-1:0] frame_index_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_width_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_height_o,
+    output reg  [    `BS_THETA_B_BITS-1:0] frame_theta_b_o,
+    output reg  [    `BS_THETA_L_BITS-1:0] frame_theta_l_o
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -62,17 +65,18 @@ module bs_binarize #(
     end
   end
 
-  reg [3:0] mask_d;
+  reg [`BS_BEAT_MASK_BITS-1:0] mask_d;
   integer i;
   always @* begin
-    for (i = 0; i < BS_PIXELS_PER_BEAT; i = i + 1) mask_d[i] = beat_data_i[8*i+:8] > theta_b_i;
+    for (i = 0; i < BS_PIXELS_PER_BEAT; i = i + 1) mask_d[i] =
+        beat_data_i[`BS_PIXEL_BITS*i+:`BS_PIXEL_BITS] > theta_b_i;
   end
 
   always @(posedge clk) begin
     if (!rst_n) begin
       beat_valid_o    <= 1'b0;
       beat_data_o     <= 32'd0;
-      beat_mask_o     <= 4'd0;
+      beat_mask_o     <= {`BS_BEAT_MASK_BITS{1'b0}};
       beat_first_o    <= 1'b0;
       beat_last_col_o <= 1'b0;
       beat_eof_o      <= 1'b0;
@@ -82,11 +86,11 @@ module bs_binarize #(
       rec_sof_o       <= 1'b0;
       rec_abort_o     <= 1'b0;
       img_abort_o     <= 1'b0;
-      frame_index_o   <= 32'd0;
-      frame_width_o   <= 12'd0;
-      frame_height_o  <= 12'd0;
-      frame_theta_b_o <= 8'd0;
-      frame_theta_l_o <= 5'd0;
+      frame_index_o   <= {`BS_FRAME_INDEX_BITS{1'b0}};
+      frame_width_o   <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_height_o  <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_theta_b_o <= {`BS_THETA_B_BITS{1'b0}};
+      frame_theta_l_o <= {`BS_THETA_L_BITS{1'b0}};
     end else begin
       beat_valid_o    <= beat_valid_i;
       beat_data_o     <= beat_data_i;

@@ -18,40 +18,41 @@
 //
 // C++ twin: blinkspot::model::bs_cell_accumulator.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_cell_accumulator #(
     parameter integer COL_WIDTH = 7  // bits of a cell column index: $clog2(MAX_WIDTH/4)
 ) (
-    input  wire                 clk,
-    input  wire                 rst_n,
+    input  wire                            clk,
+    input  wire                            rst_n,
     // from bs_binarize
-    input  wire                 beat_valid_i,
-    input  wire [          3:0] beat_mask_i,
-    input  wire                 beat_eof_i,
-    input  wire [          1:0] beat_line_i,
-    input  wire [COL_WIDTH-1:0] beat_col_i,
-    input  wire                 beat_last_col_i,  // the beat ends its line
-    input  wire [          1:0] beat_mode_i,
-    input  wire                 rec_sof_i,
-    input  wire                 rec_abort_i,
-    input  wire [         31:0] frame_index_i,
-    input  wire [         11:0] frame_width_i,
-    input  wire [         11:0] frame_height_i,
-    input  wire [          7:0] frame_theta_b_i,
-    input  wire [          4:0] frame_theta_l_i,
+    input  wire                            beat_valid_i,
+    input  wire [  `BS_BEAT_MASK_BITS-1:0] beat_mask_i,
+    input  wire                            beat_eof_i,
+    input  wire [                     1:0] beat_line_i,
+    input  wire [           COL_WIDTH-1:0] beat_col_i,
+    input  wire                            beat_last_col_i,  // the beat ends its line
+    input  wire [       `BS_MODE_BITS-1:0] beat_mode_i,
+    input  wire                            rec_sof_i,
+    input  wire                            rec_abort_i,
+    input  wire [`BS_FRAME_INDEX_BITS-1:0] frame_index_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] frame_width_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] frame_height_i,
+    input  wire [    `BS_THETA_B_BITS-1:0] frame_theta_b_i,
+    input  wire [    `BS_THETA_L_BITS-1:0] frame_theta_l_i,
     // to bs_labeler (docs/architecture.md 2.1)
-    output reg                  sof_o,
-    output reg  [         31:0] frame_index_o,
-    output reg  [         11:0] frame_width_o,
-    output reg  [         11:0] frame_height_o,
-    output reg  [          7:0] frame_theta_b_o,
-    output reg  [          4:0] frame_theta_l_o,
-    output reg                  cell_valid_o,
-    output reg  [          4:0] cell_m00_o,
-    output reg  [          4:0] cell_sx_o,
-    output reg  [          5:0] cell_sy_o,
-    output reg                  cell_eof_o,
-    output reg                  abort_o
+    output reg                             sof_o,
+    output reg  [`BS_FRAME_INDEX_BITS-1:0] frame_index_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_width_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_height_o,
+    output reg  [    `BS_THETA_B_BITS-1:0] frame_theta_b_o,
+    output reg  [    `BS_THETA_L_BITS-1:0] frame_theta_l_o,
+    output reg                             cell_valid_o,
+    output reg  [   `BS_CELL_M00_BITS-1:0] cell_m00_o,
+    output reg  [    `BS_CELL_SX_BITS-1:0] cell_sx_o,
+    output reg  [    `BS_CELL_SY_BITS-1:0] cell_sy_o,
+    output reg                             cell_eof_o,
+    output reg                             abort_o
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -64,47 +65,57 @@ module bs_cell_accumulator #(
     end
   end
 
-  // stage 0: the beat's own sums
+  // stage 0: the beat's own sums (one line of a cell: 4 pixels)
+  localparam integer B_M00_W = 3;  // set pixels of a beat, 0 .. 4
+  localparam integer B_SX_W = 3;  // sum of (x mod 4) over them, 0 .. 6
+  localparam integer B_SY_W = 4;  // their count times (y mod 4), 0 .. 12
   wire       in_valid = beat_valid_i & (beat_mode_i == BS_MODE_RECORDS);
-  wire [2:0] b_m00 = {2'b00, beat_mask_i[0]} + {2'b00, beat_mask_i[1]} + {2'b00, beat_mask_i[2]} +
-                     {2'b00, beat_mask_i[3]};
-  wire [2:0] b_sx = {2'b00, beat_mask_i[1]} + {1'b0, beat_mask_i[2], 1'b0} +
-                    {1'b0, beat_mask_i[3], beat_mask_i[3]};
-  wire [3:0] b_sy = {1'b0, b_m00} * {2'b00, beat_line_i};
+  wire [B_M00_W-1:0] b_m00 = {2'b00, beat_mask_i[0]} + {2'b00, beat_mask_i[1]} +
+                             {2'b00, beat_mask_i[2]} + {2'b00, beat_mask_i[3]};
+  wire [B_SX_W-1:0] b_sx = {2'b00, beat_mask_i[1]} + {1'b0, beat_mask_i[2], 1'b0} +
+                           {1'b0, beat_mask_i[3], beat_mask_i[3]};
+  wire [B_SY_W-1:0] b_sy = {1'b0, b_m00} * {2'b00, beat_line_i};
 
   // stage 1 registers
-  reg                 s1_valid_q;
-  reg [          2:0] s1_m00_q;
-  reg [          2:0] s1_sx_q;
-  reg [          3:0] s1_sy_q;
-  reg [          1:0] s1_line_q;
-  reg [COL_WIDTH-1:0] s1_col_q;
-  reg                 s1_eof_q;
-  reg                 s1_sof_q;
-  reg                 s1_abort_q;
-  reg [         31:0] s1_frame_index_q;
-  reg [         11:0] s1_frame_width_q;
-  reg [         11:0] s1_frame_height_q;
-  reg [          7:0] s1_frame_theta_b_q;
-  reg [          4:0] s1_frame_theta_l_q;
+  reg                            s1_valid_q;
+  reg [             B_M00_W-1:0] s1_m00_q;
+  reg [              B_SX_W-1:0] s1_sx_q;
+  reg [              B_SY_W-1:0] s1_sy_q;
+  reg [                     1:0] s1_line_q;
+  reg [           COL_WIDTH-1:0] s1_col_q;
+  reg                            s1_eof_q;
+  reg                            s1_sof_q;
+  reg                            s1_abort_q;
+  reg [`BS_FRAME_INDEX_BITS-1:0] s1_frame_index_q;
+  reg [ `BS_IMAGE_SIZE_BITS-1:0] s1_frame_width_q;
+  reg [ `BS_IMAGE_SIZE_BITS-1:0] s1_frame_height_q;
+  reg [    `BS_THETA_B_BITS-1:0] s1_frame_theta_b_q;
+  reg [    `BS_THETA_L_BITS-1:0] s1_frame_theta_l_q;
 
-  // line buffer: {sy[5:0], sx[4:0], m00[4:0]} per cell column
+  // line buffer: {sy, sx, m00} per cell column
+  localparam integer LB_SX_LSB = `BS_CELL_M00_BITS;
+  localparam integer LB_SY_LSB = LB_SX_LSB + `BS_CELL_SX_BITS;
+  localparam integer LB_W = LB_SY_LSB + `BS_CELL_SY_BITS;
   reg  [COL_WIDTH-1:0] next_col_q;  // the column of the next beat (after the latest beat's)
   wire [COL_WIDTH-1:0] beat_next_col = beat_last_col_i ? {COL_WIDTH{1'b0}} : beat_col_i + 1'b1;
   // read one clock ahead: the next beat's column (this beat's read was issued in the clock before)
   wire [COL_WIDTH-1:0] lb_raddr = in_valid ? beat_next_col : next_col_q;
-  wire [15:0] lb_rdata;
-  reg  [15:0] lb_q;  // lb_rdata registered: the partial sums of s1_col_q
-  wire [ 4:0] prev_m00 = (s1_line_q == 2'd0) ? 5'd0 : lb_q[4:0];
-  wire [ 4:0] prev_sx = (s1_line_q == 2'd0) ? 5'd0 : lb_q[9:5];
-  wire [ 5:0] prev_sy = (s1_line_q == 2'd0) ? 6'd0 : lb_q[15:10];
-  wire [ 4:0] sum_m00 = prev_m00 + {2'b00, s1_m00_q};
-  wire [ 4:0] sum_sx = prev_sx + {2'b00, s1_sx_q};
-  wire [ 5:0] sum_sy = prev_sy + {2'b00, s1_sy_q};
+  wire [LB_W-1:0] lb_rdata;
+  reg  [LB_W-1:0] lb_q;  // lb_rdata registered: the partial sums of s1_col_q
+  wire [`BS_CELL_M00_BITS-1:0] prev_m00 =
+      (s1_line_q == 2'd0) ? {`BS_CELL_M00_BITS{1'b0}} : lb_q[0+:`BS_CELL_M00_BITS];
+  wire [`BS_CELL_SX_BITS-1:0] prev_sx =
+      (s1_line_q == 2'd0) ? {`BS_CELL_SX_BITS{1'b0}} : lb_q[LB_SX_LSB+:`BS_CELL_SX_BITS];
+  wire [`BS_CELL_SY_BITS-1:0] prev_sy =
+      (s1_line_q == 2'd0) ? {`BS_CELL_SY_BITS{1'b0}} : lb_q[LB_SY_LSB+:`BS_CELL_SY_BITS];
+  wire [`BS_CELL_M00_BITS-1:0] sum_m00 =
+      prev_m00 + {{(`BS_CELL_M00_BITS - B_M00_W) {1'b0}}, s1_m00_q};
+  wire [`BS_CELL_SX_BITS-1:0] sum_sx = prev_sx + {{(`BS_CELL_SX_BITS - B_SX_W) {1'b0}}, s1_sx_q};
+  wire [`BS_CELL_SY_BITS-1:0] sum_sy = prev_sy + {{(`BS_CELL_SY_BITS - B_SY_W) {1'b0}}, s1_sy_q};
   wire        lb_we = s1_valid_q & (s1_line_q != 2'd3);
 
   bs_sdp_ram #(
-      .DATA_WIDTH(16),
+      .DATA_WIDTH(LB_W),
       .ADDR_WIDTH(COL_WIDTH)
   ) u_line_buffer (
       .clk    (clk),
@@ -120,30 +131,30 @@ module bs_cell_accumulator #(
     if (!rst_n) begin
       s1_valid_q         <= 1'b0;
       next_col_q         <= {COL_WIDTH{1'b0}};
-      lb_q               <= 16'd0;
-      s1_m00_q           <= 3'd0;
-      s1_sx_q            <= 3'd0;
-      s1_sy_q            <= 4'd0;
+      lb_q               <= {LB_W{1'b0}};
+      s1_m00_q           <= {B_M00_W{1'b0}};
+      s1_sx_q            <= {B_SX_W{1'b0}};
+      s1_sy_q            <= {B_SY_W{1'b0}};
       s1_line_q          <= 2'd0;
       s1_col_q           <= {COL_WIDTH{1'b0}};
       s1_eof_q           <= 1'b0;
       s1_sof_q           <= 1'b0;
       s1_abort_q         <= 1'b0;
-      s1_frame_index_q   <= 32'd0;
-      s1_frame_width_q   <= 12'd0;
-      s1_frame_height_q  <= 12'd0;
-      s1_frame_theta_b_q <= 8'd0;
-      s1_frame_theta_l_q <= 5'd0;
+      s1_frame_index_q   <= {`BS_FRAME_INDEX_BITS{1'b0}};
+      s1_frame_width_q   <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      s1_frame_height_q  <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      s1_frame_theta_b_q <= {`BS_THETA_B_BITS{1'b0}};
+      s1_frame_theta_l_q <= {`BS_THETA_L_BITS{1'b0}};
       sof_o              <= 1'b0;
-      frame_index_o      <= 32'd0;
-      frame_width_o      <= 12'd0;
-      frame_height_o     <= 12'd0;
-      frame_theta_b_o    <= 8'd0;
-      frame_theta_l_o    <= 5'd0;
+      frame_index_o      <= {`BS_FRAME_INDEX_BITS{1'b0}};
+      frame_width_o      <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_height_o     <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_theta_b_o    <= {`BS_THETA_B_BITS{1'b0}};
+      frame_theta_l_o    <= {`BS_THETA_L_BITS{1'b0}};
       cell_valid_o       <= 1'b0;
-      cell_m00_o         <= 5'd0;
-      cell_sx_o          <= 5'd0;
-      cell_sy_o          <= 6'd0;
+      cell_m00_o         <= {`BS_CELL_M00_BITS{1'b0}};
+      cell_sx_o          <= {`BS_CELL_SX_BITS{1'b0}};
+      cell_sy_o          <= {`BS_CELL_SY_BITS{1'b0}};
       cell_eof_o         <= 1'b0;
       abort_o            <= 1'b0;
     end else begin

@@ -12,36 +12,37 @@
 //
 // C++ twin: blinkspot::model::bs_data_selector.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_data_selector #(
     parameter integer FREE_WIDTH = 11  // bits of the output FIFO's free count
 ) (
-    input  wire                  clk,
-    input  wire                  rst_n,
+    input  wire                          clk,
+    input  wire                          rst_n,
     // image beats (bs_binarize)
-    input  wire                  beat_valid_i,
-    input  wire [          31:0] beat_data_i,
-    input  wire [           3:0] beat_mask_i,
-    input  wire                  beat_first_i,
-    input  wire                  beat_last_col_i,
-    input  wire                  beat_eof_i,
-    input  wire [           1:0] beat_mode_i,
-    input  wire                  img_abort_i,
+    input  wire                          beat_valid_i,
+    input  wire [                  31:0] beat_data_i,
+    input  wire [`BS_BEAT_MASK_BITS-1:0] beat_mask_i,
+    input  wire                          beat_first_i,
+    input  wire                          beat_last_col_i,
+    input  wire                          beat_eof_i,
+    input  wire [     `BS_MODE_BITS-1:0] beat_mode_i,
+    input  wire                          img_abort_i,
     // records (bs_record_builder, bs_labeler)
-    input  wire                  rec_valid_i,
-    input  wire [          31:0] rec_data_i,
-    input  wire                  rec_last_i,
-    input  wire                  rec_busy_i,    // record builder busy
-    input  wire                  lab_busy_i,    // labeler busy
+    input  wire                          rec_valid_i,
+    input  wire [                  31:0] rec_data_i,
+    input  wire                          rec_last_i,
+    input  wire                          rec_busy_i,  // record builder busy
+    input  wire                          lab_busy_i,  // labeler busy
     // output FIFO
-    input  wire [FREE_WIDTH-1:0] fifo_free_i,
-    output reg                   out_valid_o,   // push into the output FIFO
-    output reg  [          31:0] out_data_o,
-    output reg                   out_last_o,
-    output reg                   out_user_o,
-    output reg                   rec_ready_o,   // the record word is taken this clock
-    output wire                  hold_o,        // an image frame owns the output
-    output reg                   img_drop_o     // an image frame was dropped (one clock)
+    input  wire [        FREE_WIDTH-1:0] fifo_free_i,
+    output reg                           out_valid_o,  // push into the output FIFO
+    output reg  [                  31:0] out_data_o,
+    output reg                           out_last_o,
+    output reg                           out_user_o,
+    output reg                           rec_ready_o,  // the record word is taken this clock
+    output wire                          hold_o,       // an image frame owns the output
+    output reg                           img_drop_o    // an image frame was dropped (one clock)
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -62,8 +63,9 @@ module bs_data_selector #(
   wire img_write = first_ok | cont_ok;
   wire rec_take = rec_ready_o & rec_valid_i;  // never together with img_write (see header)
 
-  wire [31:0] binary = {{8{beat_mask_i[3]}}, {8{beat_mask_i[2]}}, {8{beat_mask_i[1]}},
-                        {8{beat_mask_i[0]}}};
+  localparam integer PB = `BS_PIXEL_BITS;  // binary image: a set pixel is all ones
+  wire [31:0] binary = {{PB{beat_mask_i[3]}}, {PB{beat_mask_i[2]}}, {PB{beat_mask_i[1]}},
+                        {PB{beat_mask_i[0]}}};
 
   reg active_d;
   always @* begin

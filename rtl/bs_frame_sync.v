@@ -16,49 +16,53 @@
 //
 // C++ twin: blinkspot::model::bs_frame_sync.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_frame_sync #(
     parameter integer COL_WIDTH = 7  // bits of a beat's column index: $clog2(MAX_WIDTH/4)
 ) (
-    input  wire                 clk,
-    input  wire                 rst_n,
+    input  wire                            clk,
+    input  wire                            rst_n,
     // input stream (s_axis_*; tready is always 1)
-    input  wire [         31:0] s_tdata_i,
-    input  wire                 s_tvalid_i,
-    input  wire                 s_tuser_i,
-    input  wire                 s_tlast_i,
+    input  wire [                    31:0] s_tdata_i,
+    input  wire                            s_tvalid_i,
+    input  wire                            s_tuser_i,
+    input  wire                            s_tlast_i,
     // configuration as written (bs_axil_regs), latched here at start of frame
-    input  wire                 cfg_enable_i,
-    input  wire [          1:0] cfg_mode_i,
-    input  wire [         11:0] cfg_width_i,
-    input  wire [         11:0] cfg_height_i,
-    input  wire [          7:0] cfg_theta_b_i,
-    input  wire [          4:0] cfg_theta_l_i,
-    input  wire                 clear_counters_i,
+    input  wire                            cfg_enable_i,
+    input  wire [       `BS_MODE_BITS-1:0] cfg_mode_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] cfg_width_i,
+    input  wire [ `BS_IMAGE_SIZE_BITS-1:0] cfg_height_i,
+    input  wire [    `BS_THETA_B_BITS-1:0] cfg_theta_b_i,
+    input  wire [    `BS_THETA_L_BITS-1:0] cfg_theta_l_i,
+    input  wire                            clear_counters_i,
     // tagged beats of accepted frames
-    output reg                  beat_valid_o,
-    output reg  [         31:0] beat_data_o,
-    output reg                  beat_first_o,     // first beat of the frame
-    output reg                  beat_last_col_o,  // last beat of a line
-    output reg                  beat_eof_o,       // last beat of the frame
-    output reg  [          1:0] beat_line_o,      // line mod 4
-    output reg  [COL_WIDTH-1:0] beat_col_o,       // beat (= cell column) index in the line
-    output wire [          1:0] beat_mode_o,      // the frame's mode
+    output reg                             beat_valid_o,
+    output reg  [                    31:0] beat_data_o,
+    output reg                             beat_first_o,     // first beat of the frame
+    output reg                             beat_last_col_o,  // last beat of a line
+    output reg                             beat_eof_o,       // last beat of the frame
+    output reg  [                     1:0] beat_line_o,      // line mod 4
+    // beat (= cell column) index in the line
+    output reg  [           COL_WIDTH-1:0] beat_col_o,
+    output wire [       `BS_MODE_BITS-1:0] beat_mode_o,  // the frame's mode
     // frame events
-    output reg                  rec_sof_o,        // a records-mode frame starts
-    output reg                  rec_abort_o,      // the records-mode frame in progress is aborted
-    output reg                  img_abort_o,      // the image-mode frame in progress is aborted
+    output reg                             rec_sof_o,  // a records-mode frame starts
+    // the records-mode frame in progress is aborted
+    output reg                             rec_abort_o,
+    // the image-mode frame in progress is aborted
+    output reg                             img_abort_o,
     // the latched frame descriptor (valid from the clock of the frame's first beat on)
-    output reg  [         31:0] frame_index_o,
-    output reg  [         11:0] frame_width_o,
-    output reg  [         11:0] frame_height_o,
-    output reg  [          7:0] frame_theta_b_o,
-    output reg  [          4:0] frame_theta_l_o,
+    output reg  [`BS_FRAME_INDEX_BITS-1:0] frame_index_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_width_o,
+    output reg  [ `BS_IMAGE_SIZE_BITS-1:0] frame_height_o,
+    output reg  [    `BS_THETA_B_BITS-1:0] frame_theta_b_o,
+    output reg  [    `BS_THETA_L_BITS-1:0] frame_theta_l_o,
     // to the registers
-    output reg  [         31:0] frame_count_o,    // FRAME_COUNT
-    output reg                  malformed_o,      // one malformed event
-    output wire                 in_frame_o,       // STATUS.IN_FRAME
-    output reg                  active_enable_o   // STATUS.ACTIVE_ENABLE
+    output reg  [`BS_FRAME_INDEX_BITS-1:0] frame_count_o,   // FRAME_COUNT
+    output reg                             malformed_o,     // one malformed event
+    output wire                            in_frame_o,      // STATUS.IN_FRAME
+    output reg                             active_enable_o  // STATUS.ACTIVE_ENABLE
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -75,14 +79,14 @@ module bs_frame_sync #(
     end
   end
 
-  reg  [          1:0] state_q;
-  reg  [          1:0] mode_q;
-  reg  [COL_WIDTH-1:0] col_q;
-  reg  [         11:0] line_q;
-  reg  [COL_WIDTH-1:0] last_col_q;  // width/4 - 1
-  reg  [         11:0] last_line_q;  // height - 1
-  reg                  abort_pend_q;  // abort the frame just started on the next clock
-  reg                  abort_pend_img_q;  // ... and it is an image-mode frame
+  reg [                    1:0] state_q;
+  reg [      `BS_MODE_BITS-1:0] mode_q;
+  reg [          COL_WIDTH-1:0] col_q;
+  reg [`BS_IMAGE_SIZE_BITS-1:0] line_q;
+  reg [          COL_WIDTH-1:0] last_col_q;        // width/4 - 1
+  reg [`BS_IMAGE_SIZE_BITS-1:0] last_line_q;       // height - 1
+  reg                           abort_pend_q;      // abort the frame just started on the next clock
+  reg                           abort_pend_img_q;  // ... and it is an image-mode frame
 
   assign in_frame_o  = (state_q == ST_FRAME);
   assign beat_mode_o = mode_q;
@@ -92,16 +96,17 @@ module bs_frame_sync #(
   wire cfg_records = (cfg_mode_i == BS_MODE_RECORDS);
   wire cur_records = (mode_q == BS_MODE_RECORDS);
   wire [COL_WIDTH-1:0] cfg_last_col = cfg_width_i[COL_WIDTH+1:2] - 1'b1;  // width/4 - 1
-  wire [31:0] count_base = clear_counters_i ? 32'd0 : frame_count_o;
+  wire [`BS_FRAME_INDEX_BITS-1:0] count_base =
+      clear_counters_i ? {`BS_FRAME_INDEX_BITS{1'b0}} : frame_count_o;
 
   always @(posedge clk) begin
     if (!rst_n) begin
       state_q          <= ST_WAIT;
       mode_q           <= BS_MODE_RECORDS;
       col_q            <= {COL_WIDTH{1'b0}};
-      line_q           <= 12'd0;
+      line_q           <= {`BS_IMAGE_SIZE_BITS{1'b0}};
       last_col_q       <= {COL_WIDTH{1'b0}};
-      last_line_q      <= 12'd0;
+      last_line_q      <= {`BS_IMAGE_SIZE_BITS{1'b0}};
       abort_pend_q     <= 1'b0;
       abort_pend_img_q <= 1'b0;
       beat_valid_o     <= 1'b0;
@@ -114,12 +119,12 @@ module bs_frame_sync #(
       rec_sof_o        <= 1'b0;
       rec_abort_o      <= 1'b0;
       img_abort_o      <= 1'b0;
-      frame_index_o    <= 32'd0;
-      frame_width_o    <= 12'd0;
-      frame_height_o   <= 12'd0;
-      frame_theta_b_o  <= 8'd0;
-      frame_theta_l_o  <= 5'd0;
-      frame_count_o    <= 32'd0;
+      frame_index_o    <= {`BS_FRAME_INDEX_BITS{1'b0}};
+      frame_width_o    <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_height_o   <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      frame_theta_b_o  <= {`BS_THETA_B_BITS{1'b0}};
+      frame_theta_l_o  <= {`BS_THETA_L_BITS{1'b0}};
+      frame_count_o    <= {`BS_FRAME_INDEX_BITS{1'b0}};
       malformed_o      <= 1'b0;
       active_enable_o  <= 1'b0;
     end else begin
@@ -130,7 +135,7 @@ module bs_frame_sync #(
       img_abort_o  <= abort_pend_q & abort_pend_img_q;
       malformed_o  <= abort_pend_q;
       abort_pend_q <= 1'b0;
-      if (clear_counters_i) frame_count_o <= 32'd0;
+      if (clear_counters_i) frame_count_o <= {`BS_FRAME_INDEX_BITS{1'b0}};
       if (s_tvalid_i) begin
         if (state_q == ST_FRAME && (s_tuser_i || s_tlast_i != at_last_col)) begin
           // early start of frame, short line or long line: abort the frame in progress
@@ -148,7 +153,7 @@ module bs_frame_sync #(
           beat_col_o      <= col_q;
           if (at_last_col) begin
             col_q  <= {COL_WIDTH{1'b0}};
-            line_q <= line_q + 12'd1;
+            line_q <= line_q + 1'b1;
             if (at_last_line) state_q <= ST_DONE;
           end else begin
             col_q <= col_q + 1'b1;
@@ -167,15 +172,15 @@ module bs_frame_sync #(
           end else begin
             mode_q          <= cfg_mode_i;
             last_col_q      <= cfg_last_col;
-            last_line_q     <= cfg_height_i - 12'd1;
+            last_line_q     <= cfg_height_i - 1'b1;
             frame_index_o   <= count_base;
-            frame_count_o   <= count_base + 32'd1;
+            frame_count_o   <= count_base + 1'b1;
             frame_width_o   <= cfg_width_i;
             frame_height_o  <= cfg_height_i;
             frame_theta_b_o <= cfg_theta_b_i;
             frame_theta_l_o <= cfg_theta_l_i;
             rec_sof_o       <= cfg_records;
-            line_q          <= 12'd0;
+            line_q          <= {`BS_IMAGE_SIZE_BITS{1'b0}};
             if (s_tlast_i) begin
               // the first beat ends a line: a short line, aborted on the next clock
               abort_pend_q     <= 1'b1;

@@ -19,54 +19,87 @@
 //
 // C++ twin: blinkspot::model::bs_record_builder.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_record_builder #(
     parameter integer ITEM_FIFO_DEPTH = 256,  // items queued between labeler and serializer
     parameter integer FREE_WIDTH      = 11    // bits of the output FIFO's free count
 ) (
-    input  wire                  clk,
-    input  wire                  rst_n,
+    input  wire                              clk,
+    input  wire                              rst_n,
     // items from bs_labeler
-    input  wire                  item_valid_i,
-    input  wire [           1:0] item_kind_i,
-    input  wire [          31:0] item_frame_index_i,
-    input  wire [          11:0] item_width_i,
-    input  wire [          11:0] item_height_i,
-    input  wire [           7:0] item_theta_b_i,
-    input  wire [           4:0] item_theta_l_i,
-    input  wire [          22:0] item_m00_i,
-    input  wire [          31:0] item_m10_i,
-    input  wire [          31:0] item_m01_i,
-    input  wire [           8:0] item_cell_x0_i,
-    input  wire [           8:0] item_cell_y0_i,
-    input  wire [           8:0] item_cell_x1_i,
-    input  wire [           8:0] item_cell_y1_i,
+    input  wire                              item_valid_i,
+    input  wire [    `BS_ITEM_KIND_BITS-1:0] item_kind_i,
+    input  wire [  `BS_FRAME_INDEX_BITS-1:0] item_frame_index_i,
+    input  wire [   `BS_IMAGE_SIZE_BITS-1:0] item_width_i,
+    input  wire [   `BS_IMAGE_SIZE_BITS-1:0] item_height_i,
+    input  wire [      `BS_THETA_B_BITS-1:0] item_theta_b_i,
+    input  wire [      `BS_THETA_L_BITS-1:0] item_theta_l_i,
+    input  wire [          `BS_M00_BITS-1:0] item_m00_i,
+    input  wire [          `BS_M10_BITS-1:0] item_m10_i,
+    input  wire [          `BS_M01_BITS-1:0] item_m01_i,
+    input  wire [   `BS_CELL_COORD_BITS-1:0] item_cell_x0_i,
+    input  wire [   `BS_CELL_COORD_BITS-1:0] item_cell_y0_i,
+    input  wire [   `BS_CELL_COORD_BITS-1:0] item_cell_x1_i,
+    input  wire [   `BS_CELL_COORD_BITS-1:0] item_cell_y1_i,
     // verilator lint_off UNUSEDSIGNAL
-    input  wire [           3:0] item_flags_i,  // bit 2 is this module's own (REGIONS_DROPPED)
+    // bit BS_FLAG_REGIONS_DROPPED is this module's own
+    input  wire [`BS_TRAILER_FLAGS_BITS-1:0] item_flags_i,
     // verilator lint_on UNUSEDSIGNAL
     // output side (bs_data_selector, output bs_fifo)
-    input  wire [FREE_WIDTH-1:0] fifo_free_i,   // output FIFO free words (its register)
-    input  wire                  sel_valid_i,   // the selector's output register holds a word
-    input  wire                  sel_ready_i,   // the selector takes out_data_o this clock
-    input  wire                  hold_i,        // an image frame owns the output
-    output reg                   out_valid_o,
-    output reg  [          31:0] out_data_o,
-    output reg                   out_last_o,    // last word of a record (T3)
-    output wire                  busy_o,        // a record is in progress or items are queued
+    input  wire [            FREE_WIDTH-1:0] fifo_free_i,  // output FIFO free words (its register)
+    // the selector's output register holds a word
+    input  wire                              sel_valid_i,
+    // the selector takes out_data_o this clock
+    input  wire                              sel_ready_i,
+    input  wire                              hold_i,  // an image frame owns the output
+    output reg                               out_valid_o,
+    output reg  [                      31:0] out_data_o,
+    output reg                               out_last_o,  // last word of a record (T3)
+    // a record is in progress or items are queued
+    output wire                              busy_o,
     // events for bs_axil_regs (one clock each)
-    output reg  [           1:0] rec_drop_o,     // whole records dropped this clock (0..2)
-    output reg  [           1:0] region_drop_o,  // region entries dropped this clock (0..2)
-    output reg                   record_done_o,  // a trailer was completed
-    output reg  [           3:0] record_flags_o  // its flags
+    // whole records dropped this clock (0..2)
+    output reg  [                       1:0] rec_drop_o,
+    // region entries dropped this clock (0..2)
+    output reg  [                       1:0] region_drop_o,
+    output reg                               record_done_o,  // a trailer was completed
+    output reg  [`BS_TRAILER_FLAGS_BITS-1:0] record_flags_o  // its flags
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
   // verilator lint_on UNUSEDPARAM
 
-  localparam integer PAYLOAD_W = 123;  // widest item payload (REGION)
-  localparam integer ITEM_W = PAYLOAD_W + 2;  // {kind, payload}
+  // Item payload layout (LSB of each field), all from bs_widths.vh. HEADER:
+  localparam integer HDR_FRAME_INDEX_LSB = 0;
+  localparam integer HDR_WIDTH_LSB = HDR_FRAME_INDEX_LSB + `BS_FRAME_INDEX_BITS;
+  localparam integer HDR_HEIGHT_LSB = HDR_WIDTH_LSB + `BS_IMAGE_SIZE_BITS;
+  localparam integer HDR_THETA_B_LSB = HDR_HEIGHT_LSB + `BS_IMAGE_SIZE_BITS;
+  localparam integer HDR_THETA_L_LSB = HDR_THETA_B_LSB + `BS_THETA_B_BITS;
+  localparam integer HDR_W = HDR_THETA_L_LSB + `BS_THETA_L_BITS;
+  // REGION (the widest payload):
+  localparam integer REG_M00_LSB = 0;
+  localparam integer REG_M10_LSB = REG_M00_LSB + `BS_M00_BITS;
+  localparam integer REG_M01_LSB = REG_M10_LSB + `BS_M10_BITS;
+  localparam integer REG_X0_LSB = REG_M01_LSB + `BS_M01_BITS;
+  localparam integer REG_Y0_LSB = REG_X0_LSB + `BS_CELL_COORD_BITS;
+  localparam integer REG_X1_LSB = REG_Y0_LSB + `BS_CELL_COORD_BITS;
+  localparam integer REG_Y1_LSB = REG_X1_LSB + `BS_CELL_COORD_BITS;
+  localparam integer REG_W = REG_Y1_LSB + `BS_CELL_COORD_BITS;
+  // TRAILER:
+  localparam integer TRL_FLAGS_LSB = 0;
+  localparam integer TRL_DROPPED_LSB = TRL_FLAGS_LSB + `BS_TRAILER_FLAGS_BITS;
+  localparam integer TRL_W = TRL_DROPPED_LSB + `BS_DROPPED_COUNT_BITS;
+  localparam integer PAYLOAD_W = REG_W;  // widest item payload (REGION)
+  localparam integer ITEM_W = PAYLOAD_W + `BS_ITEM_KIND_BITS;  // {kind, payload}
   localparam integer IAW = $clog2(ITEM_FIFO_DEPTH);  // item FIFO address bits
-  localparam [15:0] DROP_MAX = 16'hFFFF;  // dropped_regions saturates here
+  localparam integer DROP_W = `BS_DROPPED_COUNT_BITS;  // dropped_regions counters
+  localparam [DROP_W-1:0] DROP_MAX = {DROP_W{1'b1}};  // dropped_regions saturates here
+  localparam integer FLAGS_W = `BS_TRAILER_FLAGS_BITS;
+  localparam integer HALF_W = `BS_HALF_WORD_BITS;  // a field in one half of a record word
+  // the flag of the regions dropped here (bit BS_FLAG_REGIONS_DROPPED of the trailer flags)
+  localparam [FLAGS_W-1:0] FLAG_DROPPED =
+      {{(FLAGS_W - 1) {1'b0}}, 1'b1} << BS_FLAG_REGIONS_DROPPED;
 
   initial begin
     if (FREE_WIDTH < 4 || FREE_WIDTH > 20) begin
@@ -77,7 +110,7 @@ module bs_record_builder #(
 
   // ---------------------------------------------------------------- enqueue side
   reg         in_drop_frame_q;  // the current frame's header found no room: drop its items
-  reg  [15:0] in_dropped_q;  // regions dropped at the queue in the current frame (saturating)
+  reg  [DROP_W-1:0] in_dropped_q;  // regions dropped at the queue in the current frame (saturating)
   reg         in_drop_flag_q;  // ... at least one
 
   // verilator lint_off UNUSEDSIGNAL
@@ -92,14 +125,17 @@ module bs_record_builder #(
   wire         ififo_room2 = |ififo_free[IAW:1];  // free >= 2, without a carry chain (timing)
 
   wire [PAYLOAD_W-1:0] hdr_payload = {
-    54'd0, item_theta_l_i, item_theta_b_i, item_height_i, item_width_i, item_frame_index_i
+    {(PAYLOAD_W - HDR_W) {1'b0}}, item_theta_l_i, item_theta_b_i, item_height_i, item_width_i,
+    item_frame_index_i
   };
   wire [PAYLOAD_W-1:0] reg_payload = {
     item_cell_y1_i, item_cell_x1_i, item_cell_y0_i, item_cell_x0_i, item_m01_i, item_m10_i,
     item_m00_i
   };
-  wire [PAYLOAD_W-1:0] trl_payload = {103'd0, in_dropped_q, item_flags_i[3], in_drop_flag_q,
-                                      item_flags_i[1:0]};
+  // the labeler's flags with REGIONS_DROPPED replaced by this module's own
+  wire [FLAGS_W-1:0] in_flags = (item_flags_i & ~FLAG_DROPPED) |
+      (in_drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
+  wire [PAYLOAD_W-1:0] trl_payload = {{(PAYLOAD_W - TRL_W) {1'b0}}, in_dropped_q, in_flags};
 
   reg push;
   reg [PAYLOAD_W-1:0] push_payload;
@@ -124,12 +160,12 @@ module bs_record_builder #(
       ~ififo_room2;
 
   // ---------------------------------------------------------------- serializer
-  reg                  seq_active_q;  // words of the current item are being emitted
-  reg [           1:0] seq_kind_q;
-  reg [           2:0] wcnt_q;  // next word of the item
-  reg [PAYLOAD_W-1:0]  cur_q;  // the item being emitted
-  reg                  in_record_q;  // header committed, trailer not yet emitted
-  reg                  rec_drop_q;  // the current record is dropped: discard its items
+  reg                          seq_active_q;  // words of the current item are being emitted
+  reg [`BS_ITEM_KIND_BITS-1:0] seq_kind_q;
+  reg [                   2:0] wcnt_q;       // next word of the item
+  reg [         PAYLOAD_W-1:0] cur_q;        // the item being emitted
+  reg                          in_record_q;  // header committed, trailer not yet emitted
+  reg                          rec_drop_q;   // the current record is dropped: discard its items
   // Room thresholds, kept as registers so that the room test is one comparison of two registers
   // (the sum owed + out_valid + sel_valid + need was the critical path, 11.7 ns on ECP5). With
   // base = owed + out_valid_o (words committed but not yet in the selector: still owed, or in
@@ -139,13 +175,13 @@ module bs_record_builder #(
   reg [FREE_WIDTH+1:0] thr_reg_q;     // base + 5 (one entry)
   reg [FREE_WIDTH+1:0] thr_reg_sv_q;  // base + 5 + 1
   reg [          31:0] region_count_q;
-  reg [          15:0] drop_count_q;  // regions dropped at the output (saturating)
+  reg [    DROP_W-1:0] drop_count_q;  // regions dropped at the output (saturating)
   reg                  drop_flag_q;
-  reg [          15:0] drop_total_q;  // dropped_regions of the trailer (saturating sum)
+  reg [    DROP_W-1:0] drop_total_q;  // dropped_regions of the trailer (saturating sum)
   reg                  crc_init_q;  // out_data_o was just loaded with H0: restart the CRC
   reg                  crc_en_q;  // out_data_o was just loaded with H0 .. T2: fold it
 
-  wire [1:0] head_kind = ififo_data[ITEM_W-1:PAYLOAD_W];
+  wire [`BS_ITEM_KIND_BITS-1:0] head_kind = ififo_data[ITEM_W-1:PAYLOAD_W];
   wire [PAYLOAD_W-1:0] head_payload = ififo_data[PAYLOAD_W-1:0];
   wire can_take = ~seq_active_q & ififo_valid & ~hold_i;
   wire [FREE_WIDTH+1:0] free_ext = {2'b00, fifo_free_i};
@@ -190,8 +226,9 @@ module bs_record_builder #(
   // trailer fields; dropped_regions is registered (drop_total_q, timing): the trailer's payload
   // is in cur_q from the clock after it is taken and T2 is loaded two clocks later at the
   // earliest; drop_count_q does not change while an item is emitted
-  wire [16:0] drop_sum = {1'b0, cur_q[19:4]} + {1'b0, drop_count_q};
-  wire [3:0] trl_flags = cur_q[3:0] | {1'b0, drop_flag_q, 2'b00};
+  wire [DROP_W:0] drop_sum = {1'b0, cur_q[TRL_DROPPED_LSB+:DROP_W]} + {1'b0, drop_count_q};
+  wire [FLAGS_W-1:0] trl_flags = cur_q[TRL_FLAGS_LSB+:FLAGS_W] |
+      (drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
   wire [31:0] crc;
 
   reg [31:0] word;
@@ -204,19 +241,43 @@ module bs_record_builder #(
         last_of_item = (wcnt_q == 3'd3);
         case (wcnt_q)
           3'd0: word = BS_SYNC_HEADER;
-          3'd1: word = cur_q[31:0];
-          3'd2: word = {4'd0, cur_q[55:44], 4'd0, cur_q[43:32]};
-          default: word = {11'd0, cur_q[68:64], cur_q[63:56], BS_RECORD_VERSION};
+          3'd1: word = cur_q[HDR_FRAME_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
+          3'd2:
+          word = {
+            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+            cur_q[HDR_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS],
+            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+            cur_q[HDR_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS]
+          };
+          default:
+          word = {
+            {(32 - `BS_THETA_L_BITS - `BS_THETA_B_BITS - `BS_RECORD_VERSION_BITS) {1'b0}},
+            cur_q[HDR_THETA_L_LSB+:`BS_THETA_L_BITS],
+            cur_q[HDR_THETA_B_LSB+:`BS_THETA_B_BITS],
+            BS_RECORD_VERSION
+          };
         endcase
       end
       BS_ITEM_REGION: begin
         last_of_item = (wcnt_q == 3'd4);
         case (wcnt_q)
-          3'd0: word = {9'd0, cur_q[22:0]};
-          3'd1: word = cur_q[54:23];
-          3'd2: word = cur_q[86:55];
-          3'd3: word = {7'd0, cur_q[104:96], 7'd0, cur_q[95:87]};
-          default: word = {7'd0, cur_q[122:114], 7'd0, cur_q[113:105]};
+          3'd0: word = {{(32 - `BS_M00_BITS) {1'b0}}, cur_q[REG_M00_LSB+:`BS_M00_BITS]};
+          3'd1: word = cur_q[REG_M10_LSB+:`BS_M10_BITS];
+          3'd2: word = cur_q[REG_M01_LSB+:`BS_M01_BITS];
+          3'd3:
+          word = {
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_Y0_LSB+:`BS_CELL_COORD_BITS],
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_X0_LSB+:`BS_CELL_COORD_BITS]
+          };
+          default:
+          word = {
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_Y1_LSB+:`BS_CELL_COORD_BITS],
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_X1_LSB+:`BS_CELL_COORD_BITS]
+          };
         endcase
       end
       default: begin
@@ -224,7 +285,7 @@ module bs_record_builder #(
         case (wcnt_q)
           3'd0: word = BS_SYNC_TRAILER;
           3'd1: word = region_count_q;
-          3'd2: word = {drop_total_q, 12'd0, trl_flags};
+          3'd2: word = {drop_total_q, {(HALF_W - FLAGS_W) {1'b0}}, trl_flags};
           default: word = crc ^ BS_CRC_XOROUT;
         endcase
       end
@@ -261,7 +322,7 @@ module bs_record_builder #(
   always @(posedge clk) begin
     if (!rst_n) begin
       in_drop_frame_q <= 1'b0;
-      in_dropped_q    <= 16'd0;
+      in_dropped_q    <= {DROP_W{1'b0}};
       in_drop_flag_q  <= 1'b0;
       seq_active_q    <= 1'b0;
       seq_kind_q      <= BS_ITEM_HEADER;
@@ -274,9 +335,9 @@ module bs_record_builder #(
       thr_reg_q       <= ADD_REG;
       thr_reg_sv_q    <= ADD_REG + 1'b1;
       region_count_q  <= 32'd0;
-      drop_count_q    <= 16'd0;
+      drop_count_q    <= {DROP_W{1'b0}};
       drop_flag_q     <= 1'b0;
-      drop_total_q    <= 16'd0;
+      drop_total_q    <= {DROP_W{1'b0}};
       crc_init_q      <= 1'b0;
       crc_en_q        <= 1'b0;
       out_valid_o     <= 1'b0;
@@ -285,21 +346,21 @@ module bs_record_builder #(
       rec_drop_o      <= 2'd0;
       region_drop_o   <= 2'd0;
       record_done_o   <= 1'b0;
-      record_flags_o  <= 4'd0;
+      record_flags_o  <= {FLAGS_W{1'b0}};
     end else begin
       // enqueue side
       if (item_valid_i && item_kind_i == BS_ITEM_HEADER) begin
         in_drop_frame_q <= ~ififo_room2;
-        in_dropped_q    <= 16'd0;
+        in_dropped_q    <= {DROP_W{1'b0}};
         in_drop_flag_q  <= 1'b0;
       end else if (in_reg_drop) begin
-        if (in_dropped_q != DROP_MAX) in_dropped_q <= in_dropped_q + 16'd1;
+        if (in_dropped_q != DROP_MAX) in_dropped_q <= in_dropped_q + 1'b1;
         in_drop_flag_q <= 1'b1;
       end else if (item_valid_i && item_kind_i == BS_ITEM_TRAILER) begin
         in_drop_frame_q <= 1'b0;
       end
       // serializer: take an item. The item is loaded whenever one is taken, committed or not,
-      // so that the room decision does not drive the 123-bit register's enable (a dropped
+      // so that the room decision does not drive the PAYLOAD_W-bit register's enable (a dropped
       // item's payload is never emitted: seq_active_q stays low until the next commit reloads).
       if (can_take) begin
         seq_kind_q <= head_kind;
@@ -311,7 +372,7 @@ module bs_record_builder #(
         in_record_q    <= 1'b1;
         rec_drop_q     <= 1'b0;
         region_count_q <= 32'd0;
-        drop_count_q   <= 16'd0;
+        drop_count_q   <= {DROP_W{1'b0}};
         drop_flag_q    <= 1'b0;
       end else if (take_hdr) begin
         rec_drop_q  <= 1'b1;
@@ -322,7 +383,7 @@ module bs_record_builder #(
         region_count_q <= region_count_q + 32'd1;
       end
       if (out_reg_drop) begin
-        if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 16'd1;
+        if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 1'b1;
         drop_flag_q <= 1'b1;
       end
       if (commit_trl) begin
@@ -346,7 +407,7 @@ module bs_record_builder #(
       end else if (out_accept) begin
         out_valid_o <= 1'b0;
       end
-      drop_total_q <= drop_sum[16] ? DROP_MAX : drop_sum[15:0];
+      drop_total_q <= drop_sum[DROP_W] ? DROP_MAX : drop_sum[DROP_W-1:0];
       crc_init_q   <= load & (seq_kind_q == BS_ITEM_HEADER) & (wcnt_q == 3'd0);
       crc_en_q     <= load & ~is_t3;
       // events

@@ -13,13 +13,13 @@ constexpr std::uint32_t kStrbAll = 0xFu;
 constexpr std::uint32_t kWordAddrMask = 0xFCu;  // awaddr[1:0] / araddr[1:0] ignored
 constexpr std::uint32_t kStickyMask = (1u << (kStatusConfigRejected + 1)) - 1u;
 constexpr std::uint32_t kModeShift = 1;  // CONTROL[2:1]
-constexpr std::uint32_t kModeMask = 3u;
+constexpr std::uint32_t kModeMask = (1u << kModeBits) - 1u;
 constexpr std::uint32_t kModeInvalid = 3u;
 constexpr std::uint32_t kAlignMask = 3u;  // WIDTH/HEIGHT multiple of 4
-constexpr std::uint32_t kSizeMask = 0xFFFu;
-constexpr std::uint32_t kThetaBMask = 0xFFu;
-constexpr std::uint32_t kThetaLMask = 0x1Fu;
-constexpr int kHalfShift = 16;
+constexpr std::uint32_t kSizeMask = (1u << kImageSizeBits) - 1u;
+constexpr std::uint32_t kThetaBMask = (1u << kThetaBBits) - 1u;
+constexpr std::uint32_t kThetaLMask = (1u << kThetaLBits) - 1u;
+constexpr int kHalfShift = kHalfWordBits;  // MAX_SIZE: MAX_HEIGHT in the high half-word
 }  // namespace
 
 bs_axil_regs::bs_axil_regs(int max_width, int max_height, int max_labels)

@@ -6,12 +6,12 @@
 namespace blinkspot::model {
 
 namespace {
-// Line buffer word layout: {sy[5:0], sx[4:0], m00[4:0]}.
-constexpr int kSxShift = 5;
-constexpr int kSyShift = 10;
-constexpr std::uint32_t kM00Mask = 0x1Fu;
-constexpr std::uint32_t kSxMask = 0x1Fu;
-constexpr std::uint32_t kSyMask = 0x3Fu;
+// Line buffer word layout: {sy, sx, m00} (kCellSyBits, kCellSxBits, kCellM00Bits).
+constexpr int kSxShift = kCellM00Bits;
+constexpr int kSyShift = kSxShift + kCellSxBits;
+constexpr std::uint32_t kM00Mask = (1u << kCellM00Bits) - 1u;
+constexpr std::uint32_t kSxMask = (1u << kCellSxBits) - 1u;
+constexpr std::uint32_t kSyMask = (1u << kCellSyBits) - 1u;
 constexpr std::uint32_t kLastLineInCell = kCellSize - 1;
 }  // namespace
 

@@ -5,8 +5,7 @@
 namespace blinkspot::model {
 
 namespace {
-constexpr std::uint32_t kPixelOn = 0xFFu;  // binary image: a set pixel
-constexpr int kBitsPerPixel = 8;
+constexpr std::uint32_t kPixelOn = (1u << kPixelBits) - 1u;  // binary image: a set pixel
 }  // namespace
 
 void bs_data_selector::reset() {
@@ -46,7 +45,7 @@ void bs_data_selector::step(const Inputs& in) {
 
   std::uint32_t binary = 0;
   for (int i = 0; i < kPixelsPerBeat; ++i)
-    if (in.beat.mask & (1u << i)) binary |= kPixelOn << (kBitsPerPixel * i);
+    if (in.beat.mask & (1u << i)) binary |= kPixelOn << (kPixelBits * i);
 
   bool active_d = active;
   if (first_ok)

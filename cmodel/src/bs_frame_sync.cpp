@@ -5,7 +5,7 @@
 namespace blinkspot::model {
 
 namespace {
-constexpr std::uint32_t kLineMask = 0xFFFu;  // line_q is 12 bits
+constexpr std::uint32_t kLineMask = (1u << kImageSizeBits) - 1u;  // line_q is kImageSizeBits wide
 constexpr std::uint32_t kLineInCellMask = kCellSize - 1;
 }  // namespace
 

@@ -5,16 +5,16 @@
 namespace blinkspot::model {
 
 namespace {
-constexpr std::uint32_t kDropMax = 0xFFFFu;  // dropped_regions saturates here
+constexpr std::uint32_t kDropMax = (1u << kDroppedCountBits) - 1;  // dropped_regions saturates
 constexpr std::uint32_t kLabelerFlagsMask =
     (1u << kFlagMalformed) | (1u << kFlagLabelsExhausted) | (1u << kFlagLabelerOverrun);
 constexpr std::uint32_t kHeaderLastWord = kHeaderWords - 1;
 constexpr std::uint32_t kRegionLastWord = kRegionWords - 1;
 constexpr std::uint32_t kTrailerLastWord = kTrailerWords - 1;
-constexpr int kHalfShift = 16;                      // the high half-word of a record word
-constexpr int kThetaBShift = 8;                     // H3[15:8]
-constexpr int kThetaLShift = 16;                    // H3[20:16]
-constexpr std::uint32_t kM00Mask = (1u << 23) - 1;  // item_m00 is 23 bits
+constexpr int kHalfShift = kHalfWordBits;                 // the high half-word of a record word
+constexpr int kThetaBShift = kRecordVersionBits;          // H3[15:8]
+constexpr int kThetaLShift = kThetaBShift + kThetaBBits;  // H3[20:16]
+constexpr std::uint32_t kM00Mask = (1u << kM00Bits) - 1;  // item_m00 is kM00Bits wide
 }  // namespace
 
 bs_record_builder::bs_record_builder(int item_fifo_depth) : item_fifo_(item_fifo_depth) { reset(); }

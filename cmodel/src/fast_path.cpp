@@ -38,7 +38,6 @@ using cell_math::CellSums;
 constexpr int kByteBits = CHAR_BIT;
 constexpr int kBitmapBits = std::numeric_limits<std::uint64_t>::digits;
 constexpr int kMaxThetaB = std::numeric_limits<std::uint8_t>::max();
-constexpr int kHalfWordBits = 2 * kByteBits;  // cell_x in bits 15:0 of R3/R4, cell_y in 31:16
 // The column sums of a cell row: kLargestMaxWidth columns and 16 more that 128-bit loads past a
 // run's end may read (masked off).
 constexpr std::ptrdiff_t kColumnPlane = kLargestMaxWidth + 16;

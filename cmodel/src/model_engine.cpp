@@ -16,6 +16,7 @@ namespace {
 
 constexpr std::uint32_t kControlEnable = 1u;  // CONTROL.ENABLE, MODE = records
 constexpr int kResetCycles = 4;
+constexpr int kMaxThetaB = (1 << kThetaBBits) - 1;  // THETA_B is kThetaBBits wide
 
 class ModelEngine : public Engine {
  public:
@@ -57,8 +58,9 @@ class ModelEngine : public Engine {
       throw std::invalid_argument("height " + std::to_string(c.height) +
                                   " not a multiple of 4 in " + std::to_string(kMinHeight) + ".." +
                                   std::to_string(max_h));
-    if (c.theta_b < 0 || c.theta_b > 255)
-      throw std::invalid_argument("theta_b " + std::to_string(c.theta_b) + " not in 0..255");
+    if (c.theta_b < 0 || c.theta_b > kMaxThetaB)
+      throw std::invalid_argument("theta_b " + std::to_string(c.theta_b) + " not in 0.." +
+                                  std::to_string(kMaxThetaB));
     if (c.theta_l < 1 || c.theta_l > kMaxThetaL)
       throw std::invalid_argument("theta_l " + std::to_string(c.theta_l) + " not in 1..16");
   }

@@ -40,12 +40,16 @@ std::uint32_t crc32_update_word(std::uint32_t crc, std::uint32_t word) {
 }
 
 void append_header_words(std::vector<std::uint32_t>& out, const Record& r) {
+  constexpr int kThetaBShift = kRecordVersionBits;          // H3[15:8]
+  constexpr int kThetaLShift = kThetaBShift + kThetaBBits;  // H3[20:16]
+  constexpr std::uint32_t kThetaLMask = (1u << kThetaLBits) - 1u;
   out.push_back(kSyncHeader);
   out.push_back(r.frame_index);
-  out.push_back(static_cast<std::uint32_t>(r.width) | (static_cast<std::uint32_t>(r.height) << 16));
+  out.push_back(static_cast<std::uint32_t>(r.width) |
+                (static_cast<std::uint32_t>(r.height) << kHalfWordBits));
   out.push_back(static_cast<std::uint32_t>(r.version) |
-                (static_cast<std::uint32_t>(r.theta_b) << 8) |
-                (static_cast<std::uint32_t>(r.theta_l & 0x1Fu) << 16));
+                (static_cast<std::uint32_t>(r.theta_b) << kThetaBShift) |
+                ((static_cast<std::uint32_t>(r.theta_l) & kThetaLMask) << kThetaLShift));
 }
 
 void append_region_words(std::vector<std::uint32_t>& out, const Region& g) {
@@ -53,16 +57,16 @@ void append_region_words(std::vector<std::uint32_t>& out, const Region& g) {
   out.push_back(g.m10);
   out.push_back(g.m01);
   out.push_back(static_cast<std::uint32_t>(g.cell_x0) |
-                (static_cast<std::uint32_t>(g.cell_y0) << 16));
+                (static_cast<std::uint32_t>(g.cell_y0) << kHalfWordBits));
   out.push_back(static_cast<std::uint32_t>(g.cell_x1) |
-                (static_cast<std::uint32_t>(g.cell_y1) << 16));
+                (static_cast<std::uint32_t>(g.cell_y1) << kHalfWordBits));
 }
 
 void append_trailer_words(std::vector<std::uint32_t>& out, const Record& r, std::size_t first) {
   out.push_back(kSyncTrailer);
   out.push_back(static_cast<std::uint32_t>(r.regions.size()));
   out.push_back(static_cast<std::uint32_t>(r.flags) |
-                (static_cast<std::uint32_t>(r.dropped_regions) << 16));
+                (static_cast<std::uint32_t>(r.dropped_regions) << kHalfWordBits));
   std::uint32_t crc = kCrcInit;
   for (std::size_t i = first; i < out.size(); ++i) crc = crc32_update_word(crc, out[i]);
   out.push_back(crc ^ kCrcXorout);

@@ -8,7 +8,6 @@
 namespace blinkspot::model {
 
 namespace {
-constexpr int kBitsPerPixel = 8;
 // Clocks allowed after the last beat for a record to appear (the labeler needs a few cell
 // rows; a long margin costs nothing when the record comes early).
 constexpr std::uint64_t kRecordTimeoutBase = 200000;
@@ -23,7 +22,7 @@ std::vector<StreamBeat> frame_beats(const std::uint8_t* pixels, int width, int h
       StreamBeat s;
       const std::uint8_t* p = pixels + static_cast<std::size_t>(y) * width + b * kPixelsPerBeat;
       for (int i = 0; i < kPixelsPerBeat; ++i)
-        s.data |= static_cast<std::uint32_t>(p[i]) << (kBitsPerPixel * i);
+        s.data |= static_cast<std::uint32_t>(p[i]) << (kPixelBits * i);
       s.user = (y == 0 && b == 0);
       s.last = (b == beats - 1);
       v.push_back(s);

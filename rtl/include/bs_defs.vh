@@ -1,6 +1,10 @@
 // bs_defs.vh: the one home of blinkspot's RTL constants (docs/interfaces.md).
 // Its C++ twin is cmodel/include/blinkspot/params.hpp; the test
 // params_header_matches_rtl_defs keeps the two equal. Include inside a module body.
+//
+// Why two headers: these are localparams, which Verilog-2005 allows only inside a module, so
+// they cannot size a port. The field widths that ports need (m00, frame size, thresholds, cell
+// sums, ...) are `define macros in bs_widths.vh instead, included before `module`.
 
 // Geometry of the stream and of a cell.
 localparam integer BS_PIXELS_PER_BEAT = 4;   // pixels in one 32-bit beat

@@ -10,4 +10,13 @@ add_test(NAME cpp_clang_format_clean
 add_test(NAME params_header_matches_rtl_defs
          COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_params.py
                  ${CMAKE_SOURCE_DIR}/rtl/include/bs_defs.vh
+                 ${CMAKE_SOURCE_DIR}/rtl/include/bs_widths.vh
                  ${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp)
+# bad_params/bs_widths.vh gives m00 one bit less than params.hpp: the check must name it and fail
+# (its summary counts the problem, and the script exits non-zero exactly when there is one).
+add_test(NAME params_check_catches_a_deliberate_mismatch
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_params.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_params/bs_widths.vh
+                 ${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp)
+set_tests_properties(params_check_catches_a_deliberate_mismatch PROPERTIES PASS_REGULAR_EXPRESSION
+                     "differs: BS_M00_BITS = 0x16 but kM00Bits = 0x17\n1 constants checked, 1 problems")

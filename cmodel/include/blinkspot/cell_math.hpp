@@ -18,7 +18,7 @@ constexpr bool pixel_set(std::uint8_t intensity, std::uint8_t theta_b) {
 constexpr unsigned beat_mask(std::uint32_t tdata, std::uint8_t theta_b) {
   unsigned m = 0;
   for (int i = 0; i < kPixelsPerBeat; ++i)
-    if (pixel_set(static_cast<std::uint8_t>(tdata >> (8 * i)), theta_b)) m |= 1u << i;
+    if (pixel_set(static_cast<std::uint8_t>(tdata >> (kPixelBits * i)), theta_b)) m |= 1u << i;
   return m;
 }
 
@@ -26,7 +26,7 @@ constexpr unsigned beat_mask(std::uint32_t tdata, std::uint8_t theta_b) {
 struct CellSums {
   std::uint32_t m00 = 0;  // set pixels, 0..16
   std::uint32_t sx = 0;   // sum of (x mod 4) over set pixels, 0..24
-  std::uint32_t sy = 0;   // sum of (y mod 4) over set pixels, 0..48
+  std::uint32_t sy = 0;   // sum of (y mod 4) over set pixels, 0..24
 };
 
 // Adds one beat (the 4 pixels of one cell on line y mod 4 == line_in_cell) to a cell's sums.

@@ -1,6 +1,8 @@
-// params.hpp: the one home of blinkspot's C++ constants, twin of rtl/include/bs_defs.vh
-// (docs/interfaces.md). The test params_header_matches_rtl_defs keeps the two equal:
-// every `BS_X` localparam there is `kX` here.
+// params.hpp: the one home of blinkspot's C++ constants, twin of rtl/include/bs_defs.vh and
+// rtl/include/bs_widths.vh (docs/interfaces.md). The test params_header_matches_rtl_defs keeps
+// them equal: every `BS_X` localparam or `define there is `kX` here. (The RTL needs two
+// headers because port widths must be macros, localparams living only inside a module; here
+// one header does.)
 #pragma once
 
 #include <cstdint>
@@ -33,6 +35,29 @@ inline constexpr std::uint32_t kCrcPolyRefl = 0xEDB88320u;
 inline constexpr std::uint32_t kCrcXorout = 0xFFFFFFFFu;
 // An entry's m00 never exceeds this (2048 x 2048 pixels), so it never equals a sync word.
 inline constexpr std::uint32_t kMaxM00 = 1u << 22;
+
+// Field widths in bits (rtl/include/bs_widths.vh, where each one's reason is given).
+inline constexpr int kPixelBits = 8;
+inline constexpr int kBeatMaskBits = 4;
+inline constexpr int kFrameIndexBits = 32;
+inline constexpr int kImageSizeBits = 12;
+inline constexpr int kThetaBBits = 8;
+inline constexpr int kThetaLBits = 5;
+inline constexpr int kRecordVersionBits = 8;
+inline constexpr int kModeBits = 2;
+inline constexpr int kCellM00Bits = 5;
+inline constexpr int kCellSxBits = 5;
+inline constexpr int kCellSyBits = 6;
+inline constexpr int kItemKindBits = 2;
+inline constexpr int kM00Bits = 23;
+inline constexpr int kM10Bits = 32;
+inline constexpr int kM01Bits = 32;
+inline constexpr int kCellCoordBits = 9;
+inline constexpr int kHalfWordBits = 16;
+inline constexpr int kDroppedCountBits = 16;
+inline constexpr int kTrailerFlagsBits = 4;
+static_assert(kBeatMaskBits == kPixelsPerBeat && kPixelBits * kPixelsPerBeat == 32);
+static_assert(kMaxM00 < (std::uint32_t{1} << kM00Bits));
 
 // Trailer flags (T2[15:0]), as bit positions.
 inline constexpr int kFlagMalformed = 0;

@@ -35,7 +35,7 @@ class bs_cell_accumulator {
   void step(const Inputs& in);
 
  private:
-  // line buffer word: {sy[5:0], sx[4:0], m00[4:0]}
+  // line buffer word: {sy, sx, m00} (kCellSyBits, kCellSxBits, kCellM00Bits)
   bs_sdp_ram<std::uint32_t> line_buffer_;
   std::uint32_t col_mask_;
   std::uint32_t next_col_q = 0;  // the column of the next beat (read one clock ahead)

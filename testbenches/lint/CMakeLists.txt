@@ -20,3 +20,14 @@ add_test(NAME params_check_catches_a_deliberate_mismatch
                  ${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp)
 set_tests_properties(params_check_catches_a_deliberate_mismatch PROPERTIES PASS_REGULAR_EXPRESSION
                      "differs: BS_M00_BITS = 0x16 but kM00Bits = 0x17\n1 constants checked, 1 problems")
+# The synthesis probe of scripts/ram_ceiling.sh (not part of blinkspot_top), in both variants.
+foreach(variant register address_mux)
+  set(define)
+  if(variant STREQUAL "address_mux")
+    set(define -DADDRESS_MUX)
+  endif()
+  add_test(NAME synth_probe_ram_ceiling_${variant}_lint_clean
+           COMMAND verilator --lint-only -Wall ${define} -I${CMAKE_SOURCE_DIR}/rtl/include
+                   -y ${CMAKE_SOURCE_DIR}/rtl --top-module ram_ceiling
+                   ${CMAKE_SOURCE_DIR}/testbenches/synth/ram_ceiling.v)
+endforeach()

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -276,6 +277,17 @@ inline Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
 }
 inline Lanes4Mask finite_mask(Lanes4 x) { return {(x.v - x.v) == Doubles4{0, 0, 0, 0}}; }
 inline Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
+// The mask's lanes as bits 0-3 (each lane is all ones or all zeros, so its sign bit says which).
+inline int mask_bits(Lanes4Mask m) {
+  const __m128d lo = _mm_castsi128_pd(_mm_set_epi64x(m.v[1], m.v[0]));
+  const __m128d hi = _mm_castsi128_pd(_mm_set_epi64x(m.v[3], m.v[2]));
+  return _mm_movemask_pd(lo) | (_mm_movemask_pd(hi) << 2);
+}
+// Four 0/1 bytes per 4-bit mask, in memory order (lane 0 first).
+constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {1, 1, 0, 0},
+                                          {0, 0, 1, 0}, {1, 0, 1, 0}, {0, 1, 1, 0}, {1, 1, 1, 0},
+                                          {0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {1, 1, 0, 1},
+                                          {0, 0, 1, 1}, {1, 0, 1, 1}, {0, 1, 1, 1}, {1, 1, 1, 1}};
 #endif
 
 inline double lanes_sqrt(double a) { return std::sqrt(a); }
@@ -398,13 +410,14 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
     const Lanes4Mask good =
         triangulate_lanes(k4, load4(cam_x + i), load4(cam_y + i), load4(proj_x + i),
                           load4(proj_y + i), x0, x1, x2, res);
-    for (int l = 0; l < 4; ++l) {
-      px[i + l] = x0.v[l];
-      py[i + l] = x1.v[l];
-      pz[i + l] = x2.v[l];
-      residual[i + l] = res.v[l];
-      ok[i + l] = static_cast<std::uint8_t>(good.v[l] != 0);
-    }
+    // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
+    // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
+    std::memcpy(px + i, &x0.v, sizeof x0.v);
+    std::memcpy(py + i, &x1.v, sizeof x1.v);
+    std::memcpy(pz + i, &x2.v, sizeof x2.v);
+    std::memcpy(residual + i, &res.v, sizeof res.v);
+    const int bits = mask_bits(good);
+    std::memcpy(ok + i, &kOkBytes[bits], 4);
   }
 #else
   // Two independent pairs per step: the solve is one long chain of dependent operations

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
@@ -71,16 +72,40 @@ struct Span {
 // arrays.
 struct VoteCursor {
   std::int64_t last = kNever;  // the frame of ring slot `head`
-  std::uint32_t head = 0;
-  int mode = kNone;
-  int mode_count = 0;
+  // 16-bit fields (a 16-byte cursor, so that with a ring and counters of up to 48 bytes, as for
+  // K_p + K_f + 1 + L_Y = 19 + 16, a track's block is one cache line): head is below the ring's
+  // capacity and the counts below 256 (config.cpp: K_p + K_f < 255), the mode a row or kNone.
+  std::uint16_t head = 0;
+  std::int16_t mode = kNone;
+  std::int16_t mode_count = 0;
   // An upper bound on every other value's count, so the mode needs a rescan only when it may
   // have been overtaken, not each time the window slides past one of its votes.
-  int bound = 0;
+  std::int16_t bound = 0;
 };
 // The ring and counter bytes live in the storage of the VoteCursor units after each cursor; a
 // unit without padding is copied byte for byte when the pool grows, so they survive it.
 static_assert(std::has_unique_object_representations_v<VoteCursor>);
+static_assert(sizeof(VoteCursor) == 16);
+
+// Storage on cache-line boundaries (VotePool's blocks; C++17's aligned operator new).
+template <class T>
+struct LineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kLine{64};
+  LineAllocator() = default;
+  template <class U>
+  LineAllocator(const LineAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kLine)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kLine); }
+  template <class U>
+  bool operator==(const LineAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const LineAllocator<U>&) const {
+    return false;
+  }
+};
 
 class VotePool {
  public:
@@ -89,6 +114,9 @@ class VotePool {
     capacity_ = static_cast<std::size_t>(capacity);
     // A block: the cursor, then the ring's bytes, then the counters', in cursor-sized units.
     stride_ = 1 + (capacity_ + values_ + sizeof(VoteCursor) - 1) / sizeof(VoteCursor);
+    // Blocks of more than two units rounded up to whole cache lines (four units), so that none
+    // straddles a line boundary (one or two units never do).
+    if (stride_ > 2) stride_ = (stride_ + 3) / 4 * 4;
   }
   // Storage for tracks 0 .. count - 1.
   void reserve_tracks(std::size_t count) {
@@ -166,9 +194,9 @@ class VotePool {
   static void bump(std::uint8_t* counts, VoteCursor& c, int id, int delta) {
     const int n = counts[id] = static_cast<std::uint8_t>(counts[id] + delta);
     if (id == c.mode)
-      c.mode_count = n;
+      c.mode_count = static_cast<std::int16_t>(n);
     else if (n > c.bound)
-      c.bound = n;
+      c.bound = static_cast<std::int16_t>(n);
   }
   void rescan(const std::uint8_t* counts, VoteCursor& c) const {
     // Ties keep the previous mode (hysteresis), else the smaller ID.
@@ -186,14 +214,15 @@ class VotePool {
     int second = 0;
     for (std::size_t v = 0; v < values_; ++v)
       if (static_cast<int>(v) != best && counts[v] > second) second = counts[v];
-    c.mode = best;
-    c.mode_count = best_count;
-    c.bound = second;
+    c.mode = static_cast<std::int16_t>(best);
+    c.mode_count = static_cast<std::int16_t>(best_count);
+    c.bound = static_cast<std::int16_t>(second);
   }
 
   std::size_t values_ = 0, capacity_ = 0;
-  std::size_t stride_ = 1;          // VoteCursor-sized units per track
-  std::vector<VoteCursor> blocks_;  // per track: its cursor, then capacity_ + values_ bytes
+  std::size_t stride_ = 1;  // VoteCursor-sized units per track
+  // Per track: its cursor, then capacity_ + values_ bytes; the first block on a line boundary.
+  std::vector<VoteCursor, LineAllocator<VoteCursor>> blocks_;
 };
 
 struct Track {

@@ -94,6 +94,46 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
   const double inv = grid_inv_;
   const int gw = grid_w_;
   const double last_u = grid_w_ - 1, last_v = grid_h_ - 1;
+#if defined(__SSE2__)
+  // A point's X in the low lane, Y in the high one throughout: (gu, gv), the bounds test, the
+  // truncation to the cell (iu, iv), (fu, fv) and the weights' factors each one two-lane
+  // operation instead of two scalar ones. Each lane rounds as the scalar code below does (the
+  // products are the same pairs of factors; float to double and int to double are exact), so
+  // the results are bitwise the same.
+  const __m128d inv2 = _mm_set1_pd(inv), last2 = _mm_set_pd(last_v, last_u);
+  const __m128d zero2 = _mm_setzero_pd(), one2 = _mm_set1_pd(1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double mx = x[i], my = y[i];
+    const __m128d m = _mm_set_pd(my, mx);
+    const __m128d g = _mm_mul_pd(m, inv2);  // (gu, gv)
+    const int inside = _mm_movemask_pd(_mm_and_pd(_mm_cmpge_pd(g, zero2), _mm_cmplt_pd(g, last2)));
+    if (!(has_grid && inside == 3)) {  // also for NaN
+      const cv::Point2d u = undistort({mx, my});
+      ux[i] = u.x;
+      uy[i] = u.y;
+      continue;
+    }
+    const __m128i cell = _mm_cvttpd_epi32(g);                // (iu, iv), truncated
+    const __m128d f = _mm_sub_pd(g, _mm_cvtepi32_pd(cell));  // (fu, fv)
+    const int iu = _mm_cvtsi128_si32(cell), iv = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1));
+    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
+    const float* n10 = n00 + row;
+    const __m128d om = _mm_sub_pd(one2, f);                     // (1 - fu, 1 - fv)
+    const __m128d a = _mm_unpacklo_pd(om, f);                   // (1 - fu, fu)
+    const __m128d w0 = _mm_mul_pd(a, _mm_unpackhi_pd(om, om));  // (w00, w01)
+    const __m128d w1 = _mm_mul_pd(a, _mm_unpackhi_pd(f, f));    // (w10, w11)
+    // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
+    // and one conversion give both.
+    const __m128 top = _mm_loadu_ps(n00), bottom = _mm_loadu_ps(n10);
+    __m128d r = _mm_add_pd(m, _mm_mul_pd(_mm_unpacklo_pd(w0, w0), _mm_cvtps_pd(top)));
+    r = _mm_add_pd(r, _mm_mul_pd(_mm_unpackhi_pd(w0, w0), _mm_cvtps_pd(_mm_movehl_ps(top, top))));
+    r = _mm_add_pd(r, _mm_mul_pd(_mm_unpacklo_pd(w1, w1), _mm_cvtps_pd(bottom)));
+    r = _mm_add_pd(
+        r, _mm_mul_pd(_mm_unpackhi_pd(w1, w1), _mm_cvtps_pd(_mm_movehl_ps(bottom, bottom))));
+    ux[i] = _mm_cvtsd_f64(r);
+    uy[i] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+  }
+#else
   for (std::size_t i = 0; i < n; ++i) {
     const double mx = x[i], my = y[i];
     const double gu = mx * inv, gv = my * inv;
@@ -108,22 +148,10 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
     const float* n10 = n00 + row;
     const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
-#if defined(__SSE2__)
-    // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
-    // and one conversion give both, and each lane runs the scalar sum below in the same order
-    // (float to double is exact), so the results are bitwise the same.
-    const __m128 top = _mm_loadu_ps(n00), bottom = _mm_loadu_ps(n10);
-    __m128d r = _mm_add_pd(_mm_set_pd(my, mx), _mm_mul_pd(_mm_set1_pd(w00), _mm_cvtps_pd(top)));
-    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w01), _mm_cvtps_pd(_mm_movehl_ps(top, top))));
-    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w10), _mm_cvtps_pd(bottom)));
-    r = _mm_add_pd(r, _mm_mul_pd(_mm_set1_pd(w11), _mm_cvtps_pd(_mm_movehl_ps(bottom, bottom))));
-    ux[i] = _mm_cvtsd_f64(r);
-    uy[i] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
-#else
     ux[i] = mx + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2];
     uy[i] = my + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3];
-#endif
   }
+#endif
 }
 
 cv::Point2d Triangulator::distort(cv::Point2d ideal) const {

@@ -114,9 +114,10 @@ class VotePool {
     capacity_ = static_cast<std::size_t>(capacity);
     // A block: the cursor, then the ring's bytes, then the counters', in cursor-sized units.
     stride_ = 1 + (capacity_ + values_ + sizeof(VoteCursor) - 1) / sizeof(VoteCursor);
-    // Blocks of more than two units rounded up to whole cache lines (four units), so that none
-    // straddles a line boundary (one or two units never do).
-    if (stride_ > 2) stride_ = (stride_ + 3) / 4 * 4;
+    // A block of three units padded to a whole cache line (four units), so that none straddles
+    // a line boundary (one, two or four never do). Larger blocks stay packed (at 64 rows, seven
+    // units: padded to eight, bench_host's 64 x 64 rig was not faster).
+    if (stride_ == 3) stride_ = 4;
   }
   // Storage for tracks 0 .. count - 1.
   void reserve_tracks(std::size_t count) {

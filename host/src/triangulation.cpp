@@ -320,9 +320,12 @@ constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 
 
 inline double lanes_sqrt(double a) { return std::sqrt(a); }
 inline double splat(double x, double) { return x; }
-inline bool regular_mask(double det, double bound) { return std::fabs(det) > bound; }
+// The one-lane masks are 0 / 1 integers, not bool: triangulate_lanes combines every lane type's
+// masks with a branch-free `&`, which on bool operands clang's -Wbitwise-instead-of-logical
+// rejects.
+inline unsigned regular_mask(double det, double bound) { return std::fabs(det) > bound; }
 // x - x is 0 only for finite x (the per-point version's allFinite and isfinite).
-inline bool finite_mask(double x) { return (x - x) == 0.0; }
+inline unsigned finite_mask(double x) { return (x - x) == 0.0; }
 
 // The per-point triangulate() for one lane type T (double, or two lanes of SSE2): every sum
 // associated as Eigen associates it there (left to right, but for the solve's last row), which

@@ -186,6 +186,11 @@ module bs_labeler #(
   reg desc_seen_q;  // descriptor of cur_ptr_q present and desc_rdata valid for it
   reg end_seen_q;  // end record of cur_ptr_q present and end_rdata valid for it
   reg [FA:0] cell_rd_ptr_q;
+  // cell_rd_ptr_q + fr_wc_q (mod 2^(FA+1)), one clock old: the ROW test "a whole row is in the
+  // FIFO" as the sign of one subtraction (timing; cell_rd_ptr_q and fr_wc_q are stable in the
+  // clock before every ROW clock: ROW is entered from NEXT or from the setup clock, which loads
+  // fr_wc_q and rd_wc_q together)
+  reg [FA:0] rd_wc_q;
   reg [4:0] fr_theta_l_q;
   reg [XB-1:0] fr_wc_q;  // cells per row
   reg [YB-1:0] fr_rows_q;  // cell rows
@@ -327,7 +332,11 @@ module bs_labeler #(
   reg p_we;
   reg [LB-1:0] p_waddr;
   reg [PW-1:0] p_wdata;
-  wire [PW-1:0] pa_rdata, pb_rdata;
+  // of P_a's read only the parent field is used (p1_par)
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [PW-1:0] pa_rdata;
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [PW-1:0] pb_rdata;
   reg [LB-1:0] pb_raddr;
   bs_sdp_ram #(
       .DATA_WIDTH(PW),
@@ -431,36 +440,56 @@ module bs_labeler #(
   wire end_aborted = eq_rdata[END_W-1];
   wire end_overrun = eq_rdata[END_W-2];
   wire [FA:0] end_ptr = eq_rdata[FA:0];
-  wire [LB-1:0] s1_lab = (s1_op_q == OP_CELL) ? lb_rdata[LB-1:0] :
-                         (s1_op_q == OP_COMP) ? live_rdata : mrg_rdata;
+  // The RAM read data pass one multiplexer on their way to the next RAM's read address (timing):
+  // its selects are formed from registers beside the RAMs' clock-to-output and kept as signals
+  // of their own (keep: synthesis must not fold them into the read data's LUTs).
+  (* keep *) wire s1_sel_lb = (s1_op_q == OP_CELL);
+  (* keep *) wire s1_sel_live = (s1_op_q == OP_COMP);
+  wire [LB-1:0] s1_lab = s1_sel_lb ? lb_rdata[LB-1:0] : s1_sel_live ? live_rdata : mrg_rdata;
   wire s1_lab_v = (s1_op_q == OP_CELL) ? (lb_rdata[LB] && row_q != {YB{1'b0}}) : 1'b1;
   // Forwarded P reads: the RAM misses the writes decided in the clock the read was issued in
   // (wr_prev_*_q now) and in the clock before (wr_prev2_*_q now); the newer one wins.
-  // Only the parent field of the first read is used; of the cell coordinates only CO bits.
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q :
-                     (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q) ? wr_prev2_data_q : pa_rdata;
-  /* verilator lint_on UNUSEDSIGNAL */
+  // Only the parent field of the first read is used (p1_par); of the cell coordinates only CO
+  // bits. The forwarded parent and the hit are formed from registers (kept, as s1_sel_*), so the
+  // P_a read data pass one 2:1 multiplexer to the P_b read address (timing).
+  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab_q);
+  (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q);
+  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
+  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata[PW-1-:LB];
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
                      (wr_prev2_we_q && wr_prev2_addr_q == s3_p_q) ? wr_prev2_data_q : pb_rdata;
   // S4: e forwarded from the write of the clock before, when it hit the address read by S2
   // (s4_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
+  // In the scan and the complete phase every P write hits a root, so a write that hit s4_p_q hit
+  // e's parent too (p was a root, e = P[p] has parent p): there the forwarding tests e's parent
+  // only (fwd4s, timing; the same result as fwd4, which the flatten needs). And L == v exactly
+  // when v is touched with L's stamp column (run_col_q): v is a root carrying its current stamp
+  // (header), L a root touched in this row, and two roots touched in this row have different
+  // stamp columns (a stamp is written only at a run's first cell, for one label). So the merge
+  // decision compares columns only, not labels (timing). The twin checks both equivalences
+  // (two_hop_violations()).
   wire row_par = row_q[0];
   wire [LB-1:0] e_lab = s4_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
-  wire fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
-  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;
-  wire [LB-1:0] v_lab = p3[PW-1-:LB];
-  wire [CB-1:0] v_col = p3[CB-1:0];
+  wire fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
+  wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;  // flatten: P[x] <- p3
+  wire [PW-1:0] p3s = fwd4s ? wr_prev_data_q : s4_e_q;  // scan, complete
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [LB-1:0] v_lab = p3s[PW-1-:LB];
+  wire [CB-1:0] v_col = p3s[CB-1:0];
   wire w_touched = (wr_prev_data_q[CB] == row_par);
   wire e_touched = (s4_e_q[CB] == row_par);
   wire w_col_lt = (wr_prev_data_q[CB-1:0] < run_col_q);
   wire e_col_lt = (s4_e_q[CB-1:0] < run_col_q);
-  wire v_touched = fwd4 ? w_touched : e_touched;
-  wire v_ne_run = fwd4 ? (w_lab != run_lab_q) : (e_lab != run_lab_q);
-  wire v_col_lt = fwd4 ? w_col_lt : e_col_lt;
-  wire v_is_p = fwd4 ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
+  wire w_col_eq = (wr_prev_data_q[CB-1:0] == run_col_q);
+  wire e_col_eq = (s4_e_q[CB-1:0] == run_col_q);
+  wire v_touched = fwd4s ? w_touched : e_touched;
+  wire v_ne_run = fwd4s ? !(w_touched && w_col_eq) : !(e_touched && e_col_eq);
+  wire v_col_lt = fwd4s ? w_col_lt : e_col_lt;
+  wire v_is_p = fwd4s ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
   // Acc read data.
   wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
   wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
@@ -510,7 +539,12 @@ module bs_labeler #(
   wire fx_gt_run = (fa_x1 > run_x1_q);
   wire fx_gt_cx = (fa_x1 > c_x);
   wire [CO-1:0] tc_x1 = (ffold_q && fx_gt_run && fx_gt_cx) ? fa_x1 : cx_gt_run ? c_x : run_x1_q;
-  wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
+  // cells available >= fr_wc_q, for 1 <= fr_wc_q <= 2^CB and at most 2^FA cells available
+  // (the FIFO's depth): (available - fr_wc_q) mod 2^(FA+1) is below 2^FA exactly then, so the
+  // test is the top bit of one subtraction per source, from registers (timing).
+  wire [FA:0] wr_left = cell_wr_ptr_q - rd_wc_q;
+  wire [FA:0] end_left = end_ptr - rd_wc_q;
+  wire row_in_fifo = !(end_seen_q ? end_left[FA] : wr_left[FA]);
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
   wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   wire final_row = (row_q == fr_rows_q);
@@ -634,7 +668,7 @@ module bs_labeler #(
         merge_cnt_cur_d = {(RB + 1) {1'b0}};
         if (final_row) state_d = after_flat;
         else if (end_seen_q && (end_aborted || end_overrun)) state_d = ST_END;
-        else if (cells_avail >= {{(FA - CB) {1'b0}}, fr_wc_q}) state_d = ST_SCAN;
+        else if (row_in_fifo) state_d = ST_SCAN;
         else if (end_seen_q) begin
           malformed_d = 1'b1;  // the frame ended short of its size
           state_d = ST_END;
@@ -716,7 +750,7 @@ module bs_labeler #(
     endcase
 
     // ---- S2: read P_b at p.parent
-    pb_raddr = p1[PW-1-:LB];
+    pb_raddr = p1_par;
 
     // ---- S3 and S4
     exhausted_d = exhausted_q;
@@ -864,11 +898,11 @@ module bs_labeler #(
     // The P write address, written flat (timing): it only matters when p_we is set, so the
     // register-only cases (flatten, complete, a fresh label) select first and the data-dependent
     // one (a merge where L loses: run_lab_q, else the root v) is formed for both forwarding
-    // candidates in parallel, fwd4 choosing last. Same address as the cases above whenever p_we.
+    // candidates in parallel, fwd4s choosing last. Same address as the cases above whenever p_we.
     if (s4_op_q == OP_FLAT) p_waddr = s4_lab_q;
     else if (s4_op_q == OP_COMP) p_waddr = s4_p_q;
     else if (!run_q && !s4_lab_v_q) p_waddr = alloc_lab;
-    else if (fwd4) p_waddr = (run_q && w_touched && w_col_lt) ? run_lab_q : w_lab;
+    else if (fwd4s) p_waddr = (run_q && w_touched && w_col_lt) ? run_lab_q : w_lab;
     else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
 
     if (setup_now) begin
@@ -893,6 +927,7 @@ module bs_labeler #(
       desc_seen_q <= 1'b0;
       end_seen_q <= 1'b0;
       cell_rd_ptr_q <= {(FA + 1) {1'b0}};
+      rd_wc_q <= {(FA + 1) {1'b0}};
       fr_theta_l_q <= 5'd0;
       fr_wc_q <= {XB{1'b0}};
       fr_rows_q <= {YB{1'b0}};
@@ -1001,8 +1036,9 @@ module bs_labeler #(
       desc_seen_q <= (desc_wr_ptr_q != cur_ptr_d);
       end_seen_q <= (end_wr_ptr_q != cur_ptr_d);
       cell_rd_ptr_q <= cell_rd_ptr_d;
+      rd_wc_q <= cell_rd_ptr_q + {{(FA - CB) {1'b0}}, setup_now ? dq_rdata[25+2+:XB] : fr_wc_q};
       if (setup_now) begin
-                fr_theta_l_q <= dq_rdata[4:0];
+        fr_theta_l_q <= dq_rdata[4:0];
         fr_wc_q <= dq_rdata[25+2+:XB];
         fr_rows_q <= dq_rdata[13+2+:YB];
       end
@@ -1042,7 +1078,7 @@ module bs_labeler #(
       s3_sy_q <= s2_sy_q;
       s3_pm10_q <= c2_pm10;
       s3_pm01_q <= c2_pm01;
-      s3_p_q <= p1[PW-1-:LB];
+      s3_p_q <= p1_par;
       s4_v_q <= s3_v_q;
       s4_op_q <= s3_op_q;
       s4_col_q <= s3_col_q;
@@ -1119,6 +1155,17 @@ module bs_labeler #(
     if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
         chk_parent != v_lab) begin
       $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    // The timing equivalences of S4 (fwd4s, the stamp test for v != L; see there).
+    if (rst_n && s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) &&
+        fwd4s != fwd4) begin
+      $display("bs_labeler: fwd4s != fwd4 at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+        (run_q || accw_q) && v_ne_run != (v_lab != run_lab_q)) begin
+      $display("bs_labeler: stamp test != label test at row %0d col %0d", row_q, s4_col_q);
       $stop;
     end
   end

@@ -95,6 +95,7 @@ void bs_labeler::reset() {
   cur_ptr_q = 0;
   desc_seen_q = end_seen_q = false;
   cell_rd_ptr_q = 0;
+  rd_wc_q = 0;
   fr_theta_l_q = fr_wc_q = fr_rows_q = 0;
   malformed_q = exhausted_q = false;
   row_q = idx_q = 0;
@@ -163,15 +164,22 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S4: the registered e, forwarded from the write of the clock before when that write hit the
-  // address S2 read (s4_p_q) or e's parent.
+  // address S2 read (s4_p_q) or e's parent (fwd4, the flatten's P[P[x]]). In the scan and the
+  // complete phase every P write hits a root, so testing e's parent alone is the same (fwd4s,
+  // as the RTL forms it for timing; checked below).
   const std::uint32_t e_lab = static_cast<std::uint32_t>(s4_e_q >> (1 + cb_)) & lmask_;
-  const bool fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
+  const bool fwd4s = wr_prev_we_q && wr_prev_addr_q == e_lab;
+  const bool fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
   const std::uint64_t p3 = fwd4 ? wr_prev_data_q : s4_e_q;
-  const std::uint32_t v_lab = static_cast<std::uint32_t>(p3 >> (1 + cb_)) & lmask_;
-  const std::uint32_t v_par = static_cast<std::uint32_t>(p3 >> cb_) & 1u;
-  const std::uint32_t v_col = static_cast<std::uint32_t>(p3) & cmask_;
+  const std::uint64_t p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  const std::uint32_t v_lab = static_cast<std::uint32_t>(p3s >> (1 + cb_)) & lmask_;
+  const std::uint32_t v_par = static_cast<std::uint32_t>(p3s >> cb_) & 1u;
+  const std::uint32_t v_col = static_cast<std::uint32_t>(p3s) & cmask_;
   const std::uint32_t row_par = row_q & 1u;
   const bool v_touched = v_par == row_par;
+  // v == L exactly when v is touched with L's stamp column (two roots touched in this row have
+  // different stamp columns): the RTL compares columns, not labels (timing; checked below).
+  const bool v_is_run = v_touched && v_col == run_col_q;
   const Acc a = u_acc.rdata();
   // Run totals: run registers plus the registered fold (a fold requested in S4 of clock n is in
   // facc_q in clock n + 2).
@@ -204,8 +212,10 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t c_m10 = s4_m10_q;
   const std::uint32_t c_m01 = s4_m01_q;
   const bool s4_active = s4_active_q;
-  const std::uint32_t cells_avail =
-      ((end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q) & fmask_;
+  // a whole row is in the FIFO: the sign of (available - fr_wc_q) mod 2^(FA+1), from rd_wc_q =
+  // cell_rd_ptr_q + fr_wc_q of the clock before (timing, as the RTL forms it)
+  const std::uint32_t row_left = ((end_seen_q ? end_ptr : cell_wr_ptr_q) - rd_wc_q) & fmask_;
+  const bool row_in_fifo = (row_left >> fa_) == 0;
   const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
   const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   const bool final_row = row_q == fr_rows_q;
@@ -295,7 +305,7 @@ void bs_labeler::step(const Inputs& in) {
         state_d = after_flat;
       } else if (end_seen_q && (end_aborted || end_overrun)) {
         state_d = ST_END;
-      } else if (cells_avail >= fr_wc_q) {
+      } else if (row_in_fifo) {
         state_d = ST_SCAN;
       } else if (end_seen_q) {
         malformed_d = true;
@@ -399,6 +409,14 @@ void bs_labeler::step(const Inputs& in) {
     const std::uint64_t e = (wr_prev_we_q && wr_prev_addr_q == x) ? wr_prev_data_q : u_p_a.peek(x);
     return ((e >> (1 + cb_)) & lmask_) == x;
   };
+  // The same check covers the two timing equivalences the RTL relies on: in the scan (for a valid
+  // label above) and the complete phase fwd4s == fwd4, and where the scan compares v with L (inside
+  // a run, or a run starting right after one ended) the stamp test v_is_run == (v == L).
+  if (s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) && fwd4s != fwd4)
+    ++two_hop_violations_;
+  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+      (run_q || accw_q) && v_is_run != (v_lab == run_lab_q))
+    ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = v_lab;
   p_in.wdata = pent(v_lab, row_par, s4_col_q);
@@ -455,7 +473,7 @@ void bs_labeler::step(const Inputs& in) {
           // Simulation check of the two-hop argument: v must be a root in P.
           if (!p_is_root(v_lab)) ++two_hop_violations_;
           run_lab_d = v_lab;
-          if (accw_q && v_lab == run_lab_q) {
+          if (accw_q && v_is_run) {
             // v's acc write (the run that just ended) is this clock's: continue from the run
             // registers, which hold its totals, instead of folding.
             run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
@@ -499,7 +517,7 @@ void bs_labeler::step(const Inputs& in) {
         if (s4_lab_v_q) {
           if (!p_is_root(v_lab)) ++two_hop_violations_;
         }
-        if (s4_lab_v_q && v_lab != run_lab_q) {
+        if (s4_lab_v_q && !v_is_run) {
           fold_d = true;
           p_in.we = true;
           mrg_in.we = true;
@@ -642,6 +660,7 @@ void bs_labeler::step(const Inputs& in) {
   end_wr_ptr_q = end_wr_ptr_d;
   state_q = state_d;
   cur_ptr_q = cur_ptr_d;
+  rd_wc_q = (cell_rd_ptr_q + (setup_now ? (dq.width / kCell) & xmask_ : fr_wc_q)) & fmask_;
   cell_rd_ptr_q = cell_rd_ptr_d;
   if (setup_now) {
     fr_theta_l_q = dq.theta_l;

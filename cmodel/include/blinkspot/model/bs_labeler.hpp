@@ -94,6 +94,7 @@ class bs_labeler {
   bool desc_seen_q = false;
   bool end_seen_q = false;
   std::uint32_t cell_rd_ptr_q = 0;
+  std::uint32_t rd_wc_q = 0;  // cell_rd_ptr_q + fr_wc_q, one clock old (the ROW test)
   std::uint32_t fr_theta_l_q = 0;
   std::uint32_t fr_wc_q = 0;
   std::uint32_t fr_rows_q = 0;

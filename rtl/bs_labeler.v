@@ -240,7 +240,10 @@ module bs_labeler #(
   // Registered write ports of the row buffer, the merge list and the free FIFO (timing).
   reg lb_we_q;
   reg [CB-1:0] lb_waddr_q;
-  reg [LB:0] lb_wdata_q;
+  // the row buffer's write data is {1, run_lab_q} for an active cell, else 0: in the clock after
+  // the S4 decision run_lab_q holds the run label decided then (timing: the decision ends in
+  // run_lab_q, not in a copy of it), so only the activity is registered for the write
+  reg lb_val_q;
   reg mrg_we_q;
   reg [RB:0] mrg_waddr_q;
   reg [LB-1:0] mrg_wdata_q;
@@ -311,7 +314,6 @@ module bs_labeler #(
   );
 
   reg lb_we;
-  reg [LB:0] lb_wdata;
   reg [CB-1:0] lb_raddr;
   wire [LB:0] lb_rdata;
   bs_sdp_ram #(
@@ -321,7 +323,7 @@ module bs_labeler #(
       .clk(clk),
       .we_i(lb_we_q),
       .waddr_i(lb_waddr_q),
-      .wdata_i(lb_wdata_q),
+      .wdata_i({lb_val_q, run_lab_q & {LB{lb_val_q}}}),
       .re_i(1'b1),
       .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
@@ -783,7 +785,6 @@ module bs_labeler #(
     mrg_waddr = {row_q[0], merge_cnt_cur_q[RB-1:0]};
     mrg_wdata = v_lab;
     lb_we = 1'b0;
-    lb_wdata = {1'b1, run_lab_q};
     fr_we = 1'b0;
     fr_wdata = s4_p_q;
     // never-used labels first (alloc_new_q < MAX_LABELS), then the free FIFO's head
@@ -794,7 +795,6 @@ module bs_labeler #(
     if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) begin
       lb_we = (s4_op_q == OP_CELL);
       if (!s4_active) begin
-        lb_wdata = {(LB + 1) {1'b0}};
         if (run_q) begin
           // Run end: the run registers hold the whole class in the next clock, acc write then.
           accw_d = 1'b1;
@@ -862,7 +862,6 @@ module bs_labeler #(
             end
           end
         end
-        lb_wdata = {1'b1, run_lab_d};
       end
     end
 
@@ -886,12 +885,11 @@ module bs_labeler #(
     if (fr_we) free_wr_d = free_wr_q + 1'b1;
 
     // The same writes again when the label comes from the free FIFO, selected by a register-only
-    // condition, to shorten the path from its head register to the P and row buffer write ports.
+    // condition, to shorten the path from its head register to the P write port and run label.
     use_free = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
                !s4_lab_v_q && alloc_pop;
     if (use_free) begin
       p_wdata = {free_head_q, row_par, s4_col_q};
-      lb_wdata = {1'b1, free_head_q};
       run_lab_d = free_head_q;
     end
 
@@ -986,7 +984,7 @@ module bs_labeler #(
       wr_prev2_data_q <= {PW{1'b0}};
       lb_we_q <= 1'b0;
       lb_waddr_q <= {CB{1'b0}};
-      lb_wdata_q <= {(LB + 1) {1'b0}};
+      lb_val_q <= 1'b0;
       mrg_we_q <= 1'b0;
       mrg_waddr_q <= {(RB + 1) {1'b0}};
       mrg_wdata_q <= {LB{1'b0}};
@@ -1098,7 +1096,7 @@ module bs_labeler #(
       wr_prev2_data_q <= wr_prev_data_q;
       lb_we_q <= lb_we;
       lb_waddr_q <= s4_col_q;
-      lb_wdata_q <= lb_wdata;
+      lb_val_q <= s4_active_q;
       mrg_we_q <= mrg_we;
       mrg_waddr_q <= mrg_waddr;
       mrg_wdata_q <= mrg_wdata;

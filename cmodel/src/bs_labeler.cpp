@@ -121,8 +121,8 @@ void bs_labeler::reset() {
   wr_prev2_we_q = false;
   wr_prev2_addr_q = 0;
   wr_prev2_data_q = 0;
-  lb_we_q = mrg_we_q = fr_we_q = false;
-  lb_waddr_q = lb_wdata_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
+  lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
+  lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
   facc_q = Acc{};
   run_q = false;
@@ -433,8 +433,7 @@ void bs_labeler::step(const Inputs& in) {
   mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
   mrg_in.wdata = v_lab;
   bs_sdp_ram<std::uint32_t>::Inputs lb_in;
-  lb_in.waddr = s4_col_q;
-  lb_in.wdata = (1u << lb_) | run_lab_q;
+  lb_in.waddr = s4_col_q;  // the data: {1, run_lab_q} a clock later when active (lb_val_q)
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
   fr_in.waddr = free_wr_q & lmask_;
   fr_in.wdata = s4_p_q;
@@ -453,7 +452,6 @@ void bs_labeler::step(const Inputs& in) {
   if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) {
     lb_in.we = s4_op_q == OP_CELL;
     if (!s4_active) {
-      lb_in.wdata = 0;
       if (run_q) {
         accw_d = true;
         live_in.we = true;
@@ -533,7 +531,6 @@ void bs_labeler::step(const Inputs& in) {
           }
         }
       }
-      lb_in.wdata = (1u << lb_) | run_lab_d;
     }
   }
 
@@ -629,7 +626,9 @@ void bs_labeler::step(const Inputs& in) {
   u_end_q.step(eq_in);
   // The row buffer, merge list, free FIFO and P are written from their registered write ports.
   // Ports as {we, waddr, wdata, re, raddr}.
-  u_lbuf.step({lb_we_q, lb_waddr_q, lb_wdata_q, true, lb_raddr});
+  // The row buffer's data: {1, run_lab_q} for an active cell (run_lab_q holds the run label the
+  // S4 decision of the clock before chose), else 0.
+  u_lbuf.step({lb_we_q, lb_waddr_q, lb_val_q ? (1u << lb_) | run_lab_q : 0u, true, lb_raddr});
   bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
   pa_in.we = pb_in.we = wr_prev_we_q;
   pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
@@ -682,6 +681,7 @@ void bs_labeler::step(const Inputs& in) {
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
   free_head_q = fr_rdata;
+  lb_val_q = s4_active_q;  // before S4 advances
   // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
   s4_v_q = s3_v_q;
   s4_op_q = s3_op_q;
@@ -724,7 +724,6 @@ void bs_labeler::step(const Inputs& in) {
   wr_prev_data_q = p_in.wdata;
   lb_we_q = lb_in.we;
   lb_waddr_q = static_cast<std::uint32_t>(lb_in.waddr);
-  lb_wdata_q = lb_in.wdata;
   mrg_we_q = mrg_in.we;
   mrg_waddr_q = static_cast<std::uint32_t>(mrg_in.waddr);
   mrg_wdata_q = mrg_in.wdata;

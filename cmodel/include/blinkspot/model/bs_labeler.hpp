@@ -131,7 +131,8 @@ class bs_labeler {
   std::uint64_t wr_prev2_data_q = 0;
   // Registered write ports of the row buffer, the merge list and the free FIFO.
   bool lb_we_q = false;
-  std::uint32_t lb_waddr_q = 0, lb_wdata_q = 0;
+  std::uint32_t lb_waddr_q = 0;
+  bool lb_val_q = false;  // the row buffer write is {1, run_lab_q} (else 0)
   bool mrg_we_q = false;
   std::uint32_t mrg_waddr_q = 0, mrg_wdata_q = 0;
   bool fr_we_q = false;

@@ -329,25 +329,23 @@ module bs_labeler #(
       .rdata_o(lb_rdata)
   );
 
-  // Two copies of P, written identically: P_a serves S1, P_b serves S2. Both are written from
-  // the registered write (wr_prev_*_q), one clock after the S4 decision.
+  // Two copies of P: P_a serves S1, P_b serves S2. Both are written from the registered write
+  // (wr_prev_*_q), one clock after the S4 decision. S1 uses only the parent field, so P_a holds
+  // only that (LB bits: two DP16KD instead of three on the S1 read address, timing).
   reg p_we;
   reg [LB-1:0] p_waddr;
   reg [PW-1:0] p_wdata;
-  // of P_a's read only the parent field is used (p1_par)
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [PW-1:0] pa_rdata;
-  /* verilator lint_on UNUSEDSIGNAL */
+  wire [LB-1:0] pa_rdata;
   wire [PW-1:0] pb_rdata;
   reg [LB-1:0] pb_raddr;
   bs_sdp_ram #(
-      .DATA_WIDTH(PW),
+      .DATA_WIDTH(LB),
       .ADDR_WIDTH(LB)
   ) u_p_a (
       .clk(clk),
       .we_i(wr_prev_we_q),
       .waddr_i(wr_prev_addr_q),
-      .wdata_i(wr_prev_data_q),
+      .wdata_i(wr_prev_data_q[PW-1-:LB]),
       .re_i(1'b1),
       .raddr_i(s1_lab),
       .rdata_o(pa_rdata)
@@ -457,7 +455,7 @@ module bs_labeler #(
   (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab_q);
   (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q);
   (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
-  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata[PW-1-:LB];
+  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata;
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
                      (wr_prev2_we_q && wr_prev2_addr_q == s3_p_q) ? wr_prev2_data_q : pb_rdata;
   // S4: e forwarded from the write of the clock before, when it hit the address read by S2
@@ -1148,7 +1146,7 @@ module bs_labeler #(
   // Two-hop check (see the header): every root a scan uses is a root in P (the RAM and the
   // write decided in the clock before, which it receives in this clock).
   wire [LB-1:0] chk_parent = (wr_prev_we_q && wr_prev_addr_q == v_lab) ?
-                             wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab][PW-1-:LB];
+                             wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab];
   always @(posedge clk) begin
     if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
         chk_parent != v_lab) begin

@@ -160,7 +160,9 @@ void bs_labeler::step(const Inputs& in) {
     if (wr_prev2_we_q && wr_prev2_addr_q == addr) return wr_prev2_data_q;
     return rdata;
   };
-  const std::uint64_t p1 = fwd(s2_lab_q, u_p_a.rdata());
+  // P_a holds only the parent field (the only one S1 uses), P_b the whole entry
+  const std::uint64_t pa_entry = u_p_a.rdata() << (1 + cb_);
+  const std::uint64_t p1 = fwd(s2_lab_q, pa_entry);
   const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S4: the registered e, forwarded from the write of the clock before when that write hit the
@@ -406,8 +408,10 @@ void bs_labeler::step(const Inputs& in) {
   // Simulation check of the two-hop argument: is x a root in P (the RAM plus the write decided in
   // the clock before, which the RAM receives in this clock)?
   auto p_is_root = [&](std::uint32_t x) {
-    const std::uint64_t e = (wr_prev_we_q && wr_prev_addr_q == x) ? wr_prev_data_q : u_p_a.peek(x);
-    return ((e >> (1 + cb_)) & lmask_) == x;
+    const std::uint64_t parent = (wr_prev_we_q && wr_prev_addr_q == x)
+                                     ? (wr_prev_data_q >> (1 + cb_)) & lmask_
+                                     : u_p_a.peek(x);
+    return parent == x;
   };
   // The same check covers the two timing equivalences the RTL relies on: in the scan (for a valid
   // label above) and the complete phase fwd4s == fwd4, and where the scan compares v with L (inside
@@ -632,7 +636,8 @@ void bs_labeler::step(const Inputs& in) {
   bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
   pa_in.we = pb_in.we = wr_prev_we_q;
   pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
-  pa_in.wdata = pb_in.wdata = wr_prev_data_q;
+  pa_in.wdata = (wr_prev_data_q >> (1 + cb_)) & lmask_;  // the parent field only
+  pb_in.wdata = wr_prev_data_q;
   pa_in.re = true;
   pa_in.raddr = s1_lab;
   pb_in.re = true;

@@ -156,7 +156,7 @@ class bs_labeler {
   bs_sdp_ram<Desc> u_desc_q;
   bs_sdp_ram<std::uint32_t> u_end_q;  // {aborted, overrun, cell write pointer}
   bs_sdp_ram<std::uint32_t> u_lbuf;   // {valid, label}
-  bs_sdp_ram<std::uint64_t> u_p_a;    // {parent, stamp parity, stamp column}
+  bs_sdp_ram<std::uint64_t> u_p_a;    // parent (S1 uses no other field)
   bs_sdp_ram<std::uint64_t> u_p_b;
   bs_sdp_ram<Acc> u_acc;
   bs_sdp_ram<std::uint32_t> u_live;

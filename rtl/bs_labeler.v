@@ -467,29 +467,31 @@ module bs_labeler #(
   // when v is touched with L's stamp column (run_col_q): v is a root carrying its current stamp
   // (header), L a root touched in this row, and two roots touched in this row have different
   // stamp columns (a stamp is written only at a run's first cell, for one label). So the merge
-  // decision compares columns only, not labels (timing). The twin checks both equivalences
-  // (two_hop_violations()).
+  // decision compares columns only, not labels (timing). Moreover in the scan every P write is
+  // {new run label, its stamp}: P[x] <- {run_lab_d, row_par, run_col_d} (a stamp, a fresh label,
+  // either merge), and a write is decided only at an active cell, which leaves a run open. So
+  // when the forwarding hits in the scan (fwd4s), the run is open and the forwarded entry is
+  // {run_lab_q, row_par, run_col_q}: v = L, no merge, no stamp. The scan therefore decides from e
+  // alone, gated by !fwd4s (sc_*, timing: no forwarded candidate in the recurrence), and a run's
+  // first cell (no P write in the clock before) uses e directly. The twin checks all three
+  // equivalences (two_hop_violations()), the RTL too under BS_LABELER_CHECKS.
   wire row_par = row_q[0];
   wire [LB-1:0] e_lab = s4_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
   wire fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
   wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
-  /* verilator lint_off UNUSEDSIGNAL */
   wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;  // flatten: P[x] <- p3
-  wire [PW-1:0] p3s = fwd4s ? wr_prev_data_q : s4_e_q;  // scan, complete
-  /* verilator lint_on UNUSEDSIGNAL */
-  wire [LB-1:0] v_lab = p3s[PW-1-:LB];
-  wire [CB-1:0] v_col = p3s[CB-1:0];
+  wire [CB-1:0] e_col = s4_e_q[CB-1:0];
   wire w_touched = (wr_prev_data_q[CB] == row_par);
   wire e_touched = (s4_e_q[CB] == row_par);
-  wire w_col_lt = (wr_prev_data_q[CB-1:0] < run_col_q);
-  wire e_col_lt = (s4_e_q[CB-1:0] < run_col_q);
-  wire w_col_eq = (wr_prev_data_q[CB-1:0] == run_col_q);
-  wire e_col_eq = (s4_e_q[CB-1:0] == run_col_q);
+  wire e_col_lt = (e_col < run_col_q);
+  wire e_col_eq = (e_col == run_col_q);
+  // complete phase: v = the forwarded root
   wire v_touched = fwd4s ? w_touched : e_touched;
-  wire v_ne_run = fwd4s ? !(w_touched && w_col_eq) : !(e_touched && e_col_eq);
-  wire v_col_lt = fwd4s ? w_col_lt : e_col_lt;
   wire v_is_p = fwd4s ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
+  // scan: v != L (a merge), and L loses (v touched first)
+  wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
+  wire sc_lose = !fwd4s && e_touched && e_col_lt;
   // Acc read data.
   wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
   wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
@@ -770,18 +772,18 @@ module bs_labeler #(
     run_y0_d = t_y0;
     run_x1_d = t_x1;
     p_we = 1'b0;
-    p_wdata = {v_lab, row_par, s4_col_q};
+    p_wdata = {e_lab, row_par, s4_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
     // the run's last active cell, is in facc_q): the acc write is built from registers only.
     acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
-    acc_raddr = v_lab;
+    acc_raddr = e_lab;
     live_we = 1'b0;
     live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
     mrg_we = 1'b0;
     mrg_waddr = {row_q[0], merge_cnt_cur_q[RB-1:0]};
-    mrg_wdata = v_lab;
+    mrg_wdata = e_lab;
     lb_we = 1'b0;
     fr_we = 1'b0;
     fr_wdata = s4_p_q;
@@ -810,8 +812,8 @@ module bs_labeler #(
           run_x1_d = c_x;
           run_d = 1'b1;
           if (s4_lab_v_q) begin
-            run_lab_d = v_lab;
-            if (accw_q && !v_ne_run) begin
+            run_lab_d = e_lab;
+            if (accw_q && !sc_ne_run) begin
               // v is the class of the run that ended in the clock before, whose acc write is
               // this clock's (the read would miss it): its totals are the run totals t_*,
               // continue from them instead of folding.
@@ -822,10 +824,10 @@ module bs_labeler #(
               run_y0_d = t_y0;
               run_x1_d = tc_x1;
             end else fold_d = 1'b1;
-            if (!v_touched) begin
+            if (!e_touched) begin
               p_we = 1'b1;  // first touch of v in this row: stamp it
               run_col_d = s4_col_q;
-            end else run_col_d = v_col;
+            end else run_col_d = e_col;
           end else if (alloc_ok) begin
             run_lab_d = alloc_lab;
             run_col_d = s4_col_q;
@@ -844,17 +846,17 @@ module bs_labeler #(
           run_m10_d = (run_m10_q + c_m10) + f_m10;
           run_m01_d = (run_m01_q + c_m01) + f_m01;
           run_x1_d = tc_x1;
-          if (s4_lab_v_q && v_ne_run) begin
+          if (s4_lab_v_q && sc_ne_run) begin
             fold_d = 1'b1;
             p_we = 1'b1;
             mrg_we = 1'b1;
             merge_cnt_cur_d = merge_cnt_cur_q + 1'b1;
-            if (v_touched && v_col_lt) begin
+            if (sc_lose) begin
               // v was touched first: L loses.
-              p_wdata = {v_lab, row_par, v_col};
+              p_wdata = {e_lab, row_par, e_col};
               mrg_wdata = run_lab_q;
-              run_lab_d = v_lab;
-              run_col_d = v_col;
+              run_lab_d = e_lab;
+              run_col_d = e_col;
             end else begin
               p_wdata = {run_lab_q, row_par, run_col_q};
             end
@@ -898,7 +900,6 @@ module bs_labeler #(
     if (s4_op_q == OP_FLAT) p_waddr = s4_lab_q;
     else if (s4_op_q == OP_COMP) p_waddr = s4_p_q;
     else if (!run_q && !s4_lab_v_q) p_waddr = alloc_lab;
-    else if (fwd4s) p_waddr = (run_q && w_touched && w_col_lt) ? run_lab_q : w_lab;
     else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
 
     if (setup_now) begin
@@ -1145,6 +1146,11 @@ module bs_labeler #(
 `ifdef BS_LABELER_CHECKS
   // Two-hop check (see the header): every root a scan uses is a root in P (the RAM and the
   // write decided in the clock before, which it receives in this clock).
+  // v as the forwarding gives it (the scan uses e, see sc_*)
+  wire [PW-1:0] chk_p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  wire [LB-1:0] v_lab = chk_p3s[PW-1-:LB];
+  wire [CB-1:0] v_col = chk_p3s[CB-1:0];
+  wire chk_v_touched = (chk_p3s[CB] == row_par);
   wire [LB-1:0] chk_parent = (wr_prev_we_q && wr_prev_addr_q == v_lab) ?
                              wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab];
   always @(posedge clk) begin
@@ -1160,8 +1166,14 @@ module bs_labeler #(
       $stop;
     end
     if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
-        (run_q || accw_q) && v_ne_run != (v_lab != run_lab_q)) begin
+        (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q)) begin
       $display("bs_labeler: stamp test != label test at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+        (run_q ? (sc_lose != (chk_v_touched && v_col < run_col_q)) :
+                 (fwd4s || v_lab != e_lab))) begin
+      $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s4_col_q);
       $stop;
     end
   end

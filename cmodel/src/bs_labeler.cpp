@@ -181,7 +181,13 @@ void bs_labeler::step(const Inputs& in) {
   const bool v_touched = v_par == row_par;
   // v == L exactly when v is touched with L's stamp column (two roots touched in this row have
   // different stamp columns): the RTL compares columns, not labels (timing; checked below).
-  const bool v_is_run = v_touched && v_col == run_col_q;
+  // The scan decides from e alone, gated by !fwd4s (the RTL's sc_*): every scan write is {the new
+  // run label, its stamp} and leaves the run open, so a forwarding hit in the scan means v = L
+  // (no merge, no stamp), and a run's first cell has no write in the clock before (checked below).
+  const std::uint32_t e_col = static_cast<std::uint32_t>(s4_e_q) & cmask_;
+  const bool e_touched = (static_cast<std::uint32_t>(s4_e_q >> cb_) & 1u) == row_par;
+  const bool sc_ne_run = !fwd4s && !(e_touched && e_col == run_col_q);
+  const bool sc_lose = !fwd4s && e_touched && e_col < run_col_q;
   const Acc a = u_acc.rdata();
   // Run totals: run registers plus the registered fold (a fold requested in S4 of clock n is in
   // facc_q in clock n + 2).
@@ -414,28 +420,32 @@ void bs_labeler::step(const Inputs& in) {
     return parent == x;
   };
   // The same check covers the two timing equivalences the RTL relies on: in the scan (for a valid
-  // label above) and the complete phase fwd4s == fwd4, and where the scan compares v with L (inside
-  // a run, or a run starting right after one ended) the stamp test v_is_run == (v == L).
+  // label above) and the complete phase fwd4s == fwd4; where the scan compares v with L (inside a
+  // run, or a run starting right after one ended) the stamp test sc_ne_run == (v != L); the scan's
+  // decision from e (sc_lose inside a run, e itself at a run's first cell) equals the one from v.
   if (s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) && fwd4s != fwd4)
     ++two_hop_violations_;
   if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
-      (run_q || accw_q) && v_is_run != (v_lab == run_lab_q))
+      (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q))
+    ++two_hop_violations_;
+  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+      (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
     ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
-  p_in.waddr = v_lab;
-  p_in.wdata = pent(v_lab, row_par, s4_col_q);
+  p_in.waddr = e_lab;
+  p_in.wdata = pent(e_lab, row_par, s4_col_q);
   // The acc write of a run comes in the clock after its end, from the run totals (registers).
   bs_sdp_ram<Acc>::Inputs acc_in;
   acc_in.we = accw_q;
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
-  acc_in.raddr = v_lab;
+  acc_in.raddr = e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
   bs_sdp_ram<std::uint32_t>::Inputs mrg_in;
   mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
-  mrg_in.wdata = v_lab;
+  mrg_in.wdata = e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs lb_in;
   lb_in.waddr = s4_col_q;  // the data: {1, run_lab_q} a clock later when active (lb_val_q)
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
@@ -474,8 +484,8 @@ void bs_labeler::step(const Inputs& in) {
         if (s4_lab_v_q) {
           // Simulation check of the two-hop argument: v must be a root in P.
           if (!p_is_root(v_lab)) ++two_hop_violations_;
-          run_lab_d = v_lab;
-          if (accw_q && v_is_run) {
+          run_lab_d = e_lab;
+          if (accw_q && !sc_ne_run) {
             // v's acc write (the run that just ended) is this clock's: continue from the run
             // registers, which hold its totals, instead of folding.
             run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
@@ -487,11 +497,11 @@ void bs_labeler::step(const Inputs& in) {
           } else {
             fold_d = true;
           }
-          if (!v_touched) {
+          if (!e_touched) {
             p_in.we = true;
             run_col_d = s4_col_q;
           } else {
-            run_col_d = v_col;
+            run_col_d = e_col;
           }
         } else if (alloc_ok) {
           run_lab_d = alloc_lab;
@@ -519,17 +529,17 @@ void bs_labeler::step(const Inputs& in) {
         if (s4_lab_v_q) {
           if (!p_is_root(v_lab)) ++two_hop_violations_;
         }
-        if (s4_lab_v_q && !v_is_run) {
+        if (s4_lab_v_q && sc_ne_run) {
           fold_d = true;
           p_in.we = true;
           mrg_in.we = true;
           merge_cnt_cur_d = (merge_cnt_cur_q + 1) & rmask_;
-          if (v_touched && v_col < run_col_q) {
+          if (sc_lose) {
             p_in.waddr = run_lab_q;
-            p_in.wdata = pent(v_lab, row_par, v_col);
+            p_in.wdata = pent(e_lab, row_par, e_col);
             mrg_in.wdata = run_lab_q;
-            run_lab_d = v_lab;
-            run_col_d = v_col;
+            run_lab_d = e_lab;
+            run_col_d = e_col;
           } else {
             p_in.wdata = pent(run_lab_q, row_par, run_col_q);
           }
@@ -567,7 +577,7 @@ void bs_labeler::step(const Inputs& in) {
   else if (!run_q && !s4_lab_v_q)
     p_in.waddr = alloc_lab;
   else
-    p_in.waddr = (run_q && v_touched && v_col < run_col_q) ? run_lab_q : v_lab;
+    p_in.waddr = (run_q && e_touched && e_col < run_col_q) ? run_lab_q : e_lab;
 
   if (setup_now) {
     exhausted_d = false;

@@ -70,7 +70,9 @@ module bs_cell_accumulator #(
                      {2'b00, beat_mask_i[3]};
   wire [2:0] b_sx = {2'b00, beat_mask_i[1]} + {1'b0, beat_mask_i[2], 1'b0} +
                     {1'b0, beat_mask_i[3], beat_mask_i[3]};
-  wire [3:0] b_sy = {1'b0, b_m00} * {2'b00, beat_line_i};
+  // m00 * line (0..4 times 0..3) as two masked addends: LUTs, not a MULT18X18D (timing: the
+  // block multiplier's 3.1 ns and its routing were the design's worst path)
+  wire [3:0] b_sy = ({4{beat_line_i[0]}} & {1'b0, b_m00}) + ({4{beat_line_i[1]}} & {b_m00, 1'b0});
 
   // stage 1 registers
   reg                 s1_valid_q;

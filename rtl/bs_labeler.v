@@ -219,8 +219,12 @@ module bs_labeler #(
   reg s1_v_q, s2_v_q, s3_v_q, s4_v_q;
   reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q;
   reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q;
-  reg [LB-1:0] s2_lab_q, s3_lab_q, s4_lab_q;
-  reg s2_lab_v_q, s3_lab_v_q, s4_lab_v_q;
+  // S2 registers the row buffer / list read data as they come (timing: RAM -> register, no
+  // logic); the label and its validity are selected from them in S2 (s2_lab, s2_lab_v)
+  reg [LB:0] s2_lb_q;
+  reg [LB-1:0] s2_live_q, s2_mrg_q;
+  reg [LB-1:0] s3_lab_q, s4_lab_q;
+  reg s3_lab_v_q, s4_lab_v_q;
   reg [4:0] s2_m00_q, s3_m00_q, s4_m00_q;
   reg [4:0] s2_sx_q, s3_sx_q;
   reg [5:0] s2_sy_q, s3_sy_q;
@@ -446,14 +450,16 @@ module bs_labeler #(
   (* keep *) wire s1_sel_lb = (s1_op_q == OP_CELL);
   (* keep *) wire s1_sel_live = (s1_op_q == OP_COMP);
   wire [LB-1:0] s1_lab = s1_sel_lb ? lb_rdata[LB-1:0] : s1_sel_live ? live_rdata : mrg_rdata;
-  wire s1_lab_v = (s1_op_q == OP_CELL) ? (lb_rdata[LB] && row_q != {YB{1'b0}}) : 1'b1;
+  wire [LB-1:0] s2_lab = (s2_op_q == OP_CELL) ? s2_lb_q[LB-1:0] :
+                         (s2_op_q == OP_COMP) ? s2_live_q : s2_mrg_q;
+  wire s2_lab_v = (s2_op_q == OP_CELL) ? (s2_lb_q[LB] && row_q != {YB{1'b0}}) : 1'b1;
   // Forwarded P reads: the RAM misses the writes decided in the clock the read was issued in
   // (wr_prev_*_q now) and in the clock before (wr_prev2_*_q now); the newer one wins.
   // Only the parent field of the first read is used (p1_par); of the cell coordinates only CO
   // bits. The forwarded parent and the hit are formed from registers (kept, as s1_sel_*), so the
   // P_a read data pass one 2:1 multiplexer to the P_b read address (timing).
-  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab_q);
-  (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q);
+  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab);
+  (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab);
   (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
   wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata;
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
@@ -778,7 +784,9 @@ module bs_labeler #(
     acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
-    acc_raddr = e_lab;
+    // the acc read address from registers only (timing: it fans out to every acc DP16KD): the
+    // complete phase always reads at rho (used only when it emits), the scan at e's label
+    acc_raddr = (s4_op_q == OP_COMP) ? s4_p_q : e_lab;
     live_we = 1'b0;
     live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
     mrg_we = 1'b0;
@@ -874,7 +882,6 @@ module bs_labeler #(
       // A root not touched in row r: its region has ended.
       p_we = 1'b1;
       p_wdata = {s4_p_q, row_par, {CB{1'b0}}};
-      acc_raddr = s4_p_q;
       emit_d = 1'b1;
       fr_we = 1'b1;
     end
@@ -954,10 +961,11 @@ module bs_labeler #(
       s2_col_q <= {CB{1'b0}};
       s3_col_q <= {CB{1'b0}};
       s4_col_q <= {CB{1'b0}};
-      s2_lab_q <= {LB{1'b0}};
+      s2_lb_q <= {(LB + 1) {1'b0}};
+      s2_live_q <= {LB{1'b0}};
+      s2_mrg_q <= {LB{1'b0}};
       s3_lab_q <= {LB{1'b0}};
       s4_lab_q <= {LB{1'b0}};
-      s2_lab_v_q <= 1'b0;
       s3_lab_v_q <= 1'b0;
       s4_lab_v_q <= 1'b0;
       s2_m00_q <= 5'd0;
@@ -1060,16 +1068,17 @@ module bs_labeler #(
       s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
       s2_op_q <= s1_op_q;
       s2_col_q <= s1_col_q;
-      s2_lab_q <= s1_lab;
-      s2_lab_v_q <= s1_lab_v;
+      s2_lb_q <= lb_rdata;
+      s2_live_q <= live_rdata;
+      s2_mrg_q <= mrg_rdata;
       s2_m00_q <= cf_rdata[15:11];
       s2_sx_q <= cf_rdata[10:6];
       s2_sy_q <= cf_rdata[5:0];
       s3_v_q <= s2_v_q;
       s3_op_q <= s2_op_q;
       s3_col_q <= s2_col_q;
-      s3_lab_q <= s2_lab_q;
-      s3_lab_v_q <= s2_lab_v_q;
+      s3_lab_q <= s2_lab;
+      s3_lab_v_q <= s2_lab_v;
       s3_m00_q <= s2_m00_q;
       s3_sx_q <= s2_sx_q;
       s3_sy_q <= s2_sy_q;

@@ -107,8 +107,9 @@ void bs_labeler::reset() {
   s1_v_q = s2_v_q = s3_v_q = s4_v_q = false;
   s1_op_q = s2_op_q = s3_op_q = s4_op_q = OP_CELL;
   s1_col_q = s2_col_q = s3_col_q = s4_col_q = 0;
-  s2_lab_q = s3_lab_q = s4_lab_q = 0;
-  s2_lab_v_q = s3_lab_v_q = s4_lab_v_q = false;
+  s2_lb_q = s2_live_q = s2_mrg_q = 0;
+  s3_lab_q = s4_lab_q = 0;
+  s3_lab_v_q = s4_lab_v_q = false;
   s2_m00_q = s3_m00_q = s4_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
   s3_pm10_q = s3_pm01_q = 0;
   s3_p_q = s4_p_q = 0;
@@ -149,10 +150,15 @@ void bs_labeler::step(const Inputs& in) {
   const Desc dq = u_desc_q.rdata();
   const std::uint32_t cf_rdata = u_cell_fifo.rdata();
   const std::uint32_t lbr = u_lbuf.rdata();
+  const std::uint32_t live_r = u_live.rdata(), mrg_r = u_merge.rdata();
   const std::uint32_t s1_lab = s1_op_q == OP_CELL   ? (lbr & lmask_)
                                : s1_op_q == OP_COMP ? u_live.rdata()
                                                     : u_merge.rdata();
-  const bool s1_lab_v = s1_op_q == OP_CELL ? (((lbr >> lb_) & 1u) && row_q != 0) : true;
+  // S2 holds the read data as they came (as the RTL, timing); the label is selected there
+  const std::uint32_t s2_lab = s2_op_q == OP_CELL   ? (s2_lb_q & lmask_)
+                               : s2_op_q == OP_COMP ? s2_live_q
+                                                    : s2_mrg_q;
+  const bool s2_lab_v = s2_op_q == OP_CELL ? (((s2_lb_q >> lb_) & 1u) && row_q != 0) : true;
   // P reads miss the writes decided in their own clock (wr_prev_*_q now) and in the clock before
   // (wr_prev2_*_q now: the P write port is registered); the newer one wins.
   auto fwd = [&](std::uint32_t addr, std::uint64_t rdata) {
@@ -162,7 +168,7 @@ void bs_labeler::step(const Inputs& in) {
   };
   // P_a holds only the parent field (the only one S1 uses), P_b the whole entry
   const std::uint64_t pa_entry = u_p_a.rdata() << (1 + cb_);
-  const std::uint64_t p1 = fwd(s2_lab_q, pa_entry);
+  const std::uint64_t p1 = fwd(s2_lab, pa_entry);
   const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S4: the registered e, forwarded from the write of the clock before when that write hit the
@@ -439,7 +445,8 @@ void bs_labeler::step(const Inputs& in) {
   acc_in.we = accw_q;
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
-  acc_in.raddr = e_lab;
+  // from registers only, as the RTL (timing): the complete phase always reads at rho
+  acc_in.raddr = s4_op_q == OP_COMP ? s4_p_q : e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
@@ -558,7 +565,6 @@ void bs_labeler::step(const Inputs& in) {
     p_in.we = true;
     p_in.waddr = s4_p_q;
     p_in.wdata = pent(s4_p_q, row_par, 0);
-    acc_in.raddr = s4_p_q;
     emit_d = true;
     fr_in.we = true;
   }
@@ -712,8 +718,8 @@ void bs_labeler::step(const Inputs& in) {
   s3_v_q = s2_v_q;
   s3_op_q = s2_op_q;
   s3_col_q = s2_col_q;
-  s3_lab_q = s2_lab_q;
-  s3_lab_v_q = s2_lab_v_q;
+  s3_lab_q = s2_lab;
+  s3_lab_v_q = s2_lab_v;
   s3_m00_q = s2_m00_q;
   s3_sx_q = s2_sx_q;
   s3_sy_q = s2_sy_q;
@@ -723,8 +729,9 @@ void bs_labeler::step(const Inputs& in) {
   s2_v_q = s1_v_q && s1_op_q != OP_FREE;
   s2_op_q = s1_op_q;
   s2_col_q = s1_col_q;
-  s2_lab_q = s1_lab;
-  s2_lab_v_q = s1_lab_v;
+  s2_lb_q = lbr;
+  s2_live_q = live_r;  // read data before this edge (the RAMs have stepped)
+  s2_mrg_q = mrg_r;
   s2_m00_q = (cf_rdata >> (kCellSxBits + kCellSyBits)) & ones(kCellM00Bits);
   s2_sx_q = (cf_rdata >> kCellSyBits) & ones(kCellSxBits);
   s2_sy_q = cf_rdata & ones(kCellSyBits);

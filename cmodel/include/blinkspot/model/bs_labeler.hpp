@@ -113,8 +113,9 @@ class bs_labeler {
   bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false;
   std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0;
   std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0;
-  std::uint32_t s2_lab_q = 0, s3_lab_q = 0, s4_lab_q = 0;
-  bool s2_lab_v_q = false, s3_lab_v_q = false, s4_lab_v_q = false;
+  std::uint32_t s2_lb_q = 0, s2_live_q = 0, s2_mrg_q = 0;  // S0 read data, registered as they came
+  std::uint32_t s3_lab_q = 0, s4_lab_q = 0;
+  bool s3_lab_v_q = false, s4_lab_v_q = false;
   std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0;
   std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
   std::uint32_t s2_sy_q = 0, s3_sy_q = 0;

@@ -186,6 +186,11 @@ module bs_labeler #(
   reg desc_seen_q;  // descriptor of cur_ptr_q present and desc_rdata valid for it
   reg end_seen_q;  // end record of cur_ptr_q present and end_rdata valid for it
   reg [FA:0] cell_rd_ptr_q;
+  // cell_rd_ptr_q + fr_wc_q (mod 2^(FA+1)), one clock old: the ROW test "a whole row is in the
+  // FIFO" as the sign of one subtraction (timing; cell_rd_ptr_q and fr_wc_q are stable in the
+  // clock before every ROW clock: ROW is entered from NEXT or from the setup clock, which loads
+  // fr_wc_q and rd_wc_q together)
+  reg [FA:0] rd_wc_q;
   reg [4:0] fr_theta_l_q;
   reg [XB-1:0] fr_wc_q;  // cells per row
   reg [YB-1:0] fr_rows_q;  // cell rows
@@ -214,8 +219,12 @@ module bs_labeler #(
   reg s1_v_q, s2_v_q, s3_v_q, s4_v_q;
   reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q;
   reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q;
-  reg [LB-1:0] s2_lab_q, s3_lab_q, s4_lab_q;
-  reg s2_lab_v_q, s3_lab_v_q, s4_lab_v_q;
+  // S2 registers the row buffer / list read data as they come (timing: RAM -> register, no
+  // logic); the label and its validity are selected from them in S2 (s2_lab, s2_lab_v)
+  reg [LB:0] s2_lb_q;
+  reg [LB-1:0] s2_live_q, s2_mrg_q;
+  reg [LB-1:0] s3_lab_q, s4_lab_q;
+  reg s3_lab_v_q, s4_lab_v_q;
   reg [4:0] s2_m00_q, s3_m00_q, s4_m00_q;
   reg [4:0] s2_sx_q, s3_sx_q;
   reg [5:0] s2_sy_q, s3_sy_q;
@@ -235,7 +244,10 @@ module bs_labeler #(
   // Registered write ports of the row buffer, the merge list and the free FIFO (timing).
   reg lb_we_q;
   reg [CB-1:0] lb_waddr_q;
-  reg [LB:0] lb_wdata_q;
+  // the row buffer's write data is {1, run_lab_q} for an active cell, else 0: in the clock after
+  // the S4 decision run_lab_q holds the run label decided then (timing: the decision ends in
+  // run_lab_q, not in a copy of it), so only the activity is registered for the write
+  reg lb_val_q;
   reg mrg_we_q;
   reg [RB:0] mrg_waddr_q;
   reg [LB-1:0] mrg_wdata_q;
@@ -306,7 +318,6 @@ module bs_labeler #(
   );
 
   reg lb_we;
-  reg [LB:0] lb_wdata;
   reg [CB-1:0] lb_raddr;
   wire [LB:0] lb_rdata;
   bs_sdp_ram #(
@@ -316,27 +327,29 @@ module bs_labeler #(
       .clk(clk),
       .we_i(lb_we_q),
       .waddr_i(lb_waddr_q),
-      .wdata_i(lb_wdata_q),
+      .wdata_i({lb_val_q, run_lab_q & {LB{lb_val_q}}}),
       .re_i(1'b1),
       .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
   );
 
-  // Two copies of P, written identically: P_a serves S1, P_b serves S2. Both are written from
-  // the registered write (wr_prev_*_q), one clock after the S4 decision.
+  // Two copies of P: P_a serves S1, P_b serves S2. Both are written from the registered write
+  // (wr_prev_*_q), one clock after the S4 decision. S1 uses only the parent field, so P_a holds
+  // only that (LB bits: two DP16KD instead of three on the S1 read address, timing).
   reg p_we;
   reg [LB-1:0] p_waddr;
   reg [PW-1:0] p_wdata;
-  wire [PW-1:0] pa_rdata, pb_rdata;
+  wire [LB-1:0] pa_rdata;
+  wire [PW-1:0] pb_rdata;
   reg [LB-1:0] pb_raddr;
   bs_sdp_ram #(
-      .DATA_WIDTH(PW),
+      .DATA_WIDTH(LB),
       .ADDR_WIDTH(LB)
   ) u_p_a (
       .clk(clk),
       .we_i(wr_prev_we_q),
       .waddr_i(wr_prev_addr_q),
-      .wdata_i(wr_prev_data_q),
+      .wdata_i(wr_prev_data_q[PW-1-:LB]),
       .re_i(1'b1),
       .raddr_i(s1_lab),
       .rdata_o(pa_rdata)
@@ -431,36 +444,60 @@ module bs_labeler #(
   wire end_aborted = eq_rdata[END_W-1];
   wire end_overrun = eq_rdata[END_W-2];
   wire [FA:0] end_ptr = eq_rdata[FA:0];
-  wire [LB-1:0] s1_lab = (s1_op_q == OP_CELL) ? lb_rdata[LB-1:0] :
-                         (s1_op_q == OP_COMP) ? live_rdata : mrg_rdata;
-  wire s1_lab_v = (s1_op_q == OP_CELL) ? (lb_rdata[LB] && row_q != {YB{1'b0}}) : 1'b1;
+  // The RAM read data pass one multiplexer on their way to the next RAM's read address (timing):
+  // its selects are formed from registers beside the RAMs' clock-to-output and kept as signals
+  // of their own (keep: synthesis must not fold them into the read data's LUTs).
+  (* keep *) wire s1_sel_lb = (s1_op_q == OP_CELL);
+  (* keep *) wire s1_sel_live = (s1_op_q == OP_COMP);
+  wire [LB-1:0] s1_lab = s1_sel_lb ? lb_rdata[LB-1:0] : s1_sel_live ? live_rdata : mrg_rdata;
+  wire [LB-1:0] s2_lab = (s2_op_q == OP_CELL) ? s2_lb_q[LB-1:0] :
+                         (s2_op_q == OP_COMP) ? s2_live_q : s2_mrg_q;
+  wire s2_lab_v = (s2_op_q == OP_CELL) ? (s2_lb_q[LB] && row_q != {YB{1'b0}}) : 1'b1;
   // Forwarded P reads: the RAM misses the writes decided in the clock the read was issued in
   // (wr_prev_*_q now) and in the clock before (wr_prev2_*_q now); the newer one wins.
-  // Only the parent field of the first read is used; of the cell coordinates only CO bits.
-  /* verilator lint_off UNUSEDSIGNAL */
-  wire [PW-1:0] p1 = (wr_prev_we_q && wr_prev_addr_q == s2_lab_q) ? wr_prev_data_q :
-                     (wr_prev2_we_q && wr_prev2_addr_q == s2_lab_q) ? wr_prev2_data_q : pa_rdata;
-  /* verilator lint_on UNUSEDSIGNAL */
+  // Only the parent field of the first read is used (p1_par); of the cell coordinates only CO
+  // bits. The forwarded parent and the hit are formed from registers (kept, as s1_sel_*), so the
+  // P_a read data pass one 2:1 multiplexer to the P_b read address (timing).
+  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab);
+  (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab);
+  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
+  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata;
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
                      (wr_prev2_we_q && wr_prev2_addr_q == s3_p_q) ? wr_prev2_data_q : pb_rdata;
   // S4: e forwarded from the write of the clock before, when it hit the address read by S2
   // (s4_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
+  // In the scan and the complete phase every P write hits a root, so a write that hit s4_p_q hit
+  // e's parent too (p was a root, e = P[p] has parent p): there the forwarding tests e's parent
+  // only (fwd4s, timing; the same result as fwd4, which the flatten needs). And L == v exactly
+  // when v is touched with L's stamp column (run_col_q): v is a root carrying its current stamp
+  // (header), L a root touched in this row, and two roots touched in this row have different
+  // stamp columns (a stamp is written only at a run's first cell, for one label). So the merge
+  // decision compares columns only, not labels (timing). Moreover in the scan every P write is
+  // {new run label, its stamp}: P[x] <- {run_lab_d, row_par, run_col_d} (a stamp, a fresh label,
+  // either merge), and a write is decided only at an active cell, which leaves a run open. So
+  // when the forwarding hits in the scan (fwd4s), the run is open and the forwarded entry is
+  // {run_lab_q, row_par, run_col_q}: v = L, no merge, no stamp. The scan therefore decides from e
+  // alone, gated by !fwd4s (sc_*, timing: no forwarded candidate in the recurrence), and a run's
+  // first cell (no P write in the clock before) uses e directly. The twin checks all three
+  // equivalences (two_hop_violations()), the RTL too under BS_LABELER_CHECKS.
   wire row_par = row_q[0];
   wire [LB-1:0] e_lab = s4_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
-  wire fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
-  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;
-  wire [LB-1:0] v_lab = p3[PW-1-:LB];
-  wire [CB-1:0] v_col = p3[CB-1:0];
+  wire fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
+  wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
+  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;  // flatten: P[x] <- p3
+  wire [CB-1:0] e_col = s4_e_q[CB-1:0];
   wire w_touched = (wr_prev_data_q[CB] == row_par);
   wire e_touched = (s4_e_q[CB] == row_par);
-  wire w_col_lt = (wr_prev_data_q[CB-1:0] < run_col_q);
-  wire e_col_lt = (s4_e_q[CB-1:0] < run_col_q);
-  wire v_touched = fwd4 ? w_touched : e_touched;
-  wire v_ne_run = fwd4 ? (w_lab != run_lab_q) : (e_lab != run_lab_q);
-  wire v_col_lt = fwd4 ? w_col_lt : e_col_lt;
-  wire v_is_p = fwd4 ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
+  wire e_col_lt = (e_col < run_col_q);
+  wire e_col_eq = (e_col == run_col_q);
+  // complete phase: v = the forwarded root
+  wire v_touched = fwd4s ? w_touched : e_touched;
+  wire v_is_p = fwd4s ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
+  // scan: v != L (a merge), and L loses (v touched first)
+  wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
+  wire sc_lose = !fwd4s && e_touched && e_col_lt;
   // Acc read data.
   wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
   wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
@@ -510,7 +547,12 @@ module bs_labeler #(
   wire fx_gt_run = (fa_x1 > run_x1_q);
   wire fx_gt_cx = (fa_x1 > c_x);
   wire [CO-1:0] tc_x1 = (ffold_q && fx_gt_run && fx_gt_cx) ? fa_x1 : cx_gt_run ? c_x : run_x1_q;
-  wire [FA:0] cells_avail = (end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q;
+  // cells available >= fr_wc_q, for 1 <= fr_wc_q <= 2^CB and at most 2^FA cells available
+  // (the FIFO's depth): (available - fr_wc_q) mod 2^(FA+1) is below 2^FA exactly then, so the
+  // test is the top bit of one subtraction per source, from registers (timing).
+  wire [FA:0] wr_left = cell_wr_ptr_q - rd_wc_q;
+  wire [FA:0] end_left = end_ptr - rd_wc_q;
+  wire row_in_fifo = !(end_seen_q ? end_left[FA] : wr_left[FA]);
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
   wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   wire final_row = (row_q == fr_rows_q);
@@ -634,7 +676,7 @@ module bs_labeler #(
         merge_cnt_cur_d = {(RB + 1) {1'b0}};
         if (final_row) state_d = after_flat;
         else if (end_seen_q && (end_aborted || end_overrun)) state_d = ST_END;
-        else if (cells_avail >= {{(FA - CB) {1'b0}}, fr_wc_q}) state_d = ST_SCAN;
+        else if (row_in_fifo) state_d = ST_SCAN;
         else if (end_seen_q) begin
           malformed_d = 1'b1;  // the frame ended short of its size
           state_d = ST_END;
@@ -716,7 +758,7 @@ module bs_labeler #(
     endcase
 
     // ---- S2: read P_b at p.parent
-    pb_raddr = p1[PW-1-:LB];
+    pb_raddr = p1_par;
 
     // ---- S3 and S4
     exhausted_d = exhausted_q;
@@ -736,20 +778,21 @@ module bs_labeler #(
     run_y0_d = t_y0;
     run_x1_d = t_x1;
     p_we = 1'b0;
-    p_wdata = {v_lab, row_par, s4_col_q};
+    p_wdata = {e_lab, row_par, s4_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
     // the run's last active cell, is in facc_q): the acc write is built from registers only.
     acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
-    acc_raddr = v_lab;
+    // the acc read address from registers only (timing: it fans out to every acc DP16KD): the
+    // complete phase always reads at rho (used only when it emits), the scan at e's label
+    acc_raddr = (s4_op_q == OP_COMP) ? s4_p_q : e_lab;
     live_we = 1'b0;
     live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
     mrg_we = 1'b0;
     mrg_waddr = {row_q[0], merge_cnt_cur_q[RB-1:0]};
-    mrg_wdata = v_lab;
+    mrg_wdata = e_lab;
     lb_we = 1'b0;
-    lb_wdata = {1'b1, run_lab_q};
     fr_we = 1'b0;
     fr_wdata = s4_p_q;
     // never-used labels first (alloc_new_q < MAX_LABELS), then the free FIFO's head
@@ -760,7 +803,6 @@ module bs_labeler #(
     if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) begin
       lb_we = (s4_op_q == OP_CELL);
       if (!s4_active) begin
-        lb_wdata = {(LB + 1) {1'b0}};
         if (run_q) begin
           // Run end: the run registers hold the whole class in the next clock, acc write then.
           accw_d = 1'b1;
@@ -778,8 +820,8 @@ module bs_labeler #(
           run_x1_d = c_x;
           run_d = 1'b1;
           if (s4_lab_v_q) begin
-            run_lab_d = v_lab;
-            if (accw_q && !v_ne_run) begin
+            run_lab_d = e_lab;
+            if (accw_q && !sc_ne_run) begin
               // v is the class of the run that ended in the clock before, whose acc write is
               // this clock's (the read would miss it): its totals are the run totals t_*,
               // continue from them instead of folding.
@@ -790,10 +832,10 @@ module bs_labeler #(
               run_y0_d = t_y0;
               run_x1_d = tc_x1;
             end else fold_d = 1'b1;
-            if (!v_touched) begin
+            if (!e_touched) begin
               p_we = 1'b1;  // first touch of v in this row: stamp it
               run_col_d = s4_col_q;
-            end else run_col_d = v_col;
+            end else run_col_d = e_col;
           end else if (alloc_ok) begin
             run_lab_d = alloc_lab;
             run_col_d = s4_col_q;
@@ -812,23 +854,22 @@ module bs_labeler #(
           run_m10_d = (run_m10_q + c_m10) + f_m10;
           run_m01_d = (run_m01_q + c_m01) + f_m01;
           run_x1_d = tc_x1;
-          if (s4_lab_v_q && v_ne_run) begin
+          if (s4_lab_v_q && sc_ne_run) begin
             fold_d = 1'b1;
             p_we = 1'b1;
             mrg_we = 1'b1;
             merge_cnt_cur_d = merge_cnt_cur_q + 1'b1;
-            if (v_touched && v_col_lt) begin
+            if (sc_lose) begin
               // v was touched first: L loses.
-              p_wdata = {v_lab, row_par, v_col};
+              p_wdata = {e_lab, row_par, e_col};
               mrg_wdata = run_lab_q;
-              run_lab_d = v_lab;
-              run_col_d = v_col;
+              run_lab_d = e_lab;
+              run_col_d = e_col;
             end else begin
               p_wdata = {run_lab_q, row_par, run_col_q};
             end
           end
         end
-        lb_wdata = {1'b1, run_lab_d};
       end
     end
 
@@ -841,7 +882,6 @@ module bs_labeler #(
       // A root not touched in row r: its region has ended.
       p_we = 1'b1;
       p_wdata = {s4_p_q, row_par, {CB{1'b0}}};
-      acc_raddr = s4_p_q;
       emit_d = 1'b1;
       fr_we = 1'b1;
     end
@@ -852,23 +892,21 @@ module bs_labeler #(
     if (fr_we) free_wr_d = free_wr_q + 1'b1;
 
     // The same writes again when the label comes from the free FIFO, selected by a register-only
-    // condition, to shorten the path from its head register to the P and row buffer write ports.
+    // condition, to shorten the path from its head register to the P write port and run label.
     use_free = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
                !s4_lab_v_q && alloc_pop;
     if (use_free) begin
       p_wdata = {free_head_q, row_par, s4_col_q};
-      lb_wdata = {1'b1, free_head_q};
       run_lab_d = free_head_q;
     end
 
     // The P write address, written flat (timing): it only matters when p_we is set, so the
     // register-only cases (flatten, complete, a fresh label) select first and the data-dependent
     // one (a merge where L loses: run_lab_q, else the root v) is formed for both forwarding
-    // candidates in parallel, fwd4 choosing last. Same address as the cases above whenever p_we.
+    // candidates in parallel, fwd4s choosing last. Same address as the cases above whenever p_we.
     if (s4_op_q == OP_FLAT) p_waddr = s4_lab_q;
     else if (s4_op_q == OP_COMP) p_waddr = s4_p_q;
     else if (!run_q && !s4_lab_v_q) p_waddr = alloc_lab;
-    else if (fwd4) p_waddr = (run_q && w_touched && w_col_lt) ? run_lab_q : w_lab;
     else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
 
     if (setup_now) begin
@@ -893,6 +931,7 @@ module bs_labeler #(
       desc_seen_q <= 1'b0;
       end_seen_q <= 1'b0;
       cell_rd_ptr_q <= {(FA + 1) {1'b0}};
+      rd_wc_q <= {(FA + 1) {1'b0}};
       fr_theta_l_q <= 5'd0;
       fr_wc_q <= {XB{1'b0}};
       fr_rows_q <= {YB{1'b0}};
@@ -922,10 +961,11 @@ module bs_labeler #(
       s2_col_q <= {CB{1'b0}};
       s3_col_q <= {CB{1'b0}};
       s4_col_q <= {CB{1'b0}};
-      s2_lab_q <= {LB{1'b0}};
+      s2_lb_q <= {(LB + 1) {1'b0}};
+      s2_live_q <= {LB{1'b0}};
+      s2_mrg_q <= {LB{1'b0}};
       s3_lab_q <= {LB{1'b0}};
       s4_lab_q <= {LB{1'b0}};
-      s2_lab_v_q <= 1'b0;
       s3_lab_v_q <= 1'b0;
       s4_lab_v_q <= 1'b0;
       s2_m00_q <= 5'd0;
@@ -951,7 +991,7 @@ module bs_labeler #(
       wr_prev2_data_q <= {PW{1'b0}};
       lb_we_q <= 1'b0;
       lb_waddr_q <= {CB{1'b0}};
-      lb_wdata_q <= {(LB + 1) {1'b0}};
+      lb_val_q <= 1'b0;
       mrg_we_q <= 1'b0;
       mrg_waddr_q <= {(RB + 1) {1'b0}};
       mrg_wdata_q <= {LB{1'b0}};
@@ -1001,8 +1041,9 @@ module bs_labeler #(
       desc_seen_q <= (desc_wr_ptr_q != cur_ptr_d);
       end_seen_q <= (end_wr_ptr_q != cur_ptr_d);
       cell_rd_ptr_q <= cell_rd_ptr_d;
+      rd_wc_q <= cell_rd_ptr_q + {{(FA - CB) {1'b0}}, setup_now ? dq_rdata[25+2+:XB] : fr_wc_q};
       if (setup_now) begin
-                fr_theta_l_q <= dq_rdata[4:0];
+        fr_theta_l_q <= dq_rdata[4:0];
         fr_wc_q <= dq_rdata[25+2+:XB];
         fr_rows_q <= dq_rdata[13+2+:YB];
       end
@@ -1027,22 +1068,23 @@ module bs_labeler #(
       s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
       s2_op_q <= s1_op_q;
       s2_col_q <= s1_col_q;
-      s2_lab_q <= s1_lab;
-      s2_lab_v_q <= s1_lab_v;
+      s2_lb_q <= lb_rdata;
+      s2_live_q <= live_rdata;
+      s2_mrg_q <= mrg_rdata;
       s2_m00_q <= cf_rdata[15:11];
       s2_sx_q <= cf_rdata[10:6];
       s2_sy_q <= cf_rdata[5:0];
       s3_v_q <= s2_v_q;
       s3_op_q <= s2_op_q;
       s3_col_q <= s2_col_q;
-      s3_lab_q <= s2_lab_q;
-      s3_lab_v_q <= s2_lab_v_q;
+      s3_lab_q <= s2_lab;
+      s3_lab_v_q <= s2_lab_v;
       s3_m00_q <= s2_m00_q;
       s3_sx_q <= s2_sx_q;
       s3_sy_q <= s2_sy_q;
       s3_pm10_q <= c2_pm10;
       s3_pm01_q <= c2_pm01;
-      s3_p_q <= p1[PW-1-:LB];
+      s3_p_q <= p1_par;
       s4_v_q <= s3_v_q;
       s4_op_q <= s3_op_q;
       s4_col_q <= s3_col_q;
@@ -1062,7 +1104,7 @@ module bs_labeler #(
       wr_prev2_data_q <= wr_prev_data_q;
       lb_we_q <= lb_we;
       lb_waddr_q <= s4_col_q;
-      lb_wdata_q <= lb_wdata;
+      lb_val_q <= s4_active_q;
       mrg_we_q <= mrg_we;
       mrg_waddr_q <= mrg_waddr;
       mrg_wdata_q <= mrg_wdata;
@@ -1113,12 +1155,34 @@ module bs_labeler #(
 `ifdef BS_LABELER_CHECKS
   // Two-hop check (see the header): every root a scan uses is a root in P (the RAM and the
   // write decided in the clock before, which it receives in this clock).
+  // v as the forwarding gives it (the scan uses e, see sc_*)
+  wire [PW-1:0] chk_p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  wire [LB-1:0] v_lab = chk_p3s[PW-1-:LB];
+  wire [CB-1:0] v_col = chk_p3s[CB-1:0];
+  wire chk_v_touched = (chk_p3s[CB] == row_par);
   wire [LB-1:0] chk_parent = (wr_prev_we_q && wr_prev_addr_q == v_lab) ?
-                             wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab][PW-1-:LB];
+                             wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab];
   always @(posedge clk) begin
     if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
         chk_parent != v_lab) begin
       $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    // The timing equivalences of S4 (fwd4s, the stamp test for v != L; see there).
+    if (rst_n && s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) &&
+        fwd4s != fwd4) begin
+      $display("bs_labeler: fwd4s != fwd4 at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+        (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q)) begin
+      $display("bs_labeler: stamp test != label test at row %0d col %0d", row_q, s4_col_q);
+      $stop;
+    end
+    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+        (run_q ? (sc_lose != (chk_v_touched && v_col < run_col_q)) :
+                 (fwd4s || v_lab != e_lab))) begin
+      $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s4_col_q);
       $stop;
     end
   end

@@ -95,6 +95,7 @@ void bs_labeler::reset() {
   cur_ptr_q = 0;
   desc_seen_q = end_seen_q = false;
   cell_rd_ptr_q = 0;
+  rd_wc_q = 0;
   fr_theta_l_q = fr_wc_q = fr_rows_q = 0;
   malformed_q = exhausted_q = false;
   row_q = idx_q = 0;
@@ -106,8 +107,9 @@ void bs_labeler::reset() {
   s1_v_q = s2_v_q = s3_v_q = s4_v_q = false;
   s1_op_q = s2_op_q = s3_op_q = s4_op_q = OP_CELL;
   s1_col_q = s2_col_q = s3_col_q = s4_col_q = 0;
-  s2_lab_q = s3_lab_q = s4_lab_q = 0;
-  s2_lab_v_q = s3_lab_v_q = s4_lab_v_q = false;
+  s2_lb_q = s2_live_q = s2_mrg_q = 0;
+  s3_lab_q = s4_lab_q = 0;
+  s3_lab_v_q = s4_lab_v_q = false;
   s2_m00_q = s3_m00_q = s4_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
   s3_pm10_q = s3_pm01_q = 0;
   s3_p_q = s4_p_q = 0;
@@ -120,8 +122,8 @@ void bs_labeler::reset() {
   wr_prev2_we_q = false;
   wr_prev2_addr_q = 0;
   wr_prev2_data_q = 0;
-  lb_we_q = mrg_we_q = fr_we_q = false;
-  lb_waddr_q = lb_wdata_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
+  lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
+  lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
   facc_q = Acc{};
   run_q = false;
@@ -148,10 +150,15 @@ void bs_labeler::step(const Inputs& in) {
   const Desc dq = u_desc_q.rdata();
   const std::uint32_t cf_rdata = u_cell_fifo.rdata();
   const std::uint32_t lbr = u_lbuf.rdata();
+  const std::uint32_t live_r = u_live.rdata(), mrg_r = u_merge.rdata();
   const std::uint32_t s1_lab = s1_op_q == OP_CELL   ? (lbr & lmask_)
                                : s1_op_q == OP_COMP ? u_live.rdata()
                                                     : u_merge.rdata();
-  const bool s1_lab_v = s1_op_q == OP_CELL ? (((lbr >> lb_) & 1u) && row_q != 0) : true;
+  // S2 holds the read data as they came (as the RTL, timing); the label is selected there
+  const std::uint32_t s2_lab = s2_op_q == OP_CELL   ? (s2_lb_q & lmask_)
+                               : s2_op_q == OP_COMP ? s2_live_q
+                                                    : s2_mrg_q;
+  const bool s2_lab_v = s2_op_q == OP_CELL ? (((s2_lb_q >> lb_) & 1u) && row_q != 0) : true;
   // P reads miss the writes decided in their own clock (wr_prev_*_q now) and in the clock before
   // (wr_prev2_*_q now: the P write port is registered); the newer one wins.
   auto fwd = [&](std::uint32_t addr, std::uint64_t rdata) {
@@ -159,19 +166,34 @@ void bs_labeler::step(const Inputs& in) {
     if (wr_prev2_we_q && wr_prev2_addr_q == addr) return wr_prev2_data_q;
     return rdata;
   };
-  const std::uint64_t p1 = fwd(s2_lab_q, u_p_a.rdata());
+  // P_a holds only the parent field (the only one S1 uses), P_b the whole entry
+  const std::uint64_t pa_entry = u_p_a.rdata() << (1 + cb_);
+  const std::uint64_t p1 = fwd(s2_lab, pa_entry);
   const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S4: the registered e, forwarded from the write of the clock before when that write hit the
-  // address S2 read (s4_p_q) or e's parent.
+  // address S2 read (s4_p_q) or e's parent (fwd4, the flatten's P[P[x]]). In the scan and the
+  // complete phase every P write hits a root, so testing e's parent alone is the same (fwd4s,
+  // as the RTL forms it for timing; checked below).
   const std::uint32_t e_lab = static_cast<std::uint32_t>(s4_e_q >> (1 + cb_)) & lmask_;
-  const bool fwd4 = wr_prev_we_q && (wr_prev_addr_q == s4_p_q || wr_prev_addr_q == e_lab);
+  const bool fwd4s = wr_prev_we_q && wr_prev_addr_q == e_lab;
+  const bool fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
   const std::uint64_t p3 = fwd4 ? wr_prev_data_q : s4_e_q;
-  const std::uint32_t v_lab = static_cast<std::uint32_t>(p3 >> (1 + cb_)) & lmask_;
-  const std::uint32_t v_par = static_cast<std::uint32_t>(p3 >> cb_) & 1u;
-  const std::uint32_t v_col = static_cast<std::uint32_t>(p3) & cmask_;
+  const std::uint64_t p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  const std::uint32_t v_lab = static_cast<std::uint32_t>(p3s >> (1 + cb_)) & lmask_;
+  const std::uint32_t v_par = static_cast<std::uint32_t>(p3s >> cb_) & 1u;
+  const std::uint32_t v_col = static_cast<std::uint32_t>(p3s) & cmask_;
   const std::uint32_t row_par = row_q & 1u;
   const bool v_touched = v_par == row_par;
+  // v == L exactly when v is touched with L's stamp column (two roots touched in this row have
+  // different stamp columns): the RTL compares columns, not labels (timing; checked below).
+  // The scan decides from e alone, gated by !fwd4s (the RTL's sc_*): every scan write is {the new
+  // run label, its stamp} and leaves the run open, so a forwarding hit in the scan means v = L
+  // (no merge, no stamp), and a run's first cell has no write in the clock before (checked below).
+  const std::uint32_t e_col = static_cast<std::uint32_t>(s4_e_q) & cmask_;
+  const bool e_touched = (static_cast<std::uint32_t>(s4_e_q >> cb_) & 1u) == row_par;
+  const bool sc_ne_run = !fwd4s && !(e_touched && e_col == run_col_q);
+  const bool sc_lose = !fwd4s && e_touched && e_col < run_col_q;
   const Acc a = u_acc.rdata();
   // Run totals: run registers plus the registered fold (a fold requested in S4 of clock n is in
   // facc_q in clock n + 2).
@@ -204,8 +226,10 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t c_m10 = s4_m10_q;
   const std::uint32_t c_m01 = s4_m01_q;
   const bool s4_active = s4_active_q;
-  const std::uint32_t cells_avail =
-      ((end_seen_q ? end_ptr : cell_wr_ptr_q) - cell_rd_ptr_q) & fmask_;
+  // a whole row is in the FIFO: the sign of (available - fr_wc_q) mod 2^(FA+1), from rd_wc_q =
+  // cell_rd_ptr_q + fr_wc_q of the clock before (timing, as the RTL forms it)
+  const std::uint32_t row_left = ((end_seen_q ? end_ptr : cell_wr_ptr_q) - rd_wc_q) & fmask_;
+  const bool row_in_fifo = (row_left >> fa_) == 0;
   const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
   const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
   const bool final_row = row_q == fr_rows_q;
@@ -295,7 +319,7 @@ void bs_labeler::step(const Inputs& in) {
         state_d = after_flat;
       } else if (end_seen_q && (end_aborted || end_overrun)) {
         state_d = ST_END;
-      } else if (cells_avail >= fr_wc_q) {
+      } else if (row_in_fifo) {
         state_d = ST_SCAN;
       } else if (end_seen_q) {
         malformed_d = true;
@@ -396,27 +420,41 @@ void bs_labeler::step(const Inputs& in) {
   // Simulation check of the two-hop argument: is x a root in P (the RAM plus the write decided in
   // the clock before, which the RAM receives in this clock)?
   auto p_is_root = [&](std::uint32_t x) {
-    const std::uint64_t e = (wr_prev_we_q && wr_prev_addr_q == x) ? wr_prev_data_q : u_p_a.peek(x);
-    return ((e >> (1 + cb_)) & lmask_) == x;
+    const std::uint64_t parent = (wr_prev_we_q && wr_prev_addr_q == x)
+                                     ? (wr_prev_data_q >> (1 + cb_)) & lmask_
+                                     : u_p_a.peek(x);
+    return parent == x;
   };
+  // The same check covers the two timing equivalences the RTL relies on: in the scan (for a valid
+  // label above) and the complete phase fwd4s == fwd4; where the scan compares v with L (inside a
+  // run, or a run starting right after one ended) the stamp test sc_ne_run == (v != L); the scan's
+  // decision from e (sc_lose inside a run, e itself at a run's first cell) equals the one from v.
+  if (s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) && fwd4s != fwd4)
+    ++two_hop_violations_;
+  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+      (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q))
+    ++two_hop_violations_;
+  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+      (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
+    ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
-  p_in.waddr = v_lab;
-  p_in.wdata = pent(v_lab, row_par, s4_col_q);
+  p_in.waddr = e_lab;
+  p_in.wdata = pent(e_lab, row_par, s4_col_q);
   // The acc write of a run comes in the clock after its end, from the run totals (registers).
   bs_sdp_ram<Acc>::Inputs acc_in;
   acc_in.we = accw_q;
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
-  acc_in.raddr = v_lab;
+  // from registers only, as the RTL (timing): the complete phase always reads at rho
+  acc_in.raddr = s4_op_q == OP_COMP ? s4_p_q : e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
   bs_sdp_ram<std::uint32_t>::Inputs mrg_in;
   mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
-  mrg_in.wdata = v_lab;
+  mrg_in.wdata = e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs lb_in;
-  lb_in.waddr = s4_col_q;
-  lb_in.wdata = (1u << lb_) | run_lab_q;
+  lb_in.waddr = s4_col_q;  // the data: {1, run_lab_q} a clock later when active (lb_val_q)
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
   fr_in.waddr = free_wr_q & lmask_;
   fr_in.wdata = s4_p_q;
@@ -435,7 +473,6 @@ void bs_labeler::step(const Inputs& in) {
   if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) {
     lb_in.we = s4_op_q == OP_CELL;
     if (!s4_active) {
-      lb_in.wdata = 0;
       if (run_q) {
         accw_d = true;
         live_in.we = true;
@@ -454,8 +491,8 @@ void bs_labeler::step(const Inputs& in) {
         if (s4_lab_v_q) {
           // Simulation check of the two-hop argument: v must be a root in P.
           if (!p_is_root(v_lab)) ++two_hop_violations_;
-          run_lab_d = v_lab;
-          if (accw_q && v_lab == run_lab_q) {
+          run_lab_d = e_lab;
+          if (accw_q && !sc_ne_run) {
             // v's acc write (the run that just ended) is this clock's: continue from the run
             // registers, which hold its totals, instead of folding.
             run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
@@ -467,11 +504,11 @@ void bs_labeler::step(const Inputs& in) {
           } else {
             fold_d = true;
           }
-          if (!v_touched) {
+          if (!e_touched) {
             p_in.we = true;
             run_col_d = s4_col_q;
           } else {
-            run_col_d = v_col;
+            run_col_d = e_col;
           }
         } else if (alloc_ok) {
           run_lab_d = alloc_lab;
@@ -499,23 +536,22 @@ void bs_labeler::step(const Inputs& in) {
         if (s4_lab_v_q) {
           if (!p_is_root(v_lab)) ++two_hop_violations_;
         }
-        if (s4_lab_v_q && v_lab != run_lab_q) {
+        if (s4_lab_v_q && sc_ne_run) {
           fold_d = true;
           p_in.we = true;
           mrg_in.we = true;
           merge_cnt_cur_d = (merge_cnt_cur_q + 1) & rmask_;
-          if (v_touched && v_col < run_col_q) {
+          if (sc_lose) {
             p_in.waddr = run_lab_q;
-            p_in.wdata = pent(v_lab, row_par, v_col);
+            p_in.wdata = pent(e_lab, row_par, e_col);
             mrg_in.wdata = run_lab_q;
-            run_lab_d = v_lab;
-            run_col_d = v_col;
+            run_lab_d = e_lab;
+            run_col_d = e_col;
           } else {
             p_in.wdata = pent(run_lab_q, row_par, run_col_q);
           }
         }
       }
-      lb_in.wdata = (1u << lb_) | run_lab_d;
     }
   }
 
@@ -529,7 +565,6 @@ void bs_labeler::step(const Inputs& in) {
     p_in.we = true;
     p_in.waddr = s4_p_q;
     p_in.wdata = pent(s4_p_q, row_par, 0);
-    acc_in.raddr = s4_p_q;
     emit_d = true;
     fr_in.we = true;
   }
@@ -548,7 +583,7 @@ void bs_labeler::step(const Inputs& in) {
   else if (!run_q && !s4_lab_v_q)
     p_in.waddr = alloc_lab;
   else
-    p_in.waddr = (run_q && v_touched && v_col < run_col_q) ? run_lab_q : v_lab;
+    p_in.waddr = (run_q && e_touched && e_col < run_col_q) ? run_lab_q : e_lab;
 
   if (setup_now) {
     exhausted_d = false;
@@ -611,11 +646,14 @@ void bs_labeler::step(const Inputs& in) {
   u_end_q.step(eq_in);
   // The row buffer, merge list, free FIFO and P are written from their registered write ports.
   // Ports as {we, waddr, wdata, re, raddr}.
-  u_lbuf.step({lb_we_q, lb_waddr_q, lb_wdata_q, true, lb_raddr});
+  // The row buffer's data: {1, run_lab_q} for an active cell (run_lab_q holds the run label the
+  // S4 decision of the clock before chose), else 0.
+  u_lbuf.step({lb_we_q, lb_waddr_q, lb_val_q ? (1u << lb_) | run_lab_q : 0u, true, lb_raddr});
   bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
   pa_in.we = pb_in.we = wr_prev_we_q;
   pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
-  pa_in.wdata = pb_in.wdata = wr_prev_data_q;
+  pa_in.wdata = (wr_prev_data_q >> (1 + cb_)) & lmask_;  // the parent field only
+  pb_in.wdata = wr_prev_data_q;
   pa_in.re = true;
   pa_in.raddr = s1_lab;
   pb_in.re = true;
@@ -642,6 +680,7 @@ void bs_labeler::step(const Inputs& in) {
   end_wr_ptr_q = end_wr_ptr_d;
   state_q = state_d;
   cur_ptr_q = cur_ptr_d;
+  rd_wc_q = (cell_rd_ptr_q + (setup_now ? (dq.width / kCell) & xmask_ : fr_wc_q)) & fmask_;
   cell_rd_ptr_q = cell_rd_ptr_d;
   if (setup_now) {
     fr_theta_l_q = dq.theta_l;
@@ -663,6 +702,7 @@ void bs_labeler::step(const Inputs& in) {
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
   free_head_q = fr_rdata;
+  lb_val_q = s4_active_q;  // before S4 advances
   // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
   s4_v_q = s3_v_q;
   s4_op_q = s3_op_q;
@@ -678,8 +718,8 @@ void bs_labeler::step(const Inputs& in) {
   s3_v_q = s2_v_q;
   s3_op_q = s2_op_q;
   s3_col_q = s2_col_q;
-  s3_lab_q = s2_lab_q;
-  s3_lab_v_q = s2_lab_v_q;
+  s3_lab_q = s2_lab;
+  s3_lab_v_q = s2_lab_v;
   s3_m00_q = s2_m00_q;
   s3_sx_q = s2_sx_q;
   s3_sy_q = s2_sy_q;
@@ -689,8 +729,9 @@ void bs_labeler::step(const Inputs& in) {
   s2_v_q = s1_v_q && s1_op_q != OP_FREE;
   s2_op_q = s1_op_q;
   s2_col_q = s1_col_q;
-  s2_lab_q = s1_lab;
-  s2_lab_v_q = s1_lab_v;
+  s2_lb_q = lbr;
+  s2_live_q = live_r;  // read data before this edge (the RAMs have stepped)
+  s2_mrg_q = mrg_r;
   s2_m00_q = (cf_rdata >> (kCellSxBits + kCellSyBits)) & ones(kCellM00Bits);
   s2_sx_q = (cf_rdata >> kCellSyBits) & ones(kCellSxBits);
   s2_sy_q = cf_rdata & ones(kCellSyBits);
@@ -705,7 +746,6 @@ void bs_labeler::step(const Inputs& in) {
   wr_prev_data_q = p_in.wdata;
   lb_we_q = lb_in.we;
   lb_waddr_q = static_cast<std::uint32_t>(lb_in.waddr);
-  lb_wdata_q = lb_in.wdata;
   mrg_we_q = mrg_in.we;
   mrg_waddr_q = static_cast<std::uint32_t>(mrg_in.waddr);
   mrg_wdata_q = mrg_in.wdata;

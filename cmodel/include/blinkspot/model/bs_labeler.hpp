@@ -94,6 +94,7 @@ class bs_labeler {
   bool desc_seen_q = false;
   bool end_seen_q = false;
   std::uint32_t cell_rd_ptr_q = 0;
+  std::uint32_t rd_wc_q = 0;  // cell_rd_ptr_q + fr_wc_q, one clock old (the ROW test)
   std::uint32_t fr_theta_l_q = 0;
   std::uint32_t fr_wc_q = 0;
   std::uint32_t fr_rows_q = 0;
@@ -112,8 +113,9 @@ class bs_labeler {
   bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false;
   std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0;
   std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0;
-  std::uint32_t s2_lab_q = 0, s3_lab_q = 0, s4_lab_q = 0;
-  bool s2_lab_v_q = false, s3_lab_v_q = false, s4_lab_v_q = false;
+  std::uint32_t s2_lb_q = 0, s2_live_q = 0, s2_mrg_q = 0;  // S0 read data, registered as they came
+  std::uint32_t s3_lab_q = 0, s4_lab_q = 0;
+  bool s3_lab_v_q = false, s4_lab_v_q = false;
   std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0;
   std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
   std::uint32_t s2_sy_q = 0, s3_sy_q = 0;
@@ -130,7 +132,8 @@ class bs_labeler {
   std::uint64_t wr_prev2_data_q = 0;
   // Registered write ports of the row buffer, the merge list and the free FIFO.
   bool lb_we_q = false;
-  std::uint32_t lb_waddr_q = 0, lb_wdata_q = 0;
+  std::uint32_t lb_waddr_q = 0;
+  bool lb_val_q = false;  // the row buffer write is {1, run_lab_q} (else 0)
   bool mrg_we_q = false;
   std::uint32_t mrg_waddr_q = 0, mrg_wdata_q = 0;
   bool fr_we_q = false;
@@ -154,7 +157,7 @@ class bs_labeler {
   bs_sdp_ram<Desc> u_desc_q;
   bs_sdp_ram<std::uint32_t> u_end_q;  // {aborted, overrun, cell write pointer}
   bs_sdp_ram<std::uint32_t> u_lbuf;   // {valid, label}
-  bs_sdp_ram<std::uint64_t> u_p_a;    // {parent, stamp parity, stamp column}
+  bs_sdp_ram<std::uint64_t> u_p_a;    // parent (S1 uses no other field)
   bs_sdp_ram<std::uint64_t> u_p_b;
   bs_sdp_ram<Acc> u_acc;
   bs_sdp_ram<std::uint32_t> u_live;

@@ -72,42 +72,43 @@
 //
 // C++ twin: blinkspot::model::bs_labeler (cmodel/src/bs_labeler.cpp), same register names.
 `default_nettype none
+`include "bs_widths.vh"
 
 module bs_labeler #(
     parameter integer MAX_WIDTH  = 512,  // pixels, multiple of 4, 16 ... 2048
     parameter integer MAX_HEIGHT = 512,  // pixels, multiple of 4, 4 ... 2048
     parameter integer MAX_LABELS = 2048  // label slots (parent table and accumulator depth)
 ) (
-    input  wire        clk,
-    input  wire        rst_n,
-    input  wire        sof_i,
-    input  wire [31:0] frame_index_i,
-    input  wire [11:0] frame_width_i,
-    input  wire [11:0] frame_height_i,
-    input  wire [ 7:0] frame_theta_b_i,
-    input  wire [ 4:0] frame_theta_l_i,
-    input  wire        cell_valid_i,
-    input  wire [ 4:0] cell_m00_i,
-    input  wire [ 4:0] cell_sx_i,
-    input  wire [ 5:0] cell_sy_i,
-    input  wire        cell_eof_i,
-    input  wire        abort_i,
-    output reg         item_valid_o,
-    output reg  [ 1:0] item_kind_o,
-    output reg  [31:0] item_frame_index_o,
-    output reg  [11:0] item_width_o,
-    output reg  [11:0] item_height_o,
-    output reg  [ 7:0] item_theta_b_o,
-    output reg  [ 4:0] item_theta_l_o,
-    output reg  [22:0] item_m00_o,
-    output reg  [31:0] item_m10_o,
-    output reg  [31:0] item_m01_o,
-    output reg  [ 8:0] item_cell_x0_o,
-    output reg  [ 8:0] item_cell_y0_o,
-    output reg  [ 8:0] item_cell_x1_o,
-    output reg  [ 8:0] item_cell_y1_o,
-    output reg  [ 3:0] item_flags_o,
-    output reg         busy_o
+    input  wire                              clk,
+    input  wire                              rst_n,
+    input  wire                              sof_i,
+    input  wire [  `BS_FRAME_INDEX_BITS-1:0] frame_index_i,
+    input  wire [   `BS_IMAGE_SIZE_BITS-1:0] frame_width_i,
+    input  wire [   `BS_IMAGE_SIZE_BITS-1:0] frame_height_i,
+    input  wire [      `BS_THETA_B_BITS-1:0] frame_theta_b_i,
+    input  wire [      `BS_THETA_L_BITS-1:0] frame_theta_l_i,
+    input  wire                              cell_valid_i,
+    input  wire [     `BS_CELL_M00_BITS-1:0] cell_m00_i,
+    input  wire [      `BS_CELL_SX_BITS-1:0] cell_sx_i,
+    input  wire [      `BS_CELL_SY_BITS-1:0] cell_sy_i,
+    input  wire                              cell_eof_i,
+    input  wire                              abort_i,
+    output reg                               item_valid_o,
+    output reg  [    `BS_ITEM_KIND_BITS-1:0] item_kind_o,
+    output reg  [  `BS_FRAME_INDEX_BITS-1:0] item_frame_index_o,
+    output reg  [   `BS_IMAGE_SIZE_BITS-1:0] item_width_o,
+    output reg  [   `BS_IMAGE_SIZE_BITS-1:0] item_height_o,
+    output reg  [      `BS_THETA_B_BITS-1:0] item_theta_b_o,
+    output reg  [      `BS_THETA_L_BITS-1:0] item_theta_l_o,
+    output reg  [          `BS_M00_BITS-1:0] item_m00_o,
+    output reg  [          `BS_M10_BITS-1:0] item_m10_o,
+    output reg  [          `BS_M01_BITS-1:0] item_m01_o,
+    output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_x0_o,
+    output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_y0_o,
+    output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_x1_o,
+    output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_y1_o,
+    output reg  [`BS_TRAILER_FLAGS_BITS-1:0] item_flags_o,
+    output reg                               busy_o
 );
 
   // The shared constants file defines more than this module uses.
@@ -130,11 +131,38 @@ module bs_labeler #(
   localparam integer QDEPTH = 1 << QA;  // frames in the descriptor / end queues
   localparam integer FDEPTH = 1 << FA;  // cells in the cell FIFO
   localparam integer PW = LB + 1 + CB;  // P entry: {parent, stamp parity, stamp column}
-  localparam integer CELL_W = 16;  // cell FIFO word: {m00 5, sx 5, sy 6}
-  localparam integer DESC_W = 69;  // {index 32, width 12, height 12, theta_b 8, theta_l 5}
+  localparam integer CELL_SHIFT = $clog2(BS_CELL_SIZE);  // pixels -> cells: 2 bits
   localparam integer END_W = FA + 3;  // {aborted, overrun, cell write pointer FA+1}
-  localparam integer ACC_W = 23 + 32 + 32 + 4 * 9;  // {m00, m10, m01, x0, y0, x1, y1}
-  localparam integer CO = 9;  // cell coordinate bits of the item ports
+  localparam integer CO = `BS_CELL_COORD_BITS;  // cell coordinate bits of the item ports
+  // Word layouts (LSB of each field), all from bs_widths.vh. Cell FIFO: {m00, sx, sy}.
+  localparam integer CF_SY_LSB = 0;
+  localparam integer CF_SX_LSB = CF_SY_LSB + `BS_CELL_SY_BITS;
+  localparam integer CF_M00_LSB = CF_SX_LSB + `BS_CELL_SX_BITS;
+  localparam integer CELL_W = CF_M00_LSB + `BS_CELL_M00_BITS;
+  // Descriptor queue: {index, width, height, theta_b, theta_l}.
+  localparam integer DQ_THETA_L_LSB = 0;
+  localparam integer DQ_THETA_B_LSB = DQ_THETA_L_LSB + `BS_THETA_L_BITS;
+  localparam integer DQ_HEIGHT_LSB = DQ_THETA_B_LSB + `BS_THETA_B_BITS;
+  localparam integer DQ_WIDTH_LSB = DQ_HEIGHT_LSB + `BS_IMAGE_SIZE_BITS;
+  localparam integer DQ_INDEX_LSB = DQ_WIDTH_LSB + `BS_IMAGE_SIZE_BITS;
+  localparam integer DESC_W = DQ_INDEX_LSB + `BS_FRAME_INDEX_BITS;
+  // Accumulator entry: {m00, m10, m01, x0, y0, x1, y1}.
+  localparam integer ACC_Y1_LSB = 0;
+  localparam integer ACC_X1_LSB = ACC_Y1_LSB + CO;
+  localparam integer ACC_Y0_LSB = ACC_X1_LSB + CO;
+  localparam integer ACC_X0_LSB = ACC_Y0_LSB + CO;
+  localparam integer ACC_M01_LSB = ACC_X0_LSB + CO;
+  localparam integer ACC_M10_LSB = ACC_M01_LSB + `BS_M01_BITS;
+  localparam integer ACC_M00_LSB = ACC_M10_LSB + `BS_M10_BITS;
+  localparam integer ACC_W = ACC_M00_LSB + `BS_M00_BITS;
+  // A cell's 4*cx*m00 and 4*cy*m00 (S2): the product of a (CO + CELL_SHIFT)-bit pixel
+  // coordinate and an m00 of BS_CELL_M00_BITS fits in the sum of the two widths (16 bits).
+  localparam integer PM_W = CO + CELL_SHIFT + `BS_CELL_M00_BITS;
+  // Zero-extension width for the column and row counters before their low CO bits are taken:
+  // wider than CO, CB (<= CO) and YB, so that no extension's zero pad is empty.
+  localparam integer EXT_W = CO + YB;
+  // Verilog integer width: the frame sizes are zero-extended to it to compare with parameters.
+  localparam integer INT_W = 32;
 
   // Pipeline operations.
   localparam [2:0] OP_CELL = 3'd0;  // scan: one cell
@@ -191,7 +219,7 @@ module bs_labeler #(
   // clock before every ROW clock: ROW is entered from NEXT or from the setup clock, which loads
   // fr_wc_q and rd_wc_q together)
   reg [FA:0] rd_wc_q;
-  reg [4:0] fr_theta_l_q;
+  reg [`BS_THETA_L_BITS-1:0] fr_theta_l_q;
   reg [XB-1:0] fr_wc_q;  // cells per row
   reg [YB-1:0] fr_rows_q;  // cell rows
   reg malformed_q;  // frame size out of range, or ended short
@@ -225,16 +253,17 @@ module bs_labeler #(
   reg [LB-1:0] s2_live_q, s2_mrg_q;
   reg [LB-1:0] s3_lab_q, s4_lab_q;
   reg s3_lab_v_q, s4_lab_v_q;
-  reg [4:0] s2_m00_q, s3_m00_q, s4_m00_q;
-  reg [4:0] s2_sx_q, s3_sx_q;
-  reg [5:0] s2_sy_q, s3_sy_q;
+  reg [`BS_CELL_M00_BITS-1:0] s2_m00_q, s3_m00_q, s4_m00_q;
+  reg [`BS_CELL_SX_BITS-1:0] s2_sx_q, s3_sx_q;
+  reg [`BS_CELL_SY_BITS-1:0] s2_sy_q, s3_sy_q;
   // 4*cx*m00 and 4*cy*m00 of the cell at S3, multiplied in S2 (timing: the multiplier and the
   // adders of c3_m10 / c3_m01 are in different clocks; row_q is constant during a scan)
-  reg [15:0] s3_pm10_q, s3_pm01_q;
+  reg [PM_W-1:0] s3_pm10_q, s3_pm01_q;
   reg [LB-1:0] s3_p_q, s4_p_q;  // P[x].parent, forwarded
   reg [PW-1:0] s4_e_q;  // P[p], forwarded from the write of S2's clock
   reg s4_active_q;  // the cell at S4 is active
-  reg [31:0] s4_m10_q, s4_m01_q;  // the cell's moments
+  reg [`BS_M10_BITS-1:0] s4_m10_q;  // the cell's moments
+  reg [`BS_M01_BITS-1:0] s4_m01_q;
   reg wr_prev_we_q;  // the P write decided in the previous clock (the P RAMs' write port)
   reg [LB-1:0] wr_prev_addr_q;
   reg [PW-1:0] wr_prev_data_q;
@@ -262,9 +291,9 @@ module bs_labeler #(
   reg run_q;  // inside a run
   reg [LB-1:0] run_lab_q;  // L
   reg [CB-1:0] run_col_q;  // L's stamp column (first touch in this row)
-  reg [22:0] run_m00_q;
-  reg [31:0] run_m10_q;
-  reg [31:0] run_m01_q;
+  reg [`BS_M00_BITS-1:0] run_m00_q;
+  reg [`BS_M10_BITS-1:0] run_m10_q;
+  reg [`BS_M01_BITS-1:0] run_m01_q;
   reg [CO-1:0] run_x0_q, run_y0_q, run_x1_q;
 
   // ---------------------------------------------------------------------------------------------
@@ -444,6 +473,16 @@ module bs_labeler #(
   wire end_aborted = eq_rdata[END_W-1];
   wire end_overrun = eq_rdata[END_W-2];
   wire [FA:0] end_ptr = eq_rdata[FA:0];
+  wire [`BS_FRAME_INDEX_BITS-1:0] dq_index = dq_rdata[DQ_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
+  wire [`BS_IMAGE_SIZE_BITS-1:0] dq_width = dq_rdata[DQ_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS];
+  wire [`BS_IMAGE_SIZE_BITS-1:0] dq_height = dq_rdata[DQ_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS];
+  wire [`BS_THETA_B_BITS-1:0] dq_theta_b = dq_rdata[DQ_THETA_B_LSB+:`BS_THETA_B_BITS];
+  wire [`BS_THETA_L_BITS-1:0] dq_theta_l = dq_rdata[DQ_THETA_L_LSB+:`BS_THETA_L_BITS];
+  // the frame size in cells (the size is a multiple of BS_CELL_SIZE unless size_bad)
+  wire [XB-1:0] dq_wc = dq_width[CELL_SHIFT+:XB];
+  wire [YB-1:0] dq_rows = dq_height[CELL_SHIFT+:YB];
+  wire [INT_W-1:0] dq_width_ext = {{(INT_W - `BS_IMAGE_SIZE_BITS) {1'b0}}, dq_width};
+  wire [INT_W-1:0] dq_height_ext = {{(INT_W - `BS_IMAGE_SIZE_BITS) {1'b0}}, dq_height};
   // The RAM read data pass one multiplexer on their way to the next RAM's read address (timing):
   // its selects are formed from registers beside the RAMs' clock-to-output and kept as signals
   // of their own (keep: synthesis must not fold them into the read data's LUTs).
@@ -499,46 +538,54 @@ module bs_labeler #(
   wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
   wire sc_lose = !fwd4s && e_touched && e_col_lt;
   // Acc read data.
-  wire [22:0] a_m00 = acc_rdata[ACC_W-1-:23];
-  wire [31:0] a_m10 = acc_rdata[ACC_W-24-:32];
-  wire [31:0] a_m01 = acc_rdata[ACC_W-56-:32];
-  wire [CO-1:0] a_x0 = acc_rdata[4*CO-1-:CO];
-  wire [CO-1:0] a_y0 = acc_rdata[3*CO-1-:CO];
-  wire [CO-1:0] a_x1 = acc_rdata[2*CO-1-:CO];
-  wire [CO-1:0] a_y1 = acc_rdata[CO-1:0];
+  wire [`BS_M00_BITS-1:0] a_m00 = acc_rdata[ACC_M00_LSB+:`BS_M00_BITS];
+  wire [`BS_M10_BITS-1:0] a_m10 = acc_rdata[ACC_M10_LSB+:`BS_M10_BITS];
+  wire [`BS_M01_BITS-1:0] a_m01 = acc_rdata[ACC_M01_LSB+:`BS_M01_BITS];
+  wire [CO-1:0] a_x0 = acc_rdata[ACC_X0_LSB+:CO];
+  wire [CO-1:0] a_y0 = acc_rdata[ACC_Y0_LSB+:CO];
+  wire [CO-1:0] a_x1 = acc_rdata[ACC_X1_LSB+:CO];
+  wire [CO-1:0] a_y1 = acc_rdata[ACC_Y1_LSB+:CO];
   // Registered fold data (a fold requested in S4 of clock n is in facc_q in clock n + 2).
-  wire [22:0] fa_m00 = facc_q[ACC_W-1-:23];
-  wire [31:0] fa_m10 = facc_q[ACC_W-24-:32];
-  wire [31:0] fa_m01 = facc_q[ACC_W-56-:32];
-  wire [CO-1:0] fa_x0 = facc_q[4*CO-1-:CO];
-  wire [CO-1:0] fa_y0 = facc_q[3*CO-1-:CO];
-  wire [CO-1:0] fa_x1 = facc_q[2*CO-1-:CO];
+  wire [`BS_M00_BITS-1:0] fa_m00 = facc_q[ACC_M00_LSB+:`BS_M00_BITS];
+  wire [`BS_M10_BITS-1:0] fa_m10 = facc_q[ACC_M10_LSB+:`BS_M10_BITS];
+  wire [`BS_M01_BITS-1:0] fa_m01 = facc_q[ACC_M01_LSB+:`BS_M01_BITS];
+  wire [CO-1:0] fa_x0 = facc_q[ACC_X0_LSB+:CO];
+  wire [CO-1:0] fa_y0 = facc_q[ACC_Y0_LSB+:CO];
+  wire [CO-1:0] fa_x1 = facc_q[ACC_X1_LSB+:CO];
   // Run totals: run registers plus the registered fold (registers only).
-  wire [22:0] f_m00 = ffold_q ? fa_m00 : 23'd0;
-  wire [31:0] f_m10 = ffold_q ? fa_m10 : 32'd0;
-  wire [31:0] f_m01 = ffold_q ? fa_m01 : 32'd0;
-  wire [22:0] t_m00 = run_m00_q + f_m00;
-  wire [31:0] t_m10 = run_m10_q + f_m10;
-  wire [31:0] t_m01 = run_m01_q + f_m01;
+  wire [`BS_M00_BITS-1:0] f_m00 = ffold_q ? fa_m00 : {`BS_M00_BITS{1'b0}};
+  wire [`BS_M10_BITS-1:0] f_m10 = ffold_q ? fa_m10 : {`BS_M10_BITS{1'b0}};
+  wire [`BS_M01_BITS-1:0] f_m01 = ffold_q ? fa_m01 : {`BS_M01_BITS{1'b0}};
+  wire [`BS_M00_BITS-1:0] t_m00 = run_m00_q + f_m00;
+  wire [`BS_M10_BITS-1:0] t_m10 = run_m10_q + f_m10;
+  wire [`BS_M01_BITS-1:0] t_m01 = run_m01_q + f_m01;
   wire [CO-1:0] t_x0 = (ffold_q && fa_x0 < run_x0_q) ? fa_x0 : run_x0_q;
   wire [CO-1:0] t_y0 = (ffold_q && fa_y0 < run_y0_q) ? fa_y0 : run_y0_q;
   wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
   // The cell at S3 (moments, registered for S4) and at S4 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [15:0] col2_ext = {{(16 - CB) {1'b0}}, s2_col_q};
-  wire [15:0] col_ext = {{(16 - CB) {1'b0}}, s4_col_q};
-  wire [15:0] row_ext = {{(16 - YB) {1'b0}}, row_q};
+  wire [EXT_W-1:0] col2_ext = {{(EXT_W - CB) {1'b0}}, s2_col_q};
+  wire [EXT_W-1:0] col_ext = {{(EXT_W - CB) {1'b0}}, s4_col_q};
+  wire [EXT_W-1:0] row_ext = {{(EXT_W - YB) {1'b0}}, row_q};
   /* verilator lint_on UNUSEDSIGNAL */
   wire [CO-1:0] c2_x = col2_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
-  wire [15:0] c2_pm10 = {5'd0, c2_x, 2'b00} * {11'd0, s2_m00_q};
-  wire [15:0] c2_pm01 = {5'd0, c_y, 2'b00} * {11'd0, s2_m00_q};
-  wire [31:0] c3_m10 = {16'd0, s3_pm10_q} + {27'd0, s3_sx_q};
-  wire [31:0] c3_m01 = {16'd0, s3_pm01_q} + {26'd0, s3_sy_q};
+  // {cx, 00} = 4 * cx (CELL_SHIFT zero bits: the cell's left pixel column), times m00; both
+  // operands zero-extended to PM_W, the width of the product
+  wire [PM_W-1:0] c2_m00_ext = {{(PM_W - `BS_CELL_M00_BITS) {1'b0}}, s2_m00_q};
+  wire [PM_W-1:0] c2_pm10 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c2_x, {CELL_SHIFT{1'b0}}} *
+                            c2_m00_ext;
+  wire [PM_W-1:0] c2_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c_y, {CELL_SHIFT{1'b0}}} *
+                            c2_m00_ext;
+  wire [`BS_M10_BITS-1:0] c3_m10 = {{(`BS_M10_BITS - PM_W) {1'b0}}, s3_pm10_q} +
+                                   {{(`BS_M10_BITS - `BS_CELL_SX_BITS) {1'b0}}, s3_sx_q};
+  wire [`BS_M01_BITS-1:0] c3_m01 = {{(`BS_M01_BITS - PM_W) {1'b0}}, s3_pm01_q} +
+                                   {{(`BS_M01_BITS - `BS_CELL_SY_BITS) {1'b0}}, s3_sy_q};
   wire s3_active = (s3_op_q == OP_CELL) && (s3_m00_q >= fr_theta_l_q);
-  wire [31:0] c_m10 = s4_m10_q;
-  wire [31:0] c_m01 = s4_m01_q;
+  wire [`BS_M00_BITS-1:0] c_m00 = {{(`BS_M00_BITS - `BS_CELL_M00_BITS) {1'b0}}, s4_m00_q};
+  wire [`BS_M10_BITS-1:0] c_m10 = s4_m10_q;
+  wire [`BS_M01_BITS-1:0] c_m01 = s4_m01_q;
   wire s4_active = s4_active_q;
   // max(cell, t_x1) = max(fold, cell, run) from three comparisons of registers in parallel
   // (timing: no comparison depends on another's result; the fold wins only when it exceeds
@@ -575,11 +622,12 @@ module bs_labeler #(
   reg run_d;
   reg [LB-1:0] run_lab_d;
   reg [CB-1:0] run_col_d;
-  reg [22:0] run_m00_d;
-  reg [31:0] run_m10_d, run_m01_d;
+  reg [`BS_M00_BITS-1:0] run_m00_d;
+  reg [`BS_M10_BITS-1:0] run_m10_d;
+  reg [`BS_M01_BITS-1:0] run_m01_d;
   reg [CO-1:0] run_x0_d, run_y0_d, run_x1_d;
   reg hdr_now, trl_now, setup_now;
-  reg [3:0] trl_flags;
+  reg [`BS_TRAILER_FLAGS_BITS-1:0] trl_flags;
   reg [3:0] after_scan, after_flat, after_comp, after_free;
   reg [LB-1:0] alloc_lab;
   reg alloc_ok, alloc_pop;
@@ -592,10 +640,10 @@ module bs_labeler #(
     after_comp = (!final_row && merge_cnt_prev_q != {(RB + 1) {1'b0}}) ? ST_FREE : after_free;
     after_flat = (live_cnt_prev_q != {(RB + 1) {1'b0}}) ? ST_COMP : after_comp;
     after_scan = (merge_cnt_cur_q != {(RB + 1) {1'b0}}) ? ST_FLAT : after_flat;
-    size_bad = ({20'd0, dq_rdata[36:25]} < BS_CELL_SIZE) ||
-               ({20'd0, dq_rdata[36:25]} > MAX_WIDTH) || (dq_rdata[26:25] != 2'b00) ||
-               ({20'd0, dq_rdata[24:13]} < BS_CELL_SIZE) ||
-               ({20'd0, dq_rdata[24:13]} > MAX_HEIGHT) || (dq_rdata[14:13] != 2'b00);
+    size_bad = (dq_width_ext < BS_CELL_SIZE) || (dq_width_ext > MAX_WIDTH) ||
+               (dq_width[CELL_SHIFT-1:0] != {CELL_SHIFT{1'b0}}) ||
+               (dq_height_ext < BS_CELL_SIZE) || (dq_height_ext > MAX_HEIGHT) ||
+               (dq_height[CELL_SHIFT-1:0] != {CELL_SHIFT{1'b0}});
 
     // ---- input side
     in_frame_d = in_frame_q;
@@ -651,7 +699,7 @@ module bs_labeler #(
     hdr_now = 1'b0;
     trl_now = 1'b0;
     setup_now = 1'b0;
-    trl_flags = 4'd0;
+    trl_flags = {`BS_TRAILER_FLAGS_BITS{1'b0}};
     case (state_q)
       ST_IDLE: begin
         if (desc_seen_q) begin
@@ -812,7 +860,7 @@ module bs_labeler #(
         run_d = 1'b0;
       end else begin
         if (!run_q) begin
-          run_m00_d = {18'd0, s4_m00_q};
+          run_m00_d = c_m00;
           run_m10_d = c_m10;
           run_m01_d = c_m01;
           run_x0_d = c_x;
@@ -825,7 +873,7 @@ module bs_labeler #(
               // v is the class of the run that ended in the clock before, whose acc write is
               // this clock's (the read would miss it): its totals are the run totals t_*,
               // continue from them instead of folding.
-              run_m00_d = (run_m00_q + {18'd0, s4_m00_q}) + f_m00;
+              run_m00_d = (run_m00_q + c_m00) + f_m00;
               run_m10_d = (run_m10_q + c_m10) + f_m10;
               run_m01_d = (run_m01_q + c_m01) + f_m01;
               run_x0_d = t_x0;
@@ -850,7 +898,7 @@ module bs_labeler #(
           end
         end else begin
           // (run + cell) + fold: one adder after the acc read data (timing); same sums.
-          run_m00_d = (run_m00_q + {18'd0, s4_m00_q}) + f_m00;
+          run_m00_d = (run_m00_q + c_m00) + f_m00;
           run_m10_d = (run_m10_q + c_m10) + f_m10;
           run_m01_d = (run_m01_q + c_m01) + f_m01;
           run_x1_d = tc_x1;
@@ -932,7 +980,7 @@ module bs_labeler #(
       end_seen_q <= 1'b0;
       cell_rd_ptr_q <= {(FA + 1) {1'b0}};
       rd_wc_q <= {(FA + 1) {1'b0}};
-      fr_theta_l_q <= 5'd0;
+      fr_theta_l_q <= {`BS_THETA_L_BITS{1'b0}};
       fr_wc_q <= {XB{1'b0}};
       fr_rows_q <= {YB{1'b0}};
       malformed_q <= 1'b0;
@@ -968,21 +1016,21 @@ module bs_labeler #(
       s4_lab_q <= {LB{1'b0}};
       s3_lab_v_q <= 1'b0;
       s4_lab_v_q <= 1'b0;
-      s2_m00_q <= 5'd0;
-      s3_m00_q <= 5'd0;
-      s4_m00_q <= 5'd0;
-      s2_sx_q <= 5'd0;
-      s3_sx_q <= 5'd0;
-      s2_sy_q <= 6'd0;
-      s3_sy_q <= 6'd0;
-      s3_pm10_q <= 16'd0;
-      s3_pm01_q <= 16'd0;
+      s2_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s3_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s4_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s2_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
+      s3_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
+      s2_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
+      s3_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
+      s3_pm10_q <= {PM_W{1'b0}};
+      s3_pm01_q <= {PM_W{1'b0}};
       s3_p_q <= {LB{1'b0}};
       s4_p_q <= {LB{1'b0}};
       s4_e_q <= {PW{1'b0}};
       s4_active_q <= 1'b0;
-      s4_m10_q <= 32'd0;
-      s4_m01_q <= 32'd0;
+      s4_m10_q <= {`BS_M10_BITS{1'b0}};
+      s4_m01_q <= {`BS_M01_BITS{1'b0}};
       wr_prev_we_q <= 1'b0;
       wr_prev_addr_q <= {LB{1'b0}};
       wr_prev_data_q <= {PW{1'b0}};
@@ -1006,27 +1054,27 @@ module bs_labeler #(
       run_q <= 1'b0;
       run_lab_q <= {LB{1'b0}};
       run_col_q <= {CB{1'b0}};
-      run_m00_q <= 23'd0;
-      run_m10_q <= 32'd0;
-      run_m01_q <= 32'd0;
+      run_m00_q <= {`BS_M00_BITS{1'b0}};
+      run_m10_q <= {`BS_M10_BITS{1'b0}};
+      run_m01_q <= {`BS_M01_BITS{1'b0}};
       run_x0_q <= {CO{1'b0}};
       run_y0_q <= {CO{1'b0}};
       run_x1_q <= {CO{1'b0}};
       item_valid_o <= 1'b0;
       item_kind_o <= BS_ITEM_HEADER;
-      item_frame_index_o <= 32'd0;
-      item_width_o <= 12'd0;
-      item_height_o <= 12'd0;
-      item_theta_b_o <= 8'd0;
-      item_theta_l_o <= 5'd0;
-      item_m00_o <= 23'd0;
-      item_m10_o <= 32'd0;
-      item_m01_o <= 32'd0;
+      item_frame_index_o <= {`BS_FRAME_INDEX_BITS{1'b0}};
+      item_width_o <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      item_height_o <= {`BS_IMAGE_SIZE_BITS{1'b0}};
+      item_theta_b_o <= {`BS_THETA_B_BITS{1'b0}};
+      item_theta_l_o <= {`BS_THETA_L_BITS{1'b0}};
+      item_m00_o <= {`BS_M00_BITS{1'b0}};
+      item_m10_o <= {`BS_M10_BITS{1'b0}};
+      item_m01_o <= {`BS_M01_BITS{1'b0}};
       item_cell_x0_o <= {CO{1'b0}};
       item_cell_y0_o <= {CO{1'b0}};
       item_cell_x1_o <= {CO{1'b0}};
       item_cell_y1_o <= {CO{1'b0}};
-      item_flags_o <= 4'd0;
+      item_flags_o <= {`BS_TRAILER_FLAGS_BITS{1'b0}};
       busy_o <= 1'b0;
     end else begin
       in_frame_q <= in_frame_d;
@@ -1041,11 +1089,11 @@ module bs_labeler #(
       desc_seen_q <= (desc_wr_ptr_q != cur_ptr_d);
       end_seen_q <= (end_wr_ptr_q != cur_ptr_d);
       cell_rd_ptr_q <= cell_rd_ptr_d;
-      rd_wc_q <= cell_rd_ptr_q + {{(FA - CB) {1'b0}}, setup_now ? dq_rdata[25+2+:XB] : fr_wc_q};
+      rd_wc_q <= cell_rd_ptr_q + {{(FA - CB) {1'b0}}, setup_now ? dq_wc : fr_wc_q};
       if (setup_now) begin
-        fr_theta_l_q <= dq_rdata[4:0];
-        fr_wc_q <= dq_rdata[25+2+:XB];
-        fr_rows_q <= dq_rdata[13+2+:YB];
+        fr_theta_l_q <= dq_theta_l;
+        fr_wc_q <= dq_wc;
+        fr_rows_q <= dq_rows;
       end
       malformed_q <= malformed_d;
       exhausted_q <= exhausted_d;
@@ -1071,9 +1119,9 @@ module bs_labeler #(
       s2_lb_q <= lb_rdata;
       s2_live_q <= live_rdata;
       s2_mrg_q <= mrg_rdata;
-      s2_m00_q <= cf_rdata[15:11];
-      s2_sx_q <= cf_rdata[10:6];
-      s2_sy_q <= cf_rdata[5:0];
+      s2_m00_q <= cf_rdata[CF_M00_LSB+:`BS_CELL_M00_BITS];
+      s2_sx_q <= cf_rdata[CF_SX_LSB+:`BS_CELL_SX_BITS];
+      s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
       s3_v_q <= s2_v_q;
       s3_op_q <= s2_op_q;
       s3_col_q <= s2_col_q;
@@ -1130,23 +1178,23 @@ module bs_labeler #(
       item_valid_o <= hdr_now | trl_now | emit_q;
       if (hdr_now) begin
         item_kind_o <= BS_ITEM_HEADER;
-        item_frame_index_o <= dq_rdata[68:37];
-        item_width_o <= dq_rdata[36:25];
-        item_height_o <= dq_rdata[24:13];
-        item_theta_b_o <= dq_rdata[12:5];
-        item_theta_l_o <= dq_rdata[4:0];
+        item_frame_index_o <= dq_index;
+        item_width_o <= dq_width;
+        item_height_o <= dq_height;
+        item_theta_b_o <= dq_theta_b;
+        item_theta_l_o <= dq_theta_l;
       end
       if (emit_q) item_kind_o <= BS_ITEM_REGION;
       if (trl_now) item_kind_o <= BS_ITEM_TRAILER;
       if (hdr_now | trl_now | emit_q) begin
-        item_m00_o <= emit_q ? a_m00 : 23'd0;
-        item_m10_o <= emit_q ? a_m10 : 32'd0;
-        item_m01_o <= emit_q ? a_m01 : 32'd0;
+        item_m00_o <= emit_q ? a_m00 : {`BS_M00_BITS{1'b0}};
+        item_m10_o <= emit_q ? a_m10 : {`BS_M10_BITS{1'b0}};
+        item_m01_o <= emit_q ? a_m01 : {`BS_M01_BITS{1'b0}};
         item_cell_x0_o <= emit_q ? a_x0 : {CO{1'b0}};
         item_cell_y0_o <= emit_q ? a_y0 : {CO{1'b0}};
         item_cell_x1_o <= emit_q ? a_x1 : {CO{1'b0}};
         item_cell_y1_o <= emit_q ? a_y1 : {CO{1'b0}};
-        item_flags_o <= trl_now ? trl_flags : 4'd0;
+        item_flags_o <= trl_now ? trl_flags : {`BS_TRAILER_FLAGS_BITS{1'b0}};
       end
       busy_o <= (desc_wr_ptr_d != cur_ptr_d) | trl_now;
     end

@@ -43,11 +43,10 @@ constexpr std::uint32_t ST_NEXT = 10;
 constexpr std::uint32_t ST_END = 11;
 
 constexpr int kQueueAddrBits = 2;  // frame queue: 4 frames (QA of the RTL)
-constexpr int kCoordBits = 9;      // cell coordinate bits of the item ports (CO)
-constexpr int kM00Bits = 23;       // item_m00_o width
-constexpr int kCellM00Bits = 5, kCellSxBits = 5, kCellSyBits = 6;  // cell_*_i widths
-constexpr int kSizeBits = 12;                                      // frame_width_i, _height_i
-constexpr int kThetaBBits = 8, kThetaLBits = 5;                    // frame_theta_*_i
+// The field widths are params.hpp's (bs_widths.vh of the RTL): kCellCoordBits is CO, the cell
+// coordinate bits of the item ports. The frame index and the m10 / m01 sums are kept in
+// std::uint32_t, which wraps exactly as their RTL registers do only at 32 bits.
+static_assert(kFrameIndexBits == 32 && kM10Bits == 32 && kM01Bits == 32);
 
 }  // namespace
 
@@ -139,7 +138,7 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t fdepth = 1u << fa_;
   const std::uint32_t qdepth = 1u << kQueueAddrBits;
   const std::uint32_t max_labels = static_cast<std::uint32_t>(max_labels_);
-  const std::uint32_t coord_mask = ones(kCoordBits);
+  const std::uint32_t coord_mask = ones(kCellCoordBits);
   const std::uint32_t m00_mask = ones(kM00Bits);
 
   // ---- field views of registers and read data
@@ -276,8 +275,9 @@ void bs_labeler::step(const Inputs& in) {
       dq_in.we = true;
       dq_in.waddr = desc_wr_ptr_q & (qdepth - 1);
       dq_in.wdata =
-          Desc{in.frame_index, in.frame_width & ones(kSizeBits), in.frame_height & ones(kSizeBits),
-               in.frame_theta_b & ones(kThetaBBits), in.frame_theta_l & ones(kThetaLBits)};
+          Desc{in.frame_index, in.frame_width & ones(kImageSizeBits),
+               in.frame_height & ones(kImageSizeBits), in.frame_theta_b & ones(kThetaBBits),
+               in.frame_theta_l & ones(kThetaLBits)};
       desc_wr_ptr_d = (desc_wr_ptr_q + 1) & qmask_;
       in_frame_d = true;
       in_overrun_d = false;

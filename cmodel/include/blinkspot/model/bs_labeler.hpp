@@ -16,7 +16,7 @@ class bs_labeler {
   struct Inputs {
     bool sof = false;
     std::uint32_t frame_index = 0;
-    std::uint32_t frame_width = 0;  // 12 bits
+    std::uint32_t frame_width = 0;  // kImageSizeBits bits (params.hpp), as frame_height
     std::uint32_t frame_height = 0;
     std::uint32_t frame_theta_b = 0;
     std::uint32_t frame_theta_l = 0;
@@ -153,7 +153,7 @@ class bs_labeler {
   Outputs out_;
 
   // Memories.
-  bs_sdp_ram<std::uint32_t> u_cell_fifo;  // {m00 5, sx 5, sy 6}
+  bs_sdp_ram<std::uint32_t> u_cell_fifo;  // {m00, sx, sy}: kCellM00Bits, kCellSxBits, kCellSyBits
   bs_sdp_ram<Desc> u_desc_q;
   bs_sdp_ram<std::uint32_t> u_end_q;  // {aborted, overrun, cell write pointer}
   bs_sdp_ram<std::uint32_t> u_lbuf;   // {valid, label}

@@ -89,8 +89,19 @@ module bs_axil_regs #(
   wire [1:0] aw_addr_unused = aw_addr_q[1:0];
   // verilator lint_on UNUSEDSIGNAL
   reg        w_full_q;
+  // All 32 bits are held (the twin's w_data_q); the bits above the widest field are read only
+  // by the value checks below, which take them at capture, so synthesis drops those flip-flops.
+  // verilator lint_off UNUSEDSIGNAL
   reg [31:0] w_data_q;
+  // verilator lint_on UNUSEDSIGNAL
   reg [ 3:0] w_strb_q;
+  // The value checks of the held write data, worked out when it is taken (timing: the 32-bit
+  // comparisons fed the clear of five 32-bit counters in one clock, 7.93 ns, the design's worst
+  // path on ECP5). w_data_q does not change while it is held, so they always equal the checks
+  // of w_data_q itself (the C++ twin computes them from it).
+  reg        w_width_ok_q;
+  reg        w_height_ok_q;
+  reg        w_theta_l_ok_q;
   reg [STATUS_STICKY_BITS-1:0] status_q;
   reg [31:0] malformed_count_q;
   reg [31:0] dropped_records_q;
@@ -107,11 +118,11 @@ module bs_axil_regs #(
   wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};
   wire       strb_ok = (w_strb_q == 4'hF);
   wire [`BS_MODE_BITS-1:0] w_mode = w_data_q[`BS_MODE_BITS:1];  // CONTROL[2:1]
-  wire       width_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_WIDTH) &&
-      (w_data_q <= MAX_WIDTH);
-  wire       height_ok = (w_data_q[1:0] == 2'b00) && (w_data_q >= BS_MIN_HEIGHT) &&
-      (w_data_q <= MAX_HEIGHT);
-  wire       theta_l_ok = (w_data_q >= 32'd1) && (w_data_q <= BS_MAX_THETA_L);
+  wire       in_width_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_WIDTH) &&
+      (s_axil_wdata <= MAX_WIDTH);
+  wire       in_height_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_HEIGHT) &&
+      (s_axil_wdata <= MAX_HEIGHT);
+  wire       in_theta_l_ok = (s_axil_wdata >= 32'd1) && (s_axil_wdata <= BS_MAX_THETA_L);
   reg        w_mapped;
   reg        w_valid_value;
   always @* begin
@@ -122,9 +133,9 @@ module bs_axil_regs #(
       BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
       BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
       BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
-      BS_REG_WIDTH: w_valid_value = width_ok;
-      BS_REG_HEIGHT: w_valid_value = height_ok;
-      BS_REG_THETA_L: w_valid_value = theta_l_ok;
+      BS_REG_WIDTH: w_valid_value = w_width_ok_q;
+      BS_REG_HEIGHT: w_valid_value = w_height_ok_q;
+      BS_REG_THETA_L: w_valid_value = w_theta_l_ok_q;
       default: w_mapped = 1'b0;
     endcase
   end
@@ -182,6 +193,9 @@ module bs_axil_regs #(
       w_full_q          <= 1'b0;
       w_data_q          <= 32'd0;
       w_strb_q          <= 4'd0;
+      w_width_ok_q      <= 1'b0;  // the checks of w_data_q = 0
+      w_height_ok_q     <= 1'b0;
+      w_theta_l_ok_q    <= 1'b0;
       s_axil_bvalid     <= 1'b0;
       s_axil_bresp      <= RESP_OKAY;
       s_axil_rvalid     <= 1'b0;
@@ -210,6 +224,9 @@ module bs_axil_regs #(
         w_full_q <= 1'b1;
         w_data_q <= s_axil_wdata;
         w_strb_q <= s_axil_wstrb;
+        w_width_ok_q <= in_width_ok;
+        w_height_ok_q <= in_height_ok;
+        w_theta_l_ok_q <= in_theta_l_ok;
       end
       if (do_write) begin
         aw_full_q     <= 1'b0;

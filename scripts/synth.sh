@@ -155,7 +155,9 @@ STEPS = [
      "`u_labeler.u_live` read -> label select (one PFUMX) -> `u_labeler.s2_lab_q`, 8.19 ns (3.62 ns routing)"),
     ("labeler S2 registers the row buffer / list read data as they come (`s2_lb_q`, `s2_live_q`, `s2_mrg_q`) and selects the label there", "116.7 MHz",
      "`u_labeler.wr_prev_data_q` -> complete-phase decision (v touched) -> acc read address -> `u_labeler.u_acc` (14 DP16KD), 8.57 ns (6.31 ns routing)"),
-    ("labeler acc read address from registers only (complete phase: always rho, scan: e's label); all of round 4 (this run)", fmax.split(" (")[0], crit),
+    ("labeler acc read address from registers only (complete phase: always rho, scan: e's label); all of round 4", "126.1 MHz",
+     "`u_regs.w_data_q` -> write value checks (32-bit comparisons) -> counter clear -> `u_regs.malformed_count_q`, 7.93 ns"),
+    ("register block: the write value checks (WIDTH, HEIGHT, THETA_L ranges) registered when the write data is taken (`w_*_ok_q`; the data is held unchanged, so they equal the checks of `w_data_q`; same cycles) (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -230,9 +232,10 @@ lines.append("P_a read -> forwarded parent -> P_b address) stays near 160 MHz at
 lines.append("fans out to several DP16KD. The way to 200 MHz is a second register after every RAM read in the")
 lines.append("RTL (one more pipeline stage each) and a flow step that moves it into the DP16KD's output")
 lines.append("register, which Yosys lacks.\n")
-lines.append("After the round the worst path of the full design is outside the labeler (the register block's")
-lines.append("write decode into its event counters, last row); the labeler's own remaining paths are about")
-lines.append("7.3-8 ns, depending on placement.\n")
+lines.append("After the labeler's round the worst path of the full design was outside the labeler (the register")
+lines.append("block's write value checks into the clear of its event counters); with those checks registered")
+lines.append("(last row) it is the labeler's again: its remaining paths are about 7.3-8 ns, depending on")
+lines.append("placement, the worst a RAM read -> multiplexer -> RAM read address path of the kind below.\n")
 lines.append("What would close the rest: (1) a fabric register after each read that feeds logic (those two")
 lines.append("and P_b read -> forwarding `p2` -> `s4_e_q`: one more pipeline stage each, the P forwarding one")
 lines.append("write deeper, every drain one clock longer: +3 clocks per cell row per stage, docs/labeler.md")

@@ -32,7 +32,10 @@ inline constexpr double kDmaLatencyUs = 1.0;  // posted write until visible in h
 // Host memory ring the DMA writes into.
 inline constexpr std::uint32_t kHostRingBytes = 64u << 20;
 
-// Host consumer: modelled compute time of the host library per frame record.
+// Host consumer: modelled compute time of the host library per frame record. 256 ns per region
+// was the library's largest measured figure when the board was built; it now measures 109-119 ns
+// (docs/results/performance.md, Host), so the default errs on the slow side, which sizes the FIFO
+// for the slower host (docs/results/board.md was measured with it).
 inline constexpr double kHostNsPerRegion = 256.0;
 inline constexpr double kHostNsPerFrame = 0.0;
 // The host polls the status counters this often while it waits for the last records.

@@ -58,7 +58,7 @@ module blinkspot_top #(
   localparam integer FREE_WIDTH = $clog2(OUT_FIFO_DEPTH) + 1;  // output FIFO count bits
 
   initial begin
-    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048 || (MAX_WIDTH % 16) != 0) begin
+    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > BS_LARGEST_MAX_WIDTH || (MAX_WIDTH % 16) != 0) begin
       $display("blinkspot_top: MAX_WIDTH must be a multiple of 16 in 16..2048");
       $finish;
     end

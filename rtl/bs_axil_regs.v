@@ -76,8 +76,9 @@ module bs_axil_regs #(
       MAX_HEIGHT[SIZE_W-1:0] : BS_DEFAULT_SIZE[SIZE_W-1:0];
 
   initial begin
-    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048 || MAX_WIDTH % 4 != 0 ||
-        MAX_HEIGHT < BS_MIN_HEIGHT || MAX_HEIGHT > 2048 || MAX_HEIGHT % 4 != 0) begin
+    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > BS_LARGEST_MAX_WIDTH ||
+        MAX_WIDTH % BS_CELL_SIZE != 0 || MAX_HEIGHT < BS_MIN_HEIGHT ||
+        MAX_HEIGHT > BS_LARGEST_MAX_HEIGHT || MAX_HEIGHT % BS_CELL_SIZE != 0) begin
       $display("bs_axil_regs: MAX_WIDTH/MAX_HEIGHT must be multiples of 4 up to 2048");
       $finish;
     end

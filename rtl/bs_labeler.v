@@ -186,15 +186,17 @@ module bs_labeler #(
   localparam [3:0] ST_END = 4'd11;  // wait for the frame's end record, emit TRAILER
 
   initial begin
-    if (MAX_WIDTH % BS_CELL_SIZE != 0 || MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > 2048) begin
+    if (MAX_WIDTH % BS_CELL_SIZE != 0 || MAX_WIDTH < BS_MIN_WIDTH ||
+        MAX_WIDTH > BS_LARGEST_MAX_WIDTH) begin
       $display("bs_labeler: MAX_WIDTH must be a multiple of 4 in 16 .. 2048");
       $finish;
     end
-    if (MAX_HEIGHT % BS_CELL_SIZE != 0 || MAX_HEIGHT < BS_MIN_HEIGHT || MAX_HEIGHT > 2048) begin
+    if (MAX_HEIGHT % BS_CELL_SIZE != 0 || MAX_HEIGHT < BS_MIN_HEIGHT ||
+        MAX_HEIGHT > BS_LARGEST_MAX_HEIGHT) begin
       $display("bs_labeler: MAX_HEIGHT must be a multiple of 4 in 4 .. 2048");
       $finish;
     end
-    if (MAX_LABELS < 4 || MAX_LABELS > 65536) begin
+    if (MAX_LABELS < BS_MIN_MAX_LABELS || MAX_LABELS > BS_LARGEST_MAX_LABELS) begin
       $display("bs_labeler: MAX_LABELS must be in 4 .. 65536");
       $finish;
     end

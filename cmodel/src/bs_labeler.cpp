@@ -82,7 +82,7 @@ bs_labeler::bs_labeler(int max_width, int max_height, int max_labels)
     throw std::invalid_argument("bs_labeler: MAX_WIDTH must be a multiple of 4 in 16 .. 2048");
   if (max_height % kCellSize != 0 || max_height < kMinHeight || max_height > kLargestMaxHeight)
     throw std::invalid_argument("bs_labeler: MAX_HEIGHT must be a multiple of 4 in 4 .. 2048");
-  if (max_labels < 4 || max_labels > 65536)
+  if (max_labels < kMinMaxLabels || max_labels > kLargestMaxLabels)
     throw std::invalid_argument("bs_labeler: MAX_LABELS must be in 4 .. 65536");
   reset();
 }

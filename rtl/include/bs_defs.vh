@@ -12,6 +12,12 @@ localparam integer BS_CELL_SIZE       = 4;   // a cell is BS_CELL_SIZE x BS_CELL
 localparam integer BS_MIN_WIDTH       = 16;  // smallest accepted WIDTH register value
 localparam integer BS_MIN_HEIGHT      = 4;   // smallest accepted HEIGHT register value
 
+// Limits of the build parameters (MAX_WIDTH, MAX_HEIGHT, MAX_LABELS) that the modules check.
+localparam integer BS_LARGEST_MAX_WIDTH  = 2048;   // the largest build (the rtl engine's)
+localparam integer BS_LARGEST_MAX_HEIGHT = 2048;
+localparam integer BS_MIN_MAX_LABELS     = 4;      // smallest MAX_LABELS the labeler accepts
+localparam integer BS_LARGEST_MAX_LABELS = 65536;  // largest MAX_LABELS the labeler accepts
+
 // Record words (docs/interfaces.md section 2.1).
 localparam [31:0]  BS_SYNC_HEADER     = 32'h4B505342;  // bytes "BSPK"
 localparam [31:0]  BS_SYNC_TRAILER    = 32'h444E4542;  // bytes "BEND"

@@ -22,6 +22,9 @@ inline constexpr int kDefaultMaxLabels = 2048;
 // The largest build the design supports (and the size the rtl engine is built for).
 inline constexpr int kLargestMaxWidth = 2048;
 inline constexpr int kLargestMaxHeight = 2048;
+// The range of MAX_LABELS the labeler accepts.
+inline constexpr int kMinMaxLabels = 4;
+inline constexpr int kLargestMaxLabels = 65536;
 
 // Record words (docs/interfaces.md section 2.1).
 inline constexpr std::uint32_t kSyncHeader = 0x4B505342u;   // bytes "BSPK"

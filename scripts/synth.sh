@@ -4,6 +4,7 @@
 # nextpnr-ecp5 (LFE5U-85F, CABGA381, speed 8, 200 MHz target) and writes the resource and Fmax
 # table to OUT_MD (default docs/results/synth.md) beside the thesis's Table 4.1.
 # Work files go to build-synth/. Takes many minutes; run it in the background.
+# SEEDS (default "1 2 3") are the nextpnr placement seeds; the reported Fmax is their median.
 # REPORT_ONLY=1 rewrites OUT_MD from the files already in build-synth/.
 # OOC=<module> (e.g. OOC=bs_labeler) synthesizes and places that module alone, out of context
 # (nextpnr --out-of-context: its ports are not I/O pins and the clock is not on a global net,
@@ -46,10 +47,22 @@ echo "synth.sh: ECP5 synthesis" >&2
 echo "synth.sh: Xilinx 7-series synthesis" >&2
 "${YOSYS[@]}" -q -l xc7.log -p "$read_cmd; synth_xilinx -family xc7 -flatten -top blinkspot_top; \
   tee -q -o xc7_stat.txt stat"
-echo "synth.sh: nextpnr-ecp5 place and route" >&2
-"$NEXTPNR" --85k --package CABGA381 --speed 8 --freq 200 --json ecp5.json \
-  --report ecp5_report.json --log nextpnr.log --seed 1 --timing-allow-fail >/dev/null 2>&1 ||
-  echo "nextpnr failed (see build-synth/nextpnr.log)" >&2
+# One placement's Fmax moves by several percent with the seed (docs/results/synth.md), so the
+# figure reported is the median over SEEDS (default 1 2 3), placed two at a time.
+# shellcheck disable=SC2206  # SEEDS is a space-separated list
+seeds=(${SEEDS:-1 2 3})
+echo "synth.sh: nextpnr-ecp5 place and route, seeds ${seeds[*]}" >&2
+rm -f ecp5_report_seed*.json nextpnr_seed*.log
+place() {
+  "$NEXTPNR" --85k --package CABGA381 --speed 8 --freq 200 --json ecp5.json \
+    --report "ecp5_report_seed$1.json" --log "nextpnr_seed$1.log" --seed "$1" \
+    --timing-allow-fail >/dev/null 2>&1 || echo "nextpnr failed (see build-synth/nextpnr_seed$1.log)" >&2
+}
+for ((i = 0; i < ${#seeds[@]}; i += 2)); do
+  place "${seeds[i]}" &
+  [ $((i + 1)) -lt ${#seeds[@]} ] && place "${seeds[i + 1]}" &
+  wait
+done
 echo $(( $(date +%s) - start )) > run_seconds.txt
 fi
 
@@ -94,12 +107,27 @@ x_carry = s(x, lambda k: k.startswith("CARRY"))
 fmax = "n/a"
 util = {}
 crit = "n/a"
-try:
-    rep = json.load(open(os.path.join(work, "ecp5_report.json")))
-    fm = rep.get("fmax", {})
-    if fm:
+# every seed's report (ecp5_report_seedN.json); the median seed gives Fmax and critical path
+placed = []
+for name in os.listdir(work):
+    m = re.fullmatch(r"ecp5_report_seed(\d+)\.json", name)
+    if not m:
+        continue
+    try:
+        rep = json.load(open(os.path.join(work, name)))
+        fm = rep.get("fmax", {})
         k = next(iter(fm))
-        fmax = "%.1f MHz (constraint %.0f MHz)" % (fm[k]["achieved"], fm[k]["constraint"])
+        placed.append((fm[k]["achieved"], int(m.group(1)), fm[k]["constraint"], rep))
+    except Exception:
+        pass
+placed.sort(key=lambda p: p[0])
+seed_note = ""
+if placed:
+    achieved, seed, constraint, rep = placed[(len(placed) - 1) // 2]
+    seeds = ", ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
+    fmax = "%.1f MHz (constraint %.0f MHz)" % (achieved, constraint)
+    seed_note = ("median of %d placements, seeds %s: %s MHz; the critical path below is seed %d's"
+                 % (len(placed), seeds, ", ".join("%.1f" % p[0] for p in placed), seed))
     util = rep.get("utilization", {})
     for cp in rep.get("critical_paths", []):
         if cp["from"] == cp["to"] and cp["path"]:
@@ -107,8 +135,6 @@ try:
             crit = "%s -> %s, %.2f ns" % (path[0]["from"]["cell"], path[-1]["to"]["cell"],
                                           sum(x["delay"] for x in path))
             break
-except Exception:
-    pass
 def u(name):
     v = util.get(name)
     return "%d / %d" % (v["used"], v["available"]) if v else "n/a"
@@ -174,6 +200,8 @@ lines.append("| block RAM | 74 of 104 (18 kbit) | %d DP16KD (18 kbit) | %d RAMB1
 lines.append("| multipliers / DSP | 4 MULT18X18 | %d | %d DSP48 |" % (e_dsp, x_dsp))
 lines.append("| Fmax | 151.2 MHz | %s | not placed and routed (no open 7-series P&R here) |" % fmax)
 lines.append("")
+if seed_note:
+    lines.append("ECP5 Fmax: %s (the rows of the timing table below before this run are seed 1 only).\n" % seed_note)
 if util:
     lines.append("Critical register-to-register path (nextpnr-ecp5): %s.\n" % crit)
     lines.append("nextpnr-ecp5 utilization: LUT4/FF slices (TRELLIS_COMB) %s, TRELLIS_FF %s, DP16KD %s, I/O %s.\n" % (u("TRELLIS_COMB"), u("TRELLIS_FF"), u("DP16KD"), u("TRELLIS_IO")))
@@ -245,7 +273,7 @@ lines.append("comparisons and the forwarded candidate gone) needs two clocks per
 lines.append("ceil(wc/2) + 25 clocks per row, within the budget of 4 per cell only for W >= ~200). 200 MHz is")
 lines.append("not reachable with inferred RAMs and these tools at all (the ceiling above).\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
-lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200`; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
+lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")
 print("synth.sh: wrote", out)
 PY

@@ -4,7 +4,7 @@
 # nextpnr-ecp5 (LFE5U-85F, CABGA381, speed 8, 200 MHz target) and writes the resource and Fmax
 # table to OUT_MD (default docs/results/synth.md) beside the thesis's Table 4.1.
 # Work files go to build-synth/. Takes many minutes; run it in the background.
-# SEEDS (default "1 2 3") are the nextpnr placement seeds; the reported Fmax is their median.
+# SEEDS (default "1 2 3 4 5") are the nextpnr placement seeds; the reported Fmax is their median.
 # REPORT_ONLY=1 rewrites OUT_MD from the files already in build-synth/.
 # OOC=<module> (e.g. OOC=bs_labeler) synthesizes and places that module alone, out of context
 # (nextpnr --out-of-context: its ports are not I/O pins and the clock is not on a global net,
@@ -48,9 +48,9 @@ echo "synth.sh: Xilinx 7-series synthesis" >&2
 "${YOSYS[@]}" -q -l xc7.log -p "$read_cmd; synth_xilinx -family xc7 -flatten -top blinkspot_top; \
   tee -q -o xc7_stat.txt stat"
 # One placement's Fmax moves by several percent with the seed (docs/results/synth.md), so the
-# figure reported is the median over SEEDS (default 1 2 3), placed two at a time.
+# figure reported is the median over SEEDS (default 1 2 3 4 5), placed two at a time.
 # shellcheck disable=SC2206  # SEEDS is a space-separated list
-seeds=(${SEEDS:-1 2 3})
+seeds=(${SEEDS:-1 2 3 4 5})
 echo "synth.sh: nextpnr-ecp5 place and route, seeds ${seeds[*]}" >&2
 rm -f ecp5_report_seed*.json nextpnr_seed*.log
 place() {
@@ -124,10 +124,10 @@ placed.sort(key=lambda p: p[0])
 seed_note = ""
 if placed:
     achieved, seed, constraint, rep = placed[(len(placed) - 1) // 2]
-    seeds = ", ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
     fmax = "%.1f MHz (constraint %.0f MHz)" % (achieved, constraint)
-    seed_note = ("median of %d placements, seeds %s: %s MHz; the critical path below is seed %d's"
-                 % (len(placed), seeds, ", ".join("%.1f" % p[0] for p in placed), seed))
+    by_seed = sorted(placed, key=lambda p: p[1])
+    seed_note = ("median of %d placements (seed: MHz) %s; the critical path below is seed %d's"
+                 % (len(placed), ", ".join("%d: %.1f" % (p[1], p[0]) for p in by_seed), seed))
     util = rep.get("utilization", {})
     for cp in rep.get("critical_paths", []):
         if cp["from"] == cp["to"] and cp["path"]:
@@ -262,8 +262,12 @@ lines.append("RTL (one more pipeline stage each) and a flow step that moves it i
 lines.append("register, which Yosys lacks.\n")
 lines.append("After the labeler's round the worst path of the full design was outside the labeler (the register")
 lines.append("block's write value checks into the clear of its event counters); with those checks registered")
-lines.append("(last row) it is the labeler's again: its remaining paths are about 7.3-8 ns, depending on")
-lines.append("placement, the worst a RAM read -> multiplexer -> RAM read address path of the kind below.\n")
+lines.append("(last row) the worst path depends on the placement: in this run's slowest seed (1, 120.5 MHz) the")
+lines.append("labeler's P_a read -> forwarded parent -> P_b read address (8.30 ns, a RAM -> multiplexer -> RAM")
+lines.append("address path of the kind below), in the median seed (4) the record builder's CRC-32 fold of one")
+lines.append("word (7.62 ns of XOR trees, `bs_crc32`). The labeler's remaining paths are about 7.3-8.3 ns.")
+lines.append("At the median, 131.3 MHz x 4 pixels per clock = 525 Mpx/s: 512 x 512 at 2000 fps, the top of")
+lines.append("the camera range blinkspot is for, with no margin.\n")
 lines.append("What would close the rest: (1) a fabric register after each read that feeds logic (those two")
 lines.append("and P_b read -> forwarding `p2` -> `s4_e_q`: one more pipeline stage each, the P forwarding one")
 lines.append("write deeper, every drain one clock longer: +3 clocks per cell row per stage, docs/labeler.md")
@@ -273,7 +277,7 @@ lines.append("comparisons and the forwarded candidate gone) needs two clocks per
 lines.append("ceil(wc/2) + 25 clocks per row, within the budget of 4 per cell only for W >= ~200). 200 MHz is")
 lines.append("not reachable with inferred RAMs and these tools at all (the ceiling above).\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
-lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
+lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")
 print("synth.sh: wrote", out)
 PY

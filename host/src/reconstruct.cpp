@@ -1129,39 +1129,58 @@ struct Reconstructor::Impl {
     fr.tau = pf.tau;
     fr.complete = pf.complete;
     fr.spots.resize(n);
+    // The records in one pass, each region's point and T22 with it: the regions that kept an ID
+    // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
+    // the batch replaces a second pass through the identified list. Through local pointers and
+    // constants (the bool stores may alias anything).
     SpotResult* const rs = fr.spots.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      r.region = static_cast<int>(i);
-      r.x_c = pf.x_c[i];
-      r.y_c = pf.y_c[i];
-      r.size = pf.size[i];
-      r.xi = pf.state[i].column;
-      r.eta = eta_of[i];
-    }
-    if (!tri) return;
-    const double max_res = cfg.output.max_residual;
+    const double* const x_c = pf.x_c.data();
+    const double* const y_c = pf.y_c.data();
+    const double* const size = pf.size.data();
+    const SpotState* const st = pf.state.data();
+    const std::int8_t* const eta_final = eta_of.data();
+    const bool points_on = tri.has_value();
+    const std::uint8_t* const ok = tri_ok.data();
+    const double* const res = tri_res.data();
+    const double* const px = tri_x.data();
+    const double* const py = tri_y.data();
+    const double* const pz = tri_z.data();
     // T22: an identified region whose triangulation residual exceeds max_id_residual loses its
     // ID (and its point): its undistorted centroid lies off the epipolar line of the projector
     // spot its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID
     // names another spot (where a column's rows do not share one epipolar line) or the region is
-    // a fragment whose centroid a cut moved along X.
-    const double id_limit = cfg.tracking.max_id_residual;
+    // a fragment whose centroid a cut moved along X. Off (0): a limit no residual exceeds (NaN
+    // residuals come only with ok = 0, which skips the test).
+    const double inf = std::numeric_limits<double>::infinity();
+    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
+    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
     std::size_t withdrawn = 0, points = 0;
-    for (std::size_t j = 0; j < m; ++j) {
-      if (!tri_ok[j]) continue;
-      SpotResult& r = rs[tri_spot[j]];
-      if (id_limit > 0 && tri_res[j] > id_limit) {
-        r.eta = kNone;
-        ++withdrawn;
-        continue;
+    std::size_t j = 0;  // the batch entry of the next identified region
+    for (std::size_t i = 0; i < n; ++i) {
+      SpotResult& r = rs[i];
+      r.region = static_cast<int>(i);
+      r.x_c = x_c[i];
+      r.y_c = y_c[i];
+      r.size = size[i];
+      r.xi = st[i].column;
+      int eta = eta_final[i];
+      if (eta != kNone && points_on) {
+        const std::size_t e = j++;
+        if (ok[e]) {
+          if (res[e] > id_limit) {
+            eta = kNone;
+            ++withdrawn;
+          } else {
+            r.point = cv::Vec3d(px[e], py[e], pz[e]);
+            if (!(res[e] > max_res)) {
+              r.has_point = true;
+              r.residual = res[e];
+              ++points;
+            }
+          }
+        }
       }
-      r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
-      if (!(max_res > 0 && tri_res[j] > max_res)) {
-        r.has_point = true;
-        r.residual = tri_res[j];
-        ++points;
-      }
+      r.eta = eta;
     }
     stats.points += points;
     stats.identified -= withdrawn;

@@ -1115,10 +1115,11 @@ struct Reconstructor::Impl {
   // as the work it does.
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
-    final_ids(pf);
-    // The identified regions, and their pixels for the triangulation batch.
+    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
+    // check's second pass only in a frame where some ID was claimed twice.
     tri_spot.resize(n);
-    const std::size_t m = withdraw_duplicates(pf, tri_spot.data());
+    std::size_t m = 0;
+    if (final_ids(pf, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf);
     tri_spot.resize(m);
     stats.identified += m;
     if (tri) triangulate_all(pf);
@@ -1189,10 +1190,12 @@ struct Reconstructor::Impl {
 
   // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
   // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
-  // no ID. Each ID's claims for the duplicate check are counted in the same pass. The frame's
-  // thresholds are worked out once, per expected blink state, and the frame's arrays read
-  // through local pointers (the ID array is bytes, which may alias them).
-  void final_ids(const PendingFrame& pf) {
+  // no ID. Each ID's claims for the duplicate check are counted in the same pass, and the
+  // regions with an ID listed in `identified` (m of them, in order). Returns whether some ID
+  // was claimed by more than one region (else the duplicate check has nothing to withdraw).
+  // The frame's thresholds are worked out once, per expected blink state, and the frame's
+  // arrays read through local pointers (the ID array is bytes, which may alias them).
+  bool final_ids(const PendingFrame& pf, int* identified, std::size_t& m) {
     const std::size_t n = pf.n;
     eta_of.resize(n);
     std::int8_t* const out = eta_of.data();
@@ -1216,6 +1219,8 @@ struct Reconstructor::Impl {
     IdClaims* const claims = id_claims.data();
     const int nx = lx;
     std::uint64_t inconsistent = 0;
+    std::size_t listed = 0;
+    bool shared = false;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = votes.mode_at(track, k);
       if (eta == kNone || tau_f == kNone) return eta;
@@ -1253,11 +1258,14 @@ struct Reconstructor::Impl {
       const int eta = q_star(i, track);
       out[i] = static_cast<std::int8_t>(eta);
       if (eta == kNone) continue;
+      identified[listed++] = static_cast<int>(i);
       IdClaims& c = claims[static_cast<std::size_t>(eta * nx + column)];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
+      } else {
+        shared = true;  // a second claim
       }
       ++c.count;
       if (st[i].q2 == eta) {
@@ -1266,14 +1274,15 @@ struct Reconstructor::Impl {
       }
     }
     stats.inconsistent_ids += inconsistent;
+    m = listed;
+    return shared;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
   // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them (the
-  // claims counted by final_ids()). The regions that keep an ID go to `identified`, in order;
-  // returns their count.
-  std::size_t withdraw_duplicates(const PendingFrame& pf, int* identified) {
-    const std::size_t n = pf.n;
+  // claims counted by final_ids()). `identified` lists the m regions with an ID, in order; those
+  // that keep it stay listed, in order; returns their count.
+  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf) {
     // Local pointers and constants: the stores below (bytes among them) would otherwise reload
     // them for each region.
     std::int8_t* const eta = eta_of.data();
@@ -1282,8 +1291,8 @@ struct Reconstructor::Impl {
     const int nx = lx;
     std::size_t m = 0;
     std::uint64_t duplicates = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (eta[i] == kNone) continue;
+    for (std::size_t j = 0; j < m_in; ++j) {
+      const std::size_t i = static_cast<std::size_t>(identified[j]);
       const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;

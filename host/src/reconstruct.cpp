@@ -833,25 +833,59 @@ struct Reconstructor::Impl {
     bool monotone = true;
   };
 
-  // Returns the column's ColumnIds, worked out in the pass that finds them.
-  ColumnIds match_column(int col, const int* spots_begin, const int* spots_end) {
-    const Span spots{spots_begin, spots_end};
-    std::vector<int>& list = column_tracks[col];
-    // The frame's constants in locals: the stores to the tracks, candidates and regions below
-    // would otherwise reload them from the Impl for each one.
-    const TrackingParams& tp = cfg.tracking;
-    const std::int64_t kk = k;
-    const int gap_max = max_gap;
-    const bool predict = tp.predict_motion;
-    const double tg = tp.theta_g;
-    const std::int64_t keep = std::max<std::int64_t>(gap_max, tp.k_f);
-    // One pass over the column's tracks: forget those gone for longer than any pending frame or
-    // match can reach back; the candidates are those seen within the last max_gap frames
-    // (Eq. 4.15: i = 1..Q-1).
+  // The matching's constants of one frame, worked out once for all its columns.
+  struct MatchFrame {
+    std::int64_t k;
+    // Tracks gone for longer than any pending frame or match can reach back are forgotten; the
+    // candidates are those seen within the last max_gap frames (Eq. 4.15: i = 1..Q-1).
+    std::int64_t keep;
+    int gap_max;
+    bool predict;
+    double theta_g;
     // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction has
     // jumped at a depth edge and starts a track of its own rather than risk continuing the
     // neighbouring row's. A track seen once has no velocity yet: θ_G.
-    const double established_gate = tp.theta_j > 0 ? std::min(tg, tp.theta_j) : tg;
+    double established_gate;
+    // T16: a region larger than any one spot (two merged) continues no track: its centroid
+    // lies between the two spots and would drag a track towards its neighbour's row.
+    double merged_size;
+    // T19's limit; off (shift_gate 0): a limit no distance exceeds.
+    double shift_limit;
+    double gain;
+    int row_order;
+    BlinkFrame blink;
+  };
+  MatchFrame match_frame() const {
+    const TrackingParams& tp = cfg.tracking;
+    const double inf = std::numeric_limits<double>::infinity();
+    MatchFrame f;
+    f.k = k;
+    f.gap_max = max_gap;
+    f.keep = std::max<std::int64_t>(max_gap, tp.k_f);
+    f.predict = tp.predict_motion;
+    f.theta_g = tp.theta_g;
+    f.established_gate = tp.theta_j > 0 ? std::min(tp.theta_g, tp.theta_j) : tp.theta_g;
+    f.merged_size = tp.max_size_ratio > 0 && med_large > 0 ? tp.max_size_ratio * med_large : inf;
+    f.shift_limit = tp.shift_gate > 0 ? tp.shift_gate : inf;
+    f.gain = tp.velocity_gain;
+    f.row_order = order;
+    f.blink = blink_frame();
+    return f;
+  }
+
+  // Returns the column's ColumnIds, worked out in the pass that finds them.
+  ColumnIds match_column(const MatchFrame& mf, int col, const int* spots_begin,
+                         const int* spots_end) {
+    const Span spots{spots_begin, spots_end};
+    std::vector<int>& list = column_tracks[col];
+    // The frame's constants in locals: the stores to the tracks, candidates and regions below
+    // would otherwise reload them for each one.
+    const std::int64_t kk = mf.k;
+    const int gap_max = mf.gap_max;
+    const bool predict = mf.predict;
+    const double tg = mf.theta_g;
+    const std::int64_t keep = mf.keep;
+    const double established_gate = mf.established_gate;
     // The candidates in one array of records (no push_back per field); sized for the whole list
     // once, nt of them used.
     if (cand.size() < list.size()) cand.resize(list.size());
@@ -890,11 +924,7 @@ struct Reconstructor::Impl {
       cd[b] = moving;
     }
     std::size_t j = 0;
-    // T16: a region larger than any one spot (two merged) continues no track: its centroid
-    // lies between the two spots and would drag a track towards its neighbour's row.
-    const double merged_size = tp.max_size_ratio > 0 && med_large > 0
-                                   ? tp.max_size_ratio * med_large
-                                   : std::numeric_limits<double>::infinity();
+    const double merged_size = mf.merged_size;  // T16
     // Whether a region near a track lost it (the pass for the losers is skipped without one).
     bool losers = false;
     // The regions' track and near are still kNone from assign_columns().
@@ -958,12 +988,10 @@ struct Reconstructor::Impl {
       }
       if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
-    // T19 off (shift_gate 0): a limit no distance exceeds.
-    const double shift_limit =
-        tp.shift_gate > 0 ? tp.shift_gate : std::numeric_limits<double>::infinity();
-    const double gain = tp.velocity_gain;
-    const BlinkFrame bf = blink_frame();
-    const int row_order = order;
+    const double shift_limit = mf.shift_limit;  // T19
+    const double gain = mf.gain;
+    const BlinkFrame bf = mf.blink;
+    const int row_order = mf.row_order;
     ColumnIds ids;
     // The last known q times the row order: the IDs are strictly monotone while it grows.
     int last_key = std::numeric_limits<int>::min();
@@ -1408,6 +1436,7 @@ struct Reconstructor::Impl {
     // The scatter advanced each column's start to the next column's: shift back.
     for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
     col_begin[0] = 0;
+    const MatchFrame mf = match_frame();
     for (int col = 0; col < lx; ++col) {
       int* const cs = by_column.data() + col_begin[col];
       int* const ce = by_column.data() + col_begin[col + 1];
@@ -1427,7 +1456,7 @@ struct Reconstructor::Impl {
         key[b] = y;
         cs[b] = id;
       }
-      check_column({cs, ce}, match_column(col, cs, ce));
+      check_column({cs, ce}, match_column(mf, col, cs, ce));
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];

@@ -1364,8 +1364,10 @@ struct Reconstructor::Impl {
                      tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
   }
 
-  // One frame, its spots in in_x, in_y, in_size.
-  void push_frame(std::uint32_t index, bool complete, std::vector<FrameResult>& out) {
+  // One frame, its spots in in_x, in_y, in_size, in_rows; `total` = the sum of in_size in
+  // order (Eq. 4.17), added up by the caller's conversion pass.
+  void push_frame(std::uint32_t index, bool complete, double total,
+                  std::vector<FrameResult>& out) {
     const std::size_t n = in_size.size();
     std::int64_t gap = 1;
     if (started) {
@@ -1379,8 +1381,6 @@ struct Reconstructor::Impl {
     }
     if (started && gap > 1) stats.dropped_frames += static_cast<std::uint64_t>(gap - 1);
     k += gap;
-    double total = 0;
-    for (std::size_t i = 0; i < n; ++i) total += in_size[i];
     update_tau(gap, total, complete);
     if (!(tau != kNone && gap == 1 && prev_tau != kNone && tau == (prev_tau + 1) % q_count))
       tau_since = tau == kNone ? kNoRun : k;
@@ -1550,14 +1550,22 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
+  // Through local pointers (the double stores could otherwise alias the vectors' own).
+  const Region* const regions = record.regions.data();
+  double* const x = m.in_x.data();
+  double* const y = m.in_y.data();
+  double* const size = m.in_size.data();
+  int* const rows = m.in_rows.data();
+  double total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Spot s = spot_from_region(record.regions[i]);
-    m.in_x[i] = s.x;
-    m.in_y[i] = s.y;
-    m.in_size[i] = s.size;
-    m.in_rows[i] = s.cell_rows;
+    const Spot s = spot_from_region(regions[i]);
+    x[i] = s.x;
+    y[i] = s.y;
+    size[i] = s.size;
+    rows[i] = s.cell_rows;
+    total += s.size;
   }
-  m.push_frame(record.frame_index, record.complete(), out);
+  m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
                                bool complete, std::vector<FrameResult>& out) {
@@ -1567,13 +1575,15 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
+  double total = 0;
   for (std::size_t i = 0; i < n; ++i) {
     m.in_x[i] = spots[i].x;
     m.in_y[i] = spots[i].y;
     m.in_size[i] = spots[i].size;
     m.in_rows[i] = spots[i].cell_rows;
+    total += spots[i].size;
   }
-  m.push_frame(frame_index, complete, out);
+  m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }
 double Reconstructor::column_x(int xi, double y) const { return impl_->column_x(xi, y); }

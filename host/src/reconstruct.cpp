@@ -251,8 +251,7 @@ struct Track {
   std::int64_t seen_since = kNever;
 };
 
-// What finalize() needs of a region from its own frame, as one record (copied whole into the
-// pending frame, read whole there).
+// What finalize() needs of a region from its own frame, as one record.
 struct SpotState {
   int column = kNone;
   int track = kNone;
@@ -262,7 +261,8 @@ struct SpotState {
   bool tall = false;           // taller than one spot can be (T20)
 };
 
-// One region of the frame being tracked (per-frame scratch, reused).
+// One region of the frame being tracked (per-frame scratch, reused): the array of these goes to
+// the pending frame whole (a swap, not a copy), where finalize() reads its SpotState part.
 struct WorkSpot : SpotState {
   double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
   double size = 0.0;
@@ -278,9 +278,10 @@ struct PendingFrame {
   int tau = kNone;
   bool complete = true;
   std::size_t n = 0;
-  std::vector<double> x_c, y_c, size;   // measured centroid and size
-  std::vector<double> ux, uy;           // undistorted centroid
-  std::vector<SpotState> state;         // column (xi), track, q'', T13, T19, T20
+  std::vector<double> x_c, y_c, size;  // measured centroid and size
+  std::vector<double> ux, uy;          // undistorted centroid
+  // Column (xi), track, q'', T13, T19, T20: the frame's WorkSpot records, swapped in whole.
+  std::vector<WorkSpot> state;
   double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
   std::int64_t cycle_start = 0;         // T17: the frame's projector cycle
   std::size_t cycle_slot = 0;
@@ -1166,7 +1167,7 @@ struct Reconstructor::Impl {
     const double* const x_c = pf.x_c.data();
     const double* const y_c = pf.y_c.data();
     const double* const size = pf.size.data();
-    const SpotState* const st = pf.state.data();
+    const WorkSpot* const st = pf.state.data();
     const std::int8_t* const eta_final = eta_of.data();
     const bool points_on = tri.has_value();
     const std::uint8_t* const ok = tri_ok.data();
@@ -1227,7 +1228,7 @@ struct Reconstructor::Impl {
     const std::size_t n = pf.n;
     eta_of.resize(n);
     std::int8_t* const out = eta_of.data();
-    const SpotState* const st = pf.state.data();
+    const WorkSpot* const st = pf.state.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1314,7 +1315,7 @@ struct Reconstructor::Impl {
     // Local pointers and constants: the stores below (bytes among them) would otherwise reload
     // them for each region.
     std::int8_t* const eta = eta_of.data();
-    const SpotState* const st = pf.state.data();
+    const WorkSpot* const st = pf.state.data();
     const IdClaims* const claims = id_claims.data();
     const int nx = lx;
     std::size_t m = 0;
@@ -1366,8 +1367,7 @@ struct Reconstructor::Impl {
 
   // One frame, its spots in in_x, in_y, in_size, in_rows; `total` = the sum of in_size in
   // order (Eq. 4.17), added up by the caller's conversion pass.
-  void push_frame(std::uint32_t index, bool complete, double total,
-                  std::vector<FrameResult>& out) {
+  void push_frame(std::uint32_t index, bool complete, double total, std::vector<FrameResult>& out) {
     const std::size_t n = in_size.size();
     std::int64_t gap = 1;
     if (started) {
@@ -1472,12 +1472,10 @@ struct Reconstructor::Impl {
     pf.size.swap(in_size);
     pf.ux.swap(in_ux);
     pf.uy.swap(in_uy);
+    // The regions' records too (a region in no column kept WorkSpot's defaults: no track, no
+    // q'', nothing to check); the slot's old records are the next frame's scratch.
+    pf.state.swap(work);
     pf.resize(n);
-    // Through local pointers: the byte stores may alias the vectors' own pointers.
-    const WorkSpot* const ws = work.data();
-    // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
-    SpotState* const st = pf.state.data();
-    for (std::size_t i = 0; i < n; ++i) st[i] = ws[i];
     pf.med_small = med_small;
     pf.med_large = med_large;
     pf.cycle_start = cycle_start;

@@ -40,6 +40,12 @@ constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
 
+// What the frame order τ of a frame makes of its blink-state step (Eq. 4.18): unknown (no
+// step), the start bit (small reference), the end bit (large reference), or an ID frame
+// (τ = 1..Q-2: a blink state). The per-region pass is compiled once for each, so that its
+// branches on τ are decided per frame, not per region.
+enum class FrameOrder { kUnknown, kStart, kEnd, kId };
+
 // Set bits of a T17 cycle word, whose bits are the frame orders τ = 1..Q-2 (below
 // kSmallWordBits): a table, one load (__builtin_popcount is a libgcc call without -mpopcnt, and
 // the check runs it twice per region).
@@ -733,8 +739,7 @@ struct Reconstructor::Impl {
   struct BlinkFrame {
     std::int64_t k;
     int tau, q;
-    bool id_frame;  // τ = 1..Q-2
-    bool check;     // T13 runs (τ known, check_blink_state on)
+    bool check;  // T13 runs (τ known, check_blink_state on)
     double theta_i;
     SizeRange small_sizes, large_sizes;  // T18 by the latest start- and end-bit frames
     std::int64_t cycle_start;
@@ -753,7 +758,6 @@ struct Reconstructor::Impl {
     f.k = k;
     f.tau = tau;
     f.q = q_count;
-    f.id_frame = tau > 0 && tau < q_count - 1;
     f.check = tau != kNone && cfg.tracking.check_blink_state != 0;
     f.theta_i = cfg.tracking.theta_i;
     f.small_sizes = reference_sizes(med_small);
@@ -764,13 +768,22 @@ struct Reconstructor::Impl {
     f.small_min = k - tau - q_count;
     f.large_min = k - tau - 1 - q_count;
     f.window_start = tau_since <= k - q_count + 1 ? k - q_count + 1 : kNever;
-    f.bit_pos = f.id_frame ? static_cast<unsigned>(bits - tau) : 0u;
+    f.bit_pos = tau > 0 && tau < q_count - 1 ? static_cast<unsigned>(bits - tau) : 0u;
     return f;
   }
 
   // The blink state, reference sizes and blink word of a matched region (its track's state
   // after Eq. 4.18-4.20 and T13, T17, T18), right after the matching has moved the track to it.
+  // `kOrder`: f.tau's FrameOrder.
+  template <FrameOrder kOrder>
   void update_blink_state(WorkSpot& s, const BlinkFrame& f) {
+    if constexpr (kOrder == FrameOrder::kUnknown) {
+      s.obs = static_cast<std::int8_t>(kNoCheck);
+      s.q = kNone;
+      return;
+    }
+    constexpr bool start = kOrder == FrameOrder::kStart, end = kOrder == FrameOrder::kEnd;
+    constexpr bool id_frame = kOrder == FrameOrder::kId;
     Track& t = tracks[s.track];
     const std::int64_t kk = f.k;
     const int ta = f.tau, q = f.q;
@@ -781,9 +794,9 @@ struct Reconstructor::Impl {
     int obs = kNoCheck;
     if (f.check) {
       bool refs;
-      if (ta == 0)
+      if constexpr (start)
         refs = t.small_frame == kk - q && t.large_frame >= kk - 1 - q;
-      else if (ta == q - 1)
+      else if constexpr (end)
         refs = t.small_frame == kk - ta && t.large_frame == kk - q;
       else
         refs = t.small_frame >= f.small_min && t.large_frame >= f.large_min;
@@ -793,7 +806,7 @@ struct Reconstructor::Impl {
       }
     }
     s.obs = static_cast<std::int8_t>(obs);
-    if (f.id_frame && obs >= 0) {
+    if (id_frame && obs >= 0) {
       CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
@@ -801,7 +814,7 @@ struct Reconstructor::Impl {
     }
     // T18: a fragment or a merged region is no reference size (the track keeps the
     // previous cycle's, if recent enough).
-    if (ta == 0) {
+    if constexpr (start) {
       if (f.small_sizes.ok(size)) {
         t.small_ref = size;
         t.small_frame = kk;
@@ -811,12 +824,12 @@ struct Reconstructor::Impl {
         t.large_ref = t.prev_size;
         t.large_frame = kk - 1;
       }
-    } else if (ta == q - 1) {
+    } else if constexpr (end) {
       if (f.large_sizes.ok(size)) {
         t.large_ref = size;
         t.large_frame = kk;
       }
-    } else if (ta > 0) {
+    } else {
       // Where T13 had no check: Eq. 4.18 when the references are valid.
       int b = kNone;
       if (obs >= 0)
@@ -834,7 +847,7 @@ struct Reconstructor::Impl {
         t.word_bits = static_cast<std::uint8_t>((t.word_bits & ~pos) | (b ? pos : 0u));
       }
     }
-    s.q = ta == kNone ? kNone : decode(s.track, t.seen_since <= f.window_start);
+    s.q = decode(s.track, t.seen_since <= f.window_start);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -867,6 +880,7 @@ struct Reconstructor::Impl {
     double gain;
     int row_order;
     BlinkFrame blink;
+    FrameOrder order;  // of blink.tau
   };
   MatchFrame match_frame() const {
     const TrackingParams& tp = cfg.tracking;
@@ -883,7 +897,67 @@ struct Reconstructor::Impl {
     f.gain = tp.velocity_gain;
     f.row_order = order;
     f.blink = blink_frame();
+    f.order = tau == kNone         ? FrameOrder::kUnknown
+              : tau == 0           ? FrameOrder::kStart
+              : tau == q_count - 1 ? FrameOrder::kEnd
+                                   : FrameOrder::kId;
     return f;
+  }
+
+  // The matching's last pass over a column's spots (in Y order): each region's track moved to it
+  // (its matched candidate's, or a new one), then its blink state and blink-word ID; returns the
+  // column's ColumnIds. `kOrder`: the frame's FrameOrder (mf.order).
+  template <FrameOrder kOrder>
+  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidate* cd) {
+    std::vector<int>& list = column_tracks[col];
+    WorkSpot* const ws = work.data();
+    const std::int64_t kk = mf.k;
+    const double shift_limit = mf.shift_limit;  // T19
+    const double gain = mf.gain;
+    const BlinkFrame bf = mf.blink;
+    const int row_order = mf.row_order;
+    ColumnIds ids;
+    // The last known q times the row order: the IDs are strictly monotone while it grows.
+    int last_key = std::numeric_limits<int>::min();
+    for (int si : spots) {
+      WorkSpot& s = ws[si];
+      if (s.track != kNone) {
+        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
+        s.track = c.id;
+        Track& t = tracks[s.track];
+        // T19: how far an established track's region landed from its prediction (the
+        // candidate's y; a new track is not established).
+        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
+        // A candidate was seen within max_gap frames, so it has a last frame to step from.
+        const std::int64_t dt = kk - t.last_frame;
+        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
+        t.vy += gain * (step - t.vy);
+        if (dt != 1) t.seen_since = kk;
+      } else {
+        s.track = new_track(col);
+        list.push_back(s.track);
+        s.shifted = false;
+        tracks[s.track].seen_since = kk;
+      }
+      Track& t = tracks[s.track];
+      t.y = s.uy;
+      t.prev_frame = t.last_frame;
+      t.prev_size = t.last_size;
+      t.last_frame = kk;
+      t.last_size = s.size;
+      // Each region has a track of its own, so its blink state can follow at once, while its
+      // record and track are at hand.
+      update_blink_state<kOrder>(s, bf);
+      const int v = s.q;
+      if (v == kNone) {
+        ids.complete = false;
+        continue;
+      }
+      const int key = v * row_order;
+      if (key <= last_key) ids.monotone = false;
+      last_key = key;
+    }
+    return ids;
   }
 
   // Returns the column's ColumnIds, worked out in the pass that finds them.
@@ -1001,50 +1075,20 @@ struct Reconstructor::Impl {
       }
       if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
-    const double shift_limit = mf.shift_limit;  // T19
-    const double gain = mf.gain;
-    const BlinkFrame bf = mf.blink;
-    const int row_order = mf.row_order;
     ColumnIds ids;
-    // The last known q times the row order: the IDs are strictly monotone while it grows.
-    int last_key = std::numeric_limits<int>::min();
-    for (int si : spots) {
-      WorkSpot& s = ws[si];
-      if (s.track != kNone) {
-        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
-        s.track = c.id;
-        Track& t = tracks[s.track];
-        // T19: how far an established track's region landed from its prediction (the
-        // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
-        // A candidate was seen within max_gap frames, so it has a last frame to step from.
-        const std::int64_t dt = kk - t.last_frame;
-        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
-        t.vy += gain * (step - t.vy);
-        if (dt != 1) t.seen_since = kk;
-      } else {
-        s.track = new_track(col);
-        list.push_back(s.track);
-        s.shifted = false;
-        tracks[s.track].seen_since = kk;
-      }
-      Track& t = tracks[s.track];
-      t.y = s.uy;
-      t.prev_frame = t.last_frame;
-      t.prev_size = t.last_size;
-      t.last_frame = kk;
-      t.last_size = s.size;
-      // Each region has a track of its own, so its blink state can follow at once, while its
-      // record and track are at hand.
-      update_blink_state(s, bf);
-      const int v = s.q;
-      if (v == kNone) {
-        ids.complete = false;
-        continue;
-      }
-      const int key = v * row_order;
-      if (key <= last_key) ids.monotone = false;
-      last_key = key;
+    switch (mf.order) {
+      case FrameOrder::kUnknown:
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kStart:
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kEnd:
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kId:
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd);
+        break;
     }
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();

@@ -311,6 +311,31 @@ inline int mask_bits(Lanes4Mask m) {
   const __m128d hi = _mm_castsi128_pd(_mm_set_epi64x(m.v[3], m.v[2]));
   return _mm_movemask_pd(lo) | (_mm_movemask_pd(hi) << 2);
 }
+
+// Two groups of four lanes side by side, each operation applied to the first group and then to
+// the second: the kernel's one long chain of dependent operations (two divisions, a square root)
+// is then two chains interleaved in program order, so that the processor runs one group's
+// operations while the other's wait on a division. (In one group per step, the next group's
+// work only started when the reorder window had room for it behind the whole chain.) Each lane
+// is still rounded as its scalar counterpart is.
+template <class L>
+struct Interleaved {
+  L a, b;
+};
+using Lanes8 = Interleaved<Lanes4>;
+using Lanes8Mask = Interleaved<Lanes4Mask>;
+inline Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
+inline Lanes8 operator-(Lanes8 x, Lanes8 y) { return {x.a - y.a, x.b - y.b}; }
+inline Lanes8 operator*(Lanes8 x, Lanes8 y) { return {x.a * y.a, x.b * y.b}; }
+inline Lanes8 operator/(Lanes8 x, Lanes8 y) { return {x.a / y.a, x.b / y.b}; }
+inline Lanes8 splat(double x, Lanes8) { return {splat(x, Lanes4{}), splat(x, Lanes4{})}; }
+inline Lanes8 lanes_sqrt(Lanes8 x) { return {lanes_sqrt(x.a), lanes_sqrt(x.b)}; }
+inline Lanes8Mask regular_mask(Lanes8 det, Lanes8 bound) {
+  return {regular_mask(det.a, bound.a), regular_mask(det.b, bound.b)};
+}
+inline Lanes8Mask finite_mask(Lanes8 x) { return {finite_mask(x.a), finite_mask(x.b)}; }
+inline Lanes8Mask operator&(Lanes8Mask x, Lanes8Mask y) { return {x.a & y.a, x.b & y.b}; }
+
 // Four 0/1 bytes per 4-bit mask, in memory order (lane 0 first).
 constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {1, 1, 0, 0},
                                           {0, 0, 1, 0}, {1, 0, 1, 0}, {0, 1, 1, 0}, {1, 1, 1, 0},
@@ -436,19 +461,33 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
   // and a square root, which the other lanes' work fills).
   const KernelConstants<Lanes4> k4(pc, pp);
   auto load4 = [](const double* p) { return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}}; };
+  // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
+  // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
+  auto store4 = [&](std::size_t j, Lanes4 x0, Lanes4 x1, Lanes4 x2, Lanes4 res, Lanes4Mask good)
+      __attribute__((always_inline)) {
+    std::memcpy(px + j, &x0.v, sizeof x0.v);
+    std::memcpy(py + j, &x1.v, sizeof x1.v);
+    std::memcpy(pz + j, &x2.v, sizeof x2.v);
+    std::memcpy(residual + j, &res.v, sizeof res.v);
+    std::memcpy(ok + j, &kOkBytes[mask_bits(good)], 4);
+  };
+  // Eight points per step, two groups of four interleaved (Lanes8).
+  const KernelConstants<Lanes8> k8(pc, pp);
+  auto load8 = [&](const double* p) { return Lanes8{load4(p), load4(p + 4)}; };
+  for (; i + 8 <= n; i += 8) {
+    Lanes8 x0, x1, x2, res;
+    const Lanes8Mask good =
+        triangulate_lanes(k8, load8(cam_x + i), load8(cam_y + i), load8(proj_x + i),
+                          load8(proj_y + i), x0, x1, x2, res);
+    store4(i, x0.a, x1.a, x2.a, res.a, good.a);
+    store4(i + 4, x0.b, x1.b, x2.b, res.b, good.b);
+  }
   for (; i + 4 <= n; i += 4) {
     Lanes4 x0, x1, x2, res;
     const Lanes4Mask good =
         triangulate_lanes(k4, load4(cam_x + i), load4(cam_y + i), load4(proj_x + i),
                           load4(proj_y + i), x0, x1, x2, res);
-    // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
-    // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
-    std::memcpy(px + i, &x0.v, sizeof x0.v);
-    std::memcpy(py + i, &x1.v, sizeof x1.v);
-    std::memcpy(pz + i, &x2.v, sizeof x2.v);
-    std::memcpy(residual + i, &res.v, sizeof res.v);
-    const int bits = mask_bits(good);
-    std::memcpy(ok + i, &kOkBytes[bits], 4);
+    store4(i, x0, x1, x2, res, good);
   }
 #else
   // Two independent pairs per step: the solve is one long chain of dependent operations

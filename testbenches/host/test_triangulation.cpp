@@ -139,8 +139,9 @@ TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and
   const Triangulator t(c);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> ux(-40, 40), uz(300, 400), noise(-2.0, 2.0);
-  // 4 k + 3: the four-lane loop, then one pair, then one point alone all run.
-  const std::size_t n = 1003;
+  // 8 k + 7: the eight-lane loop (two groups of four interleaved), then one group of four, one
+  // pair and one point alone all run.
+  const std::size_t n = 1015;
   std::vector<double> cx(n), cy(n), sx(n), sy(n), px(n), py(n), pz(n), res(n);
   std::vector<std::uint8_t> ok(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -151,9 +152,11 @@ TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and
     sx[i] = b.x + noise(rng);
     sy[i] = b.y + noise(rng);
   }
-  // Failures must agree too: a non-finite camera pixel, in each of the three loops.
-  cx[7] = std::numeric_limits<double>::quiet_NaN();
-  cy[8] = std::numeric_limits<double>::infinity();
+  // Failures must agree too: a non-finite camera pixel, in each of the four loops (in both
+  // groups of the eight-lane one).
+  cx[3] = std::numeric_limits<double>::quiet_NaN();
+  cy[13] = std::numeric_limits<double>::infinity();
+  cx[n - 6] = std::numeric_limits<double>::quiet_NaN();
   cx[n - 2] = std::numeric_limits<double>::quiet_NaN();
   cy[n - 1] = std::numeric_limits<double>::infinity();
   t.triangulate(n, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
@@ -174,7 +177,7 @@ TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and
     REQUIRE(pz[i] == X(2));
     REQUIRE(res[i] == r);
   }
-  REQUIRE(failed == 4);
+  REQUIRE(failed == 5);
 }
 
 TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 px of OpenCV") {

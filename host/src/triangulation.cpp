@@ -102,37 +102,87 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
   // the results are bitwise the same.
   const __m128d inv2 = _mm_set1_pd(inv), last2 = _mm_set_pd(last_v, last_u);
   const __m128d zero2 = _mm_setzero_pd(), one2 = _mm_set1_pd(1.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double mx = x[i], my = y[i];
-    const __m128d m = _mm_set_pd(my, mx);
-    const __m128d g = _mm_mul_pd(m, inv2);  // (gu, gv)
-    const int inside = _mm_movemask_pd(_mm_and_pd(_mm_cmpge_pd(g, zero2), _mm_cmplt_pd(g, last2)));
-    if (!(has_grid && inside == 3)) {  // also for NaN
-      const cv::Point2d u = undistort({mx, my});
-      ux[i] = u.x;
-      uy[i] = u.y;
-      continue;
-    }
-    const __m128i cell = _mm_cvttpd_epi32(g);                // (iu, iv), truncated
-    const __m128d f = _mm_sub_pd(g, _mm_cvtepi32_pd(cell));  // (fu, fv)
-    const int iu = _mm_cvtsi128_si32(cell), iv = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1));
-    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
-    const float* n10 = n00 + row;
-    const __m128d om = _mm_sub_pd(one2, f);                     // (1 - fu, 1 - fv)
-    const __m128d a = _mm_unpacklo_pd(om, f);                   // (1 - fu, fu)
-    const __m128d w0 = _mm_mul_pd(a, _mm_unpackhi_pd(om, om));  // (w00, w01)
-    const __m128d w1 = _mm_mul_pd(a, _mm_unpackhi_pd(f, f));    // (w10, w11)
+  // A point's (mx, my) and (gu, gv), and whether it lies inside the table (both lanes).
+  struct Lookup {
+    __m128d m, g;
+    bool inside;
+  };
+  auto locate = [&](std::size_t i) __attribute__((always_inline)) {
+    Lookup p;
+    p.m = _mm_set_pd(y[i], x[i]);
+    p.g = _mm_mul_pd(p.m, inv2);  // (gu, gv)
+    p.inside = has_grid &&
+               _mm_movemask_pd(_mm_and_pd(_mm_cmpge_pd(p.g, zero2), _mm_cmplt_pd(p.g, last2))) == 3;
+    return p;
+  };
+  // The iterated undistortion, where the table does not reach (also for NaN).
+  auto iterate = [&](std::size_t i) {
+    const cv::Point2d u = undistort({x[i], y[i]});
+    ux[i] = u.x;
+    uy[i] = u.y;
+  };
+  // The interpolation of points a and b (both inside), each operation applied to a and then to
+  // b: two chains of dependent operations (the cell, the node loads, the four products added in
+  // turn) interleaved in program order, so that one point's operations run while the other's
+  // wait. One point is the same with b = a (its duplicate results discarded).
+  auto interpolate = [&](const Lookup& a, const Lookup& b, std::size_t ia, std::size_t ib,
+                         bool pair) __attribute__((always_inline)) {
+    const __m128i cell_a = _mm_cvttpd_epi32(a.g), cell_b = _mm_cvttpd_epi32(b.g);  // (iu, iv)
+    const __m128d fa = _mm_sub_pd(a.g, _mm_cvtepi32_pd(cell_a));                   // (fu, fv)
+    const __m128d fb = _mm_sub_pd(b.g, _mm_cvtepi32_pd(cell_b));
+    const float* na =
+        grid + static_cast<std::size_t>(2 * (_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_a, 1)) * gw +
+                                             _mm_cvtsi128_si32(cell_a)));
+    const float* nb =
+        grid + static_cast<std::size_t>(2 * (_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_b, 1)) * gw +
+                                             _mm_cvtsi128_si32(cell_b)));
+    const __m128d oma = _mm_sub_pd(one2, fa), omb = _mm_sub_pd(one2, fb);        // (1 - fu, 1 - fv)
+    const __m128d xa = _mm_unpacklo_pd(oma, fa), xb = _mm_unpacklo_pd(omb, fb);  // (1 - fu, fu)
+    const __m128d w0a = _mm_mul_pd(xa, _mm_unpackhi_pd(oma, oma));               // (w00, w01)
+    const __m128d w0b = _mm_mul_pd(xb, _mm_unpackhi_pd(omb, omb));
+    const __m128d w1a = _mm_mul_pd(xa, _mm_unpackhi_pd(fa, fa));  // (w10, w11)
+    const __m128d w1b = _mm_mul_pd(xb, _mm_unpackhi_pd(fb, fb));
     // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
     // and one conversion give both.
-    const __m128 top = _mm_loadu_ps(n00), bottom = _mm_loadu_ps(n10);
-    __m128d r = _mm_add_pd(m, _mm_mul_pd(_mm_unpacklo_pd(w0, w0), _mm_cvtps_pd(top)));
-    r = _mm_add_pd(r, _mm_mul_pd(_mm_unpackhi_pd(w0, w0), _mm_cvtps_pd(_mm_movehl_ps(top, top))));
-    r = _mm_add_pd(r, _mm_mul_pd(_mm_unpacklo_pd(w1, w1), _mm_cvtps_pd(bottom)));
-    r = _mm_add_pd(
-        r, _mm_mul_pd(_mm_unpackhi_pd(w1, w1), _mm_cvtps_pd(_mm_movehl_ps(bottom, bottom))));
-    ux[i] = _mm_cvtsd_f64(r);
-    uy[i] = _mm_cvtsd_f64(_mm_unpackhi_pd(r, r));
+    const __m128 top_a = _mm_loadu_ps(na), top_b = _mm_loadu_ps(nb);
+    const __m128 bottom_a = _mm_loadu_ps(na + row), bottom_b = _mm_loadu_ps(nb + row);
+    __m128d ra = _mm_add_pd(a.m, _mm_mul_pd(_mm_unpacklo_pd(w0a, w0a), _mm_cvtps_pd(top_a)));
+    __m128d rb = _mm_add_pd(b.m, _mm_mul_pd(_mm_unpacklo_pd(w0b, w0b), _mm_cvtps_pd(top_b)));
+    ra = _mm_add_pd(
+        ra, _mm_mul_pd(_mm_unpackhi_pd(w0a, w0a), _mm_cvtps_pd(_mm_movehl_ps(top_a, top_a))));
+    rb = _mm_add_pd(
+        rb, _mm_mul_pd(_mm_unpackhi_pd(w0b, w0b), _mm_cvtps_pd(_mm_movehl_ps(top_b, top_b))));
+    ra = _mm_add_pd(ra, _mm_mul_pd(_mm_unpacklo_pd(w1a, w1a), _mm_cvtps_pd(bottom_a)));
+    rb = _mm_add_pd(rb, _mm_mul_pd(_mm_unpacklo_pd(w1b, w1b), _mm_cvtps_pd(bottom_b)));
+    ra = _mm_add_pd(
+        ra, _mm_mul_pd(_mm_unpackhi_pd(w1a, w1a), _mm_cvtps_pd(_mm_movehl_ps(bottom_a, bottom_a))));
+    rb = _mm_add_pd(
+        rb, _mm_mul_pd(_mm_unpackhi_pd(w1b, w1b), _mm_cvtps_pd(_mm_movehl_ps(bottom_b, bottom_b))));
+    ux[ia] = _mm_cvtsd_f64(ra);
+    uy[ia] = _mm_cvtsd_f64(_mm_unpackhi_pd(ra, ra));
+    if (pair) {
+      ux[ib] = _mm_cvtsd_f64(rb);
+      uy[ib] = _mm_cvtsd_f64(_mm_unpackhi_pd(rb, rb));
+    }
+  };
+  auto one = [&](std::size_t i) __attribute__((always_inline)) {
+    const Lookup p = locate(i);
+    if (p.inside)
+      interpolate(p, p, i, i, false);
+    else
+      iterate(i);
+  };
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) {
+    const Lookup a = locate(i), b = locate(i + 1);
+    if (a.inside && b.inside) {
+      interpolate(a, b, i, i + 1, true);
+    } else {
+      one(i);
+      one(i + 1);
+    }
   }
+  if (i < n) one(i);
 #else
   for (std::size_t i = 0; i < n; ++i) {
     const double mx = x[i], my = y[i];

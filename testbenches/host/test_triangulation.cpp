@@ -184,9 +184,10 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
   const Calibration c = oblique_rig();
   const Triangulator t(c, 1e-12, 50, 4);
   std::mt19937 rng(6);
-  // Inside the table, on its last cells and outside it (the iterated fallback).
+  // Inside the table, on its last cells and outside it (the iterated fallback); odd, so that the
+  // batch's pairs (both inside, or one of them outside) and a last point alone all run.
   std::uniform_real_distribution<double> u(-3.0, 515.0);
-  const std::size_t n = 2000;
+  const std::size_t n = 2001;
   std::vector<cv::Point2d> pts(n);
   std::vector<double> x(n), y(n), bx(n), by(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -384,10 +384,9 @@ struct Reconstructor::Impl {
   std::vector<int> in_rows;                 // cell rows of each region's bounding box (0: unknown)
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<WorkSpot> work;
-  // The spots of column c: the col_count[c] entries from by_column[c * column_capacity] on, in
-  // record order (then in Y order): a bucket per column as large as the frame, so that
-  // assign_columns() can file each region as it finds its column (no counting pass, no prefix
-  // sums).
+  // The spots of column c: by_column[c * column_capacity ..][0 .. col_count[c]), in record order
+  // (then in Y order), a bucket per column as large as the frame, so that assign_columns() can
+  // file each region as it finds its column (no counting pass, no prefix sums).
   std::size_t column_capacity = 0;
   std::vector<int> col_count;
   std::vector<int> by_column;

@@ -384,11 +384,7 @@ struct Reconstructor::Impl {
   std::vector<int> in_rows;                 // cell rows of each region's bounding box (0: unknown)
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<WorkSpot> work;
-  // The spots of column c: by_column[c * column_capacity ..][0 .. col_count[c]), in record order
-  // (then in Y order), a bucket per column as large as the frame, so that assign_columns() can
-  // file each region as it finds its column (no counting pass, no prefix sums).
-  std::size_t column_capacity = 0;
-  std::vector<int> col_count;
+  std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
   // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
@@ -483,7 +479,7 @@ struct Reconstructor::Impl {
     }
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
-    col_count.assign(static_cast<std::size_t>(lx), 0);
+    col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -592,8 +588,8 @@ struct Reconstructor::Impl {
     }
   };
 
-  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), each region
-  // with a column filed in its column's bucket (by_column, by_column_y; col_count).
+  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
+  // regions per column counted into col_begin[column + 1].
   void assign_columns(std::size_t n) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
@@ -609,10 +605,7 @@ struct Reconstructor::Impl {
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
     WorkSpot* const ws = work.data();
-    int* const counts = col_count.data();
-    int* const idx = by_column.data();
-    double* const key = by_column_y.data();
-    const std::size_t cap = column_capacity;
+    int* const counts = col_begin.data();
     for (std::size_t i = 0; i < n; ++i) {
       WorkSpot& w = ws[i];
       w = WorkSpot{};
@@ -623,13 +616,8 @@ struct Reconstructor::Impl {
       w.tall = rows[i] > rows_limit;
       if (!(sz[i] > 0)) continue;
       w.uy = uy[i];
-      const int c = cm.assign(ux[i], uy[i]);
-      w.column = c;
-      if (c == kNone) continue;
-      const std::size_t pos =
-          static_cast<std::size_t>(c) * cap + static_cast<std::size_t>(counts[c]++);
-      idx[pos] = static_cast<int>(i);
-      key[pos] = uy[i];
+      w.column = cm.assign(ux[i], uy[i]);
+      if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
     }
   }
 
@@ -1459,8 +1447,8 @@ struct Reconstructor::Impl {
       if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
         med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
     }
-    // Undistort (one batch), assign columns and bucket by column (keeping the record order
-    // within each column).
+    // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
+    // record order within each column).
     in_ux.resize(n);
     in_uy.resize(n);
     if (tri) {
@@ -1470,21 +1458,35 @@ struct Reconstructor::Impl {
       std::copy(in_y.begin(), in_y.end(), in_uy.begin());
     }
     work.resize(n);
-    if (column_capacity < n) {
-      column_capacity = n;
-      by_column.resize(static_cast<std::size_t>(lx) * n);
-      by_column_y.resize(by_column.size());
-    }
-    std::fill(col_count.begin(), col_count.end(), 0);
+    std::fill(col_begin.begin(), col_begin.end(), 0);
     assign_columns(n);
+    for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
+    by_column.resize(static_cast<std::size_t>(col_begin[lx]));
+    by_column_y.resize(by_column.size());
+    {
+      // Through local pointers (the key stores are doubles, which may alias the vectors').
+      const WorkSpot* const ws = work.data();
+      int* const idx = by_column.data();
+      double* const key = by_column_y.data();
+      int* const next = col_begin.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const int c = ws[i].column;
+        if (c == kNone) continue;
+        const int pos = next[c]++;
+        idx[pos] = static_cast<int>(i);
+        key[pos] = ws[i].uy;
+      }
+    }
+    // The scatter advanced each column's start to the next column's: shift back.
+    for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
+    col_begin[0] = 0;
     const MatchFrame mf = match_frame();
     for (int col = 0; col < lx; ++col) {
-      const std::size_t first = static_cast<std::size_t>(col) * column_capacity;
-      int* const cs = by_column.data() + first;
-      int* const ce = cs + col_count[static_cast<std::size_t>(col)];
+      int* const cs = by_column.data() + col_begin[col];
+      int* const ce = by_column.data() + col_begin[col + 1];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
       // indices; the regions usually come in Y order already.
-      double* const key = by_column_y.data() + first;
+      double* const key = by_column_y.data() + col_begin[col];
       const std::ptrdiff_t len = ce - cs;
       for (std::ptrdiff_t a = 1; a < len; ++a) {
         const double y = key[a];

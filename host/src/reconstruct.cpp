@@ -40,6 +40,12 @@ constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
 
+// What the frame order τ of a frame makes of its blink-state step (Eq. 4.18): unknown (no
+// step), the start bit (small reference), the end bit (large reference), or an ID frame
+// (τ = 1..Q-2: a blink state). The per-region pass is compiled once for each, so that its
+// branches on τ are decided per frame, not per region.
+enum class FrameOrder { kUnknown, kStart, kEnd, kId };
+
 // Set bits of a T17 cycle word, whose bits are the frame orders τ = 1..Q-2 (below
 // kSmallWordBits): a table, one load (__builtin_popcount is a libgcc call without -mpopcnt, and
 // the check runs it twice per region).
@@ -251,8 +257,7 @@ struct Track {
   std::int64_t seen_since = kNever;
 };
 
-// What finalize() needs of a region from its own frame, as one record (copied whole into the
-// pending frame, read whole there).
+// What finalize() needs of a region from its own frame, as one record.
 struct SpotState {
   int column = kNone;
   int track = kNone;
@@ -262,7 +267,8 @@ struct SpotState {
   bool tall = false;           // taller than one spot can be (T20)
 };
 
-// One region of the frame being tracked (per-frame scratch, reused).
+// One region of the frame being tracked (per-frame scratch, reused): the array of these goes to
+// the pending frame whole (a swap, not a copy), where finalize() reads its SpotState part.
 struct WorkSpot : SpotState {
   double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
   double size = 0.0;
@@ -278,9 +284,10 @@ struct PendingFrame {
   int tau = kNone;
   bool complete = true;
   std::size_t n = 0;
-  std::vector<double> x_c, y_c, size;   // measured centroid and size
-  std::vector<double> ux, uy;           // undistorted centroid
-  std::vector<SpotState> state;         // column (xi), track, q'', T13, T19, T20
+  std::vector<double> x_c, y_c, size;  // measured centroid and size
+  std::vector<double> ux, uy;          // undistorted centroid
+  // Column (xi), track, q'', T13, T19, T20: the frame's WorkSpot records, swapped in whole.
+  std::vector<WorkSpot> state;
   double med_small = 0, med_large = 0;  // typical small and large spot sizes (T14)
   std::int64_t cycle_start = 0;         // T17: the frame's projector cycle
   std::size_t cycle_slot = 0;
@@ -720,8 +727,7 @@ struct Reconstructor::Impl {
   struct BlinkFrame {
     std::int64_t k;
     int tau, q;
-    bool id_frame;  // τ = 1..Q-2
-    bool check;     // T13 runs (τ known, check_blink_state on)
+    bool check;  // T13 runs (τ known, check_blink_state on)
     double theta_i;
     SizeRange small_sizes, large_sizes;  // T18 by the latest start- and end-bit frames
     std::int64_t cycle_start;
@@ -740,7 +746,6 @@ struct Reconstructor::Impl {
     f.k = k;
     f.tau = tau;
     f.q = q_count;
-    f.id_frame = tau > 0 && tau < q_count - 1;
     f.check = tau != kNone && cfg.tracking.check_blink_state != 0;
     f.theta_i = cfg.tracking.theta_i;
     f.small_sizes = reference_sizes(med_small);
@@ -751,13 +756,22 @@ struct Reconstructor::Impl {
     f.small_min = k - tau - q_count;
     f.large_min = k - tau - 1 - q_count;
     f.window_start = tau_since <= k - q_count + 1 ? k - q_count + 1 : kNever;
-    f.bit_pos = f.id_frame ? static_cast<unsigned>(bits - tau) : 0u;
+    f.bit_pos = tau > 0 && tau < q_count - 1 ? static_cast<unsigned>(bits - tau) : 0u;
     return f;
   }
 
   // The blink state, reference sizes and blink word of a matched region (its track's state
   // after Eq. 4.18-4.20 and T13, T17, T18), right after the matching has moved the track to it.
+  // `kOrder`: f.tau's FrameOrder.
+  template <FrameOrder kOrder>
   void update_blink_state(WorkSpot& s, const BlinkFrame& f) {
+    if constexpr (kOrder == FrameOrder::kUnknown) {
+      s.obs = static_cast<std::int8_t>(kNoCheck);
+      s.q = kNone;
+      return;
+    }
+    constexpr bool start = kOrder == FrameOrder::kStart, end = kOrder == FrameOrder::kEnd;
+    constexpr bool id_frame = kOrder == FrameOrder::kId;
     Track& t = tracks[s.track];
     const std::int64_t kk = f.k;
     const int ta = f.tau, q = f.q;
@@ -768,9 +782,9 @@ struct Reconstructor::Impl {
     int obs = kNoCheck;
     if (f.check) {
       bool refs;
-      if (ta == 0)
+      if constexpr (start)
         refs = t.small_frame == kk - q && t.large_frame >= kk - 1 - q;
-      else if (ta == q - 1)
+      else if constexpr (end)
         refs = t.small_frame == kk - ta && t.large_frame == kk - q;
       else
         refs = t.small_frame >= f.small_min && t.large_frame >= f.large_min;
@@ -780,7 +794,7 @@ struct Reconstructor::Impl {
       }
     }
     s.obs = static_cast<std::int8_t>(obs);
-    if (f.id_frame && obs >= 0) {
+    if (id_frame && obs >= 0) {
       CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
@@ -788,7 +802,7 @@ struct Reconstructor::Impl {
     }
     // T18: a fragment or a merged region is no reference size (the track keeps the
     // previous cycle's, if recent enough).
-    if (ta == 0) {
+    if constexpr (start) {
       if (f.small_sizes.ok(size)) {
         t.small_ref = size;
         t.small_frame = kk;
@@ -798,12 +812,12 @@ struct Reconstructor::Impl {
         t.large_ref = t.prev_size;
         t.large_frame = kk - 1;
       }
-    } else if (ta == q - 1) {
+    } else if constexpr (end) {
       if (f.large_sizes.ok(size)) {
         t.large_ref = size;
         t.large_frame = kk;
       }
-    } else if (ta > 0) {
+    } else {
       // Where T13 had no check: Eq. 4.18 when the references are valid.
       int b = kNone;
       if (obs >= 0)
@@ -821,7 +835,7 @@ struct Reconstructor::Impl {
         t.word_bits = static_cast<std::uint8_t>((t.word_bits & ~pos) | (b ? pos : 0u));
       }
     }
-    s.q = ta == kNone ? kNone : decode(s.track, t.seen_since <= f.window_start);
+    s.q = decode(s.track, t.seen_since <= f.window_start);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -833,25 +847,120 @@ struct Reconstructor::Impl {
     bool monotone = true;
   };
 
-  // Returns the column's ColumnIds, worked out in the pass that finds them.
-  ColumnIds match_column(int col, const int* spots_begin, const int* spots_end) {
-    const Span spots{spots_begin, spots_end};
-    std::vector<int>& list = column_tracks[col];
-    // The frame's constants in locals: the stores to the tracks, candidates and regions below
-    // would otherwise reload them from the Impl for each one.
-    const TrackingParams& tp = cfg.tracking;
-    const std::int64_t kk = k;
-    const int gap_max = max_gap;
-    const bool predict = tp.predict_motion;
-    const double tg = tp.theta_g;
-    const std::int64_t keep = std::max<std::int64_t>(gap_max, tp.k_f);
-    // One pass over the column's tracks: forget those gone for longer than any pending frame or
-    // match can reach back; the candidates are those seen within the last max_gap frames
-    // (Eq. 4.15: i = 1..Q-1).
+  // The matching's constants of one frame, worked out once for all its columns.
+  struct MatchFrame {
+    std::int64_t k;
+    // Tracks gone for longer than any pending frame or match can reach back are forgotten; the
+    // candidates are those seen within the last max_gap frames (Eq. 4.15: i = 1..Q-1).
+    std::int64_t keep;
+    int gap_max;
+    bool predict;
+    double theta_g;
     // θ_J (docs/host.md T12): a spot further than θ_J from an established track's prediction has
     // jumped at a depth edge and starts a track of its own rather than risk continuing the
     // neighbouring row's. A track seen once has no velocity yet: θ_G.
-    const double established_gate = tp.theta_j > 0 ? std::min(tg, tp.theta_j) : tg;
+    double established_gate;
+    // T16: a region larger than any one spot (two merged) continues no track: its centroid
+    // lies between the two spots and would drag a track towards its neighbour's row.
+    double merged_size;
+    // T19's limit; off (shift_gate 0): a limit no distance exceeds.
+    double shift_limit;
+    double gain;
+    int row_order;
+    BlinkFrame blink;
+    FrameOrder order;  // of blink.tau
+  };
+  MatchFrame match_frame() const {
+    const TrackingParams& tp = cfg.tracking;
+    const double inf = std::numeric_limits<double>::infinity();
+    MatchFrame f;
+    f.k = k;
+    f.gap_max = max_gap;
+    f.keep = std::max<std::int64_t>(max_gap, tp.k_f);
+    f.predict = tp.predict_motion;
+    f.theta_g = tp.theta_g;
+    f.established_gate = tp.theta_j > 0 ? std::min(tp.theta_g, tp.theta_j) : tp.theta_g;
+    f.merged_size = tp.max_size_ratio > 0 && med_large > 0 ? tp.max_size_ratio * med_large : inf;
+    f.shift_limit = tp.shift_gate > 0 ? tp.shift_gate : inf;
+    f.gain = tp.velocity_gain;
+    f.row_order = order;
+    f.blink = blink_frame();
+    f.order = tau == kNone         ? FrameOrder::kUnknown
+              : tau == 0           ? FrameOrder::kStart
+              : tau == q_count - 1 ? FrameOrder::kEnd
+                                   : FrameOrder::kId;
+    return f;
+  }
+
+  // The matching's last pass over a column's spots (in Y order): each region's track moved to it
+  // (its matched candidate's, or a new one), then its blink state and blink-word ID; returns the
+  // column's ColumnIds. `kOrder`: the frame's FrameOrder (mf.order).
+  template <FrameOrder kOrder>
+  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidate* cd) {
+    std::vector<int>& list = column_tracks[col];
+    WorkSpot* const ws = work.data();
+    const std::int64_t kk = mf.k;
+    const double shift_limit = mf.shift_limit;  // T19
+    const double gain = mf.gain;
+    const BlinkFrame bf = mf.blink;
+    const int row_order = mf.row_order;
+    ColumnIds ids;
+    // The last known q times the row order: the IDs are strictly monotone while it grows.
+    int last_key = std::numeric_limits<int>::min();
+    for (int si : spots) {
+      WorkSpot& s = ws[si];
+      if (s.track != kNone) {
+        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
+        s.track = c.id;
+        Track& t = tracks[s.track];
+        // T19: how far an established track's region landed from its prediction (the
+        // candidate's y; a new track is not established).
+        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
+        // A candidate was seen within max_gap frames, so it has a last frame to step from.
+        const std::int64_t dt = kk - t.last_frame;
+        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
+        t.vy += gain * (step - t.vy);
+        if (dt != 1) t.seen_since = kk;
+      } else {
+        s.track = new_track(col);
+        list.push_back(s.track);
+        s.shifted = false;
+        tracks[s.track].seen_since = kk;
+      }
+      Track& t = tracks[s.track];
+      t.y = s.uy;
+      t.prev_frame = t.last_frame;
+      t.prev_size = t.last_size;
+      t.last_frame = kk;
+      t.last_size = s.size;
+      // Each region has a track of its own, so its blink state can follow at once, while its
+      // record and track are at hand.
+      update_blink_state<kOrder>(s, bf);
+      const int v = s.q;
+      if (v == kNone) {
+        ids.complete = false;
+        continue;
+      }
+      const int key = v * row_order;
+      if (key <= last_key) ids.monotone = false;
+      last_key = key;
+    }
+    return ids;
+  }
+
+  // Returns the column's ColumnIds, worked out in the pass that finds them.
+  ColumnIds match_column(const MatchFrame& mf, int col, const int* spots_begin,
+                         const int* spots_end) {
+    const Span spots{spots_begin, spots_end};
+    std::vector<int>& list = column_tracks[col];
+    // The frame's constants in locals: the stores to the tracks, candidates and regions below
+    // would otherwise reload them for each one.
+    const std::int64_t kk = mf.k;
+    const int gap_max = mf.gap_max;
+    const bool predict = mf.predict;
+    const double tg = mf.theta_g;
+    const std::int64_t keep = mf.keep;
+    const double established_gate = mf.established_gate;
     // The candidates in one array of records (no push_back per field); sized for the whole list
     // once, nt of them used.
     if (cand.size() < list.size()) cand.resize(list.size());
@@ -890,11 +999,7 @@ struct Reconstructor::Impl {
       cd[b] = moving;
     }
     std::size_t j = 0;
-    // T16: a region larger than any one spot (two merged) continues no track: its centroid
-    // lies between the two spots and would drag a track towards its neighbour's row.
-    const double merged_size = tp.max_size_ratio > 0 && med_large > 0
-                                   ? tp.max_size_ratio * med_large
-                                   : std::numeric_limits<double>::infinity();
+    const double merged_size = mf.merged_size;  // T16
     // Whether a region near a track lost it (the pass for the losers is skipped without one).
     bool losers = false;
     // The regions' track and near are still kNone from assign_columns().
@@ -958,52 +1063,20 @@ struct Reconstructor::Impl {
       }
       if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
     }
-    // T19 off (shift_gate 0): a limit no distance exceeds.
-    const double shift_limit =
-        tp.shift_gate > 0 ? tp.shift_gate : std::numeric_limits<double>::infinity();
-    const double gain = tp.velocity_gain;
-    const BlinkFrame bf = blink_frame();
-    const int row_order = order;
     ColumnIds ids;
-    // The last known q times the row order: the IDs are strictly monotone while it grows.
-    int last_key = std::numeric_limits<int>::min();
-    for (int si : spots) {
-      WorkSpot& s = ws[si];
-      if (s.track != kNone) {
-        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
-        s.track = c.id;
-        Track& t = tracks[s.track];
-        // T19: how far an established track's region landed from its prediction (the
-        // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
-        // A candidate was seen within max_gap frames, so it has a last frame to step from.
-        const std::int64_t dt = kk - t.last_frame;
-        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
-        t.vy += gain * (step - t.vy);
-        if (dt != 1) t.seen_since = kk;
-      } else {
-        s.track = new_track(col);
-        list.push_back(s.track);
-        s.shifted = false;
-        tracks[s.track].seen_since = kk;
-      }
-      Track& t = tracks[s.track];
-      t.y = s.uy;
-      t.prev_frame = t.last_frame;
-      t.prev_size = t.last_size;
-      t.last_frame = kk;
-      t.last_size = s.size;
-      // Each region has a track of its own, so its blink state can follow at once, while its
-      // record and track are at hand.
-      update_blink_state(s, bf);
-      const int v = s.q;
-      if (v == kNone) {
-        ids.complete = false;
-        continue;
-      }
-      const int key = v * row_order;
-      if (key <= last_key) ids.monotone = false;
-      last_key = key;
+    switch (mf.order) {
+      case FrameOrder::kUnknown:
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kStart:
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kEnd:
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd);
+        break;
+      case FrameOrder::kId:
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd);
+        break;
     }
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();
@@ -1115,10 +1188,11 @@ struct Reconstructor::Impl {
   // as the work it does.
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
-    final_ids(pf);
-    // The identified regions, and their pixels for the triangulation batch.
+    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
+    // check's second pass only in a frame where some ID was claimed twice.
     tri_spot.resize(n);
-    const std::size_t m = withdraw_duplicates(pf, tri_spot.data());
+    std::size_t m = 0;
+    if (final_ids(pf, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf);
     tri_spot.resize(m);
     stats.identified += m;
     if (tri) triangulate_all(pf);
@@ -1129,39 +1203,58 @@ struct Reconstructor::Impl {
     fr.tau = pf.tau;
     fr.complete = pf.complete;
     fr.spots.resize(n);
+    // The records in one pass, each region's point and T22 with it: the regions that kept an ID
+    // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
+    // the batch replaces a second pass through the identified list. Through local pointers and
+    // constants (the bool stores may alias anything).
     SpotResult* const rs = fr.spots.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      r.region = static_cast<int>(i);
-      r.x_c = pf.x_c[i];
-      r.y_c = pf.y_c[i];
-      r.size = pf.size[i];
-      r.xi = pf.state[i].column;
-      r.eta = eta_of[i];
-    }
-    if (!tri) return;
-    const double max_res = cfg.output.max_residual;
+    const double* const x_c = pf.x_c.data();
+    const double* const y_c = pf.y_c.data();
+    const double* const size = pf.size.data();
+    const WorkSpot* const st = pf.state.data();
+    const std::int8_t* const eta_final = eta_of.data();
+    const bool points_on = tri.has_value();
+    const std::uint8_t* const ok = tri_ok.data();
+    const double* const res = tri_res.data();
+    const double* const px = tri_x.data();
+    const double* const py = tri_y.data();
+    const double* const pz = tri_z.data();
     // T22: an identified region whose triangulation residual exceeds max_id_residual loses its
     // ID (and its point): its undistorted centroid lies off the epipolar line of the projector
     // spot its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID
     // names another spot (where a column's rows do not share one epipolar line) or the region is
-    // a fragment whose centroid a cut moved along X.
-    const double id_limit = cfg.tracking.max_id_residual;
+    // a fragment whose centroid a cut moved along X. Off (0): a limit no residual exceeds (NaN
+    // residuals come only with ok = 0, which skips the test).
+    const double inf = std::numeric_limits<double>::infinity();
+    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
+    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
     std::size_t withdrawn = 0, points = 0;
-    for (std::size_t j = 0; j < m; ++j) {
-      if (!tri_ok[j]) continue;
-      SpotResult& r = rs[tri_spot[j]];
-      if (id_limit > 0 && tri_res[j] > id_limit) {
-        r.eta = kNone;
-        ++withdrawn;
-        continue;
+    std::size_t j = 0;  // the batch entry of the next identified region
+    for (std::size_t i = 0; i < n; ++i) {
+      SpotResult& r = rs[i];
+      r.region = static_cast<int>(i);
+      r.x_c = x_c[i];
+      r.y_c = y_c[i];
+      r.size = size[i];
+      r.xi = st[i].column;
+      int eta = eta_final[i];
+      if (eta != kNone && points_on) {
+        const std::size_t e = j++;
+        if (ok[e]) {
+          if (res[e] > id_limit) {
+            eta = kNone;
+            ++withdrawn;
+          } else {
+            r.point = cv::Vec3d(px[e], py[e], pz[e]);
+            if (!(res[e] > max_res)) {
+              r.has_point = true;
+              r.residual = res[e];
+              ++points;
+            }
+          }
+        }
       }
-      r.point = cv::Vec3d(tri_x[j], tri_y[j], tri_z[j]);
-      if (!(max_res > 0 && tri_res[j] > max_res)) {
-        r.has_point = true;
-        r.residual = tri_res[j];
-        ++points;
-      }
+      r.eta = eta;
     }
     stats.points += points;
     stats.identified -= withdrawn;
@@ -1170,14 +1263,16 @@ struct Reconstructor::Impl {
 
   // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
   // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
-  // no ID. Each ID's claims for the duplicate check are counted in the same pass. The frame's
-  // thresholds are worked out once, per expected blink state, and the frame's arrays read
-  // through local pointers (the ID array is bytes, which may alias them).
-  void final_ids(const PendingFrame& pf) {
+  // no ID. Each ID's claims for the duplicate check are counted in the same pass, and the
+  // regions with an ID listed in `identified` (m of them, in order). Returns whether some ID
+  // was claimed by more than one region (else the duplicate check has nothing to withdraw).
+  // The frame's thresholds are worked out once, per expected blink state, and the frame's
+  // arrays read through local pointers (the ID array is bytes, which may alias them).
+  bool final_ids(const PendingFrame& pf, int* identified, std::size_t& m) {
     const std::size_t n = pf.n;
     eta_of.resize(n);
     std::int8_t* const out = eta_of.data();
-    const SpotState* const st = pf.state.data();
+    const WorkSpot* const st = pf.state.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1197,6 +1292,8 @@ struct Reconstructor::Impl {
     IdClaims* const claims = id_claims.data();
     const int nx = lx;
     std::uint64_t inconsistent = 0;
+    std::size_t listed = 0;
+    bool shared = false;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = votes.mode_at(track, k);
       if (eta == kNone || tau_f == kNone) return eta;
@@ -1234,11 +1331,14 @@ struct Reconstructor::Impl {
       const int eta = q_star(i, track);
       out[i] = static_cast<std::int8_t>(eta);
       if (eta == kNone) continue;
+      identified[listed++] = static_cast<int>(i);
       IdClaims& c = claims[static_cast<std::size_t>(eta * nx + column)];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
+      } else {
+        shared = true;  // a second claim
       }
       ++c.count;
       if (st[i].q2 == eta) {
@@ -1247,24 +1347,25 @@ struct Reconstructor::Impl {
       }
     }
     stats.inconsistent_ids += inconsistent;
+    m = listed;
+    return shared;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
   // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them (the
-  // claims counted by final_ids()). The regions that keep an ID go to `identified`, in order;
-  // returns their count.
-  std::size_t withdraw_duplicates(const PendingFrame& pf, int* identified) {
-    const std::size_t n = pf.n;
+  // claims counted by final_ids()). `identified` lists the m regions with an ID, in order; those
+  // that keep it stay listed, in order; returns their count.
+  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf) {
     // Local pointers and constants: the stores below (bytes among them) would otherwise reload
     // them for each region.
     std::int8_t* const eta = eta_of.data();
-    const SpotState* const st = pf.state.data();
+    const WorkSpot* const st = pf.state.data();
     const IdClaims* const claims = id_claims.data();
     const int nx = lx;
     std::size_t m = 0;
     std::uint64_t duplicates = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (eta[i] == kNone) continue;
+    for (std::size_t j = 0; j < m_in; ++j) {
+      const std::size_t i = static_cast<std::size_t>(identified[j]);
       const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;
@@ -1308,8 +1409,9 @@ struct Reconstructor::Impl {
                      tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
   }
 
-  // One frame, its spots in in_x, in_y, in_size.
-  void push_frame(std::uint32_t index, bool complete, std::vector<FrameResult>& out) {
+  // One frame, its spots in in_x, in_y, in_size, in_rows; `total` = the sum of in_size in
+  // order (Eq. 4.17), added up by the caller's conversion pass.
+  void push_frame(std::uint32_t index, bool complete, double total, std::vector<FrameResult>& out) {
     const std::size_t n = in_size.size();
     std::int64_t gap = 1;
     if (started) {
@@ -1323,8 +1425,6 @@ struct Reconstructor::Impl {
     }
     if (started && gap > 1) stats.dropped_frames += static_cast<std::uint64_t>(gap - 1);
     k += gap;
-    double total = 0;
-    for (std::size_t i = 0; i < n; ++i) total += in_size[i];
     update_tau(gap, total, complete);
     if (!(tau != kNone && gap == 1 && prev_tau != kNone && tau == (prev_tau + 1) % q_count))
       tau_since = tau == kNone ? kNoRun : k;
@@ -1380,6 +1480,7 @@ struct Reconstructor::Impl {
     // The scatter advanced each column's start to the next column's: shift back.
     for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
     col_begin[0] = 0;
+    const MatchFrame mf = match_frame();
     for (int col = 0; col < lx; ++col) {
       int* const cs = by_column.data() + col_begin[col];
       int* const ce = by_column.data() + col_begin[col + 1];
@@ -1399,7 +1500,7 @@ struct Reconstructor::Impl {
         key[b] = y;
         cs[b] = id;
       }
-      check_column({cs, ce}, match_column(col, cs, ce));
+      check_column({cs, ce}, match_column(mf, col, cs, ce));
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];
@@ -1415,12 +1516,10 @@ struct Reconstructor::Impl {
     pf.size.swap(in_size);
     pf.ux.swap(in_ux);
     pf.uy.swap(in_uy);
+    // The regions' records too (a region in no column kept WorkSpot's defaults: no track, no
+    // q'', nothing to check); the slot's old records are the next frame's scratch.
+    pf.state.swap(work);
     pf.resize(n);
-    // Through local pointers: the byte stores may alias the vectors' own pointers.
-    const WorkSpot* const ws = work.data();
-    // A region in no column kept WorkSpot's defaults: no track, no q'', nothing to check.
-    SpotState* const st = pf.state.data();
-    for (std::size_t i = 0; i < n; ++i) st[i] = ws[i];
     pf.med_small = med_small;
     pf.med_large = med_large;
     pf.cycle_start = cycle_start;
@@ -1493,14 +1592,22 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
+  // Through local pointers (the double stores could otherwise alias the vectors' own).
+  const Region* const regions = record.regions.data();
+  double* const x = m.in_x.data();
+  double* const y = m.in_y.data();
+  double* const size = m.in_size.data();
+  int* const rows = m.in_rows.data();
+  double total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Spot s = spot_from_region(record.regions[i]);
-    m.in_x[i] = s.x;
-    m.in_y[i] = s.y;
-    m.in_size[i] = s.size;
-    m.in_rows[i] = s.cell_rows;
+    const Spot s = spot_from_region(regions[i]);
+    x[i] = s.x;
+    y[i] = s.y;
+    size[i] = s.size;
+    rows[i] = s.cell_rows;
+    total += s.size;
   }
-  m.push_frame(record.frame_index, record.complete(), out);
+  m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
                                bool complete, std::vector<FrameResult>& out) {
@@ -1510,13 +1617,15 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
+  double total = 0;
   for (std::size_t i = 0; i < n; ++i) {
     m.in_x[i] = spots[i].x;
     m.in_y[i] = spots[i].y;
     m.in_size[i] = spots[i].size;
     m.in_rows[i] = spots[i].cell_rows;
+    total += spots[i].size;
   }
-  m.push_frame(frame_index, complete, out);
+  m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }
 double Reconstructor::column_x(int xi, double y) const { return impl_->column_x(xi, y); }

@@ -126,19 +126,23 @@ module bs_axil_regs #(
   wire       in_theta_l_ok = (s_axil_wdata >= 32'd1) && (s_axil_wdata <= BS_MAX_THETA_L);
   reg        w_mapped;
   reg        w_valid_value;
+  // Decoded only while a write is pending (do_write): every use is qualified by it, and the
+  // Verilated model skips the decode in the other clocks (simulation speed, docs/results/
+  // performance.md "Verilated RTL"; same registers).
   always @* begin
     w_mapped = 1'b1;
     w_valid_value = 1'b1;
-    case (waddr)
+    if (do_write)
+      case (waddr)
       BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS, BS_REG_THETA_B,
       BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
-      BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
-      BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
-      BS_REG_WIDTH: w_valid_value = w_width_ok_q;
-      BS_REG_HEIGHT: w_valid_value = w_height_ok_q;
-      BS_REG_THETA_L: w_valid_value = w_theta_l_ok_q;
-      default: w_mapped = 1'b0;
-    endcase
+        BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
+        BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
+        BS_REG_WIDTH: w_valid_value = w_width_ok_q;
+        BS_REG_HEIGHT: w_valid_value = w_height_ok_q;
+        BS_REG_THETA_L: w_valid_value = w_theta_l_ok_q;
+        default: w_mapped = 1'b0;
+      endcase
   end
   wire w_ok = do_write & strb_ok & w_mapped & w_valid_value;
   wire w_rejected = do_write & strb_ok & w_mapped & ~w_valid_value;
@@ -159,33 +163,40 @@ module bs_axil_regs #(
   end
 
   // ---------------------------------------------------------------- read decode
-  wire [7:0] raddr = {s_axil_araddr[7:2], 2'b00};
-  reg [31:0] rdata;
-  reg        r_mapped;
-  always @* begin
-    r_mapped = 1'b1;
-    rdata = 32'd0;
-    case (raddr)
-      BS_REG_ID: rdata = BS_ID_VALUE;
-      BS_REG_VERSION: rdata = BS_VERSION_VALUE;
-      BS_REG_MAX_SIZE: rdata = {MAX_HEIGHT[HALF_W-1:0], MAX_WIDTH[HALF_W-1:0]};
-      BS_REG_MAX_LABELS: rdata = MAX_LABELS;
-      BS_REG_CONTROL: rdata = {{(31 - `BS_MODE_BITS) {1'b0}}, cfg_mode_o, cfg_enable_o};
-      BS_REG_WIDTH: rdata = {{(32 - SIZE_W) {1'b0}}, cfg_width_o};
-      BS_REG_HEIGHT: rdata = {{(32 - SIZE_W) {1'b0}}, cfg_height_o};
-      BS_REG_THETA_B: rdata = {{(32 - `BS_THETA_B_BITS) {1'b0}}, cfg_theta_b_o};
-      BS_REG_THETA_L: rdata = {{(32 - `BS_THETA_L_BITS) {1'b0}}, cfg_theta_l_o};
-      BS_REG_STATUS: rdata = {22'd0, active_enable_i, in_frame_i, 2'd0, status_q};
-      BS_REG_FRAME_COUNT: rdata = frame_count_i;
-      BS_REG_MALFORMED_COUNT: rdata = malformed_count_q;
-      BS_REG_DROPPED_RECORDS: rdata = dropped_records_q;
-      BS_REG_EXHAUSTED_COUNT: rdata = exhausted_count_q;
-      BS_REG_DROPPED_REGIONS: rdata = dropped_regions_q;
-      BS_REG_RECORD_COUNT: rdata = record_count_q;
-      BS_REG_COMMAND: rdata = 32'd0;
-      default: r_mapped = 1'b0;
-    endcase
-  end
+  // A function of the read address, called in the clock the read is taken only: as a
+  // combinational block of the s_axil_araddr input it was evaluated by the Verilated model on
+  // both clock edges of every clock (simulation speed; the same logic after synthesis).
+  // Returns {response, data}.
+  function [33:0] read_word;
+    input [5:0] word_addr;  // the address without its byte offset (word aligned)
+    begin
+      read_word = {RESP_OKAY, 32'd0};
+      case ({word_addr, 2'b00})
+        BS_REG_ID: read_word[31:0] = BS_ID_VALUE;
+        BS_REG_VERSION: read_word[31:0] = BS_VERSION_VALUE;
+        BS_REG_MAX_SIZE: read_word[31:0] = {MAX_HEIGHT[HALF_W-1:0], MAX_WIDTH[HALF_W-1:0]};
+        BS_REG_MAX_LABELS: read_word[31:0] = MAX_LABELS;
+        BS_REG_CONTROL: read_word[31:0] = {{(31 - `BS_MODE_BITS) {1'b0}}, cfg_mode_o, cfg_enable_o};
+        BS_REG_WIDTH: read_word[31:0] = {{(32 - SIZE_W) {1'b0}}, cfg_width_o};
+        BS_REG_HEIGHT: read_word[31:0] = {{(32 - SIZE_W) {1'b0}}, cfg_height_o};
+        BS_REG_THETA_B: read_word[31:0] = {{(32 - `BS_THETA_B_BITS) {1'b0}}, cfg_theta_b_o};
+        BS_REG_THETA_L: read_word[31:0] = {{(32 - `BS_THETA_L_BITS) {1'b0}}, cfg_theta_l_o};
+        BS_REG_STATUS: read_word[31:0] = {22'd0, active_enable_i, in_frame_i, 2'd0, status_q};
+        BS_REG_FRAME_COUNT: read_word[31:0] = frame_count_i;
+        BS_REG_MALFORMED_COUNT: read_word[31:0] = malformed_count_q;
+        BS_REG_DROPPED_RECORDS: read_word[31:0] = dropped_records_q;
+        BS_REG_EXHAUSTED_COUNT: read_word[31:0] = exhausted_count_q;
+        BS_REG_DROPPED_REGIONS: read_word[31:0] = dropped_regions_q;
+        BS_REG_RECORD_COUNT: read_word[31:0] = record_count_q;
+        BS_REG_COMMAND: read_word[31:0] = 32'd0;
+        default: read_word[33:32] = RESP_SLVERR;
+      endcase
+    end
+  endfunction
+  // Any counter or status event this clock (simulation speed: the counters and the status are
+  // updated only then or on a write; the same values, they would add zero otherwise).
+  wire events = malformed_i | (rec_drop_i != 2'd0) | img_drop_i | (region_drop_i != 2'd0) |
+      record_done_i;
 
   always @(posedge clk) begin
     if (!rst_n) begin
@@ -253,21 +264,20 @@ module bs_axil_regs #(
       // read channel
       if (s_axil_arvalid && !s_axil_rvalid) begin
         s_axil_rvalid <= 1'b1;
-        s_axil_rdata  <= rdata;
-        s_axil_rresp  <= r_mapped ? RESP_OKAY : RESP_SLVERR;
+        {s_axil_rresp, s_axil_rdata} <= read_word(s_axil_araddr[7:2]);
       end else if (s_axil_rvalid && s_axil_rready) begin
         s_axil_rvalid <= 1'b0;
       end
       // status and counters (a clear wins over this clock's events)
-      status_q <= (status_q & ~w1c) | status_set;
-      clear_o  <= w_clear;
+      if (do_write || events) status_q <= (status_q & ~w1c) | status_set;
+      clear_o <= w_clear;
       if (w_clear) begin
         malformed_count_q <= 32'd0;
         dropped_records_q <= 32'd0;
         exhausted_count_q <= 32'd0;
         dropped_regions_q <= 32'd0;
         record_count_q    <= 32'd0;
-      end else begin
+      end else if (events) begin
         malformed_count_q <= malformed_count_q + {31'd0, malformed_i};
         dropped_records_q <= dropped_records_q + {30'd0, rec_drop_i} + {31'd0, img_drop_i};
         exhausted_count_q <= exhausted_count_q +

@@ -137,12 +137,16 @@ module bs_record_builder #(
       (in_drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
   wire [PAYLOAD_W-1:0] trl_payload = {{(PAYLOAD_W - TRL_W) {1'b0}}, in_dropped_q, in_flags};
 
+  // The payload is formed only in a clock with an item (the FIFO writes only then): the
+  // Verilated model skips the wide multiplexer in the other clocks (simulation speed,
+  // docs/results/performance.md "Verilated RTL").
   reg push;
   reg [PAYLOAD_W-1:0] push_payload;
   always @* begin
     push = 1'b0;
-    push_payload = reg_payload;
+    push_payload = {PAYLOAD_W{1'b0}};
     if (item_valid_i) begin
+      push_payload = reg_payload;
       if (item_kind_i == BS_ITEM_HEADER) begin
         push = ififo_room2;
         push_payload = hdr_payload;
@@ -231,65 +235,68 @@ module bs_record_builder #(
       (drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
   wire [31:0] crc;
 
+  // The word multiplexer, only while an item is emitted (every use is under load, which
+  // needs seq_active_q; simulation speed as above).
   reg [31:0] word;
   reg last_of_item;
   always @* begin
     word = 32'd0;
     last_of_item = 1'b0;
-    case (seq_kind_q)
-      BS_ITEM_HEADER: begin
-        last_of_item = (wcnt_q == 3'd3);
-        case (wcnt_q)
-          3'd0: word = BS_SYNC_HEADER;
-          3'd1: word = cur_q[HDR_FRAME_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
-          3'd2:
-          word = {
-            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
-            cur_q[HDR_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS],
-            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
-            cur_q[HDR_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS]
-          };
-          default:
-          word = {
-            {(32 - `BS_THETA_L_BITS - `BS_THETA_B_BITS - `BS_RECORD_VERSION_BITS) {1'b0}},
-            cur_q[HDR_THETA_L_LSB+:`BS_THETA_L_BITS],
-            cur_q[HDR_THETA_B_LSB+:`BS_THETA_B_BITS],
-            BS_RECORD_VERSION
-          };
-        endcase
-      end
-      BS_ITEM_REGION: begin
-        last_of_item = (wcnt_q == 3'd4);
-        case (wcnt_q)
-          3'd0: word = {{(32 - `BS_M00_BITS) {1'b0}}, cur_q[REG_M00_LSB+:`BS_M00_BITS]};
-          3'd1: word = cur_q[REG_M10_LSB+:`BS_M10_BITS];
-          3'd2: word = cur_q[REG_M01_LSB+:`BS_M01_BITS];
-          3'd3:
-          word = {
-            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-            cur_q[REG_Y0_LSB+:`BS_CELL_COORD_BITS],
-            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-            cur_q[REG_X0_LSB+:`BS_CELL_COORD_BITS]
-          };
-          default:
-          word = {
-            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-            cur_q[REG_Y1_LSB+:`BS_CELL_COORD_BITS],
-            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-            cur_q[REG_X1_LSB+:`BS_CELL_COORD_BITS]
-          };
-        endcase
-      end
-      default: begin
-        last_of_item = (wcnt_q == 3'd3);
-        case (wcnt_q)
-          3'd0: word = BS_SYNC_TRAILER;
-          3'd1: word = region_count_q;
-          3'd2: word = {drop_total_q, {(HALF_W - FLAGS_W) {1'b0}}, trl_flags};
-          default: word = crc ^ BS_CRC_XOROUT;
-        endcase
-      end
-    endcase
+    if (seq_active_q)
+      case (seq_kind_q)
+        BS_ITEM_HEADER: begin
+          last_of_item = (wcnt_q == 3'd3);
+          case (wcnt_q)
+            3'd0: word = BS_SYNC_HEADER;
+            3'd1: word = cur_q[HDR_FRAME_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
+            3'd2:
+            word = {
+              {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+              cur_q[HDR_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS],
+              {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+              cur_q[HDR_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS]
+            };
+            default:
+            word = {
+              {(32 - `BS_THETA_L_BITS - `BS_THETA_B_BITS - `BS_RECORD_VERSION_BITS) {1'b0}},
+              cur_q[HDR_THETA_L_LSB+:`BS_THETA_L_BITS],
+              cur_q[HDR_THETA_B_LSB+:`BS_THETA_B_BITS],
+              BS_RECORD_VERSION
+            };
+          endcase
+        end
+        BS_ITEM_REGION: begin
+          last_of_item = (wcnt_q == 3'd4);
+          case (wcnt_q)
+            3'd0: word = {{(32 - `BS_M00_BITS) {1'b0}}, cur_q[REG_M00_LSB+:`BS_M00_BITS]};
+            3'd1: word = cur_q[REG_M10_LSB+:`BS_M10_BITS];
+            3'd2: word = cur_q[REG_M01_LSB+:`BS_M01_BITS];
+            3'd3:
+            word = {
+              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+              cur_q[REG_Y0_LSB+:`BS_CELL_COORD_BITS],
+              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+              cur_q[REG_X0_LSB+:`BS_CELL_COORD_BITS]
+            };
+            default:
+            word = {
+              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+              cur_q[REG_Y1_LSB+:`BS_CELL_COORD_BITS],
+              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+              cur_q[REG_X1_LSB+:`BS_CELL_COORD_BITS]
+            };
+          endcase
+        end
+        default: begin
+          last_of_item = (wcnt_q == 3'd3);
+          case (wcnt_q)
+            3'd0: word = BS_SYNC_TRAILER;
+            3'd1: word = region_count_q;
+            3'd2: word = {drop_total_q, {(HALF_W - FLAGS_W) {1'b0}}, trl_flags};
+            default: word = crc ^ BS_CRC_XOROUT;
+          endcase
+        end
+      endcase
   end
 
   bs_fifo #(
@@ -392,10 +399,13 @@ module bs_record_builder #(
         rec_drop_q <= 1'b0;
       end
       // committed words: reserved at commit, leave when the selector takes them
-      thr_hdr_q    <= thr_hdr_d;
-      thr_hdr_sv_q <= thr_hdr_sv_d;
-      thr_reg_q    <= thr_reg_d;
-      thr_reg_sv_q <= thr_reg_sv_d;
+      // (they change only then; the enable lets the Verilated model skip them, as above)
+      if (commit_hdr || commit_reg || out_accept) begin
+        thr_hdr_q    <= thr_hdr_d;
+        thr_hdr_sv_q <= thr_hdr_sv_d;
+        thr_reg_q    <= thr_reg_d;
+        thr_reg_sv_q <= thr_reg_sv_d;
+      end
       // serializer: emit a word
       if (load) begin
         out_valid_o <= 1'b1;

@@ -179,10 +179,13 @@ std::vector<std::uint32_t> run_record_frame(TopDriver& d, const std::uint8_t* pi
                                             int height) {
   const std::size_t start = d.received.size();
   d.queue_beats(frame_beats(pixels, width, height));
+  // Words are only appended while it runs: each is looked at once (the predicate runs every
+  // clock of the drain).
+  std::size_t seen = start;
   auto done = [&] {
     if (d.beats_pending() != 0) return false;
-    for (std::size_t i = start; i < d.received.size(); ++i)
-      if (d.received[i].last) return true;
+    for (; seen < d.received.size(); ++seen)
+      if (d.received[seen].last) return true;
     return false;
   };
   const std::uint64_t limit = kRecordTimeoutBase + 64ull * static_cast<std::uint64_t>(width) *

@@ -8,10 +8,14 @@
 #include "blinkspot/cosim/rtl_target.hpp"
 // The Verilated builds.
 #include "Vblinkspot_top.h"
+#include "Vblinkspot_top___024root.h"  // the model's root, for RtlTarget::step's edge
 #include "Vblinkspot_top_fifo.h"
+#include "Vblinkspot_top_fifo___024root.h"
 #if !BLINKSPOT_COSIM_DEFAULT_ONLY
 #include "Vblinkspot_top_2k.h"
+#include "Vblinkspot_top_2k___024root.h"
 #include "Vblinkspot_top_lab.h"
+#include "Vblinkspot_top_lab___024root.h"
 #endif
 #include "blinkspot/params.hpp"
 

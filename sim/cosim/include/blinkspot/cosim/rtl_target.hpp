@@ -84,14 +84,29 @@ class RtlTarget : public model::PinTarget {
     top_->s_axil_araddr = in.s_axil_araddr & 0xFFu;
     top_->s_axil_arvalid = in.s_axil_arvalid;
     top_->s_axil_rready = in.s_axil_rready;
-    top_->clk = 0;
-    top_->eval();
-    dump();
-    ctx_->timeInc(1);
-    top_->clk = 1;
-    top_->eval();
-    dump();
-    ctx_->timeInc(1);
+    if (trace_) {
+      // Both edges, so that the trace shows the clock.
+      top_->clk = 0;
+      top_->eval();
+      dump();
+      ctx_->timeInc(1);
+      top_->clk = 1;
+      top_->eval();
+      dump();
+      ctx_->timeInc(1);
+    } else {
+      // One eval per clock (simulation speed, docs/results/performance.md "Verilated RTL"): the
+      // design has no logic on the falling edge, so the eval at clk = 0 only recorded the clock's
+      // previous value for Verilator's edge detection (and re-evaluated the input-combinational
+      // logic, which the rising eval does again with the same inputs). Stating that previous
+      // value saves the whole eval: the rising eval then sees its edge. The member is Verilator
+      // 5's (checked with 5.006, the project's version; a Verilator without it fails to
+      // compile here, not silently).
+      top_->clk = 1;
+      top_->rootp->__Vtrigrprev__TOP__clk = 0;
+      top_->eval();
+      ctx_->timeInc(2);
+    }
     ++cycle_;
   }
 

@@ -40,18 +40,35 @@ module bs_fifo #(
   reg           mid_valid_q;  // the RAM's read register holds a word
   wire [DATA_WIDTH-1:0] ram_rdata;
 
-  wire          pop = out_valid_o & pop_i;
-  wire          move = mid_valid_q & (~out_valid_o | pop);
-  wire          re = (count_o != 0) & (~mid_valid_q | move);
-  wire          we = push_i & (count_o != DEPTH[AW:0]);
-  // Next counts: the +1 / -1 candidates come from the registers, the push / pop decision only
-  // selects (timing: no carry chain after we / re, and free_o is not derived from count_d).
-  wire [AW:0]   count_inc = count_o + 1'b1;
-  wire [AW:0]   count_dec = count_o - 1'b1;
-  wire [AW:0]   free_inc = free_o + 1'b1;
-  wire [AW:0]   free_dec = free_o - 1'b1;
-  wire [AW:0]   count_d = (we & ~re) ? count_inc : (re & ~we) ? count_dec : count_o;
-  wire [AW:0]   free_d = (we & ~re) ? free_dec : (re & ~we) ? free_inc : free_o;
+  // The FIFO is busy: a push, a word in the RAM, in the read register or in the output
+  // register. Otherwise every strobe below is 0 and the counts hold (each strobe has one of
+  // these terms as a factor), so the logic is evaluated under this condition only: the
+  // Verilated model skips it in idle clocks (simulation speed, docs/results/performance.md
+  // "Verilated RTL"; the same function of the same registers and inputs).
+  wire          active = push_i | (count_o != 0) | mid_valid_q | out_valid_o;
+  reg           pop, move, re, we;
+  reg  [AW:0]   count_d, free_d;
+  always @* begin
+    pop = 1'b0;
+    move = 1'b0;
+    re = 1'b0;
+    we = 1'b0;
+    count_d = count_o;
+    free_d = free_o;
+    if (active) begin
+      pop = out_valid_o & pop_i;
+      move = mid_valid_q & (~out_valid_o | pop);
+      re = (count_o != 0) & (~mid_valid_q | move);
+      we = push_i & (count_o != DEPTH[AW:0]);
+      if (we & ~re) begin
+        count_d = count_o + 1'b1;
+        free_d = free_o - 1'b1;
+      end else if (re & ~we) begin
+        count_d = count_o - 1'b1;
+        free_d = free_o + 1'b1;
+      end
+    end
+  end
 
   assign nonempty_o = (count_o != 0) | mid_valid_q | out_valid_o;
 
@@ -77,7 +94,7 @@ module bs_fifo #(
       out_data_o  <= {DATA_WIDTH{1'b0}};
       count_o     <= {(AW + 1) {1'b0}};
       free_o      <= DEPTH[AW:0];
-    end else begin
+    end else if (active) begin
       if (we) wptr_q <= wptr_q + 1'b1;
       if (re) rptr_q <= rptr_q + 1'b1;
       if (re) mid_valid_q <= 1'b1;

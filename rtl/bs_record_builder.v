@@ -192,18 +192,34 @@ module bs_record_builder #(
   localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
   localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
   // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy)
-  wire room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
-  wire room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
-
-  wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
-  wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
-  wire take_trl = can_take & (head_kind == BS_ITEM_TRAILER);
-  wire take_other = can_take & (head_kind == 2'd3);
-  wire commit_hdr = take_hdr & room_hdr;
-  wire commit_reg = take_reg & ~rec_drop_q & in_record_q & room_reg;
-  wire out_reg_drop = take_reg & ~rec_drop_q & in_record_q & ~room_reg;
-  wire commit_trl = take_trl & ~rec_drop_q & in_record_q;
-  wire pop_item = take_hdr | take_reg | take_trl | take_other;
+  // The take and commit decisions, worked out only in a clock that takes an item (every one
+  // of them has can_take as a factor, so they are 0 otherwise; simulation speed as above).
+  reg room_hdr, room_reg;
+  reg take_hdr, take_reg, take_trl, commit_hdr, commit_reg, out_reg_drop, commit_trl;
+  always @* begin
+    room_hdr = 1'b0;
+    room_reg = 1'b0;
+    take_hdr = 1'b0;
+    take_reg = 1'b0;
+    take_trl = 1'b0;
+    commit_hdr = 1'b0;
+    commit_reg = 1'b0;
+    out_reg_drop = 1'b0;
+    commit_trl = 1'b0;
+    if (can_take) begin
+      room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
+      room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
+      take_hdr = (head_kind == BS_ITEM_HEADER);
+      take_reg = (head_kind == BS_ITEM_REGION);
+      take_trl = (head_kind == BS_ITEM_TRAILER);
+      commit_hdr = take_hdr & room_hdr;
+      commit_reg = take_reg & ~rec_drop_q & in_record_q & room_reg;
+      out_reg_drop = take_reg & ~rec_drop_q & in_record_q & ~room_reg;
+      commit_trl = take_trl & ~rec_drop_q & in_record_q;
+    end
+  end
+  // every item taken leaves the FIFO (a kind other than the three is dropped)
+  wire pop_item = can_take;
 
   wire out_accept = out_valid_o & sel_ready_i;
   wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
@@ -373,30 +389,30 @@ module bs_record_builder #(
         seq_kind_q <= head_kind;
         wcnt_q     <= 3'd0;
         cur_q      <= head_payload;
-      end
-      if (commit_hdr) begin
-        seq_active_q   <= 1'b1;
-        in_record_q    <= 1'b1;
-        rec_drop_q     <= 1'b0;
-        region_count_q <= 32'd0;
-        drop_count_q   <= {DROP_W{1'b0}};
-        drop_flag_q    <= 1'b0;
-      end else if (take_hdr) begin
-        rec_drop_q  <= 1'b1;
-        in_record_q <= 1'b0;
-      end
-      if (commit_reg) begin
-        seq_active_q   <= 1'b1;
-        region_count_q <= region_count_q + 32'd1;
-      end
-      if (out_reg_drop) begin
-        if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 1'b1;
-        drop_flag_q <= 1'b1;
-      end
-      if (commit_trl) begin
-        seq_active_q <= 1'b1;
-      end else if (take_trl) begin
-        rec_drop_q <= 1'b0;
+        if (commit_hdr) begin
+          seq_active_q   <= 1'b1;
+          in_record_q    <= 1'b1;
+          rec_drop_q     <= 1'b0;
+          region_count_q <= 32'd0;
+          drop_count_q   <= {DROP_W{1'b0}};
+          drop_flag_q    <= 1'b0;
+        end else if (take_hdr) begin
+          rec_drop_q  <= 1'b1;
+          in_record_q <= 1'b0;
+        end
+        if (commit_reg) begin
+          seq_active_q   <= 1'b1;
+          region_count_q <= region_count_q + 32'd1;
+        end
+        if (out_reg_drop) begin
+          if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 1'b1;
+          drop_flag_q <= 1'b1;
+        end
+        if (commit_trl) begin
+          seq_active_q <= 1'b1;
+        end else if (take_trl) begin
+          rec_drop_q <= 1'b0;
+        end
       end
       // committed words: reserved at commit, leave when the selector takes them
       // (they change only then; the enable lets the Verilated model skip them, as above)

@@ -51,39 +51,43 @@ class RtlTarget : public model::PinTarget {
   }
 
   model::TopOutputs outputs() override {
+    // (through a local pointer: the stores to o would make the compiler reload top_ for each
+    // pin; the same for step)
+    const V* const t = top_.get();
     model::TopOutputs o;
-    o.s_axis_tready = top_->s_axis_tready;
-    o.m_axis_tdata = top_->m_axis_tdata;
-    o.m_axis_tvalid = top_->m_axis_tvalid;
-    o.m_axis_tlast = top_->m_axis_tlast;
-    o.m_axis_tuser = top_->m_axis_tuser & 1u;
-    o.s_axil_awready = top_->s_axil_awready;
-    o.s_axil_wready = top_->s_axil_wready;
-    o.s_axil_bresp = top_->s_axil_bresp;
-    o.s_axil_bvalid = top_->s_axil_bvalid;
-    o.s_axil_arready = top_->s_axil_arready;
-    o.s_axil_rdata = top_->s_axil_rdata;
-    o.s_axil_rresp = top_->s_axil_rresp;
-    o.s_axil_rvalid = top_->s_axil_rvalid;
+    o.s_axis_tready = t->s_axis_tready;
+    o.m_axis_tdata = t->m_axis_tdata;
+    o.m_axis_tvalid = t->m_axis_tvalid;
+    o.m_axis_tlast = t->m_axis_tlast;
+    o.m_axis_tuser = t->m_axis_tuser & 1u;
+    o.s_axil_awready = t->s_axil_awready;
+    o.s_axil_wready = t->s_axil_wready;
+    o.s_axil_bresp = t->s_axil_bresp;
+    o.s_axil_bvalid = t->s_axil_bvalid;
+    o.s_axil_arready = t->s_axil_arready;
+    o.s_axil_rdata = t->s_axil_rdata;
+    o.s_axil_rresp = t->s_axil_rresp;
+    o.s_axil_rvalid = t->s_axil_rvalid;
     return o;
   }
 
   void step(const model::TopInputs& in) override {
-    top_->rst_n = in.rst_n;
-    top_->s_axis_tdata = in.s_axis_tdata;
-    top_->s_axis_tvalid = in.s_axis_tvalid;
-    top_->s_axis_tuser = in.s_axis_tuser;
-    top_->s_axis_tlast = in.s_axis_tlast;
-    top_->m_axis_tready = in.m_axis_tready;
-    top_->s_axil_awaddr = in.s_axil_awaddr & 0xFFu;
-    top_->s_axil_awvalid = in.s_axil_awvalid;
-    top_->s_axil_wdata = in.s_axil_wdata;
-    top_->s_axil_wstrb = in.s_axil_wstrb & 0xFu;
-    top_->s_axil_wvalid = in.s_axil_wvalid;
-    top_->s_axil_bready = in.s_axil_bready;
-    top_->s_axil_araddr = in.s_axil_araddr & 0xFFu;
-    top_->s_axil_arvalid = in.s_axil_arvalid;
-    top_->s_axil_rready = in.s_axil_rready;
+    V* const t = top_.get();
+    t->rst_n = in.rst_n;
+    t->s_axis_tdata = in.s_axis_tdata;
+    t->s_axis_tvalid = in.s_axis_tvalid;
+    t->s_axis_tuser = in.s_axis_tuser;
+    t->s_axis_tlast = in.s_axis_tlast;
+    t->m_axis_tready = in.m_axis_tready;
+    t->s_axil_awaddr = in.s_axil_awaddr & 0xFFu;
+    t->s_axil_awvalid = in.s_axil_awvalid;
+    t->s_axil_wdata = in.s_axil_wdata;
+    t->s_axil_wstrb = in.s_axil_wstrb & 0xFu;
+    t->s_axil_wvalid = in.s_axil_wvalid;
+    t->s_axil_bready = in.s_axil_bready;
+    t->s_axil_araddr = in.s_axil_araddr & 0xFFu;
+    t->s_axil_arvalid = in.s_axil_arvalid;
+    t->s_axil_rready = in.s_axil_rready;
     if (trace_) {
       // Both edges, so that the trace shows the clock.
       top_->clk = 0;

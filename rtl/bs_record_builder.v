@@ -192,34 +192,18 @@ module bs_record_builder #(
   localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
   localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
   // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy)
-  // The take and commit decisions, worked out only in a clock that takes an item (every one
-  // of them has can_take as a factor, so they are 0 otherwise; simulation speed as above).
-  reg room_hdr, room_reg;
-  reg take_hdr, take_reg, take_trl, commit_hdr, commit_reg, out_reg_drop, commit_trl;
-  always @* begin
-    room_hdr = 1'b0;
-    room_reg = 1'b0;
-    take_hdr = 1'b0;
-    take_reg = 1'b0;
-    take_trl = 1'b0;
-    commit_hdr = 1'b0;
-    commit_reg = 1'b0;
-    out_reg_drop = 1'b0;
-    commit_trl = 1'b0;
-    if (can_take) begin
-      room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
-      room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
-      take_hdr = (head_kind == BS_ITEM_HEADER);
-      take_reg = (head_kind == BS_ITEM_REGION);
-      take_trl = (head_kind == BS_ITEM_TRAILER);
-      commit_hdr = take_hdr & room_hdr;
-      commit_reg = take_reg & ~rec_drop_q & in_record_q & room_reg;
-      out_reg_drop = take_reg & ~rec_drop_q & in_record_q & ~room_reg;
-      commit_trl = take_trl & ~rec_drop_q & in_record_q;
-    end
-  end
-  // every item taken leaves the FIFO (a kind other than the three is dropped)
-  wire pop_item = can_take;
+  wire room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
+  wire room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
+
+  wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
+  wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
+  wire take_trl = can_take & (head_kind == BS_ITEM_TRAILER);
+  wire take_other = can_take & (head_kind == 2'd3);
+  wire commit_hdr = take_hdr & room_hdr;
+  wire commit_reg = take_reg & ~rec_drop_q & in_record_q & room_reg;
+  wire out_reg_drop = take_reg & ~rec_drop_q & in_record_q & ~room_reg;
+  wire commit_trl = take_trl & ~rec_drop_q & in_record_q;
+  wire pop_item = take_hdr | take_reg | take_trl | take_other;
 
   wire out_accept = out_valid_o & sel_ready_i;
   wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
@@ -251,68 +235,65 @@ module bs_record_builder #(
       (drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
   wire [31:0] crc;
 
-  // The word multiplexer, only while an item is emitted (every use is under load, which
-  // needs seq_active_q; simulation speed as above).
   reg [31:0] word;
   reg last_of_item;
   always @* begin
     word = 32'd0;
     last_of_item = 1'b0;
-    if (seq_active_q)
-      case (seq_kind_q)
-        BS_ITEM_HEADER: begin
-          last_of_item = (wcnt_q == 3'd3);
-          case (wcnt_q)
-            3'd0: word = BS_SYNC_HEADER;
-            3'd1: word = cur_q[HDR_FRAME_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
-            3'd2:
-            word = {
-              {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
-              cur_q[HDR_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS],
-              {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
-              cur_q[HDR_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS]
-            };
-            default:
-            word = {
-              {(32 - `BS_THETA_L_BITS - `BS_THETA_B_BITS - `BS_RECORD_VERSION_BITS) {1'b0}},
-              cur_q[HDR_THETA_L_LSB+:`BS_THETA_L_BITS],
-              cur_q[HDR_THETA_B_LSB+:`BS_THETA_B_BITS],
-              BS_RECORD_VERSION
-            };
-          endcase
-        end
-        BS_ITEM_REGION: begin
-          last_of_item = (wcnt_q == 3'd4);
-          case (wcnt_q)
-            3'd0: word = {{(32 - `BS_M00_BITS) {1'b0}}, cur_q[REG_M00_LSB+:`BS_M00_BITS]};
-            3'd1: word = cur_q[REG_M10_LSB+:`BS_M10_BITS];
-            3'd2: word = cur_q[REG_M01_LSB+:`BS_M01_BITS];
-            3'd3:
-            word = {
-              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-              cur_q[REG_Y0_LSB+:`BS_CELL_COORD_BITS],
-              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-              cur_q[REG_X0_LSB+:`BS_CELL_COORD_BITS]
-            };
-            default:
-            word = {
-              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-              cur_q[REG_Y1_LSB+:`BS_CELL_COORD_BITS],
-              {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
-              cur_q[REG_X1_LSB+:`BS_CELL_COORD_BITS]
-            };
-          endcase
-        end
-        default: begin
-          last_of_item = (wcnt_q == 3'd3);
-          case (wcnt_q)
-            3'd0: word = BS_SYNC_TRAILER;
-            3'd1: word = region_count_q;
-            3'd2: word = {drop_total_q, {(HALF_W - FLAGS_W) {1'b0}}, trl_flags};
-            default: word = crc ^ BS_CRC_XOROUT;
-          endcase
-        end
-      endcase
+    case (seq_kind_q)
+      BS_ITEM_HEADER: begin
+        last_of_item = (wcnt_q == 3'd3);
+        case (wcnt_q)
+          3'd0: word = BS_SYNC_HEADER;
+          3'd1: word = cur_q[HDR_FRAME_INDEX_LSB+:`BS_FRAME_INDEX_BITS];
+          3'd2:
+          word = {
+            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+            cur_q[HDR_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS],
+            {(HALF_W - `BS_IMAGE_SIZE_BITS) {1'b0}},
+            cur_q[HDR_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS]
+          };
+          default:
+          word = {
+            {(32 - `BS_THETA_L_BITS - `BS_THETA_B_BITS - `BS_RECORD_VERSION_BITS) {1'b0}},
+            cur_q[HDR_THETA_L_LSB+:`BS_THETA_L_BITS],
+            cur_q[HDR_THETA_B_LSB+:`BS_THETA_B_BITS],
+            BS_RECORD_VERSION
+          };
+        endcase
+      end
+      BS_ITEM_REGION: begin
+        last_of_item = (wcnt_q == 3'd4);
+        case (wcnt_q)
+          3'd0: word = {{(32 - `BS_M00_BITS) {1'b0}}, cur_q[REG_M00_LSB+:`BS_M00_BITS]};
+          3'd1: word = cur_q[REG_M10_LSB+:`BS_M10_BITS];
+          3'd2: word = cur_q[REG_M01_LSB+:`BS_M01_BITS];
+          3'd3:
+          word = {
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_Y0_LSB+:`BS_CELL_COORD_BITS],
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_X0_LSB+:`BS_CELL_COORD_BITS]
+          };
+          default:
+          word = {
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_Y1_LSB+:`BS_CELL_COORD_BITS],
+            {(HALF_W - `BS_CELL_COORD_BITS) {1'b0}},
+            cur_q[REG_X1_LSB+:`BS_CELL_COORD_BITS]
+          };
+        endcase
+      end
+      default: begin
+        last_of_item = (wcnt_q == 3'd3);
+        case (wcnt_q)
+          3'd0: word = BS_SYNC_TRAILER;
+          3'd1: word = region_count_q;
+          3'd2: word = {drop_total_q, {(HALF_W - FLAGS_W) {1'b0}}, trl_flags};
+          default: word = crc ^ BS_CRC_XOROUT;
+        endcase
+      end
+    endcase
   end
 
   bs_fifo #(
@@ -389,39 +370,36 @@ module bs_record_builder #(
         seq_kind_q <= head_kind;
         wcnt_q     <= 3'd0;
         cur_q      <= head_payload;
-        if (commit_hdr) begin
-          seq_active_q   <= 1'b1;
-          in_record_q    <= 1'b1;
-          rec_drop_q     <= 1'b0;
-          region_count_q <= 32'd0;
-          drop_count_q   <= {DROP_W{1'b0}};
-          drop_flag_q    <= 1'b0;
-        end else if (take_hdr) begin
-          rec_drop_q  <= 1'b1;
-          in_record_q <= 1'b0;
-        end
-        if (commit_reg) begin
-          seq_active_q   <= 1'b1;
-          region_count_q <= region_count_q + 32'd1;
-        end
-        if (out_reg_drop) begin
-          if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 1'b1;
-          drop_flag_q <= 1'b1;
-        end
-        if (commit_trl) begin
-          seq_active_q <= 1'b1;
-        end else if (take_trl) begin
-          rec_drop_q <= 1'b0;
-        end
+      end
+      if (commit_hdr) begin
+        seq_active_q   <= 1'b1;
+        in_record_q    <= 1'b1;
+        rec_drop_q     <= 1'b0;
+        region_count_q <= 32'd0;
+        drop_count_q   <= {DROP_W{1'b0}};
+        drop_flag_q    <= 1'b0;
+      end else if (take_hdr) begin
+        rec_drop_q  <= 1'b1;
+        in_record_q <= 1'b0;
+      end
+      if (commit_reg) begin
+        seq_active_q   <= 1'b1;
+        region_count_q <= region_count_q + 32'd1;
+      end
+      if (out_reg_drop) begin
+        if (drop_count_q != DROP_MAX) drop_count_q <= drop_count_q + 1'b1;
+        drop_flag_q <= 1'b1;
+      end
+      if (commit_trl) begin
+        seq_active_q <= 1'b1;
+      end else if (take_trl) begin
+        rec_drop_q <= 1'b0;
       end
       // committed words: reserved at commit, leave when the selector takes them
-      // (they change only then; the enable lets the Verilated model skip them, as above)
-      if (commit_hdr || commit_reg || out_accept) begin
-        thr_hdr_q    <= thr_hdr_d;
-        thr_hdr_sv_q <= thr_hdr_sv_d;
-        thr_reg_q    <= thr_reg_d;
-        thr_reg_sv_q <= thr_reg_sv_d;
-      end
+      thr_hdr_q    <= thr_hdr_d;
+      thr_hdr_sv_q <= thr_hdr_sv_d;
+      thr_reg_q    <= thr_reg_d;
+      thr_reg_sv_q <= thr_reg_sv_d;
       // serializer: emit a word
       if (load) begin
         out_valid_o <= 1'b1;

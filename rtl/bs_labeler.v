@@ -604,19 +604,6 @@ module bs_labeler #(
   wire row_in_fifo = !(end_seen_q ? end_left[FA] : wr_left[FA]);
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
   wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
-  // The pipeline works: an issuing phase (S0 issues only in these states), an item in S1 .. S4,
-  // a registered write port, fold or acc write still pending, or a frame's setup (which clears
-  // the run). In every other clock the pipeline registers hold: their valid bits, write enables
-  // and fold flags are 0 already (the terms below), so holding them is the same; the data
-  // registers then hold values no valid item uses (only their valid bits qualify them), and
-  // the next item reloads them before any use. Verilated, the idle labeler (waiting for a cell
-  // row, about two thirds of the clocks) skips their next state (simulation speed,
-  // docs/results/performance.md "Verilated RTL"). From registers only (timing: the enable fans
-  // out to the pipeline's flip-flops).
-  wire pipe_act = (state_q == ST_SCAN) || (state_q == ST_FLAT) || (state_q == ST_COMP) ||
-                  (state_q == ST_FREE) || !pipe_empty || wr_prev_we_q || wr_prev2_we_q ||
-                  lb_we_q || mrg_we_q || fr_we_q || fold_q || ffold_q || emit_q || accw_q ||
-                  (state_q == ST_IDLE && desc_seen_q);
   wire final_row = (row_q == fr_rows_q);
 
   // ---------------------------------------------------------------------------------------------
@@ -1124,74 +1111,70 @@ module bs_labeler #(
       free_head_q <= fr_rdata;
       alloc_ok_q <= (alloc_new_q != MAX_LABELS[LB:0]) || (free_wr_q != free_rd_q);
       alloc_pop_q <= (alloc_new_q == MAX_LABELS[LB:0]) && (free_wr_q != free_rd_q);
-      // The pipeline, its registered write ports, the fold and the run registers only while
-      // the pipeline works (pipe_act, see there).
-      if (pipe_act) begin
-        // Pipeline advance: S1 <- S0, ..., S4 <- S3 (FREE ends in S1).
-        s1_v_q <= s1_v_d;
-        s1_op_q <= s1_op_d;
-        s1_col_q <= s1_col_d;
-        s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
-        s2_op_q <= s1_op_q;
-        s2_col_q <= s1_col_q;
-        s2_lb_q <= lb_rdata;
-        s2_live_q <= live_rdata;
-        s2_mrg_q <= mrg_rdata;
-        s2_m00_q <= cf_rdata[CF_M00_LSB+:`BS_CELL_M00_BITS];
-        s2_sx_q <= cf_rdata[CF_SX_LSB+:`BS_CELL_SX_BITS];
-        s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
-        s3_v_q <= s2_v_q;
-        s3_op_q <= s2_op_q;
-        s3_col_q <= s2_col_q;
-        s3_lab_q <= s2_lab;
-        s3_lab_v_q <= s2_lab_v;
-        s3_m00_q <= s2_m00_q;
-        s3_sx_q <= s2_sx_q;
-        s3_sy_q <= s2_sy_q;
-        s3_pm10_q <= c2_pm10;
-        s3_pm01_q <= c2_pm01;
-        s3_p_q <= p1_par;
-        s4_v_q <= s3_v_q;
-        s4_op_q <= s3_op_q;
-        s4_col_q <= s3_col_q;
-        s4_lab_q <= s3_lab_q;
-        s4_lab_v_q <= s3_lab_v_q;
-        s4_m00_q <= s3_m00_q;
-        s4_p_q <= s3_p_q;
-        s4_e_q <= p2;
-        s4_active_q <= s3_active;
-        s4_m10_q <= c3_m10;
-        s4_m01_q <= c3_m01;
-        wr_prev_we_q <= p_we;
-        wr_prev_addr_q <= p_waddr;
-        wr_prev_data_q <= p_wdata;
-        wr_prev2_we_q <= wr_prev_we_q;
-        wr_prev2_addr_q <= wr_prev_addr_q;
-        wr_prev2_data_q <= wr_prev_data_q;
-        lb_we_q <= lb_we;
-        lb_waddr_q <= s4_col_q;
-        lb_val_q <= s4_active_q;
-        mrg_we_q <= mrg_we;
-        mrg_waddr_q <= mrg_waddr;
-        mrg_wdata_q <= mrg_wdata;
-        fr_we_q <= fr_we;
-        fr_waddr_q <= free_wr_q[LB-1:0];
-        fr_wdata_q <= fr_wdata;
-        fold_q <= fold_d;
-        emit_q <= emit_d;
-        accw_q <= accw_d;
-        ffold_q <= fold_q;
-        facc_q <= acc_rdata;
-        run_q <= run_d;
-        run_lab_q <= run_lab_d;
-        run_col_q <= run_col_d;
-        run_m00_q <= run_m00_d;
-        run_m10_q <= run_m10_d;
-        run_m01_q <= run_m01_d;
-        run_x0_q <= run_x0_d;
-        run_y0_q <= run_y0_d;
-        run_x1_q <= run_x1_d;
-      end
+      // Pipeline advance: S1 <- S0, ..., S4 <- S3 (FREE ends in S1).
+      s1_v_q <= s1_v_d;
+      s1_op_q <= s1_op_d;
+      s1_col_q <= s1_col_d;
+      s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
+      s2_op_q <= s1_op_q;
+      s2_col_q <= s1_col_q;
+      s2_lb_q <= lb_rdata;
+      s2_live_q <= live_rdata;
+      s2_mrg_q <= mrg_rdata;
+      s2_m00_q <= cf_rdata[CF_M00_LSB+:`BS_CELL_M00_BITS];
+      s2_sx_q <= cf_rdata[CF_SX_LSB+:`BS_CELL_SX_BITS];
+      s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
+      s3_v_q <= s2_v_q;
+      s3_op_q <= s2_op_q;
+      s3_col_q <= s2_col_q;
+      s3_lab_q <= s2_lab;
+      s3_lab_v_q <= s2_lab_v;
+      s3_m00_q <= s2_m00_q;
+      s3_sx_q <= s2_sx_q;
+      s3_sy_q <= s2_sy_q;
+      s3_pm10_q <= c2_pm10;
+      s3_pm01_q <= c2_pm01;
+      s3_p_q <= p1_par;
+      s4_v_q <= s3_v_q;
+      s4_op_q <= s3_op_q;
+      s4_col_q <= s3_col_q;
+      s4_lab_q <= s3_lab_q;
+      s4_lab_v_q <= s3_lab_v_q;
+      s4_m00_q <= s3_m00_q;
+      s4_p_q <= s3_p_q;
+      s4_e_q <= p2;
+      s4_active_q <= s3_active;
+      s4_m10_q <= c3_m10;
+      s4_m01_q <= c3_m01;
+      wr_prev_we_q <= p_we;
+      wr_prev_addr_q <= p_waddr;
+      wr_prev_data_q <= p_wdata;
+      wr_prev2_we_q <= wr_prev_we_q;
+      wr_prev2_addr_q <= wr_prev_addr_q;
+      wr_prev2_data_q <= wr_prev_data_q;
+      lb_we_q <= lb_we;
+      lb_waddr_q <= s4_col_q;
+      lb_val_q <= s4_active_q;
+      mrg_we_q <= mrg_we;
+      mrg_waddr_q <= mrg_waddr;
+      mrg_wdata_q <= mrg_wdata;
+      fr_we_q <= fr_we;
+      fr_waddr_q <= free_wr_q[LB-1:0];
+      fr_wdata_q <= fr_wdata;
+      fold_q <= fold_d;
+      emit_q <= emit_d;
+      accw_q <= accw_d;
+      ffold_q <= fold_q;
+      facc_q <= acc_rdata;
+      run_q <= run_d;
+      run_lab_q <= run_lab_d;
+      run_col_q <= run_col_d;
+      run_m00_q <= run_m00_d;
+      run_m10_q <= run_m10_d;
+      run_m01_q <= run_m01_d;
+      run_x0_q <= run_x0_d;
+      run_y0_q <= run_y0_d;
+      run_x1_q <= run_x1_d;
       // Items: at most one source per clock (HEADER in IDLE, REGION from S4 of COMP, TRAILER in
       // END; the pipeline is empty in IDLE and END).
       item_valid_o <= hdr_now | trl_now | emit_q;

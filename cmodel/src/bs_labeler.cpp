@@ -670,12 +670,6 @@ void bs_labeler::step(const Inputs& in) {
   u_free.step({fr_we_q, fr_waddr_q, fr_wdata_q, true, free_rd_d & lmask_});
 
   // ---- commit the registers
-  // The RTL's pipe_act (rtl/bs_labeler.v), from the registers before this edge: the pipeline
-  // registers below are loaded only then and hold otherwise.
-  const bool pipe_act = state_q == ST_SCAN || state_q == ST_FLAT || state_q == ST_COMP ||
-                        state_q == ST_FREE || s1_v_q || s2_v_q || s3_v_q || s4_v_q ||
-                        wr_prev_we_q || wr_prev2_we_q || lb_we_q || mrg_we_q || fr_we_q || fold_q ||
-                        ffold_q || emit_q || accw_q || (state_q == ST_IDLE && desc_seen_q);
   in_frame_q = in_frame_d;
   in_overrun_q = in_overrun_d;
   cell_wr_ptr_q = cell_wr_ptr_d;
@@ -708,72 +702,70 @@ void bs_labeler::step(const Inputs& in) {
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
   free_head_q = fr_rdata;
-  if (pipe_act) {
-    lb_val_q = s4_active_q;  // before S4 advances
-    // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
-    s4_v_q = s3_v_q;
-    s4_op_q = s3_op_q;
-    s4_col_q = s3_col_q;
-    s4_lab_q = s3_lab_q;
-    s4_lab_v_q = s3_lab_v_q;
-    s4_m00_q = s3_m00_q;
-    s4_p_q = s3_p_q;
-    s4_e_q = p2;
-    s4_active_q = s3_active;
-    s4_m10_q = c3_m10;
-    s4_m01_q = c3_m01;
-    s3_v_q = s2_v_q;
-    s3_op_q = s2_op_q;
-    s3_col_q = s2_col_q;
-    s3_lab_q = s2_lab;
-    s3_lab_v_q = s2_lab_v;
-    s3_m00_q = s2_m00_q;
-    s3_sx_q = s2_sx_q;
-    s3_sy_q = s2_sy_q;
-    s3_pm10_q = c2_pm10;
-    s3_pm01_q = c2_pm01;
-    s3_p_q = p1_parent;
-    s2_v_q = s1_v_q && s1_op_q != OP_FREE;
-    s2_op_q = s1_op_q;
-    s2_col_q = s1_col_q;
-    s2_lb_q = lbr;
-    s2_live_q = live_r;  // read data before this edge (the RAMs have stepped)
-    s2_mrg_q = mrg_r;
-    s2_m00_q = (cf_rdata >> (kCellSxBits + kCellSyBits)) & ones(kCellM00Bits);
-    s2_sx_q = (cf_rdata >> kCellSyBits) & ones(kCellSxBits);
-    s2_sy_q = cf_rdata & ones(kCellSyBits);
-    s1_v_q = s1_v_d;
-    s1_op_q = s1_op_d;
-    s1_col_q = s1_col_d;
-    wr_prev2_we_q = wr_prev_we_q;
-    wr_prev2_addr_q = wr_prev_addr_q;
-    wr_prev2_data_q = wr_prev_data_q;
-    wr_prev_we_q = p_in.we;
-    wr_prev_addr_q = static_cast<std::uint32_t>(p_in.waddr);
-    wr_prev_data_q = p_in.wdata;
-    lb_we_q = lb_in.we;
-    lb_waddr_q = static_cast<std::uint32_t>(lb_in.waddr);
-    mrg_we_q = mrg_in.we;
-    mrg_waddr_q = static_cast<std::uint32_t>(mrg_in.waddr);
-    mrg_wdata_q = mrg_in.wdata;
-    fr_we_q = fr_in.we;
-    fr_waddr_q = static_cast<std::uint32_t>(fr_in.waddr);
-    fr_wdata_q = fr_in.wdata;
-    ffold_q = fold_q;  // before fold_q is overwritten
-    facc_q = a;
-    fold_q = fold_d;
-    emit_q = emit_d;
-    accw_q = accw_d;
-    run_q = run_d;
-    run_lab_q = run_lab_d;
-    run_col_q = run_col_d;
-    run_m00_q = run_m00_d;
-    run_m10_q = run_m10_d;
-    run_m01_q = run_m01_d;
-    run_x0_q = run_x0_d;
-    run_y0_q = run_y0_d;
-    run_x1_q = run_x1_d;
-  }
+  lb_val_q = s4_active_q;  // before S4 advances
+  // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
+  s4_v_q = s3_v_q;
+  s4_op_q = s3_op_q;
+  s4_col_q = s3_col_q;
+  s4_lab_q = s3_lab_q;
+  s4_lab_v_q = s3_lab_v_q;
+  s4_m00_q = s3_m00_q;
+  s4_p_q = s3_p_q;
+  s4_e_q = p2;
+  s4_active_q = s3_active;
+  s4_m10_q = c3_m10;
+  s4_m01_q = c3_m01;
+  s3_v_q = s2_v_q;
+  s3_op_q = s2_op_q;
+  s3_col_q = s2_col_q;
+  s3_lab_q = s2_lab;
+  s3_lab_v_q = s2_lab_v;
+  s3_m00_q = s2_m00_q;
+  s3_sx_q = s2_sx_q;
+  s3_sy_q = s2_sy_q;
+  s3_pm10_q = c2_pm10;
+  s3_pm01_q = c2_pm01;
+  s3_p_q = p1_parent;
+  s2_v_q = s1_v_q && s1_op_q != OP_FREE;
+  s2_op_q = s1_op_q;
+  s2_col_q = s1_col_q;
+  s2_lb_q = lbr;
+  s2_live_q = live_r;  // read data before this edge (the RAMs have stepped)
+  s2_mrg_q = mrg_r;
+  s2_m00_q = (cf_rdata >> (kCellSxBits + kCellSyBits)) & ones(kCellM00Bits);
+  s2_sx_q = (cf_rdata >> kCellSyBits) & ones(kCellSxBits);
+  s2_sy_q = cf_rdata & ones(kCellSyBits);
+  s1_v_q = s1_v_d;
+  s1_op_q = s1_op_d;
+  s1_col_q = s1_col_d;
+  wr_prev2_we_q = wr_prev_we_q;
+  wr_prev2_addr_q = wr_prev_addr_q;
+  wr_prev2_data_q = wr_prev_data_q;
+  wr_prev_we_q = p_in.we;
+  wr_prev_addr_q = static_cast<std::uint32_t>(p_in.waddr);
+  wr_prev_data_q = p_in.wdata;
+  lb_we_q = lb_in.we;
+  lb_waddr_q = static_cast<std::uint32_t>(lb_in.waddr);
+  mrg_we_q = mrg_in.we;
+  mrg_waddr_q = static_cast<std::uint32_t>(mrg_in.waddr);
+  mrg_wdata_q = mrg_in.wdata;
+  fr_we_q = fr_in.we;
+  fr_waddr_q = static_cast<std::uint32_t>(fr_in.waddr);
+  fr_wdata_q = fr_in.wdata;
+  ffold_q = fold_q;  // before fold_q is overwritten
+  facc_q = a;
+  fold_q = fold_d;
+  emit_q = emit_d;
+  accw_q = accw_d;
+  run_q = run_d;
+  run_lab_q = run_lab_d;
+  run_col_q = run_col_d;
+  run_m00_q = run_m00_d;
+  run_m10_q = run_m10_d;
+  run_m01_q = run_m01_d;
+  run_x0_q = run_x0_d;
+  run_y0_q = run_y0_d;
+  run_x1_q = run_x1_d;
   out_ = out_d;
 }
 

@@ -183,7 +183,9 @@ STEPS = [
      "`u_labeler.wr_prev_data_q` -> complete-phase decision (v touched) -> acc read address -> `u_labeler.u_acc` (14 DP16KD), 8.57 ns (6.31 ns routing)"),
     ("labeler acc read address from registers only (complete phase: always rho, scan: e's label); all of round 4", "126.1 MHz",
      "`u_regs.w_data_q` -> write value checks (32-bit comparisons) -> counter clear -> `u_regs.malformed_count_q`, 7.93 ns"),
-    ("register block: the write value checks (WIDTH, HEIGHT, THETA_L ranges) registered when the write data is taken (`w_*_ok_q`; the data is held unchanged, so they equal the checks of `w_data_q`; same cycles) (this run)", fmax.split(" (")[0], crit),
+    ("register block: the write value checks (WIDTH, HEIGHT, THETA_L ranges) registered when the write data is taken (`w_*_ok_q`; the data is held unchanged, so they equal the checks of `w_data_q`; same cycles); median of 5 seeds from here on", "131.3 MHz",
+     "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_28 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_8, 7.62 ns"),
+    ("Verilated speed (docs/results/performance.md, session 5): register block read decode as a function in the clock a read is taken, its write decode and counters only when used; `bs_fifo` strobes only while busy; record builder payload multiplexer only with an item (all Yosys-equivalent, same cycles) (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -267,7 +269,9 @@ lines.append("labeler's P_a read -> forwarded parent -> P_b read address (8.30 n
 lines.append("address path of the kind below), in the median seed (4) the record builder's CRC-32 fold of one")
 lines.append("word (7.62 ns of XOR trees, `bs_crc32`). The labeler's remaining paths are about 7.3-8.3 ns.")
 lines.append("At the median, 131.3 MHz x 4 pixels per clock = 525 Mpx/s: 512 x 512 at 2000 fps, the top of")
-lines.append("the camera range blinkspot is for, with no margin.\n")
+lines.append("the camera range blinkspot is for, with no margin. (The last row's run, with the Verilated-speed")
+lines.append("changes, gave 127.3 MHz: seeds 120.8 to 133.6, the same spread; the worst path in its median")
+lines.append("seed is the labeler's list read -> P_a read address, logic unchanged.)\n")
 lines.append("What would close the rest: (1) a fabric register after each read that feeds logic (those two")
 lines.append("and P_b read -> forwarding `p2` -> `s4_e_q`: one more pipeline stage each, the P forwarding one")
 lines.append("write deeper, every drain one clock longer: +3 clocks per cell row per stage, docs/labeler.md")

@@ -137,12 +137,16 @@ module bs_record_builder #(
       (in_drop_flag_q ? FLAG_DROPPED : {FLAGS_W{1'b0}});
   wire [PAYLOAD_W-1:0] trl_payload = {{(PAYLOAD_W - TRL_W) {1'b0}}, in_dropped_q, in_flags};
 
+  // The payload is formed only in a clock with an item (the FIFO writes only then): the
+  // Verilated model skips the wide multiplexer in the other clocks (simulation speed,
+  // docs/results/performance.md "Verilated RTL").
   reg push;
   reg [PAYLOAD_W-1:0] push_payload;
   always @* begin
     push = 1'b0;
-    push_payload = reg_payload;
+    push_payload = {PAYLOAD_W{1'b0}};
     if (item_valid_i) begin
+      push_payload = reg_payload;
       if (item_kind_i == BS_ITEM_HEADER) begin
         push = ififo_room2;
         push_payload = hdr_payload;

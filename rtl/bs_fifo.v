@@ -45,7 +45,7 @@ module bs_fifo #(
   // these terms as a factor), so the logic is evaluated under this condition only: the
   // Verilated model skips it in idle clocks (simulation speed, docs/results/performance.md
   // "Verilated RTL"; the same function of the same registers and inputs).
-  wire          active = push_i | (count_o != 0) | mid_valid_q | out_valid_o;
+  wire          active = push_i | nonempty_o;
   reg           pop, move, re, we;
   reg  [AW:0]   count_d, free_d;
   always @* begin

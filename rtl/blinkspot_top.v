@@ -15,7 +15,9 @@ module blinkspot_top #(
     parameter integer MAX_HEIGHT      = 512,   // largest frame height in pixels (4..2048, /4)
     parameter integer MAX_LABELS      = 2048,  // label slots of the labeler
     parameter integer OUT_FIFO_DEPTH  = 1024,  // output FIFO words (power of two)
-    parameter integer ITEM_FIFO_DEPTH = 256    // labeler items queued in the record builder
+    // labeler items queued in the record builder (a power of two >= 4); 0: derived from
+    // MAX_WIDTH, the smallest that never drops a region without backpressure (ITEM_DEPTH below)
+    parameter integer ITEM_FIFO_DEPTH = 0
 ) (
     input  wire        clk,
     input  wire        rst_n,
@@ -56,10 +58,21 @@ module blinkspot_top #(
 
   localparam integer COL_WIDTH = $clog2(MAX_WIDTH / BS_PIXELS_PER_BEAT);  // cell column bits
   localparam integer FREE_WIDTH = $clog2(OUT_FIFO_DEPTH) + 1;  // output FIFO count bits
+  // The item FIFO must hold the labeler's largest burst of REGIONs: at a frame's end the last
+  // row's complete phase and the final one run back to back, each with up to one REGION per
+  // two cells of a row, so up to one REGION per cell of a row (MAX_WIDTH / BS_CELL_SIZE) at one
+  // per clock, while the record builder takes one per 6 clocks (docs/pipeline.md, "Item FIFO
+  // depth"). A power of two >= that, at least BS_MIN_ITEM_FIFO_DEPTH: 256 up to 1024 pixels
+  // wide, 512 at 2048.
+  localparam integer BURST_DEPTH = 1 << $clog2(MAX_WIDTH / BS_CELL_SIZE);
+  localparam integer ITEM_DEPTH = (ITEM_FIFO_DEPTH != 0) ? ITEM_FIFO_DEPTH :
+                                  (BURST_DEPTH > BS_MIN_ITEM_FIFO_DEPTH) ? BURST_DEPTH :
+                                  BS_MIN_ITEM_FIFO_DEPTH;
 
   initial begin
-    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > BS_LARGEST_MAX_WIDTH || (MAX_WIDTH % 16) != 0) begin
-      $display("blinkspot_top: MAX_WIDTH must be a multiple of 16 in 16..2048");
+    if (MAX_WIDTH < BS_MIN_WIDTH || MAX_WIDTH > BS_LARGEST_MAX_WIDTH ||
+        (MAX_WIDTH % BS_CELL_SIZE) != 0) begin
+      $display("blinkspot_top: MAX_WIDTH must be a multiple of 4 in 16..2048");
       $finish;
     end
     if (OUT_FIFO_DEPTH < 16) begin
@@ -370,7 +383,7 @@ module blinkspot_top #(
   );
 
   bs_record_builder #(
-      .ITEM_FIFO_DEPTH(ITEM_FIFO_DEPTH),
+      .ITEM_FIFO_DEPTH(ITEM_DEPTH),
       .FREE_WIDTH     (FREE_WIDTH)
   ) u_record_builder (
       .clk               (clk),

@@ -16,6 +16,17 @@ int top_col_width(int max_width) {
   return w;
 }
 
+namespace {
+// blinkspot_top.v's ITEM_DEPTH: ITEM_FIFO_DEPTH, or when it is 0 a power of two >= the cells of
+// a row (the labeler's largest REGION burst, at a frame's end), at least kMinItemFifoDepth.
+int top_item_depth(const TopParams& p) {
+  if (p.item_fifo_depth != 0) return p.item_fifo_depth;
+  int burst = 1;
+  while (burst < p.max_width / kCellSize) burst <<= 1;
+  return burst > kMinItemFifoDepth ? burst : kMinItemFifoDepth;
+}
+}  // namespace
+
 blinkspot_top::blinkspot_top(const TopParams& p)
     : params_(p),
       u_regs(p.max_width, p.max_height, p.max_labels),
@@ -23,7 +34,7 @@ blinkspot_top::blinkspot_top(const TopParams& p)
       u_binarize(),
       u_cell_accumulator(top_col_width(p.max_width)),
       u_labeler(p.max_width, p.max_height, p.max_labels),
-      u_record_builder(p.item_fifo_depth),
+      u_record_builder(top_item_depth(p)),
       u_data_selector(),
       u_out_fifo(p.out_fifo_depth) {}
 

@@ -800,23 +800,11 @@ void Extractor::Impl::append_words(std::vector<std::uint32_t>& out, const Record
 // ---- Public API -----------------------------------------------------------------------------
 
 void validate_frame_args(int width, int height, std::ptrdiff_t stride, int theta_b, int theta_l) {
-  if (width % kCellSize != 0 || width < kMinWidth || width > kLargestMaxWidth)
-    throw std::invalid_argument("width " + std::to_string(width) + " is not a multiple of " +
-                                std::to_string(kCellSize) + " in " + std::to_string(kMinWidth) +
-                                ".." + std::to_string(kLargestMaxWidth));
-  if (height % kCellSize != 0 || height < kMinHeight || height > kLargestMaxHeight)
-    throw std::invalid_argument("height " + std::to_string(height) + " is not a multiple of " +
-                                std::to_string(kCellSize) + " in " + std::to_string(kMinHeight) +
-                                ".." + std::to_string(kLargestMaxHeight));
+  ::blinkspot::check_engine_config(EngineConfig{width, height, theta_b, theta_l}, kLargestMaxWidth,
+                                   kLargestMaxHeight);
   if (std::abs(stride) < width)
     throw std::invalid_argument("stride " + std::to_string(stride) + " is smaller than width " +
                                 std::to_string(width));
-  if (theta_b < 0 || theta_b > kMaxThetaB)
-    throw std::invalid_argument("theta_b " + std::to_string(theta_b) + " is not in 0.." +
-                                std::to_string(kMaxThetaB));
-  if (theta_l < 1 || theta_l > kMaxThetaL)
-    throw std::invalid_argument("theta_l " + std::to_string(theta_l) + " is not in 1.." +
-                                std::to_string(kMaxThetaL));
 }
 
 #if defined(BLINKSPOT_FAST_X86_DISPATCH)
@@ -1087,6 +1075,26 @@ class FastEngine final : public Engine {
 };
 
 }  // namespace
+
+void check_engine_config(const EngineConfig& c, int max_width, int max_height) {
+  constexpr int kMaxThetaB = (1 << kThetaBBits) - 1;  // THETA_B is kThetaBBits wide
+  const auto range = [](int lo, int hi) {
+    return "must be a multiple of " + std::to_string(kCellSize) + " in " + std::to_string(lo) +
+           ".." + std::to_string(hi);
+  };
+  if (c.width % kCellSize != 0 || c.width < kMinWidth || c.width > max_width)
+    throw std::invalid_argument("width " + std::to_string(c.width) + ": " +
+                                range(kMinWidth, max_width));
+  if (c.height % kCellSize != 0 || c.height < kMinHeight || c.height > max_height)
+    throw std::invalid_argument("height " + std::to_string(c.height) + ": " +
+                                range(kMinHeight, max_height));
+  if (c.theta_b < 0 || c.theta_b > kMaxThetaB)
+    throw std::invalid_argument("theta_b " + std::to_string(c.theta_b) + ": must be in 0.." +
+                                std::to_string(kMaxThetaB));
+  if (c.theta_l < 1 || c.theta_l > kMaxThetaL)
+    throw std::invalid_argument("theta_l " + std::to_string(c.theta_l) + ": must be in 1.." +
+                                std::to_string(kMaxThetaL));
+}
 
 std::unique_ptr<Engine> make_fast_engine() { return std::make_unique<FastEngine>(); }
 

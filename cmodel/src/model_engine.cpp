@@ -16,7 +16,6 @@ namespace {
 
 constexpr std::uint32_t kControlEnable = 1u;  // CONTROL.ENABLE, MODE = records
 constexpr int kResetCycles = 4;
-constexpr int kMaxThetaB = (1 << kThetaBBits) - 1;  // THETA_B is kThetaBBits wide
 
 class ModelEngine : public Engine {
  public:
@@ -26,7 +25,7 @@ class ModelEngine : public Engine {
   }
 
   void configure(const EngineConfig& cfg) override {
-    check(cfg, max_width(), max_height());
+    check_engine_config(cfg, max_width(), max_height());
     cfg_ = cfg;
     dirty_ = true;
   }
@@ -48,21 +47,6 @@ class ModelEngine : public Engine {
     p.max_height = h;
     p.max_labels = labels;
     return p;
-  }
-
-  static void check(const EngineConfig& c, int max_w, int max_h) {
-    if (c.width < kMinWidth || c.width > max_w || c.width % kPixelsPerBeat != 0)
-      throw std::invalid_argument("width " + std::to_string(c.width) + " not a multiple of 4 in " +
-                                  std::to_string(kMinWidth) + ".." + std::to_string(max_w));
-    if (c.height < kMinHeight || c.height > max_h || c.height % kCellSize != 0)
-      throw std::invalid_argument("height " + std::to_string(c.height) +
-                                  " not a multiple of 4 in " + std::to_string(kMinHeight) + ".." +
-                                  std::to_string(max_h));
-    if (c.theta_b < 0 || c.theta_b > kMaxThetaB)
-      throw std::invalid_argument("theta_b " + std::to_string(c.theta_b) + " not in 0.." +
-                                  std::to_string(kMaxThetaB));
-    if (c.theta_l < 1 || c.theta_l > kMaxThetaL)
-      throw std::invalid_argument("theta_l " + std::to_string(c.theta_l) + " not in 1..16");
   }
 
   void program() {

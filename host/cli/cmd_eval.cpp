@@ -15,7 +15,9 @@
 #include <stdexcept>
 
 #include "blinkspot/engine.hpp"
+#include "blinkspot/host/args.hpp"
 #include "blinkspot/scene/evaluate.hpp"
+#include "blinkspot/scene/patterns.hpp"
 #ifdef HAVE_BLINKSPOT_RTL_ENGINE
 #include "blinkspot/cosim/rtl_engine.hpp"
 #endif
@@ -26,7 +28,7 @@ namespace {
 
 const char* kUsage =
     "usage: blinkspot eval --scene FILE|NAME [--speeds LIST] [--methods bsp,msp,gs]\n"
-    "                      [--engine fast|model|rtl] [--json FILE] [options]\n\n"
+    "                      [--engine fast|model|rtl] [--config FILE] [--json FILE] [options]\n\n"
     "Renders the scene, extracts region records with the engine, reconstructs 3D points\n"
     "(BSP: the host's tracker; MSP and GS: the baselines of seed 4.3.1) and scores them\n"
     "against the renderer's ground truth (docs/scene.md).\n\n"
@@ -35,6 +37,9 @@ const char* kUsage =
     "                     default: the scene's own motion\n"
     "  --methods LIST     any of bsp, msp, gs (default bsp,msp,gs)\n"
     "  --engine NAME      fast (default), model (cycle model) or rtl (Verilated RTL)\n"
+    "  --config FILE      host configuration (docs/interfaces.md 4.5): the pipeline\n"
+    "                     thresholds and the BSP tracker's tracking and output sections (the\n"
+    "                     pattern is the scene's; default: the thesis's parameters)\n"
     "  --json FILE        write the results as a JSON array\n"
     "  --frames N         override the scene's frame count\n"
     "  --profile-png FILE centre-line profile (z against x) of the middle frame, per method,\n"
@@ -45,6 +50,10 @@ const char* kUsage =
     "  --quiet            no progress bars\n";
 
 #ifdef BLINKSPOT_EVAL
+// Argument limits: far beyond any real use, they keep a typo from meaning hours of rendering.
+constexpr int kMaxFrames = 1000000;
+constexpr double kMaxSpeedMps = 100.0;  // module speed along X_c
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -78,7 +87,7 @@ cv::Scalar method_colour(const std::string& m) {
 }
 
 int run_eval(const std::vector<std::string>& args) {
-  std::string scene_arg, json, engine = "fast", profile_png, speed_png, track_png;
+  std::string scene_arg, json, engine = "fast", profile_png, speed_png, track_png, config_path;
   scene::EvalOptions opt;
   bool speeds_given = false;
   try {
@@ -94,7 +103,13 @@ int run_eval(const std::vector<std::string>& args) {
       } else if (a == "--scene") {
         scene_arg = value();
       } else if (a == "--speeds") {
-        for (const auto& v : split(value())) opt.speeds.push_back(std::stod(v));
+        const std::string list = value();
+        const std::vector<std::string> items = split(list);
+        if (items.empty() || list.find(",,") != std::string::npos || list.front() == ',' ||
+            list.back() == ',')
+          throw std::invalid_argument("--speeds '" + list + "' is not a list of numbers");
+        for (const auto& v : items)
+          opt.speeds.push_back(host::parse_number("--speeds", v, -kMaxSpeedMps, kMaxSpeedMps));
         speeds_given = true;
       } else if (a == "--methods") {
         opt.methods = split(value());
@@ -103,10 +118,12 @@ int run_eval(const std::vector<std::string>& args) {
             throw std::invalid_argument("unknown method '" + m + "' (bsp, msp, gs)");
       } else if (a == "--engine") {
         engine = value();
+      } else if (a == "--config") {
+        config_path = value();
       } else if (a == "--json") {
         json = value();
       } else if (a == "--frames") {
-        opt.frames = std::stoi(value());
+        opt.frames = host::parse_int(a, value(), 1, kMaxFrames);
       } else if (a == "--profile-png") {
         profile_png = value();
       } else if (a == "--speed-png") {
@@ -123,14 +140,33 @@ int run_eval(const std::vector<std::string>& args) {
     }
     if (scene_arg.empty()) throw std::invalid_argument("need --scene");
     if (opt.methods.empty()) throw std::invalid_argument("--methods is empty");
-  } catch (const std::logic_error& e) {
+  } catch (const std::exception& e) {  // std::invalid_argument, host::UsageError
     std::fprintf(stderr, "blinkspot eval: %s\n\n%s", e.what(), kUsage);
     return kExitUsage;
+  }
+  host::HostConfig config;
+  if (!config_path.empty()) {
+    try {
+      config = host::load_config(config_path);
+      host::validate(config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "blinkspot eval: error: %s\n", e.what());
+      return kExitFailure;
+    }
+    opt.config = &config;
   }
   const scene::EngineFactory factory = engine_factory(engine);
   std::vector<scene::ProfilePoint> track;
   if (!track_png.empty()) opt.track = &track;
   const scene::Scene s = scene::resolve_scene(scene_arg);
+  if (opt.config) {
+    const std::string m = scene::pattern_mismatch(s, opt.config->pattern);
+    if (!m.empty()) {
+      std::fprintf(stderr, "blinkspot eval: error: %s: %s (the scene file defines the pattern)\n",
+                   config_path.c_str(), m.c_str());
+      return kExitFailure;
+    }
+  }
   std::vector<double> speeds = opt.speeds;
   if (!speeds_given) speeds = {NAN};
   std::vector<scene::EvalResult> results;

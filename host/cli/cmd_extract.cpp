@@ -15,6 +15,7 @@
 
 #include "blinkspot/engine.hpp"
 #include "blinkspot/host/args.hpp"
+#include "blinkspot/host/config.hpp"
 #include "blinkspot/host/frame_source.hpp"
 #include "blinkspot/params.hpp"
 #include "blinkspot/record.hpp"
@@ -30,7 +31,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: blinkspot extract [--engine fast|model|rtl] [--theta-b N] [--theta-l N]\n"
     "                         [--raw WIDTHxHEIGHT] [--format records|csv] [--out FILE]\n"
-    "                         INPUT...\n"
+    "                         [--config FILE] INPUT...\n"
     "\n"
     "Runs the blinkspot pipeline on 8-bit greyscale frames and writes one frame record per\n"
     "frame.\n"
@@ -45,6 +46,9 @@ constexpr const char* kUsage =
     "  --format F          records: the record words as little-endian bytes (default);\n"
     "                      csv: frame,m00,m10,m01,cell_x0,cell_y0,cell_x1,cell_y1 per region\n"
     "  --out FILE          output file; '-' or none: standard output\n"
+    "  --config FILE       host configuration (YAML or JSON, docs/interfaces.md 4.5): its\n"
+    "                      pipeline.theta_b / pipeline.theta_l replace the defaults;\n"
+    "                      --theta-b / --theta-l override them\n"
     "  -h, --help          this help\n"
     "\n"
     "Frames: width and height multiples of 4, width 16..2048, height 4..2048, all frames of a\n"
@@ -67,6 +71,9 @@ struct Options {
   int raw_height = 0;
   bool csv = false;
   std::string out = "-";
+  std::string config;  // host configuration file (pipeline thresholds), empty: none
+  bool theta_b_given = false;
+  bool theta_l_given = false;
   std::vector<std::string> inputs;
 };
 
@@ -96,7 +103,7 @@ bool parse(const std::vector<std::string>& args, Options& o) {
       has_value = true;
     }
     const bool takes_value = a == "--engine" || a == "--theta-b" || a == "--theta-l" ||
-                             a == "--raw" || a == "--format" || a == "--out";
+                             a == "--raw" || a == "--format" || a == "--out" || a == "--config";
     if (!takes_value) throw UsageError("unknown option '" + args[i] + "'");
     if (!has_value) {
       if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
@@ -108,13 +115,24 @@ bool parse(const std::vector<std::string>& args, Options& o) {
       o.engine = value;
     } else if (a == "--theta-b") {
       o.theta_b = parse_int(a, value, 0, std::numeric_limits<std::uint8_t>::max());
+      o.theta_b_given = true;
     } else if (a == "--theta-l") {
       o.theta_l = parse_int(a, value, 1, kMaxThetaL);
+      o.theta_l_given = true;
+    } else if (a == "--config") {
+      if (value.empty()) throw UsageError("--config needs a file name");
+      o.config = value;
     } else if (a == "--raw") {
       try {
         host::parse_size(value, o.raw_width, o.raw_height);
+        // the size itself before any file is read (a wrong size would otherwise show as a
+        // file that is not a whole number of frames)
+        check_engine_config(EngineConfig{o.raw_width, o.raw_height, kDefaultThetaB, kDefaultThetaL},
+                            kLargestMaxWidth, kLargestMaxHeight);
       } catch (const host::FrameSourceError& e) {
         throw UsageError(std::string("--raw: ") + e.what());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--raw ") + value + ": frame " + e.what());
       }
       o.raw = true;
     } else if (a == "--format") {
@@ -220,6 +238,19 @@ int run_extract(const std::vector<std::string>& args) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "blinkspot extract: %s\n(see 'blinkspot extract --help')\n", e.what());
     return kExitUsage;
+  }
+  if (!o.config.empty()) {
+    // The file's thresholds stand in for the defaults; the command line's win over the file.
+    host::HostConfig hc;
+    try {
+      hc = host::load_config(o.config);
+      host::validate(hc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "blinkspot extract: error: %s\n", e.what());
+      return kExitFailure;
+    }
+    if (!o.theta_b_given) o.theta_b = hc.theta_b;
+    if (!o.theta_l_given) o.theta_l = hc.theta_l;
   }
   try {
     std::unique_ptr<Engine> engine = make_engine(o.engine);

@@ -14,9 +14,13 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <utility>
 
+#include "blinkspot/host/args.hpp"
+#include "blinkspot/host/config.hpp"
 #include "blinkspot/scene/patterns.hpp"
 #include "blinkspot/scene/progress.hpp"
 #include "blinkspot/scene/renderer.hpp"
@@ -24,6 +28,11 @@
 
 namespace blinkspot::cli {
 namespace {
+
+// Argument limits: far beyond any real use, they keep a typo from meaning hours of rendering.
+constexpr int kMaxFrames = 1000000;
+constexpr double kMaxSpeedMps = 100.0;  // module speed along X_c
+constexpr int kMaxThreads = 256;
 
 const char* kUsage =
     "usage: blinkspot render --scene FILE|NAME --out DIR [options]\n\n"
@@ -38,7 +47,10 @@ const char* kUsage =
     "  --truth            also write truth/height_NNNNNN.png (16-bit, 0.01 mm units, 0 = none)\n"
     "  --seed N           noise seed\n"
     "  --threads N        render threads (default 1)\n"
-    "  --quiet            no progress bar\n\n"
+    "  --quiet            no progress bar\n"
+    "  --config FILE      host configuration (docs/interfaces.md 4.5) the records will be\n"
+    "                     reconstructed with: an error unless its pattern section describes\n"
+    "                     the scene's spots and projector (the scene file defines them)\n\n"
     "Always written: calibration.yaml (docs/interfaces.md 4.4), spots.csv (per frame and spot:\n"
     "true image position, visibility and 3D point), poses.csv (module offset per frame).\n";
 
@@ -49,7 +61,7 @@ void make_dir(const std::string& d) {
 }
 
 int run_render(const std::vector<std::string>& args) {
-  std::string scene_arg, out, pattern, format = "png";
+  std::string scene_arg, out, pattern, format = "png", config_path;
   int frames = -1, threads = 1;
   long seed = -1;
   double speed = NAN;
@@ -71,30 +83,33 @@ int run_render(const std::vector<std::string>& args) {
       } else if (a == "--pattern") {
         pattern = value();
       } else if (a == "--frames") {
-        frames = std::stoi(value());
+        frames = host::parse_int(a, value(), 1, kMaxFrames);
       } else if (a == "--speed") {
-        speed = std::stod(value());
+        speed = host::parse_number(a, value(), -kMaxSpeedMps, kMaxSpeedMps);
       } else if (a == "--format") {
         format = value();
+        if (format != "png" && format != "raw")
+          throw std::invalid_argument("--format '" + format + "' is not png or raw");
       } else if (a == "--seed") {
-        seed = std::stol(value());
+        seed = host::parse_int(a, value(), 0, std::numeric_limits<int>::max());
       } else if (a == "--threads") {
-        threads = std::stoi(value());
+        threads = host::parse_int(a, value(), 1, kMaxThreads);
       } else if (a == "--truth") {
         truth = true;
       } else if (a == "--quiet") {
         quiet = true;
+      } else if (a == "--config") {
+        config_path = value();
       } else {
         throw std::invalid_argument("unknown option " + a);
       }
-    } catch (const std::logic_error& e) {
+    } catch (const std::exception& e) {  // std::invalid_argument, host::UsageError
       std::fprintf(stderr, "blinkspot render: %s\n\n%s", e.what(), kUsage);
       return kExitUsage;
     }
   }
-  if (scene_arg.empty() || out.empty() || (format != "png" && format != "raw") ||
-      (frames != -1 && frames < 1) || threads < 1) {
-    std::fprintf(stderr, "blinkspot render: need --scene and --out (and valid values)\n\n%s",
+  if (scene_arg.empty() || out.empty()) {
+    std::fprintf(stderr, "blinkspot render: need %s\n\n%s", scene_arg.empty() ? "--scene" : "--out",
                  kUsage);
     return kExitUsage;
   }
@@ -104,6 +119,19 @@ int run_render(const std::vector<std::string>& args) {
   if (seed >= 0) s.render.seed = static_cast<unsigned>(seed);
   if (!pattern.empty()) s.pattern.type = pattern;
   s.render.threads = threads;
+  if (!config_path.empty() && s.pattern.type != "gs") {
+    try {
+      const host::HostConfig c = host::load_config(config_path);
+      host::validate(c);
+      const std::string m = scene::pattern_mismatch(s, c.pattern);
+      if (!m.empty())
+        throw std::runtime_error(config_path + ": " + m +
+                                 " (the scene file defines the rendered pattern)");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "blinkspot render: error: %s\n", e.what());
+      return kExitFailure;
+    }
+  }
   const std::vector<cv::Mat> seq = scene::pattern_sequence(s, s.pattern.type);
   scene::Renderer r(s);
   make_dir(out);
@@ -114,6 +142,8 @@ int run_render(const std::vector<std::string>& args) {
   poses << "frame,t,x,y,z\n";
   std::ofstream raw;
   if (format == "raw") raw.open(out + "/frames.raw", std::ios::binary);
+  if (!spots || !poses || (format == "raw" && !raw))
+    throw std::runtime_error("cannot open the output files in " + out);
   const std::vector<scene::SpotDef> defs =
       s.pattern.type == "gs" ? std::vector<scene::SpotDef>() : scene::spot_defs(s);
   scene::Progress bar("render " + s.name, s.frames, !quiet);
@@ -146,9 +176,19 @@ int run_render(const std::vector<std::string>& args) {
       cv::patchNaNs(h, -1.0 / kUnitsPerMm);
       h.convertTo(h16, CV_16U, kUnitsPerMm, 1.0);  // +1 count so that 0 means "no surface"
       std::snprintf(name, sizeof name, "/truth/height_%06d.png", k);
-      cv::imwrite(out + name, h16);
+      if (!cv::imwrite(out + name, h16)) throw std::runtime_error("cannot write " + out + name);
     }
+    if (!raw.good() && format == "raw")
+      throw std::runtime_error(out + "/frames.raw: write error (disk full?)");
     bar.update(k + 1);
+  }
+  // A full disk shows only when the buffered rest is written: every stream checked at its close.
+  const std::pair<std::ofstream*, const char*> files[] = {
+      {&spots, "/spots.csv"}, {&poses, "/poses.csv"}, {&raw, "/frames.raw"}};
+  for (const auto& [f, file] : files) {
+    if (!f->is_open()) continue;
+    f->close();
+    if (f->fail()) throw std::runtime_error(out + file + ": write error (disk full?)");
   }
   if (!quiet)
     std::fprintf(stderr,

@@ -17,6 +17,9 @@ localparam integer BS_LARGEST_MAX_WIDTH  = 2048;   // the largest build (the rtl
 localparam integer BS_LARGEST_MAX_HEIGHT = 2048;
 localparam integer BS_MIN_MAX_LABELS     = 4;      // smallest MAX_LABELS the labeler accepts
 localparam integer BS_LARGEST_MAX_LABELS = 65536;  // largest MAX_LABELS the labeler accepts
+// The record builder's item FIFO, when blinkspot_top derives its depth (ITEM_FIFO_DEPTH = 0):
+// a power of two >= MAX_WIDTH / 4 (the labeler's largest REGION burst), at least this.
+localparam integer BS_MIN_ITEM_FIFO_DEPTH = 256;
 
 // Record words (docs/interfaces.md section 2.1).
 localparam [31:0]  BS_SYNC_HEADER     = 32'h4B505342;  // bytes "BSPK"

@@ -30,4 +30,9 @@ if(IVERILOG)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/icarus/run_icarus.sh $<TARGET_FILE:icarus_gen>
                    ${BLINKSPOT_RTL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/icarus)
   set_tests_properties(icarus_rtl_equals_model_on_a_few_frames PROPERTIES TIMEOUT 900)
+  # A build whose width is a multiple of 4 but not of 16 (5 cells per row) and not square.
+  add_test(NAME icarus_rtl_equals_model_in_a_build_20_pixels_wide
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/icarus/run_icarus.sh $<TARGET_FILE:icarus_gen>
+                   ${BLINKSPOT_RTL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/icarus_w20 20 12)
+  set_tests_properties(icarus_rtl_equals_model_in_a_build_20_pixels_wide PROPERTIES TIMEOUT 900)
 endif()

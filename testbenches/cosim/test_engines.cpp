@@ -92,3 +92,39 @@ TEST_CASE("the rtl engine gives byte-identical records to the fast path up to 20
   auto r2 = cosim::make_rtl_engine();
   engines_agree(*r2, EngineConfig{kLargestMaxWidth, kLargestMaxHeight, 50, 1}, 2, 3);
 }
+
+// At a frame's end the labeler's last two complete phases run back to back: up to one REGION
+// per cell of a row at one per clock, while the record builder takes one per 6 clocks. The item
+// FIFO of the 2048-wide builds (derived from MAX_WIDTH: 512) must hold that burst, so that a
+// frame with no output backpressure never loses a region (a 256-deep FIFO dropped 169 of the
+// 2048 x 8 checkerboard's last row). 1552 pixels: a width whose cells per row are not a power of
+// two.
+TEST_CASE("the model and rtl engines keep every region of the widest checkerboards", "[cosim]") {
+  auto fast = make_fast_engine();
+  auto model_engine = make_model_engine(kLargestMaxWidth, kLargestMaxHeight, kDefaultMaxLabels);
+  auto rtl_engine = cosim::make_rtl_engine();
+  const std::vector<std::pair<int, int>> sizes{
+      {kLargestMaxWidth, 8}, {1552, 16}, {kLargestMaxWidth, kLargestMaxHeight}};
+  for (const auto& [w, h] : sizes) {
+    const EngineConfig c{w, h, 50, 1};
+    const Frame f = cell_checkerboard(w, h);
+    std::vector<std::uint32_t> expected;
+    fast->configure(c);
+    fast->process_frame(f.px.data(), expected);
+    Record r;
+    REQUIRE(parse_record(expected, r).empty());
+    const std::size_t cells = static_cast<std::size_t>(w / kCellSize) * (h / kCellSize);
+    REQUIRE(r.regions.size() == (cells + 1) / 2);
+    for (Engine* e : {model_engine.get(), rtl_engine.get()}) {
+      INFO(e->name() << " " << w << "x" << h);
+      e->configure(c);
+      std::vector<std::uint32_t> got;
+      e->process_frame(f.px.data(), got);
+      Record g;
+      REQUIRE(parse_record(got, g).empty());
+      CHECK(g.flags == 0);
+      CHECK(g.regions.size() == r.regions.size());
+      CHECK(got == expected);
+    }
+  }
+}

@@ -183,10 +183,16 @@ TEST_CASE("extract rejects frame sizes that are not multiples of 4 or too large"
   r = run(d, d + "/w12.pgm");
   REQUIRE(r.status == 1);
   CHECK_THAT(r.err, Catch::Contains("width 12"));
+  // A --raw size outside the limits is a bad argument (exit 2), named before any file is read:
+  // not reported as a file that is not a whole number of frames.
   write_raw(d + "/big.raw", {cv::Mat(4, 2052, CV_8UC1, cv::Scalar(0))});
   r = run(d, "--raw 2052x4 " + d + "/big.raw");
-  REQUIRE(r.status == 1);
-  CHECK_THAT(r.err, Catch::Contains("2052"));
+  REQUIRE(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("width 2052") && Catch::Contains("16..2048"));
+  write_raw(d + "/w30.raw", {cv::Mat(16, 30, CV_8UC1, cv::Scalar(0))});
+  r = run(d, "--raw 30x16 " + d + "/w30.raw");
+  REQUIRE(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("width 30") && !Catch::Contains("whole"));
 }
 
 TEST_CASE("extract rejects frames of different sizes in one run") {
@@ -288,4 +294,29 @@ TEST_CASE("extract --engine model and rtl give the fast path's bytes, or say the
       CHECK_THAT(r.err, Catch::Contains("not built"));
     }
   }
+}
+
+TEST_CASE("extract takes theta_b and theta_l from --config, and the command line wins over it") {
+  const std::string d = work_dir("config");
+  const cv::Mat f = spots(96, 48, 7);
+  REQUIRE(cv::imwrite(d + "/a.png", f));
+  std::ofstream(d + "/c.yaml") << "%YAML:1.0\npipeline:\n  theta_b: 90\n  theta_l: 3\n";
+  Result r = run(d, "--config " + d + "/c.yaml " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out == bytes_of({fast_record(f, 90, 3, 0)}));
+  r = run(d, "--theta-l 2 --config=" + d + "/c.yaml " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out == bytes_of({fast_record(f, 90, 2, 0)}));
+  r = run(d, "--config " + d + "/c.yaml --theta-b 40 " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  REQUIRE(r.out == bytes_of({fast_record(f, 40, 3, 0)}));
+  // The whole file is checked: a bad key anywhere, or a missing file, stops the run (exit 1).
+  std::ofstream(d + "/bad.yaml") << "%YAML:1.0\ntracking:\n  theta_dd: 3\n";
+  r = run(d, "--config " + d + "/bad.yaml " + d + "/a.png");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("theta_dd"));
+  REQUIRE(r.out.empty());
+  r = run(d, "--config " + d + "/missing.yaml " + d + "/a.png");
+  REQUIRE(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("missing.yaml"));
 }

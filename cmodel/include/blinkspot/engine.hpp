@@ -33,6 +33,10 @@ class Engine {
   virtual int max_height() const = 0;
 };
 
+// Throws std::invalid_argument naming the first value of `c` that an engine whose largest frame
+// is max_width x max_height does not take (the checks every engine's configure() makes).
+void check_engine_config(const EngineConfig& c, int max_width, int max_height);
+
 // The frame-level fast path (cmodel/src/fast_path.cpp).
 std::unique_ptr<Engine> make_fast_engine();
 // The cycle-accurate C++ model of blinkspot_top, driven through its AXI ports

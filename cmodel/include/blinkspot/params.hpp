@@ -25,6 +25,9 @@ inline constexpr int kLargestMaxHeight = 2048;
 // The range of MAX_LABELS the labeler accepts.
 inline constexpr int kMinMaxLabels = 4;
 inline constexpr int kLargestMaxLabels = 65536;
+// The record builder's item FIFO, when blinkspot_top derives its depth (ITEM_FIFO_DEPTH = 0):
+// a power of two >= MAX_WIDTH / 4 (the labeler's largest REGION burst), at least this.
+inline constexpr int kMinItemFifoDepth = 256;
 
 // Record words (docs/interfaces.md section 2.1).
 inline constexpr std::uint32_t kSyncHeader = 0x4B505342u;   // bytes "BSPK"

@@ -23,17 +23,7 @@ class RtlEngine : public Engine {
 
   void configure(const EngineConfig& c) override {
     const auto p = build_params(Build::Max2k);
-    if (c.width < kMinWidth || c.width > p.max_width || c.width % kPixelsPerBeat != 0)
-      throw std::invalid_argument("width " + std::to_string(c.width) + " not a multiple of 4 in " +
-                                  std::to_string(kMinWidth) + ".." + std::to_string(p.max_width));
-    if (c.height < kMinHeight || c.height > p.max_height || c.height % kCellSize != 0)
-      throw std::invalid_argument("height " + std::to_string(c.height) +
-                                  " not a multiple of 4 in " + std::to_string(kMinHeight) + ".." +
-                                  std::to_string(p.max_height));
-    if (c.theta_b < 0 || c.theta_b > 255)
-      throw std::invalid_argument("theta_b " + std::to_string(c.theta_b) + " not in 0..255");
-    if (c.theta_l < 1 || c.theta_l > kMaxThetaL)
-      throw std::invalid_argument("theta_l " + std::to_string(c.theta_l) + " not in 1..16");
+    check_engine_config(c, p.max_width, p.max_height);
     cfg_ = c;
     dirty_ = true;
   }

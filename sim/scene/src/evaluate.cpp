@@ -156,7 +156,8 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
   EngineConfig ec;
   ec.width = mod.camera.width;
   ec.height = mod.camera.height;
-  ec.theta_b = d::kThetaB;
+  ec.theta_b = opt.config ? opt.config->theta_b : d::kThetaB;
+  if (opt.config) ec.theta_l = opt.config->theta_l;
   eng->configure(ec);
   const host::Calibration cal = host_calibration(mod);
   const host::Triangulator tri(cal);
@@ -172,7 +173,7 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
   Progress bar(method + " @ " + std::to_string(res.speed_mps).substr(0, 3) + " m/s", s.frames,
                opt.progress);
 
-  host::HostConfig cfg;
+  host::HostConfig cfg = opt.config ? *opt.config : host::HostConfig{};
   cfg.pattern = host_pattern_params(s);
   std::unique_ptr<host::Reconstructor> rec;
   if (method == "bsp") rec = std::make_unique<host::Reconstructor>(cfg, cal);

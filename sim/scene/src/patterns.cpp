@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace blinkspot::scene {
 
@@ -21,6 +23,30 @@ host::PatternParams host_pattern_params(const Scene& s) {
   p.projector_height = s.module.projector_height;
   host::validate(p);
   return p;
+}
+
+std::string pattern_mismatch(const Scene& s, const host::PatternParams& config) {
+  const host::PatternParams p = host_pattern_params(s);
+  const std::pair<const char*, std::pair<int, int>> fields[] = {
+      {"pattern.spots_x", {p.spots_x, config.spots_x}},
+      {"pattern.spots_y", {p.spots_y, config.spots_y}},
+      {"pattern.w_small", {p.w_small, config.w_small}},
+      {"pattern.w_large", {p.w_large, config.w_large}},
+      {"pattern.interval_x", {p.interval_x, config.interval_x}},
+      {"pattern.interval_y", {p.interval_y, config.interval_y}},
+      {"pattern.projector_width", {p.projector_width, config.projector_width}},
+      {"pattern.projector_height", {p.projector_height, config.projector_height}}};
+  for (const auto& [name, v] : fields)
+    if (v.first != v.second)
+      return std::string(name) + " is " + std::to_string(v.second) + ", the scene's " +
+             std::to_string(v.first);
+  // The scene's grid is centred; the configuration may place it explicitly at the same spot.
+  const cv::Point a = host::first_spot_center(p), b = host::first_spot_center(config);
+  if (a != b)
+    return "pattern.first_x/first_y put spot (0, 0) at (" + std::to_string(b.x) + ", " +
+           std::to_string(b.y) + "), the scene's at (" + std::to_string(a.x) + ", " +
+           std::to_string(a.y) + ")";
+  return "";
 }
 
 std::vector<SpotDef> spot_defs(const Scene& s) {

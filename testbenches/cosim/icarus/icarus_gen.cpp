@@ -1,8 +1,10 @@
-// icarus_gen STIM EXPECTED: runs a few frames (records, malformed, raw image, with bubbles and
-// backpressure) through the C++ model of blinkspot_top and writes every clock's input pins
-// (STIM) and the model's output pins after that clock (EXPECTED), for tb_blinkspot.v under
-// Icarus Verilog.
+// icarus_gen STIM EXPECTED [MAX_WIDTH MAX_HEIGHT]: runs a few frames (records, malformed, raw
+// image, with bubbles and backpressure) through the C++ model of blinkspot_top and writes every
+// clock's input pins (STIM) and the model's output pins after that clock (EXPECTED), for
+// tb_blinkspot.v under Icarus Verilog. With MAX_WIDTH / MAX_HEIGHT, a build of that size (frames
+// of the full size and of the smallest width) instead of the default build (32 x 16 frames).
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "../cosim_helpers.hpp"
@@ -42,20 +44,27 @@ class Recorder : public model::PinTarget {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: icarus_gen STIM EXPECTED\n");
+  if (argc != 3 && argc != 5) {
+    std::fprintf(stderr, "usage: icarus_gen STIM EXPECTED [MAX_WIDTH MAX_HEIGHT]\n");
     return 2;
+  }
+  model::TopParams p;
+  Config c;
+  c.width = 32;
+  c.height = 16;
+  if (argc == 5) {
+    p.max_width = std::atoi(argv[3]);
+    p.max_height = std::atoi(argv[4]);
+    c.width = p.max_width;
+    c.height = p.max_height;
   }
   std::FILE* stim = std::fopen(argv[1], "w");
   std::FILE* exp = std::fopen(argv[2], "w");
   if (!stim || !exp) return 1;
-  model::ModelPinTarget m{model::TopParams{}};
+  model::ModelPinTarget m{p};
   Recorder rec(m, stim, exp);
   model::TopDriver d(rec, 5);
   d.reset();
-  Config c;
-  c.width = 32;
-  c.height = 16;
   program(d, c);
   std::mt19937_64 rng(21);
   d.timing.in_valid_prob = 0.7;
@@ -63,6 +72,17 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 3; ++i) {
     const Frame f = random_spots(rng, c.width, c.height, 6);
     d.queue_beats(model::frame_beats(f.px.data(), c.width, c.height));
+  }
+  if (argc == 5 && c.width > kMinWidth) {
+    // the smallest width in the same build, then back to the full size
+    Config narrow = c;
+    narrow.width = kMinWidth;
+    drain(d, 500);
+    program(d, narrow);
+    const Frame f = random_spots(rng, narrow.width, narrow.height, 3);
+    d.queue_beats(model::frame_beats(f.px.data(), narrow.width, narrow.height));
+    drain(d, 500);
+    program(d, c);
   }
   auto bad = model::frame_beats(cell_checkerboard(c.width, c.height).px.data(), c.width, c.height);
   bad[20].last = true;  // a short line

@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# run_icarus.sh GEN RTL_DIR WORK: stimulus and expected pins from the C++ model (GEN =
-# icarus_gen), blinkspot_top under Icarus Verilog (tb_blinkspot.v), outputs compared clock by
-# clock. Exits non-zero on the first difference.
+# run_icarus.sh GEN RTL_DIR WORK [MAX_WIDTH MAX_HEIGHT]: stimulus and expected pins from the C++
+# model (GEN = icarus_gen), blinkspot_top under Icarus Verilog (tb_blinkspot.v), outputs compared
+# clock by clock. Exits non-zero on the first difference. MAX_WIDTH / MAX_HEIGHT: a build other
+# than the default one (both the model and the RTL get them).
 set -euo pipefail
 gen=${1:?GEN}; rtl=${2:?RTL_DIR}; work=${3:?WORK}
+build=()
+params=()
+if [ $# -ge 5 ]; then
+  build=("$4" "$5")
+  params=(-P "tb_blinkspot.MAX_WIDTH=$4" -P "tb_blinkspot.MAX_HEIGHT=$5")
+fi
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$work"
-"$gen" "$work/stim.txt" "$work/expected.txt"
-iverilog -g2005 -o "$work/tb.vvp" -I "$rtl/include" -y "$rtl" -s tb_blinkspot "$here/tb_blinkspot.v"
+"$gen" "$work/stim.txt" "$work/expected.txt" "${build[@]}"
+iverilog -g2005 -o "$work/tb.vvp" -I "$rtl/include" -y "$rtl" -s tb_blinkspot "${params[@]}" \
+  "$here/tb_blinkspot.v"
 vvp -n "$work/tb.vvp" +stim="$work/stim.txt" +out="$work/actual.txt"
 if ! cmp -s "$work/expected.txt" "$work/actual.txt"; then
   line=$(cmp "$work/expected.txt" "$work/actual.txt" | sed -n 's/.*line \([0-9]*\).*/\1/p')

@@ -5,7 +5,10 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
-module tb_blinkspot;
+module tb_blinkspot #(
+    parameter integer MAX_WIDTH  = 512,  // the build under test (run_icarus.sh sets them with -P)
+    parameter integer MAX_HEIGHT = 512
+);
   reg         clk = 1'b0;
   reg         rst_n = 1'b0;
   reg  [31:0] s_tdata = 32'd0;
@@ -20,7 +23,10 @@ module tb_blinkspot;
   wire [ 0:0] m_tuser;
   wire [ 1:0] bresp, rresp;
 
-  blinkspot_top dut (
+  blinkspot_top #(
+      .MAX_WIDTH (MAX_WIDTH),
+      .MAX_HEIGHT(MAX_HEIGHT)
+  ) dut (
       .clk(clk), .rst_n(rst_n),
       .s_axis_tdata(s_tdata), .s_axis_tvalid(s_tvalid), .s_axis_tready(s_tready),
       .s_axis_tuser(s_tuser), .s_axis_tlast(s_tlast),

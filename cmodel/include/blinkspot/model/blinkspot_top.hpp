@@ -22,7 +22,8 @@ struct TopParams {
   int max_height = 512;
   int max_labels = 2048;
   int out_fifo_depth = 1024;
-  int item_fifo_depth = 256;
+  // 0: derived from max_width, as blinkspot_top.v's default (top_item_depth)
+  int item_fifo_depth = 0;
 };
 
 // The top-level input pins.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "blinkspot/engine.hpp"
+#include "blinkspot/host/config.hpp"
 #include "blinkspot/scene/scene.hpp"
 
 namespace blinkspot::scene {
@@ -64,6 +65,9 @@ struct EvalOptions {
   // frame it was identified in (seed Fig. 4.17 follows the (7, 7)-th spot).
   std::vector<ProfilePoint>* track = nullptr;
   int track_xi = 7, track_eta = 7;
+  // If non-null (`blinkspot eval --config`): the pipeline thresholds and the BSP tracker's
+  // tracking and output parameters; the pattern is always the scene's.
+  const host::HostConfig* config = nullptr;
 };
 
 using EngineFactory = std::function<std::unique_ptr<Engine>()>;

@@ -14,6 +14,10 @@ namespace blinkspot::scene {
 
 // The host's pattern parameters for a scene's spot layout and projector.
 host::PatternParams host_pattern_params(const Scene& s);
+// Empty when a host configuration's pattern section describes the scene's spot layout and
+// projector (what `--config` of render, eval and scenes checks: records rendered from the scene
+// decode with that configuration); else the first parameter that differs, both values.
+std::string pattern_mismatch(const Scene& s, const host::PatternParams& config);
 // The spots' IDs and projector centres (identical for BSP and MSP).
 std::vector<SpotDef> spot_defs(const Scene& s);
 // MSP: one image, every spot w_S (no blinking), at the BSP centres.

@@ -22,8 +22,11 @@ namespace {
 using namespace blinkspot::host;
 using Clock = std::chrono::steady_clock;
 
-// Reader errors beyond this many are counted, not printed.
+// Reader errors (and, separately, warnings and missing overlay frames) beyond this many are
+// counted, not printed.
 constexpr std::uint64_t kPrintedErrors = 20;
+// The widest zero-padded frame number of a --frames pattern ("{frame:020}").
+constexpr int kMaxFrameWidth = 20;
 constexpr double kProgressSeconds = 0.5;
 
 void make_dir(const std::string& path) {
@@ -33,7 +36,25 @@ void make_dir(const std::string& path) {
     throw std::runtime_error(path + ": cannot create directory");
 }
 
-// "{frame}" -> 123, "{frame:06}" -> 000123.
+// Throws UsageError unless every "{frame...}" field of a --frames pattern is "{frame}" or
+// "{frame:W}" / "{frame:0W}" with W <= kMaxFrameWidth digits.
+void check_frame_pattern(const std::string& pattern) {
+  const auto open = pattern.find("{frame");
+  if (open == std::string::npos) return;
+  const auto close = pattern.find('}', open);
+  const std::string bad = "--frames '" + pattern + "': ";
+  if (close == std::string::npos) throw UsageError(bad + "'{frame' without a closing '}'");
+  const std::string spec = pattern.substr(open + 6, close - open - 6);
+  if (spec.empty()) return;
+  bool digits = spec.size() > 1 && spec[0] == ':' && spec.size() <= 12;
+  for (std::size_t i = 1; digits && i < spec.size(); ++i) digits = spec[i] >= '0' && spec[i] <= '9';
+  if (!digits || std::atoi(spec.c_str() + 1) > kMaxFrameWidth)
+    throw UsageError(bad +
+                     "the frame field must be {frame} or {frame:0W} with a width W of 0 ... " +
+                     std::to_string(kMaxFrameWidth) + " digits, not {frame" + spec + "}");
+}
+
+// "{frame}" -> 123, "{frame:06}" -> 000123 (the pattern passed check_frame_pattern).
 std::string frame_path(const std::string& pattern, std::uint32_t frame) {
   const auto open = pattern.find("{frame");
   if (open == std::string::npos) return pattern;
@@ -65,8 +86,10 @@ int run_reconstruct(const std::vector<std::string>& argv) {
   args.option("frames", "PATTERN",
               "camera frames for the overlays, e.g. frames/{frame:06}.png (default: black)");
   args.option("k-f", "N", "K_f future frames of the mode filter (0: causal; overrides config)");
-  args.flag("strict", "exit with status 1 if the records stream had any error");
-  args.flag("quiet", "no progress or summary on standard error");
+  args.flag("strict",
+            "exit with status 1 if the records stream had any error, or a record's image size "
+            "is not the calibration's");
+  args.flag("quiet", "no progress or summary on standard error (errors and warnings still are)");
   try {
     args.parse(argv);
     if (args.help_requested()) {
@@ -87,21 +110,33 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
+    // --quiet silences progress and the normal summary only: errors and warnings are printed.
     const bool quiet = args.has("quiet");
+    const bool strict = args.has("strict");
     const auto frames_pattern = args.get("frames");
+    if (frames_pattern) check_frame_pattern(*frames_pattern);
 
     const Calibration calib = read_calibration(calib_path);
     Reconstructor rec(cfg, calib);
-    std::uint64_t printed = 0;
-    RecordReader reader(records_path, [&](const ReadError& e) {
-      if (quiet) return;
-      if (printed < kPrintedErrors)
-        std::fprintf(stderr, "\nblinkspot reconstruct: %s: byte %llu: %s\n", records_path.c_str(),
-                     static_cast<unsigned long long>(e.offset), e.message.c_str());
-      else if (printed == kPrintedErrors)
-        std::fprintf(stderr, "blinkspot reconstruct: further stream errors are only counted\n");
-      ++printed;
-    });
+    const std::string shown_path = records_path == "-" ? "standard input" : records_path;
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    // A message interrupting a progress line (no newline on a terminal) starts a line of its own.
+    const char* const lead = tty && !quiet ? "\n" : "";
+    auto printer = [&shown_path, lead](const char* kind, std::uint64_t& printed) {
+      return [&shown_path, lead, kind, &printed](const ReadError& e) {
+        if (printed < kPrintedErrors)
+          std::fprintf(stderr, "%sblinkspot reconstruct: %s%s: byte %llu: %s\n", lead, kind,
+                       shown_path.c_str(), static_cast<unsigned long long>(e.offset),
+                       e.message.c_str());
+        else if (printed == kPrintedErrors)
+          std::fprintf(stderr, "blinkspot reconstruct: further stream %s are only counted\n",
+                       *kind ? "warnings" : "errors");
+        ++printed;
+      };
+    };
+    std::uint64_t printed_errors = 0, printed_warnings = 0;
+    RecordReader reader(records_path, printer("", printed_errors),
+                        printer("warning: ", printed_warnings));
 
     make_dir(out);
     std::unique_ptr<PointCsvWriter> csv;
@@ -111,6 +146,38 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     std::vector<PlyPoint> merged, frame_points;
     std::deque<Record> waiting;  // records whose frames are still pending (overlays)
     bool theta_warned = false;
+    // Records whose image size is not the calibration's camera_image_size (their points are
+    // wrong); reported once per size that differs from the last one reported.
+    std::uint64_t size_mismatches = 0;
+    cv::Size mismatch_reported;
+    // Overlay frames whose camera image is missing, unreadable or of the wrong size.
+    std::uint64_t missing_images = 0;
+    auto camera_image = [&](std::uint32_t frame, cv::Size size) {
+      const std::string path = frame_path(*frames_pattern, frame);
+      std::string why;
+      cv::Mat img;
+      struct stat st;
+      if (::stat(path.c_str(), &st) != 0)
+        why = "no such file";
+      else if (!S_ISREG(st.st_mode))
+        why = "not a regular file";
+      else if ((img = cv::imread(path, cv::IMREAD_GRAYSCALE)).empty())
+        why = "not a readable image";
+      else if (img.size() != size)
+        why = "size " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+              ", the record's is " + std::to_string(size.width) + "x" + std::to_string(size.height);
+      if (why.empty()) return img;
+      if (missing_images < kPrintedErrors)
+        std::fprintf(stderr,
+                     "blinkspot reconstruct: warning: frame %u: camera image %s: %s; its "
+                     "overlay is drawn on black\n",
+                     frame, path.c_str(), why.c_str());
+      else if (missing_images == kPrintedErrors)
+        std::fprintf(stderr,
+                     "blinkspot reconstruct: further missing camera images are only counted\n");
+      ++missing_images;
+      return cv::Mat();
+    };
 
     auto emit = [&](std::vector<FrameResult>& frames) {
       for (FrameResult& f : frames) {
@@ -125,10 +192,9 @@ int run_reconstruct(const std::vector<std::string>& argv) {
           while (!waiting.empty() && waiting.front().frame_index != f.frame_index)
             waiting.pop_front();
           const Record* r = waiting.empty() ? nullptr : &waiting.front();
-          cv::Mat img;
-          if (frames_pattern)
-            img = cv::imread(frame_path(*frames_pattern, f.frame_index), cv::IMREAD_GRAYSCALE);
           const cv::Size size = r ? cv::Size(r->width, r->height) : calib.camera_size;
+          cv::Mat img;
+          if (frames_pattern) img = camera_image(f.frame_index, size);
           const std::string path = out + "/overlay/frame_" + std::to_string(f.frame_index) + ".png";
           if (!cv::imwrite(path, draw_overlay(img, size, f, r)))
             throw std::runtime_error(path + ": cannot write");
@@ -138,7 +204,6 @@ int run_reconstruct(const std::vector<std::string>& argv) {
       frames.clear();
     };
 
-    const bool tty = ::isatty(STDERR_FILENO) != 0;
     auto last_progress = Clock::now();
     const auto started = last_progress;
     auto progress = [&](bool final_line) {
@@ -159,7 +224,20 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     std::vector<FrameResult> ready;
     Record r;
     while (reader.next(r)) {
-      if (!theta_warned && !quiet && (r.theta_b != cfg.theta_b || r.theta_l != cfg.theta_l)) {
+      const cv::Size record_size(r.width, r.height);
+      if (record_size != calib.camera_size) {
+        if (record_size != mismatch_reported)
+          std::fprintf(stderr,
+                       "blinkspot reconstruct: %s: frame %u: the records' image size is %dx%d "
+                       "but the calibration's camera_image_size (%s) is %dx%d; the 3D points of "
+                       "these frames are wrong\n",
+                       strict ? "error" : "warning", r.frame_index, record_size.width,
+                       record_size.height, calib_path.c_str(), calib.camera_size.width,
+                       calib.camera_size.height);
+        mismatch_reported = record_size;
+        ++size_mismatches;
+      }
+      if (!theta_warned && (r.theta_b != cfg.theta_b || r.theta_l != cfg.theta_l)) {
         std::fprintf(stderr,
                      "blinkspot reconstruct: warning: records were made with theta_b = %d, "
                      "theta_l = %d; the configuration says %d, %d\n",
@@ -188,8 +266,7 @@ int run_reconstruct(const std::vector<std::string>& argv) {
       std::fprintf(
           stderr,
           "blinkspot reconstruct: %llu records (%llu incomplete), %llu regions, %llu "
-          "identified (%.1f%%), %llu points; %llu frames dropped; stream: %llu errors, "
-          "%llu bytes skipped\n",
+          "identified (%.1f%%), %llu points; %llu frames dropped\n",
           static_cast<unsigned long long>(rs.records),
           static_cast<unsigned long long>(rs.incomplete),
           static_cast<unsigned long long>(st.regions),
@@ -197,16 +274,40 @@ int run_reconstruct(const std::vector<std::string>& argv) {
           st.regions ? 100.0 * static_cast<double>(st.identified) / static_cast<double>(st.regions)
                      : 0.0,
           static_cast<unsigned long long>(st.points),
-          static_cast<unsigned long long>(st.dropped_frames),
-          static_cast<unsigned long long>(rs.errors),
-          static_cast<unsigned long long>(rs.skipped_bytes));
+          static_cast<unsigned long long>(st.dropped_frames));
+    }
+    // The stream's problems: always printed when there are any (also with --quiet).
+    const bool troubled =
+        rs.errors > 0 || rs.warnings > 0 || size_mismatches > 0 || missing_images > 0;
+    if (!quiet || troubled) {
+      std::string more;
+      auto part = [&more](std::uint64_t n, const char* what) {
+        if (n > 0) more += "; " + std::to_string(n) + " " + what;
+      };
+      part(rs.index_restarts, "frame_index restarts (new streams)");
+      part(rs.size_changes, "image size changes");
+      part(size_mismatches, "records not of the calibration's image size");
+      part(missing_images, "overlay frames without a camera image");
+      std::fprintf(stderr,
+                   "blinkspot reconstruct: stream: %llu errors, %llu bytes skipped, %llu "
+                   "warnings%s\n",
+                   static_cast<unsigned long long>(rs.errors),
+                   static_cast<unsigned long long>(rs.skipped_bytes),
+                   static_cast<unsigned long long>(rs.warnings), more.c_str());
     }
     if (rs.records == 0) {
       std::fprintf(stderr, "blinkspot reconstruct: error: %s holds no valid record\n",
-                   records_path.c_str());
+                   shown_path.c_str());
       return kExitFailure;
     }
-    if (args.has("strict") && rs.errors > 0) return kExitFailure;
+    if (strict && (rs.errors > 0 || size_mismatches > 0)) {
+      std::fprintf(stderr,
+                   "blinkspot reconstruct: error: --strict: %llu stream errors, %llu records not "
+                   "of the calibration's image size\n",
+                   static_cast<unsigned long long>(rs.errors),
+                   static_cast<unsigned long long>(size_mismatches));
+      return kExitFailure;
+    }
     return kExitOk;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "blinkspot reconstruct: %s\n(see blinkspot reconstruct --help)\n",

@@ -11,6 +11,7 @@
 
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
+#include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
 namespace blinkspot::host {
@@ -26,8 +27,9 @@ constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min() / 4;
 constexpr std::int64_t kNoRun = std::numeric_limits<std::int64_t>::max();
 // Blink words have at most this many bits (64 rows).
 constexpr int kMaxIdBits = 6;
-// A frame_index jump beyond this is a restarted stream (counters cleared), not dropped frames.
-constexpr std::int64_t kMaxFrameGap = 1 << 20;
+// A frame_index jump beyond this is a restarted stream (counters cleared), not dropped frames;
+// the record reader warns about the same steps.
+constexpr std::int64_t kMaxFrameGap = kRestartFrameGap;
 // A column's camera line a x + b y + c = 0 must be steeper than 30 degrees from horizontal
 // (|a| >= 0.5 |(a, b)|) for X to tell the columns apart.
 constexpr double kMinColumnSteepness = 0.5;

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -32,9 +33,58 @@ std::string hex(std::uint32_t v) {
   return s;
 }
 
+std::string size_text(int width, int height) {
+  return std::to_string(width) + "x" + std::to_string(height);
+}
+
+// The trailer flags the format defines (docs/interfaces.md 2.1); the rest of T2[15:0] is 0.
+constexpr std::uint32_t kDefinedFlags = (1u << kTrailerFlagsBits) - 1u;
+constexpr std::uint64_t kPixelsPerCell = kCellSize * kCellSize;
+
+// What no pipeline can emit in a CRC-valid entry (docs/interfaces.md 2.1, "What the reader
+// checks"): "" when the entry is possible, else why not. `cells_x`, `cells_y`: the header's
+// image size in cells.
+std::string impossible_entry(const Region& g, std::uint32_t cells_x, std::uint32_t cells_y) {
+  auto box = [&] {
+    return "cell box (" + std::to_string(g.cell_x0) + ", " + std::to_string(g.cell_y0) + ")-(" +
+           std::to_string(g.cell_x1) + ", " + std::to_string(g.cell_y1) + ")";
+  };
+  if (g.m00 == 0) return "m00 = 0: a region has at least one pixel";
+  if (g.cell_x0 > g.cell_x1 || g.cell_y0 > g.cell_y1) return "inverted " + box();
+  if (g.cell_x1 >= cells_x || g.cell_y1 >= cells_y)
+    return box() + " outside the image's " + std::to_string(cells_x) + "x" +
+           std::to_string(cells_y) + " cells";
+  const std::uint64_t bw = g.cell_x1 - g.cell_x0 + 1u, bh = g.cell_y1 - g.cell_y0 + 1u;
+  if (g.m00 > kPixelsPerCell * bw * bh)
+    return "m00 = " + std::to_string(g.m00) + ", more than the " +
+           std::to_string(kPixelsPerCell * bw * bh) + " pixels of its " + std::to_string(bw) + "x" +
+           std::to_string(bh) + "-cell " + box();
+  // Every counted pixel lies in the box, so m10 / m00 and m01 / m00 do too (exact, in integers).
+  const std::uint64_t m00 = g.m00;
+  const std::uint64_t px0 = std::uint64_t{g.cell_x0} * kCellSize;
+  const std::uint64_t px1 = std::uint64_t{g.cell_x1} * kCellSize + kCellSize - 1;
+  const std::uint64_t py0 = std::uint64_t{g.cell_y0} * kCellSize;
+  const std::uint64_t py1 = std::uint64_t{g.cell_y1} * kCellSize + kCellSize - 1;
+  char c[64];
+  if (g.m10 < px0 * m00 || g.m10 > px1 * m00) {
+    std::snprintf(c, sizeof c, "%.2f", static_cast<double>(g.m10) / static_cast<double>(m00));
+    return std::string("centroid x = m10/m00 = ") + c +
+           " outside the pixels x = " + std::to_string(px0) + " ... " + std::to_string(px1) +
+           " of its " + box();
+  }
+  if (g.m01 < py0 * m00 || g.m01 > py1 * m00) {
+    std::snprintf(c, sizeof c, "%.2f", static_cast<double>(g.m01) / static_cast<double>(m00));
+    return std::string("centroid y = m01/m00 = ") + c +
+           " outside the pixels y = " + std::to_string(py0) + " ... " + std::to_string(py1) +
+           " of its " + box();
+  }
+  return "";
+}
+
 }  // namespace
 
-RecordParser::RecordParser(ErrorFn on_error) : on_error_(std::move(on_error)) {}
+RecordParser::RecordParser(ErrorFn on_error, ErrorFn on_warning)
+    : on_error_(std::move(on_error)), on_warning_(std::move(on_warning)) {}
 
 void RecordParser::feed(const std::uint8_t* data, std::size_t size) {
   if (finished_ || size == 0) return;
@@ -69,6 +119,49 @@ void RecordParser::report(std::uint64_t offset, std::string message) {
   if (errors_.size() < kKeptErrors) errors_.push_back(std::move(e));
 }
 
+void RecordParser::warn(std::uint64_t offset, std::string message) {
+  ++stats_.warnings;
+  ReadError e{offset, std::move(message)};
+  if (on_warning_) on_warning_(e);
+  if (warnings_.size() < kKeptErrors) warnings_.push_back(std::move(e));
+}
+
+void RecordParser::check_continuity(const Record& r, std::uint64_t at) {
+  const std::string where = "record at offset " + std::to_string(at);
+  if (have_last_frame_) {
+    // Modulo 2^32: the counter wrapping from 0xFFFFFFFF to 0 is the next frame.
+    const std::uint32_t step = r.frame_index - last_frame_;
+    if (step > 1u && step <= kRestartFrameGap) {
+      stats_.frame_gaps += step - 1u;
+    } else if (step == 0) {
+      ++stats_.index_restarts;
+      warn(at + 4, where + ": frame_index " + std::to_string(r.frame_index) +
+                       " repeats the previous record's (a duplicated record, or the counter "
+                       "cleared at frame 0); reconstruction starts a new stream here");
+    } else if (step > kRestartFrameGap) {
+      ++stats_.index_restarts;
+      const bool back = r.frame_index < last_frame_;
+      warn(at + 4, where + ": frame_index " + (back ? "goes back" : "jumps") + " from " +
+                       std::to_string(last_frame_) + " to " + std::to_string(r.frame_index) +
+                       (back ? " (the frame counter was cleared or reset, another capture "
+                               "follows, or the index is garbled)"
+                             : " (more than 2^20 frames: a garbled index or another capture, "
+                               "not dropped frames)") +
+                       "; reconstruction starts a new stream here");
+    }
+    if (r.width != last_width_ || r.height != last_height_) {
+      ++stats_.size_changes;
+      warn(at + 8, where + " (frame_index " + std::to_string(r.frame_index) +
+                       "): image size changes from " + size_text(last_width_, last_height_) +
+                       " to " + size_text(r.width, r.height));
+    }
+  }
+  have_last_frame_ = true;
+  last_frame_ = r.frame_index;
+  last_width_ = r.width;
+  last_height_ = r.height;
+}
+
 void RecordParser::skip(std::size_t n) {
   pos_ += n;
   stats_.skipped_bytes += n;
@@ -98,7 +191,10 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
   if (width < kMinWidth || width > kLargestMaxWidth || width % kPixelsPerBeat != 0 ||
       height < kMinHeight || height > kLargestMaxHeight || height % kCellSize != 0) {
     err = {at + 8, "record at offset " + std::to_string(at) + ": implausible image size " +
-                       std::to_string(width) + "x" + std::to_string(height)};
+                       size_text(width, height) + " (width a multiple of 4 in " +
+                       std::to_string(kMinWidth) + " ... " + std::to_string(kLargestMaxWidth) +
+                       ", height a multiple of 4 in " + std::to_string(kMinHeight) + " ... " +
+                       std::to_string(kLargestMaxHeight) + ")"};
     return Step::kBad;
   }
   // 4-connected regions of a cell grid: at most one per two cells (a checkerboard).
@@ -148,6 +244,19 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
                            " entries before the trailer"};
     return Step::kBad;
   }
+  const std::uint32_t flags = t2 & 0xFFFFu;
+  const std::uint32_t dropped = t2 >> 16;
+  if (flags & ~kDefinedFlags) {
+    err = {at + p + 8, "record at offset " + std::to_string(at) +
+                           ": undefined trailer flag bits set (flags = " + hex(flags) +
+                           "; only bits 0-3 are defined)"};
+    return Step::kBad;
+  }
+  if (dropped != 0 && !(flags & (1u << kFlagRegionsDropped))) {
+    err = {at + p + 10, "record at offset " + std::to_string(at) + ": dropped_regions = " +
+                            std::to_string(dropped) + " but the REGIONS_DROPPED flag is clear"};
+    return Step::kBad;
+  }
   Record r;
   r.frame_index = load_word(b + 4);
   r.width = static_cast<std::uint16_t>(width);
@@ -155,10 +264,12 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
   r.version = static_cast<std::uint8_t>(version);
   r.theta_b = static_cast<std::uint8_t>(h3 >> 8);
   r.theta_l = static_cast<std::uint8_t>((h3 >> 16) & 0x1Fu);
-  r.flags = static_cast<std::uint16_t>(t2 & 0xFFFFu);
-  r.dropped_regions = static_cast<std::uint16_t>(t2 >> 16);
+  r.flags = static_cast<std::uint16_t>(flags);
+  r.dropped_regions = static_cast<std::uint16_t>(dropped);
   r.crc = crc;
   r.regions.resize(entries);
+  const std::uint32_t cells_x = static_cast<std::uint32_t>(width / kCellSize);
+  const std::uint32_t cells_y = static_cast<std::uint32_t>(height / kCellSize);
   for (std::size_t i = 0; i < entries; ++i) {
     const std::uint8_t* e = b + kHeaderBytes + i * kRegionBytes;
     Region& g = r.regions[i];
@@ -171,11 +282,15 @@ RecordParser::Step RecordParser::try_record(std::size_t start, std::size_t& leng
     g.cell_y0 = static_cast<std::uint16_t>(r3 >> 16);
     g.cell_x1 = static_cast<std::uint16_t>(r4 & 0xFFFFu);
     g.cell_y1 = static_cast<std::uint16_t>(r4 >> 16);
+    const std::string why = impossible_entry(g, cells_x, cells_y);
+    if (!why.empty()) {
+      const std::uint64_t eat = at + kHeaderBytes + i * kRegionBytes;
+      err = {eat, "record at offset " + std::to_string(at) + ": entry " + std::to_string(i) +
+                      " (offset " + std::to_string(eat) + ") is impossible: " + why};
+      return Step::kBad;
+    }
   }
-  if (have_last_frame_ && r.frame_index > last_frame_ + 1u && last_frame_ != 0xFFFFFFFFu)
-    stats_.frame_gaps += r.frame_index - last_frame_ - 1u;
-  have_last_frame_ = true;
-  last_frame_ = r.frame_index;
+  check_continuity(r, at);
   ++stats_.records;
   if (!r.complete()) ++stats_.incomplete;
   ready_.push_back(std::move(r));
@@ -240,11 +355,17 @@ void RecordParser::parse(bool at_end) {
   }
 }
 
-RecordReader::RecordReader(const std::string& path, RecordParser::ErrorFn on_error)
-    : chunk_(kReadChunk), parser_(std::move(on_error)) {
+RecordReader::RecordReader(const std::string& path, RecordParser::ErrorFn on_error,
+                           RecordParser::ErrorFn on_warning)
+    : path_(path == "-" ? "standard input" : path),
+      chunk_(kReadChunk),
+      parser_(std::move(on_error), std::move(on_warning)) {
   if (path == "-") {
     file_ = stdin;
   } else {
+    struct stat dir;
+    if (::stat(path.c_str(), &dir) == 0 && S_ISDIR(dir.st_mode))
+      throw std::runtime_error(path + ": is a directory, not a records file");
     file_ = std::fopen(path.c_str(), "rb");
     if (!file_)
       throw std::runtime_error(path + ": cannot open records file: " + std::strerror(errno));
@@ -265,7 +386,9 @@ bool RecordReader::next(Record& out) {
     const std::size_t got = std::fread(chunk_.data(), 1, chunk_.size(), file_);
     if (got > 0) parser_.feed(chunk_.data(), got);
     if (got < chunk_.size()) {
-      if (std::ferror(file_)) throw std::runtime_error("read error on the records stream");
+      if (std::ferror(file_))
+        throw std::runtime_error(path_ +
+                                 ": read error on the records stream: " + std::strerror(errno));
       if (std::feof(file_)) {
         eof_ = true;
         parser_.finish();
@@ -276,7 +399,8 @@ bool RecordReader::next(Record& out) {
 }
 
 std::vector<Record> parse_records(const std::vector<std::uint8_t>& bytes, ReaderStats* stats,
-                                  std::vector<ReadError>* errors) {
+                                  std::vector<ReadError>* errors,
+                                  std::vector<ReadError>* warnings) {
   RecordParser parser;
   parser.feed(bytes.data(), bytes.size());
   parser.finish();
@@ -285,6 +409,7 @@ std::vector<Record> parse_records(const std::vector<std::uint8_t>& bytes, Reader
   while (parser.pop(r)) out.push_back(std::move(r));
   if (stats) *stats = parser.stats();
   if (errors) *errors = parser.errors();
+  if (warnings) *warnings = parser.warnings();
   return out;
 }
 

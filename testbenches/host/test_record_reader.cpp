@@ -1,10 +1,17 @@
 // The record reader (docs/interfaces.md 2.1) on good streams and on every malformed input the
 // format can suffer: truncation at each byte, flipped bits, wrong counts, glued records,
-// garbage, wrong versions.
+// garbage, wrong versions, CRC-valid records with impossible contents, and the warnings on
+// valid records that break the stream's continuity.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <random>
 
+#include "blinkspot/fast_path.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/params.hpp"
 
@@ -23,7 +30,7 @@ Record make_record(std::uint32_t frame, int regions, std::uint16_t flags = 0) {
   r.flags = flags;
   for (int i = 0; i < regions; ++i) {
     const std::uint32_t m00 = 28 + static_cast<std::uint32_t>(i);
-    r.regions.push_back(Region{m00, m00 * (80u + 24u * i), m00 * (60u + 5u * i),
+    r.regions.push_back(Region{m00, m00 * (80u + 24u * i), m00 * (58u + i),
                                static_cast<std::uint16_t>(19 + 6 * i), 14,
                                static_cast<std::uint16_t>(21 + 6 * i), 16});
   }
@@ -277,4 +284,230 @@ TEST_CASE("reader: the in-process path takes the words a model produces") {
   Record r;
   REQUIRE(p.pop(r));
   REQUIRE(r.frame_index == 9);
+}
+
+namespace {
+
+// The record the fast path (byte-identical to the C++ model and the RTL) extracts from `img`.
+Record pipeline_record(const std::vector<std::uint8_t>& img, int width, int height,
+                       std::uint32_t frame, int theta_l = 1) {
+  return fast::extract_frame(img.data(), width, height, width, 50, theta_l, frame);
+}
+
+// A 64x48 frame with three spots; in record order: a 2x2-cell one, one at the right edge (cells
+// (15, 5)-(15, 6)), a tall thin one (cells (7, 1)-(7, 10)).
+std::vector<std::uint8_t> spot_image() {
+  std::vector<std::uint8_t> img(64 * 48, 0);
+  auto fill = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) img[static_cast<std::size_t>(y * 64 + x)] = 200;
+  };
+  fill(8, 8, 15, 15);
+  fill(30, 4, 31, 40);
+  fill(60, 20, 63, 27);
+  return img;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "reader: every record the fast path extracts (random, full, empty, extreme frames) "
+    "passes the content checks unchanged") {
+  std::mt19937 rng(2413);
+  std::vector<Record> in;
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{16, 4}, {64, 48}, {132, 100}}) {
+    std::vector<std::uint8_t> img(static_cast<std::size_t>(w * h));
+    for (int density : {0, 10, 50, 90, 100}) {
+      for (auto& px : img) px = static_cast<int>(rng() % 100) < density ? 255 : 0;
+      for (int theta_l : {1, 8, 16})
+        in.push_back(pipeline_record(img, w, h, static_cast<std::uint32_t>(in.size()), theta_l));
+    }
+  }
+  // The largest frame fully lit: one region of 2^22 pixels, m10 and m01 near 2^32.
+  const std::vector<std::uint8_t> full(2048u * 2048u, 255);
+  in.push_back(pipeline_record(full, 2048, 2048, static_cast<std::uint32_t>(in.size())));
+  REQUIRE(in.back().regions.size() == 1);
+  REQUIRE(in.back().regions[0].m00 == kMaxM00);
+  // Incomplete records as the RTL writes them: entries exact, flags and dropped_regions set.
+  Record malformed = pipeline_record(spot_image(), 64, 48, static_cast<std::uint32_t>(in.size()));
+  malformed.flags = (1u << kFlagMalformed) | (1u << kFlagLabelerOverrun);
+  in.push_back(malformed);
+  Record dropped = malformed;
+  dropped.frame_index += 1;
+  dropped.flags = (1u << kFlagRegionsDropped) | (1u << kFlagLabelsExhausted);
+  dropped.dropped_regions = 65535;  // saturated
+  in.push_back(dropped);
+  ReaderStats st;
+  std::vector<ReadError> errs, warns;
+  const auto out = parse_records(bytes_of(in), &st, &errs, &warns);
+  REQUIRE(errs.empty());
+  REQUIRE(out.size() == in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) REQUIRE(out[i].regions == in[i].regions);
+  REQUIRE(st.incomplete == 2);
+  // Only the image size changes (16x4 -> 64x48 -> 132x100 -> 2048x2048 -> 64x48) warn.
+  REQUIRE(st.size_changes == 4);
+  REQUIRE(st.index_restarts == 0);
+}
+
+TEST_CASE(
+    "reader: a CRC-valid record with impossible contents is rejected with its entry's "
+    "offset, like a CRC error, and the records around it are kept") {
+  const Record good = pipeline_record(spot_image(), 64, 48, 1);
+  REQUIRE(good.regions.size() == 3);
+  REQUIRE(good.regions[0].cell_x1 == good.regions[0].cell_x0 + 1);  // a 2x2-cell box
+  struct Case {
+    const char* name;
+    std::function<void(Record&)> patch;
+    const char* message;
+    std::size_t offset;  // from the bad record's start
+  };
+  const std::size_t e0 = 16, e1 = 16 + 20, e2 = 16 + 40, t2 = 16 + 3 * 20 + 8;
+  const std::vector<Case> cases = {
+      {"m00 larger than a 2x2-cell box holds", [](Record& r) { r.regions[0].m00 = 100000; },
+       "m00 = 100000, more than the 64 pixels of its 2x2-cell", e0},
+      {"m00 = 65 in a 2x2-cell box", [](Record& r) { r.regions[0].m00 = 65; },
+       "more than the 64 pixels", e0},
+      {"m00 = 0", [](Record& r) { r.regions[1].m00 = 0; }, "m00 = 0", e1},
+      {"x0 > x1", [](Record& r) { std::swap(r.regions[0].cell_x0, r.regions[0].cell_x1); },
+       "inverted cell box", e0},
+      {"y0 > y1", [](Record& r) { std::swap(r.regions[1].cell_y0, r.regions[1].cell_y1); },
+       "inverted cell box", e1},
+      {"cell x1 at width / 4", [](Record& r) { r.regions[0].cell_x1 = 16; },
+       "outside the image's 16x12 cells", e0},
+      {"cell y1 at height / 4", [](Record& r) { r.regions[1].cell_y1 = 12; },
+       "outside the image's 16x12 cells", e1},
+      {"centroid x left of the box", [](Record& r) { r.regions[0].m10 = 7 * r.regions[0].m00; },
+       "centroid x = m10/m00 = 7.00 outside the pixels x = 8 ... 15", e0},
+      {"centroid x right of the box", [](Record& r) { r.regions[0].m10 = 16 * r.regions[0].m00; },
+       "centroid x", e0},
+      {"centroid y below the box", [](Record& r) { r.regions[2].m01 = 44 * r.regions[2].m00; },
+       "centroid y = m01/m00 = 44.00 outside the pixels y = 4 ... 43", e2},
+      {"undefined flag bit 4", [](Record& r) { r.flags = 1u << 4; },
+       "undefined trailer flag bits set (flags = 0x00000010", t2},
+      {"undefined flag bit 15 beside a defined one",
+       [](Record& r) { r.flags = (1u << 15) | (1u << kFlagMalformed); }, "undefined trailer flag",
+       t2},
+      {"dropped_regions without REGIONS_DROPPED",
+       [](Record& r) {
+         r.dropped_regions = 3;
+         r.flags = 1u << kFlagMalformed;
+       },
+       "dropped_regions = 3 but the REGIONS_DROPPED flag is clear", t2 + 2},
+  };
+  const auto before = bytes_of({pipeline_record(spot_image(), 64, 48, 0)});
+  const auto after = bytes_of({pipeline_record(spot_image(), 64, 48, 2)});
+  for (const Case& c : cases) {
+    INFO(c.name);
+    Record bad = good;
+    c.patch(bad);
+    const auto bb = bytes_of({bad});  // serialize_words recomputes the CRC
+    std::vector<std::uint8_t> s = before;
+    s.insert(s.end(), bb.begin(), bb.end());
+    s.insert(s.end(), after.begin(), after.end());
+    ReaderStats st;
+    std::vector<ReadError> errs;
+    const auto out = parse_records(s, &st, &errs);
+    REQUIRE(out.size() == 2);
+    REQUIRE(out[0].frame_index == 0);
+    REQUIRE(out[1].frame_index == 2);
+    REQUIRE(st.errors == 1);
+    REQUIRE(st.skipped_bytes == bb.size());
+    REQUIRE(errs[0].message.find(c.message) != std::string::npos);
+    REQUIRE(errs[0].message.find("record at offset " + std::to_string(before.size())) !=
+            std::string::npos);
+    REQUIRE(errs[0].offset == before.size() + c.offset);
+  }
+}
+
+TEST_CASE("reader: REGIONS_DROPPED with dropped_regions = 0 is accepted (marked incomplete)") {
+  Record r = pipeline_record(spot_image(), 64, 48, 0);
+  r.flags = 1u << kFlagRegionsDropped;
+  ReaderStats st;
+  REQUIRE(parse_records(bytes_of({r}), &st).size() == 1);
+  REQUIRE(st.errors == 0);
+  REQUIRE(st.incomplete == 1);
+}
+
+TEST_CASE("reader: image sizes outside 16..2048 x 4..2048 or not multiples of 4 are rejected") {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{0, 512},
+                                                             {12, 512},
+                                                             {18, 512},
+                                                             {2052, 512},
+                                                             {512, 0},
+                                                             {512, 2},
+                                                             {512, 6},
+                                                             {512, 2052}}) {
+    INFO(w << "x" << h);
+    Record r = make_record(0, 0);
+    r.width = static_cast<std::uint16_t>(w);
+    r.height = static_cast<std::uint16_t>(h);
+    std::vector<ReadError> errs;
+    REQUIRE(parse_records(bytes_of({r}), nullptr, &errs).empty());
+    REQUIRE(errs.size() == 1);
+    REQUIRE(errs[0].offset == 8);
+    REQUIRE(errs[0].message.find("implausible image size " + std::to_string(w) + "x" +
+                                 std::to_string(h)) != std::string::npos);
+  }
+}
+
+TEST_CASE(
+    "reader: an image size change mid-stream is a warning with its offset; the records "
+    "are kept") {
+  Record a = make_record(0, 1), b = make_record(1, 1), c = make_record(2, 1);
+  b.width = 256;
+  c.width = 256;
+  ReaderStats st;
+  std::vector<ReadError> errs, warns;
+  const auto out = parse_records(bytes_of({a, b, c}), &st, &errs, &warns);
+  REQUIRE(out.size() == 3);
+  REQUIRE(errs.empty());
+  REQUIRE(st.size_changes == 1);
+  REQUIRE(warns.size() == 1);
+  REQUIRE(warns[0].offset == size_of(a) + 8);
+  REQUIRE(warns[0].message.find("image size changes from 512x512 to 256x512") != std::string::npos);
+}
+
+TEST_CASE(
+    "reader: frame_index repeating, going back or jumping past 2^20 is warned about as a "
+    "restart and not counted as dropped frames") {
+  struct Case {
+    std::uint32_t first, second;
+    const char* message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {7, 7, "frame_index 7 repeats the previous record's"},
+           {100, 3, "frame_index goes back from 100 to 3"},
+           {0, (1u << 20) + 2, "frame_index jumps from 0 to 1048578"},
+       }) {
+    INFO(c.message);
+    const Record a = make_record(c.first, 1);
+    ReaderStats st;
+    std::vector<ReadError> errs, warns;
+    const auto out = parse_records(bytes_of({a, make_record(c.second, 1)}), &st, &errs, &warns);
+    REQUIRE(out.size() == 2);
+    REQUIRE(errs.empty());
+    REQUIRE(st.frame_gaps == 0);
+    REQUIRE(st.index_restarts == 1);
+    REQUIRE(warns.size() == 1);
+    REQUIRE(warns[0].offset == size_of(a) + 4);
+    REQUIRE(warns[0].message.find(c.message) != std::string::npos);
+    REQUIRE(warns[0].message.find("new stream") != std::string::npos);
+  }
+  // A constant index: one warning per record after the first.
+  ReaderStats st;
+  parse_records(bytes_of({make_record(5, 1), make_record(5, 1), make_record(5, 1)}), &st);
+  REQUIRE(st.index_restarts == 2);
+  REQUIRE(st.warnings == 2);
+  // The counter wrapping from 2^32 - 1 to 0 and a gap of exactly 2^20 are ordinary steps.
+  parse_records(
+      bytes_of({make_record(0xFFFFFFFFu, 1), make_record(0, 1), make_record(1u << 20, 1)}), &st);
+  REQUIRE(st.warnings == 0);
+  REQUIRE(st.frame_gaps == (1u << 20) - 1);
+}
+
+TEST_CASE("reader: RecordReader on a directory names it and says it is a directory") {
+  ::mkdir("test_record_reader_dir", 0777);
+  REQUIRE_THROWS_WITH(RecordReader("test_record_reader_dir"),
+                      Catch::Contains("test_record_reader_dir: is a directory"));
+  ::rmdir("test_record_reader_dir");
 }

@@ -10,6 +10,10 @@
 # (nextpnr --out-of-context: its ports are not I/O pins and the clock is not on a global net,
 # which costs some skew), in build-synth/ooc-<module>/, prints its Fmax and critical path and
 # leaves OUT_MD alone: a few minutes instead of the whole design's ~10.
+# ECP5_FLAGS (default empty) are extra synth_ecp5 options, e.g. ECP5_FLAGS=-abc9 (the mapping that
+# newer Yosys always uses; measured in OUT_MD's text, not the default here: see there). Use it with
+# an OUT_MD other than the default, so that the checked-in report stays the default flow's (the
+# work files in build-synth/ are overwritten either way).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/docs/results/synth.md}
@@ -29,7 +33,7 @@ if [ -n "${OOC:-}" ]; then
   cd "$ooc"
   echo "synth.sh: $OOC out of context" >&2
   "${YOSYS[@]}" -q -l ecp5.log -p "read_verilog -I$root/rtl/include ${srcs[*]}; \
-    hierarchy -check -top $OOC; synth_ecp5 -top $OOC -json ecp5.json; tee -q -o ecp5_stat.txt stat"
+    hierarchy -check -top $OOC; synth_ecp5 ${ECP5_FLAGS:-} -top $OOC -json ecp5.json; tee -q -o ecp5_stat.txt stat"
   "$NEXTPNR" --85k --package CABGA381 --speed 8 --freq 200 --out-of-context --json ecp5.json \
     --log nextpnr.log --seed 1 --timing-allow-fail >/dev/null 2>&1 ||
     echo "nextpnr failed (see $ooc/nextpnr.log)" >&2
@@ -42,7 +46,7 @@ fi
 start=$(date +%s)
 if [ -z "${REPORT_ONLY:-}" ]; then
 echo "synth.sh: ECP5 synthesis" >&2
-"${YOSYS[@]}" -q -l ecp5.log -p "$read_cmd; synth_ecp5 -top blinkspot_top -json ecp5.json; \
+"${YOSYS[@]}" -q -l ecp5.log -p "$read_cmd; synth_ecp5 ${ECP5_FLAGS:-} -top blinkspot_top -json ecp5.json; \
   tee -q -o ecp5_stat.txt stat"
 echo "synth.sh: Xilinx 7-series synthesis" >&2
 "${YOSYS[@]}" -q -l xc7.log -p "$read_cmd; synth_xilinx -family xc7 -flatten -top blinkspot_top; \
@@ -287,6 +291,18 @@ lines.append("e's column comparisons -> merge decision -> run label, about 7.3-7
 lines.append("comparisons and the forwarded candidate gone) needs two clocks per cell below about 5 ns (bound about 2 wc + 3")
 lines.append("ceil(wc/2) + 25 clocks per row, within the budget of 4 per cell only for W >= ~200). 200 MHz is")
 lines.append("not reachable with inferred RAMs and these tools at all (the ceiling above).\n")
+lines.append("ABC9 mapping (`ECP5_FLAGS=-abc9 scripts/synth.sh OUT`, measured 2026-12-12 19:15-19:50 UTC on")
+lines.append("the session-5 RTL, whose default netlist is the table above; ten seeds placed with the same")
+lines.append("nextpnr options): 3104 LUT4 + 615 CCU2C (5459 + 635 with the default mapping, -43 % LUT4), 420")
+lines.append("PFUMX and 105 L6MUX21 (584, 125); FF, DP16KD, DPR16X4 and multipliers the same. Fmax per seed")
+lines.append("1-10: 129.3, 135.1, 126.2, 110.5, 135.9, 132.1, 123.4, 136.7, 128.2, 133.1 MHz, median 130.7 MHz")
+lines.append("against the default mapping's ten-seed median of 128.3 MHz on this RTL (range 116.7-133.8): not")
+lines.append("resolved from placement noise either way. Yosys 0.23 labels `-abc9` EXPERIMENTAL for ECP5;")
+lines.append("current Yosys (0.70, yowasp) maps every ECP5 design with ABC9 (`abc9 -W 300` in `synth_lattice`).")
+lines.append("It is not the default here because the netlist could not be checked by simulation: neither")
+lines.append("Yosys's ECP5 simulation library (0.23 nor 0.70) models DP16KD (a stub without behaviour), so a")
+lines.append("gate-level run of the record stream against the C++ model would need a hand-written RAM model.")
+lines.append("For a board that is short of LUTs, it is the option to try first.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")

@@ -167,7 +167,9 @@ std::unique_ptr<Engine> make_engine(const std::string& name) {
 #endif
 }
 
-// Output file or stdout, with error checks.
+// Output file or stdout, with error checks. A file is written under a temporary name beside it
+// and renamed at close(): a run that fails leaves no partial file and does not replace an earlier
+// output of the same name (docs/extract.md).
 class Output {
  public:
   explicit Output(const std::string& path) : path_(path) {
@@ -175,14 +177,18 @@ class Output {
       f_ = stdout;
       path_ = "standard output";
     } else {
-      f_ = std::fopen(path.c_str(), "wb");
+      temp_ = path + ".partial";
+      f_ = std::fopen(temp_.c_str(), "wb");
       if (!f_)
         throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
       owned_ = true;
     }
   }
   ~Output() {
-    if (owned_ && f_) std::fclose(f_);
+    if (owned_ && f_) {
+      std::fclose(f_);
+      std::remove(temp_.c_str());  // not closed by close(): the run failed
+    }
   }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
@@ -196,7 +202,15 @@ class Output {
     if (owned_) {
       const bool bad_close = std::fclose(f_) != 0;
       f_ = nullptr;
-      if (bad || bad_close) throw std::runtime_error(path_ + ": write error");
+      if (bad || bad_close) {
+        std::remove(temp_.c_str());
+        throw std::runtime_error(path_ + ": write error");
+      }
+      if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+        const std::string why = std::strerror(errno);
+        std::remove(temp_.c_str());
+        throw std::runtime_error(path_ + ": cannot replace it: " + why);
+      }
     } else if (bad) {
       throw std::runtime_error(path_ + ": write error");
     }
@@ -204,6 +218,7 @@ class Output {
 
  private:
   std::string path_;
+  std::string temp_;  // the file written until close() renames it to path_
   std::FILE* f_ = nullptr;
   bool owned_ = false;
 };

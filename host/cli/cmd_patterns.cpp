@@ -29,7 +29,7 @@ int run_patterns(const std::vector<std::string>& argv) {
   args.option("interval-x", "N", "D_Xp: dark gap between adjacent large spots along X");
   args.option("interval-y", "N", "D_Yp: dark gap between adjacent large spots along Y");
   args.option("first", "X,Y", "centre of spot (0,0) in projector pixels (default: centred)");
-  args.option("projector", "WxH", "projector resolution");
+  args.option("projector", "WxH", "projector resolution, each side at most 8192");
   try {
     args.parse(argv);
     if (args.help_requested()) {

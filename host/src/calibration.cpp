@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "blinkspot/host/output_file.hpp"
 #include "file_storage.hpp"
 
 namespace blinkspot::host {
@@ -92,21 +93,21 @@ Calibration read_calibration(const std::string& path) {
 }
 
 void write_calibration(const std::string& path, const Calibration& c) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot write calibration file");
   const double cs[2] = {static_cast<double>(c.camera_size.width),
                         static_cast<double>(c.camera_size.height)};
   const double ps[2] = {static_cast<double>(c.projector_size.width),
                         static_cast<double>(c.projector_size.height)};
-  fs << "camera_image_size" << as_mat(cs, 1, 2);
-  fs << "camera_matrix" << as_mat(c.camera_matrix.val, 3, 3);
-  fs << "camera_distortion" << as_mat(c.camera_distortion.val, 1, 5);
-  fs << "camera_rotation" << as_mat(c.camera_rotation.val, 3, 3);
-  fs << "camera_translation" << as_mat(c.camera_translation.val, 3, 1);
-  fs << "projector_image_size" << as_mat(ps, 1, 2);
-  fs << "projector_matrix" << as_mat(c.projector_matrix.val, 3, 3);
-  fs << "projector_rotation" << as_mat(c.projector_rotation.val, 3, 3);
-  fs << "projector_translation" << as_mat(c.projector_translation.val, 3, 1);
+  write_file_storage(path, [&](cv::FileStorage& fs) {
+    fs << "camera_image_size" << as_mat(cs, 1, 2);
+    fs << "camera_matrix" << as_mat(c.camera_matrix.val, 3, 3);
+    fs << "camera_distortion" << as_mat(c.camera_distortion.val, 1, 5);
+    fs << "camera_rotation" << as_mat(c.camera_rotation.val, 3, 3);
+    fs << "camera_translation" << as_mat(c.camera_translation.val, 3, 1);
+    fs << "projector_image_size" << as_mat(ps, 1, 2);
+    fs << "projector_matrix" << as_mat(c.projector_matrix.val, 3, 3);
+    fs << "projector_rotation" << as_mat(c.projector_rotation.val, 3, 3);
+    fs << "projector_translation" << as_mat(c.projector_translation.val, 3, 1);
+  });
 }
 
 }  // namespace blinkspot::host

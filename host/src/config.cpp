@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/params.hpp"
 #include "file_storage.hpp"
 
@@ -156,40 +157,40 @@ HostConfig load_config(const std::string& path) {
 }
 
 void save_config(const std::string& path, const HostConfig& c) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot write configuration file");
   const PatternParams& p = c.pattern;
   const TrackingParams& t = c.tracking;
-  fs << "pattern"
-     << "{";
-  fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y << "w_small" << p.w_small << "w_large"
-     << p.w_large << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
-  if (p.first_x) fs << "first_x" << *p.first_x;
-  if (p.first_y) fs << "first_y" << *p.first_y;
-  fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
-  fs << "}";
-  fs << "tracking"
-     << "{";
-  fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_j" << t.theta_j << "theta_s"
-     << t.theta_s << "theta_i" << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0"
-     << t.column_x0 << "column_pitch" << t.column_pitch << "row_order" << t.row_order
-     << "max_track_gap" << t.max_track_gap << "check_blink_state" << t.check_blink_state
-     << "check_cycle" << static_cast<int>(t.check_cycle) << "min_size_ratio" << t.min_size_ratio
-     << "max_size_ratio" << t.max_size_ratio << "shift_gate" << t.shift_gate << "max_cell_rows"
-     << t.max_cell_rows << "interpolate_from_modes" << static_cast<int>(t.interpolate_from_modes)
-     << "max_id_residual" << t.max_id_residual << "predict_motion"
-     << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
-     << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
-     << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
-  fs << "}";
-  fs << "output"
-     << "{";
-  fs << "csv" << static_cast<int>(c.output.csv) << "ply" << c.output.ply << "overlay"
-     << static_cast<int>(c.output.overlay) << "max_residual" << c.output.max_residual;
-  fs << "}";
-  fs << "pipeline"
-     << "{"
-     << "theta_b" << c.theta_b << "theta_l" << c.theta_l << "}";
+  write_file_storage(path, [&](cv::FileStorage& fs) {
+    fs << "pattern"
+       << "{";
+    fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y << "w_small" << p.w_small << "w_large"
+       << p.w_large << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
+    if (p.first_x) fs << "first_x" << *p.first_x;
+    if (p.first_y) fs << "first_y" << *p.first_y;
+    fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
+    fs << "}";
+    fs << "tracking"
+       << "{";
+    fs << "theta_d" << t.theta_d << "theta_g" << t.theta_g << "theta_j" << t.theta_j << "theta_s"
+       << t.theta_s << "theta_i" << t.theta_i << "k_p" << t.k_p << "k_f" << t.k_f << "column_x0"
+       << t.column_x0 << "column_pitch" << t.column_pitch << "row_order" << t.row_order
+       << "max_track_gap" << t.max_track_gap << "check_blink_state" << t.check_blink_state
+       << "check_cycle" << static_cast<int>(t.check_cycle) << "min_size_ratio" << t.min_size_ratio
+       << "max_size_ratio" << t.max_size_ratio << "shift_gate" << t.shift_gate << "max_cell_rows"
+       << t.max_cell_rows << "interpolate_from_modes" << static_cast<int>(t.interpolate_from_modes)
+       << "max_id_residual" << t.max_id_residual << "predict_motion"
+       << static_cast<int>(t.predict_motion) << "velocity_gain" << t.velocity_gain
+       << "undistort_tolerance" << t.undistort_tolerance << "undistort_iterations"
+       << t.undistort_iterations << "undistort_grid" << t.undistort_grid;
+    fs << "}";
+    fs << "output"
+       << "{";
+    fs << "csv" << static_cast<int>(c.output.csv) << "ply" << c.output.ply << "overlay"
+       << static_cast<int>(c.output.overlay) << "max_residual" << c.output.max_residual;
+    fs << "}";
+    fs << "pipeline"
+       << "{"
+       << "theta_b" << c.theta_b << "theta_l" << c.theta_l << "}";
+  });
 }
 
 void validate(const HostConfig& c) {

@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "blinkspot/host/output_file.hpp"
+
 namespace blinkspot::host {
 namespace fs = std::filesystem;
 
@@ -188,13 +190,11 @@ Frame read_image(const std::string& path) {
 
 void write_image(const std::string& path, const Frame& f) {
   const cv::Mat m(f.height, f.width, CV_8UC1, const_cast<std::uint8_t*>(f.pixels.data()));
-  bool ok = false;
   try {
-    ok = cv::imwrite(path, m);
-  } catch (const cv::Exception& e) {
-    throw FrameSourceError(path + ": cannot write image: " + e.what());
+    write_image_file(path, m);
+  } catch (const std::runtime_error& e) {
+    throw FrameSourceError(e.what());
   }
-  if (!ok) throw FrameSourceError(path + ": cannot write image");
 }
 
 std::unique_ptr<FrameSource> open_images(const std::vector<std::string>& inputs) {

@@ -10,34 +10,23 @@
 
 namespace blinkspot::host {
 
-PointCsvWriter::PointCsvWriter(const std::string& path) : path_(path) {
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  std::fprintf(f_, "%s\n", kPointCsvHeader);
+PointCsvWriter::PointCsvWriter(const std::string& path) : f_(path) {
+  f_.printf("%s\n", kPointCsvHeader);
 }
 
-PointCsvWriter::~PointCsvWriter() {
-  if (f_) std::fclose(f_);
-}
+PointCsvWriter::~PointCsvWriter() = default;
 
 void PointCsvWriter::write(const FrameResult& frame) {
   for (const SpotResult& s : frame.spots) {
     if (!s.identified() || !s.has_point) continue;
     // %.17g would round-trip doubles, but micrometres and millipixels are far below the
     // measurement's noise, so the file stays readable.
-    std::fprintf(f_, "%u,%d,%d,%.4f,%.4f,%.0f,%.4f,%.4f,%.4f,%.5f\n", frame.frame_index, s.xi,
-                 s.eta, s.x_c, s.y_c, s.size, s.point(0), s.point(1), s.point(2), s.residual);
+    f_.printf("%u,%d,%d,%.4f,%.4f,%.0f,%.4f,%.4f,%.4f,%.5f\n", frame.frame_index, s.xi, s.eta,
+              s.x_c, s.y_c, s.size, s.point(0), s.point(1), s.point(2), s.residual);
   }
-  if (std::ferror(f_)) throw std::runtime_error(path_ + ": write error");
 }
 
-void PointCsvWriter::close() {
-  if (f_ && std::fclose(f_) != 0) {
-    f_ = nullptr;
-    throw std::runtime_error(path_ + ": write error on close");
-  }
-  f_ = nullptr;
-}
+void PointCsvWriter::close() { f_.close(); }
 
 void append_ply_points(const FrameResult& frame, std::vector<PlyPoint>& points) {
   for (const SpotResult& s : frame.spots) {
@@ -53,33 +42,36 @@ void append_ply_points(const FrameResult& frame, std::vector<PlyPoint>& points) 
 namespace {
 
 template <typename T>
-void put(std::FILE* f, T v) {
+void put(std::string& out, T v) {
   // PLY binary_little_endian; every supported host is little-endian (x86-64, AArch64).
-  std::fwrite(&v, sizeof v, 1, f);
+  char b[sizeof v];
+  std::memcpy(b, &v, sizeof v);
+  out.append(b, sizeof v);
 }
 
 }  // namespace
 
 void write_ply(const std::string& path, const std::vector<PlyPoint>& points) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  std::fprintf(f,
-               "ply\nformat binary_little_endian 1.0\ncomment blinkspot reconstruct, mm\n"
-               "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
-               "property uint frame\nproperty uchar xi\nproperty uchar eta\n"
-               "property float residual\nend_header\n",
-               points.size());
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "ply\nformat binary_little_endian 1.0\ncomment blinkspot reconstruct, mm\n"
+                "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
+                "property uint frame\nproperty uchar xi\nproperty uchar eta\n"
+                "property float residual\nend_header\n",
+                points.size());
+  std::string out = header;
+  constexpr std::size_t kVertexBytes = 4 * 3 + 4 + 1 + 1 + 4;
+  out.reserve(out.size() + points.size() * kVertexBytes);
   for (const PlyPoint& p : points) {
-    put(f, p.p(0));
-    put(f, p.p(1));
-    put(f, p.p(2));
-    put(f, p.frame);
-    put(f, p.xi);
-    put(f, p.eta);
-    put(f, p.residual);
+    put(out, p.p(0));
+    put(out, p.p(1));
+    put(out, p.p(2));
+    put(out, p.frame);
+    put(out, p.xi);
+    put(out, p.eta);
+    put(out, p.residual);
   }
-  const bool bad = std::ferror(f) != 0;
-  if (std::fclose(f) != 0 || bad) throw std::runtime_error(path + ": write error");
+  write_file(path, out);
 }
 
 cv::Mat draw_overlay(const cv::Mat& frame, cv::Size size, const FrameResult& result,

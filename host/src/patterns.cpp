@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blinkspot/host/output_file.hpp"
+
 namespace blinkspot::host {
 namespace {
 
@@ -104,6 +106,10 @@ void validate(const PatternParams& p) {
   if (p.projector_width < 1 || p.projector_height < 1)
     fail("projector size " + std::to_string(p.projector_width) + "x" +
          std::to_string(p.projector_height) + " is empty");
+  if (p.projector_width > kMaxProjectorSide || p.projector_height > kMaxProjectorSide)
+    fail("projector size " + std::to_string(p.projector_width) + "x" +
+         std::to_string(p.projector_height) + " is too large: each side must be at most " +
+         std::to_string(kMaxProjectorSide) + " pixels");
   // Two large spots whose edges touch are one region to the camera's 4-connected labeler,
   // so at least one dark projector pixel must separate them.
   if (p.spots_x > 1 && p.interval_x < 1)
@@ -168,50 +174,51 @@ std::vector<std::string> write_pattern_set(const std::string& dir, const Pattern
     char name[32];
     std::snprintf(name, sizeof name, "pattern_%02d.png", i);
     const std::string path = dir + "/" + name;
-    if (!cv::imwrite(path, images[static_cast<std::size_t>(i)]))
-      throw std::runtime_error(path + ": cannot write PNG");
+    write_image_file(path, images[static_cast<std::size_t>(i)]);
     files.push_back(path);
   }
   const std::string desc = dir + "/patterns.json";
-  cv::FileStorage fs(desc, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
-  if (!fs.isOpened()) throw std::runtime_error(desc + ": cannot write");
   const cv::Point first = first_spot_center(p);
-  fs << "format"
-     << "blinkspot-patterns-1";
-  fs << "pattern_count" << q << "id_bits" << bits;
-  fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
-  fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y;
-  fs << "w_small" << p.w_small << "w_large" << p.w_large;
-  fs << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
-  fs << "pitch_x" << p.pitch_x() << "pitch_y" << p.pitch_y();
-  fs << "first_x" << first.x << "first_y" << first.y;
-  fs << "odd_inversion_mask" << static_cast<int>(odd_inversion_mask(bits));
-  fs << "lit_value" << 255 << "dark_value" << 0;
-  fs << "images"
-     << "[";
-  for (int i = 0; i < q; ++i) {
-    fs << "{";
-    char name[32];
-    std::snprintf(name, sizeof name, "pattern_%02d.png", i);
-    fs << "file" << name << "index" << i;
-    fs << "role" << (i == 0 ? "start" : (i == q - 1 ? "end" : "id"));
-    // Pattern i carries bit (bits - i) of the blink word, the MSB first.
-    fs << "bit" << (i == 0 || i == q - 1 ? -1 : bits - i);
-    fs << "}";
-  }
-  fs << "]";
-  fs << "spots"
-     << "[";
-  for (int eta = 0; eta < p.spots_y; ++eta) {
-    for (int xi = 0; xi < p.spots_x; ++xi) {
-      const cv::Point2d c = spot_center(p, xi, eta);
-      fs << "{:"
-         << "xi" << xi << "eta" << eta << "x" << static_cast<int>(c.x) << "y"
-         << static_cast<int>(c.y) << "word" << static_cast<int>(blink_word(eta, bits)) << "}";
-    }
-  }
-  fs << "]";
-  fs.release();
+  write_file_storage(
+      desc,
+      [&](cv::FileStorage& fs) {
+        fs << "format"
+           << "blinkspot-patterns-1";
+        fs << "pattern_count" << q << "id_bits" << bits;
+        fs << "projector_width" << p.projector_width << "projector_height" << p.projector_height;
+        fs << "spots_x" << p.spots_x << "spots_y" << p.spots_y;
+        fs << "w_small" << p.w_small << "w_large" << p.w_large;
+        fs << "interval_x" << p.interval_x << "interval_y" << p.interval_y;
+        fs << "pitch_x" << p.pitch_x() << "pitch_y" << p.pitch_y();
+        fs << "first_x" << first.x << "first_y" << first.y;
+        fs << "odd_inversion_mask" << static_cast<int>(odd_inversion_mask(bits));
+        fs << "lit_value" << 255 << "dark_value" << 0;
+        fs << "images"
+           << "[";
+        for (int i = 0; i < q; ++i) {
+          fs << "{";
+          char name[32];
+          std::snprintf(name, sizeof name, "pattern_%02d.png", i);
+          fs << "file" << name << "index" << i;
+          fs << "role" << (i == 0 ? "start" : (i == q - 1 ? "end" : "id"));
+          // Pattern i carries bit (bits - i) of the blink word, the MSB first.
+          fs << "bit" << (i == 0 || i == q - 1 ? -1 : bits - i);
+          fs << "}";
+        }
+        fs << "]";
+        fs << "spots"
+           << "[";
+        for (int eta = 0; eta < p.spots_y; ++eta) {
+          for (int xi = 0; xi < p.spots_x; ++xi) {
+            const cv::Point2d c = spot_center(p, xi, eta);
+            fs << "{:"
+               << "xi" << xi << "eta" << eta << "x" << static_cast<int>(c.x) << "y"
+               << static_cast<int>(c.y) << "word" << static_cast<int>(blink_word(eta, bits)) << "}";
+          }
+        }
+        fs << "]";
+      },
+      cv::FileStorage::FORMAT_JSON);
   files.push_back(desc);
   return files;
 }

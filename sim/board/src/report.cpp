@@ -4,9 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "blinkspot/host/output_file.hpp"
 
 namespace blinkspot::board {
 namespace {
@@ -27,10 +28,6 @@ std::string fmt(double v, int digits = 3) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
-}
-
-void check(std::ofstream& f, const std::string& path) {
-  if (!f) throw std::runtime_error(path + ": write error");
 }
 
 std::string json_escape(const std::string& s) {
@@ -124,8 +121,7 @@ std::string summary_text(const BoardConfig& cfg, const BoardResult& r,
 }
 
 void write_frames_csv(const std::string& path, const BoardResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  std::ostringstream f;
   f << "frame,fate,exposure_end_us,sof_us,record_us,points_us,latency_record_us,"
        "latency_points_us,regions_expected,regions_received,flags,dropped_regions,points,"
        "host_noticed\n";
@@ -138,24 +134,23 @@ void write_frames_csv(const std::string& path, const BoardResult& r) {
       << m.regions_expected << ',' << m.regions_received << ',' << m.flags << ','
       << m.dropped_regions << ',' << m.points << ',' << (m.host_noticed ? 1 : 0) << '\n';
   }
-  f.close();
-  check(f, path);
+  host::write_file(path, f.str());
 }
 
 void write_fifo_trace_csv(const std::string& path, const BoardResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  f << "clock,occupancy\n";
+  // Streamed: the trace can hold millions of changes.
+  host::OutputFile f(path);
+  f.write("clock,occupancy\n");
   constexpr std::uint64_t kLow32 = 0xFFFFFFFFull;
-  for (std::uint64_t e : r.fifo_trace) f << (e >> 32) << ',' << (e & kLow32) << '\n';
+  for (std::uint64_t e : r.fifo_trace)
+    f.printf("%llu,%llu\n", static_cast<unsigned long long>(e >> 32),
+             static_cast<unsigned long long>(e & kLow32));
   f.close();
-  check(f, path);
 }
 
 void write_json(const std::string& path, const BoardConfig& cfg, const BoardResult& r,
                 const std::string& input_description) {
-  std::ofstream o(path);
-  if (!o) throw std::runtime_error(path + ": cannot open for writing");
+  std::ostringstream o;
   o << "{\n  \"input\": \"" << json_escape(input_description) << "\",\n";
   o << "  \"config\": {\"dut\": \"" << dut_name(cfg.dut) << "\", \"fps\": " << cfg.fps
     << ", \"pixel_clock_mhz\": " << fmt(cfg.pixel_clock_hz / 1e6, 4)
@@ -200,8 +195,7 @@ void write_json(const std::string& path, const BoardConfig& cfg, const BoardResu
   o << "  \"simulated_clocks\": " << r.clocks_simulated
     << ", \"wall_seconds\": " << fmt(r.wall_seconds) << ",\n";
   o << "  \"error\": \"" << json_escape(r.error) << "\"\n}\n";
-  o.close();
-  check(o, path);
+  host::write_file(path, o.str());
 }
 
 }  // namespace blinkspot::board

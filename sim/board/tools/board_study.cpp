@@ -22,6 +22,7 @@
 #include "blinkspot/board/board.hpp"
 #include "blinkspot/board/frame_input.hpp"
 #include "blinkspot/board/report.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/evaluate.hpp"
 
 namespace {
@@ -235,8 +236,8 @@ int main(int argc, char** argv) {
            << " | " << (p.min_depth > 1 ? (p.below_noticed ? "yes" : "NO") : "—") << " | " << p.runs
            << " | " << fmt(p.seconds, 1) << " |\n";
   }
-  std::ofstream(out + "/sizing_table.md") << md.str();
-  std::ofstream(out + "/sizing_detail.md") << detail.str();
+  host::write_file(out + "/sizing_table.md", md.str());
+  host::write_file(out + "/sizing_detail.md", detail.str());
 
   // Plot: minimum depth against stall length.
   std::vector<scene::PlotSeries> series;
@@ -275,8 +276,8 @@ int main(int argc, char** argv) {
   cj.stall.every_ms = kJitterEveryMs;
   const BoardResult r = board::run_board(c, set, host);
   const BoardResult rj = board::run_board(cj, set, host);
-  std::ofstream(out + "/latency_summary.txt") << board::summary_text(c, r, set.description) << "\n"
-                                              << board::summary_text(cj, rj, set.description);
+  host::write_file(out + "/latency_summary.txt", board::summary_text(c, r, set.description) + "\n" +
+                                                     board::summary_text(cj, rj, set.description));
   board::write_frames_csv(out + "/latency_frames.csv", r);
   board::write_frames_csv(out + "/latency_frames_stall.csv", rj);
   board::write_json(out + "/latency.json", c, r, set.description);
@@ -292,7 +293,7 @@ int main(int argc, char** argv) {
           << fmt(s.min_us, 1) << " µs | " << fmt(s.median_us, 1) << " µs | " << fmt(s.p90_us, 1)
           << " µs | " << fmt(s.p99_us, 1) << " µs | " << fmt(s.max_us, 1) << " µs |\n";
     }
-  std::ofstream(out + "/latency_table.md") << lat.str();
+  host::write_file(out + "/latency_table.md", lat.str());
   // Latency per frame beside the thesis's one frame of output delay.
   std::vector<scene::PlotSeries> ls(5);
   ls[0].name = "record, steady";
@@ -327,8 +328,8 @@ int main(int argc, char** argv) {
   scene::write_plot(out + "/board_latency.png",
                     "Latency per frame, default board, " + set.description, "frame",
                     "from end of exposure (us)", ls);
-  std::ofstream(out + "/latency_readout_us.txt")
-      << fmt(readout_us, 1) << " " << fmt(thesis_us, 1) << "\n";
+  host::write_file(out + "/latency_readout_us.txt",
+                   fmt(readout_us, 1) + " " + fmt(thesis_us, 1) + "\n");
   const bool lat_ok = r.error.empty() && rj.error.empty();
   std::fprintf(stderr, "board_study: done%s\n", all_ok && lat_ok ? "" : " (with errors)");
   return all_ok && lat_ok ? 0 : 1;

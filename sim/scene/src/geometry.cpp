@@ -4,6 +4,7 @@
 #include <opencv2/core/eigen.hpp>
 #include <stdexcept>
 
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/defaults.hpp"
 
 namespace blinkspot::scene {
@@ -64,22 +65,23 @@ Module::Module(const ModuleParams& p) : params(p) {
 }
 
 void write_calibration(const Module& m, const std::string& path) {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE);
-  if (!fs.isOpened()) throw std::runtime_error("cannot write calibration " + path);
   auto mat = [](const auto& e) {
     cv::Mat out;
     cv::eigen2cv(Eigen::MatrixXd(e), out);
     return out;
   };
-  fs << "camera_image_size" << (cv::Mat_<double>(1, 2) << m.camera.width, m.camera.height);
-  fs << "camera_matrix" << mat(m.camera.K);
-  fs << "camera_distortion" << cv::Mat(cv::Mat::zeros(1, 5, CV_64F));
-  fs << "camera_rotation" << mat(m.camera.R);
-  fs << "camera_translation" << mat(m.camera.t);
-  fs << "projector_image_size" << (cv::Mat_<double>(1, 2) << m.projector.width, m.projector.height);
-  fs << "projector_matrix" << mat(m.projector.K);
-  fs << "projector_rotation" << mat(m.projector.R);
-  fs << "projector_translation" << mat(m.projector.t);
+  host::write_file_storage(path, [&](cv::FileStorage& fs) {
+    fs << "camera_image_size" << (cv::Mat_<double>(1, 2) << m.camera.width, m.camera.height);
+    fs << "camera_matrix" << mat(m.camera.K);
+    fs << "camera_distortion" << cv::Mat(cv::Mat::zeros(1, 5, CV_64F));
+    fs << "camera_rotation" << mat(m.camera.R);
+    fs << "camera_translation" << mat(m.camera.t);
+    fs << "projector_image_size"
+       << (cv::Mat_<double>(1, 2) << m.projector.width, m.projector.height);
+    fs << "projector_matrix" << mat(m.projector.K);
+    fs << "projector_rotation" << mat(m.projector.R);
+    fs << "projector_translation" << mat(m.projector.t);
+  });
 }
 
 }  // namespace blinkspot::scene

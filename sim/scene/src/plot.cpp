@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/evaluate.hpp"
 
 namespace blinkspot::scene {
@@ -103,7 +104,7 @@ void write_plot(const std::string& path, const std::string& title, const std::st
     cv::putText(img, s.name, l + cv::Point(32, 5), kFont, kFontScale, kInk, 1, cv::LINE_AA);
     legend_y += 22;
   }
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write plot " + path);
+  host::write_image_file(path, img);
 }
 
 }  // namespace blinkspot::scene

@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/host/reconstruct.hpp"
 
 namespace blinkspot::host {
 
 inline constexpr const char* kPointCsvHeader = "frame,xi,eta,x_c,y_c,size,x,y,z,residual";
 
-// Streams identified spots to a CSV file, header first.
+// Streams identified spots to a CSV file, header first. Every write and close() is checked
+// (output_file.hpp): errors name the file and the system's reason.
 class PointCsvWriter {
  public:
   explicit PointCsvWriter(const std::string& path);  // throws std::runtime_error
@@ -25,8 +27,7 @@ class PointCsvWriter {
   void close();
 
  private:
-  std::FILE* f_ = nullptr;
-  std::string path_;
+  OutputFile f_;
 };
 
 struct PlyPoint {
@@ -38,7 +39,8 @@ struct PlyPoint {
 };
 
 // Binary little-endian PLY: float x, y, z, then uint frame, uchar xi, eta, float residual as
-// extra vertex properties (MeshLab, CloudCompare and Open3D read them or skip them).
+// extra vertex properties (MeshLab, CloudCompare and Open3D read them or skip them). Checked
+// like write_file (output_file.hpp).
 void write_ply(const std::string& path, const std::vector<PlyPoint>& points);
 void append_ply_points(const FrameResult& frame, std::vector<PlyPoint>& points);
 

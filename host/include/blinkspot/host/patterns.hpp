@@ -18,6 +18,12 @@ namespace blinkspot::host {
 // Largest grid the host supports (the 64 x 64; IDs then take 6 bits).
 inline constexpr int kMaxSpotsPerAxis = 64;
 
+// Largest projector side, in pixels. Real DLP/LCoS projectors stop at 4K (4096 x 2160); 8192
+// leaves room beyond that, and keeps a pattern set in memory bounded (Q 8-bit images of at most
+// 64 MB each, at most 512 MB for Q = 8) instead of letting a typo such as 100000x100000 run the
+// machine out of memory.
+inline constexpr int kMaxProjectorSide = 8192;
+
 // Pattern parameters. Defaults are the thesis's (seed, section 4.3.1) on the DLP LightCrafter's
 // 608 x 684 DMD (seed, section 4.2.2).
 struct PatternParams {
@@ -43,7 +49,7 @@ struct PatternParams {
 
 // Throws std::invalid_argument saying which parameter (or which two spots) is wrong: counts
 // outside 1..kMaxSpotsPerAxis, w_S < 0 or w_S >= w_L, adjacent spots that overlap or touch,
-// spots outside the projector image.
+// spots outside the projector image, a projector side above kMaxProjectorSide.
 void validate(const PatternParams& p);
 
 // Number of ID bits n = ceil(log2 L_Y) (0 for L_Y = 1).

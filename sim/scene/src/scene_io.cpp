@@ -1,4 +1,5 @@
 // scene_io.cpp: scene defaults, module motion, scene files and the built-in scenes.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -7,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blinkspot/host/patterns.hpp"
+#include "blinkspot/params.hpp"
 #include "blinkspot/scene/defaults.hpp"
 #include "blinkspot/scene/patterns.hpp"
 #include "blinkspot/scene/scene.hpp"
@@ -64,39 +67,115 @@ Vec3 Motion::offset(double t, double duration) const {
 
 namespace {
 
+// Limits of scene files (docs/scene.md, section 3). The camera is bounded by the pipeline's
+// largest frame (params.hpp, kLargestMaxWidth x kLargestMaxHeight): larger frames could not be
+// processed anyway, and 100000 x 100000 would try to allocate tens of GB. Supersampling costs
+// supersample^2 rays per pixel: 16 (256 rays) is already far past the renderer's converged
+// 8 x 8 (docs/results/renderer.md); 100000 would never finish.
+constexpr int kMaxCameraSide = 2048;
+constexpr int kMaxSupersample = 16;
+constexpr int kMaxThreads = 256;
+constexpr double kMaxBlurSigmaPx = 50;  // a 301-pixel kernel: already blurs every spot away
+constexpr int kMaxGrayBits = 16;        // 2^16 rows, far beyond the largest projector
+constexpr int kMaxFrames = 1000000;
+
+// One scene file. Every error names the file and the key ("s.yaml: render.supersample = 0 is
+// outside 1..16"); unknown keys are errors, so that a typo is not silently lost.
 struct Reader {
   std::string file;
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error(file + ": " + what);
   }
-  double num(const cv::FileNode& n, const char* key, double def) const {
-    const cv::FileNode v = n[key];
-    if (v.empty()) return def;
-    if (!v.isReal() && !v.isInt()) fail(std::string("'") + key + "' must be a number");
-    return static_cast<double>(v);
+  static std::string join(const std::string& where, const std::string& key) {
+    return where.empty() ? key : where + "." + key;
   }
-  bool flag(const cv::FileNode& n, const char* key, bool def) const {
-    const cv::FileNode v = n[key];
-    if (v.empty()) return def;
-    if (v.isString()) return static_cast<std::string>(v) == "true";
-    return static_cast<int>(v) != 0;
+  static std::string text(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
   }
-  std::string str(const cv::FileNode& n, const char* key, const std::string& def) const {
+  // `n` must be a map whose keys are all in `known`.
+  void keys(const cv::FileNode& n, const std::string& where,
+            const std::vector<std::string>& known) const {
+    if (!n.isMap())
+      fail((where.empty() ? std::string("the file") : "'" + where + "'") +
+           " must be a map of key: value");
+    for (const auto& e : n) {
+      const std::string k = e.name();
+      if (std::find(known.begin(), known.end(), k) != known.end()) continue;
+      std::string list;
+      for (const auto& x : known) list += (list.empty() ? "" : ", ") + x;
+      fail(join(where, k) + " is not a known key (known: " + list + ")");
+    }
+  }
+  double num(const cv::FileNode& n, const std::string& where, const char* key, double def) const {
     const cv::FileNode v = n[key];
     if (v.empty()) return def;
-    if (!v.isString()) fail(std::string("'") + key + "' must be a string");
+    if (!v.isReal() && !v.isInt()) fail(join(where, key) + " must be a number");
+    const double x = v.real();
+    if (!std::isfinite(x)) fail(join(where, key) + " must be a finite number");
+    return x;
+  }
+  // A number with lo <= x <= hi (lo excluded when `above` is set).
+  double num(const cv::FileNode& n, const std::string& where, const char* key, double def,
+             double lo, double hi, bool above = false) const {
+    const double x = num(n, where, key, def);
+    if ((above ? !(x > lo) : !(x >= lo)) || !(x <= hi))
+      fail(join(where, key) + " = " + text(x) + " must be " +
+           (above ? "above " + text(lo) : "at least " + text(lo)) +
+           (std::isinf(hi) ? std::string() : " and at most " + text(hi)));
+    return x;
+  }
+  double positive(const cv::FileNode& n, const std::string& where, const char* key,
+                  double def) const {
+    return num(n, where, key, def, 0, HUGE_VAL, true);
+  }
+  int integer(const cv::FileNode& n, const std::string& where, const char* key, int def, int lo,
+              int hi) const {
+    const double x = num(n, where, key, def);
+    if (x != std::floor(x) || x < lo || x > hi)
+      fail(join(where, key) + " = " + text(x) + " must be an integer in " + std::to_string(lo) +
+           ".." + std::to_string(hi));
+    return static_cast<int>(x);
+  }
+  bool flag(const cv::FileNode& n, const std::string& where, const char* key, bool def) const {
+    const cv::FileNode v = n[key];
+    if (v.empty()) return def;
+    if (v.isString()) {
+      const std::string t = v.string();
+      if (t == "true" || t == "yes" || t == "on") return true;
+      if (t == "false" || t == "no" || t == "off") return false;
+    } else if (v.isInt()) {
+      return static_cast<int>(v) != 0;
+    }
+    fail(join(where, key) + " must be true/false (or 1/0)");
+  }
+  std::string str(const cv::FileNode& n, const std::string& where, const char* key,
+                  const std::string& def) const {
+    const cv::FileNode v = n[key];
+    if (v.empty()) return def;
+    if (!v.isString()) fail(join(where, key) + " must be a string");
     return static_cast<std::string>(v);
   }
-  std::vector<double> vec(const cv::FileNode& n, const char* key, std::vector<double> def,
-                          size_t min_len, size_t max_len) const {
+  std::vector<double> vec(const cv::FileNode& n, const std::string& where, const char* key,
+                          std::vector<double> def, size_t min_len, size_t max_len) const {
     const cv::FileNode v = n[key];
     if (v.empty()) return def;
-    if (!v.isSeq()) fail(std::string("'") + key + "' must be a list");
+    if (!v.isSeq()) fail(join(where, key) + " must be a list");
     std::vector<double> out;
-    for (const auto& e : v) out.push_back(static_cast<double>(e));
+    for (const auto& e : v) {
+      if (!e.isReal() && !e.isInt()) fail(join(where, key) + " must be a list of numbers");
+      out.push_back(e.real());
+      if (!std::isfinite(out.back())) fail(join(where, key) + " must hold finite numbers");
+    }
     if (out.size() < min_len || out.size() > max_len)
-      fail(std::string("'") + key + "' has the wrong length");
+      fail(join(where, key) + " has " + std::to_string(out.size()) + " numbers, needs " +
+           (min_len == max_len ? std::to_string(min_len)
+                               : std::to_string(min_len) + " to " + std::to_string(max_len)));
     return out;
+  }
+  double albedo(const cv::FileNode& n, const std::string& where, double def) const {
+    return num(n, where, "albedo", def, 0, 1);
   }
 };
 
@@ -132,85 +211,138 @@ Scene load_scene(const std::string& path) {
   const Reader r{path};
   const cv::FileNode root = fs.root();
   Scene s;
-  s.name = r.str(root, "name", path);
-  s.description = r.str(root, "description", "");
-  s.frames = static_cast<int>(r.num(root, "frames", s.frames));
-  s.fps = r.num(root, "fps", s.fps);
-  if (s.frames < 1 || s.fps <= 0) r.fail("frames and fps must be positive");
+  if (root.empty() || root.isNone()) return s;
+  r.keys(root, "",
+         {"name", "description", "frames", "fps", "module", "render", "pattern", "motion",
+          "materials", "plane", "objects"});
+  s.name = r.str(root, "", "name", path);
+  s.description = r.str(root, "", "description", "");
+  s.frames = r.integer(root, "", "frames", s.frames, 1, kMaxFrames);
+  s.fps = r.positive(root, "", "fps", s.fps);
 
   const cv::FileNode m = root["module"];
   if (!m.empty()) {
+    const std::string w = "module";
+    r.keys(
+        m, w,
+        {"height_mm", "baseline_mm", "axial_mm", "camera_width", "camera_height", "camera_focal_mm",
+         "camera_pixel_mm", "projector_width", "projector_height", "projector_fx", "projector_fy"});
     ModuleParams& p = s.module;
-    p.height_mm = r.num(m, "height_mm", p.height_mm);
-    p.baseline_mm = r.num(m, "baseline_mm", p.baseline_mm);
-    p.axial_mm = r.num(m, "axial_mm", p.axial_mm);
-    p.camera_width = static_cast<int>(r.num(m, "camera_width", p.camera_width));
-    p.camera_height = static_cast<int>(r.num(m, "camera_height", p.camera_height));
-    p.camera_focal_mm = r.num(m, "camera_focal_mm", p.camera_focal_mm);
-    p.camera_pixel_mm = r.num(m, "camera_pixel_mm", p.camera_pixel_mm);
-    p.projector_width = static_cast<int>(r.num(m, "projector_width", p.projector_width));
-    p.projector_height = static_cast<int>(r.num(m, "projector_height", p.projector_height));
-    p.projector_fx = r.num(m, "projector_fx", p.projector_fx);
-    p.projector_fy = r.num(m, "projector_fy", p.projector_fy);
-    if (p.camera_width % 4 || p.camera_height % 4 || p.camera_width < 16 || p.camera_height < 4)
-      r.fail("camera size must be multiples of 4 (the pipeline's beats and cells)");
+    p.height_mm = r.positive(m, w, "height_mm", p.height_mm);
+    p.baseline_mm = r.num(m, w, "baseline_mm", p.baseline_mm);
+    p.axial_mm = r.num(m, w, "axial_mm", p.axial_mm);
+    p.camera_width = r.integer(m, w, "camera_width", p.camera_width, kMinWidth, kMaxCameraSide);
+    p.camera_height = r.integer(m, w, "camera_height", p.camera_height, kMinHeight, kMaxCameraSide);
+    p.camera_focal_mm = r.positive(m, w, "camera_focal_mm", p.camera_focal_mm);
+    p.camera_pixel_mm = r.positive(m, w, "camera_pixel_mm", p.camera_pixel_mm);
+    p.projector_width =
+        r.integer(m, w, "projector_width", p.projector_width, 1, host::kMaxProjectorSide);
+    p.projector_height =
+        r.integer(m, w, "projector_height", p.projector_height, 1, host::kMaxProjectorSide);
+    p.projector_fx = r.positive(m, w, "projector_fx", p.projector_fx);
+    p.projector_fy = r.positive(m, w, "projector_fy", p.projector_fy);
+    if (p.camera_width % kPixelsPerBeat || p.camera_height % kCellSize)
+      r.fail("module.camera_width x camera_height = " + std::to_string(p.camera_width) + "x" +
+             std::to_string(p.camera_height) +
+             ": camera size must be multiples of 4 (the pipeline's beats and cells)");
   }
   const cv::FileNode rn = root["render"];
   if (!rn.empty()) {
+    const std::string w = "render";
+    r.keys(rn, w,
+           {"supersample", "edge_supersample", "projector_gain_dn", "ambient_dn", "noise_sigma_dn",
+            "blur_sigma_px", "depth_step_mm", "seed", "threads"});
     RenderParams& p = s.render;
-    p.supersample = static_cast<int>(r.num(rn, "supersample", p.supersample));
-    p.edge_supersample = static_cast<int>(r.num(rn, "edge_supersample", p.edge_supersample));
-    p.projector_gain_dn = r.num(rn, "projector_gain_dn", p.projector_gain_dn);
-    p.ambient_dn = r.num(rn, "ambient_dn", p.ambient_dn);
-    p.noise_sigma_dn = r.num(rn, "noise_sigma_dn", p.noise_sigma_dn);
-    p.blur_sigma_px = r.num(rn, "blur_sigma_px", p.blur_sigma_px);
-    p.depth_step_mm = r.num(rn, "depth_step_mm", p.depth_step_mm);
-    p.seed = static_cast<unsigned>(r.num(rn, "seed", p.seed));
-    p.threads = static_cast<int>(r.num(rn, "threads", p.threads));
-    if (p.supersample < 1 || p.edge_supersample < 1) r.fail("render.supersample must be >= 1");
+    p.supersample = r.integer(rn, w, "supersample", p.supersample, 1, kMaxSupersample);
+    p.edge_supersample =
+        r.integer(rn, w, "edge_supersample", p.edge_supersample, 1, kMaxSupersample);
+    p.projector_gain_dn = r.positive(rn, w, "projector_gain_dn", p.projector_gain_dn);
+    p.ambient_dn = r.num(rn, w, "ambient_dn", p.ambient_dn, 0, HUGE_VAL);
+    p.noise_sigma_dn = r.num(rn, w, "noise_sigma_dn", p.noise_sigma_dn, 0, HUGE_VAL);
+    p.blur_sigma_px = r.num(rn, w, "blur_sigma_px", p.blur_sigma_px, 0, kMaxBlurSigmaPx);
+    p.depth_step_mm = r.num(rn, w, "depth_step_mm", p.depth_step_mm, 0, HUGE_VAL);
+    const double seed = r.num(rn, w, "seed", p.seed, 0, 4294967295.0);
+    if (seed != std::floor(seed)) r.fail("render.seed must be an integer");
+    p.seed = static_cast<unsigned>(seed);
+    p.threads = r.integer(rn, w, "threads", p.threads, 0, kMaxThreads);
   }
   const cv::FileNode pn = root["pattern"];
   if (!pn.empty()) {
+    const std::string w = "pattern";
+    r.keys(pn, w,
+           {"type", "spots_x", "spots_y", "interval_x", "interval_y", "w_large", "w_small",
+            "gray_bits"});
     PatternSpec& p = s.pattern;
-    p.type = r.str(pn, "type", p.type);
+    p.type = r.str(pn, w, "type", p.type);
     if (p.type != "bsp" && p.type != "msp" && p.type != "gs")
-      r.fail("pattern.type must be bsp, msp or gs");
-    p.spots_x = static_cast<int>(r.num(pn, "spots_x", p.spots_x));
-    p.spots_y = static_cast<int>(r.num(pn, "spots_y", p.spots_y));
-    p.interval_x = static_cast<int>(r.num(pn, "interval_x", p.interval_x));
-    p.interval_y = static_cast<int>(r.num(pn, "interval_y", p.interval_y));
-    p.w_large = static_cast<int>(r.num(pn, "w_large", p.w_large));
-    p.w_small = static_cast<int>(r.num(pn, "w_small", p.w_small));
-    p.gray_bits = static_cast<int>(r.num(pn, "gray_bits", p.gray_bits));
+      r.fail("pattern.type must be bsp, msp or gs (is '" + p.type + "')");
+    constexpr int kBig = 1000000;
+    p.spots_x = r.integer(pn, w, "spots_x", p.spots_x, 1, host::kMaxSpotsPerAxis);
+    p.spots_y = r.integer(pn, w, "spots_y", p.spots_y, 1, host::kMaxSpotsPerAxis);
+    p.interval_x = r.integer(pn, w, "interval_x", p.interval_x, 0, kBig);
+    p.interval_y = r.integer(pn, w, "interval_y", p.interval_y, 0, kBig);
+    p.w_large = r.integer(pn, w, "w_large", p.w_large, 0, kBig);
+    p.w_small = r.integer(pn, w, "w_small", p.w_small, 0, kBig);
+    p.gray_bits = r.integer(pn, w, "gray_bits", p.gray_bits, 1, kMaxGrayBits);
+  }
+  // The pattern against the projector (after both sections): spots inside the image, not
+  // touching; the Gray code long enough for every projector row.
+  if (s.pattern.type == "gs") {
+    if ((1 << s.pattern.gray_bits) < s.module.projector_height)
+      r.fail("pattern.gray_bits = " + std::to_string(s.pattern.gray_bits) +
+             " is too small to code every one of the " + std::to_string(s.module.projector_height) +
+             " projector rows");
+  } else {
+    host::PatternParams hp;
+    hp.spots_x = s.pattern.spots_x;
+    hp.spots_y = s.pattern.spots_y;
+    hp.w_small = s.pattern.w_small;
+    hp.w_large = s.pattern.w_large;
+    hp.interval_x = s.pattern.interval_x;
+    hp.interval_y = s.pattern.interval_y;
+    hp.projector_width = s.module.projector_width;
+    hp.projector_height = s.module.projector_height;
+    try {
+      host::validate(hp);
+    } catch (const std::invalid_argument& e) {
+      r.fail(std::string("pattern: ") + e.what());
+    }
   }
   const cv::FileNode mo = root["motion"];
   if (!mo.empty()) {
+    const std::string w = "motion";
     Motion& p = s.motion;
-    const std::string type = r.str(mo, "type", "static");
-    auto st = r.vec(mo, "start_mm", {0, 0}, 2, 2);
+    if (!mo.isMap()) r.fail("'motion' must be a map of key: value");
+    const std::string type = r.str(mo, w, "type", "static");
+    auto st = r.vec(mo, w, "start_mm", {0, 0}, 2, 2);
     p.start_mm = Vec2(st[0], st[1]);
     if (type == "static") {
+      r.keys(mo, w, {"type", "start_mm"});
       p.type = Motion::Type::Static;
     } else if (type == "linear") {
+      r.keys(mo, w, {"type", "start_mm", "speed_mps", "velocity_mps", "centred"});
       p.type = Motion::Type::Linear;
       if (!mo["speed_mps"].empty()) {
-        p.velocity_mps = Vec2(r.num(mo, "speed_mps", 0), 0);
+        if (!mo["velocity_mps"].empty()) r.fail("motion: give speed_mps or velocity_mps, not both");
+        p.velocity_mps = Vec2(r.num(mo, w, "speed_mps", 0), 0);
       } else {
-        auto v = r.vec(mo, "velocity_mps", {0, 0}, 2, 2);
+        auto v = r.vec(mo, w, "velocity_mps", {0, 0}, 2, 2);
         p.velocity_mps = Vec2(v[0], v[1]);
       }
-      p.centred = r.flag(mo, "centred", true);
+      p.centred = r.flag(mo, w, "centred", true);
     } else if (type == "arc") {
+      r.keys(mo, w,
+             {"type", "start_mm", "centre_mm", "radius_mm", "period_s", "mid_angle_deg",
+              "half_angle_deg"});
       p.type = Motion::Type::Arc;
-      auto c = r.vec(mo, "centre_mm", {0, d::kArcRadiusMm}, 2, 2);
+      auto c = r.vec(mo, w, "centre_mm", {0, d::kArcRadiusMm}, 2, 2);
       p.centre_mm = Vec2(c[0], c[1]);
-      p.radius_mm = r.num(mo, "radius_mm", d::kArcRadiusMm);
-      p.period_s = r.num(mo, "period_s", d::kArcPeriodS);
-      p.mid_angle_deg = r.num(mo, "mid_angle_deg", -90);
-      p.half_angle_deg = r.num(mo, "half_angle_deg", d::kArcHalfAngleDeg);
-      if (p.period_s <= 0 || p.radius_mm <= 0) r.fail("arc motion needs radius and period");
+      p.radius_mm = r.positive(mo, w, "radius_mm", d::kArcRadiusMm);
+      p.period_s = r.positive(mo, w, "period_s", d::kArcPeriodS);
+      p.mid_angle_deg = r.num(mo, w, "mid_angle_deg", -90);
+      p.half_angle_deg = r.num(mo, w, "half_angle_deg", d::kArcHalfAngleDeg);
     } else {
-      r.fail("motion.type must be static, linear or arc");
+      r.fail("motion.type must be static, linear or arc (is '" + type + "')");
     }
   }
   // Materials: named albedos that objects refer to.
@@ -218,70 +350,108 @@ Scene load_scene(const std::string& path) {
   const cv::FileNode mats = root["materials"];
   if (!mats.empty()) {
     if (!mats.isMap()) r.fail("'materials' must be a map of name -> {albedo}");
-    for (const auto& e : mats) materials[e.name()] = r.num(e, "albedo", d::kObjectAlbedo);
+    for (const auto& e : mats) {
+      const std::string w = "materials." + e.name();
+      r.keys(e, w, {"albedo"});
+      materials[e.name()] = r.albedo(e, w, d::kObjectAlbedo);
+    }
   }
-  auto albedo_of = [&](const cv::FileNode& n, double def) {
-    const std::string mat = r.str(n, "material", "");
+  auto albedo_of = [&](const cv::FileNode& n, const std::string& w, double def) {
+    const std::string mat = r.str(n, w, "material", "");
     if (!mat.empty()) {
+      if (!n["albedo"].empty()) r.fail(w + ": give material or albedo, not both");
       auto it = materials.find(mat);
-      if (it == materials.end()) r.fail("unknown material '" + mat + "'");
+      if (it == materials.end()) r.fail(w + ".material: unknown material '" + mat + "'");
       return it->second;
     }
-    return r.num(n, "albedo", def);
+    return r.albedo(n, w, def);
   };
-  if (!root["plane"].empty()) s.plane_albedo = albedo_of(root["plane"], s.plane_albedo);
+  const cv::FileNode plane = root["plane"];
+  if (!plane.empty()) {
+    r.keys(plane, "plane", {"albedo", "material"});
+    s.plane_albedo = albedo_of(plane, "plane", s.plane_albedo);
+  }
   const cv::FileNode objs = root["objects"];
   if (!objs.empty()) {
     if (!objs.isSeq()) r.fail("'objects' must be a list");
+    int index = 0;
     for (const auto& o : objs) {
-      const std::string type = r.str(o, "type", "");
-      const double alb = albedo_of(o, d::kObjectAlbedo);
-      auto pos = r.vec(o, "position_mm", {0, 0, 0}, 2, 3);
-      pos.resize(3, 0.0);
-      const double yaw = r.num(o, "yaw_deg", 0);
+      const std::string w = "objects[" + std::to_string(index++) + "]";
+      if (!o.isMap()) r.fail(w + " must be a map of key: value");
+      const std::string type = r.str(o, w, "type", "");
+      const std::vector<std::string> common = {"type", "material", "albedo", "position_mm",
+                                               "yaw_deg"};
+      auto with = [&](std::vector<std::string> more) {
+        more.insert(more.end(), common.begin(), common.end());
+        return more;
+      };
       if (type == "box") {
-        auto sz = r.vec(o, "size_mm", {}, 3, 3);
-        if (sz.empty()) r.fail("box needs size_mm");
-        s.objects.push_back(
-            make_box(Vec3(sz[0], sz[1], sz[2]), Vec3(pos[0], pos[1], pos[2]),
-                     rotation_ypr(yaw, r.num(o, "pitch_deg", 0), r.num(o, "roll_deg", 0)), alb));
+        r.keys(o, w, with({"size_mm", "pitch_deg", "roll_deg"}));
       } else if (type == "cylinder_section") {
-        s.objects.push_back(make_cylinder_section(r.num(o, "width_mm", 0), r.num(o, "length_mm", 0),
-                                                  r.num(o, "height_mm", 0), Vec2(pos[0], pos[1]),
-                                                  yaw, alb));
+        r.keys(o, w, with({"width_mm", "length_mm", "height_mm"}));
       } else if (type == "heightmap") {
-        auto sz = r.vec(o, "size_mm", {}, 2, 2);
-        if (sz.empty()) r.fail("heightmap needs size_mm");
-        const double h = r.num(o, "height_mm", 0);
-        const std::string png = r.str(o, "png", "");
-        const std::string shape = r.str(o, "shape", "");
-        std::vector<float> grid;
-        int cols = 0, rows = 0;
-        if (!png.empty()) {
-          const std::string file = png[0] == '/' ? png : dir_of(path) + "/" + png;
-          cv::Mat img = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-          if (img.empty()) r.fail("cannot read height map " + file);
-          const double full = img.depth() == CV_16U ? 65535.0 : 255.0;
-          cols = img.cols;
-          rows = img.rows;
-          grid.resize(static_cast<size_t>(cols) * rows);
-          cv::Mat f;
-          img.convertTo(f, CV_32F, h / full);
-          // Image row 0 is the far (+y) edge, as the camera sees the scene from above.
-          for (int y = 0; y < rows; ++y)
-            for (int x = 0; x < cols; ++x)
-              grid[static_cast<size_t>(rows - 1 - y) * cols + x] = f.at<float>(y, x);
-        } else if (shape == "mountain") {
-          grid = mountain_heights(sz[0], sz[1], h, d::kHeightmapCellMm, cols, rows);
-        } else if (shape == "mouse") {
-          grid = mouse_heights(sz[0], sz[1], h, d::kHeightmapCellMm, cols, rows);
-        } else {
-          r.fail("heightmap needs png or shape (mountain, mouse)");
-        }
-        s.objects.push_back(make_heightmap(std::move(grid), cols, rows, sz[0], sz[1],
-                                           Vec2(pos[0], pos[1]), yaw, alb));
+        r.keys(o, w, with({"size_mm", "height_mm", "png", "shape"}));
       } else {
-        r.fail("unknown object type '" + type + "'");
+        r.fail(w + ": unknown object type '" + type + "' (box, cylinder_section, heightmap)");
+      }
+      const double alb = albedo_of(o, w, d::kObjectAlbedo);
+      auto pos = r.vec(o, w, "position_mm", {0, 0, 0}, 2, 3);
+      pos.resize(3, 0.0);
+      const double yaw = r.num(o, w, "yaw_deg", 0);
+      // The object constructors' own checks, with the file and the object named.
+      try {
+        if (type == "box") {
+          auto sz = r.vec(o, w, "size_mm", {}, 3, 3);
+          if (sz.empty()) r.fail(w + ": box needs size_mm");
+          for (double v : sz)
+            if (!(v > 0)) r.fail(w + ".size_mm: every size must be positive");
+          s.objects.push_back(make_box(
+              Vec3(sz[0], sz[1], sz[2]), Vec3(pos[0], pos[1], pos[2]),
+              rotation_ypr(yaw, r.num(o, w, "pitch_deg", 0), r.num(o, w, "roll_deg", 0)), alb));
+        } else if (type == "cylinder_section") {
+          const double width = r.positive(o, w, "width_mm", 0);
+          const double length = r.positive(o, w, "length_mm", 0);
+          const double height = r.positive(o, w, "height_mm", 0);
+          if (height > width / 2) r.fail(w + ": cylinder section needs height_mm <= width_mm / 2");
+          s.objects.push_back(
+              make_cylinder_section(width, length, height, Vec2(pos[0], pos[1]), yaw, alb));
+        } else {
+          auto sz = r.vec(o, w, "size_mm", {}, 2, 2);
+          if (sz.empty()) r.fail(w + ": heightmap needs size_mm");
+          for (double v : sz)
+            if (!(v > 0)) r.fail(w + ".size_mm: every size must be positive");
+          const double h = r.num(o, w, "height_mm", 0, 0, HUGE_VAL);
+          const std::string png = r.str(o, w, "png", "");
+          const std::string shape = r.str(o, w, "shape", "");
+          if (!png.empty() && !shape.empty()) r.fail(w + ": give png or shape, not both");
+          std::vector<float> grid;
+          int cols = 0, rows = 0;
+          if (!png.empty()) {
+            const std::string file = png[0] == '/' ? png : dir_of(path) + "/" + png;
+            cv::Mat img = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+            if (img.empty()) r.fail(w + ".png: cannot read height map " + file);
+            const double full = img.depth() == CV_16U ? 65535.0 : 255.0;
+            cols = img.cols;
+            rows = img.rows;
+            grid.resize(static_cast<size_t>(cols) * rows);
+            cv::Mat f;
+            img.convertTo(f, CV_32F, h / full);
+            // Image row 0 is the far (+y) edge, as the camera sees the scene from above.
+            for (int y = 0; y < rows; ++y)
+              for (int x = 0; x < cols; ++x)
+                grid[static_cast<size_t>(rows - 1 - y) * cols + x] = f.at<float>(y, x);
+          } else if (shape == "mountain") {
+            grid = mountain_heights(sz[0], sz[1], h, d::kHeightmapCellMm, cols, rows);
+          } else if (shape == "mouse") {
+            grid = mouse_heights(sz[0], sz[1], h, d::kHeightmapCellMm, cols, rows);
+          } else {
+            r.fail(w + ": heightmap needs png or shape (mountain, mouse)");
+          }
+          s.objects.push_back(make_heightmap(std::move(grid), cols, rows, sz[0], sz[1],
+                                             Vec2(pos[0], pos[1]), yaw, alb));
+        }
+      } catch (const std::invalid_argument& e) {
+        r.fail(w + ": " + e.what());
       }
     }
   }

@@ -177,6 +177,9 @@ bool parse(const std::vector<std::string>& args, Options& o) {
       } catch (const host::FrameSourceError& e) {
         throw UsageError(a + ": " + e.what());
       }
+      // Checked here, before any frame is read or simulated: the run would fail anyway.
+      const std::string size_problem = board::frame_size_problem(w, h);
+      if (!size_problem.empty()) throw UsageError(a + " " + v + ": " + size_problem);
       if (a == "--raw") {
         o.input.raw = true;
         o.input.raw_width = w;
@@ -285,10 +288,16 @@ int run_board_cmd(const std::vector<std::string>& args) {
     o.cfg.progress = !o.quiet;
     o.cfg.keep_fifo_trace = !o.fifo_trace.empty();
     const board::BoardResult r = board::run_board(o.cfg, set, host);
-    std::fputs(board::summary_text(o.cfg, r, set.description).c_str(), stdout);
-    if (!o.csv.empty()) board::write_frames_csv(o.csv, r);
+    // A run that failed before it simulated anything (a frame size the pipeline does not take,
+    // say) has no measurements: its summary would show made-up figures (camera 0x0, pixel
+    // clock inf), so only the error is reported. --json still records the error.
+    const bool simulated = r.clocks_simulated > 0;
+    if (r.error.empty() || simulated)
+      std::fputs(board::summary_text(o.cfg, r, set.description).c_str(), stdout);
+    if (!o.csv.empty() && (r.error.empty() || simulated)) board::write_frames_csv(o.csv, r);
     if (!o.json.empty()) board::write_json(o.json, o.cfg, r, set.description);
-    if (!o.fifo_trace.empty()) board::write_fifo_trace_csv(o.fifo_trace, r);
+    if (!o.fifo_trace.empty() && (r.error.empty() || simulated))
+      board::write_fifo_trace_csv(o.fifo_trace, r);
     if (!r.error.empty()) {
       std::fprintf(stderr, "blinkspot board: error: %s\n", r.error.c_str());
       return kExitFailure;

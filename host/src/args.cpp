@@ -2,7 +2,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace blinkspot::host {
@@ -29,9 +31,20 @@ double parse_number(const std::string& flag, const std::string& value, double lo
   } catch (const std::exception&) {
     used = 0;
   }
-  if (value.empty() || used != value.size() || !std::isfinite(x) || x < lo || x > hi)
-    throw UsageError(flag + " '" + value + "' is not a number in " + std::to_string(lo) + ".." +
-                     std::to_string(hi));
+  // A lower bound of the smallest positive double means "above 0"; %g keeps the bounds short
+  // (1e+06, not 1000000.000000).
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  const std::string range = lo > 0 && lo <= std::numeric_limits<double>::min()
+                                ? "above 0 and at most " + g(hi)
+                                : "in " + g(lo) + ".." + g(hi);
+  if (value.empty() || used != value.size() || !std::isfinite(x))
+    throw UsageError(flag + " '" + value + "' is not a number (expected a number " + range + ")");
+  if (x < lo || x > hi)
+    throw UsageError(flag + " '" + value + "' is out of range: must be a number " + range);
   return x;
 }
 

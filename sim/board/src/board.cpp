@@ -206,6 +206,16 @@ void validate(const BoardConfig& c) {
     require(!c.stall.windows.empty(), "the stall trace holds no window");
 }
 
+std::string frame_size_problem(int width, int height) {
+  if (width > kDefaultMaxWidth || height > kDefaultMaxHeight || width < kMinWidth ||
+      height < kMinHeight || width % kPixelsPerBeat != 0 || height % kCellSize != 0)
+    return "frame size " + std::to_string(width) + "x" + std::to_string(height) +
+           " is not taken by the board's pipeline build (multiples of 4, " +
+           std::to_string(kMinWidth) + "x" + std::to_string(kMinHeight) + " .. " +
+           std::to_string(kDefaultMaxWidth) + "x" + std::to_string(kDefaultMaxHeight) + ")";
+  return "";
+}
+
 BoardResult run_board_here(const BoardConfig& cfg, const FrameSet& set, const HostSetup& host) {
   validate(cfg);
   if (set.frames.empty()) throw std::invalid_argument("no input frames");
@@ -213,12 +223,8 @@ BoardResult run_board_here(const BoardConfig& cfg, const FrameSet& set, const Ho
   for (const host::Frame& f : set.frames)
     if (f.width != f0.width || f.height != f0.height)
       throw std::invalid_argument(f.origin + ": all frames must have the size of the first");
-  if (f0.width > kDefaultMaxWidth || f0.height > kDefaultMaxHeight || f0.width < kMinWidth ||
-      f0.height < kMinHeight || f0.width % kPixelsPerBeat != 0 || f0.height % kCellSize != 0)
-    throw std::invalid_argument(
-        f0.origin + ": frame size " + std::to_string(f0.width) + "x" + std::to_string(f0.height) +
-        " is not taken by the board's pipeline build (multiples of 4, 16x4 .. " +
-        std::to_string(kDefaultMaxWidth) + "x" + std::to_string(kDefaultMaxHeight) + ")");
+  const std::string size_problem = frame_size_problem(f0.width, f0.height);
+  if (!size_problem.empty()) throw std::invalid_argument(f0.origin + ": " + size_problem);
   FrameTiming timing =
       frame_timing(f0.width, f0.height, cfg.fps, cfg.pixel_clock_hz, cfg.line_blanking);
   // SystemC's time resolution (the Verilated model's precision): the clock period is rounded

@@ -72,7 +72,17 @@ FrameSet render_scene(const InputSpec& spec, HostSetup& host) {
 bool is_grid_input(const std::string& input) { return input.rfind(kGridPrefix, 0) == 0; }
 
 host::Frame grid_frame(int spots_x, int spots_y, int width, int height) {
+  const std::string size_problem = frame_size_problem(width, height);
+  if (!size_problem.empty()) throw std::invalid_argument("grid:... input: " + size_problem);
   const int cells_x = width / kCellSize, cells_y = height / kCellSize;
+  if (cells_x < kMinPitchCells || cells_y < kMinPitchCells)
+    throw std::invalid_argument("a " + std::to_string(width) + "x" + std::to_string(height) +
+                                " frame is too small for a grid:... input: each spot needs " +
+                                std::to_string(kMinPitchCells) + "x" +
+                                std::to_string(kMinPitchCells) + " cells (" +
+                                std::to_string(kMinPitchCells * kCellSize) + "x" +
+                                std::to_string(kMinPitchCells * kCellSize) +
+                                " pixels), so the frame must be at least that large");
   if (spots_x < 1 || spots_y < 1 || cells_x / spots_x < kMinPitchCells ||
       cells_y / spots_y < kMinPitchCells)
     throw std::invalid_argument(

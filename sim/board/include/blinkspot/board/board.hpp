@@ -50,6 +50,10 @@ struct BoardConfig {
 // Checks every field; throws std::invalid_argument naming the first bad one.
 void validate(const BoardConfig& c);
 
+// Why the board's pipeline build cannot take width x height frames ("frame size 4100x4 is not
+// taken by the board's pipeline build (multiples of 4, 16x4 .. 512x512)"), or "" when it can.
+std::string frame_size_problem(int width, int height);
+
 // What the host library does with the records besides parsing them.
 struct HostSetup {
   bool reconstruct = false;  // run host::Reconstructor (needs config + calibration or IDs-only)

@@ -1,5 +1,7 @@
 // The `blinkspot` command line: dispatches to the registered subcommands.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -25,11 +27,23 @@ void print_usage(std::FILE* to) {
     std::fprintf(to, "  %-12s %s\n", name.c_str(), cmd.summary.c_str());
 }
 
-}  // namespace
-}  // namespace blinkspot::cli
+// Flushes and closes standard output: a write that failed there (a full disk behind a
+// redirection, a closed pipe) would otherwise be lost with exit status 0. Returns the exit
+// status: `rc`, or kExitFailure with a message when standard output could not be written.
+int finish(int rc) {
+  errno = 0;
+  const bool bad_flush = std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
+  const int flush_err = errno;
+  errno = 0;
+  const bool bad_close = std::fclose(stdout) != 0;
+  const int err = bad_flush ? flush_err : errno;
+  if (!bad_flush && !bad_close) return rc;
+  std::fprintf(stderr, "blinkspot: error: cannot write standard output: %s\n",
+               err ? std::strerror(err) : "write error");
+  return rc == kExitOk ? kExitFailure : rc;
+}
 
-int main(int argc, char** argv) {
-  using namespace blinkspot::cli;
+int run(int argc, char** argv) {
   if (argc < 2) {
     print_usage(stderr);
     return kExitUsage;
@@ -57,3 +71,8 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
 }
+
+}  // namespace
+}  // namespace blinkspot::cli
+
+int main(int argc, char** argv) { return blinkspot::cli::finish(blinkspot::cli::run(argc, argv)); }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -127,6 +128,132 @@ class RawSource final : public FrameSource {
   std::ifstream in_;
 };
 
+// Greyscale PGM (P2 plain, P5 binary) read here rather than by OpenCV, which would drop a
+// second image of a multi-image file without a word, take P5 samples above maxval as they are
+// and scale P2 samples to 0..255 (so the same picture would give different pixels in the two
+// forms). Samples are taken as stored, in DN, like every other input: no scaling by maxval.
+class PgmReader {
+ public:
+  PgmReader(const std::string& path, std::string bytes) : path_(path), b_(std::move(bytes)) {}
+
+  // False when the file is no 8-bit greyscale PGM (maxval above 255: left to the caller's
+  // depth check).
+  bool read(Frame& f) {
+    const bool plain = b_[1] == '2';
+    pos_ = 2;
+    const long w = header_number("width"), h = header_number("height");
+    const long maxval = header_number("maxval");
+    if (w < 1 || h < 1)
+      fail("image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+    if (maxval < 1 || maxval > 65535) fail("maxval " + std::to_string(maxval) + " is not 1..65535");
+    if (maxval > 255) return false;
+    constexpr long kMaxSide = 1 << 16;
+    if (w > kMaxSide || h > kMaxSide)
+      fail("image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large");
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    f.width = static_cast<int>(w);
+    f.height = static_cast<int>(h);
+    f.pixels.resize(n);
+    if (plain) {
+      for (std::size_t i = 0; i < n; ++i) {
+        skip_space();
+        const std::size_t at = pos_;
+        long v = 0;
+        if (!number(v))
+          fail("ends after " + std::to_string(i) + " of its " + std::to_string(n) + " pixels" +
+               (at < b_.size() ? std::string(" (unexpected character)") : std::string()));
+        check_sample(v, maxval, i, f.width);
+        f.pixels[i] = static_cast<std::uint8_t>(v);
+      }
+    } else {
+      // One whitespace character ends the header; the pixels follow.
+      if (pos_ < b_.size() && !std::isspace(static_cast<unsigned char>(b_[pos_])))
+        fail("header's maxval is not followed by whitespace");
+      ++pos_;
+      if (b_.size() < pos_ || b_.size() - pos_ < n)
+        fail("is truncated: " + std::to_string(b_.size() > pos_ ? b_.size() - pos_ : 0) +
+             " bytes of pixels, the " + std::to_string(w) + "x" + std::to_string(h) +
+             " image needs " + std::to_string(n));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto v = static_cast<unsigned char>(b_[pos_ + i]);
+        check_sample(v, maxval, i, f.width);
+        f.pixels[i] = v;
+      }
+      pos_ += n;
+    }
+    // Anything after the image: a second image (Netpbm allows several per file), or garbage.
+    skip_space();
+    if (pos_ < b_.size()) {
+      if (b_.size() - pos_ >= 2 && b_[pos_] == 'P' &&
+          std::isdigit(static_cast<unsigned char>(b_[pos_ + 1])))
+        fail("holds more than one image (the next starts at byte " + std::to_string(pos_) +
+             "); only one image per file is read: split it into one file per frame (e.g. "
+             "pamsplit) or convert it to a raw recording (--raw)");
+      fail("has " + std::to_string(b_.size() - pos_) + " bytes after its " + std::to_string(w) +
+           "x" + std::to_string(h) + " image");
+    }
+    return true;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw FrameSourceError(path_ + ": PGM file " + what);
+  }
+  void skip_space() {
+    while (pos_ < b_.size() && std::isspace(static_cast<unsigned char>(b_[pos_]))) ++pos_;
+  }
+  bool number(long& v) {
+    const std::size_t start = pos_;
+    v = 0;
+    while (pos_ < b_.size() && std::isdigit(static_cast<unsigned char>(b_[pos_])) &&
+           pos_ - start < 9)
+      v = v * 10 + (b_[pos_++] - '0');
+    return pos_ > start &&
+           (pos_ >= b_.size() || !std::isdigit(static_cast<unsigned char>(b_[pos_])));
+  }
+  long header_number(const char* what) {
+    // Whitespace and '#' comments (to the end of the line) may separate the header's fields.
+    while (true) {
+      skip_space();
+      if (pos_ < b_.size() && b_[pos_] == '#') {
+        while (pos_ < b_.size() && b_[pos_] != '\n' && b_[pos_] != '\r') ++pos_;
+        continue;
+      }
+      break;
+    }
+    long v = 0;
+    if (!number(v)) fail(std::string("header has no valid ") + what);
+    return v;
+  }
+  void check_sample(long v, long maxval, std::size_t i, int width) const {
+    if (v <= maxval) return;
+    const std::size_t x = i % static_cast<std::size_t>(width),
+                      y = i / static_cast<std::size_t>(width);
+    fail("has pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") = " + std::to_string(v) +
+         ", above its maxval " + std::to_string(maxval) + " (a corrupt or mislabelled file)");
+  }
+
+  std::string path_;
+  std::string b_;
+  std::size_t pos_ = 0;
+};
+
+// Reads `path` as a PGM when it starts with P2/P5; false (f untouched) otherwise.
+bool read_pgm(const std::string& path, Frame& f) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;  // OpenCV reports it
+  char magic[2] = {0, 0};
+  in.read(magic, 2);
+  if (in.gcount() != 2 || magic[0] != 'P' || (magic[1] != '2' && magic[1] != '5')) return false;
+  in.seekg(0);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw FrameSourceError(path + ": read error");
+  PgmReader r(path, std::move(bytes));
+  if (!r.read(f)) return false;
+  f.origin = path;
+  return true;
+}
+
 }  // namespace
 
 const std::vector<std::string>& image_extensions() {
@@ -164,6 +291,10 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs, b
 }
 
 Frame read_image(const std::string& path) {
+  {
+    Frame f;
+    if (read_pgm(path, f)) return f;
+  }
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_UNCHANGED);

@@ -210,6 +210,59 @@ TEST_CASE("extract rejects colour and 16-bit images with a clear message") {
   CHECK_THAT(r.err, Catch::Contains("16-bit"));
 }
 
+TEST_CASE("extract rejects a PGM file holding two images: only one image per file is read") {
+  const std::string d = work_dir("pgm_two");
+  const cv::Mat f = spots(16, 8, 3);
+  std::string one = "P5\n16 8\n255\n";
+  one.append(reinterpret_cast<const char*>(f.data), f.total());
+  std::ofstream(d + "/two.pgm", std::ios::binary) << one << one;
+  const Result r = run(d, "'" + d + "/two.pgm'");
+  REQUIRE(r.status == 1);
+  REQUIRE_THAT(r.err, Catch::Contains("two.pgm") && Catch::Contains("more than one image") &&
+                          Catch::Contains("only one image per file"));
+  REQUIRE(r.out.empty());
+  // The same image alone is read, and garbage after it is an error too.
+  std::ofstream(d + "/one.pgm", std::ios::binary) << one;
+  REQUIRE(run(d, "--format csv '" + d + "/one.pgm'").status == 0);
+  std::ofstream(d + "/tail.pgm", std::ios::binary) << one << "xyz";
+  const Result t = run(d, "'" + d + "/tail.pgm'");
+  REQUIRE(t.status == 1);
+  REQUIRE_THAT(t.err, Catch::Contains("3 bytes after its 16x8 image"));
+}
+
+TEST_CASE("extract rejects PGM pixels above the file's maxval, binary and plain") {
+  const std::string d = work_dir("pgm_maxval");
+  std::string p5 = "P5\n16 4\n100\n";
+  p5 += std::string(63, '\x10');
+  p5 += '\xc8';  // 200 > 100
+  std::ofstream(d + "/p5.pgm", std::ios::binary) << p5;
+  const Result r = run(d, "'" + d + "/p5.pgm'");
+  REQUIRE(r.status == 1);
+  REQUIRE_THAT(r.err, Catch::Contains("p5.pgm") && Catch::Contains("pixel (15, 3) = 200") &&
+                          Catch::Contains("maxval 100"));
+  std::string p2 = "P2\n# plain\n16 4\n100\n";
+  for (int i = 0; i < 64; ++i) p2 += i == 5 ? "200 " : "50 ";
+  std::ofstream(d + "/p2.pgm") << p2;
+  const Result q = run(d, "'" + d + "/p2.pgm'");
+  REQUIRE(q.status == 1);
+  REQUIRE_THAT(q.err, Catch::Contains("pixel (5, 0) = 200"));
+  // Within maxval a plain PGM's samples are taken as stored (DN, not scaled to 255), the same
+  // as the binary form of the same picture.
+  cv::Mat f(4, 16, CV_8UC1, cv::Scalar(0));
+  f(cv::Rect(4, 0, 3, 3)).setTo(90);
+  std::string plain = "P2\n16 4\n100\n", binary = "P5\n16 4\n100\n";
+  for (int i = 0; i < 64; ++i) plain += std::to_string(f.data[i]) + "\n";
+  binary.append(reinterpret_cast<const char*>(f.data), f.total());
+  std::ofstream(d + "/ok2.pgm") << plain;
+  std::ofstream(d + "/ok5.pgm", std::ios::binary) << binary;
+  const Result a = run(d, "--format csv '" + d + "/ok2.pgm'");
+  const Result b = run(d, "--format csv '" + d + "/ok5.pgm'");
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  REQUIRE(a.out == csv_of({fast_record(f, 50, 1, 0)}));
+  REQUIRE(b.out == a.out);
+}
+
 TEST_CASE("extract fails on missing or unreadable inputs and empty folders") {
   const std::string d = work_dir("missing");
   Result r = run(d, d + "/nope.pgm");

@@ -5,6 +5,7 @@ blinkspot_catch_test(NAME test_host_decode SOURCES test_decode.cpp LIBS blinkspo
 blinkspot_catch_test(NAME test_host_record_reader SOURCES test_record_reader.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_triangulation SOURCES test_triangulation.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_config_output SOURCES test_config_output.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_output_file SOURCES test_output_file.cpp LIBS blinkspot_host)
 
 # CLI tests: the built `blinkspot` on a synthetic measurement made by make_fixture.
 add_executable(make_host_fixture make_fixture.cpp)
@@ -31,6 +32,12 @@ host_cli_test(host_cli_help
   "'${BS}' reconstruct --help | grep -q -- --records && '${BS}' patterns --help | grep -q -- --spots")
 host_cli_test(host_cli_patterns_writes_q_pngs_and_json
   "rm -rf '${FIX}/pat' && '${BS}' patterns --out '${FIX}/pat' --spots 9x9 && [ $(ls '${FIX}/pat'/pattern_*.png | wc -l) -eq 6 ] && grep -q '\"pattern_count\": 6' '${FIX}/pat/patterns.json'")
+host_cli_test(host_cli_patterns_full_disk_is_exit_1_naming_the_file
+  "rm -rf '${FIX}/patfull' && mkdir -p '${FIX}/patfull' && ln -s /dev/full '${FIX}/patfull/patterns.json' && '${BS}' patterns --out '${FIX}/patfull' 2> '${FIX}/patfull.txt'; [ $? -eq 1 ] && grep -q 'patfull/patterns.json: cannot write: No space left on device' '${FIX}/patfull.txt'")
+host_cli_test(host_cli_patterns_rejects_huge_projector_as_usage_error
+  "'${BS}' patterns --out '${FIX}/pathuge' --projector 100000x100000 2> '${FIX}/pathuge.txt'; [ $? -eq 2 ] && grep -q 'at most 8192' '${FIX}/pathuge.txt' && [ ! -e '${FIX}/pathuge' ]")
+host_cli_test(host_cli_stdout_write_error_is_exit_1
+  "'${BS}' --help > /dev/full 2> '${FIX}/stdout_full.txt'; [ $? -eq 1 ] && grep -q 'cannot write standard output' '${FIX}/stdout_full.txt' && '${BS}' patterns --help > /dev/full 2>/dev/null; [ $? -eq 1 ] && '${BS}' --version > /dev/null")
 host_cli_test(host_cli_patterns_rejects_overlap_with_message
   "'${BS}' patterns --out '${FIX}/pat2' --interval-x 0 2>&1 | grep -q 'spots (0, 0) and (1, 0) would overlap'; r=$?; '${BS}' patterns --out '${FIX}/pat2' --interval-x 0 2>/dev/null; [ $? -eq 2 ] && [ $r -eq 0 ]")
 

@@ -159,6 +159,19 @@ TEST_CASE("other bad pattern parameters are rejected with the parameter named") 
   REQUIRE_THROWS_WITH(validate(p), Catch::Contains("reaches outside"));
 }
 
+TEST_CASE("projector sides above 8192 pixels are rejected before any image is allocated") {
+  PatternParams p;
+  p.projector_width = p.projector_height = 100000;
+  REQUIRE_THROWS_WITH(validate(p),
+                      Catch::Contains("100000x100000") && Catch::Contains("at most 8192"));
+  REQUIRE_THROWS(render_patterns(p));
+  p.projector_width = kMaxProjectorSide + 1;
+  p.projector_height = 684;
+  REQUIRE_THROWS_WITH(validate(p), Catch::Contains("at most 8192"));
+  p.projector_width = kMaxProjectorSide;
+  REQUIRE_NOTHROW(validate(p));
+}
+
 TEST_CASE("64x64 spots fit a projector large enough and every spot keeps a dark border") {
   PatternParams p;
   p.spots_x = 64;

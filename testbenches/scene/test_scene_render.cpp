@@ -241,6 +241,102 @@ TEST_CASE("scene files in YAML and JSON load objects, materials and motion") {
   REQUIRE_THROWS_WITH(load_scene(json), Catch::Contains("unknown object type"));
 }
 
+namespace {
+
+// Writes `text` to a scene file in the test folder and returns its path.
+std::string scene_file(const std::string& name, const std::string& text) {
+  ::mkdir(SCENE_TEST_DIR, 0755);
+  const std::string path = std::string(SCENE_TEST_DIR) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("scene files: an unknown key is an error naming the file and the key") {
+  const std::string f = scene_file("typo.yaml", "module: {camera_wdth: 512}\n");
+  REQUIRE_THROWS_WITH(load_scene(f), Catch::Contains(f) && Catch::Contains("module.camera_wdth") &&
+                                         Catch::Contains("not a known key"));
+  const std::string top = scene_file("typo_top.yaml", "frmes: 10\n");
+  REQUIRE_THROWS_WITH(load_scene(top), Catch::Contains(top) && Catch::Contains("frmes"));
+  const std::string obj = scene_file(
+      "typo_obj.json", R"({"objects": [{"type": "box", "size_mm": [1, 1, 1], "yaww_deg": 3}]})");
+  REQUIRE_THROWS_WITH(load_scene(obj), Catch::Contains("objects[0].yaww_deg"));
+  // A key of another motion type is unknown for this one.
+  const std::string mo = scene_file("typo_motion.yaml", "motion: {type: static, speed_mps: 1}\n");
+  REQUIRE_THROWS_WITH(load_scene(mo), Catch::Contains("motion.speed_mps"));
+}
+
+TEST_CASE("scene files: non-finite and out-of-range values are errors naming the file and key") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render: {noise_sigma_dn: .nan}\n", "render.noise_sigma_dn"},
+      {"module: {camera_focal_mm: 0}\n", "module.camera_focal_mm"},
+      {"module: {height_mm: -5}\n", "module.height_mm"},
+      {"plane: {albedo: -0.5}\n", "plane.albedo"},
+      {"materials: {m: {albedo: 2}}\n", "materials.m.albedo"},
+      {"fps: 0\n", "fps"},
+      {"frames: 2.5\n", "frames"},
+      {"pattern: {spots_x: 1000}\n", "pattern.spots_x"},
+      {"pattern: {spots_x: 64}\n", "reaches outside"},
+      {"pattern: {type: gs, gray_bits: 4}\n", "pattern.gray_bits"},
+      {"objects: [{type: box, size_mm: [10, -1, 5]}]\n", "objects[0].size_mm"},
+      {"objects: [{type: cylinder_section, width_mm: 10, length_mm: 5, height_mm: 9}]\n",
+       "objects[0]"},
+      {"motion: {type: arc, radius_mm: 0}\n", "motion.radius_mm"},
+  };
+  int k = 0;
+  for (const auto& [text, key] : cases) {
+    const std::string f = scene_file("bad" + std::to_string(k++) + ".yaml", text);
+    INFO(text);
+    REQUIRE_THROWS_WITH(load_scene(f), Catch::Contains(f) && Catch::Contains(key));
+  }
+}
+
+TEST_CASE("scene files: camera at most 2048x2048 and supersampling at most 16, by key") {
+  const std::string cam =
+      scene_file("huge_cam.yaml", "module: {camera_width: 100000, camera_height: 100000}\n");
+  REQUIRE_THROWS_WITH(load_scene(cam), Catch::Contains(cam) &&
+                                           Catch::Contains("module.camera_width") &&
+                                           Catch::Contains("2048"));
+  const std::string ss = scene_file("huge_ss.yaml", "render: {supersample: 100000}\n");
+  REQUIRE_THROWS_WITH(load_scene(ss),
+                      Catch::Contains("render.supersample") && Catch::Contains("1..16"));
+  const std::string ok =
+      scene_file("limits_ok.yaml",
+                 "module: {camera_width: 2048, camera_height: 2048}\nrender: {supersample: 16}\n");
+  const Scene s = load_scene(ok);
+  REQUIRE(s.module.camera_width == 2048);
+  REQUIRE(s.render.supersample == 16);
+}
+
+TEST_CASE("scene files: the full example of docs/scene.md loads with every key") {
+  const std::string f = scene_file("doc_example.yaml", R"(name: my_scene
+description: one line
+frames: 120
+fps: 500
+module: {height_mm: 340, baseline_mm: 50, axial_mm: 20, camera_width: 512, camera_height: 512,
+         camera_focal_mm: 17.4, camera_pixel_mm: 0.01, projector_width: 608,
+         projector_height: 684, projector_fx: 1099.57, projector_fy: 2193.96}
+render: {supersample: 8, edge_supersample: 4, projector_gain_dn: 225, ambient_dn: 12,
+         noise_sigma_dn: 1.5, blur_sigma_px: 0, depth_step_mm: 0.5, seed: 1, threads: 1}
+pattern: {type: bsp, spots_x: 16, spots_y: 16, interval_x: 7, interval_y: 26, w_large: 4,
+          w_small: 2, gray_bits: 10}
+motion: {type: linear, speed_mps: 0.6, centred: 1}
+materials: {matte: {albedo: 0.8}, dark: {albedo: 0.3}}
+plane: {albedo: 0.8}
+objects:
+  - {type: box, size_mm: [40, 100, 15.6], position_mm: [0, 0], yaw_deg: 30, pitch_deg: 0,
+     roll_deg: 0, material: matte}
+  - {type: cylinder_section, width_mm: 105, length_mm: 150, height_mm: 24, position_mm: [0, 0],
+     yaw_deg: 0}
+  - {type: heightmap, shape: mountain, size_mm: [60, 60], height_mm: 24}
+)");
+  const Scene s = load_scene(f);
+  REQUIRE(s.frames == 120);
+  REQUIRE(s.objects.size() == 3);
+  REQUIRE(s.motion.type == Motion::Type::Linear);
+}
+
 TEST_CASE("the calibration file holds the renderer's exact projection matrices") {
   Scene s = empty_static();
   Renderer r(s);

@@ -279,6 +279,35 @@ TEST_CASE("board_command_rejects_bad_arguments_with_clear_errors", "[board]") {
   REQUIRE_THAT(out, Catch::Contains("frame rate must be at most"));
 }
 
+TEST_CASE("board_command_names_frame_size_limits_and_the_real_fps_range", "[board]") {
+  std::string out;
+  REQUIRE(run_cli("--raw 4100x4 /nonexistent.raw", out) == 2);
+  REQUIRE_THAT(
+      out, Catch::Contains("frame size 4100x4 is not taken") && Catch::Contains("16x4 .. 512x512"));
+  REQUIRE_THAT(out, !Catch::Contains("pixel clock"));
+  REQUIRE(run_cli("--size 4100x4 grid:2x2", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("frame size 4100x4") && !Catch::Contains("does not fit"));
+  REQUIRE(run_cli("--size 18x4 grid:2x2", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("multiples of 4"));
+  REQUIRE(run_cli("--dut model --size 16x4 grid:1x1", out) == 1);
+  REQUIRE_THAT(out, Catch::Contains("too small for a grid") && !Catch::Contains("512x0"));
+  REQUIRE(run_cli("--fps 0 grid:2x2", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("above 0 and at most 1e+06") && !Catch::Contains("0.000000"));
+}
+
+TEST_CASE("board_command_prints_no_summary_when_the_run_failed", "[board]") {
+  const std::string img = "/tmp/blinkspot_board_wide_" + std::to_string(::getpid()) + ".pgm";
+  {
+    std::ofstream o(img, std::ios::binary);
+    o << "P5\n1000 8\n255\n" << std::string(8000, '\0');
+  }
+  std::string out;
+  REQUIRE(run_cli("--dut model --quiet " + img, out) == 1);
+  REQUIRE_THAT(out, Catch::Contains("frame size 1000x8 is not taken"));
+  REQUIRE_THAT(out, !Catch::Contains("camera ") && !Catch::Contains("pixel clock"));
+  std::remove(img.c_str());
+}
+
 TEST_CASE("board_command_writes_summary_csv_and_json", "[board]") {
   const std::string csv = "/tmp/blinkspot_board_cmd.csv", json = "/tmp/blinkspot_board_cmd.json";
   std::string out;

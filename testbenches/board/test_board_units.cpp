@@ -103,6 +103,17 @@ TEST_CASE("grid_input_gives_one_region_per_spot", "[board]") {
   REQUIRE_THROWS_WITH(grid_frame(65, 64, 512, 512), Catch::Contains("does not fit"));
 }
 
+TEST_CASE("grid_and_frame_size_errors_name_the_frame_size_limits", "[board]") {
+  REQUIRE(frame_size_problem(512, 512).empty());
+  REQUIRE(frame_size_problem(16, 4).empty());
+  REQUIRE_THAT(frame_size_problem(4100, 4),
+               Catch::Contains("4100x4") && Catch::Contains("16x4 .. 512x512"));
+  REQUIRE_THAT(frame_size_problem(18, 4), Catch::Contains("multiples of 4"));
+  REQUIRE_THROWS_WITH(grid_frame(1, 1, 4100, 4), Catch::Contains("frame size 4100x4"));
+  REQUIRE_THROWS_WITH(grid_frame(1, 1, 16, 4), Catch::Contains("too small for a grid"));
+  REQUIRE_NOTHROW(grid_frame(2, 1, 16, 8));
+}
+
 TEST_CASE("board_config_rejects_bad_settings", "[board]") {
   BoardConfig c;
   c.fifo_depth = 0;

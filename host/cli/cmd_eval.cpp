@@ -9,13 +9,13 @@
 #if defined(HAVE_BLINKSPOT_SCENE) && __has_include("blinkspot/host/reconstruct.hpp")
 #define BLINKSPOT_EVAL 1
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "blinkspot/engine.hpp"
 #include "blinkspot/host/args.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/evaluate.hpp"
 #include "blinkspot/scene/patterns.hpp"
 #ifdef HAVE_BLINKSPOT_RTL_ENGINE
@@ -208,11 +208,7 @@ int run_eval(const std::vector<std::string>& args) {
       profiles.push_back(truth);
     }
   }
-  if (!json.empty()) {
-    std::ofstream out(json);
-    out << scene::results_json(results);
-    if (!out) throw std::runtime_error("cannot write " + json);
-  }
+  if (!json.empty()) host::write_file(json, scene::results_json(results));
   if (!profile_png.empty())
     scene::write_plot(profile_png, "centre-line profile: " + s.name, "x (mm, module frame)",
                       "z (mm)", profiles);

@@ -203,8 +203,9 @@ class Output {
       const bool bad_close = std::fclose(f_) != 0;
       f_ = nullptr;
       if (bad || bad_close) {
+        const std::string why = std::strerror(errno);
         std::remove(temp_.c_str());
-        throw std::runtime_error(path_ + ": write error");
+        throw std::runtime_error(path_ + ": write error: " + why);
       }
       if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
         const std::string why = std::strerror(errno);

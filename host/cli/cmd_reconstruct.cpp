@@ -12,6 +12,7 @@
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/host/config.hpp"
 #include "blinkspot/host/output.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/host/reconstruct.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "command.hpp"
@@ -196,8 +197,7 @@ int run_reconstruct(const std::vector<std::string>& argv) {
           cv::Mat img;
           if (frames_pattern) img = camera_image(f.frame_index, size);
           const std::string path = out + "/overlay/frame_" + std::to_string(f.frame_index) + ".png";
-          if (!cv::imwrite(path, draw_overlay(img, size, f, r)))
-            throw std::runtime_error(path + ": cannot write");
+          host::write_image_file(path, draw_overlay(img, size, f, r));
           if (r) waiting.pop_front();
         }
       }

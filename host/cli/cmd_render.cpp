@@ -13,14 +13,14 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
-#include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <stdexcept>
-#include <utility>
 
 #include "blinkspot/host/args.hpp"
 #include "blinkspot/host/config.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/patterns.hpp"
 #include "blinkspot/scene/progress.hpp"
 #include "blinkspot/scene/renderer.hpp"
@@ -137,13 +137,11 @@ int run_render(const std::vector<std::string>& args) {
   make_dir(out);
   if (truth) make_dir(out + "/truth");
   scene::write_calibration(r.module(), out + "/calibration.yaml");
-  std::ofstream spots(out + "/spots.csv"), poses(out + "/poses.csv");
-  spots << "frame,xi,eta,lit,visible,u,v,x,y,z\n";
-  poses << "frame,t,x,y,z\n";
-  std::ofstream raw;
-  if (format == "raw") raw.open(out + "/frames.raw", std::ios::binary);
-  if (!spots || !poses || (format == "raw" && !raw))
-    throw std::runtime_error("cannot open the output files in " + out);
+  host::OutputFile spots(out + "/spots.csv"), poses(out + "/poses.csv");
+  spots.write("frame,xi,eta,lit,visible,u,v,x,y,z\n");
+  poses.write("frame,t,x,y,z\n");
+  host::OutputFile raw;
+  if (format == "raw") raw = host::OutputFile(out + "/frames.raw");
   const std::vector<scene::SpotDef> defs =
       s.pattern.type == "gs" ? std::vector<scene::SpotDef>() : scene::spot_defs(s);
   scene::Progress bar("render " + s.name, s.frames, !quiet);
@@ -157,39 +155,36 @@ int run_render(const std::vector<std::string>& args) {
     render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     render_cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (format == "raw") {
-      raw.write(reinterpret_cast<const char*>(img.data), static_cast<std::streamsize>(img.total()));
+      raw.write(img.data, img.total());
     } else {
       std::snprintf(name, sizeof name, "/frame_%06d.png", k);
       // Fast PNG compression: frames are written at the renderer's rate.
-      if (!cv::imwrite(out + name, img, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-        throw std::runtime_error("cannot write " + out + name);
+      host::write_image_file(out + name, img, {cv::IMWRITE_PNG_COMPRESSION, 1});
     }
     const scene::Vec3 off = r.offset(k);
-    poses << k << ',' << k / s.fps << ',' << off.x() << ',' << off.y() << ',' << off.z() << '\n';
+    std::ostringstream pose_line, spot_lines;
+    pose_line << k << ',' << k / s.fps << ',' << off.x() << ',' << off.y() << ',' << off.z()
+              << '\n';
     for (const auto& t : r.spot_truth(k, defs))
-      spots << k << ',' << t.spot.xi << ',' << t.spot.eta << ',' << t.lit << ',' << t.visible << ','
-            << t.image.x() << ',' << t.image.y() << ',' << t.point.x() << ',' << t.point.y() << ','
-            << t.point.z() << '\n';
+      spot_lines << k << ',' << t.spot.xi << ',' << t.spot.eta << ',' << t.lit << ',' << t.visible
+                 << ',' << t.image.x() << ',' << t.image.y() << ',' << t.point.x() << ','
+                 << t.point.y() << ',' << t.point.z() << '\n';
+    poses.write(pose_line.str());
+    spots.write(spot_lines.str());
     if (truth) {
       constexpr double kUnitsPerMm = 100.0;  // 0.01 mm per count: 0 .. 655 mm
       cv::Mat h = r.height_map(k), h16;
       cv::patchNaNs(h, -1.0 / kUnitsPerMm);
       h.convertTo(h16, CV_16U, kUnitsPerMm, 1.0);  // +1 count so that 0 means "no surface"
       std::snprintf(name, sizeof name, "/truth/height_%06d.png", k);
-      if (!cv::imwrite(out + name, h16)) throw std::runtime_error("cannot write " + out + name);
+      host::write_image_file(out + name, h16);
     }
-    if (!raw.good() && format == "raw")
-      throw std::runtime_error(out + "/frames.raw: write error (disk full?)");
     bar.update(k + 1);
   }
-  // A full disk shows only when the buffered rest is written: every stream checked at its close.
-  const std::pair<std::ofstream*, const char*> files[] = {
-      {&spots, "/spots.csv"}, {&poses, "/poses.csv"}, {&raw, "/frames.raw"}};
-  for (const auto& [f, file] : files) {
-    if (!f->is_open()) continue;
-    f->close();
-    if (f->fail()) throw std::runtime_error(out + file + ": write error (disk full?)");
-  }
+  // A full disk may show only when the buffered rest is written: each file checked at its close.
+  spots.close();
+  poses.close();
+  if (raw.is_open()) raw.close();
   if (!quiet)
     std::fprintf(stderr,
                  "rendered %d frames of %dx%d at %.1f fps (rendering alone; %.1f fps of CPU "

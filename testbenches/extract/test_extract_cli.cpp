@@ -373,3 +373,22 @@ TEST_CASE("extract takes theta_b and theta_l from --config, and the command line
   REQUIRE(r.status == 1);
   CHECK_THAT(r.err, Catch::Contains("missing.yaml"));
 }
+
+TEST_CASE("a failed extract run leaves no partial --out file and keeps the earlier output") {
+  const std::string d = work_dir("partial");
+  const cv::Mat f = spots(96, 48, 3);
+  REQUIRE(cv::imwrite(d + "/a.png", f));
+  REQUIRE(cv::imwrite(d + "/b.png", cv::Mat(48, 30, CV_8UC1, cv::Scalar(0))));  // bad width
+  Result r = run(d, "--out " + d + "/o.bin " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  const std::string good = read_file(d + "/o.bin");
+  REQUIRE(good == bytes_of({fast_record(f, 50, 1, 0)}));
+  r = run(d, "--out " + d + "/o.bin " + d + "/a.png " + d + "/b.png");
+  REQUIRE(r.status == 1);
+  CHECK(read_file(d + "/o.bin") == good);
+  CHECK_FALSE(fs::exists(d + "/o.bin.partial"));
+  r = run(d, "--out " + d + "/new.bin " + d + "/a.png " + d + "/b.png");
+  REQUIRE(r.status == 1);
+  CHECK_FALSE(fs::exists(d + "/new.bin"));
+  CHECK_FALSE(fs::exists(d + "/new.bin.partial"));
+}

@@ -1,6 +1,7 @@
 #include "blinkspot/scene/evaluate.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -11,6 +12,7 @@
 
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/host/config.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/host/reconstruct.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
@@ -351,6 +353,11 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
   }
   sc.finish();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (detail) {
+    // a full disk shows at the latest when the buffered rest is written
+    detail->close();
+    if (detail->fail()) throw std::runtime_error(host::write_error(opt.detail_csv, errno));
+  }
   return res;
 }
 

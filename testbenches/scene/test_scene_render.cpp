@@ -267,6 +267,12 @@ TEST_CASE("scene files: an unknown key is an error naming the file and the key")
   REQUIRE_THROWS_WITH(load_scene(mo), Catch::Contains("motion.speed_mps"));
 }
 
+TEST_CASE("a directory given as a scene file is an error, not an empty scene") {
+  const std::string f = scene_file("any.yaml", "frames: 3\n");
+  const std::string dir = f.substr(0, f.find_last_of('/'));
+  REQUIRE_THROWS_WITH(resolve_scene(dir), Catch::Contains(dir) && Catch::Contains("directory"));
+}
+
 TEST_CASE("scene files: non-finite and out-of-range values are errors naming the file and key") {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"render: {noise_sigma_dn: .nan}\n", "render.noise_sigma_dn"},

@@ -1,6 +1,7 @@
 // scene_io.cpp: scene defaults, module motion, scene files and the built-in scenes.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <opencv2/core.hpp>
@@ -180,10 +181,15 @@ struct Reader {
 };
 
 std::string slurp(const std::string& path) {
+  // (a directory opens as a stream that reads nothing: it would pass for an empty scene file)
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path + ": is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read scene file " + path);
   std::ostringstream s;
   s << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read scene file " + path);
   return s.str();
 }
 

@@ -1,5 +1,6 @@
 #include "blinkspot/host/calibration.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +73,22 @@ cv::Vec3d Calibration::projector_center() const {
   return -(projector_rotation.t() * projector_translation);
 }
 
+namespace {
+// A rotation matrix: orthonormal with determinant +1 (a calibration tool writes it from a
+// Rodrigues vector, exact to ~1e-15). Anything else (a typo, a matrix in the wrong key, a
+// mirrored axis) would give wrong points with no other sign; the tolerance allows for values
+// printed with a few digits.
+constexpr double kRotationTolerance = 1e-6;
+void check_rotation(const std::string& path, const std::string& key, const cv::Matx33d& r) {
+  const cv::Matx33d e = r.t() * r - cv::Matx33d::eye();
+  double worst = 0;
+  for (int i = 0; i < 9; ++i) worst = std::max(worst, std::abs(e.val[i]));
+  if (worst > kRotationTolerance || cv::determinant(r) <= 0)
+    throw std::runtime_error(path + ": calibration key '" + key +
+                             "' is not a rotation (orthonormal, determinant +1)");
+}
+}  // namespace
+
 Calibration read_calibration(const std::string& path) {
   cv::FileStorage fs = detail::open_file_storage(path, "OpenCV FileStorage file");
   Calibration c;
@@ -89,6 +106,8 @@ Calibration read_calibration(const std::string& path) {
     throw std::runtime_error(path +
                              ": focal lengths in camera_matrix/projector_matrix must be "
                              "positive");
+  check_rotation(path, "camera_rotation", c.camera_rotation);
+  check_rotation(path, "projector_rotation", c.projector_rotation);
   return c;
 }
 

@@ -248,6 +248,21 @@ TEST_CASE("calibration YAML: missing keys and wrong shapes are named in the erro
   REQUIRE_THROWS_WITH(read_calibration("/nonexistent.yaml"), Catch::Contains("/nonexistent.yaml"));
 }
 
+TEST_CASE("calibration YAML: a rotation key that is not a rotation is an error naming the key") {
+  const std::string path = "test_calibration_rot.yaml";
+  Calibration c = oblique_rig();
+  c.projector_rotation = c.projector_rotation * 1.01;  // scaled: not orthonormal
+  write_calibration(path, c);
+  REQUIRE_THROWS_WITH(read_calibration(path), Catch::Contains(path) &&
+                                                  Catch::Contains("'projector_rotation'") &&
+                                                  Catch::Contains("not a rotation"));
+  c = oblique_rig();
+  c.camera_rotation = c.camera_rotation * -1.0;  // orthonormal but a reflection (det -1)
+  write_calibration(path, c);
+  REQUIRE_THROWS_WITH(read_calibration(path), Catch::Contains("'camera_rotation'"));
+  std::remove(path.c_str());
+}
+
 TEST_CASE("columns and row order derived from the calibration match the projected spots") {
   const synth::Rig rig = synth::make_rig();
   const Reconstructor rec(synth::config_for(rig), rig.calib);

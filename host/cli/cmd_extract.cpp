@@ -259,8 +259,7 @@ int run_extract(const std::vector<std::string>& args) {
     // The file's thresholds stand in for the defaults; the command line's win over the file.
     host::HostConfig hc;
     try {
-      hc = host::load_config(o.config);
-      host::validate(hc);
+      hc = host::load_checked_config(o.config);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "blinkspot extract: error: %s\n", e.what());
       return kExitFailure;

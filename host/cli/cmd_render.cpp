@@ -121,8 +121,7 @@ int run_render(const std::vector<std::string>& args) {
   s.render.threads = threads;
   if (!config_path.empty() && s.pattern.type != "gs") {
     try {
-      const host::HostConfig c = host::load_config(config_path);
-      host::validate(c);
+      const host::HostConfig c = host::load_checked_config(config_path);
       const std::string m = scene::pattern_mismatch(s, c.pattern);
       if (!m.empty())
         throw std::runtime_error(config_path + ": " + m +

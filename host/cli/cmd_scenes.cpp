@@ -34,8 +34,7 @@ int run_scenes(const std::vector<std::string>& args) {
   host::HostConfig config;
   if (!config_path.empty()) {
     try {
-      config = host::load_config(config_path);
-      host::validate(config);
+      config = host::load_checked_config(config_path);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "blinkspot scenes: error: %s\n", e.what());
       return kExitFailure;

@@ -50,6 +50,11 @@ std::string read_string(const cv::FileNode& n, const std::string& where) {
   return n.string();
 }
 
+// "FILE: section.key": the file's name ends in ':' (the root), keys are joined by '.'.
+std::string child_name(const std::string& where, const std::string& key) {
+  return where + (!where.empty() && where.back() == ':' ? " " : ".") + key;
+}
+
 void read_section(const cv::FileNode& node, const std::string& where,
                   const std::map<std::string, Reader>& keys) {
   if (node.empty() || node.isNone()) return;
@@ -61,9 +66,10 @@ void read_section(const cv::FileNode& node, const std::string& where,
     if (k == keys.end()) {
       std::string known;
       for (const auto& kv : keys) known += (known.empty() ? "" : ", ") + kv.first;
-      throw std::runtime_error(where + "." + key + " is not a known key (known: " + known + ")");
+      throw std::runtime_error(child_name(where, key) + " is not a known key (known: " + known +
+                               ")");
     }
-    k->second(child, where + "." + key);
+    k->second(child, child_name(where, key));
   }
 }
 
@@ -90,7 +96,7 @@ HostConfig load_config(const std::string& path) {
   try {
     const cv::FileNode root = fs.root();
     read_section(
-        root, path,
+        root, path + ":",
         {{"pattern",
           [&](const cv::FileNode& n, const std::string& w) {
             read_section(n, w,
@@ -229,6 +235,16 @@ void validate(const HostConfig& c) {
   if (c.theta_b < 0 || c.theta_b > std::numeric_limits<std::uint8_t>::max())
     fail("pipeline.theta_b (θ_B) must be in 0..255");
   if (c.theta_l < 1 || c.theta_l > kMaxThetaL) fail("pipeline.theta_l (θ_L) must be in 1..16");
+}
+
+HostConfig load_checked_config(const std::string& path) {
+  HostConfig c = load_config(path);
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  return c;
 }
 
 }  // namespace blinkspot::host

@@ -106,5 +106,8 @@ HostConfig load_config(const std::string& path);
 void save_config(const std::string& path, const HostConfig& c);
 // Throws std::invalid_argument naming the first out-of-range parameter.
 void validate(const HostConfig& c);
+// load_config, then validate: what a command's --config FILE takes (a bad key, value or file
+// throws, naming the file).
+HostConfig load_checked_config(const std::string& path);
 
 }  // namespace blinkspot::host

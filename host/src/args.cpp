@@ -1,5 +1,6 @@
 #include "blinkspot/host/args.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,7 +18,9 @@ int parse_int(const std::string& flag, const std::string& value, int lo, int hi)
   } catch (const std::exception&) {
     used = 0;
   }
-  if (value.empty() || used != value.size() || n < lo || n > hi)
+  // (std::stoi skips leading white space; a value with any is refused like other stray text)
+  const bool spaced = !value.empty() && std::isspace(static_cast<unsigned char>(value.front()));
+  if (value.empty() || spaced || used != value.size() || n < lo || n > hi)
     throw UsageError(flag + " '" + value + "' is not an integer in " + std::to_string(lo) + ".." +
                      std::to_string(hi));
   return n;
@@ -41,7 +44,8 @@ double parse_number(const std::string& flag, const std::string& value, double lo
   const std::string range = lo > 0 && lo <= std::numeric_limits<double>::min()
                                 ? "above 0 and at most " + g(hi)
                                 : "in " + g(lo) + ".." + g(hi);
-  if (value.empty() || used != value.size() || !std::isfinite(x))
+  const bool spaced = !value.empty() && std::isspace(static_cast<unsigned char>(value.front()));
+  if (value.empty() || spaced || used != value.size() || !std::isfinite(x))
     throw UsageError(flag + " '" + value + "' is not a number (expected a number " + range + ")");
   if (x < lo || x > hi)
     throw UsageError(flag + " '" + value + "' is out of range: must be a number " + range);

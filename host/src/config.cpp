@@ -36,7 +36,10 @@ int read_int(const cv::FileNode& n, const std::string& where) {
 }
 
 bool read_bool(const cv::FileNode& n, const std::string& where) {
-  if (n.isInt()) return static_cast<int>(n) != 0;
+  if (n.isInt()) {
+    const int v = static_cast<int>(n);
+    if (v == 0 || v == 1) return v == 1;  // (2 is more likely a typo than a "yes")
+  }
   if (n.isString()) {
     const std::string s = n.string();
     if (s == "true" || s == "yes" || s == "on") return true;

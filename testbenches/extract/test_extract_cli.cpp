@@ -296,7 +296,8 @@ TEST_CASE("extract rejects bad flags with exit status 2") {
        {std::string("--theta-b 256"), std::string("--theta-b -1"), std::string("--theta-b x"),
         std::string("--theta-l 0"), std::string("--theta-l 17"), std::string("--format xml"),
         std::string("--engine gpu"), std::string("--bogus"), std::string("--raw 16"),
-        std::string("--raw 0x4"), std::string("--out"), std::string("--theta-b")}) {
+        std::string("--raw 0x4"), std::string("--theta-l ' 3'"), std::string("--out"),
+        std::string("--theta-b")}) {
     INFO(args);
     const Result r = run(d, args + (args == "--out" || args == "--theta-b" ? "" : in));
     REQUIRE(r.status == 2);

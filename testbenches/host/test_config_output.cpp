@@ -103,6 +103,11 @@ TEST_CASE("config: unknown keys, wrong types and out-of-range values are named")
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("max_id_residual"));
   write_text("cfg_bad.yaml", "%YAML:1.0\n---\npattern:\n  interval_x: 0\n");
   REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("overlap"));
+  // a boolean is 0/1 or true/false: 2 is a typo, not a "yes"
+  write_text("cfg_bad.yaml", "%YAML:1.0\n---\ntracking:\n  predict_motion: 2\n");
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("tracking.predict_motion"));
+  // the file names itself once, then the key: "FILE: section.key"
+  REQUIRE_THROWS_WITH(load_config("cfg_bad.yaml"), Catch::Contains("cfg_bad.yaml: tracking."));
   std::remove("cfg_bad.yaml");
   REQUIRE_THROWS_WITH(load_config("/nonexistent/cfg.yaml"), Catch::Contains("cannot open"));
 }

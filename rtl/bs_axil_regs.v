@@ -103,6 +103,7 @@ module bs_axil_regs #(
   reg        w_width_ok_q;
   reg        w_height_ok_q;
   reg        w_theta_l_ok_q;
+  reg        w_theta_b_ok_q;
   reg [STATUS_STICKY_BITS-1:0] status_q;
   reg [31:0] malformed_count_q;
   reg [31:0] dropped_records_q;
@@ -124,6 +125,8 @@ module bs_axil_regs #(
   wire       in_height_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_HEIGHT) &&
       (s_axil_wdata <= MAX_HEIGHT);
   wire       in_theta_l_ok = (s_axil_wdata >= 32'd1) && (s_axil_wdata <= BS_MAX_THETA_L);
+  // THETA_B is 8 bits: a larger value is rejected, not cut to its low bits (300 would become 44)
+  wire       in_theta_b_ok = (s_axil_wdata[31:`BS_THETA_B_BITS] == {(32 - `BS_THETA_B_BITS) {1'b0}});
   reg        w_mapped;
   reg        w_valid_value;
   // Decoded only while a write is pending (do_write): every use is qualified by it, and the
@@ -134,13 +137,14 @@ module bs_axil_regs #(
     w_valid_value = 1'b1;
     if (do_write)
       case (waddr)
-      BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS, BS_REG_THETA_B,
+      BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS,
       BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
         BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
         BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
         BS_REG_WIDTH: w_valid_value = w_width_ok_q;
         BS_REG_HEIGHT: w_valid_value = w_height_ok_q;
         BS_REG_THETA_L: w_valid_value = w_theta_l_ok_q;
+        BS_REG_THETA_B: w_valid_value = w_theta_b_ok_q;
         default: w_mapped = 1'b0;
       endcase
   end
@@ -208,6 +212,7 @@ module bs_axil_regs #(
       w_width_ok_q      <= 1'b0;  // the checks of w_data_q = 0
       w_height_ok_q     <= 1'b0;
       w_theta_l_ok_q    <= 1'b0;
+      w_theta_b_ok_q    <= 1'b1;  // the check of w_data_q = 0
       s_axil_bvalid     <= 1'b0;
       s_axil_bresp      <= RESP_OKAY;
       s_axil_rvalid     <= 1'b0;
@@ -239,6 +244,7 @@ module bs_axil_regs #(
         w_width_ok_q <= in_width_ok;
         w_height_ok_q <= in_height_ok;
         w_theta_l_ok_q <= in_theta_l_ok;
+        w_theta_b_ok_q <= in_theta_b_ok;
       end
       if (do_write) begin
         aw_full_q     <= 1'b0;

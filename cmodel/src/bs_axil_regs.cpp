@@ -80,7 +80,6 @@ void bs_axil_regs::step(const Inputs& in) {
     case kRegVersion:
     case kRegMaxSize:
     case kRegMaxLabels:
-    case kRegThetaB:
     case kRegStatus:
     case kRegFrameCount:
     case kRegMalformedCount:
@@ -103,6 +102,9 @@ void bs_axil_regs::step(const Inputs& in) {
       break;
     case kRegThetaL:
       w_valid_value = d >= 1 && d <= static_cast<std::uint32_t>(kMaxThetaL);
+      break;
+    case kRegThetaB:
+      w_valid_value = d <= kThetaBMask;  // 8 bits: larger values rejected, not truncated
       break;
     default:
       w_mapped = false;

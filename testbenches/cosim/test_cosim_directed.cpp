@@ -264,9 +264,9 @@ TEST_CASE("invalid register writes answer SLVERR and keep the value and set CONF
     CHECK_OR_RETURN(d.read(kRegThetaB) == 50u && d.read(kRegThetaL) == 1u, "theta reset");
     const struct {
       std::uint32_t addr, value;
-    } bad[] = {{kRegWidth, 18}, {kRegWidth, 12},  {kRegWidth, 1024},
-               {kRegHeight, 0}, {kRegHeight, 6},  {kRegHeight, 516},
-               {kRegThetaL, 0}, {kRegThetaL, 17}, {kRegControl, 7}};
+    } bad[] = {{kRegWidth, 18},  {kRegWidth, 12},   {kRegWidth, 1024}, {kRegHeight, 0},
+               {kRegHeight, 6},  {kRegHeight, 516}, {kRegThetaL, 0},   {kRegThetaL, 17},
+               {kRegControl, 7}, {kRegThetaB, 256}, {kRegThetaB, 300}};
     for (const auto& b : bad) {
       if (d.write(b.addr, b.value) != kSlverr)
         return "write " + hex(b.value) + " to " + hex(b.addr) + " not rejected";
@@ -278,8 +278,15 @@ TEST_CASE("invalid register writes answer SLVERR and keep the value and set CONF
     }
     CHECK_OR_RETURN(d.read(kRegWidth) == 512u && d.read(kRegHeight) == 512u,
                     "rejected writes changed the size");
-    CHECK_OR_RETURN(d.read(kRegThetaL) == 1u && d.read(kRegControl) == 0u,
-                    "rejected writes changed a register");
+    CHECK_OR_RETURN(
+        d.read(kRegThetaL) == 1u && d.read(kRegControl) == 0u && d.read(kRegThetaB) == 50u,
+        "rejected writes changed a register");
+    CHECK_OR_RETURN(d.write(kRegThetaB, 255) == 0 && d.read(kRegThetaB) == 255u, "THETA_B 255");
+    CHECK_OR_RETURN(d.write(kRegThetaB, 50) == 0, "THETA_B back to 50");
+    // read-only registers: the write answers OKAY and changes nothing
+    CHECK_OR_RETURN(d.write(kRegId, 1) == 0 && d.read(kRegId) == kIdValue, "ID written");
+    CHECK_OR_RETURN(d.write(kRegFrameCount, 9) == 0 && d.read(kRegFrameCount) == 0u,
+                    "FRAME_COUNT written");
     CHECK_OR_RETURN(d.write(kRegThetaB, 77, 0x3u) == kSlverr, "partial wstrb not rejected");
     CHECK_OR_RETURN(d.read(kRegThetaB) == 50u, "partial wstrb wrote");
     CHECK_OR_RETURN(d.write(0x80, 1) == kSlverr, "unmapped write not rejected");

@@ -299,17 +299,8 @@ Scene load_scene(const std::string& path) {
              " is too small to code every one of the " + std::to_string(s.module.projector_height) +
              " projector rows");
   } else {
-    host::PatternParams hp;
-    hp.spots_x = s.pattern.spots_x;
-    hp.spots_y = s.pattern.spots_y;
-    hp.w_small = s.pattern.w_small;
-    hp.w_large = s.pattern.w_large;
-    hp.interval_x = s.pattern.interval_x;
-    hp.interval_y = s.pattern.interval_y;
-    hp.projector_width = s.module.projector_width;
-    hp.projector_height = s.module.projector_height;
     try {
-      host::validate(hp);
+      (void)host_pattern_params(s);  // validates the spot layout against the projector
     } catch (const std::invalid_argument& e) {
       r.fail(std::string("pattern: ") + e.what());
     }

@@ -189,7 +189,9 @@ STEPS = [
      "`u_regs.w_data_q` -> write value checks (32-bit comparisons) -> counter clear -> `u_regs.malformed_count_q`, 7.93 ns"),
     ("register block: the write value checks (WIDTH, HEIGHT, THETA_L ranges) registered when the write data is taken (`w_*_ok_q`; the data is held unchanged, so they equal the checks of `w_data_q`; same cycles); median of 5 seeds from here on", "131.3 MHz",
      "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_28 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_8, 7.62 ns"),
-    ("Verilated speed (docs/results/performance.md, session 5): register block read decode as a function in the clock a read is taken, its write decode and counters only when used; `bs_fifo` strobes only while busy; record builder payload multiplexer only with an item (all Yosys-equivalent, same cycles) (this run)", fmax.split(" (")[0], crit),
+    ("Verilated speed (docs/results/performance.md, session 5): register block read decode as a function in the clock a read is taken, its write decode and counters only when used; `bs_fifo` strobes only while busy; record builder payload multiplexer only with an item (all Yosys-equivalent, same cycles)", "127.3 MHz",
+     "u_labeler.u_live.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.85 ns"),
+    ("session 6: `THETA_B` writes above 255 rejected (one more registered check, `w_theta_b_ok_q`); the item FIFO depth derived from MAX_WIDTH (256 at this width, as before); MAX_WIDTH checked as a multiple of 4 (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -291,8 +293,13 @@ lines.append("e's column comparisons -> merge decision -> run label, about 7.3-7
 lines.append("comparisons and the forwarded candidate gone) needs two clocks per cell below about 5 ns (bound about 2 wc + 3")
 lines.append("ceil(wc/2) + 25 clocks per row, within the budget of 4 per cell only for W >= ~200). 200 MHz is")
 lines.append("not reachable with inferred RAMs and these tools at all (the ceiling above).\n")
+lines.append("Session 6 (last row, 2026-12-12 20:14-20:27 UTC, commit e83c37e, the final RTL of the session):")
+lines.append("128.1 MHz, the median of the default five seeds (127.9, 128.1, 131.8, 128.6, 113.7): within")
+lines.append("the spread above; the worst path in the median seed the labeler's S2 operation register ->")
+lines.append("P_b read address, 7.81 ns (logic unchanged by the session). LUT4 5459 -> 5346 and one more")
+lines.append("flip-flop (the THETA_B check).\n")
 lines.append("ABC9 mapping (`ECP5_FLAGS=-abc9 scripts/synth.sh OUT`, measured 2026-12-12 19:15-19:50 UTC on")
-lines.append("the session-5 RTL, whose default netlist is the table above; ten seeds placed with the same")
+lines.append("the session-5 RTL (b98ce0e, before the session-6 row of the table); ten seeds placed with the same")
 lines.append("nextpnr options): 3104 LUT4 + 615 CCU2C (5459 + 635 with the default mapping, -43 % LUT4), 420")
 lines.append("PFUMX and 105 L6MUX21 (584, 125); FF, DP16KD, DPR16X4 and multipliers the same. Fmax per seed")
 lines.append("1-10: 129.3, 135.1, 126.2, 110.5, 135.9, 132.1, 123.4, 136.7, 128.2, 133.1 MHz, median 130.7 MHz")

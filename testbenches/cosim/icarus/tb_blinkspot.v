@@ -23,10 +23,15 @@ module tb_blinkspot #(
   wire [ 0:0] m_tuser;
   wire [ 1:0] bresp, rresp;
 
+`ifdef BS_GATE_LEVEL
+  // a synthesized netlist (scripts/gatesim.sh) has no parameters: the default build
+  blinkspot_top dut (
+`else
   blinkspot_top #(
       .MAX_WIDTH (MAX_WIDTH),
       .MAX_HEIGHT(MAX_HEIGHT)
   ) dut (
+`endif
       .clk(clk), .rst_n(rst_n),
       .s_axis_tdata(s_tdata), .s_axis_tvalid(s_tvalid), .s_axis_tready(s_tready),
       .s_axis_tuser(s_tuser), .s_axis_tlast(s_tlast),

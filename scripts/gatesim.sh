@@ -14,6 +14,12 @@
 #   default size (the netlist is the default build, so only 512 512 is meaningful there).
 #   CLOCKS: simulate and compare only the first CLOCKS clocks of the stimulus (Icarus runs the
 #   netlist at about 140 clocks/s; GEN_ARGS="512 512" alone is 471951 clocks).
+# COLLISION_X=1: dp16kd_sim.v with DP16KD_COLLISION_X (a read of a cell that the other port
+#   writes in the same clock gives x; the number of blocks where that happened is printed):
+#   shows whether the output depends on what such a read returns.
+# Before the netlists, the DP16KD model itself is checked: testbenches/synth/dp16kd_check.v (RAMs
+#   of every width Yosys maps to DP16KD, non-zero initial contents, read/write collisions) is
+#   synthesized with synth_ecp5 and its netlist must give the RTL's read data for 20000 clocks.
 # FAULT (self-test of the check; both must FAIL): FAULT=expected flips one output bit in the
 #   expected file; FAULT=ram compiles dp16kd_sim.v with DP16KD_FAULT (byte enable 1 of the x18
 #   mode ignored: the upper byte is never written).
@@ -49,6 +55,25 @@ awk '/^module DP16KD[ (]/{skip=1} !skip{print} skip && /^endmodule/{skip=0}' "$l
   > "$work/cells_sim_nodp16kd.v"
 
 # shellcheck disable=SC2086  # GEN_ARGS is a list of words
+# the DP16KD model against Yosys's own view of the block (RTL of dp16kd_check vs its netlist)
+chk=$work/dp16kd_check
+mkdir -p "$chk"
+"${YOSYS[@]}" -q -l "$chk/synth.log" -p "read_verilog $root/testbenches/synth/dp16kd_check.v; \
+  hierarchy -check -top dp16kd_check; synth_ecp5 -top dp16kd_check -json $chk/net.json; \
+  write_verilog -noattr $chk/net.v"
+iverilog -g2005 -s dp16kd_check_tb -o "$chk/rtl.vvp" "$root/testbenches/synth/dp16kd_check.v"
+iverilog -g2005 -DDP16KD_CHECK_NETLIST -I "$lib" -s dp16kd_check_tb -o "$chk/net.vvp" \
+  "$root/testbenches/synth/dp16kd_check.v" "$chk/net.v" "$work/cells_sim_nodp16kd.v" \
+  "$root/testbenches/synth/dp16kd_sim.v"
+vvp -n "$chk/rtl.vvp" +out="$chk/rtl.txt" >/dev/null
+vvp -n "$chk/net.vvp" +out="$chk/net.txt" > "$chk/vvp.log"
+nram=$(grep -c '^mapping memory' "$chk/synth.log" || true)
+if [ "$nram" -ne 6 ] || ! cmp -s "$chk/rtl.txt" "$chk/net.txt" || [ -s "$chk/vvp.log" ]; then
+  echo "gatesim.sh: the DP16KD model check failed (build-gate/dp16kd_check/)"
+  exit 1
+fi
+echo "gatesim.sh: DP16KD model check: 6 RAMs (x1 x2 x4 x9 x18 36-bit), 20000 clocks, netlist = RTL" >&2
+
 "$gen" "$work/stim.txt" "$work/expected.txt" ${GEN_ARGS:-} >&2
 if [ -n "${CLOCKS:-}" ]; then  # the first CLOCKS clocks only (the comparison is per clock)
   for f in stim expected; do
@@ -68,6 +93,7 @@ case "${FAULT:-}" in
   ram) defs=(-DDP16KD_FAULT); echo "gatesim.sh: FAULT=ram: DP16KD x18 byte enable 1 ignored" >&2 ;;
   *) echo "gatesim.sh: FAULT must be expected or ram" >&2; exit 2 ;;
 esac
+[ -n "${COLLISION_X:-}" ] && defs+=(-DDP16KD_COLLISION_X)
 
 status=0
 for json in "${jsons[@]}"; do
@@ -75,13 +101,16 @@ for json in "${jsons[@]}"; do
   out=$work/$name
   mkdir -p "$out"
   "${YOSYS[@]}" -q -p "read_json $json; write_verilog -noattr $out/net.v"
-  iverilog -g2005 -DBS_GATE_LEVEL "${defs[@]}" -I "$lib" -s tb_blinkspot -o "$out/tb.vvp" \
+  iverilog -g2005 -DBS_GATE_LEVEL ${defs[@]+"${defs[@]}"} -I "$lib" -s tb_blinkspot -o "$out/tb.vvp" \
     "$root/testbenches/cosim/icarus/tb_blinkspot.v" "$out/net.v" "$work/cells_sim_nodp16kd.v" \
     "$root/testbenches/synth/dp16kd_sim.v" "$root/testbenches/synth/mult18x18d_sim.v"
   start=$(date +%s)
   vvp -n "$out/tb.vvp" +stim="$work/stim.txt" +out="$out/actual.txt" > "$out/vvp.log"
   secs=$(( $(date +%s) - start ))
-  if grep -q "DP16KD\|MULT18X18D" "$out/vvp.log"; then
+  ncoll=$(grep -c DP16KD_COLLISION_X "$out/vvp.log" || true)
+  note=""
+  [ -n "${COLLISION_X:-}" ] && note=", $ncoll DP16KD with a cross-port read-during-write read as x"
+  if grep -v DP16KD_COLLISION_X "$out/vvp.log" | grep -q "DP16KD\|MULT18X18D"; then
     cat "$out/vvp.log"
     echo "gatesim.sh: $name: FAIL (a block model stopped or warned)"
     status=1
@@ -93,7 +122,7 @@ for json in "${jsons[@]}"; do
     echo "  netlist: $(sed -n "${line}p" "$out/actual.txt")"
     status=1
   else
-    echo "gatesim.sh: $name: PASS, $(wc -l < "$out/actual.txt") clocks equal the C++ model ($secs s)"
+    echo "gatesim.sh: $name: PASS, $(wc -l < "$out/actual.txt") clocks equal the C++ model ($secs s$note)"
   fi
 done
 exit $status

@@ -13,12 +13,14 @@
 // DI8..0 / DI17..9, x36 AD13..5 with AD3..0 the byte enables of its four 9-bit bytes
 // (DIA = bits 17..0, DIB = bits 35..18; read likewise on DOA / DOB). Narrower words are laid out
 // as Yosys's memory_libmap assumes (an 18-bit cell = two 9-bit words, a 9-bit word = two 4-bit
-// words + a ninth bit, and so on), so mixed widths and INITVAL agree with the synthesized netlist.
+// words + a ninth bit, and so on), so that INITVAL agrees with the synthesized netlist (checked
+// for every width by dp16kd_check.v; ports of different widths are not exercised by it).
 // A read on one port of a cell that the other port writes in the same clock returns the OLD
 // bit (what bs_sdp_ram's no_rw_check promises; the silicon's collision behaviour is not
-// modelled). Unused data outputs are 0. Anything else (REGMODE OUTREG, an unknown WRITEMODE or
-// RESETMODE, a width or CSDECODE outside the list, a write on the read port of the 36-bit
-// mode) stops the simulation with a message.
+// modelled; with DP16KD_COLLISION_X defined such a bit reads as x instead, and the first such
+// read of each block is reported). Unused data outputs are 0. Anything else (REGMODE OUTREG,
+// an unknown WRITEMODE or RESETMODE, a width or CSDECODE outside the list, a write on the read
+// port of the 36-bit mode, a write to an unknown address) stops the simulation with a message.
 `default_nettype none
 
 module DP16KD (
@@ -157,6 +159,32 @@ module DP16KD (
     end
   end
 
+`ifdef DP16KD_COLLISION_X
+  // DP16KD_COLLISION_X: a bit that one port reads in the clock the other port writes it reads
+  // as x (TN1264 does not promise the old data across ports; bs_sdp_ram's users should never
+  // look at such a read)
+  integer collisions = 0;
+  function writes_bit;
+    input integer w;
+    input [13:0] ad;
+    input wr;
+    input integer j;
+    integer base, off;
+    reg [3:0] be;
+    begin
+      if (w == 36) begin
+        base = ad[13:5] * 36;
+        be = ad[3:0];
+      end else begin
+        base = ad[13:4] * 18 + (w <= 9 ? ad[3] * 9 : 0) + (w <= 4 ? (ad[2:0] & ~(w - 1)) : 0);
+        be = (w == 18) ? {2'b00, ad[1:0]} : 4'b1111;
+      end
+      off = j - base;
+      writes_bit = wr && off >= 0 && off < w && be[off / 9];
+    end
+  endfunction
+`endif
+
   // 1024 cells x 18 bits, bit (cell * 18 + i); INITVAL_nn holds cells 16nn..16nn+15, cell j
   // in bits j*20 +: 18
   localparam [64*320-1:0] INIT_ALL = {INITVAL_3F, INITVAL_3E, INITVAL_3D, INITVAL_3C, INITVAL_3B, INITVAL_3A, INITVAL_39, INITVAL_38, INITVAL_37, INITVAL_36, INITVAL_35, INITVAL_34, INITVAL_33, INITVAL_32, INITVAL_31, INITVAL_30, INITVAL_2F, INITVAL_2E, INITVAL_2D, INITVAL_2C, INITVAL_2B, INITVAL_2A, INITVAL_29, INITVAL_28, INITVAL_27, INITVAL_26, INITVAL_25, INITVAL_24, INITVAL_23, INITVAL_22, INITVAL_21, INITVAL_20, INITVAL_1F, INITVAL_1E, INITVAL_1D, INITVAL_1C, INITVAL_1B, INITVAL_1A, INITVAL_19, INITVAL_18, INITVAL_17, INITVAL_16, INITVAL_15, INITVAL_14, INITVAL_13, INITVAL_12, INITVAL_11, INITVAL_10, INITVAL_0F, INITVAL_0E, INITVAL_0D, INITVAL_0C, INITVAL_0B, INITVAL_0A, INITVAL_09, INITVAL_08, INITVAL_07, INITVAL_06, INITVAL_05, INITVAL_04, INITVAL_03, INITVAL_02, INITVAL_01, INITVAL_00};
@@ -200,6 +228,14 @@ module DP16KD (
     nw = 36'd0;
     for (k = 0; k < w; k = k + 1) begin
       old[k] = mem[base + k];
+`ifdef DP16KD_COLLISION_X
+      if (writes_bit(DATA_WIDTH_B, {ADB13, ADB12, ADB11, ADB10, ADB9, ADB8, ADB7, ADB6, ADB5, ADB4, ADB3, ADB2, ADB1, ADB0},
+                     CEB && {CSB2, CSB1, CSB0} == CSDEC_B && WEB, base + k)) begin
+        old[k] = 1'bx;
+        collisions = collisions + 1;
+        if (collisions == 1) $display("DP16KD_COLLISION_X %m: first read of a cell written by the other port at %0t", $time);
+      end
+`endif
       nw[k] = (wr && be[k / 9]) ? data[k] : old[k];
       if (wr && be[k / 9]) mem[base + k] <= data[k];  // nonblocking: the other port reads the old bit
     end
@@ -244,6 +280,14 @@ module DP16KD (
     nw = 36'd0;
     for (k = 0; k < w; k = k + 1) begin
       old[k] = mem[base + k];
+`ifdef DP16KD_COLLISION_X
+      if (writes_bit(DATA_WIDTH_A, {ADA13, ADA12, ADA11, ADA10, ADA9, ADA8, ADA7, ADA6, ADA5, ADA4, ADA3, ADA2, ADA1, ADA0},
+                     CEA && {CSA2, CSA1, CSA0} == CSDEC_A && WEA, base + k)) begin
+        old[k] = 1'bx;
+        collisions = collisions + 1;
+        if (collisions == 1) $display("DP16KD_COLLISION_X %m: first read of a cell written by the other port at %0t", $time);
+      end
+`endif
       nw[k] = (wr && be[k / 9]) ? data[k] : old[k];
       if (wr && be[k / 9]) mem[base + k] <= data[k];  // nonblocking: the other port reads the old bit
     end

@@ -17,6 +17,7 @@
 #include "blinkspot/host/args.hpp"
 #include "blinkspot/host/config.hpp"
 #include "blinkspot/host/frame_source.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/params.hpp"
 #include "blinkspot/record.hpp"
 #include "command.hpp"
@@ -167,61 +168,52 @@ std::unique_ptr<Engine> make_engine(const std::string& name) {
 #endif
 }
 
-// Output file or stdout, with error checks. A file is written under a temporary name beside it
-// and renamed at close(): a run that fails leaves no partial file and does not replace an earlier
-// output of the same name (docs/extract.md).
+// Output file or stdout, with error checks (a file through host::OutputFile). A file is written
+// under a temporary name beside it and renamed at close(): a run that fails leaves no partial
+// file and does not replace an earlier output of the same name (docs/extract.md).
 class Output {
  public:
   explicit Output(const std::string& path) : path_(path) {
     if (path == "-") {
-      f_ = stdout;
       path_ = "standard output";
     } else {
       temp_ = path + ".partial";
-      f_ = std::fopen(temp_.c_str(), "wb");
-      if (!f_)
-        throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-      owned_ = true;
+      file_ = host::OutputFile(temp_);
     }
   }
   ~Output() {
-    if (owned_ && f_) {
-      std::fclose(f_);
-      std::remove(temp_.c_str());  // not closed by close(): the run failed
+    if (!temp_.empty() && !renamed_) {  // close() did not finish: the run failed
+      file_ = host::OutputFile();
+      std::remove(temp_.c_str());
     }
   }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
   void write(const void* data, std::size_t n) {
-    if (n != 0 && std::fwrite(data, 1, n, f_) != n)
-      throw std::runtime_error(path_ + ": write error: " + std::strerror(errno));
+    if (file_.is_open()) {
+      file_.write(data, n);
+    } else if (n != 0 && std::fwrite(data, 1, n, stdout) != n) {
+      throw std::runtime_error(host::write_error(path_, errno));
+    }
   }
   void write(const std::string& s) { write(s.data(), s.size()); }
   void close() {
-    const bool bad = std::fflush(f_) != 0 || std::ferror(f_);
-    if (owned_) {
-      const bool bad_close = std::fclose(f_) != 0;
-      f_ = nullptr;
-      if (bad || bad_close) {
-        const std::string why = std::strerror(errno);
-        std::remove(temp_.c_str());
-        throw std::runtime_error(path_ + ": write error: " + why);
-      }
-      if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(temp_.c_str());
-        throw std::runtime_error(path_ + ": cannot replace it: " + why);
-      }
-    } else if (bad) {
-      throw std::runtime_error(path_ + ": write error");
+    if (temp_.empty()) {
+      if (std::fflush(stdout) != 0 || std::ferror(stdout))
+        throw std::runtime_error(host::write_error(path_, errno));
+      return;
     }
+    file_.close();  // (throws on a write error; the destructor removes the file)
+    if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+      throw std::runtime_error(path_ + ": cannot replace it: " + std::strerror(errno));
+    renamed_ = true;
   }
 
  private:
   std::string path_;
-  std::string temp_;  // the file written until close() renames it to path_
-  std::FILE* f_ = nullptr;
-  bool owned_ = false;
+  std::string temp_;  // the file written until close() renames it to path_; empty: stdout
+  host::OutputFile file_;
+  bool renamed_ = false;
 };
 
 // The region lines of one record (words as produced by an engine: exactly one record).

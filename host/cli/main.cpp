@@ -37,10 +37,11 @@ int finish(int rc) {
   errno = 0;
   const bool bad_close = std::fclose(stdout) != 0;
   const int err = bad_flush ? flush_err : errno;
-  if (!bad_flush && !bad_close) return rc;
+  // (a command that failed has said why already; a second message would only repeat it)
+  if ((!bad_flush && !bad_close) || rc != kExitOk) return rc;
   std::fprintf(stderr, "blinkspot: error: cannot write standard output: %s\n",
                err ? std::strerror(err) : "write error");
-  return rc == kExitOk ? kExitFailure : rc;
+  return kExitFailure;
 }
 
 int run(int argc, char** argv) {

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "blinkspot/host/file_storage.hpp"
 #include "blinkspot/host/output_file.hpp"
-#include "file_storage.hpp"
 
 namespace blinkspot::host {
 namespace {
@@ -90,7 +90,7 @@ void check_rotation(const std::string& path, const std::string& key, const cv::M
 }  // namespace
 
 Calibration read_calibration(const std::string& path) {
-  cv::FileStorage fs = detail::open_file_storage(path, "OpenCV FileStorage file");
+  cv::FileStorage fs = open_file_storage(path, "OpenCV FileStorage file");
   Calibration c;
   c.camera_size = read_size(fs, path, "camera_image_size");
   read_matrix(fs, path, "camera_matrix", 3, 3, c.camera_matrix.val);

@@ -11,9 +11,9 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
+#include "blinkspot/host/file_storage.hpp"
 #include "blinkspot/host/output_file.hpp"
 #include "blinkspot/params.hpp"
-#include "file_storage.hpp"
 
 namespace blinkspot::host {
 namespace {
@@ -79,7 +79,7 @@ void read_section(const cv::FileNode& node, const std::string& where,
 }  // namespace
 
 HostConfig load_config(const std::string& path) {
-  cv::FileStorage fs = detail::open_file_storage(path, "YAML/JSON file");
+  cv::FileStorage fs = open_file_storage(path, "YAML/JSON file");
   HostConfig c;
   auto num = [](double& v) {
     return [&v](const cv::FileNode& n, const std::string& w) { v = read_number(n, w); };

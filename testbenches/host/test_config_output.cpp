@@ -112,6 +112,23 @@ TEST_CASE("config: unknown keys, wrong types and out-of-range values are named")
   REQUIRE_THROWS_WITH(load_config("/nonexistent/cfg.yaml"), Catch::Contains("cannot open"));
 }
 
+TEST_CASE("config: a key or section written twice is an error naming it, not a lost setting") {
+  // OpenCV keeps both entries and its lookups return the first: the second would be ignored.
+  write_text("cfg_dup.yaml", "%YAML:1.0\n---\npipeline:\n  theta_b: 60\n  theta_b: 70\n");
+  REQUIRE_THROWS_WITH(load_config("cfg_dup.yaml"),
+                      Catch::Contains("cfg_dup.yaml: key 'pipeline.theta_b' appears twice"));
+  write_text("cfg_dup.yaml", "%YAML:1.0\n---\npipeline:\n  theta_b: 60\npipeline:\n  theta_l: 2\n");
+  REQUIRE_THROWS_WITH(load_config("cfg_dup.yaml"), Catch::Contains("key 'pipeline' appears twice"));
+  write_text("cfg_dup.json", R"({"tracking": {"k_f": 3, "k_f": 4}})");
+  REQUIRE_THROWS_WITH(load_config("cfg_dup.json"),
+                      Catch::Contains("key 'tracking.k_f' appears twice"));
+  // the same key in two different sections is not a repeat
+  write_text("cfg_dup.json", R"({"pipeline": {"theta_b": 60}, "tracking": {"k_f": 3}})");
+  REQUIRE(load_config("cfg_dup.json").theta_b == 60);
+  std::remove("cfg_dup.yaml");
+  std::remove("cfg_dup.json");
+}
+
 namespace {
 
 FrameResult sample_frame() {

@@ -267,6 +267,15 @@ TEST_CASE("scene files: an unknown key is an error naming the file and the key")
   REQUIRE_THROWS_WITH(load_scene(mo), Catch::Contains("motion.speed_mps"));
 }
 
+TEST_CASE("scene files: a key written twice is an error naming the file and the key") {
+  const std::string f = scene_file("twice.yaml", "frames: 3\nframes: 4\n");
+  REQUIRE_THROWS_WITH(load_scene(f),
+                      Catch::Contains(f) && Catch::Contains("'frames' appears twice"));
+  const std::string obj = scene_file(
+      "twice_obj.json", R"({"objects": [{"type": "box", "size_mm": [1, 1, 1], "type": "box"}]})");
+  REQUIRE_THROWS_WITH(load_scene(obj), Catch::Contains("'objects[0].type' appears twice"));
+}
+
 TEST_CASE("a directory given as a scene file is an error, not an empty scene") {
   const std::string f = scene_file("any.yaml", "frames: 3\n");
   const std::string dir = f.substr(0, f.find_last_of('/'));

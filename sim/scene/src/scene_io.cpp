@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blinkspot/host/file_storage.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/params.hpp"
 #include "blinkspot/scene/defaults.hpp"
@@ -216,6 +217,7 @@ Scene load_scene(const std::string& path) {
   if (!fs.isOpened()) throw std::runtime_error(path + ": not valid JSON/YAML");
   const Reader r{path};
   const cv::FileNode root = fs.root();
+  host::check_unique_keys(root, path);
   Scene s;
   if (root.empty() || root.isNone()) return s;
   r.keys(root, "",

@@ -101,7 +101,8 @@ struct HostConfig {
 };
 
 // Reads a YAML (.yaml/.yml) or JSON (.json) file; absent keys keep their defaults. Throws
-// std::runtime_error naming the file and the bad key; unknown keys are errors too (typos).
+// std::runtime_error naming the file and the bad key; unknown keys are errors too (typos), and
+// so is a key or section written twice.
 HostConfig load_config(const std::string& path);
 void save_config(const std::string& path, const HostConfig& c);
 // Throws std::invalid_argument naming the first out-of-range parameter.

@@ -263,6 +263,19 @@ TEST_CASE("calibration YAML: a rotation key that is not a rotation is an error n
   std::remove(path.c_str());
 }
 
+TEST_CASE("calibration YAML: a key written twice is an error naming the key") {
+  const std::string path = "test_calibration_twice.yaml";
+  write_calibration(path, oblique_rig());
+  {
+    std::ofstream f(path, std::ios::app);
+    f << "camera_image_size: [ 640, 480 ]\n";  // a second size: which one is meant?
+  }
+  REQUIRE_THROWS_WITH(
+      read_calibration(path),
+      Catch::Contains(path) && Catch::Contains("'camera_image_size' appears twice"));
+  std::remove(path.c_str());
+}
+
 TEST_CASE("columns and row order derived from the calibration match the projected spots") {
   const synth::Rig rig = synth::make_rig();
   const Reconstructor rec(synth::config_for(rig), rig.calib);

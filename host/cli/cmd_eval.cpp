@@ -146,12 +146,7 @@ int run_eval(const std::vector<std::string>& args) {
   }
   host::HostConfig config;
   if (!config_path.empty()) {
-    try {
-      config = host::load_checked_config(config_path);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "blinkspot eval: error: %s\n", e.what());
-      return kExitFailure;
-    }
+    config = host::load_checked_config(config_path);  // throws: main() names the command
     opt.config = &config;
   }
   const scene::EngineFactory factory = engine_factory(engine);

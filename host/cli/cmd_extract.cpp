@@ -249,13 +249,7 @@ int run_extract(const std::vector<std::string>& args) {
   }
   if (!o.config.empty()) {
     // The file's thresholds stand in for the defaults; the command line's win over the file.
-    host::HostConfig hc;
-    try {
-      hc = host::load_checked_config(o.config);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "blinkspot extract: error: %s\n", e.what());
-      return kExitFailure;
-    }
+    const host::HostConfig hc = host::load_checked_config(o.config);  // throws: see main()
     if (!o.theta_b_given) o.theta_b = hc.theta_b;
     if (!o.theta_l_given) o.theta_l = hc.theta_l;
   }

@@ -120,16 +120,11 @@ int run_render(const std::vector<std::string>& args) {
   if (!pattern.empty()) s.pattern.type = pattern;
   s.render.threads = threads;
   if (!config_path.empty() && s.pattern.type != "gs") {
-    try {
-      const host::HostConfig c = host::load_checked_config(config_path);
-      const std::string m = scene::pattern_mismatch(s, c.pattern);
-      if (!m.empty())
-        throw std::runtime_error(config_path + ": " + m +
-                                 " (the scene file defines the rendered pattern)");
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "blinkspot render: error: %s\n", e.what());
-      return kExitFailure;
-    }
+    const host::HostConfig c = host::load_checked_config(config_path);  // throws: see main()
+    const std::string m = scene::pattern_mismatch(s, c.pattern);
+    if (!m.empty())
+      throw std::runtime_error(config_path + ": " + m +
+                               " (the scene file defines the rendered pattern)");
   }
   const std::vector<cv::Mat> seq = scene::pattern_sequence(s, s.pattern.type);
   scene::Renderer r(s);

@@ -33,12 +33,7 @@ int run_scenes(const std::vector<std::string>& args) {
 #ifdef HAVE_BLINKSPOT_SCENE
   host::HostConfig config;
   if (!config_path.empty()) {
-    try {
-      config = host::load_checked_config(config_path);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "blinkspot scenes: error: %s\n", e.what());
-      return kExitFailure;
-    }
+    config = host::load_checked_config(config_path);  // throws: main() names the command
   }
   for (const auto& [name, desc] : scene::builtin_scenes()) {
     std::string mark;

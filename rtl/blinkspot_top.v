@@ -75,8 +75,9 @@ module blinkspot_top #(
       $display("blinkspot_top: MAX_WIDTH must be a multiple of 4 in 16..2048");
       $finish;
     end
-    if (OUT_FIFO_DEPTH < 16) begin
-      $display("blinkspot_top: OUT_FIFO_DEPTH must be at least 16");
+    if (OUT_FIFO_DEPTH < BS_MIN_OUT_FIFO_DEPTH || OUT_FIFO_DEPTH > BS_LARGEST_OUT_FIFO_DEPTH ||
+        (OUT_FIFO_DEPTH & (OUT_FIFO_DEPTH - 1)) != 0) begin
+      $display("blinkspot_top: OUT_FIFO_DEPTH must be a power of two in 16..524288");
       $finish;
     end
   end
@@ -164,6 +165,7 @@ module blinkspot_top #(
   wire [   `BS_CELL_COORD_BITS-1:0] lb_item_cell_y1;
   wire [`BS_TRAILER_FLAGS_BITS-1:0] lb_item_flags;
   wire                              lb_busy;
+  wire                              lb_frame_drop;
 
   // bs_record_builder outputs
   wire                              rb_valid;
@@ -231,7 +233,8 @@ module blinkspot_top #(
       .region_drop_i  (rb_region_drop),
       .record_done_i  (rb_record_done),
       .record_flags_i (rb_record_flags),
-      .img_drop_i     (ds_img_drop)
+      .img_drop_i     (ds_img_drop),
+      .frame_drop_i   (lb_frame_drop)
   );
 
   bs_frame_sync #(
@@ -379,7 +382,8 @@ module blinkspot_top #(
       .item_cell_x1_o    (lb_item_cell_x1),
       .item_cell_y1_o    (lb_item_cell_y1),
       .item_flags_o      (lb_item_flags),
-      .busy_o            (lb_busy)
+      .busy_o            (lb_busy),
+      .frame_drop_o      (lb_frame_drop)
   );
 
   bs_record_builder #(

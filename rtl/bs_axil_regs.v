@@ -59,7 +59,8 @@ module bs_axil_regs #(
     input  wire [                       1:0] region_drop_i,
     input  wire                              record_done_i,
     input  wire [`BS_TRAILER_FLAGS_BITS-1:0] record_flags_i,
-    input  wire                              img_drop_i  // bs_data_selector
+    input  wire                              img_drop_i,  // bs_data_selector
+    input  wire                              frame_drop_i  // bs_labeler: a frame not labeled
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -162,7 +163,7 @@ module bs_axil_regs #(
     status_set[BS_STATUS_LABELS_EXHAUSTED] = record_done_i & record_flags_i[BS_FLAG_LABELS_EXHAUSTED];
     status_set[BS_STATUS_REGIONS_DROPPED] = (region_drop_i != 2'd0);
     status_set[BS_STATUS_LABELER_OVERRUN] = record_done_i & record_flags_i[BS_FLAG_LABELER_OVERRUN];
-    status_set[BS_STATUS_RECORD_DROPPED] = (rec_drop_i != 2'd0) | img_drop_i;
+    status_set[BS_STATUS_RECORD_DROPPED] = (rec_drop_i != 2'd0) | img_drop_i | frame_drop_i;
     status_set[BS_STATUS_CONFIG_REJECTED] = w_rejected;
   end
 
@@ -199,8 +200,8 @@ module bs_axil_regs #(
   endfunction
   // Any counter or status event this clock (simulation speed: the counters and the status are
   // updated only then or on a write; the same values, they would add zero otherwise).
-  wire events = malformed_i | (rec_drop_i != 2'd0) | img_drop_i | (region_drop_i != 2'd0) |
-      record_done_i;
+  wire events = malformed_i | (rec_drop_i != 2'd0) | img_drop_i | frame_drop_i |
+      (region_drop_i != 2'd0) | record_done_i;
 
   always @(posedge clk) begin
     if (!rst_n) begin
@@ -285,7 +286,8 @@ module bs_axil_regs #(
         record_count_q    <= 32'd0;
       end else if (events) begin
         malformed_count_q <= malformed_count_q + {31'd0, malformed_i};
-        dropped_records_q <= dropped_records_q + {30'd0, rec_drop_i} + {31'd0, img_drop_i};
+        dropped_records_q <= dropped_records_q + {30'd0, rec_drop_i} + {31'd0, img_drop_i} +
+            {31'd0, frame_drop_i};
         exhausted_count_q <= exhausted_count_q +
             {31'd0, record_done_i & record_flags_i[BS_FLAG_LABELS_EXHAUSTED]};
         dropped_regions_q <= dropped_regions_q + {30'd0, region_drop_i};

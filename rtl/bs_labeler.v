@@ -108,7 +108,10 @@ module bs_labeler #(
     output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_x1_o,
     output reg  [   `BS_CELL_COORD_BITS-1:0] item_cell_y1_o,
     output reg  [`BS_TRAILER_FLAGS_BITS-1:0] item_flags_o,
-    output reg                               busy_o
+    output reg                               busy_o,
+    // One clock after a sof_i that found the descriptor queue full: that frame is not labeled
+    // and gets no record, so the register block counts it as a dropped record.
+    output reg                               frame_drop_o
 );
 
   // The shared constants file defines more than this module uses.
@@ -609,7 +612,7 @@ module bs_labeler #(
   // ---------------------------------------------------------------------------------------------
   // Next state.
   reg [3:0] state_d;
-  reg in_frame_d, in_overrun_d;
+  reg in_frame_d, in_overrun_d, frame_drop_d;
   reg [FA:0] cell_wr_ptr_d, cell_rd_ptr_d;
   reg [QA:0] desc_wr_ptr_d, end_wr_ptr_d;
   reg malformed_d, exhausted_d;
@@ -670,6 +673,7 @@ module bs_labeler #(
       end_wr_ptr_d = end_wr_ptr_q + 1'b1;
       in_frame_d = 1'b0;
     end
+    frame_drop_d = 1'b0;
     if (sof_i) begin
       // A frame that finds the descriptor queue full is not labeled at all (docs/labeler.md).
       if (desc_wr_ptr_q - cur_ptr_q != QDEPTH[QA:0]) begin
@@ -677,6 +681,8 @@ module bs_labeler #(
         desc_wr_ptr_d = desc_wr_ptr_q + 1'b1;
         in_frame_d = 1'b1;
         in_overrun_d = 1'b0;
+      end else begin
+        frame_drop_d = 1'b1;
       end
     end
 
@@ -1078,6 +1084,7 @@ module bs_labeler #(
       item_cell_y1_o <= {CO{1'b0}};
       item_flags_o <= {`BS_TRAILER_FLAGS_BITS{1'b0}};
       busy_o <= 1'b0;
+      frame_drop_o <= 1'b0;
     end else begin
       in_frame_q <= in_frame_d;
       in_overrun_q <= in_overrun_d;
@@ -1199,6 +1206,7 @@ module bs_labeler #(
         item_flags_o <= trl_now ? trl_flags : {`BS_TRAILER_FLAGS_BITS{1'b0}};
       end
       busy_o <= (desc_wr_ptr_d != cur_ptr_d) | trl_now;
+      frame_drop_o <= frame_drop_d;
     end
   end
 

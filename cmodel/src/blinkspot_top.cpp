@@ -1,5 +1,7 @@
 #include "blinkspot/model/blinkspot_top.hpp"
 
+#include <stdexcept>
+
 #include "blinkspot/params.hpp"
 
 namespace blinkspot::model {
@@ -17,6 +19,15 @@ int top_col_width(int max_width) {
 }
 
 namespace {
+// blinkspot_top.v's initial-block check of OUT_FIFO_DEPTH (the others are the modules' own).
+const TopParams& checked(const TopParams& p) {
+  const int d = p.out_fifo_depth;
+  if (d < kMinOutFifoDepth || d > kLargestOutFifoDepth || (d & (d - 1)) != 0)
+    throw std::invalid_argument(
+        "blinkspot_top: OUT_FIFO_DEPTH must be a power of two in 16..524288");
+  return p;
+}
+
 // blinkspot_top.v's ITEM_DEPTH: ITEM_FIFO_DEPTH, or when it is 0 a power of two >= the cells of
 // a row (the labeler's largest REGION burst, at a frame's end), at least kMinItemFifoDepth.
 int top_item_depth(const TopParams& p) {
@@ -28,7 +39,7 @@ int top_item_depth(const TopParams& p) {
 }  // namespace
 
 blinkspot_top::blinkspot_top(const TopParams& p)
-    : params_(p),
+    : params_(checked(p)),
       u_regs(p.max_width, p.max_height, p.max_labels),
       u_frame_sync(top_col_width(p.max_width)),
       u_binarize(),
@@ -99,6 +110,7 @@ void blinkspot_top::step(const Inputs& in) {
   ri.record_done = rbo.record_done;
   ri.record_flags = rbo.record_flags;
   ri.img_drop = so.img_drop;
+  ri.frame_drop = lo.frame_drop;
 
   bs_frame_sync::Inputs fi;
   fi.s_tdata = in.s_axis_tdata;

@@ -121,7 +121,7 @@ void bs_axil_regs::step(const Inputs& in) {
   if (in.region_drop != 0) status_set |= 1u << kStatusRegionsDropped;
   if (in.record_done && (in.record_flags & (1u << kFlagLabelerOverrun)))
     status_set |= 1u << kStatusLabelerOverrun;
-  if (in.rec_drop != 0 || in.img_drop) status_set |= 1u << kStatusRecordDropped;
+  if (in.rec_drop != 0 || in.img_drop || in.frame_drop) status_set |= 1u << kStatusRecordDropped;
   if (w_rejected) status_set |= 1u << kStatusConfigRejected;
 
   // read decode
@@ -243,7 +243,7 @@ void bs_axil_regs::step(const Inputs& in) {
     record_count_q = 0;
   } else {
     malformed_count_q += in.malformed ? 1u : 0u;
-    dropped_records_q += in.rec_drop + (in.img_drop ? 1u : 0u);
+    dropped_records_q += in.rec_drop + (in.img_drop ? 1u : 0u) + (in.frame_drop ? 1u : 0u);
     exhausted_count_q +=
         (in.record_done && (in.record_flags & (1u << kFlagLabelsExhausted))) ? 1u : 0u;
     dropped_regions_q += in.region_drop;

@@ -270,8 +270,9 @@ void bs_labeler::step(const Inputs& in) {
     end_wr_ptr_d = (end_wr_ptr_q + 1) & qmask_;
     in_frame_d = false;
   }
+  const bool frame_drop_d = in.sof && ((desc_wr_ptr_q - cur_ptr_q) & qmask_) == qdepth;
   if (in.sof) {
-    if (((desc_wr_ptr_q - cur_ptr_q) & qmask_) != qdepth) {
+    if (!frame_drop_d) {
       dq_in.we = true;
       dq_in.waddr = desc_wr_ptr_q & (qdepth - 1);
       dq_in.wdata =
@@ -615,6 +616,7 @@ void bs_labeler::step(const Inputs& in) {
     out_d.item_flags = trl_now ? trl_flags : 0;
   }
   out_d.busy = desc_wr_ptr_d != cur_ptr_d || trl_now;
+  out_d.frame_drop = frame_drop_d;
 
   // ---- instrumentation: clocks from a row's scan start to the next row boundary
   if (state_q == ST_ROW && state_d == ST_SCAN) {

@@ -20,6 +20,10 @@ localparam integer BS_LARGEST_MAX_LABELS = 65536;  // largest MAX_LABELS the lab
 // The record builder's item FIFO, when blinkspot_top derives its depth (ITEM_FIFO_DEPTH = 0):
 // a power of two >= MAX_WIDTH / 4 (the labeler's largest REGION burst), at least this.
 localparam integer BS_MIN_ITEM_FIFO_DEPTH = 256;
+// OUT_FIFO_DEPTH: a power of two in this range (the record builder counts free words in at most
+// 20 bits; below 16 words a header and trailer would not fit beside the record being sent).
+localparam integer BS_MIN_OUT_FIFO_DEPTH     = 16;
+localparam integer BS_LARGEST_OUT_FIFO_DEPTH = 524288;
 
 // Record words (docs/interfaces.md section 2.1).
 localparam [31:0]  BS_SYNC_HEADER     = 32'h4B505342;  // bytes "BSPK"

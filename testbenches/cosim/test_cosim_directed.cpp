@@ -420,6 +420,54 @@ TEST_CASE("an image frame that overflows the FIFO loses its rest and is counted 
   });
 }
 
+TEST_CASE("back-to-back tiny frames the labeler cannot keep up with are counted as dropped records",
+          "[cosim]") {
+  // 16x8 frames with no gap arrive faster than the labeler finishes them (its per-frame setup
+  // and complete phases outlast 32 beats), so its descriptor queue fills and some frames are
+  // not labeled: each such frame must be counted, and every record that does leave is exact.
+  REQUIRE_LOCKSTEP(
+      "frames_back_to_back", Build::Default, kSeed, [](model::TopDriver& d, Lockstep&) {
+        d.reset();
+        Config c;
+        c.width = 16;
+        c.height = 8;
+        program(d, c);
+        constexpr std::uint32_t kFrames = 100;
+        std::vector<Frame> frames;
+        for (std::uint32_t i = 0; i < kFrames; ++i) {
+          Frame f(c.width, c.height, kBlack);
+          f.at(static_cast<int>(i % 16), static_cast<int>(i % 8)) = kWhite;
+          frames.push_back(f);
+        }
+        const std::size_t from = d.received.size();
+        for (const Frame& f : frames)
+          d.queue_beats(model::frame_beats(f.px.data(), c.width, c.height));
+        drain(d);
+        const auto recs = split_records(
+            {d.received.begin() + static_cast<std::ptrdiff_t>(from), d.received.end()});
+        const std::uint32_t first = d.read(kRegFrameCount) - kFrames;
+        for (const auto& words : recs) {
+          Record r;
+          const std::string pe = parse_record(words, r);
+          CHECK_OR_RETURN(pe.empty(), pe);
+          const std::uint32_t i = r.frame_index - first;
+          CHECK_OR_RETURN(i < kFrames,
+                          "record of an unknown frame " + std::to_string(r.frame_index));
+          const std::string e = diff_words(words, expected_words(frames[i], c, r.frame_index));
+          CHECK_OR_RETURN(e.empty(), "frame " + std::to_string(i) + ": " + e);
+        }
+        const std::uint32_t dropped = d.read(kRegDroppedRecords);
+        CHECK_OR_RETURN(dropped > 0 && recs.size() < kFrames,
+                        "no frame was dropped: test too weak");
+        CHECK_OR_RETURN(recs.size() + dropped == kFrames,
+                        std::to_string(recs.size()) + " records + " + std::to_string(dropped) +
+                            " dropped != " + std::to_string(kFrames) + " frames");
+        CHECK_OR_RETURN(d.read(kRegRecordCount) == recs.size(), "RECORD_COUNT != records received");
+        CHECK_OR_RETURN(d.read(kRegStatus) & status_bit(kStatusRecordDropped), "RECORD_DROPPED");
+        return std::string();
+      });
+}
+
 TEST_CASE("more open regions than MAX_LABELS set LABELS_EXHAUSTED and EXHAUSTED_COUNT", "[cosim]") {
   REQUIRE_LOCKSTEP(
       "label_exhaustion", Build::SmallLabels, kSeed, [](model::TopDriver& d, Lockstep& ls) {

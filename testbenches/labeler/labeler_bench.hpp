@@ -318,6 +318,7 @@ inline std::string compare_outputs(const Outputs& e, const Outputs& a) {
   chk("item_cell_y1", e.item_cell_y1, a.item_cell_y1);
   chk("item_flags", e.item_flags, a.item_flags);
   chk("busy", e.busy, a.busy);
+  chk("frame_drop", e.frame_drop, a.frame_drop);
   return s.str();
 }
 

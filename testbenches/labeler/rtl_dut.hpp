@@ -51,6 +51,7 @@ class RtlDut : public Dut {
     o.item_cell_y1 = top_->item_cell_y1_o;
     o.item_flags = top_->item_flags_o;
     o.busy = top_->busy_o;
+    o.frame_drop = top_->frame_drop_o;
     return o;
   }
 

@@ -28,6 +28,10 @@ inline constexpr int kLargestMaxLabels = 65536;
 // The record builder's item FIFO, when blinkspot_top derives its depth (ITEM_FIFO_DEPTH = 0):
 // a power of two >= MAX_WIDTH / 4 (the labeler's largest REGION burst), at least this.
 inline constexpr int kMinItemFifoDepth = 256;
+// OUT_FIFO_DEPTH: a power of two in this range (the record builder counts free words in at most
+// 20 bits; below 16 words a header and trailer would not fit beside the record being sent).
+inline constexpr int kMinOutFifoDepth = 16;
+inline constexpr int kLargestOutFifoDepth = 524288;
 
 // Record words (docs/interfaces.md section 2.1).
 inline constexpr std::uint32_t kSyncHeader = 0x4B505342u;   // bytes "BSPK"

@@ -28,6 +28,7 @@ class bs_axil_regs {
     bool record_done = false;
     std::uint32_t record_flags = 0;
     bool img_drop = false;
+    bool frame_drop = false;  // bs_labeler: a frame not labeled (descriptor queue full)
   };
   struct Outputs {
     bool awready = false;

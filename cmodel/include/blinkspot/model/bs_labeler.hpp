@@ -45,6 +45,8 @@ class bs_labeler {
     std::uint32_t item_cell_y1 = 0;
     std::uint32_t item_flags = 0;
     bool busy = false;
+    // One clock after a sof that found the descriptor queue full (that frame gets no record).
+    bool frame_drop = false;
   };
 
   bs_labeler(int max_width, int max_height, int max_labels);

@@ -98,7 +98,8 @@ struct SpotPoint {
 
 void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& truth,
                  const std::vector<SpotPoint>& pts, Scorer& sc, std::vector<ProfilePoint>* prof,
-                 double band, std::ostream* detail, double spot_reach) {
+                 double band, std::ostream* detail, const std::string& detail_tail,
+                 double spot_reach) {
   for (const SpotPoint& p : pts) {
     Vec3 surf;
     const double z_true = rend.surface_point(k, p.x_c, p.y_c, surf) ? surf.z() : NAN;
@@ -123,7 +124,7 @@ void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& trut
               << (wrong                                                ? "wrong_id"
                   : std::abs(p.point.z() - z_true) >= d::kInaccurateMm ? "inaccurate"
                                                                        : "ok")
-              << ',' << p.size << '\n';
+              << ',' << p.size << detail_tail;
   }
   for (const SpotTruth& t : truth) {
     if (!t.visible) continue;
@@ -138,7 +139,7 @@ void score_spots(const Renderer& rend, int k, const std::vector<SpotTruth>& trut
       }
     if (!found && detail)
       *detail << k << ',' << t.spot.xi << ',' << t.spot.eta << ',' << t.image.x() << ','
-              << t.image.y() << ",," << t.point.z() << ",missed,\n";
+              << t.image.y() << ",," << t.point.z() << ",missed," << detail_tail;
   }
 }
 
@@ -214,10 +215,13 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
   pp_mat.leftCols<3>() = mod.projector.K * mod.projector.R;
   pp_mat.col(3) = mod.projector.K * mod.projector.t;
 
-  std::unique_ptr<std::ofstream> detail;
-  if (!opt.detail_csv.empty()) {
-    detail = std::make_unique<std::ofstream>(opt.detail_csv);
-    *detail << "frame,xi,eta,x_c,y_c,z,z_true,status,size\n";
+  std::ostream* const detail = opt.detail;
+  // The columns every diagnosis row ends with (method, speed; detail_csv_header()).
+  std::string detail_tail;
+  if (detail) {
+    std::ostringstream t;
+    t << ',' << method << ',' << res.speed_mps << '\n';
+    detail_tail = t.str();
   }
   // Frames that count (see EvalOptions::window_mm).
   auto scored = [&](int k) {
@@ -318,7 +322,7 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
           }
         }
         score_spots(rend, kk, truths[kk], pts, sc, kk == k_mid ? profile : nullptr,
-                    opt.profile_band_mm, detail.get(), reach);
+                    opt.profile_band_mm, detail, detail_tail, reach);
       }
     }
     bar.update(k + 1);
@@ -342,23 +346,22 @@ EvalResult evaluate_one(const Scene& scene, const std::string& method, double sp
                                   rend.surface_point(k, p.x_c, p.y_c, surf) ? surf.z() : NAN});
           }
       score_spots(rend, k, truths[k], pts, sc, k == k_mid ? profile : nullptr, opt.profile_band_mm,
-                  detail.get(), reach);
+                  detail, detail_tail, reach);
       // Regions without a point (no column, no ID, or the ID withdrawn), for the diagnosis.
       if (detail)
         for (const host::SpotResult& sr : fr.spots)
           if (!(sr.identified() && sr.has_point))
             *detail << k << ',' << sr.xi << ',' << sr.eta << ',' << sr.x_c << ',' << sr.y_c
-                    << ",,,no_id," << sr.size << '\n';
+                    << ",,,no_id," << sr.size << detail_tail;
     }
   }
   sc.finish();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  if (detail) {
-    // a full disk shows at the latest when the buffered rest is written
-    detail->close();
-    if (detail->fail()) throw std::runtime_error(host::write_error(opt.detail_csv, errno));
-  }
   return res;
+}
+
+const char* detail_csv_header() {
+  return "frame,xi,eta,x_c,y_c,z,z_true,status,size,method,speed\n";
 }
 
 std::string results_json(const std::vector<EvalResult>& rs) {

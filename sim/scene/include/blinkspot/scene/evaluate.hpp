@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -58,9 +59,10 @@ struct EvalOptions {
   // scored (mm; 0: every frame), so that every speed is scored over the same stretch of scene
   // (the cuboid in view) instead of being diluted by empty level plane at high speeds.
   double window_mm = 30.0;
-  // If set, every scored BSP/MSP point and every missed visible spot is written here as CSV
-  // (frame, xi, eta, x_c, y_c, z, z_true, status) for diagnosis.
-  std::string detail_csv;
+  // If set, a CSV row (detail_csv_header(): frame, xi, eta, x_c, y_c, z, z_true, status, size,
+  // method, speed) is appended here for every scored BSP/MSP point, every BSP region without a
+  // point and every missed visible spot, for diagnosis. GS scores pixels, not spots: no rows.
+  std::ostream* detail = nullptr;
   // If non-null: time (s), measured z and true z of spot (track_xi, track_eta) in every scored
   // frame it was identified in (seed Fig. 4.17 follows the (7, 7)-th spot).
   std::vector<ProfilePoint>* track = nullptr;
@@ -76,6 +78,9 @@ using EngineFactory = std::function<std::unique_ptr<Engine>()>;
 EvalResult evaluate_one(const Scene& scene, const std::string& method, double speed,
                         const EngineFactory& engine, const EvalOptions& opt,
                         std::vector<ProfilePoint>* profile = nullptr);
+
+// The header line of the diagnosis CSV (EvalOptions::detail), with its newline.
+const char* detail_csv_header();
 
 // JSON array of results (the `blinkspot eval --json` format).
 std::string results_json(const std::vector<EvalResult>& r);

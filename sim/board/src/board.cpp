@@ -177,11 +177,24 @@ bool BoardResult::zero_loss() const {
 }
 
 void validate(const BoardConfig& c) {
+  validate_settings(c);
+  require(c.exposure_us * c.fps <= 1e6, "the exposure must be between 0 and one frame period");
+}
+
+std::string frame_rate_problem(const BoardConfig& c, int width, int height) {
+  try {
+    frame_timing(width, height, c.fps, c.pixel_clock_hz, c.line_blanking);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void validate_settings(const BoardConfig& c) {
   require(c.pixel_clock_hz > 0 && std::isfinite(c.pixel_clock_hz), "the pixel clock must be > 0");
   require(c.fps > 0 && std::isfinite(c.fps), "the frame rate must be > 0");
   require(c.line_blanking >= 0, "line blanking must be >= 0 clocks");
-  require(c.exposure_us >= 0 && c.exposure_us * c.fps <= 1e6,
-          "the exposure must be between 0 and one frame period");
+  require(c.exposure_us >= 0, "the exposure must be >= 0");
   require(c.readout_delay_us >= 0, "the readout delay must be >= 0");
   require(c.frames >= 0, "the frame count must be >= 0");
   require(c.theta_b >= 0 && c.theta_b <= 255, "theta_b must be in 0..255");
@@ -323,6 +336,11 @@ BoardResult run_board(const BoardConfig& cfg, const FrameSet& set, const HostSet
   BoardResult r;
   Reader rd(buf);
   fields(rd, r);
+  if (host.reconstruct) {
+    r.host_results = host.have_calibration ? BoardResult::HostResults::kPoints
+                                           : BoardResult::HostResults::kIdentifiedSpots;
+    r.host_k_f = host.config.tracking.k_f;
+  }
   return r;
 }
 

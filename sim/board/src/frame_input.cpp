@@ -57,8 +57,11 @@ FrameSet render_scene(const InputSpec& spec, HostSetup& host) {
   }
   if (s.pattern.type == "bsp") {
     host.reconstruct = true;
+    // The pattern is the scene's. K_f = 0 unless a configuration file says otherwise: the board
+    // measures the latency to 3D points, and a real-time host filters causally (K_f future
+    // frames would add K_f frame periods to it; docs/board.md "Host").
     host.config.pattern = scene::host_pattern_params(s);
-    host.config.tracking.k_f = 0;
+    if (!host.config_from_file) host.config.tracking.k_f = 0;
     host.calibration_path =
         spec.work_dir + "/blinkspot_board_calibration_" + std::to_string(::getpid()) + ".yaml";
     scene::write_calibration(r.module(), host.calibration_path);

@@ -52,6 +52,18 @@ void stats_json(std::ostream& o, const LatencyStats& s) {
 
 }  // namespace
 
+const char* host_results_name(const BoardResult& r) {
+  switch (r.host_results) {
+    case BoardResult::HostResults::kPoints:
+      return "3d_points";
+    case BoardResult::HostResults::kIdentifiedSpots:
+      return "identified_spots";
+    case BoardResult::HostResults::kRegions:
+      break;
+  }
+  return "regions";
+}
+
 std::vector<double> latencies_us(const BoardResult& r, bool points) {
   std::vector<double> v;
   for (const FrameMeasure& m : r.frames) {
@@ -104,13 +116,35 @@ std::string summary_text(const BoardConfig& cfg, const BoardResult& r,
     << r.counters.status << std::dec << "\n";
   o << "  host saw    " << r.host_records << " records, " << r.host_gap_frames
     << " frames missing, " << r.host_truncated << " truncated records, " << r.host_dropped_regions
-    << " dropped regions, " << r.host_parse_errors << " parse errors; " << r.host_points
-    << " points\n";
+    << " dropped regions, " << r.host_parse_errors << " parse errors\n";
+  // What the host library made of them: the figure and its latency count only that.
+  const char* what = "regions parsed";
+  const char* ready = "regions parsed";
+  switch (r.host_results) {
+    case BoardResult::HostResults::kPoints:
+      what = "3D points";
+      ready = "3D points ready";
+      break;
+    case BoardResult::HostResults::kIdentifiedSpots:
+      what = "identified spots (IDs only: no calibration, no 3D points)";
+      ready = "IDs ready";
+      break;
+    case BoardResult::HostResults::kRegions:
+      break;
+  }
+  o << "  host results " << r.host_points << " " << what;
+  if (r.host_k_f >= 0)
+    o << "; reconstruction with K_f = " << r.host_k_f
+      << (r.host_k_f == 0 ? " (causal: results as each frame arrives)" : " frames of delay");
+  else
+    o << " (no reconstruction: give --calibration, or a scene as INPUT)";
+  o << "\n";
   o << "  every loss noticed by the host: " << (r.every_loss_noticed ? "yes" : "NO")
     << " (registers " << (r.counters_consistent ? "agree" : "DISAGREE") << ")\n";
   for (bool points : {false, true}) {
     const LatencyStats s = latency_stats(r, points);
-    o << (points ? "  latency to 3D points ready (us): " : "  latency to record in host (us):  ")
+    o << (points ? std::string("  latency to ") + ready + " (us): "
+                 : std::string("  latency to record in host (us): "))
       << "median " << fmt(s.median_us, 1) << ", p99 " << fmt(s.p99_us, 1) << ", min "
       << fmt(s.min_us, 1) << ", max " << fmt(s.max_us, 1) << " over " << s.count << " frames\n";
   }
@@ -180,6 +214,7 @@ void write_json(const std::string& path, const BoardConfig& cfg, const BoardResu
     << ", \"frames_missing\": " << r.host_gap_frames << ", \"truncated\": " << r.host_truncated
     << ", \"dropped_regions\": " << r.host_dropped_regions
     << ", \"parse_errors\": " << r.host_parse_errors << ", \"points\": " << r.host_points
+    << ", \"points_are\": \"" << host_results_name(r) << "\", \"k_f\": " << r.host_k_f
     << ", \"every_loss_noticed\": " << (r.every_loss_noticed ? "true" : "false")
     << ", \"registers_agree\": " << (r.counters_consistent ? "true" : "false") << "},\n";
   o << "  \"fifo\": {\"high_water_words\": " << r.fifo_high_water

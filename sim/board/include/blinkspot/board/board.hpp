@@ -49,6 +49,12 @@ struct BoardConfig {
 
 // Checks every field; throws std::invalid_argument naming the first bad one.
 void validate(const BoardConfig& c);
+// validate() but for the exposure against the frame period: a frame rate the camera cannot
+// reach for the frame size (frame_rate_problem) is the better message, and needs the size.
+void validate_settings(const BoardConfig& c);
+// Why the camera cannot stream width x height frames at c.fps ("... the frame rate must be at
+// most N fps"), or "" when it can.
+std::string frame_rate_problem(const BoardConfig& c, int width, int height);
 
 // Why the board's pipeline build cannot take width x height frames ("frame size 4100x4 is not
 // taken by the board's pipeline build (multiples of 4, 16x4 .. 512x512)"), or "" when it can.
@@ -58,6 +64,9 @@ std::string frame_size_problem(int width, int height);
 struct HostSetup {
   bool reconstruct = false;  // run host::Reconstructor (needs config + calibration or IDs-only)
   host::HostConfig config;
+  // `config` came from a file (board --config): a scene input keeps its tracking.k_f instead
+  // of the board's causal K_f = 0 (docs/board.md "Host").
+  bool config_from_file = false;
   bool have_calibration = false;
   std::string calibration_path;
 };
@@ -87,7 +96,7 @@ struct FrameMeasure {
   std::uint32_t regions_received = 0;
   std::uint16_t flags = 0;
   std::uint16_t dropped_regions = 0;
-  std::uint32_t points = 0;  // 3D points (or identified spots without a calibration)
+  std::uint32_t points = 0;  // what BoardResult::host_results says: 3D points, IDs or regions
   FrameFate fate = FrameFate::kLost;
   bool host_noticed = false;  // for a lost or truncated frame: the host flagged it
 };
@@ -132,7 +141,13 @@ struct BoardResult {
   std::uint64_t host_truncated = 0;        // records with a trailer flag
   std::uint64_t host_dropped_regions = 0;  // sum of the trailers' dropped_regions
   std::uint64_t host_parse_errors = 0;     // CRC / framing errors of the record reader
-  std::uint64_t host_points = 0;
+  std::uint64_t host_points = 0;           // summed FrameMeasure::points: see host_results
+  // What the host library produced, and so what `points` counts: regions parsed (no
+  // reconstruction), identified spots (reconstruction without a calibration: IDs only) or 3D
+  // points (with a calibration). Set by run_board() from the HostSetup.
+  enum class HostResults : std::uint8_t { kRegions, kIdentifiedSpots, kPoints };
+  HostResults host_results = HostResults::kRegions;
+  int host_k_f = -1;  // the reconstructor's K_f (tracking.k_f); -1: no reconstruction
   bool counters_consistent = false;  // the registers agree with what the host saw
   bool every_loss_noticed = false;   // every lost or truncated frame was flagged by the host
   // Derived.

@@ -30,7 +30,8 @@ bool is_grid_input(const std::string& input);
 host::Frame grid_frame(int spots_x, int spots_y, int width, int height);
 
 // Loads or renders the frames; for a scene also sets up `host` for reconstruction with the
-// scene's pattern and calibration (K_f = 0: results as soon as a frame is in). Throws
+// scene's pattern and calibration (K_f = 0: results as soon as a frame is in, unless
+// host.config_from_file: then host.config's tracking.k_f). Throws
 // std::runtime_error / host::FrameSourceError with a message naming the input.
 FrameSet load_frames(const InputSpec& spec, HostSetup& host);
 

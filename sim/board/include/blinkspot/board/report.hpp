@@ -21,6 +21,9 @@ LatencyStats latency_stats(const BoardResult& r, bool points);
 // Every arrived frame's latency in microseconds, in frame order.
 std::vector<double> latencies_us(const BoardResult& r, bool points);
 
+// What BoardResult::host_points counts: "3d_points", "identified_spots" or "regions".
+const char* host_results_name(const BoardResult& r);
+
 std::string summary_text(const BoardConfig& cfg, const BoardResult& r,
                          const std::string& input_description);
 // Throw std::runtime_error on I/O failure.

@@ -8,14 +8,17 @@
 
 #if defined(HAVE_BLINKSPOT_SCENE) && __has_include("blinkspot/host/reconstruct.hpp")
 #define BLINKSPOT_EVAL 1
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "blinkspot/engine.hpp"
 #include "blinkspot/host/args.hpp"
 #include "blinkspot/host/output_file.hpp"
+#include "blinkspot/host/patterns.hpp"
 #include "blinkspot/scene/evaluate.hpp"
 #include "blinkspot/scene/patterns.hpp"
 #ifdef HAVE_BLINKSPOT_RTL_ENGINE
@@ -25,29 +28,6 @@
 
 namespace blinkspot::cli {
 namespace {
-
-const char* kUsage =
-    "usage: blinkspot eval --scene FILE|NAME [--speeds LIST] [--methods bsp,msp,gs]\n"
-    "                      [--engine fast|model|rtl] [--config FILE] [--json FILE] [options]\n\n"
-    "Renders the scene, extracts region records with the engine, reconstructs 3D points\n"
-    "(BSP: the host's tracker; MSP and GS: the baselines of seed 4.3.1) and scores them\n"
-    "against the renderer's ground truth (docs/scene.md).\n\n"
-    "  --scene FILE|NAME  scene file or built-in (blinkspot scenes)\n"
-    "  --speeds LIST      comma-separated module speeds in m/s along X_c (centred pass);\n"
-    "                     default: the scene's own motion\n"
-    "  --methods LIST     any of bsp, msp, gs (default bsp,msp,gs)\n"
-    "  --engine NAME      fast (default), model (cycle model) or rtl (Verilated RTL)\n"
-    "  --config FILE      host configuration (docs/interfaces.md 4.5): the pipeline\n"
-    "                     thresholds and the BSP tracker's tracking and output sections (the\n"
-    "                     pattern is the scene's; default: the thesis's parameters)\n"
-    "  --json FILE        write the results as a JSON array\n"
-    "  --frames N         override the scene's frame count\n"
-    "  --profile-png FILE centre-line profile (z against x) of the middle frame, per method,\n"
-    "                     at the first speed\n"
-    "  --speed-png FILE   inaccurate points (%) against speed, per method\n"
-    "  --track-png FILE   z of BSP spot (7, 7) against time (seed Fig. 4.17)\n"
-    "  --detail-csv FILE  every scored spot point and missed spot (diagnosis)\n"
-    "  --quiet            no progress bars\n";
 
 #ifdef BLINKSPOT_EVAL
 // Argument limits: far beyond any real use, they keep a typo from meaning hours of rendering.
@@ -86,62 +66,136 @@ cv::Scalar method_colour(const std::string& m) {
   return cv::Scalar(20, 20, 210);
 }
 
-int run_eval(const std::vector<std::string>& args) {
-  std::string scene_arg, json, engine = "fast", profile_png, speed_png, track_png, config_path;
+constexpr const char* kUsageLine =
+    "blinkspot eval --scene FILE|NAME [--speeds LIST] [--methods bsp,msp,gs]\n"
+    "                      [--engine fast|model|rtl] [--config FILE] [--json FILE] [options]";
+constexpr const char* kDescription =
+    "Renders the scene, extracts region records with the engine, reconstructs 3D points\n"
+    "(BSP: the host's tracker; MSP and GS: the baselines of seed 4.3.1) and scores them\n"
+    "against the renderer's ground truth (docs/scene.md). BSP scores frames from 2Q on (the\n"
+    "first full ID cycle): fewer frames are a usage error.\n"
+    "Exit status: 0 ok, 1 bad scene or configuration file, I/O error; 2 bad arguments.";
+
+const std::vector<std::string> kValueOptions = {
+    "scene",  "speeds",      "methods",   "engine",    "config",    "json",
+    "frames", "profile-png", "speed-png", "track-png", "detail-csv"};
+
+void declare(host::Args& a) {
+  constexpr const char* kMore = "\n                          ";
+  a.option("scene", "FILE|NAME", "scene file or built-in (blinkspot scenes)");
+  a.option("speeds", "LIST",
+           std::string("comma-separated module speeds in m/s along X_c (centred") + kMore +
+               "pass); default: the scene's own motion");
+  a.option("methods", "LIST", "any of bsp, msp, gs (default bsp,msp,gs)");
+  a.option("engine", "NAME", "fast (default), model (cycle model) or rtl (Verilated RTL)");
+  a.option("config", "FILE",
+           std::string("host configuration (docs/interfaces.md 4.5): the pipeline") + kMore +
+               "thresholds and the BSP tracker's tracking and output sections" + kMore +
+               "(the pattern is the scene's; default: the thesis's parameters)");
+  a.option("json", "FILE", "write the results as a JSON array");
+  a.option("frames", "N", "override the scene's frame count");
+  a.option("profile-png", "FILE",
+           std::string("centre-line profile (z against x) of the middle frame, per") + kMore +
+               "method, at the first speed");
+  a.option("speed-png", "FILE", "inaccurate points (%) against speed, per method");
+  a.option("track-png", "FILE",
+           std::string("z of BSP spot (7, 7) against time (seed Fig. 4.17); needs") + kMore +
+               "bsp in --methods");
+  a.option("detail-csv", "FILE",
+           std::string("one CSV for the whole run: every scored spot point, BSP region") + kMore +
+               "without a point and missed spot of every BSP/MSP run, with" + kMore +
+               "method and speed columns (GS scores pixels: no rows; docs/scene.md)");
+  a.flag("quiet", "no progress bars");
+}
+
+// `--name VALUE` where VALUE is another option: the value is missing (host::Args would take
+// the option as the value).
+void reject_options_as_values(const std::vector<std::string>& args,
+                              const std::vector<std::string>& value_options) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i].rfind("--", 0) != 0 || args[i].find('=') != std::string::npos) continue;
+    const std::string name = args[i].substr(2);
+    bool takes_value = false;
+    for (const auto& v : value_options) takes_value |= v == name;
+    if (takes_value && args[i + 1].rfind("--", 0) == 0)
+      throw host::UsageError("option '--" + name + "' needs a value");
+    if (takes_value) ++i;
+  }
+}
+
+// A plot goes through cv::imencode, which picks the format from the extension: checked before
+// the run rather than after it.
+void check_image_name(const std::string& flag, const std::string& path) {
+  if (path.empty()) throw host::UsageError(flag + " needs a file name");
+  const std::size_t dot = path.rfind('.'), slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash) ||
+      dot + 1 == path.size())
+    throw host::UsageError(flag + " '" + path +
+                           "' has no file extension to choose an image format (e.g. .png)");
+  if (!cv::haveImageWriter(path))
+    throw host::UsageError(flag + " '" + path + "': no image format for the extension '" +
+                           path.substr(dot) + "' (e.g. .png)");
+}
+
+int run_eval(const std::vector<std::string>& argv) {
+  host::Args args(kUsageLine, kDescription);
+  declare(args);
+  std::string scene_arg, json, engine = "fast", profile_png, speed_png, track_png, config_path,
+                               detail_csv;
   scene::EvalOptions opt;
   bool speeds_given = false;
   try {
-    for (size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        std::printf("%s", kUsage);
-        return kExitOk;
-      } else if (a == "--scene") {
-        scene_arg = value();
-      } else if (a == "--speeds") {
-        const std::string list = value();
-        const std::vector<std::string> items = split(list);
-        if (items.empty() || list.find(",,") != std::string::npos || list.front() == ',' ||
-            list.back() == ',')
-          throw std::invalid_argument("--speeds '" + list + "' is not a list of numbers");
-        for (const auto& v : items)
-          opt.speeds.push_back(host::parse_number("--speeds", v, -kMaxSpeedMps, kMaxSpeedMps));
-        speeds_given = true;
-      } else if (a == "--methods") {
-        opt.methods = split(value());
-        for (const auto& m : opt.methods)
-          if (m != "bsp" && m != "msp" && m != "gs")
-            throw std::invalid_argument("unknown method '" + m + "' (bsp, msp, gs)");
-      } else if (a == "--engine") {
-        engine = value();
-      } else if (a == "--config") {
-        config_path = value();
-      } else if (a == "--json") {
-        json = value();
-      } else if (a == "--frames") {
-        opt.frames = host::parse_int(a, value(), 1, kMaxFrames);
-      } else if (a == "--profile-png") {
-        profile_png = value();
-      } else if (a == "--speed-png") {
-        speed_png = value();
-      } else if (a == "--track-png") {
-        track_png = value();
-      } else if (a == "--detail-csv") {
-        opt.detail_csv = value();
-      } else if (a == "--quiet") {
-        opt.progress = false;
-      } else {
-        throw std::invalid_argument("unknown option " + a);
-      }
+    reject_options_as_values(argv, kValueOptions);
+    args.parse(argv);
+    if (args.help_requested()) {
+      std::fputs(args.help().c_str(), stdout);
+      return kExitOk;
     }
-    if (scene_arg.empty()) throw std::invalid_argument("need --scene");
-    if (opt.methods.empty()) throw std::invalid_argument("--methods is empty");
-  } catch (const std::exception& e) {  // std::invalid_argument, host::UsageError
-    std::fprintf(stderr, "blinkspot eval: %s\n\n%s", e.what(), kUsage);
+    scene_arg = args.require("scene");
+    if (auto v = args.get("speeds")) {
+      const std::string list = *v;
+      const std::vector<std::string> items = split(list);
+      if (items.empty() || list.find(",,") != std::string::npos || list.front() == ',' ||
+          list.back() == ',')
+        throw host::UsageError("--speeds '" + list + "' is not a list of numbers");
+      for (const auto& item : items)
+        opt.speeds.push_back(host::parse_number("--speeds", item, -kMaxSpeedMps, kMaxSpeedMps));
+      speeds_given = true;
+    }
+    if (auto v = args.get("methods")) {
+      opt.methods = split(*v);
+      for (const auto& m : opt.methods)
+        if (m != "bsp" && m != "msp" && m != "gs")
+          throw host::UsageError("unknown method '" + m + "' (bsp, msp, gs)");
+      if (opt.methods.empty()) throw host::UsageError("--methods is empty");
+    }
+    if (auto v = args.get("engine")) {
+      engine = *v;
+      if (engine != "fast" && engine != "model" && engine != "rtl")
+        throw host::UsageError("--engine '" + engine + "' is not fast, model or rtl");
+    }
+    if (auto v = args.get("config")) {
+      if (v->empty()) throw host::UsageError("--config needs a file name");
+      config_path = *v;
+    }
+    if (auto v = args.get("json")) {
+      if (v->empty()) throw host::UsageError("--json needs a file name");
+      json = *v;
+    }
+    if (auto v = args.get("frames")) opt.frames = host::parse_int("--frames", *v, 1, kMaxFrames);
+    if (auto v = args.get("profile-png")) check_image_name("--profile-png", profile_png = *v);
+    if (auto v = args.get("speed-png")) check_image_name("--speed-png", speed_png = *v);
+    if (auto v = args.get("track-png")) check_image_name("--track-png", track_png = *v);
+    if (auto v = args.get("detail-csv")) {
+      if (v->empty()) throw host::UsageError("--detail-csv needs a file name");
+      detail_csv = *v;
+    }
+    if (args.has("quiet")) opt.progress = false;
+    const bool bsp = std::find(opt.methods.begin(), opt.methods.end(), "bsp") != opt.methods.end();
+    if (!track_png.empty() && !bsp)
+      throw host::UsageError("--track-png plots a BSP spot: it needs bsp in --methods");
+  } catch (const host::UsageError& e) {
+    std::fprintf(stderr, "blinkspot eval: %s\n(see 'blinkspot eval --help')\n", e.what());
     return kExitUsage;
   }
   host::HostConfig config;
@@ -161,6 +215,33 @@ int run_eval(const std::vector<std::string>& args) {
       return kExitFailure;
     }
   }
+  // BSP scores frames from 2Q on (the first full ID cycle), GS whole Gray-code cycles: a
+  // shorter run scores nothing.
+  const int frames = opt.frames > 0 ? opt.frames : s.frames;
+  const int first_scored = 2 * host::pattern_count(scene::host_pattern_params(s));
+  auto wants = [&](const char* m) {
+    return std::find(opt.methods.begin(), opt.methods.end(), m) != opt.methods.end();
+  };
+  std::string too_short;
+  if (wants("bsp") && frames <= first_scored)
+    too_short = "bsp scores frames from 2Q = " + std::to_string(first_scored) +
+                " on (the first full ID cycle): it needs --frames " +
+                std::to_string(first_scored + 1) + " or more";
+  else if (wants("gs") && frames < s.pattern.gray_bits)
+    too_short = "gs scores whole Gray-code cycles of " + std::to_string(s.pattern.gray_bits) +
+                " frames: it needs --frames " + std::to_string(s.pattern.gray_bits) + " or more";
+  if (!too_short.empty()) {
+    std::fprintf(stderr,
+                 "blinkspot eval: %s; this run has %d frames\n(see 'blinkspot eval --help')\n",
+                 too_short.c_str(), frames);
+    return kExitUsage;
+  }
+  // One diagnosis file for the whole run, opened before it (a bad path fails at once).
+  host::OutputFile detail;
+  if (!detail_csv.empty()) {
+    detail = host::OutputFile(detail_csv);
+    detail.write(scene::detail_csv_header());
+  }
   std::vector<double> speeds = opt.speeds;
   if (!speeds_given) speeds = {NAN};
   std::vector<scene::EvalResult> results;
@@ -168,8 +249,11 @@ int run_eval(const std::vector<std::string>& args) {
   for (size_t si = 0; si < speeds.size(); ++si)
     for (const std::string& m : opt.methods) {
       std::vector<scene::ProfilePoint> prof;
+      std::ostringstream rows;
+      opt.detail = detail.is_open() ? &rows : nullptr;
       results.push_back(scene::evaluate_one(s, m, speeds[si], factory, opt,
                                             si == 0 && !profile_png.empty() ? &prof : nullptr));
+      if (detail.is_open()) detail.write(rows.str());
       const scene::EvalResult& r = results.back();
       std::printf(
           "%-4s %4.1f m/s  frames %4d  points %7ld  inaccurate %6.2f %%  rms %6.3f mm  (inliers "
@@ -178,6 +262,11 @@ int run_eval(const std::vector<std::string>& args) {
           r.method.c_str(), r.speed_mps, r.scored_frames, r.points, r.inaccurate_pct, r.rms_mm,
           r.rms_inlier_mm, r.identified_pct, r.wrong_id_pct, r.seconds);
       std::fflush(stdout);
+      if (r.scored_frames == 0)
+        std::fprintf(stderr,
+                     "blinkspot eval: warning: %s at %.1f m/s scored no frame (none within the "
+                     "scored window of docs/scene.md 5): its figures are empty\n",
+                     r.method.c_str(), r.speed_mps);
       if (!prof.empty()) {
         std::sort(prof.begin(), prof.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
         profile_points[m] = prof;
@@ -202,6 +291,7 @@ int run_eval(const std::vector<std::string>& args) {
       profiles.push_back(truth);
     }
   }
+  if (detail.is_open()) detail.close();
   if (!json.empty()) host::write_file(json, scene::results_json(results));
   if (!profile_png.empty())
     scene::write_plot(profile_png, "centre-line profile: " + s.name, "x (mm, module frame)",
@@ -240,11 +330,7 @@ int run_eval(const std::vector<std::string>& args) {
   return kExitOk;
 }
 #else
-int run_eval(const std::vector<std::string>& args) {
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::printf("%s", kUsage);
-    return kExitOk;
-  }
+int run_eval(const std::vector<std::string>&) {
   std::fprintf(stderr,
                "blinkspot eval: built without the scene simulator or the host reconstruction\n");
   return kExitFailure;

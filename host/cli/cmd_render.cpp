@@ -9,10 +9,13 @@
 #ifdef HAVE_BLINKSPOT_SCENE
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -29,88 +32,141 @@
 namespace blinkspot::cli {
 namespace {
 
+#ifdef HAVE_BLINKSPOT_SCENE
+
 // Argument limits: far beyond any real use, they keep a typo from meaning hours of rendering.
 constexpr int kMaxFrames = 1000000;
 constexpr double kMaxSpeedMps = 100.0;  // module speed along X_c
 constexpr int kMaxThreads = 256;
 
-const char* kUsage =
-    "usage: blinkspot render --scene FILE|NAME --out DIR [options]\n\n"
+constexpr const char* kUsageLine = "blinkspot render --scene FILE|NAME --out DIR [options]";
+constexpr const char* kDescription =
     "Renders the camera frames of a scene lit by its projector pattern sequence.\n\n"
-    "  --scene FILE|NAME  scene file (JSON/YAML, docs/scene.md) or built-in (blinkspot scenes)\n"
-    "  --out DIR          output directory (created)\n"
-    "  --pattern TYPE     bsp, msp or gs (default: the scene's)\n"
-    "  --frames N         override the scene's frame count\n"
-    "  --speed MPS        module speed along X_c in m/s (linear motion, centred pass)\n"
-    "  --format png|raw   frames as frame_NNNNNN.png (default) or one frames.raw (8-bit,\n"
-    "                     row-major, frame after frame)\n"
-    "  --truth            also write truth/height_NNNNNN.png (16-bit, 0.01 mm units, 0 = none)\n"
-    "  --seed N           noise seed\n"
-    "  --threads N        render threads (default 1)\n"
-    "  --quiet            no progress bar\n"
-    "  --config FILE      host configuration (docs/interfaces.md 4.5) the records will be\n"
-    "                     reconstructed with: an error unless its pattern section describes\n"
-    "                     the scene's spots and projector (the scene file defines them)\n\n"
     "Always written: calibration.yaml (docs/interfaces.md 4.4), spots.csv (per frame and spot:\n"
-    "true image position, visibility and 3D point), poses.csv (module offset per frame).\n";
+    "true image position, visibility and 3D point), poses.csv (module offset per frame).\n"
+    "A DIR that already holds render outputs (frame_NNNNNN.png, frames.raw, spots.csv,\n"
+    "poses.csv, calibration.yaml, truth/height_NNNNNN.png) is refused unless --overwrite is\n"
+    "given, which first removes exactly those files (nothing else in DIR).\n"
+    "Exit status: 0 ok, 1 bad scene or configuration file, an earlier render in DIR, I/O error;\n"
+    "2 bad arguments.";
 
-#ifdef HAVE_BLINKSPOT_SCENE
+// The options that take a value (a value that is itself an option means the value is missing).
+const std::vector<std::string> kValueOptions = {"scene",  "out",  "pattern", "frames", "speed",
+                                                "format", "seed", "threads", "config"};
+
+void declare(host::Args& a) {
+  a.option("scene", "FILE|NAME",
+           "scene file (JSON/YAML, docs/scene.md) or built-in (blinkspot scenes)");
+  a.option("out", "DIR", "output directory (created)");
+  a.option("pattern", "TYPE", "bsp, msp or gs (default: the scene's)");
+  a.option("frames", "N", "override the scene's frame count");
+  a.option("speed", "MPS", "module speed along X_c in m/s (linear motion, centred pass)");
+  a.option("format", "png|raw",
+           "frames as frame_NNNNNN.png (default) or one frames.raw (8-bit,\n"
+           "                          row-major, frame after frame)");
+  a.flag("truth", "also write truth/height_NNNNNN.png (16-bit, 0.01 mm units, 0 = none)");
+  a.option("seed", "N", "noise seed");
+  a.option("threads", "N", "render threads (default 1)");
+  a.flag("quiet", "no progress bar");
+  a.option("config", "FILE",
+           "host configuration (docs/interfaces.md 4.5) the records will be\n"
+           "                          reconstructed with: an error unless its pattern section\n"
+           "                          describes the scene's spots and projector (the scene file\n"
+           "                          defines them)");
+  a.flag("overwrite",
+         "replace an earlier render in DIR: remove its frame, truth, spots,\n"
+         "                          poses and calibration files first");
+}
+
+// `--name VALUE` where VALUE is another option: the value is missing (host::Args would take
+// the option as the value).
+void reject_options_as_values(const std::vector<std::string>& args,
+                              const std::vector<std::string>& value_options) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i].rfind("--", 0) != 0 || args[i].find('=') != std::string::npos) continue;
+    const std::string name = args[i].substr(2);
+    bool takes_value = false;
+    for (const auto& v : value_options) takes_value |= v == name;
+    if (takes_value && args[i + 1].rfind("--", 0) == 0)
+      throw host::UsageError("option '--" + name + "' needs a value");
+    if (takes_value) ++i;
+  }
+}
+
+bool is_numbered(const std::string& name, const std::string& prefix, const std::string& suffix) {
+  if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return false;
+  for (std::size_t i = prefix.size(); i < name.size() - suffix.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(name[i]))) return false;
+  return true;
+}
+
+// The files of an earlier render in `dir` (the ones render writes; nothing else).
+std::vector<std::filesystem::path> render_outputs(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> found;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return found;
+  for (const char* f : {"calibration.yaml", "spots.csv", "poses.csv", "frames.raw"})
+    if (fs::exists(fs::path(dir) / f, ec)) found.push_back(fs::path(dir) / f);
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (is_numbered(e.path().filename().string(), "frame_", ".png")) found.push_back(e.path());
+  const fs::path truth = fs::path(dir) / "truth";
+  if (fs::is_directory(truth, ec))
+    for (const auto& e : fs::directory_iterator(truth, ec))
+      if (is_numbered(e.path().filename().string(), "height_", ".png")) found.push_back(e.path());
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
 void make_dir(const std::string& d) {
   if (::mkdir(d.c_str(), 0755) != 0 && errno != EEXIST)
     throw std::runtime_error("cannot create directory " + d);
 }
 
-int run_render(const std::vector<std::string>& args) {
+int run_render(const std::vector<std::string>& argv) {
+  host::Args args(kUsageLine, kDescription);
+  declare(args);
   std::string scene_arg, out, pattern, format = "png", config_path;
   int frames = -1, threads = 1;
   long seed = -1;
   double speed = NAN;
-  bool truth = false, quiet = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        std::printf("%s", kUsage);
-        return kExitOk;
-      } else if (a == "--scene") {
-        scene_arg = value();
-      } else if (a == "--out") {
-        out = value();
-      } else if (a == "--pattern") {
-        pattern = value();
-      } else if (a == "--frames") {
-        frames = host::parse_int(a, value(), 1, kMaxFrames);
-      } else if (a == "--speed") {
-        speed = host::parse_number(a, value(), -kMaxSpeedMps, kMaxSpeedMps);
-      } else if (a == "--format") {
-        format = value();
-        if (format != "png" && format != "raw")
-          throw std::invalid_argument("--format '" + format + "' is not png or raw");
-      } else if (a == "--seed") {
-        seed = host::parse_int(a, value(), 0, std::numeric_limits<int>::max());
-      } else if (a == "--threads") {
-        threads = host::parse_int(a, value(), 1, kMaxThreads);
-      } else if (a == "--truth") {
-        truth = true;
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (a == "--config") {
-        config_path = value();
-      } else {
-        throw std::invalid_argument("unknown option " + a);
-      }
-    } catch (const std::exception& e) {  // std::invalid_argument, host::UsageError
-      std::fprintf(stderr, "blinkspot render: %s\n\n%s", e.what(), kUsage);
-      return kExitUsage;
+  bool truth = false, quiet = false, overwrite = false;
+  try {
+    reject_options_as_values(argv, kValueOptions);
+    args.parse(argv);
+    if (args.help_requested()) {
+      std::fputs(args.help().c_str(), stdout);
+      return kExitOk;
     }
-  }
-  if (scene_arg.empty() || out.empty()) {
-    std::fprintf(stderr, "blinkspot render: need %s\n\n%s", scene_arg.empty() ? "--scene" : "--out",
-                 kUsage);
+    scene_arg = args.require("scene");
+    out = args.require("out");
+    if (auto v = args.get("pattern")) {
+      pattern = *v;
+      if (pattern != "bsp" && pattern != "msp" && pattern != "gs")
+        throw host::UsageError("--pattern '" + pattern + "' is not bsp, msp or gs");
+    }
+    if (auto v = args.get("frames")) frames = host::parse_int("--frames", *v, 1, kMaxFrames);
+    if (auto v = args.get("speed"))
+      speed = host::parse_number("--speed", *v, -kMaxSpeedMps, kMaxSpeedMps);
+    if (auto v = args.get("format")) {
+      format = *v;
+      if (format != "png" && format != "raw")
+        throw host::UsageError("--format '" + format + "' is not png or raw");
+    }
+    if (auto v = args.get("seed"))
+      seed = host::parse_int("--seed", *v, 0, std::numeric_limits<int>::max());
+    if (auto v = args.get("threads")) threads = host::parse_int("--threads", *v, 1, kMaxThreads);
+    if (auto v = args.get("config")) {
+      if (v->empty()) throw host::UsageError("--config needs a file name");
+      config_path = *v;
+    }
+    truth = args.has("truth");
+    quiet = args.has("quiet");
+    overwrite = args.has("overwrite");
+  } catch (const host::UsageError& e) {
+    std::fprintf(stderr, "blinkspot render: %s\n(see 'blinkspot render --help')\n", e.what());
     return kExitUsage;
   }
   scene::Scene s = scene::resolve_scene(scene_arg);
@@ -125,6 +181,21 @@ int run_render(const std::vector<std::string>& args) {
     if (!m.empty())
       throw std::runtime_error(config_path + ": " + m +
                                " (the scene file defines the rendered pattern)");
+  }
+  // An earlier render in DIR would leave its frames beside the new ones (a folder that mixes
+  // two scenes for `blinkspot extract DIR`): refused, or with --overwrite removed first.
+  const std::vector<std::filesystem::path> old = render_outputs(out);
+  if (!old.empty() && !overwrite) {
+    std::fprintf(stderr,
+                 "blinkspot render: error: %s already holds render outputs (%zu files, e.g. %s): "
+                 "give another --out, or --overwrite to remove them first\n",
+                 out.c_str(), old.size(), old.front().filename().c_str());
+    return kExitFailure;
+  }
+  for (const auto& p : old) {
+    std::error_code ec;
+    if (!std::filesystem::remove(p, ec) || ec)
+      throw std::runtime_error(p.string() + ": cannot remove it: " + ec.message());
   }
   const std::vector<cv::Mat> seq = scene::pattern_sequence(s, s.pattern.type);
   scene::Renderer r(s);

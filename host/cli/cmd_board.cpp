@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -117,33 +118,34 @@ bool parse(const std::vector<std::string>& args, Options& o) {
                                                "--csv",
                                                "--json",
                                                "--fifo-trace"};
-  std::vector<std::string> inputs;
+  // host::Args takes options only: INPUT (an argument that is neither an option nor an
+  // option's value) is set aside first.
+  host::Args parser("blinkspot board [options] INPUT", "");
+  for (const auto& w : with_value) parser.option(w.substr(2), "V", "");
+  parser.flag("quiet", "");
+  std::vector<std::string> inputs, options;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string a = args[i];
+    const std::string& a = args[i];
     if (a.empty() || a[0] != '-') {
       inputs.push_back(a);
       continue;
     }
-    if (a == "-h" || a == "--help") return false;
-    if (a == "--quiet") {
-      o.quiet = true;
-      continue;
-    }
-    std::string v;
-    const std::size_t eq = a.find('=');
-    bool has_value = false;
-    if (eq != std::string::npos) {
-      v = a.substr(eq + 1);
-      a = a.substr(0, eq);
-      has_value = true;
-    }
-    bool known = false;
-    for (const auto& w : with_value) known |= a == w;
-    if (!known) throw UsageError("unknown option '" + args[i] + "'");
-    if (!has_value) {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      v = args[++i];
-    }
+    options.push_back(a);
+    if (a.rfind("--", 0) != 0 || a.find('=') != std::string::npos) continue;
+    bool takes_value = false;
+    for (const auto& w : with_value) takes_value |= a == w;
+    if (!takes_value || i + 1 >= args.size()) continue;
+    // A value that is itself an option: the value is missing (`--csv --quiet`).
+    if (args[i + 1].rfind("--", 0) == 0) throw UsageError("option '" + a + "' needs a value");
+    options.push_back(args[++i]);
+  }
+  parser.parse(options);
+  if (parser.help_requested()) return false;
+  o.quiet = parser.has("quiet");
+  for (const std::string& a : with_value) {
+    const std::optional<std::string> value = parser.get(a.substr(2));
+    if (!value) continue;
+    const std::string& v = *value;
     board::BoardConfig& c = o.cfg;
     if (a == "--dut") {
       if (v != "rtl" && v != "model") throw UsageError("--dut '" + v + "' is not rtl or model");
@@ -263,17 +265,42 @@ int run_board_cmd(const std::vector<std::string>& args) {
     }
   }
   try {
-    board::validate(o.cfg);
+    board::validate_settings(o.cfg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "blinkspot board: %s\n(see 'blinkspot board --help')\n", e.what());
     return kExitUsage;
   }
   try {
     board::HostSetup host;
-    const board::FrameSet set = board::load_frames(o.input, host);
     if (!o.config_path.empty()) {
+      // Before the frames: a scene input then keeps the file's tracking (K_f) and output
+      // sections; its pattern is always the scene's.
       host.config = host::load_config(o.config_path);
+      host.config_from_file = true;
       host.reconstruct = true;
+    }
+    const board::FrameSet set = board::load_frames(o.input, host);
+    // The frame rate against the frame size (known now), then the exposure against the
+    // period: bad arguments, reported before anything is simulated.
+    if (!set.frames.empty()) {
+      std::string problem =
+          board::frame_rate_problem(o.cfg, set.frames.front().width, set.frames.front().height);
+      if (!problem.empty()) {
+        char fps[32];
+        std::snprintf(fps, sizeof fps, "%g", o.cfg.fps);
+        problem = std::string("--fps ") + fps + ": " + problem;
+      } else {
+        try {
+          board::validate(o.cfg);
+        } catch (const std::exception& e) {
+          problem = e.what();
+        }
+      }
+      if (!problem.empty()) {
+        std::fprintf(stderr, "blinkspot board: %s\n(see 'blinkspot board --help')\n",
+                     problem.c_str());
+        return kExitUsage;
+      }
     }
     if (!o.calibration_path.empty()) {
       host.have_calibration = true;

@@ -275,8 +275,42 @@ TEST_CASE("board_command_rejects_bad_arguments_with_clear_errors", "[board]") {
   REQUIRE_THAT(out, Catch::Contains("/nonexistent/frames"));
   REQUIRE(run_cli("--stall-trace /nonexistent/trace grid:16x16", out) == 1);
   REQUIRE_THAT(out, Catch::Contains("/nonexistent/trace"));
-  REQUIRE(run_cli("--fps 4000 grid:16x16", out) == 1);
+  REQUIRE(run_cli("--fps 4000 grid:16x16", out) == 2);  // a bad argument for the frame size
   REQUIRE_THAT(out, Catch::Contains("frame rate must be at most"));
+}
+
+TEST_CASE("board_command_an_unreachable_fps_is_a_usage_error_naming_the_highest_rate", "[board]") {
+  std::string out;
+  // Beyond one frame period of exposure too: the frame rate is the message that helps.
+  REQUIRE(run_cli("--fps 1000000 --frames 1 grid:4x4", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("the frame rate must be at most") &&
+                        Catch::Contains("--fps 1e+06") && !Catch::Contains("exposure"));
+  REQUIRE(run_cli("--fps 3000 --frames 1 grid:4x4", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("the frame rate must be at most"));
+  // A reachable rate with too long an exposure: still a usage error, about the exposure.
+  REQUIRE(run_cli("--size 128x128 --fps 8000 --exposure-us 200 --frames 1 grid:4x4", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("exposure"));
+}
+
+TEST_CASE("board_command_parses_with_args_a_missing_value_and_name_equals_value", "[board]") {
+  std::string out;
+  REQUIRE(run_cli("--csv --quiet grid:4x4", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("'--csv' needs a value"));
+  REQUIRE(run_cli("--dut=model --size=128x128 --fps=8000 --frames=1 --quiet grid:4x4", out) == 0);
+  REQUIRE_THAT(out, Catch::Contains("1 exact"));
+}
+
+TEST_CASE("board_command_summary_says_what_the_host_counted", "[board]") {
+  std::string out;
+  // No reconstruction: regions, not points.
+  REQUIRE(run_cli("--dut model --size 128x128 --fps 8000 --frames 1 --quiet grid:4x4", out) == 0);
+  REQUIRE_THAT(out, Catch::Contains("host results 16 regions parsed") &&
+                        Catch::Contains("latency to regions parsed") &&
+                        !Catch::Contains("3D points"));
+  // A scene: 3D points, with the causal K_f the board uses.
+  REQUIRE(run_cli("--dut model --frames 2 --quiet cuboid", out) == 0);
+  REQUIRE_THAT(out, Catch::Contains("3D points; reconstruction with K_f = 0") &&
+                        Catch::Contains("latency to 3D points ready"));
 }
 
 TEST_CASE("board_command_names_frame_size_limits_and_the_real_fps_range", "[board]") {

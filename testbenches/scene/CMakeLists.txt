@@ -8,3 +8,11 @@ if(TARGET blinkspot_scene)
     blinkspot_catch_test(NAME test_scene_eval SOURCES test_scene_eval.cpp LIBS blinkspot_scene)
   endif()
 endif()
+# `blinkspot render` / `blinkspot eval` end to end (the built binary).
+if(TARGET blinkspot_scene AND TARGET blinkspot)
+  blinkspot_catch_test(NAME test_scene_cli SOURCES test_scene_cli.cpp)
+  add_dependencies(test_scene_cli blinkspot)
+  target_compile_definitions(test_scene_cli PRIVATE
+    BLINKSPOT_EXE="$<TARGET_FILE:blinkspot>"
+    SCENE_CLI_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/cli_work")
+endif()

@@ -70,7 +70,7 @@ TEST_CASE("eval --detail-csv is one file for the whole run with method and speed
   CHECK(c.find(",gs,") == std::string::npos);
 }
 
-TEST_CASE("render refuses a folder holding an earlier render; --overwrite removes only its files") {
+TEST_CASE("render refuses a folder holding an earlier render, --overwrite removes only its files") {
   const std::string d = fresh_dir("render_twice");
   std::string out;
   REQUIRE(run_cli("render --scene cuboid --frames 3 --quiet --out " + d, out) == 0);

@@ -128,6 +128,7 @@ TEST_CASE(
   CHECK_THAT(out, Catch::Contains("2Q") && Catch::Contains("--frames"));
   CHECK(run_cli("eval --scene cuboid --frames 5 --methods gs --quiet", out) == 2);
   CHECK_THAT(out, Catch::Contains("Gray-code cycle"));
+  std::remove((kWork + "/t.png").c_str());
   CHECK(run_cli("eval --scene cuboid --frames 2 --methods msp --track-png t.png", out) == 2);
   CHECK_THAT(out, Catch::Contains("--track-png") && Catch::Contains("bsp"));
   CHECK(!exists(kWork + "/t.png"));

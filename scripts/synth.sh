@@ -10,13 +10,16 @@
 # (nextpnr --out-of-context: its ports are not I/O pins and the clock is not on a global net,
 # which costs some skew), in build-synth/ooc-<module>/, prints its Fmax and critical path and
 # leaves OUT_MD alone: a few minutes instead of the whole design's ~10.
-# ECP5_FLAGS (default empty) are extra synth_ecp5 options, e.g. ECP5_FLAGS=-abc9 (the mapping that
-# newer Yosys always uses; measured in OUT_MD's text, not the default here: see there). Use it with
-# an OUT_MD other than the default, so that the checked-in report stays the default flow's (the
-# work files in build-synth/ are overwritten either way).
+# ECP5_FLAGS (default -abc9, the mapping that newer Yosys always uses for ECP5: 43 % fewer LUT4
+# than without it, the same Fmax within placement noise, checked at gate level by
+# scripts/gatesim.sh) are the synth_ecp5 options; ECP5_FLAGS= (empty) gives the mapping the
+# report used before session 7. Use other flags with an OUT_MD other than the default, so that
+# the checked-in report stays the default flow's (the work files in build-synth/ are overwritten
+# either way; build-synth/ecp5_flags.txt records the flags of the netlist there).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/docs/results/synth.md}
+ecp5_flags=${ECP5_FLAGS--abc9}
 work=$root/build-synth
 mkdir -p "$work"
 cd "$work"
@@ -33,7 +36,7 @@ if [ -n "${OOC:-}" ]; then
   cd "$ooc"
   echo "synth.sh: $OOC out of context" >&2
   "${YOSYS[@]}" -q -l ecp5.log -p "read_verilog -I$root/rtl/include ${srcs[*]}; \
-    hierarchy -check -top $OOC; synth_ecp5 ${ECP5_FLAGS:-} -top $OOC -json ecp5.json; tee -q -o ecp5_stat.txt stat"
+    hierarchy -check -top $OOC; synth_ecp5 $ecp5_flags -top $OOC -json ecp5.json; tee -q -o ecp5_stat.txt stat"
   "$NEXTPNR" --85k --package CABGA381 --speed 8 --freq 200 --out-of-context --json ecp5.json \
     --log nextpnr.log --seed 1 --timing-allow-fail >/dev/null 2>&1 ||
     echo "nextpnr failed (see $ooc/nextpnr.log)" >&2
@@ -46,8 +49,9 @@ fi
 start=$(date +%s)
 if [ -z "${REPORT_ONLY:-}" ]; then
 echo "synth.sh: ECP5 synthesis" >&2
-"${YOSYS[@]}" -q -l ecp5.log -p "$read_cmd; synth_ecp5 ${ECP5_FLAGS:-} -top blinkspot_top -json ecp5.json; \
+"${YOSYS[@]}" -q -l ecp5.log -p "$read_cmd; synth_ecp5 $ecp5_flags -top blinkspot_top -json ecp5.json; \
   tee -q -o ecp5_stat.txt stat"
+echo "$ecp5_flags" > ecp5_flags.txt
 echo "synth.sh: Xilinx 7-series synthesis" >&2
 "${YOSYS[@]}" -q -l xc7.log -p "$read_cmd; synth_xilinx -family xc7 -flatten -top blinkspot_top; \
   tee -q -o xc7_stat.txt stat"
@@ -74,9 +78,10 @@ yosys_version=$("${YOSYS[@]}" -V 2>/dev/null | head -1)
 nextpnr_version=$("$NEXTPNR" --version 2>&1 | head -1)
 machine="$(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 
-python3 - "$out" "$work" "$yosys_version" "$nextpnr_version" "$machine" "$(cat run_seconds.txt 2>/dev/null || echo '?')" <<'PY'
+python3 - "$out" "$work" "$yosys_version" "$nextpnr_version" "$machine" "$(cat run_seconds.txt 2>/dev/null || echo '?')" "$(cat ecp5_flags.txt 2>/dev/null || echo '')" <<'PY'
 import json, os, re, sys
-out, work, yv, nv, machine, secs = sys.argv[1:7]
+out, work, yv, nv, machine, secs, eflags = sys.argv[1:8]
+synth_ecp5 = ("synth_ecp5 " + eflags).strip()
 
 def stat_cells(path):
     # cell counts of the (flattened) top in Yosys's text `stat`
@@ -199,7 +204,7 @@ lines.append("# Synthesis results\n")
 lines.append("Written by `scripts/synth.sh` (do not edit by hand). blinkspot_top with its default")
 lines.append("parameters: MAX_WIDTH = MAX_HEIGHT = 512, MAX_LABELS = 2048, OUT_FIFO_DEPTH = 1024,")
 lines.append("ITEM_FIFO_DEPTH = 0 (derived: 256 at this width).\n")
-lines.append("| | thesis (seed Table 4.1), XC3S5000-4 | ECP5 LFE5U-85F-8 (Yosys `synth_ecp5` + nextpnr-ecp5) | Xilinx 7-series (Yosys `synth_xilinx -family xc7`) |")
+lines.append("| | thesis (seed Table 4.1), XC3S5000-4 | ECP5 LFE5U-85F-8 (Yosys `%s` + nextpnr-ecp5) | Xilinx 7-series (Yosys `synth_xilinx -family xc7`) |" % synth_ecp5)
 lines.append("| --- | --- | --- | --- |")
 lines.append("| logic | 12,608 slices, 16,667 LUT4 | %d LUT4 + %d CCU2C carry cells (%d LUT4 equivalents) | %d LUT1-6, %d CARRY4 |" % (e_lut4, e_ccu, e_lut, x_lut, x_carry))
 lines.append("| flip-flops | 12,926 | %d | %d |" % (e_ff, x_ff))
@@ -314,7 +319,7 @@ lines.append("against Yosys's own RAM mapping, since Yosys's ECP5 simulation lib
 lines.append("not yet the default only because this report's history and seeds are the default mapping's and")
 lines.append("the switch needs its own full run; for a board that is short of LUTs it is the option to use.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
-lines.append("Command: `scripts/synth.sh` (ECP5: `synth_ecp5 -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
+lines.append("Command: `scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")
 print("synth.sh: wrote", out)
 PY

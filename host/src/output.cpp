@@ -10,7 +10,7 @@
 
 namespace blinkspot::host {
 
-PointCsvWriter::PointCsvWriter(const std::string& path) : f_(path) {
+PointCsvWriter::PointCsvWriter(const std::string& path) : f_(path, OutputFile::Mode::replace) {
   f_.printf("%s\n", kPointCsvHeader);
 }
 

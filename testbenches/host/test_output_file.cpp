@@ -1,5 +1,6 @@
 // Checked writes (output_file.hpp): a full disk is an error naming the file, never a silently
 // cut-off file. /dev/full stands in for the full disk: every write to it fails with ENOSPC.
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -111,5 +112,136 @@ TEST_CASE("pattern set on a full disk: the error names the file that failed, not
   const auto files = write_pattern_set(d, p);
   REQUIRE(files.size() == 7);
   REQUIRE_THAT(read_text(d + "/patterns.json"), Catch::Contains("\"pattern_count\": 6"));
+  fs::remove_all(d);
+}
+
+// What a path is, by lstat: 'l' symlink, 'f' regular, 'p' FIFO, 'c' character device, '-' none.
+static char kind_of(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return '-';
+  return S_ISLNK(st.st_mode)    ? 'l'
+         : S_ISREG(st.st_mode)  ? 'f'
+         : S_ISFIFO(st.st_mode) ? 'p'
+         : S_ISCHR(st.st_mode)  ? 'c'
+                                : '?';
+}
+
+TEST_CASE("replacing writes: a symlink is kept and its target rewritten, also a dangling one") {
+  const std::string d = work_dir("symlink");
+  write_file(d + "/target.csv", "old\n");
+  fs::create_symlink("target.csv", d + "/link.csv");  // relative, as `ln -s` makes them
+  write_file(d + "/link.csv", "new\n");
+  CHECK(kind_of(d + "/link.csv") == 'l');
+  CHECK(read_text(d + "/target.csv") == "new\n");
+  OutputFile o(d + "/link.csv", OutputFile::Mode::replace);
+  o.write("streamed\n");
+  o.close();
+  CHECK(kind_of(d + "/link.csv") == 'l');
+  CHECK(read_text(d + "/target.csv") == "streamed\n");
+  // A chain, and a dangling link: the final target is created, the links stay.
+  fs::create_directories(d + "/sub");
+  fs::create_symlink("sub/next", d + "/chain");
+  fs::create_symlink(d + "/sub/final.bin", d + "/sub/next");
+  write_file(d + "/chain", "x");
+  CHECK(kind_of(d + "/chain") == 'l');
+  CHECK(kind_of(d + "/sub/next") == 'l');
+  CHECK(read_text(d + "/sub/final.bin") == "x");
+  CHECK(replace_target(d + "/chain", nullptr) == d + "/sub/final.bin");
+  for (const auto& e : fs::recursive_directory_iterator(d))
+    CHECK(e.path().extension() != ".partial");
+  fs::remove_all(d);
+}
+
+TEST_CASE("replacing writes: a failed or unclosed write keeps the earlier file, no .partial") {
+  const std::string d = work_dir("keep");
+  const std::string p = d + "/points.csv";
+  write_file(p, "good\n");
+  ::chmod(p.c_str(), 0640);
+  {
+    OutputFile o(p, OutputFile::Mode::replace);
+    o.write("half a run");
+    CHECK(read_text(p) == "good\n");  // not replaced while being written
+    CHECK(kind_of(p + ".partial") == 'f');
+  }  // destroyed unclosed: a failed run
+  CHECK(read_text(p) == "good\n");
+  CHECK(kind_of(p + ".partial") == '-');
+  { PointCsvWriter w(p); }
+  CHECK(read_text(p) == "good\n");
+  write_file(p, "better\n");
+  CHECK(read_text(p) == "better\n");
+  struct stat st {};
+  REQUIRE(::stat(p.c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0640);  // the replaced file's permissions are kept
+  fs::remove_all(d);
+}
+
+TEST_CASE("replacing writes: a FIFO is written directly and stays a FIFO") {
+  const std::string d = work_dir("fifo");
+  const std::string p = d + "/out.fifo";
+  REQUIRE(::mkfifo(p.c_str(), 0600) == 0);
+  // A reader that does not block: the writer's open then does not block either, and the few
+  // bytes fit the pipe's buffer, so no thread is needed and a regression cannot hang.
+  const int fd = ::open(p.c_str(), O_RDONLY | O_NONBLOCK);
+  REQUIRE(fd >= 0);
+  bool direct = false;
+  CHECK(replace_target(p, &direct) == p);
+  CHECK(direct);
+  write_file(p, "abc");
+  OutputFile o(p, OutputFile::Mode::replace);
+  o.write("def");
+  o.close();
+  char buf[16] = {};
+  const ssize_t n = ::read(fd, buf, sizeof buf);
+  ::close(fd);
+  CHECK(std::string(buf, n > 0 ? static_cast<std::size_t>(n) : 0) == "abcdef");
+  CHECK(kind_of(p) == 'p');
+  CHECK(kind_of(p + ".partial") == '-');
+  // Behind a symlink (as /dev/stdout is): written through, both kept.
+  fs::create_symlink(p, d + "/link");
+  const int fd2 = ::open(p.c_str(), O_RDONLY | O_NONBLOCK);
+  REQUIRE(fd2 >= 0);
+  write_file(d + "/link", "ghi");
+  const ssize_t n2 = ::read(fd2, buf, sizeof buf);
+  ::close(fd2);
+  CHECK(std::string(buf, n2 > 0 ? static_cast<std::size_t>(n2) : 0) == "ghi");
+  CHECK(kind_of(d + "/link") == 'l');
+  CHECK(kind_of(p) == 'p');
+  fs::remove_all(d);
+}
+
+TEST_CASE("replacing writes: /dev/null stays a character device") {
+  REQUIRE(kind_of("/dev/null") == 'c');
+  // The destructive cases are above on a FIFO of our own; here only after the code path is
+  // known to write directly, so a regression cannot replace the machine's /dev/null.
+  bool direct = false;
+  REQUIRE(replace_target("/dev/null", &direct) == "/dev/null");
+  REQUIRE(direct);
+  write_file("/dev/null", "nothing\n");
+  OutputFile o("/dev/null", OutputFile::Mode::replace);
+  o.write("nothing\n");
+  o.close();
+  CHECK(kind_of("/dev/null") == 'c');
+  CHECK(kind_of("/dev/null.partial") == '-');
+}
+
+TEST_CASE("output directories: an existing file is named with the reason") {
+  const std::string d = work_dir("dirs");
+  write_file(d + "/README.md", "x");
+  REQUIRE_THROWS_WITH(make_output_dir(d + "/README.md"),
+                      Catch::Contains(d + "/README.md: cannot create output directory: exists "
+                                          "and is not a directory"));
+  REQUIRE_THROWS_WITH(make_output_dir(d + "/no/such"),
+                      Catch::Contains("No such file or directory"));
+  make_output_dir(d + "/new");
+  make_output_dir(d + "/new");  // already one: fine
+  CHECK(fs::is_directory(d + "/new"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("configuration and calibration: a directory is named as one, not an OpenCV assertion") {
+  const std::string d = work_dir("storage_dir");
+  REQUIRE_THROWS_WITH(load_config(d), Catch::Contains(d + ": is a directory") &&
+                                          !Catch::Contains("215") && !Catch::Contains("buf"));
+  REQUIRE_THROWS_WITH(read_calibration(d), Catch::Contains(d + ": is a directory"));
   fs::remove_all(d);
 }

@@ -15,7 +15,9 @@ namespace blinkspot::host {
 inline constexpr const char* kPointCsvHeader = "frame,xi,eta,x_c,y_c,size,x,y,z,residual";
 
 // Streams identified spots to a CSV file, header first. Every write and close() is checked
-// (output_file.hpp): errors name the file and the system's reason.
+// (output_file.hpp): errors name the file and the system's reason. The file is written as
+// PATH.partial and renamed over PATH only by a close() that succeeds (OutputFile::Mode::replace):
+// a writer destroyed unclosed (a failed run) leaves an earlier PATH as it was.
 class PointCsvWriter {
  public:
   explicit PointCsvWriter(const std::string& path);  // throws std::runtime_error

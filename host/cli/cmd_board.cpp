@@ -141,7 +141,9 @@ bool parse(const std::vector<std::string>& args, Options& o) {
     for (const auto& w : with_value) known |= a == w;
     if (!known) throw UsageError("unknown option '" + args[i] + "'");
     if (!has_value) {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      if (i + 1 >= args.size() || host::is_option(args[i + 1]))
+        throw UsageError(a + " needs a value" +
+                         (i + 1 < args.size() ? " ('" + args[i + 1] + "' is an option)" : ""));
       v = args[++i];
     }
     board::BoardConfig& c = o.cfg;
@@ -272,7 +274,7 @@ int run_board_cmd(const std::vector<std::string>& args) {
     board::HostSetup host;
     const board::FrameSet set = board::load_frames(o.input, host);
     if (!o.config_path.empty()) {
-      host.config = host::load_config(o.config_path);
+      host.config = host::load_checked_config(o.config_path);  // a bad value: exit 1
       host.reconstruct = true;
     }
     if (!o.calibration_path.empty()) {

@@ -52,6 +52,8 @@ double parse_number(const std::string& flag, const std::string& value, double lo
   return x;
 }
 
+bool is_option(const std::string& arg) { return arg.size() >= 2 && arg.compare(0, 2, "--") == 0; }
+
 Args::Args(std::string usage, std::string description)
     : usage_(std::move(usage)), description_(std::move(description)) {
   flag("help", "show this help and exit");
@@ -88,7 +90,9 @@ void Args::parse(const std::vector<std::string>& args) {
     if (it->second.metavar.empty()) {
       if (inline_value) throw UsageError("option '--" + name + "' takes no value");
     } else if (!inline_value) {
-      if (i + 1 >= args.size()) throw UsageError("option '--" + name + "' needs a value");
+      if (i + 1 >= args.size() || is_option(args[i + 1]))
+        throw UsageError("option '--" + name + "' needs a value" +
+                         (i + 1 < args.size() ? " ('" + args[i + 1] + "' is an option)" : ""));
       value = args[++i];
     }
     values_[name] = value;

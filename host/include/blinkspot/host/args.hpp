@@ -20,13 +20,19 @@ struct UsageError : std::runtime_error {
 int parse_int(const std::string& flag, const std::string& value, int lo, int hi);
 double parse_number(const std::string& flag, const std::string& value, double lo, double hi);
 
+// True for an argument that is an option ("--name", "--name=value"): it is never taken as the
+// value of the option before it, so `--out --quiet` is "--out needs a value", not a folder
+// named "--quiet". "-" (standard input/output) and negative numbers ("-3") are values.
+bool is_option(const std::string& arg);
+
 class Args {
  public:
   Args(std::string usage, std::string description);
   // An option taking a value (`metavar` names it in the help).
   void option(const std::string& name, const std::string& metavar, const std::string& help);
   void flag(const std::string& name, const std::string& help);
-  // Throws UsageError on an unknown option, a missing value or a stray argument.
+  // Throws UsageError on an unknown option, a missing value (also when the next argument is an
+  // option: is_option) or a stray argument. `--name=VALUE` takes VALUE as it is.
   void parse(const std::vector<std::string>& args);
 
   bool help_requested() const { return has("help"); }

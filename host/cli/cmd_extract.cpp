@@ -37,7 +37,8 @@ constexpr const char* kUsage =
     "Runs the blinkspot pipeline on 8-bit greyscale frames and writes one frame record per\n"
     "frame.\n"
     "\n"
-    "  INPUT               PGM/PNG images, or folders of them (taken in name order); with\n"
+    "  INPUT               8-bit grey images (PGM/PNM, PNG, TIFF, BMP), or folders of them\n"
+    "                      (files named .pgm .pnm .png .tif .tiff .bmp, in name order); with\n"
     "                      --raw, files of concatenated raw 8-bit frames (or folders of them)\n"
     "  --engine E          fast (frame-level fast path, default), model (cycle-accurate C++\n"
     "                      model), rtl (Verilated RTL); all give byte-identical records\n"
@@ -107,7 +108,9 @@ bool parse(const std::vector<std::string>& args, Options& o) {
                              a == "--raw" || a == "--format" || a == "--out" || a == "--config";
     if (!takes_value) throw UsageError("unknown option '" + args[i] + "'");
     if (!has_value) {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      if (i + 1 >= args.size() || host::is_option(args[i + 1]))
+        throw UsageError(a + " needs a value" +
+                         (i + 1 < args.size() ? " ('" + args[i + 1] + "' is an option)" : ""));
       value = args[++i];
     }
     if (a == "--engine") {
@@ -168,27 +171,19 @@ std::unique_ptr<Engine> make_engine(const std::string& name) {
 #endif
 }
 
-// Output file or stdout, with error checks (a file through host::OutputFile). A file is written
-// under a temporary name beside it and renamed at close(): a run that fails leaves no partial
-// file and does not replace an earlier output of the same name (docs/extract.md).
+// Output file or stdout, with error checks (a file through host::OutputFile). A regular file is
+// written under a temporary name beside it and renamed at close() (OutputFile::Mode::replace):
+// a run that fails leaves no partial file and does not replace an earlier output of the same
+// name; a device or FIFO (--out /dev/null) is written directly and a symlink is kept
+// (docs/extract.md).
 class Output {
  public:
   explicit Output(const std::string& path) : path_(path) {
-    if (path == "-") {
+    if (path == "-")
       path_ = "standard output";
-    } else {
-      temp_ = path + ".partial";
-      file_ = host::OutputFile(temp_);
-    }
+    else
+      file_ = host::OutputFile(path, host::OutputFile::Mode::replace);
   }
-  ~Output() {
-    if (!temp_.empty() && !renamed_) {  // close() did not finish: the run failed
-      file_ = host::OutputFile();
-      std::remove(temp_.c_str());
-    }
-  }
-  Output(const Output&) = delete;
-  Output& operator=(const Output&) = delete;
   void write(const void* data, std::size_t n) {
     if (file_.is_open()) {
       file_.write(data, n);
@@ -198,22 +193,17 @@ class Output {
   }
   void write(const std::string& s) { write(s.data(), s.size()); }
   void close() {
-    if (temp_.empty()) {
-      if (std::fflush(stdout) != 0 || std::ferror(stdout))
-        throw std::runtime_error(host::write_error(path_, errno));
+    if (file_.is_open()) {
+      file_.close();  // (throws on a write error; the partial file is removed)
       return;
     }
-    file_.close();  // (throws on a write error; the destructor removes the file)
-    if (std::rename(temp_.c_str(), path_.c_str()) != 0)
-      throw std::runtime_error(path_ + ": cannot replace it: " + std::strerror(errno));
-    renamed_ = true;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout))
+      throw std::runtime_error(host::write_error(path_, errno));
   }
 
  private:
   std::string path_;
-  std::string temp_;  // the file written until close() renames it to path_; empty: stdout
-  host::OutputFile file_;
-  bool renamed_ = false;
+  host::OutputFile file_;  // closed: standard output
 };
 
 // The region lines of one record (words as produced by an engine: exactly one record).

@@ -1,6 +1,9 @@
 // `blinkspot extract` end to end: the built binary on small generated files (PGM, PNG, raw),
 // its CSV and records output against the fast path, and its error exits.
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdio>
@@ -392,4 +395,81 @@ TEST_CASE("a failed extract run leaves no partial --out file and keeps the earli
   REQUIRE(r.status == 1);
   CHECK_FALSE(fs::exists(d + "/new.bin"));
   CHECK_FALSE(fs::exists(d + "/new.bin.partial"));
+}
+
+namespace {
+
+// What a path is, by lstat: 'l' symlink, 'f' regular, 'p' FIFO, 'c' character device, '-' none.
+char kind_of(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return '-';
+  return S_ISLNK(st.st_mode)    ? 'l'
+         : S_ISREG(st.st_mode)  ? 'f'
+         : S_ISFIFO(st.st_mode) ? 'p'
+         : S_ISCHR(st.st_mode)  ? 'c'
+                                : '?';
+}
+
+}  // namespace
+
+TEST_CASE("extract --out a symlink keeps the link and replaces its target's contents") {
+  const std::string d = work_dir("symlink");
+  const cv::Mat f = spots(96, 48, 5);
+  REQUIRE(cv::imwrite(d + "/a.png", f));
+  { std::ofstream(d + "/target.bin") << "old"; }
+  fs::create_symlink("target.bin", d + "/link.bin");
+  fs::create_symlink("sub/new.bin", d + "/dangling.bin");
+  fs::create_directories(d + "/sub");
+  Result r = run(d, "--out " + d + "/link.bin " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  CHECK(kind_of(d + "/link.bin") == 'l');
+  CHECK(read_file(d + "/target.bin") == bytes_of({fast_record(f, 50, 1, 0)}));
+  r = run(d, "--out " + d + "/dangling.bin " + d + "/a.png");
+  REQUIRE(r.status == 0);
+  CHECK(kind_of(d + "/dangling.bin") == 'l');
+  CHECK(read_file(d + "/sub/new.bin") == bytes_of({fast_record(f, 50, 1, 0)}));
+  CHECK(kind_of(d + "/link.bin.partial") == '-');
+  CHECK(kind_of(d + "/target.bin.partial") == '-');
+}
+
+TEST_CASE("extract --out a FIFO writes into it, and --out /dev/null leaves a character device") {
+  const std::string d = work_dir("fifo");
+  const cv::Mat f = spots(96, 48, 6);
+  REQUIRE(cv::imwrite(d + "/a.png", f));
+  const std::string fifo = d + "/out.fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  // A non-blocking reader: extract's open does not wait for one, and its few hundred bytes fit
+  // the pipe's buffer, so a regression fails here instead of hanging.
+  const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  REQUIRE(fd >= 0);
+  Result r = run(d, "--out " + fifo + " " + d + "/a.png");
+  std::string got(4096, '\0');
+  const ssize_t n = ::read(fd, &got[0], got.size());
+  ::close(fd);
+  got.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+  REQUIRE(r.status == 0);
+  REQUIRE(kind_of(fifo) == 'p');  // not replaced by a regular file
+  REQUIRE(got == bytes_of({fast_record(f, 50, 1, 0)}));
+  CHECK(kind_of(fifo + ".partial") == '-');
+  // Only now that a FIFO is known to be written in place: the real /dev/null (scripts/demo.sh).
+  REQUIRE(kind_of("/dev/null") == 'c');
+  r = run(d, "--out /dev/null " + d + "/a.png");
+  CHECK(r.status == 0);
+  CHECK(kind_of("/dev/null") == 'c');
+  CHECK(kind_of("/dev/null.partial") == '-');
+}
+
+TEST_CASE("extract: an option with its value missing does not take the next option as it") {
+  const std::string d = work_dir("missing_value");
+  REQUIRE(cv::imwrite(d + "/a.png", spots(96, 48, 7)));
+  const Result r = run(d, "--out --format csv " + d + "/a.png");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--out needs a value"));
+  CHECK_FALSE(fs::exists("--format"));
+}
+
+TEST_CASE("extract --help names every image format the reader takes") {
+  const Result r = run(work_dir("help"), "--help");
+  REQUIRE(r.status == 0);
+  for (const char* f : {"PGM", "PNG", "TIFF", "BMP"}) CHECK_THAT(r.out, Catch::Contains(f));
 }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <opencv2/core/utils/logger.hpp>
 #include <string>
 #include <vector>
 
@@ -76,4 +77,9 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace blinkspot::cli
 
-int main(int argc, char** argv) { return blinkspot::cli::finish(blinkspot::cli::run(argc, argv)); }
+int main(int argc, char** argv) {
+  // Only the tool's own messages: OpenCV's log lines ("[ WARN:0@0.003] ... findDecoder" for a
+  // missing image) would come before, and repeat, the error the command prints itself.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  return blinkspot::cli::finish(blinkspot::cli::run(argc, argv));
+}

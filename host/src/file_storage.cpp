@@ -1,5 +1,7 @@
 #include "blinkspot/host/file_storage.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -35,7 +37,11 @@ void check_unique_keys(const cv::FileNode& root, const std::string& path) {
 }
 
 cv::FileStorage open_file_storage(const std::string& path, const std::string& what) {
-  // Checked first: OpenCV would also log its own error line for a missing file.
+  // Checked first: OpenCV would also log its own error line for a missing file, and fail an
+  // internal assertion ("buf in function 'open'") on a directory.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw std::runtime_error(path + ": is a directory, not a " + what);
   if (std::FILE* probe = std::fopen(path.c_str(), "rb")) {
     std::fclose(probe);
   } else {

@@ -7,6 +7,7 @@
 
 #include "blinkspot/host/args.hpp"
 #include "blinkspot/host/config.hpp"
+#include "blinkspot/host/output_file.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "command.hpp"
 
@@ -38,7 +39,8 @@ int run_patterns(const std::vector<std::string>& argv) {
     }
     const std::string out = args.require("out");
     HostConfig cfg;
-    if (auto c = args.get("config")) cfg = load_config(*c);
+    // A bad value in the file is a bad file (exit 1); the command line's are usage errors.
+    if (auto c = args.get("config")) cfg = load_checked_config(*c);
     PatternParams& p = cfg.pattern;
     if (auto v = args.get_pair("spots")) std::tie(p.spots_x, p.spots_y) = *v;
     if (auto v = args.get_int("w-small")) p.w_small = *v;
@@ -55,10 +57,7 @@ int run_patterns(const std::vector<std::string>& argv) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("invalid pattern parameters: ") + e.what());
     }
-    ::mkdir(out.c_str(), 0777);
-    struct stat st;
-    if (::stat(out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-      throw std::runtime_error(out + ": cannot create output directory");
+    make_output_dir(out);
     const auto files = write_pattern_set(out, p);
     std::fprintf(stderr, "blinkspot patterns: %dx%d spots, Q = %d patterns, %zu files in %s\n",
                  p.spots_x, p.spots_y, pattern_count(p), files.size(), out.c_str());

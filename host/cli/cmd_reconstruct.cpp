@@ -30,40 +30,40 @@ constexpr std::uint64_t kPrintedErrors = 20;
 constexpr int kMaxFrameWidth = 20;
 constexpr double kProgressSeconds = 0.5;
 
-void make_dir(const std::string& path) {
-  ::mkdir(path.c_str(), 0777);
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    throw std::runtime_error(path + ": cannot create directory");
-}
-
-// Throws UsageError unless every "{frame...}" field of a --frames pattern is "{frame}" or
-// "{frame:W}" / "{frame:0W}" with W <= kMaxFrameWidth digits.
+// Throws UsageError unless a --frames pattern holds exactly one frame field, "{frame}" or
+// "{frame:0W}" with a width W <= kMaxFrameWidth (one or two digits), and no other brace.
 void check_frame_pattern(const std::string& pattern) {
-  const auto open = pattern.find("{frame");
-  if (open == std::string::npos) return;
-  const auto close = pattern.find('}', open);
   const std::string bad = "--frames '" + pattern + "': ";
-  if (close == std::string::npos) throw UsageError(bad + "'{frame' without a closing '}'");
-  const std::string spec = pattern.substr(open + 6, close - open - 6);
-  if (spec.empty()) return;
-  bool digits = spec.size() > 1 && spec[0] == ':' && spec.size() <= 12;
-  for (std::size_t i = 1; digits && i < spec.size(); ++i) digits = spec[i] >= '0' && spec[i] <= '9';
-  if (!digits || std::atoi(spec.c_str() + 1) > kMaxFrameWidth)
+  const auto open = pattern.find('{');
+  const auto close = pattern.find('}');
+  if (open == std::string::npos && close == std::string::npos)
+    throw UsageError(bad +
+                     "no frame field: the pattern needs exactly one {frame} or {frame:0W} "
+                     "(every overlay would use the same image)");
+  if (open == std::string::npos || close == std::string::npos || close < open)
+    throw UsageError(bad + "unbalanced braces: the frame field is {frame} or {frame:0W}");
+  if (pattern.find_first_of("{}", close + 1) != std::string::npos ||
+      pattern.find('{', open + 1) < close)
+    throw UsageError(bad + "more than one field: the pattern needs exactly one {frame} or " +
+                     "{frame:0W}");
+  const std::string field = pattern.substr(open + 1, close - open - 1);
+  if (field == "frame") return;
+  const std::string digits = field.rfind("frame:0", 0) == 0 ? field.substr(7) : "";
+  bool ok = !digits.empty() && digits.size() <= 2;
+  for (char c : digits) ok = ok && c >= '0' && c <= '9';
+  if (!ok || std::atoi(digits.c_str()) > kMaxFrameWidth)
     throw UsageError(bad +
                      "the frame field must be {frame} or {frame:0W} with a width W of 0 ... " +
-                     std::to_string(kMaxFrameWidth) + " digits, not {frame" + spec + "}");
+                     std::to_string(kMaxFrameWidth) + " digits, not {" + field + "}");
 }
 
 // "{frame}" -> 123, "{frame:06}" -> 000123 (the pattern passed check_frame_pattern).
 std::string frame_path(const std::string& pattern, std::uint32_t frame) {
-  const auto open = pattern.find("{frame");
-  if (open == std::string::npos) return pattern;
+  const auto open = pattern.find('{');
   const auto close = pattern.find('}', open);
-  if (close == std::string::npos) return pattern;
-  const std::string spec = pattern.substr(open + 6, close - open - 6);
-  int width = 0;
-  if (spec.size() > 1 && spec[0] == ':') width = std::atoi(spec.c_str() + 1);
+  if (open == std::string::npos || close == std::string::npos) return pattern;
+  const std::string field = pattern.substr(open + 1, close - open - 1);
+  const int width = field.size() > 7 ? std::atoi(field.c_str() + 7) : 0;
   std::string n = std::to_string(frame);
   if (static_cast<int>(n.size()) < width)
     n.insert(0, static_cast<std::size_t>(width) - n.size(), '0');
@@ -100,8 +100,12 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     const std::string records_path = args.require("records");
     const std::string calib_path = args.require("calib");
     const std::string out = args.require("out");
+    const auto frames_pattern = args.get("frames");
+    if (frames_pattern) check_frame_pattern(*frames_pattern);
+    // A bad value in the --config file is a bad file (exit 1, as for every command); the
+    // command line's overrides are checked after, as arguments (exit 2).
     HostConfig cfg;
-    if (auto c = args.get("config")) cfg = load_config(*c);
+    if (auto c = args.get("config")) cfg = load_checked_config(*c);
     if (auto v = args.get("ply")) cfg.output.ply = *v;
     if (args.has("no-csv")) cfg.output.csv = false;
     if (args.has("overlay")) cfg.output.overlay = true;
@@ -111,11 +115,13 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
+    if (frames_pattern && !cfg.output.overlay)
+      throw UsageError(
+          "--frames is for the overlays: give --overlay (or output.overlay: true "
+          "in --config) too");
     // --quiet silences progress and the normal summary only: errors and warnings are printed.
     const bool quiet = args.has("quiet");
     const bool strict = args.has("strict");
-    const auto frames_pattern = args.get("frames");
-    if (frames_pattern) check_frame_pattern(*frames_pattern);
 
     const Calibration calib = read_calibration(calib_path);
     Reconstructor rec(cfg, calib);
@@ -139,11 +145,11 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     RecordReader reader(records_path, printer("", printed_errors),
                         printer("warning: ", printed_warnings));
 
-    make_dir(out);
+    make_output_dir(out);
     std::unique_ptr<PointCsvWriter> csv;
     if (cfg.output.csv) csv = std::make_unique<PointCsvWriter>(out + "/points.csv");
-    if (cfg.output.ply == "per-frame") make_dir(out + "/ply");
-    if (cfg.output.overlay) make_dir(out + "/overlay");
+    if (cfg.output.ply == "per-frame") make_output_dir(out + "/ply");
+    if (cfg.output.overlay) make_output_dir(out + "/overlay");
     std::vector<PlyPoint> merged, frame_points;
     std::deque<Record> waiting;  // records whose frames are still pending (overlays)
     bool theta_warned = false;
@@ -256,8 +262,13 @@ int run_reconstruct(const std::vector<std::string>& argv) {
     }
     rec.flush(ready);
     emit(ready);
-    if (csv) csv->close();
-    if (cfg.output.ply == "merged") write_ply(out + "/points.ply", merged);
+    // points.csv (written as points.csv.partial) and points.ply replace an earlier run's only
+    // when the input held a valid record: a run that fails on its input keeps earlier results.
+    const bool no_record = reader.stats().records == 0;
+    if (!no_record) {
+      if (csv) csv->close();
+      if (cfg.output.ply == "merged") write_ply(out + "/points.ply", merged);
+    }
 
     const auto& st = rec.stats();
     const auto& rs = reader.stats();
@@ -295,9 +306,11 @@ int run_reconstruct(const std::vector<std::string>& argv) {
                    static_cast<unsigned long long>(rs.skipped_bytes),
                    static_cast<unsigned long long>(rs.warnings), more.c_str());
     }
-    if (rs.records == 0) {
-      std::fprintf(stderr, "blinkspot reconstruct: error: %s holds no valid record\n",
-                   shown_path.c_str());
+    if (no_record) {
+      std::fprintf(stderr,
+                   "blinkspot reconstruct: error: %s holds no valid record; nothing in %s was "
+                   "replaced\n",
+                   shown_path.c_str(), out.c_str());
       return kExitFailure;
     }
     if (strict && (rs.errors > 0 || size_mismatches > 0)) {

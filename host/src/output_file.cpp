@@ -46,6 +46,9 @@ std::string replace_target(const std::string& path, bool* direct) {
   std::string p = path;
   for (int hop = 0; hop < kMaxSymlinkHops; ++hop) {
     if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    // /dev/stdout -> /proc/self/fd/1 -> an open file of the caller's: written in place (a
+    // rename would leave the caller's descriptor on the old, unlinked file).
+    if (p.rfind("/proc/", 0) == 0) break;
     char buf[PATH_MAX];
     const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
     if (n <= 0 || static_cast<std::size_t>(n) >= sizeof buf) break;
@@ -53,7 +56,7 @@ std::string replace_target(const std::string& path, bool* direct) {
     const std::size_t slash = p.find_last_of('/');
     p = link[0] == '/' || slash == std::string::npos ? link : p.substr(0, slash + 1) + link;
   }
-  // A symlink loop or an unreadable link: opening the path itself reports why.
+  // A symlink loop, an unreadable link or a /proc link: opening the path itself (it reports why).
   if (direct) *direct = true;
   return path;
 }

@@ -473,3 +473,23 @@ TEST_CASE("extract --help names every image format the reader takes") {
   REQUIRE(r.status == 0);
   for (const char* f : {"PGM", "PNG", "TIFF", "BMP"}) CHECK_THAT(r.out, Catch::Contains(f));
 }
+
+TEST_CASE("extract --out /dev/stdout into a file writes that file, not a new one renamed over it") {
+  const std::string d = work_dir("devstdout");
+  const cv::Mat f = spots(96, 48, 8);
+  REQUIRE(cv::imwrite(d + "/a.png", f));
+  const std::string o = d + "/o.bin";
+  { std::ofstream(o) << "old"; }
+  struct stat before {};
+  REQUIRE(::stat(o.c_str(), &before) == 0);
+  // /dev/stdout -> /proc/self/fd/1 -> o.bin: the caller's open file is written in place (a
+  // rename would leave the shell's descriptor on an unlinked file).
+  const std::string cmd = std::string("'") + BLINKSPOT_EXE + "' extract --out /dev/stdout '" + d +
+                          "/a.png' > '" + o + "' 2>/dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  struct stat after {};
+  REQUIRE(::stat(o.c_str(), &after) == 0);
+  CHECK(after.st_ino == before.st_ino);
+  CHECK(read_file(o) == bytes_of({fast_record(f, 50, 1, 0)}));
+  CHECK(kind_of(o + ".partial") == '-');
+}

@@ -43,8 +43,9 @@ void write_file_storage(const std::string& path, const std::function<void(cv::Fi
 // close()) removes FILE.partial and leaves an earlier FILE as it was. A symlink stays a symlink:
 // the partial file is written beside the link's final target (also a dangling link's) and
 // renamed onto that target. A path that exists and is not a regular file (after following
-// symlinks: /dev/null, /dev/stdout, a FIFO, a socket, a terminal) is written directly, as in
-// Mode::truncate: it is never replaced by a file.
+// symlinks: /dev/null, /dev/stdout, a FIFO, a socket, a terminal), or a symlink chain through
+// /proc (/dev/stdout redirected to a file), is written directly, as in Mode::truncate: it is
+// never replaced by a file.
 class OutputFile {
  public:
   enum class Mode {

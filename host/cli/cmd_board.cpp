@@ -136,7 +136,7 @@ bool parse(const std::vector<std::string>& args, Options& o) {
     for (const auto& w : with_value) takes_value |= a == w;
     if (!takes_value || i + 1 >= args.size()) continue;
     // A value that is itself an option: the value is missing (`--csv --quiet`).
-    if (args[i + 1].rfind("--", 0) == 0) throw UsageError("option '" + a + "' needs a value");
+    if (host::is_option(args[i + 1])) throw UsageError("option '" + a + "' needs a value");
     options.push_back(args[++i]);
   }
   parser.parse(options);
@@ -275,7 +275,7 @@ int run_board_cmd(const std::vector<std::string>& args) {
     if (!o.config_path.empty()) {
       // Before the frames: a scene input then keeps the file's tracking (K_f) and output
       // sections; its pattern is always the scene's.
-      host.config = host::load_config(o.config_path);
+      host.config = host::load_checked_config(o.config_path);  // a bad value: exit 1
       host.config_from_file = true;
       host.reconstruct = true;
     }

@@ -196,7 +196,9 @@ STEPS = [
      "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_28 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_8, 7.62 ns"),
     ("Verilated speed (docs/results/performance.md, session 5): register block read decode as a function in the clock a read is taken, its write decode and counters only when used; `bs_fifo` strobes only while busy; record builder payload multiplexer only with an item (all Yosys-equivalent, same cycles)", "127.3 MHz",
      "u_labeler.u_live.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.85 ns"),
-    ("session 6: `THETA_B` writes above 255 rejected (one more registered check, `w_theta_b_ok_q`); the item FIFO depth derived from MAX_WIDTH (256 at this width, as before); MAX_WIDTH checked as a multiple of 4 (this run)", fmax.split(" (")[0], crit),
+    ("session 6: `THETA_B` writes above 255 rejected (one more registered check, `w_theta_b_ok_q`); the item FIFO depth derived from MAX_WIDTH (256 at this width, as before); MAX_WIDTH checked as a multiple of 4", "128.1 MHz",
+     "u_labeler.s2_op_q_TRELLIS_FF_Q_1 -> u_labeler.u_p_b.mem_q.0.1, 7.81 ns"),
+    ("session 7: ABC9 mapping (`synth_ecp5 -abc9`, the new default; 3024 instead of 5346 LUT4); the labeler's `frame_drop_o` counted as a dropped record (one flip-flop) (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -315,9 +317,24 @@ lines.append("current Yosys (0.70, yowasp) maps every ECP5 design with ABC9 (`ab
 lines.append("Its netlist equals the C++ model clock by clock in the gate-level simulation of")
 lines.append("`scripts/gatesim.sh` (docs/results/verification.md: both mappings, 1,635 clocks of small frames")
 lines.append("and the first 100,000 clocks of 512 x 512 frames, with a hand-written DP16KD model checked")
-lines.append("against Yosys's own RAM mapping, since Yosys's ECP5 simulation library has only a stub). It is")
-lines.append("not yet the default only because this report's history and seeds are the default mapping's and")
-lines.append("the switch needs its own full run; for a board that is short of LUTs it is the option to use.\n")
+lines.append("against Yosys's own RAM mapping, since Yosys's ECP5 simulation library has only a stub).\n")
+lines.append("Since session 7 ABC9 is this script's default mapping (`ECP5_FLAGS=` gives the old one): the")
+lines.append("first table above is ABC9's, while the timing steps table and the paragraphs before this one were")
+lines.append("measured with the old mapping. Session 7's run (2026-12-12 21:54-21:59 UTC, the session's RTL,")
+lines.append("whose one change is the labeler's `frame_drop_o`, a frame the labeler cannot take counted as a")
+lines.append("dropped record, one flip-flop more): 131.4 MHz, the median of the default five seeds (131.5, 128.7,")
+lines.append("129.0, 134.5, 131.4), 3024 LUT4 + 615 CCU2C against session 6's 5346 + 635 with the old mapping")
+lines.append("(128.1 MHz; seeds 127.9-131.8 and one 113.7); the worst path in the median seed the record")
+lines.append("builder's CRC-32 fold (7.61 ns). 4 pixels per clock at 131.4 MHz cover 512 x 512 at 2000 fps.\n")
+lines.append("Place-and-route options, tried on session 6's netlist (old mapping, seeds 1-3, 2026-12-12")
+lines.append("21:28-21:55 UTC; default router1 127.9, 128.1, 131.8 MHz): `--router router2` 99.7, 114.2,")
+lines.append("111.8 MHz (worse in every seed); `--tmg-ripup` 134.8, 128.1, 130.2 MHz (median 130.2 against")
+lines.append("128.1: within the seeds' spread, and each run 1.5-2 x longer); neither is adopted.\n")
+lines.append("Smaller parts: the ABC9 netlist of this run placed on an LFE5U-25F (`--25k --package CABGA381")
+lines.append("--speed 8`, seed 1) uses 4730 of 24,288 LUT4/FF slices and 32 of its 56 DP16KD and runs at")
+lines.append("120.1 MHz (one seed; the 85F's seed 1 gave 131.5). An LFE5U-12F has 32 EBR blocks in Lattice's")
+lines.append("data sheet, exactly the 32 DP16KD used, and nextpnr places it as the 25F die, so its figure is")
+lines.append("not reported separately.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 lines.append("Command: `scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")

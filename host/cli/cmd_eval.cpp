@@ -76,10 +76,6 @@ constexpr const char* kDescription =
     "first full ID cycle): fewer frames are a usage error.\n"
     "Exit status: 0 ok, 1 bad scene or configuration file, I/O error; 2 bad arguments.";
 
-const std::vector<std::string> kValueOptions = {
-    "scene",  "speeds",      "methods",   "engine",    "config",    "json",
-    "frames", "profile-png", "speed-png", "track-png", "detail-csv"};
-
 void declare(host::Args& a) {
   constexpr const char* kMore = "\n                          ";
   a.option("scene", "FILE|NAME", "scene file or built-in (blinkspot scenes)");
@@ -108,21 +104,6 @@ void declare(host::Args& a) {
   a.flag("quiet", "no progress bars");
 }
 
-// `--name VALUE` where VALUE is another option: the value is missing (host::Args would take
-// the option as the value).
-void reject_options_as_values(const std::vector<std::string>& args,
-                              const std::vector<std::string>& value_options) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i].rfind("--", 0) != 0 || args[i].find('=') != std::string::npos) continue;
-    const std::string name = args[i].substr(2);
-    bool takes_value = false;
-    for (const auto& v : value_options) takes_value |= v == name;
-    if (takes_value && args[i + 1].rfind("--", 0) == 0)
-      throw host::UsageError("option '--" + name + "' needs a value");
-    if (takes_value) ++i;
-  }
-}
-
 // A plot goes through cv::imencode, which picks the format from the extension: checked before
 // the run rather than after it.
 void check_image_name(const std::string& flag, const std::string& path) {
@@ -145,7 +126,6 @@ int run_eval(const std::vector<std::string>& argv) {
   scene::EvalOptions opt;
   bool speeds_given = false;
   try {
-    reject_options_as_values(argv, kValueOptions);
     args.parse(argv);
     if (args.help_requested()) {
       std::fputs(args.help().c_str(), stdout);

@@ -50,10 +50,6 @@ constexpr const char* kDescription =
     "Exit status: 0 ok, 1 bad scene or configuration file, an earlier render in DIR, I/O error;\n"
     "2 bad arguments.";
 
-// The options that take a value (a value that is itself an option means the value is missing).
-const std::vector<std::string> kValueOptions = {"scene",  "out",  "pattern", "frames", "speed",
-                                                "format", "seed", "threads", "config"};
-
 void declare(host::Args& a) {
   a.option("scene", "FILE|NAME",
            "scene file (JSON/YAML, docs/scene.md) or built-in (blinkspot scenes)");
@@ -76,21 +72,6 @@ void declare(host::Args& a) {
   a.flag("overwrite",
          "replace an earlier render in DIR: remove its frame, truth, spots,\n"
          "                          poses and calibration files first");
-}
-
-// `--name VALUE` where VALUE is another option: the value is missing (host::Args would take
-// the option as the value).
-void reject_options_as_values(const std::vector<std::string>& args,
-                              const std::vector<std::string>& value_options) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i].rfind("--", 0) != 0 || args[i].find('=') != std::string::npos) continue;
-    const std::string name = args[i].substr(2);
-    bool takes_value = false;
-    for (const auto& v : value_options) takes_value |= v == name;
-    if (takes_value && args[i + 1].rfind("--", 0) == 0)
-      throw host::UsageError("option '--" + name + "' needs a value");
-    if (takes_value) ++i;
-  }
 }
 
 bool is_numbered(const std::string& name, const std::string& prefix, const std::string& suffix) {
@@ -134,7 +115,6 @@ int run_render(const std::vector<std::string>& argv) {
   double speed = NAN;
   bool truth = false, quiet = false, overwrite = false;
   try {
-    reject_options_as_values(argv, kValueOptions);
     args.parse(argv);
     if (args.help_requested()) {
       std::fputs(args.help().c_str(), stdout);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "../cli_run.hpp"
 #include "blinkspot/board/board.hpp"
 #include "blinkspot/board/frame_input.hpp"
 #include "blinkspot/board/report.hpp"
@@ -79,25 +80,12 @@ void require_same_counters(const Counters& a, const Counters& b) {
   REQUIRE(a.dropped_regions == b.dropped_regions);
 }
 
-// Runs the blinkspot command; returns its exit status, its stdout+stderr in `out`.
+// Runs `blinkspot board ARGS`; returns its exit status, its stdout+stderr in `out`.
 int run_cli(const std::string& args, std::string& out) {
-  const std::string log = "/tmp/blinkspot_board_cli_" + std::to_string(::getpid()) + ".log";
-  const std::string cmd = std::string(BLINKSPOT_EXE) + " board " + args + " >" + log + " 2>&1";
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  std::remove(log.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return blinkspot::test::run_command(std::string(BLINKSPOT_EXE) + " board", args, out);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using blinkspot::test::slurp;
 
 }  // namespace
 

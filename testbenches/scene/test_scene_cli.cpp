@@ -12,32 +12,18 @@
 #include <sstream>
 #include <string>
 
+#include "../cli_run.hpp"
+
 namespace {
 
 const std::string kWork = SCENE_CLI_TEST_DIR;
 
-// Runs `blinkspot ARGS` in the work folder; returns its exit status, stdout+stderr in `out`
-// (a file: standard error is not a terminal).
+// Runs `blinkspot ARGS` in the work folder; returns its exit status, stdout+stderr in `out`.
 int run_cli(const std::string& args, std::string& out) {
-  std::system(("mkdir -p " + kWork).c_str());
-  const std::string log = kWork + "/cli_" + std::to_string(::getpid()) + ".log";
-  const std::string cmd =
-      "cd " + kWork + " && " + std::string(BLINKSPOT_EXE) + " " + args + " >" + log + " 2>&1";
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  std::remove(log.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return blinkspot::test::run_command(BLINKSPOT_EXE, args, out, kWork);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using blinkspot::test::slurp;
 
 bool exists(const std::string& path) {
   struct stat st {};

@@ -15,5 +15,8 @@ function(blinkspot_catch_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Catch2::Catch2WithMain)
   blinkspot_warnings(${T_NAME})
-  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" PROPERTIES TIMEOUT 600)
+  # -w NoTests: a name CTest splits (a ';' in a TEST_CASE name) matches no test case and fails
+  # instead of passing with nothing run.
+  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" EXTRA_ARGS -w NoTests
+                       PROPERTIES TIMEOUT 600)
 endfunction()

@@ -27,16 +27,28 @@ TEST_CASE("the bs_crc32 twin equals record.hpp's crc32_update_word word by word"
   }
 }
 
-TEST_CASE("the bs_fifo twin keeps order under random push and pop and counts exactly", "[model]") {
+TEST_CASE(
+    "the bs_fifo twin keeps order under random push and pop, and its count is the words in its RAM",
+    "[model]") {
   constexpr int kDepth = 16;
   model::bs_fifo<std::uint64_t> f(kDepth);
-  std::deque<std::uint64_t> ref;
+  std::deque<std::uint64_t> ref;  // every word pushed and not yet popped
   std::mt19937_64 rng(2);
   std::uint64_t next = 0;
-  std::size_t inflight = 0;
+  auto check_counts = [&](const model::bs_fifo<std::uint64_t>::Outputs& o) {
+    REQUIRE(o.count + o.free == kDepth);
+    // count covers the RAM only: the other words held are the output register's and at most
+    // one in the read stage between them
+    const std::size_t outside_ram = o.out_valid ? 1u : 0u;
+    REQUIRE(ref.size() >= o.count + outside_ram);
+    REQUIRE(ref.size() <= o.count + outside_ram + 1u);
+    REQUIRE(o.nonempty == !ref.empty());
+  };
+  std::size_t pops = 0, full_clocks = 0;
   for (int i = 0; i < 20000; ++i) {
     const auto o = f.outputs();
-    REQUIRE(o.count + o.free == kDepth);
+    check_counts(o);
+    if (o.free == 0) ++full_clocks;
     model::bs_fifo<std::uint64_t>::Inputs in;
     in.push = (rng() % 3 != 0) && o.free > 0;
     in.push_data = next;
@@ -45,12 +57,27 @@ TEST_CASE("the bs_fifo twin keeps order under random push and pop and counts exa
       REQUIRE(!ref.empty());
       REQUIRE(o.out_data == ref.front());
       ref.pop_front();
+      ++pops;
     }
     if (in.push) ref.push_back(next++);
     f.step(in);
-    inflight = ref.size();
   }
-  REQUIRE(inflight == ref.size());
+  // drain: every word left comes out, in order, and the FIFO ends empty
+  for (int i = 0; i < 4 * kDepth && !ref.empty(); ++i) {
+    const auto o = f.outputs();
+    check_counts(o);
+    if (o.out_valid) {
+      REQUIRE(o.out_data == ref.front());
+      ref.pop_front();
+    }
+    f.step({false, 0, true});
+  }
+  REQUIRE(ref.empty());
+  REQUIRE(!f.outputs().nonempty);
+  REQUIRE(f.outputs().count == 0);
+  // the random schedule did exercise the FIFO: many words through it, and it was full at times
+  REQUIRE(pops > 5000);
+  REQUIRE(full_clocks > 0);
 }
 
 namespace {

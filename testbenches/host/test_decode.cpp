@@ -94,7 +94,7 @@ TEST_CASE("Eq. 4.22: unknown IDs take the neighbour's + 1, or the next one's - 1
   REQUIRE(bsp::interpolate(V{4, kUnknown}, -1, 16) == V{4, 3});
 }
 
-TEST_CASE("Eq. 4.23: the mode of the known IDs; ties prefer the given value") {
+TEST_CASE("Eq. 4.23: the mode of the known IDs, ties prefer the given value") {
   REQUIRE(bsp::mode({3, 3, 4, kUnknown, kUnknown, kUnknown}) == 3);
   REQUIRE(bsp::mode({kUnknown, kUnknown}) == kUnknown);
   REQUIRE(bsp::mode({5, 4}) == 4);
@@ -185,7 +185,7 @@ TEST_CASE("Reconstructor: spot lists in any order give the same IDs (Eq. 4.14 so
 }
 
 TEST_CASE(
-    "Reconstructor: a spot moving along its column keeps its ID; a jump beyond theta_G "
+    "Reconstructor: a spot moving along its column keeps its ID, a jump beyond theta_G "
     "loses it for a cycle") {
   HostConfig c = column_config(4, 0, 0);  // Q = 4
   c.tracking.predict_motion = false;

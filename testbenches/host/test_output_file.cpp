@@ -64,7 +64,7 @@ TEST_CASE("checked writes: a full disk is an error naming the file and the syste
   fs::remove_all(d);
 }
 
-TEST_CASE("checked writes: good files are written whole; a missing folder is named") {
+TEST_CASE("checked writes: good files are written whole, a missing folder is named") {
   const std::string d = work_dir("good");
   write_file(d + "/a.txt", "hello\n");
   REQUIRE(read_text(d + "/a.txt") == "hello\n");

@@ -1,5 +1,6 @@
 // Patterns (seed Eq. 4.1-4.4) on small hand-computed cases.
 #include <catch2/catch.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "blinkspot/host/patterns.hpp"
@@ -182,6 +183,15 @@ TEST_CASE("64x64 spots fit a projector large enough and every spot keeps a dark 
   p.projector_height = 1024;
   const auto imgs = render_patterns(p);
   REQUIRE(imgs.size() == 8);
-  // End bit: 4096 separate 9x9 squares.
+  // End bit: 4096 separate 9x9 squares. Separate under 8-connectivity means that no two touch,
+  // not even at a corner: each keeps a dark border.
   REQUIRE(cv::countNonZero(imgs.back()) == 4096 * 81);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(imgs.back() > 0, labels, stats, centroids, 8);
+  REQUIRE(n == 4096 + 1);  // and the background
+  for (int i = 1; i < n; ++i) {
+    REQUIRE(stats.at<int>(i, cv::CC_STAT_WIDTH) == 9);
+    REQUIRE(stats.at<int>(i, cv::CC_STAT_HEIGHT) == 9);
+    REQUIRE(stats.at<int>(i, cv::CC_STAT_AREA) == 81);
+  }
 }

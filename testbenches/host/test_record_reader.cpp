@@ -451,7 +451,7 @@ TEST_CASE("reader: image sizes outside 16..2048 x 4..2048 or not multiples of 4 
 }
 
 TEST_CASE(
-    "reader: an image size change mid-stream is a warning with its offset; the records "
+    "reader: an image size change mid-stream is a warning with its offset, the records "
     "are kept") {
   Record a = make_record(0, 1), b = make_record(1, 1), c = make_record(2, 1);
   b.width = 256;

@@ -25,7 +25,8 @@ function(labeler_test name src)
       INCLUDE_DIRS ${BLINKSPOT_RTL_DIR}/include
       VERILATOR_ARGS -DBS_LABELER_CHECKS -Wno-fatal ${T_VERILATOR_ARGS})
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests
+                       PROPERTIES TIMEOUT 600)
 endfunction()
 
 labeler_test(test_labeler test_labeler.cpp)
@@ -33,3 +34,12 @@ labeler_test(test_labeler_small test_labeler_small.cpp
   VERILATOR_ARGS -GMAX_WIDTH=128 -GMAX_HEIGHT=64 -GMAX_LABELS=16)
 labeler_test(test_labeler_wide test_labeler_wide.cpp
   VERILATOR_ARGS -GMAX_WIDTH=2048 -GMAX_HEIGHT=2048)
+
+# The hidden [.long] cases (docs/labeler.md, Tests: about 5 minutes of one core in all), one CTest
+# entry per binary that has them; -w NoTests fails the entry if the tag matches nothing.
+if(BLINKSPOT_WITH_LONG_TESTS)
+  foreach(name test_labeler test_labeler_small)
+    add_test(NAME ${name}:long_regressions_tagged_long COMMAND ${name} "[.long]" -w NoTests)
+    set_tests_properties(${name}:long_regressions_tagged_long PROPERTIES TIMEOUT 1200)
+  endforeach()
+endif()

@@ -2,9 +2,10 @@
 # the C++ sources fails CTest.
 add_test(NAME rtl_lint_verilator_wall_clean
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/lint_rtl.sh ${CMAKE_SOURCE_DIR}/rtl)
+# It must fail, and for the planted WIDTH warning (not because Verilator is missing or the path is
+# wrong, which a bare WILL_FAIL would also accept).
 add_test(NAME rtl_lint_catches_a_deliberate_warning
-         COMMAND ${CMAKE_SOURCE_DIR}/scripts/lint_rtl.sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_rtl)
-set_tests_properties(rtl_lint_catches_a_deliberate_warning PROPERTIES WILL_FAIL TRUE)
+         COMMAND sh -c "'${CMAKE_SOURCE_DIR}/scripts/lint_rtl.sh' '${CMAKE_CURRENT_SOURCE_DIR}/bad_rtl' > lint_bad.log 2>&1; rc=$?; cat lint_bad.log; [ $rc -ne 0 ] && grep -q '%Warning-WIDTH: .*bs_lint_bad.v:10' lint_bad.log")
 add_test(NAME cpp_clang_format_clean
          COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME params_header_matches_rtl_defs
@@ -15,11 +16,7 @@ add_test(NAME params_header_matches_rtl_defs
 # bad_params/bs_widths.vh gives m00 one bit less than params.hpp: the check must name it and fail
 # (its summary counts the problem, and the script exits non-zero exactly when there is one).
 add_test(NAME params_check_catches_a_deliberate_mismatch
-         COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check_params.py
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_params/bs_widths.vh
-                 ${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp)
-set_tests_properties(params_check_catches_a_deliberate_mismatch PROPERTIES PASS_REGULAR_EXPRESSION
-                     "differs: BS_M00_BITS = 0x16 but kM00Bits = 0x17\n1 constants checked, 1 problems")
+         COMMAND sh -c "python3 '${CMAKE_SOURCE_DIR}/scripts/check_params.py' '${CMAKE_CURRENT_SOURCE_DIR}/bad_params/bs_widths.vh' '${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp' > params_bad.log 2>&1; rc=$?; cat params_bad.log; [ $rc -ne 0 ] && grep -q 'differs: BS_M00_BITS = 0x16 but kM00Bits = 0x17' params_bad.log && grep -q '^1 constants checked, 1 problems' params_bad.log")
 # The synthesis probe of scripts/ram_ceiling.sh (not part of blinkspot_top), in both variants.
 foreach(variant register address_mux)
   set(define)

@@ -188,7 +188,8 @@ TEST_CASE("same scene and seed give identical frames, another seed does not") {
   REQUIRE(cv::countNonZero(i1 != i2) == 0);
 }
 
-TEST_CASE("spot edges are partial pixels: intensity grows smoothly with coverage") {
+TEST_CASE(
+    "spot edges are rendered as partial pixels: hundreds lie between the dark and lit levels") {
   Scene s = empty_static();
   Renderer r(s);
   cv::Mat img;

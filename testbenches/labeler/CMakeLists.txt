@@ -25,7 +25,13 @@ function(labeler_test name src)
       INCLUDE_DIRS ${BLINKSPOT_RTL_DIR}/include
       VERILATOR_ARGS -DBS_LABELER_CHECKS -Wno-fatal ${T_VERILATOR_ARGS})
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS -w NoTests
+  # Without the RTL the same cases check the twin against the oracle only: their CTest names say
+  # so, since many of them name the RTL-against-twin comparison they then skip.
+  set(prefix "${name}:")
+  if(NOT BLINKSPOT_WITH_RTL)
+    set(prefix "${name}_twin_only_no_rtl:")
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${prefix}" EXTRA_ARGS -w NoTests
                        PROPERTIES TIMEOUT 600)
 endfunction()
 

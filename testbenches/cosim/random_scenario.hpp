@@ -21,6 +21,8 @@ struct RandomStats {
   std::uint64_t incomplete = 0;  // records with flags (entries checked where defined)
   std::uint64_t image_frames = 0;
   std::uint64_t malformed = 0;
+  std::uint64_t tiny_burst_frames = 0;  // of `frames`: sent back to back in bursts, no blanking
+  std::uint64_t tiny_burst_drops = 0;   // DROPPED_RECORDS counted during those bursts
   std::uint64_t cycles = 0;
 };
 
@@ -125,6 +127,38 @@ inline std::string random_scenario(model::TopDriver& d, Lockstep& ls, int frames
       d.write(kRegCommand, 1);
       sent.clear();
       next_index = 0;
+    }
+    // A burst of tiny frames (one or two cell rows) back to back without blanking: the labeler's
+    // descriptor queue fills, and the frames it cannot take are dropped whole and counted
+    // (docs/labeler.md section 6). The frames it does take must come out exact.
+    if (coin(0.01) && c.mode == kModeRecords && !last_truncated) {
+      d.timing = model::DriverTiming{};  // every beat valid, m_axis_tready 1: no blanking at all
+      drain(d, 5000);                    // the records before the burst are all out or dropped
+      const Config saved = c;
+      const std::uint32_t dropped_before = d.read(kRegDroppedRecords);
+      const std::uint32_t records_before = d.read(kRegRecordCount);
+      c.width = kMinWidth;
+      c.height = kCellSize * pick(1, 2);
+      program(d, c);
+      const int burst = pick(30, 60);
+      for (int k = burst; k > 0; --k) {
+        Frame t = random_spots(rng, c.width, c.height, pick(0, 3));
+        d.queue_beats(model::frame_beats(t.px.data(), c.width, c.height));
+        sent[next_index++] = {std::move(t), c.mode};
+        ++st.frames;
+        ++st.tiny_burst_frames;
+      }
+      d.run_until([&] { return d.beats_pending() == 0; }, 10000000);
+      drain(d, 5000);  // every record of the burst out (m_axis_tready is 1 here)
+      // every frame of the burst either sent its record or was counted as dropped
+      const std::uint32_t dropped = d.read(kRegDroppedRecords) - dropped_before;
+      const std::uint32_t recorded = d.read(kRegRecordCount) - records_before;
+      if (recorded + dropped != static_cast<std::uint32_t>(burst))
+        return "burst of " + std::to_string(burst) + " tiny frames: " + std::to_string(recorded) +
+               " records + " + std::to_string(dropped) + " dropped";
+      st.tiny_burst_drops += dropped;
+      c = saved;
+      program(d, c);
     }
     // pin timing for this frame
     d.timing.in_valid_prob = coin(0.5) ? 1.0 : (coin(0.5) ? 0.7 : 0.25);

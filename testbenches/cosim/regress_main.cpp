@@ -98,11 +98,16 @@ int main(int argc, char** argv) {
   }
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
-      "PASS: %llu frames (%llu image, %llu malformed), %llu records (%llu exact vs the fast "
-      "path, %llu incomplete), %llu clocks in lockstep, %.0f s\n",
+      "PASS: %llu frames (%llu image, %llu malformed, %llu in back-to-back bursts of tiny "
+      "frames, %llu of those dropped and counted), %llu records (%llu exact vs the fast path, %llu "
+      "incomplete), %llu clocks in "
+      "lockstep, %.0f s\n",
       static_cast<unsigned long long>(st.frames), static_cast<unsigned long long>(st.image_frames),
-      static_cast<unsigned long long>(st.malformed), static_cast<unsigned long long>(st.records),
-      static_cast<unsigned long long>(st.exact), static_cast<unsigned long long>(st.incomplete),
-      static_cast<unsigned long long>(st.cycles), sec);
+      static_cast<unsigned long long>(st.malformed),
+      static_cast<unsigned long long>(st.tiny_burst_frames),
+      static_cast<unsigned long long>(st.tiny_burst_drops),
+      static_cast<unsigned long long>(st.records), static_cast<unsigned long long>(st.exact),
+      static_cast<unsigned long long>(st.incomplete), static_cast<unsigned long long>(st.cycles),
+      sec);
   return 0;
 }

@@ -13,7 +13,7 @@ endfunction()
 function(blinkspot_catch_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Catch2::Catch2WithMain)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} blinkspot_catch_main)
   blinkspot_warnings(${T_NAME})
   # -w NoTests: a name CTest splits (a ';' in a TEST_CASE name) matches no test case and fails
   # instead of passing with nothing run.

@@ -9,7 +9,7 @@ function(labeler_test name src)
   # The twin is compiled in directly (it is also part of blinkspot_cmodel), so that these tests
   # depend on the labeler's own files only.
   add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/cmodel/src/bs_labeler.cpp)
-  target_link_libraries(${name} PRIVATE ${OpenCV_LIBS} Catch2::Catch2WithMain)
+  target_link_libraries(${name} PRIVATE ${OpenCV_LIBS} blinkspot_catch_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
     ${PROJECT_SOURCE_DIR}/cmodel/include ${OpenCV_INCLUDE_DIRS})
   set(warn -Wall -Wextra)

@@ -1,7 +1,9 @@
-// cli_run.hpp: running the built `blinkspot` command from a test, shared by the command-line
-// tests. Output goes through a file, so standard error is not a terminal (as in a CI log).
+// cli_run.hpp: helpers shared by the command-line and output-file tests: running the built
+// `blinkspot` command (output through a file, so standard error is not a terminal, as in a CI
+// log), reading a file whole, and telling what a path is.
 #pragma once
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +35,17 @@ inline int run_command(const std::string& exe, const std::string& args, std::str
   out = slurp(log);
   std::remove(log.c_str());
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// What a path is, by lstat: 'l' symlink, 'f' regular, 'p' FIFO, 'c' character device, '-' none.
+inline char kind_of(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return '-';
+  return S_ISLNK(st.st_mode)    ? 'l'
+         : S_ISREG(st.st_mode)  ? 'f'
+         : S_ISFIFO(st.st_mode) ? 'p'
+         : S_ISCHR(st.st_mode)  ? 'c'
+                                : '?';
 }
 
 }  // namespace blinkspot::test

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../cli_run.hpp"
 #include "blinkspot/fast_path.hpp"
 #include "blinkspot/record.hpp"
 
@@ -397,20 +398,7 @@ TEST_CASE("a failed extract run leaves no partial --out file and keeps the earli
   CHECK_FALSE(fs::exists(d + "/new.bin.partial"));
 }
 
-namespace {
-
-// What a path is, by lstat: 'l' symlink, 'f' regular, 'p' FIFO, 'c' character device, '-' none.
-char kind_of(const std::string& path) {
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) != 0) return '-';
-  return S_ISLNK(st.st_mode)    ? 'l'
-         : S_ISREG(st.st_mode)  ? 'f'
-         : S_ISFIFO(st.st_mode) ? 'p'
-         : S_ISCHR(st.st_mode)  ? 'c'
-                                : '?';
-}
-
-}  // namespace
+using blinkspot::test::kind_of;
 
 TEST_CASE("extract --out a symlink keeps the link and replaces its target's contents") {
   const std::string d = work_dir("symlink");

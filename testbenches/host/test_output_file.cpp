@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "../cli_run.hpp"
 #include "blinkspot/host/calibration.hpp"
 #include "blinkspot/host/config.hpp"
 #include "blinkspot/host/output.hpp"
@@ -115,16 +116,7 @@ TEST_CASE("pattern set on a full disk: the error names the file that failed, not
   fs::remove_all(d);
 }
 
-// What a path is, by lstat: 'l' symlink, 'f' regular, 'p' FIFO, 'c' character device, '-' none.
-static char kind_of(const std::string& path) {
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) != 0) return '-';
-  return S_ISLNK(st.st_mode)    ? 'l'
-         : S_ISREG(st.st_mode)  ? 'f'
-         : S_ISFIFO(st.st_mode) ? 'p'
-         : S_ISCHR(st.st_mode)  ? 'c'
-                                : '?';
-}
+using blinkspot::test::kind_of;
 
 TEST_CASE("replacing writes: a symlink is kept and its target rewritten, also a dangling one") {
   const std::string d = work_dir("symlink");

@@ -191,8 +191,16 @@ module blinkspot_top #(
   wire [          33:0] of_data;
   // verilator lint_off UNUSEDSIGNAL
   wire [FREE_WIDTH-1:0] of_count;  // (observed by tests through the hierarchy only)
-  wire                  of_nonempty;
   // verilator lint_on UNUSEDSIGNAL
+  wire                  of_nonempty;
+
+  // STATUS.BUSY: some stage holds data of a frame. Every stage's valid or strobe output is a
+  // term, so that no clock of a frame's way through the core (a start of frame or an abort on
+  // its way to the labeler, a beat on its way to the output FIFO, a record word in the record
+  // builder or the selector, a word in the FIFO) reads as empty.
+  wire core_busy = fs_in_frame | fs_valid | fs_rec_sof | fs_rec_abort | fs_img_abort |
+      bz_valid | bz_rec_sof | bz_rec_abort | bz_img_abort | ca_sof | ca_cell_valid | ca_abort |
+      lb_busy | lb_item_valid | rb_busy | rb_valid | ds_valid | of_nonempty;
 
   bs_axil_regs #(
       .MAX_WIDTH (MAX_WIDTH),
@@ -228,6 +236,7 @@ module blinkspot_top #(
       .frame_count_i  (fs_frame_count),
       .in_frame_i     (fs_in_frame),
       .active_enable_i(fs_active_enable),
+      .core_busy_i    (core_busy),
       .malformed_i    (fs_malformed),
       .rec_drop_i     (rb_rec_drop),
       .region_drop_i  (rb_region_drop),

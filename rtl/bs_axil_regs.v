@@ -54,6 +54,7 @@ module bs_axil_regs #(
     input  wire [  `BS_FRAME_INDEX_BITS-1:0] frame_count_i,  // bs_frame_sync
     input  wire                              in_frame_i,
     input  wire                              active_enable_i,
+    input  wire                              core_busy_i,  // blinkspot_top: data in the core
     input  wire                              malformed_i,
     input  wire [                       1:0] rec_drop_i,  // bs_record_builder
     input  wire [                       1:0] region_drop_i,
@@ -111,6 +112,9 @@ module bs_axil_regs #(
   reg [31:0] exhausted_count_q;
   reg [31:0] dropped_regions_q;
   reg [31:0] record_count_q;
+  // STATUS.BUSY, sampled: core_busy_i is an OR over the whole pipeline, so it is registered here
+  // to keep those paths out of the read multiplexer (the bit lags the pipeline by one clock).
+  reg        core_busy_q;
 
   assign s_axil_awready = ~aw_full_q;
   assign s_axil_wready  = ~w_full_q;
@@ -186,7 +190,12 @@ module bs_axil_regs #(
         BS_REG_HEIGHT: read_word[31:0] = {{(32 - SIZE_W) {1'b0}}, cfg_height_o};
         BS_REG_THETA_B: read_word[31:0] = {{(32 - `BS_THETA_B_BITS) {1'b0}}, cfg_theta_b_o};
         BS_REG_THETA_L: read_word[31:0] = {{(32 - `BS_THETA_L_BITS) {1'b0}}, cfg_theta_l_o};
-        BS_REG_STATUS: read_word[31:0] = {22'd0, active_enable_i, in_frame_i, 2'd0, status_q};
+        BS_REG_STATUS: begin
+          read_word[STATUS_STICKY_BITS-1:0] = status_q;
+          read_word[BS_STATUS_IN_FRAME] = in_frame_i;
+          read_word[BS_STATUS_ACTIVE_ENABLE] = active_enable_i;
+          read_word[BS_STATUS_BUSY] = core_busy_q;
+        end
         BS_REG_FRAME_COUNT: read_word[31:0] = frame_count_i;
         BS_REG_MALFORMED_COUNT: read_word[31:0] = malformed_count_q;
         BS_REG_DROPPED_RECORDS: read_word[31:0] = dropped_records_q;
@@ -232,7 +241,9 @@ module bs_axil_regs #(
       exhausted_count_q <= 32'd0;
       dropped_regions_q <= 32'd0;
       record_count_q    <= 32'd0;
+      core_busy_q       <= 1'b0;
     end else begin
+      core_busy_q <= core_busy_i;
       // write channel
       if (s_axil_awvalid && !aw_full_q) begin
         aw_full_q <= 1'b1;
@@ -329,6 +340,7 @@ module bs_axil_regs #(
   reg [2:0] f_w_out = 3'd0;
   reg [2:0] f_r_out = 3'd0;
   reg [5:0] f_r_addr = 6'd0;  // word address of the read being answered
+  reg       f_r_busy = 1'b0;  // core_busy_q when that read was taken
   always @(posedge clk) begin
     if (!rst_n) begin
       f_aw_out <= 3'd0;
@@ -340,6 +352,7 @@ module bs_axil_regs #(
       f_r_out  <= f_r_out + {2'd0, f_ar_hs} - {2'd0, f_r_hs};
     end
     if (f_ar_hs) f_r_addr <= s_axil_araddr[7:2];
+    if (f_ar_hs) f_r_busy <= core_busy_q;
   end
 
   // the read data a read of word address f_r_addr must return (the constant registers only)
@@ -391,7 +404,13 @@ module bs_axil_regs #(
         if ({f_r_addr, 2'b00} == BS_REG_ID) assert (s_axil_rdata == BS_ID_VALUE);
         if ({f_r_addr, 2'b00} == BS_REG_VERSION) assert (s_axil_rdata == BS_VERSION_VALUE);
         if ({f_r_addr, 2'b00} == BS_REG_COMMAND) assert (s_axil_rdata == 32'd0);
+        // STATUS: BUSY is the sampled core_busy_i of the clock before the read was taken, and
+        // the bits above it read 0
+        if ({f_r_addr, 2'b00} == BS_REG_STATUS)
+          assert (s_axil_rdata[BS_STATUS_BUSY] == f_r_busy &&
+                  s_axil_rdata[31:BS_STATUS_BUSY+1] == 0);
       end
+      if (f_past_valid && $past(rst_n)) assert (core_busy_q == $past(core_busy_i));
       // reachability (run.sh CHECK RTL WORK DEPTH cover): both write responses, a read
       cover (s_axil_bvalid && s_axil_bresp == RESP_OKAY && cfg_width_o != RESET_WIDTH);
       cover (s_axil_bvalid && s_axil_bresp == RESP_SLVERR);

@@ -104,6 +104,11 @@ void blinkspot_top::step(const Inputs& in) {
   ri.frame_count = fo.frame_count;
   ri.in_frame = fo.in_frame;
   ri.active_enable = fo.active_enable;
+  // blinkspot_top.v's core_busy: every stage's valid or strobe output
+  ri.core_busy = fo.in_frame || fo.beat.valid || fo.rec_sof || fo.rec_abort || fo.img_abort ||
+                 bo.beat.valid || bo.rec_sof || bo.rec_abort || bo.img_abort || co.sof ||
+                 co.cell_valid || co.abort || lo.busy || lo.item_valid || rbo.busy ||
+                 rbo.out_valid || so.out_valid || oo.nonempty;
   ri.malformed = fo.malformed;
   ri.rec_drop = rbo.rec_drop;
   ri.region_drop = rbo.region_drop;

@@ -44,6 +44,7 @@ void bs_axil_regs::reset() {
   status_q = 0;
   malformed_count_q = dropped_records_q = exhausted_count_q = dropped_regions_q = 0;
   record_count_q = 0;
+  core_busy_q = false;
 }
 
 bs_axil_regs::Outputs bs_axil_regs::outputs() const {
@@ -158,7 +159,8 @@ void bs_axil_regs::step(const Inputs& in) {
       break;
     case kRegStatus:
       rdata = status_q | (in.in_frame ? 1u << kStatusInFrame : 0u) |
-              (in.active_enable ? 1u << kStatusActiveEnable : 0u);
+              (in.active_enable ? 1u << kStatusActiveEnable : 0u) |
+              (core_busy_q ? 1u << kStatusBusy : 0u);
       break;
     case kRegFrameCount:
       rdata = in.frame_count;
@@ -237,6 +239,7 @@ void bs_axil_regs::step(const Inputs& in) {
     rvalid_q = false;
   }
   status_q = (status_q & ~w1c) | status_set;
+  core_busy_q = in.core_busy;
   clear_q = w_clear;
   if (w_clear) {
     malformed_count_q = dropped_records_q = exhausted_count_q = dropped_regions_q = 0;

@@ -77,7 +77,7 @@ localparam [7:0]   BS_REG_DROPPED_REGIONS = 8'h38;
 localparam [7:0]   BS_REG_RECORD_COUNT    = 8'h3C;
 localparam [7:0]   BS_REG_COMMAND         = 8'h40;
 localparam [31:0]  BS_ID_VALUE            = 32'h4B505342;
-localparam [31:0]  BS_VERSION_VALUE       = 32'h00010000;
+localparam [31:0]  BS_VERSION_VALUE       = 32'h00010001;
 
 // STATUS bits.
 localparam integer BS_STATUS_MALFORMED        = 0;
@@ -88,6 +88,7 @@ localparam integer BS_STATUS_RECORD_DROPPED   = 4;
 localparam integer BS_STATUS_CONFIG_REJECTED  = 5;
 localparam integer BS_STATUS_IN_FRAME         = 8;
 localparam integer BS_STATUS_ACTIVE_ENABLE    = 9;
+localparam integer BS_STATUS_BUSY             = 10;
 
 // Register reset values.
 localparam [7:0]   BS_DEFAULT_THETA_B     = 8'd50;

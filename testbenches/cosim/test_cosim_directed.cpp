@@ -584,3 +584,122 @@ TEST_CASE("tiny item and output FIFOs drop entries and records with counters tha
     return std::string();
   });
 }
+
+namespace {
+
+// Queues a frame's beats, waits `phase` clocks, then reads STATUS back to back until BUSY reads
+// 0 with no beat left to send, having read 1 before. BUSY must read 1 in every poll from a few
+// clocks after the start-of-frame beat is taken until the frame's last m_axis word (tlast) has
+// been taken, may read 0 only after that word, and must read 0 in every poll from a few clocks
+// after it (the beats after a malformed frame's abort are ignored until the next start of
+// frame, so there it reads 0 while they are still being sent); nothing may come out after it.
+std::string busy_covers_the_frame(model::TopDriver& d, const std::vector<model::StreamBeat>& beats,
+                                  int phase) {
+  constexpr std::uint64_t kRiseClocks = 6;   // sampled bit + the read's own clocks
+  constexpr std::uint64_t kFallClocks = 12;  // the same + one read period
+  constexpr std::uint64_t kPollLimit = 2000000;
+  const std::size_t from = d.received.size();
+  const std::size_t pending_before = d.beats_pending();
+  d.queue_beats(beats);
+  std::uint64_t sof_cycle = 0;
+  bool sof_taken = false;
+  auto tick = [&] {
+    d.tick();
+    if (!sof_taken && d.beats_pending() < pending_before + beats.size())
+      sof_taken = true, sof_cycle = d.cycle();
+  };
+  for (int i = 0; i < phase; ++i) tick();
+  std::vector<model::AxilResult> polls;
+  bool seen_busy = false, done = false;
+  const std::uint64_t limit = d.cycle() + kPollLimit;
+  while (!done && d.cycle() < limit) {
+    const std::size_t n = d.axil_results.size();
+    d.post_read(kRegStatus);
+    while (!(d.axil_idle() && d.axil_results.size() > n)) tick();
+    polls.push_back(d.axil_results.back());
+    d.axil_results.clear();
+    const bool busy = (polls.back().data & status_bit(kStatusBusy)) != 0;
+    seen_busy |= busy;
+    done = seen_busy && !busy && d.beats_pending() == 0;
+  }
+  CHECK_OR_RETURN(done, "BUSY never rose and fell");
+  std::uint64_t tlast_cycle = 0;
+  bool any = false;
+  for (std::size_t i = from; i < d.received.size(); ++i)
+    if (d.received[i].last) tlast_cycle = d.received[i].cycle, any = true;
+  CHECK_OR_RETURN(any, "the frame sent no tlast word");
+  for (const auto& p : polls) {
+    const bool busy = (p.data & status_bit(kStatusBusy)) != 0;
+    const std::string at = " at clock " + std::to_string(p.cycle) + " (start of frame taken at " +
+                           std::to_string(sof_cycle) + ", last word at " +
+                           std::to_string(tlast_cycle) + ")";
+    CHECK_OR_RETURN(busy || p.cycle < sof_cycle + kRiseClocks || p.cycle > tlast_cycle,
+                    "BUSY read 0" + at);
+    CHECK_OR_RETURN(!busy || p.cycle <= tlast_cycle + kFallClocks, "BUSY still read 1" + at);
+  }
+  const std::size_t after = d.received.size();
+  drain(d);
+  CHECK_OR_RETURN(d.received.size() == after, "words came out after BUSY read 0");
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("STATUS.BUSY reads 1 from a frame's start until its last word has left m_axis, then 0",
+          "[cosim]") {
+  const struct {
+    const char* name;
+    int mode;
+    bool malformed;
+  } kinds[] = {{"records", kModeRecords, false},
+               {"raw_image", kModeRaw, false},
+               {"binary_image", kModeBinary, false},
+               {"malformed_records", kModeRecords, true}};
+  for (const auto& k : kinds) {
+    DYNAMIC_SECTION(k.name) {
+      REQUIRE_LOCKSTEP(std::string("busy_") + k.name, Build::Default, kSeed,
+                       [&k](model::TopDriver& d, Lockstep& ls) -> std::string {
+                         d.reset();
+                         CHECK_OR_RETURN(!(d.read(kRegStatus) & status_bit(kStatusBusy)),
+                                         "BUSY after reset");
+                         Config c;
+                         c.width = 64;
+                         c.height = 32;
+                         c.mode = k.mode;
+                         program(d, c);
+                         // A slow, stalling consumer keeps words waiting in the output FIFO
+                         // while every other stage is idle; a ready consumer and input bubbles
+                         // leave the FIFO empty and the stages' valid outputs off between beats.
+                         // (Checked on the model: leaving out the FIFO's or the frame sync's
+                         // term of core_busy failed 35 and 14 of 48 such runs. The other terms
+                         // overlap: the record builder is busy from HEADER to TRAILER.)
+                         const model::DriverTiming stalling = [] {
+                           model::DriverTiming t;
+                           t.out_ready_prob = 0.5;
+                           t.stall_start_prob = 0.01;
+                           t.stall_min = 50;
+                           t.stall_max = 300;
+                           return t;
+                         }();
+                         model::DriverTiming bubbles;
+                         bubbles.in_valid_prob = 0.5;
+                         std::mt19937_64 rng(21);
+                         // one read of STATUS takes a few clocks: four phases cover every clock
+                         constexpr int kPhases = 4;
+                         int run = 0;
+                         for (const auto& timing : {stalling, bubbles}) {
+                           d.timing = timing;
+                           for (int phase = 0; phase < kPhases; ++phase, ++run) {
+                             ls.frame = run;
+                             const Frame f = random_spots(rng, c.width, c.height, 3);
+                             auto beats = model::frame_beats(f.px.data(), c.width, c.height);
+                             if (k.malformed) beats[9 * (c.width / kPixelsPerBeat) + 3].last = true;
+                             const std::string e = busy_covers_the_frame(d, beats, phase);
+                             if (!e.empty()) return "run " + std::to_string(run) + ": " + e;
+                           }
+                         }
+                         return "";
+                       });
+    }
+  }
+}

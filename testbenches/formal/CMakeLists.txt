@@ -54,4 +54,11 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
                    "s/end else if (s_axil_bvalid && s_axil_bready) begin/end else if (s_axil_bvalid) begin/" 24)
   set_tests_properties(bs_axil_regs_formal_catches_a_planted_response_drop PROPERTIES
                        PASS_REGULAR_EXPRESSION "the planted bug is caught" TIMEOUT 300)
+  # STATUS.BUSY read from the unsampled core_busy_i (a clock early) must fail the STATUS check.
+  add_test(NAME bs_axil_regs_formal_catches_an_unsampled_status_busy
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mutate.sh axil_regs ${BLINKSPOT_RTL_DIR}
+                   ${work}/mutation_busy bs_axil_regs.v
+                   "s/read_word\\[BS_STATUS_BUSY\\] = core_busy_q;/read_word[BS_STATUS_BUSY] = core_busy_i;/" 24)
+  set_tests_properties(bs_axil_regs_formal_catches_an_unsampled_status_busy PROPERTIES
+                       PASS_REGULAR_EXPRESSION "the planted bug is caught" TIMEOUT 300)
 endif()

@@ -107,7 +107,7 @@ inline constexpr std::uint32_t kRegDroppedRegions = 0x38;
 inline constexpr std::uint32_t kRegRecordCount = 0x3C;
 inline constexpr std::uint32_t kRegCommand = 0x40;
 inline constexpr std::uint32_t kIdValue = 0x4B505342u;
-inline constexpr std::uint32_t kVersionValue = 0x00010000u;
+inline constexpr std::uint32_t kVersionValue = 0x00010001u;
 
 // STATUS bits.
 inline constexpr int kStatusMalformed = 0;
@@ -118,6 +118,7 @@ inline constexpr int kStatusRecordDropped = 4;
 inline constexpr int kStatusConfigRejected = 5;
 inline constexpr int kStatusInFrame = 8;
 inline constexpr int kStatusActiveEnable = 9;
+inline constexpr int kStatusBusy = 10;
 
 // Register reset values.
 inline constexpr int kDefaultThetaB = 50;

@@ -22,6 +22,7 @@ class bs_axil_regs {
     std::uint32_t frame_count = 0;
     bool in_frame = false;
     bool active_enable = false;
+    bool core_busy = false;  // blinkspot_top: data of a frame in the core
     bool malformed = false;
     std::uint32_t rec_drop = 0;
     std::uint32_t region_drop = 0;
@@ -80,6 +81,7 @@ class bs_axil_regs {
   std::uint32_t exhausted_count_q = 0;
   std::uint32_t dropped_regions_q = 0;
   std::uint32_t record_count_q = 0;
+  bool core_busy_q = false;  // STATUS.BUSY, sampled (one clock behind the pipeline)
 };
 
 }  // namespace blinkspot::model

@@ -71,16 +71,17 @@ void host_driver::run() {
     const std::int64_t deadline = static_cast<std::int64_t>(sc_core::sc_time_stamp().value()) +
                                   std::llround(setup_.timeout_ms * kPsPerMs);
     while (true) {
-      const std::uint32_t frames = read(kRegFrameCount);
-      const std::uint32_t records = read(kRegRecordCount);
-      const std::uint32_t dropped = read(kRegDroppedRecords);
-      if (records + dropped == frames && consumer_.records() >= records) break;
+      // STATUS.BUSY = 0: every word of every frame has left the core (docs/interfaces.md 3.1);
+      // the records it counted must then reach host memory through the board FIFO and DMA.
+      const bool core_busy = (read(kRegStatus) & (1u << kStatusBusy)) != 0;
+      if (!core_busy && consumer_.records() >= read(kRegRecordCount)) break;
       if (static_cast<std::int64_t>(sc_core::sc_time_stamp().value()) > deadline)
-        throw std::runtime_error("the last records did not reach the host in time (FRAME_COUNT " +
-                                 std::to_string(frames) + ", RECORD_COUNT " +
-                                 std::to_string(records) + ", DROPPED_RECORDS " +
-                                 std::to_string(dropped) + ", records in host memory " +
-                                 std::to_string(consumer_.records()) + ")");
+        throw std::runtime_error(
+            std::string("the last records did not reach the host in time (STATUS.BUSY ") +
+            (core_busy ? "1" : "0") + ", FRAME_COUNT " + std::to_string(read(kRegFrameCount)) +
+            ", RECORD_COUNT " + std::to_string(read(kRegRecordCount)) + ", DROPPED_RECORDS " +
+            std::to_string(read(kRegDroppedRecords)) + ", records in host memory " +
+            std::to_string(consumer_.records()) + ")");
       wait(poll);
     }
     // The host finishes its backlog (bounded: its compute time is a model).

@@ -1,0 +1,338 @@
+// The documented latency bound of early emission (docs/pipeline.md, "Latency bound"): every
+// region's words and every trailer leave m_axis within the derived number of clocks of their
+// reference input beat, on the cycle model (cycle-exact with the RTL by co-simulation), with
+// m_axis_tready held 1. Each frame is run through the whole top level at the pins; the clock of
+// every input beat and of every output handshake is recorded, and each region is compared with
+// the bound for its position k among the regions of its last cell row (from the record itself).
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "blinkspot/model/top_driver.hpp"
+#include "blinkspot/params.hpp"
+#include "patterns.hpp"
+
+namespace {
+
+using blinkspot::kCellSize;
+using blinkspot::kPixelsPerBeat;
+using blinkspot::kRegionWords;
+using blinkspot::kTrailerWords;
+using blinkspot::model::frame_beats;
+using blinkspot::model::ModelPinTarget;
+using blinkspot::model::OutWord;
+using blinkspot::model::PinTarget;
+using blinkspot::model::TopDriver;
+using blinkspot::model::TopInputs;
+using blinkspot::model::TopOutputs;
+using blinkspot::model::TopParams;
+
+// ---- The bound (docs/pipeline.md, "Latency bound"; every constant is derived there).
+// n = ceil(wc / 2): the most runs (and so live-list entries, merges, completed regions) of a row.
+long runs_max(long wc) { return (wc + 1) / 2; }
+// The fixed parts of the pipeline, in clocks:
+// input beat in cycle t -> the labeler's SCAN of that row starts in cycle t + 6;
+constexpr long kBeatToScan = 6;
+// scan: wc cells + the end-of-row item, then the 5-clock drain of S1..S4;
+constexpr long kScanExtra = 1 + 5;
+// labeler item visible in cycle e -> the record builder takes it in e + 3 at the earliest;
+constexpr long kItemToTake = 3;
+// a complete-phase entry issued in cycle c -> its REGION item is visible in c + 6;
+constexpr long kCompToItem = 6;
+// taken in cycle c -> first word's handshake on m_axis in c + 6 (load c + 1, data selector,
+// output FIFO 3);
+constexpr long kTakeToFirstWord = 6;
+// a REGION occupies the serializer 6 clocks (5 words + the next take);
+constexpr long kRegionSerialize = kRegionWords + 1;
+// taken in cycle c -> T3's handshake in c + 10 (T3 waits one clock for the CRC of T2).
+constexpr long kTakeToT3 = kTakeToFirstWord + kTrailerWords;
+// the drains of the flatten and complete phases, of the free phase, and NEXT + ROW.
+constexpr long kPhaseDrain = 5;
+constexpr long kFreeDrain = 2;
+constexpr long kNextAndRow = 2;
+
+// A mid-frame region (its last cell row y1 is not the frame's last), the k-th (0-based) of the
+// regions ending in row y1: first word's handshake - the beat completing row y1 + 1 is at most
+//   wc + 27 + F + j + 5k, with F + j + 5k <= 2n + 3 + 4k (k <= n - 2) and <= 6n - 6 (k = n - 1).
+long mid_region_first(long wc, long k) {
+  const long n = runs_max(wc);
+  const long base = kBeatToScan + wc + kScanExtra + kCompToItem + kItemToTake + kTakeToFirstWord;
+  const long var = (k <= n - 2) ? 2 * n + 3 + 4 * k : 6 * n - 6;
+  return base + var;
+}
+// Same, over every k: the largest of the above.
+long mid_region_first_w(long wc) {
+  const long n = runs_max(wc);
+  return std::max(mid_region_first(wc, std::max(0L, n - 2)), mid_region_first(wc, n - 1));
+}
+
+// A region of the frame's last cell row, the k-th of them: first word - the frame's last beat
+//   <= wc + max(6n + 28 + 6k, 4n + 40 + 5k) (queued behind the last row's own complete phase).
+long last_region_first(long wc, long k) {
+  const long n = runs_max(wc);
+  const long pre = kBeatToScan + wc + kScanExtra;  // the last row's complete phase is at pre + F
+  const long tail = kCompToItem + kItemToTake + kTakeToFirstWord;
+  // behind the E_a regions of row y1 - 1: F + N_a + 5 E_a <= 6n + 1, then 6 clocks per region
+  const long behind = pre + (6 * n + 1) + tail + kRegionSerialize * k;
+  // or from its own entry: F + C + Fr + N_f - 1 <= (n + 5) + (n + 5) + (n + 2) + n - 1
+  const long own = pre + (n + kPhaseDrain) + (n + kPhaseDrain) + (n + kFreeDrain) + kNextAndRow +
+                   (n - 1) + tail + (kRegionSerialize - 1) * k;
+  return std::max(behind, own);
+}
+long last_region_first_w(long wc) { return last_region_first(wc, runs_max(wc) - 1); }
+
+// The trailer: T3's handshake - the frame's last beat, with R = the regions ending in the last
+// two cell rows:
+//   wc + 10 + max(min(2n + 26 + 6R, 12n + 22), min(4n + 35 + 5R, 9n + 35)).
+long trailer_bound(long wc, long r_end) {
+  const long n = runs_max(wc);
+  const long pre = kBeatToScan + wc + kScanExtra;
+  // behind every region of both complete phases: 21 + F + N_a + 5 E_a + 6 E_f
+  const long behind = std::min(2 * n + 5 + kRegionSerialize * r_end, 12 * n + 1);
+  const long behind_t = pre + behind + kCompToItem + kItemToTake + kTakeToT3;
+  // or behind the final complete phase alone: 23 + F + C + Fr + N_f + 5 E_f
+  const long own = std::min(4 * n + (kRegionSerialize - 1) * r_end, 9 * n);
+  const long own_t = pre + kPhaseDrain + kPhaseDrain + kFreeDrain + kNextAndRow + own + kCompToItem +
+                     kItemToTake + kTakeToT3;
+  return std::max(behind_t, own_t);
+}
+long trailer_bound_w(long wc) { return trailer_bound(wc, 2 * runs_max(wc)); }
+
+// ---- The bench: the model at the pins, with the clock of every input beat.
+class BeatClockTarget : public PinTarget {
+ public:
+  explicit BeatClockTarget(const TopParams& p) : model_(p) {}
+  TopOutputs outputs() override { return model_.outputs(); }
+  void step(const TopInputs& in) override {
+    // s_axis_tready is always 1: a beat is taken in every clock with tvalid
+    if (in.rst_n && in.s_axis_tvalid) beat_clock.push_back(clock_);
+    model_.step(in);
+    ++clock_;
+  }
+  std::vector<std::uint64_t> beat_clock;
+
+ private:
+  ModelPinTarget model_;
+  std::uint64_t clock_ = 0;
+};
+
+constexpr std::uint8_t kOn = 255;  // far above the default theta_B
+constexpr std::uint32_t kControlEnableRecords = 1;
+
+struct PixelFrame {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> px;
+};
+
+// A flag map (one byte per cell) as pixels: an active cell is 16 bright pixels.
+PixelFrame from_cells(const cv::Mat& cells) {
+  PixelFrame f;
+  f.width = cells.cols * kCellSize;
+  f.height = cells.rows * kCellSize;
+  f.px.assign(static_cast<std::size_t>(f.width) * f.height, 0);
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x)
+      if (cells.at<std::uint8_t>(y / kCellSize, x / kCellSize))
+        f.px[static_cast<std::size_t>(y) * f.width + x] = kOn;
+  return f;
+}
+
+// Random pixels: bright with probability p, so cells are partly lit and runs vary.
+PixelFrame random_pixels(int w, int h, double p, std::mt19937& rng) {
+  PixelFrame f;
+  f.width = w;
+  f.height = h;
+  f.px.resize(static_cast<std::size_t>(w) * h);
+  std::bernoulli_distribution lit(p);
+  for (auto& v : f.px) v = lit(rng) ? kOn : 0;
+  return f;
+}
+
+struct Worst {
+  double region = 0;   // max measured / bound over the regions' last words (k-form)
+  double trailer = 0;  // max measured / bound over the trailers (R-form)
+  long regions = 0;
+  long frames = 0;
+};
+
+// Runs the frames (same size) back to back through one model, parses every record and checks
+// each region's first and last word and each trailer against the bound. gap_clocks idle clocks
+// (tvalid low) follow each frame; 0 is frames back to back.
+Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, double in_valid_prob,
+                    std::uint64_t seed) {
+  REQUIRE(!frames.empty());
+  const int w = frames[0].width, h = frames[0].height;
+  TopParams p;
+  p.max_width = std::max(w, blinkspot::kDefaultMaxWidth);
+  p.max_height = std::max(h, blinkspot::kDefaultMaxHeight);
+  BeatClockTarget target(p);
+  TopDriver d(target, seed);
+  d.reset();
+  d.write(blinkspot::kRegWidth, static_cast<std::uint32_t>(w));
+  d.write(blinkspot::kRegHeight, static_cast<std::uint32_t>(h));
+  d.write(blinkspot::kRegControl, kControlEnableRecords);
+  d.timing.in_valid_prob = in_valid_prob;
+  const std::size_t beats_per_frame = static_cast<std::size_t>(w / kPixelsPerBeat) * h;
+  for (const auto& f : frames) {
+    REQUIRE(f.width == w);
+    REQUIRE(f.height == h);
+    d.queue_beats(frame_beats(f.px.data(), w, h));
+    // the gap as idle time once the frame's beats are out (the driver has no idle beats)
+    if (gap_clocks > 0) {
+      d.run_until([&] { return d.beats_pending() == 0; },
+                  static_cast<std::uint64_t>(beats_per_frame) * frames.size() * 64);
+      d.run(static_cast<std::uint64_t>(gap_clocks));
+    }
+  }
+  std::size_t records = 0;
+  const std::uint64_t limit = 64ull * beats_per_frame * frames.size() + 100000;
+  REQUIRE(d.run_until(
+      [&] {
+        records = 0;
+        for (const auto& o : d.received) records += o.last ? 1 : 0;
+        return d.beats_pending() == 0 && records == frames.size();
+      },
+      limit));
+  REQUIRE(target.beat_clock.size() == beats_per_frame * frames.size());
+
+  const long wc = w / kCellSize, hc = h / kCellSize, wb = w / kPixelsPerBeat;
+  const long lines_per_row = kCellSize;
+  Worst worst;
+  std::size_t pos = 0;
+  const auto& rx = d.received;
+  for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+    INFO("frame " << fi << " of " << frames.size() << ", " << w << " x " << h);
+    const std::size_t beat0 = fi * beats_per_frame;
+    // The beat that completes cell row r: the last beat of its 4th line.
+    auto row_beat = [&](long r) {
+      return target.beat_clock[beat0 + static_cast<std::size_t>((r + 1) * lines_per_row * wb - 1)];
+    };
+    const std::uint64_t last_beat = target.beat_clock[beat0 + beats_per_frame - 1];
+    REQUIRE(rx.at(pos).data == blinkspot::kSyncHeader);
+    std::size_t i = pos + blinkspot::kHeaderWords;
+    std::map<long, long> per_row;  // regions seen so far per last cell row: k of the next
+    long r_end = 0;
+    while (rx.at(i).data != blinkspot::kSyncTrailer) {
+      const long y1 = static_cast<long>(rx.at(i + kRegionWords - 1).data >> blinkspot::kHalfWordBits);
+      const long k = per_row[y1]++;
+      const bool last_row = y1 == hc - 1;
+      // The region is known complete only once row y1 + 1 is scanned; the last row's regions
+      // at the frame's end.
+      const std::uint64_t ref = last_row ? last_beat : row_beat(y1 + 1);
+      const long first = static_cast<long>(rx[i].cycle - ref);
+      const long last = static_cast<long>(rx[i + kRegionWords - 1].cycle - ref);
+      const long bk = last_row ? last_region_first(wc, k) : mid_region_first(wc, k);
+      const long bw = last_row ? last_region_first_w(wc) : mid_region_first_w(wc);
+      INFO("region y1 = " << y1 << ", k = " << k << ": first word " << first
+                          << " clocks after its reference beat, bound " << bk << " (any k: " << bw
+                          << ")");
+      REQUIRE(first <= bk);
+      REQUIRE(first <= bw);
+      // with tready = 1 the five words leave on consecutive clocks
+      REQUIRE(last == first + kRegionWords - 1);
+      worst.region = std::max(worst.region, static_cast<double>(last) / (bk + kRegionWords - 1));
+      if (y1 >= hc - 2) ++r_end;
+      ++worst.regions;
+      i += kRegionWords;
+    }
+    const std::size_t t3 = i + kTrailerWords - 1;
+    REQUIRE(rx.at(t3).last);
+    // flags 0: the record holds every region (nothing dropped or cut short)
+    REQUIRE((rx.at(i + 2).data & ((1u << blinkspot::kTrailerFlagsBits) - 1)) == 0);
+    const long lat = static_cast<long>(rx[t3].cycle - last_beat);
+    INFO("trailer: T3 " << lat << " clocks after the last beat, " << r_end
+                        << " regions end in the last two rows, bound " << trailer_bound(wc, r_end)
+                        << " (any content: " << trailer_bound_w(wc) << ")");
+    REQUIRE(lat <= trailer_bound(wc, r_end));
+    REQUIRE(lat <= trailer_bound_w(wc));
+    worst.trailer = std::max(worst.trailer, static_cast<double>(lat) / trailer_bound(wc, r_end));
+    ++worst.frames;
+    pos = t3 + 1;
+  }
+  REQUIRE(pos == rx.size());
+  return worst;
+}
+
+void report(const std::string& what, int w, const Worst& r) {
+  std::cout << "| " << what << " | " << w << " | " << r.frames << " | " << r.regions << " | "
+            << std::fixed << std::setprecision(3) << r.region << " | " << r.trailer << " |\n";
+}
+
+// Directed patterns of labeler_tb (flag maps in cells) at width w, hc cell rows.
+std::vector<std::pair<std::string, cv::Mat>> directed(int wc, int hc, std::mt19937& rng) {
+  using namespace labeler_tb;
+  cv::Mat corners = blank(wc, hc);
+  for (int y : {0, hc - 1})
+    for (int x : {0, wc - 1}) set(corners, x, y);
+  cv::Mat edges = blank(wc, hc);
+  for (int x = 1; x + 1 < wc; x += 3) {
+    set(edges, x, 0);
+    set(edges, x, hc - 1);
+  }
+  for (int y = 1; y + 1 < hc; y += 3) {
+    set(edges, 0, y);
+    set(edges, wc - 1, y);
+  }
+  cv::Mat hstripes = blank(wc, hc);
+  for (int y = 0; y < hc; y += 2)
+    for (int x = 0; x < wc; ++x) set(hstripes, x, y);
+  return {{"all white", cv::Mat::ones(hc, wc, CV_8U)},
+          {"checkerboard", checkerboard(wc, hc)},
+          {"vertical stripes", vertical_stripes(wc, hc)},
+          {"horizontal stripes", hstripes},
+          {"combs", combs(wc, hc)},
+          {"combs, 3 teeth rows", combs(wc, hc, 3)},
+          {"inverted comb", inverted_comb(wc, hc)},
+          {"staircases", staircases(wc, hc, 3)},
+          {"staircases left", staircases_left(wc, hc, 2)},
+          {"spiral", spiral(wc, hc)},
+          {"U's", u_shapes(wc, hc)},
+          {"nested U's", nested_us(wc, hc)},
+          {"rows of nested U's", nested_u_rows(wc, hc)},
+          {"bricks", bricks(wc, hc)},
+          {"random blobs", random_blobs(wc, hc, wc / 2, 4, 0.05, rng)},
+          {"corner cells", corners},
+          {"edge cells", edges}};
+}
+
+}  // namespace
+
+TEST_CASE(
+    "every region and trailer of the directed patterns leaves m_axis within the documented "
+    "latency bound at widths 64 to 2048 (worst ratios printed)") {
+  std::mt19937 rng(31);
+  std::cout << "\n| pattern | width | frames | regions | worst region ratio | worst trailer ratio "
+               "|\n|---|---|---|---|---|---|\n";
+  // hc cell rows per width: enough rows for the mid-frame case, few at 2048 (runtime)
+  for (const auto& [w, hc] : std::vector<std::pair<int, int>>{{64, 24}, {512, 32}, {2048, 6}}) {
+    for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
+      INFO(name << " at " << w);
+      report(name, w, run_and_check({from_cells(cells)}, 0, 1.0, 1));
+    }
+  }
+}
+
+TEST_CASE(
+    "regions and trailers of random frames back to back, with and without input bubbles, stay "
+    "within the documented latency bound at widths 56 to 2048") {
+  std::mt19937 rng(32);
+  std::cout << "\n| random frames | width | frames | regions | worst region ratio | worst trailer "
+               "ratio |\n|---|---|---|---|---|---|\n";
+  struct Case {
+    int w, h, frames;
+  };
+  for (const Case c : {Case{56, 64, 12}, Case{128, 96, 8}, Case{512, 64, 4}, Case{2048, 16, 2}}) {
+    std::vector<PixelFrame> frames;
+    std::uniform_real_distribution<double> density(0.005, 0.15);
+    for (int i = 0; i < c.frames; ++i) frames.push_back(random_pixels(c.w, c.h, density(rng), rng));
+    report("gapless, back to back", c.w, run_and_check(frames, 0, 1.0, 2));
+    report("tvalid 70 %, back to back", c.w, run_and_check(frames, 0, 0.7, 3));
+  }
+}

@@ -98,11 +98,20 @@ long trailer_bound(long wc, long r_end) {
   const long behind_t = pre + behind + kCompToItem + kItemToTake + kTakeToT3;
   // or behind the final complete phase alone: 23 + F + C + Fr + N_f + 5 E_f
   const long own = std::min(4 * n + (kRegionSerialize - 1) * r_end, 9 * n);
-  const long own_t = pre + kPhaseDrain + kPhaseDrain + kFreeDrain + kNextAndRow + own + kCompToItem +
-                     kItemToTake + kTakeToT3;
+  const long own_t = pre + kPhaseDrain + kPhaseDrain + kFreeDrain + kNextAndRow + own +
+                     kCompToItem + kItemToTake + kTakeToT3;
   return std::max(behind_t, own_t);
 }
 long trailer_bound_w(long wc) { return trailer_bound(wc, 2 * runs_max(wc)); }
+
+// Below 56 pixels a cell row can cost the labeler more than the W clocks the input needs for
+// it, and the labeler falls behind by at most this many clocks per row: the row bound
+// wc + 3n + 20 (ROW, scan and its drain, three phases' drains, NEXT) minus W.
+constexpr long kRowFixed = 1 + kScanExtra + kPhaseDrain + kPhaseDrain + kFreeDrain + 1;
+long lateness_per_row(long wc) {
+  const long n = runs_max(wc);
+  return std::max(0L, wc + 3 * n + kRowFixed - kCellSize * wc);
+}
 
 // ---- The bench: the model at the pins, with the clock of every input beat.
 class BeatClockTarget : public PinTarget {
@@ -158,15 +167,27 @@ PixelFrame random_pixels(int w, int h, double p, std::mt19937& rng) {
 struct Worst {
   double region = 0;   // max measured / bound over the regions' last words (k-form)
   double trailer = 0;  // max measured / bound over the trailers (R-form)
+  long region_clocks = 0, region_bound = 0;    // the largest region latency (last word), its bound
+  long trailer_clocks = 0, trailer_bound = 0;  // the largest trailer latency, its bound
   long regions = 0;
   long frames = 0;
 };
 
-// Runs the frames (same size) back to back through one model, parses every record and checks
-// each region's first and last word and each trailer against the bound. gap_clocks idle clocks
-// (tvalid low) follow each frame; 0 is frames back to back.
-Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, double in_valid_prob,
-                    std::uint64_t seed) {
+// How the input is sent. Back to back: every beat queued at once (frames follow each other
+// without a gap). Otherwise each frame waits until the previous record has left (the bound
+// below 56 pixels assumes that the frame finds the pipeline idle). tvalid is high with
+// in_valid_prob while beats wait; after a line, with pause_prob, the input stops for up to
+// pause_max clocks.
+struct Stim {
+  bool back_to_back = true;
+  double in_valid_prob = 1.0;
+  double pause_prob = 0.0;
+  int pause_max = 0;
+};
+
+// Runs the frames (same size) through one model, parses every record and checks each region's
+// first and last word and each trailer against the bound.
+Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& stim, std::uint64_t seed) {
   REQUIRE(!frames.empty());
   const int w = frames[0].width, h = frames[0].height;
   TopParams p;
@@ -178,32 +199,47 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, doubl
   d.write(blinkspot::kRegWidth, static_cast<std::uint32_t>(w));
   d.write(blinkspot::kRegHeight, static_cast<std::uint32_t>(h));
   d.write(blinkspot::kRegControl, kControlEnableRecords);
-  d.timing.in_valid_prob = in_valid_prob;
+  d.timing.in_valid_prob = stim.in_valid_prob;
   const std::size_t beats_per_frame = static_cast<std::size_t>(w / kPixelsPerBeat) * h;
-  for (const auto& f : frames) {
+  const std::uint64_t limit = 64ull * beats_per_frame * frames.size() + 100000;
+  std::mt19937 pause_rng(static_cast<std::uint32_t>(seed));
+  std::bernoulli_distribution pause(stim.pause_prob);
+  std::uniform_int_distribution<int> pause_len(0, stim.pause_max);
+  auto records_received = [&] {
+    std::size_t n = 0;
+    for (const auto& o : d.received) n += o.last ? 1 : 0;
+    return n;
+  };
+  for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+    const auto& f = frames[fi];
     REQUIRE(f.width == w);
     REQUIRE(f.height == h);
-    d.queue_beats(frame_beats(f.px.data(), w, h));
-    // the gap as idle time once the frame's beats are out (the driver has no idle beats)
-    if (gap_clocks > 0) {
-      d.run_until([&] { return d.beats_pending() == 0; },
-                  static_cast<std::uint64_t>(beats_per_frame) * frames.size() * 64);
-      d.run(static_cast<std::uint64_t>(gap_clocks));
+    if (!stim.back_to_back) REQUIRE(d.run_until([&] { return records_received() == fi; }, limit));
+    const auto beats = frame_beats(f.px.data(), w, h);
+    const std::size_t wb = static_cast<std::size_t>(w / kPixelsPerBeat);
+    for (std::size_t line = 0; line < static_cast<std::size_t>(h); ++line) {
+      d.queue_beats(std::vector<blinkspot::model::StreamBeat>(
+          beats.begin() + static_cast<std::ptrdiff_t>(line * wb),
+          beats.begin() + static_cast<std::ptrdiff_t>((line + 1) * wb)));
+      if (pause(pause_rng)) {
+        // tvalid low for a while after this line (the driver has no idle beats)
+        REQUIRE(d.run_until([&] { return d.beats_pending() == 0; }, limit));
+        d.run(static_cast<std::uint64_t>(pause_len(pause_rng)));
+      }
     }
   }
-  std::size_t records = 0;
-  const std::uint64_t limit = 64ull * beats_per_frame * frames.size() + 100000;
-  REQUIRE(d.run_until(
-      [&] {
-        records = 0;
-        for (const auto& o : d.received) records += o.last ? 1 : 0;
-        return d.beats_pending() == 0 && records == frames.size();
-      },
-      limit));
+  REQUIRE(d.run_until([&] { return d.beats_pending() == 0 && records_received() == frames.size(); },
+                      limit));
   REQUIRE(target.beat_clock.size() == beats_per_frame * frames.size());
+  // the bubbles and pauses did happen (the input then spans more clocks than beats)
+  if (stim.in_valid_prob < 1.0 || stim.pause_prob > 0.0)
+    REQUIRE(target.beat_clock.back() - target.beat_clock.front() + 1 > target.beat_clock.size());
 
   const long wc = w / kCellSize, hc = h / kCellSize, wb = w / kPixelsPerBeat;
   const long lines_per_row = kCellSize;
+  // the labeler's lateness at the reference row (0 from 56 pixels on); assumes an idle start
+  const long late = lateness_per_row(wc);
+  if (late > 0) REQUIRE(!stim.back_to_back);
   Worst worst;
   std::size_t pos = 0;
   const auto& rx = d.received;
@@ -220,16 +256,20 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, doubl
     std::map<long, long> per_row;  // regions seen so far per last cell row: k of the next
     long r_end = 0;
     while (rx.at(i).data != blinkspot::kSyncTrailer) {
-      const long y1 = static_cast<long>(rx.at(i + kRegionWords - 1).data >> blinkspot::kHalfWordBits);
+      const long y1 =
+          static_cast<long>(rx.at(i + kRegionWords - 1).data >> blinkspot::kHalfWordBits);
       const long k = per_row[y1]++;
       const bool last_row = y1 == hc - 1;
       // The region is known complete only once row y1 + 1 is scanned; the last row's regions
       // at the frame's end.
-      const std::uint64_t ref = last_row ? last_beat : row_beat(y1 + 1);
+      const long ref_row = last_row ? hc - 1 : y1 + 1;
+      const std::uint64_t ref = last_row ? last_beat : row_beat(ref_row);
       const long first = static_cast<long>(rx[i].cycle - ref);
       const long last = static_cast<long>(rx[i + kRegionWords - 1].cycle - ref);
-      const long bk = last_row ? last_region_first(wc, k) : mid_region_first(wc, k);
-      const long bw = last_row ? last_region_first_w(wc) : mid_region_first_w(wc);
+      const long bk =
+          (last_row ? last_region_first(wc, k) : mid_region_first(wc, k)) + ref_row * late;
+      const long bw =
+          (last_row ? last_region_first_w(wc) : mid_region_first_w(wc)) + ref_row * late;
       INFO("region y1 = " << y1 << ", k = " << k << ": first word " << first
                           << " clocks after its reference beat, bound " << bk << " (any k: " << bw
                           << ")");
@@ -238,6 +278,10 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, doubl
       // with tready = 1 the five words leave on consecutive clocks
       REQUIRE(last == first + kRegionWords - 1);
       worst.region = std::max(worst.region, static_cast<double>(last) / (bk + kRegionWords - 1));
+      if (last > worst.region_clocks) {
+        worst.region_clocks = last;
+        worst.region_bound = bk + kRegionWords - 1;
+      }
       if (y1 >= hc - 2) ++r_end;
       ++worst.regions;
       i += kRegionWords;
@@ -247,12 +291,18 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, doubl
     // flags 0: the record holds every region (nothing dropped or cut short)
     REQUIRE((rx.at(i + 2).data & ((1u << blinkspot::kTrailerFlagsBits) - 1)) == 0);
     const long lat = static_cast<long>(rx[t3].cycle - last_beat);
+    const long bt = trailer_bound(wc, r_end) + (hc - 1) * late;
+    const long btw = trailer_bound_w(wc) + (hc - 1) * late;
     INFO("trailer: T3 " << lat << " clocks after the last beat, " << r_end
-                        << " regions end in the last two rows, bound " << trailer_bound(wc, r_end)
-                        << " (any content: " << trailer_bound_w(wc) << ")");
-    REQUIRE(lat <= trailer_bound(wc, r_end));
-    REQUIRE(lat <= trailer_bound_w(wc));
-    worst.trailer = std::max(worst.trailer, static_cast<double>(lat) / trailer_bound(wc, r_end));
+                        << " regions end in the last two rows, bound " << bt
+                        << " (any content: " << btw << ")");
+    REQUIRE(lat <= bt);
+    REQUIRE(lat <= btw);
+    worst.trailer = std::max(worst.trailer, static_cast<double>(lat) / bt);
+    if (lat > worst.trailer_clocks) {
+      worst.trailer_clocks = lat;
+      worst.trailer_bound = bt;
+    }
     ++worst.frames;
     pos = t3 + 1;
   }
@@ -262,7 +312,17 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, int gap_clocks, doubl
 
 void report(const std::string& what, int w, const Worst& r) {
   std::cout << "| " << what << " | " << w << " | " << r.frames << " | " << r.regions << " | "
-            << std::fixed << std::setprecision(3) << r.region << " | " << r.trailer << " |\n";
+            << std::fixed << std::setprecision(3) << r.region << " | " << r.region_clocks << " / "
+            << r.region_bound << " | " << r.trailer << " | " << r.trailer_clocks << " / "
+            << r.trailer_bound << " |\n";
+}
+
+// The table head of report().
+void report_head(const std::string& what) {
+  std::cout << "\n| " << what
+            << " | width | frames | regions | worst region ratio | longest region (last word) / "
+               "its bound | worst trailer ratio | longest trailer / its bound |\n"
+               "|---|---|---|---|---|---|---|---|\n";
 }
 
 // Directed patterns of labeler_tb (flag maps in cells) at width w, hc cell rows.
@@ -308,23 +368,26 @@ TEST_CASE(
     "every region and trailer of the directed patterns leaves m_axis within the documented "
     "latency bound at widths 64 to 2048 (worst ratios printed)") {
   std::mt19937 rng(31);
-  std::cout << "\n| pattern | width | frames | regions | worst region ratio | worst trailer ratio "
-               "|\n|---|---|---|---|---|---|\n";
+  report_head("pattern");
   // hc cell rows per width: enough rows for the mid-frame case, few at 2048 (runtime)
-  for (const auto& [w, hc] : std::vector<std::pair<int, int>>{{64, 24}, {512, 32}, {2048, 6}}) {
+  for (const auto& [w, hc] :
+       std::vector<std::pair<int, int>>{{64, 24}, {128, 32}, {512, 32}, {2048, 8}}) {
     for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
       INFO(name << " at " << w);
-      report(name, w, run_and_check({from_cells(cells)}, 0, 1.0, 1));
+      report(name, w, run_and_check({from_cells(cells)}, Stim{}, 1));
     }
   }
+  // The largest record of the default build: 8192 regions, 40,968 words.
+  const int full = blinkspot::kDefaultMaxWidth / kCellSize;
+  report("checkerboard 512 x 512", blinkspot::kDefaultMaxWidth,
+         run_and_check({from_cells(labeler_tb::checkerboard(full, full))}, Stim{}, 1));
 }
 
 TEST_CASE(
     "regions and trailers of random frames back to back, with and without input bubbles, stay "
     "within the documented latency bound at widths 56 to 2048") {
   std::mt19937 rng(32);
-  std::cout << "\n| random frames | width | frames | regions | worst region ratio | worst trailer "
-               "ratio |\n|---|---|---|---|---|---|\n";
+  report_head("random frames");
   struct Case {
     int w, h, frames;
   };
@@ -332,7 +395,33 @@ TEST_CASE(
     std::vector<PixelFrame> frames;
     std::uniform_real_distribution<double> density(0.005, 0.15);
     for (int i = 0; i < c.frames; ++i) frames.push_back(random_pixels(c.w, c.h, density(rng), rng));
-    report("gapless, back to back", c.w, run_and_check(frames, 0, 1.0, 2));
-    report("tvalid 70 %, back to back", c.w, run_and_check(frames, 0, 0.7, 3));
+    report("gapless, back to back", c.w, run_and_check(frames, Stim{}, 2));
+    Stim bubbly;
+    bubbly.in_valid_prob = 0.7;
+    bubbly.pause_prob = 0.05;
+    bubbly.pause_max = 8 * c.w;
+    report("tvalid 70 %, pauses, back to back", c.w, run_and_check(frames, bubbly, 3));
+  }
+}
+
+TEST_CASE(
+    "below 56 pixels, regions and trailers of frames that start on an idle pipeline stay within "
+    "the bound plus the labeler's lateness per row (directed and random frames, 16 to 52 wide)") {
+  std::mt19937 rng(33);
+  report_head("narrow frames");
+  Stim idle;
+  idle.back_to_back = false;
+  // 32 cell rows: the lateness stays far below what the default cell FIFO (256 cells) absorbs
+  const int hc = 32;
+  for (const int w : {16, 32, 48, 52}) {
+    for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
+      INFO(name << " at " << w);
+      report(name, w, run_and_check({from_cells(cells)}, idle, 4));
+    }
+    std::vector<PixelFrame> frames;
+    std::uniform_real_distribution<double> density(0.005, 0.2);
+    for (int i = 0; i < 8; ++i)
+      frames.push_back(random_pixels(w, hc * kCellSize, density(rng), rng));
+    report("random frames", w, run_and_check(frames, idle, 5));
   }
 }

@@ -121,14 +121,31 @@ class BeatClockTarget : public PinTarget {
   void step(const TopInputs& in) override {
     // s_axis_tready is always 1: a beat is taken in every clock with tvalid
     if (in.rst_n && in.s_axis_tvalid) beat_clock.push_back(clock_);
+    ready_low_before.push_back(ready_low_);
+    if (!in.m_axis_tready) ++ready_low_;
+    out_fifo_empty.push_back(!model_.top().out_fifo().outputs().nonempty);
     model_.step(in);
     ++clock_;
+  }
+  // Clocks with m_axis_tready low in [from, to] (both clocks already stepped).
+  std::uint64_t ready_low(std::uint64_t from, std::uint64_t to) const {
+    const std::uint64_t end =
+        to + 1 < ready_low_before.size() ? ready_low_before[to + 1] : ready_low_;
+    return end - ready_low_before[from];
+  }
+  // The last clock at or before c in which the output FIFO held no word.
+  std::uint64_t last_empty(std::uint64_t c) const {
+    while (c > 0 && !out_fifo_empty[c]) --c;
+    return c;
   }
   std::vector<std::uint64_t> beat_clock;
 
  private:
   ModelPinTarget model_;
   std::uint64_t clock_ = 0;
+  std::uint64_t ready_low_ = 0;
+  std::vector<std::uint64_t> ready_low_before;  // per clock: tready-low clocks before it
+  std::vector<bool> out_fifo_empty;             // per clock
 };
 
 constexpr std::uint8_t kOn = 255;  // far above the default theta_B
@@ -178,11 +195,17 @@ struct Worst {
 // below 56 pixels assumes that the frame finds the pipeline idle). tvalid is high with
 // in_valid_prob while beats wait; after a line, with pause_prob, the input stops for up to
 // pause_max clocks.
+// With out_ready_prob < 1 (and stalls) the sink applies backpressure: each word's bound then
+// grows by the clocks with m_axis_tready low since the output FIFO was last empty before the
+// reference beat.
 struct Stim {
   bool back_to_back = true;
   double in_valid_prob = 1.0;
   double pause_prob = 0.0;
   int pause_max = 0;
+  double out_ready_prob = 1.0;
+  double stall_start_prob = 0.0;
+  std::uint32_t stall_max = 0;
 };
 
 // Runs the frames (same size) through one model, parses every record and checks each region's
@@ -200,6 +223,9 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& stim, std
   d.write(blinkspot::kRegHeight, static_cast<std::uint32_t>(h));
   d.write(blinkspot::kRegControl, kControlEnableRecords);
   d.timing.in_valid_prob = stim.in_valid_prob;
+  d.timing.out_ready_prob = stim.out_ready_prob;
+  d.timing.stall_start_prob = stim.stall_start_prob;
+  d.timing.stall_max = stim.stall_max;
   const std::size_t beats_per_frame = static_cast<std::size_t>(w / kPixelsPerBeat) * h;
   const std::uint64_t limit = 64ull * beats_per_frame * frames.size() + 100000;
   std::mt19937 pause_rng(static_cast<std::uint32_t>(seed));
@@ -266,6 +292,10 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& stim, std
       const std::uint64_t ref = last_row ? last_beat : row_beat(ref_row);
       const long first = static_cast<long>(rx[i].cycle - ref);
       const long last = static_cast<long>(rx[i + kRegionWords - 1].cycle - ref);
+      const std::uint64_t empty = target.last_empty(ref);
+      const long stall_first = static_cast<long>(target.ready_low(empty, rx[i].cycle));
+      const long stall_last =
+          static_cast<long>(target.ready_low(empty, rx[i + kRegionWords - 1].cycle));
       const long bk =
           (last_row ? last_region_first(wc, k) : mid_region_first(wc, k)) + ref_row * late;
       const long bw =
@@ -273,14 +303,15 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& stim, std
       INFO("region y1 = " << y1 << ", k = " << k << ": first word " << first
                           << " clocks after its reference beat, bound " << bk << " (any k: " << bw
                           << ")");
-      REQUIRE(first <= bk);
-      REQUIRE(first <= bw);
-      // with tready = 1 the five words leave on consecutive clocks
-      REQUIRE(last == first + kRegionWords - 1);
-      worst.region = std::max(worst.region, static_cast<double>(last) / (bk + kRegionWords - 1));
+      REQUIRE(first <= bk + stall_first);
+      REQUIRE(first <= bw + stall_first);
+      // the five words leave on consecutive clocks but for the stalls between them
+      REQUIRE(last <= first + kRegionWords - 1 + (stall_last - stall_first));
+      const long bl = bk + kRegionWords - 1 + stall_last;
+      worst.region = std::max(worst.region, static_cast<double>(last) / bl);
       if (last > worst.region_clocks) {
         worst.region_clocks = last;
-        worst.region_bound = bk + kRegionWords - 1;
+        worst.region_bound = bl;
       }
       if (y1 >= hc - 2) ++r_end;
       ++worst.regions;
@@ -291,8 +322,10 @@ Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& stim, std
     // flags 0: the record holds every region (nothing dropped or cut short)
     REQUIRE((rx.at(i + 2).data & ((1u << blinkspot::kTrailerFlagsBits) - 1)) == 0);
     const long lat = static_cast<long>(rx[t3].cycle - last_beat);
-    const long bt = trailer_bound(wc, r_end) + (hc - 1) * late;
-    const long btw = trailer_bound_w(wc) + (hc - 1) * late;
+    const long stall =
+        static_cast<long>(target.ready_low(target.last_empty(last_beat), rx[t3].cycle));
+    const long bt = trailer_bound(wc, r_end) + (hc - 1) * late + stall;
+    const long btw = trailer_bound_w(wc) + (hc - 1) * late + stall;
     INFO("trailer: T3 " << lat << " clocks after the last beat, " << r_end
                         << " regions end in the last two rows, bound " << bt
                         << " (any content: " << btw << ")");
@@ -384,8 +417,9 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "regions and trailers of random frames back to back, with and without input bubbles, stay "
-    "within the documented latency bound at widths 56 to 2048") {
+    "regions and trailers of random frames back to back, with and without input bubbles and "
+    "output backpressure, stay within the documented latency bound (plus the stalls) at widths 56 "
+    "to 2048") {
   std::mt19937 rng(32);
   report_head("random frames");
   struct Case {
@@ -401,6 +435,11 @@ TEST_CASE(
     bubbly.pause_prob = 0.05;
     bubbly.pause_max = 8 * c.w;
     report("tvalid 70 %, pauses, back to back", c.w, run_and_check(frames, bubbly, 3));
+    Stim sink = bubbly;
+    sink.out_ready_prob = 0.8;
+    sink.stall_start_prob = 0.002;
+    sink.stall_max = 200;
+    report("tvalid 70 %, pauses, tready 80 % and stalls", c.w, run_and_check(frames, sink, 4));
   }
 }
 

@@ -43,3 +43,11 @@ if(IVERILOG)
                    ${BLINKSPOT_RTL_DIR} ${CMAKE_CURRENT_BINARY_DIR}/icarus_ram_x)
   set_tests_properties(icarus_rtl_equals_model_with_every_ram_starting_x PROPERTIES TIMEOUT 900)
 endif()
+
+# The latency bound (docs/pipeline.md) on the RTL in lockstep with the model; the bench is
+# testbenches/cmodel/latency_bench.hpp (with the labeler's patterns).
+blinkspot_catch_test(NAME test_latency_bound_rtl SOURCES test_latency_bound_rtl.cpp
+                     LIBS blinkspot_cosim blinkspot_cmodel ${OpenCV_LIBS})
+target_include_directories(test_latency_bound_rtl PRIVATE ${OpenCV_INCLUDE_DIRS}
+                           ${PROJECT_SOURCE_DIR}/testbenches/cmodel
+                           ${PROJECT_SOURCE_DIR}/testbenches/labeler)

@@ -344,6 +344,7 @@ inline Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& st
       REQUIRE(first <= bw + stall_first);
       // the five words leave on consecutive clocks but for the stalls between them
       REQUIRE(last <= first + kRegionWords - 1 + (stall_last - stall_first));
+      if (stall_last == stall_first) REQUIRE(last == first + kRegionWords - 1);
       const long bl = bk + kRegionWords - 1 + stall_last;
       worst.region = std::max(worst.region, static_cast<double>(last) / bl);
       if (last > worst.region_clocks) {

@@ -61,32 +61,58 @@ constexpr long kPhaseDrain = 5;
 constexpr long kFreeDrain = 2;
 constexpr long kNextAndRow = 2;
 
+// The content terms, from the counting facts of docs/pipeline.md (M + E <= N <= n, k <= j <=
+// N - 1; F = M + kPhaseDrain when the row has merges, else 0). Each takes the larger of the
+// no-merge case and the case with merges (which leaves room for one region fewer).
+// F + j + 5k for the k-th region of a complete phase:
+inline long flat_entry_queue(long n, long k) {
+  const long queue = (kRegionSerialize - 1) * k;
+  const long no_merge = (n - 1) + queue;
+  if (k > n - 2) return no_merge;  // k = n - 1: every run of the row above completes
+  return std::max(no_merge, (n - k - 1) + kPhaseDrain + (n - 1) + queue);
+}
+// F + N_a + 5 E_a: the flatten and the whole complete phase of the last real row.
+inline long flat_phase_burst(long n) {
+  return std::max(n + (kRegionSerialize - 1) * n,
+                  kPhaseDrain + 2 * n + (kRegionSerialize - 2) * (n - 1));
+}
+// F + N_a + 5 E_a + 6 E_f with R = E_a + E_f regions ending in the last two rows.
+inline long flat_phase_bursts(long n, long r_end) {
+  return std::min(kPhaseDrain + 2 * n + kRegionSerialize * r_end,
+                  flat_phase_burst(n) + kRegionSerialize * n);
+}
+// F + C + Fr of the last row: each phase at most n entries plus its drain.
+inline long last_row_phases(long n) {
+  return (n + kPhaseDrain) + (n + kPhaseDrain) + (n + kFreeDrain);
+}
+
+// The row's scan starts kBeatToScan after its reference beat and its complete phase at pre + F.
+inline long pre_comp(long wc) { return kBeatToScan + wc + kScanExtra; }
+// A complete-phase entry issued in cycle c: the first word of its REGION leaves in c + 15
+// when the serializer is free.
+constexpr long kEntryToFirstWord = kCompToItem + kItemToTake + kTakeToFirstWord;
+
 // A mid-frame region (its last cell row y1 is not the frame's last), the k-th (0-based) of the
 // regions ending in row y1: first word's handshake - the beat completing row y1 + 1 is at most
-//   wc + 27 + F + j + 5k, with F + j + 5k <= 2n + 3 + 4k (k <= n - 2) and <= 6n - 6 (k = n - 1).
+//   wc + 27 + F + j + 5k <= wc + 2n + 30 + 4k (k <= n - 2), wc + 6n + 21 (k = n - 1).
 inline long mid_region_first(long wc, long k) {
-  const long n = runs_max(wc);
-  const long base = kBeatToScan + wc + kScanExtra + kCompToItem + kItemToTake + kTakeToFirstWord;
-  const long var = (k <= n - 2) ? 2 * n + 3 + 4 * k : 6 * n - 6;
-  return base + var;
+  return pre_comp(wc) + kEntryToFirstWord + flat_entry_queue(runs_max(wc), k);
 }
-// Same, over every k: the largest of the above.
+// Same, over every k: the largest of the above (wc + 6n + 22).
 inline long mid_region_first_w(long wc) {
   const long n = runs_max(wc);
   return std::max(mid_region_first(wc, std::max(0L, n - 2)), mid_region_first(wc, n - 1));
 }
 
 // A region of the frame's last cell row, the k-th of them: first word - the frame's last beat
-//   <= wc + max(6n + 28 + 6k, 4n + 40 + 5k) (queued behind the last row's own complete phase).
+//   <= wc + max(6n + 28 + 6k, 4n + 40 + 5k).
 inline long last_region_first(long wc, long k) {
   const long n = runs_max(wc);
-  const long pre = kBeatToScan + wc + kScanExtra;  // the last row's complete phase is at pre + F
-  const long tail = kCompToItem + kItemToTake + kTakeToFirstWord;
-  // behind the E_a regions of row y1 - 1: F + N_a + 5 E_a <= 6n + 1, then 6 clocks per region
-  const long behind = pre + (6 * n + 1) + tail + kRegionSerialize * k;
-  // or from its own entry: F + C + Fr + N_f - 1 <= (n + 5) + (n + 5) + (n + 2) + n - 1
-  const long own = pre + (n + kPhaseDrain) + (n + kPhaseDrain) + (n + kFreeDrain) + kNextAndRow +
-                   (n - 1) + tail + (kRegionSerialize - 1) * k;
+  // queued behind the whole complete phase of the last real row (the E_a regions of row y1 - 1)
+  const long behind = pre_comp(wc) + flat_phase_burst(n) + kEntryToFirstWord + kRegionSerialize * k;
+  // or from its own entry j <= N_f - 1 of the final complete phase
+  const long own = pre_comp(wc) + last_row_phases(n) + kNextAndRow + (n - 1) + kEntryToFirstWord +
+                   (kRegionSerialize - 1) * k;
   return std::max(behind, own);
 }
 inline long last_region_first_w(long wc) { return last_region_first(wc, runs_max(wc) - 1); }
@@ -96,15 +122,13 @@ inline long last_region_first_w(long wc) { return last_region_first(wc, runs_max
 //   wc + 10 + max(min(2n + 26 + 6R, 12n + 22), min(4n + 35 + 5R, 9n + 35)).
 inline long trailer_bound(long wc, long r_end) {
   const long n = runs_max(wc);
-  const long pre = kBeatToScan + wc + kScanExtra;
-  // behind every region of both complete phases: 21 + F + N_a + 5 E_a + 6 E_f
-  const long behind = std::min(2 * n + 5 + kRegionSerialize * r_end, 12 * n + 1);
-  const long behind_t = pre + behind + kCompToItem + kItemToTake + kTakeToT3;
-  // or behind the final complete phase alone: 23 + F + C + Fr + N_f + 5 E_f
-  const long own = std::min(4 * n + (kRegionSerialize - 1) * r_end, 9 * n);
-  const long own_t = pre + kPhaseDrain + kPhaseDrain + kFreeDrain + kNextAndRow + own +
-                     kCompToItem + kItemToTake + kTakeToT3;
-  return std::max(behind_t, own_t);
+  const long to_t3 = kCompToItem + kItemToTake + kTakeToT3;
+  // behind every region of both complete phases
+  const long behind = pre_comp(wc) + flat_phase_bursts(n, r_end) + to_t3;
+  // or behind the final complete phase alone: N_f entries and its E_f <= min(R, n) regions
+  const long own = pre_comp(wc) + last_row_phases(n) + kNextAndRow + n +
+                   (kRegionSerialize - 1) * std::min(r_end, n) + to_t3;
+  return std::max(behind, own);
 }
 inline long trailer_bound_w(long wc) { return trailer_bound(wc, 2 * runs_max(wc)); }
 

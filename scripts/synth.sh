@@ -231,7 +231,9 @@ STEPS = [
      "u_labeler.u_live.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.85 ns"),
     ("session 6: `THETA_B` writes above 255 rejected (one more registered check, `w_theta_b_ok_q`); the item FIFO depth derived from MAX_WIDTH (256 at this width, as before); MAX_WIDTH checked as a multiple of 4", "128.1 MHz",
      "u_labeler.s2_op_q_TRELLIS_FF_Q_1 -> u_labeler.u_p_b.mem_q.0.1, 7.81 ns"),
-    ("session 7: ABC9 mapping (`synth_ecp5 -abc9`, the new default; 3024 instead of 5346 LUT4); the labeler's `frame_drop_o` counted as a dropped record (one flip-flop) (this run)", fmax.split(" (")[0], crit),
+    ("session 7: ABC9 mapping (`synth_ecp5 -abc9`, the new default; 3024 instead of 5346 LUT4); the labeler's `frame_drop_o` counted as a dropped record (one flip-flop)", "131.4 MHz",
+     "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_31 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_23, 7.61 ns"),
+    ("session 9: `STATUS.BUSY` (`core_busy`, an OR of 18 stage outputs, sampled in one flip-flop) (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -408,7 +410,7 @@ lines.append("Place-and-route options, tried on session 6's netlist (old mapping
 lines.append("21:28-21:55 UTC; default router1 127.9, 128.1, 131.8 MHz): `--router router2` 99.7, 114.2,")
 lines.append("111.8 MHz (worse in every seed); `--tmg-ripup` 134.8, 128.1, 130.2 MHz (median 130.2 against")
 lines.append("128.1: within the seeds' spread, and each run 1.5-2 x longer); neither is adopted.\n")
-lines.append("Smaller parts: the ABC9 netlist of this run placed on an LFE5U-25F (`--25k --package CABGA381")
+lines.append("Smaller parts: session 7's ABC9 netlist placed on an LFE5U-25F (`--25k --package CABGA381")
 lines.append("--speed 8`, seed 1) uses 4730 of 24,288 LUT4/FF slices and 32 of its 56 DP16KD and runs at")
 lines.append("120.1 MHz (one seed; the 85F's seed 1 gave 131.5). An LFE5U-12F has 32 EBR blocks in Lattice's")
 lines.append("data sheet, exactly the 32 DP16KD used, and nextpnr places it as the 25F die, so its figure is")
@@ -422,6 +424,21 @@ lines.append("and its netlist). Larger RAMs start unset: block RAMs start at zer
 lines.append("the design never reads a word it has not written (the Icarus test")
 lines.append("`icarus_rtl_equals_model_with_every_ram_starting_x`). The speed-grade-6 placements and the")
 lines.append("larger builds above are new in this script.\n")
+lines.append("Session 9: `STATUS.BUSY` (docs/interfaces.md 3.1) adds an OR of 18 stage outputs and one")
+lines.append("flip-flop, and ABC9 mapped the whole flattened design differently: 3342 instead of 3024 LUT4")
+lines.append("at the default parameters, while the 2048 x 2048 build went from 3231 to 3114 (the mapping's")
+lines.append("own variance, not the new logic; the worst path of the median seed is the labeler's P_a")
+lines.append("read -> P_b read address, the RAM -> multiplexer -> RAM kind of path of the RAM ceiling")
+lines.append("paragraph above). Five placements of a netlist do not resolve a")
+lines.append("difference of a few MHz, so both netlists were placed with seeds 6-10 as well, the same")
+lines.append("options, 2026-12-13 03:15-03:35 UTC (the session-8 netlist re-synthesized from commit 2fe13cb:")
+lines.append("3024 LUT4 again, the same netlist): session 8 seeds 6-10 133.5, 126.0, 126.5, 122.3, 124.7,")
+lines.append("over ten seeds median 128.85 MHz (122.3-134.5); session 9 seeds 6-10 131.8, 126.3, 124.9,")
+lines.append("119.9, 128.7, over ten seeds median 127.4 MHz (119.8-134.3). The difference, 1.5 MHz against")
+lines.append("a spread of 12-15 MHz, is not resolved. The ten-seed medians also say that the five-seed")
+lines.append("131.4 MHz of sessions 7 and 8 was a favourable draw: about 128 MHz is the design's figure")
+lines.append("with these tools, and 512 x 512 at 2000 fps (131.07 MHz without blanking) is reached by 4 of")
+lines.append("the session-8 netlist's ten placements and 2 of this one's.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 lines.append("Command: `scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")

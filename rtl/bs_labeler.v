@@ -1246,6 +1246,263 @@ module bs_labeler #(
   end
 `endif
 
+`ifdef FORMAL
+  // ---------------------------------------------------------------------------------------------
+  // Formal properties (testbenches/formal/run.sh labeler, labeler_w32; docs/results/
+  // verification.md "Formal checks"). With BS_LABELER_STANDALONE the input contract below is
+  // assumed; without it (blinkspot_top) it is asserted against the real bs_cell_accumulator.
+  reg f_past_valid = 1'b0;
+  always @(posedge clk) f_past_valid <= 1'b1;
+  always @(*) if (!f_past_valid) assume (!rst_n);
+  reg f_rst_n_q = 1'b0;  // rst_n of the clock before
+  always @(posedge clk) f_rst_n_q <= rst_n;
+  wire f_run = f_past_valid && rst_n;  // a clock out of reset
+  wire f_run2 = f_run && f_rst_n_q;  // ... whose previous clock was out of reset too
+
+  // ---- Input contract (docs/architecture.md 2.1): what bs_cell_accumulator drives. These are
+  // bs_cell_accumulator's own FORMAL assertions on its outputs (proven with the real
+  // bs_frame_sync in front: check cell_accumulator), restated on this side: sof never with a
+  // cell, abort never with a cell, eof only on a cell; cells only inside a frame (from sof to its
+  // eof or abort), in raster order of cells of the frame's size, the last one and only it with
+  // eof; abort only inside a frame; the cell sums within their ranges. The frame size at sof_i
+  // is what bs_frame_sync forwards (its f_cfg_legal, from bs_axil_regs' value checks): a width
+  // that is a multiple of 4 in 16 .. MAX_WIDTH, a height that is a multiple of 4 in 4 .. 2048
+  // (above MAX_HEIGHT: the labeler's MALFORMED case). A sof inside a frame without abort
+  // (outside the contract; the labeler treats it as an abort) is left free.
+  reg f_cin = 1'b0;  // between sof_i and the frame's eof cell or abort_i
+  reg [`BS_IMAGE_SIZE_BITS-1:0] f_cx = 0, f_cy = 0;  // cell column and row of the next cell
+  reg [`BS_IMAGE_SIZE_BITS-1:0] f_w4 = 0, f_h4 = 0;  // cells per row, cell rows
+  wire f_row_end = (f_cx == f_w4 - 1'b1);
+  always @(posedge clk) begin
+    if (!rst_n) f_cin <= 1'b0;
+    else begin
+      if (cell_valid_i) begin
+        f_cx <= f_row_end ? 0 : f_cx + 1'b1;
+        if (f_row_end) f_cy <= f_cy + 1'b1;
+        if (cell_eof_i) f_cin <= 1'b0;
+      end
+      if (abort_i) f_cin <= 1'b0;
+      if (sof_i) begin
+        f_cin <= 1'b1;
+        f_cx <= 0;
+        f_cy <= 0;
+        f_w4 <= frame_width_i >> 2;
+        f_h4 <= frame_height_i >> 2;
+      end
+    end
+  end
+  wire f_in_ok = !(sof_i && cell_valid_i) && !(abort_i && cell_valid_i) &&
+      (!cell_eof_i || cell_valid_i) && (!abort_i || f_cin) &&
+      (!sof_i || (frame_width_i[1:0] == 2'b00 && frame_width_i >= BS_MIN_WIDTH &&
+                  frame_width_i <= MAX_WIDTH && frame_height_i[1:0] == 2'b00 &&
+                  frame_height_i >= BS_MIN_HEIGHT && frame_height_i <= BS_LARGEST_MAX_HEIGHT)) &&
+      (!cell_valid_i || (f_cin && f_cy < f_h4 && cell_eof_i == (f_row_end && f_cy == f_h4 - 1'b1) &&
+                         cell_m00_i <= 5'd16 && cell_sx_i <= 5'd24 && cell_sy_i <= 6'd24));
+  always @(*)
+    if (f_run) begin
+`ifdef BS_LABELER_STANDALONE
+      assume (f_in_ok);
+`else
+      assert (f_in_ok);
+`endif
+    end
+
+`ifdef BS_LABELER_FORMAL_ONE_FRAME
+  // The deep checks' environment (run.sh labeler_frame, labeler_w32): one reset, then one frame
+  // whose sof_i is the first clock out of reset, never aborted (cells, their timing and values,
+  // the frame's size and thresholds stay free), so that the bounded check reaches a REGION, a
+  // label freed and (32 pixels wide) exhaustion within its budget; the general environment
+  // above is checked to a smaller depth (run.sh labeler).
+  always @(*)
+    if (f_past_valid) assume (rst_n && !abort_i && sof_i == !f_rst_n_q);
+`endif
+
+  // ---- Reference of the frame queue, from the spec (docs/labeler.md 1 and 6): a sof_i is
+  // accepted unless 4 accepted frames have not had their TRAILER yet; an accepted frame ends at
+  // its eof cell, abort_i or the next sof_i (then aborted). Per accepted frame (slot = its number
+  // mod 4): its descriptor and whether it was aborted.
+  localparam [2:0] F_QMAX = 3'd4;
+  reg [2:0] f_acc = 3'd0;  // frames accepted (mod 8), before this clock
+  reg [2:0] f_hdr = 3'd0;  // HEADERs sent, before this clock
+  reg [2:0] f_trl = 3'd0;  // TRAILERs sent, before this clock
+  wire f_is_hdr = item_valid_o && item_kind_o == BS_ITEM_HEADER;
+  wire f_is_reg = item_valid_o && item_kind_o == BS_ITEM_REGION;
+  wire f_is_trl = item_valid_o && item_kind_o == BS_ITEM_TRAILER;
+  wire [2:0] f_pend = f_acc - f_trl - {2'd0, f_is_trl};  // accepted, TRAILER not yet out
+  wire f_accept = sof_i && f_pend != F_QMAX;
+  reg f_lin = 1'b0;  // an accepted frame is being received
+  reg [DESC_W-1:0] f_desc[0:3];
+  reg [3:0] f_abt = 4'd0;
+  wire [DESC_W-1:0] f_desc_in = {frame_index_i, frame_width_i, frame_height_i, frame_theta_b_i,
+                                 frame_theta_l_i};
+  wire f_lend = f_lin && (abort_i || sof_i || (cell_valid_i && cell_eof_i));
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      f_acc <= 3'd0;
+      f_hdr <= 3'd0;
+      f_trl <= 3'd0;
+      f_lin <= 1'b0;
+    end else begin
+      if (f_is_hdr) f_hdr <= f_hdr + 3'd1;
+      if (f_is_trl) f_trl <= f_trl + 3'd1;
+      if (f_lend) begin
+        f_lin <= 1'b0;
+        f_abt[f_acc[1:0] - 2'd1] <= !(cell_valid_i && cell_eof_i);
+      end
+      if (f_accept) begin
+        f_acc <= f_acc + 3'd1;
+        f_lin <= 1'b1;
+        f_desc[f_acc[1:0]] <= f_desc_in;
+      end
+    end
+  end
+  wire [DESC_W-1:0] f_hd = f_desc[f_hdr[1:0]];  // the descriptor of the next HEADER
+  wire [DESC_W-1:0] f_td = f_desc[f_trl[1:0]];  // of the frame whose items are being sent
+  wire [`BS_IMAGE_SIZE_BITS-1:0] f_td_w = f_td[DQ_WIDTH_LSB+:`BS_IMAGE_SIZE_BITS];
+  wire [`BS_IMAGE_SIZE_BITS-1:0] f_td_h = f_td[DQ_HEIGHT_LSB+:`BS_IMAGE_SIZE_BITS];
+  wire f_td_size_bad = (f_td_w[1:0] != 2'd0) || (f_td_w == 0) || (f_td_w > MAX_WIDTH) ||
+                       (f_td_h[1:0] != 2'd0) || (f_td_h == 0) || (f_td_h > MAX_HEIGHT);
+
+  // ---- Label bookkeeping: a shadow bitmap of the labels in use (handed out by the allocator
+  // and not yet pushed on the free FIFO), reset with the allocator at each frame's setup.
+  wire f_need = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
+                !s4_lab_v_q;  // a run starts with no label above: it needs a fresh label
+  wire f_alloc = f_need && alloc_ok;
+  wire f_comp_free = s4_v_q && s4_op_q == OP_COMP && v_is_p && !v_touched;
+  wire f_free_free = s1_v_q && s1_op_q == OP_FREE;
+  reg [MAX_LABELS-1:0] f_used = {MAX_LABELS{1'b0}};
+  reg f_exh = 1'b0;  // this frame needed a label when all were in use
+  function automatic [LB+1:0] f_count(input [MAX_LABELS-1:0] v);
+    integer k;
+    begin
+      f_count = {(LB + 2) {1'b0}};
+      for (k = 0; k < MAX_LABELS; k = k + 1) f_count = f_count + {{(LB + 1) {1'b0}}, v[k]};
+    end
+  endfunction
+  wire f_all_used = &f_used;
+  wire [LB:0] f_free_cnt = free_wr_q - free_rd_q;
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      f_used <= {MAX_LABELS{1'b0}};
+      f_exh <= 1'b0;
+    end else if (setup_now) begin
+      f_used <= {MAX_LABELS{1'b0}};
+      f_exh <= 1'b0;
+    end else begin
+      if (f_alloc) f_used[alloc_lab] <= 1'b1;
+      if (fr_we) f_used[fr_wdata] <= 1'b0;
+      if (f_need && f_all_used) f_exh <= 1'b1;
+    end
+  end
+
+  always @(posedge clk) begin
+    if (f_run2) begin
+      // frame_drop_o: a one-clock pulse, exactly one clock after a sof_i that found 4 accepted
+      // frames without their TRAILER (so a dropped frame is never one that gets items)
+      assert (frame_drop_o == $past(sof_i && f_pend == F_QMAX));
+      // header fields are loaded with the HEADER and hold until the next one; the other fields
+      // hold while no item is sent
+      if (!f_is_hdr)
+        assert ($stable(item_frame_index_o) && $stable(item_width_o) && $stable(item_height_o) &&
+                $stable(item_theta_b_o) && $stable(item_theta_l_o));
+      if (!item_valid_o)
+        assert ($stable(item_kind_o) && $stable(item_m00_o) && $stable(item_m10_o) &&
+                $stable(item_m01_o) && $stable(item_cell_x0_o) && $stable(item_cell_y0_o) &&
+                $stable(item_cell_x1_o) && $stable(item_cell_y1_o) && $stable(item_flags_o));
+    end
+    if (f_run) begin
+      // the reference queue: at most 4 frames accepted and not finished; HEADERs and TRAILERs
+      // in order, at most one frame open on the item stream
+      assert (f_pend <= F_QMAX);
+      assert (f_acc - f_hdr <= F_QMAX);
+      assert (f_hdr - f_trl <= 3'd1);
+      // the reference against the RTL's queue pointers (invariants: with them every later
+      // step of the bounded check starts from a consistent state, which keeps it fast)
+      assert (desc_wr_ptr_q == f_acc);
+      assert (end_wr_ptr_q == f_acc - {2'd0, f_lin});
+      assert (in_frame_q == f_lin);
+      assert (cur_ptr_q == f_trl + {2'd0, f_is_trl});
+      assert (f_hdr + {2'd0, f_is_hdr} == cur_ptr_q + {2'd0, state_q != ST_IDLE});
+      assert (state_q <= ST_END);
+      // busy_o: high exactly while an accepted frame has not had its TRAILER, and in the
+      // TRAILER's clock (docs/labeler.md 1)
+      assert (busy_o == (f_pend != 3'd0 || f_is_trl));
+      // the item stream (docs/architecture.md 2.2): kind 0..2; per frame one HEADER (only for a
+      // frame accepted and not yet headed, with its descriptor, when no frame is open), then its
+      // REGIONs, then one TRAILER, never interleaved with another frame's items
+      if (item_valid_o) assert (item_kind_o != 2'd3);
+      if (f_is_hdr) begin
+        assert (f_hdr == f_trl && f_acc != f_hdr);
+        assert ({item_frame_index_o, item_width_o, item_height_o, item_theta_b_o,
+                 item_theta_l_o} == f_hd);
+      end
+      if (f_is_reg || f_is_trl) assert (f_hdr == f_trl + 3'd1);
+      // moments and box 0 on HEADER and TRAILER, flags 0 except on the TRAILER, bit 2 never
+      if (item_valid_o && !f_is_reg)
+        assert (item_m00_o == 0 && item_m10_o == 0 && item_m01_o == 0 && item_cell_x0_o == 0 &&
+                item_cell_y0_o == 0 && item_cell_x1_o == 0 && item_cell_y1_o == 0);
+      if (item_valid_o && !f_is_trl) assert (item_flags_o == 0);
+      assert (!item_flags_o[BS_FLAG_REGIONS_DROPPED]);
+      // a REGION: its box inside the frame (in cells), m00 within the record builder's bound
+      if (f_is_reg) begin
+        assert (item_cell_x0_o <= item_cell_x1_o && item_cell_y0_o <= item_cell_y1_o);
+        assert ({2'b00, item_cell_x1_o} < (item_width_o >> 2) &&
+                {2'b00, item_cell_y1_o} < (item_height_o >> 2));
+        assert (item_m00_o <= (23'd1 << 22));
+        assert (!f_td_size_bad);  // a frame of a size outside the build has no REGION
+      end
+      // the TRAILER's flags (docs/labeler.md 6): MALFORMED exactly when the frame was aborted
+      // (abort_i or a sof_i inside it) or its size is outside the build; LABELS_EXHAUSTED
+      // exactly when it needed a label while all MAX_LABELS were in use
+      if (f_is_trl) begin
+        assert (item_flags_o[BS_FLAG_MALFORMED] == (f_abt[f_trl[1:0]] || f_td_size_bad));
+        assert (item_flags_o[BS_FLAG_LABELS_EXHAUSTED] == $past(f_exh));
+      end
+      // at most one item source per clock (HEADER in IDLE, REGION from COMP, TRAILER in END)
+      assert ({2'd0, hdr_now} + {2'd0, trl_now} + {2'd0, emit_q} <= 3'd1);
+
+      // label bookkeeping: the counters within range; every label handed out from the fresh
+      // pool is in use or in the free FIFO; a label handed out is not in use (never twice), a
+      // label pushed on the free FIFO is in use (never freed twice, never one not handed out);
+      // the registered allocator flags are exact at every allocation (alloc_ok_q / alloc_pop_q)
+      assert (alloc_new_q <= MAX_LABELS);
+      assert (f_free_cnt <= MAX_LABELS);
+      assert (f_count(f_used) + {1'b0, f_free_cnt} == {1'b0, alloc_new_q});
+      if (f_alloc) begin
+        assert (!f_used[alloc_lab]);
+        if (alloc_pop) assert (free_wr_q != free_rd_q && run_lab_d == free_head_q);
+        else assert (alloc_new_q < MAX_LABELS && run_lab_d == alloc_new_q[LB-1:0]);
+      end
+      if (fr_we) assert (f_used[fr_wdata]);
+      assert (!(f_comp_free && f_free_free));  // two pushes in one clock would lose one
+      assert (!(f_alloc && fr_we));
+      // exhaustion exactly when a label is needed and all MAX_LABELS are in use
+      if (f_need) assert (alloc_ok == !f_all_used);
+      if (!exhausted_q && !setup_now) assert (exhausted_d == (f_need && f_all_used));
+      assert (exhausted_q == f_exh);
+      // the frame's setup happens with the pipeline empty
+      if (setup_now) assert (pipe_empty);
+
+      // reachability (run.sh ... cover): a label handed out, a REGION, a TRAILER with and one
+      // without MALFORMED, a label freed by COMP; deeper (BS_LABELER_DEEP_COVER): a label freed by
+      // FREE, a recycled label handed out, exhaustion; with several frames: a dropped frame
+      cover (f_alloc);
+      cover (f_is_reg);
+      cover (f_is_trl && !item_flags_o[BS_FLAG_MALFORMED]);
+      cover (f_comp_free);
+`ifdef BS_LABELER_DEEP_COVER
+      cover (f_free_free);
+      cover (f_alloc && alloc_pop);
+      cover (f_is_trl && item_flags_o[BS_FLAG_LABELS_EXHAUSTED]);
+`endif
+      cover (f_is_trl && item_flags_o[BS_FLAG_MALFORMED]);
+`ifndef BS_LABELER_FORMAL_ONE_FRAME
+      cover (frame_drop_o);
+`endif
+    end
+  end
+`endif
+
 endmodule
 
 `default_nettype wire

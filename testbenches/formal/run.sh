@@ -16,6 +16,7 @@ rtl=${2:?RTL_DIR}
 work=${3:?WORK}
 here=$(cd "$(dirname "$0")" && pwd)
 defines=""
+flatten=""
 case "$check" in
   fifo)
     files="bs_sdp_ram.v bs_fifo.v"; top=bs_fifo; depth=20
@@ -43,6 +44,17 @@ case "$check" in
     top=bs_formal_output_path; depth=17
     defines="-DBS_RECORD_BUILDER_STANDALONE"; params="-set OUT_FIFO_DEPTH 16"
     [ "$check" = record_builder_fifo8 ] && params="-set OUT_FIFO_DEPTH 8" ;;
+  labeler|labeler_frame|labeler_w32)
+    # bs_labeler alone, its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4
+    # labels; or 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32)
+    files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v)"; top=bs_labeler; depth=24
+    defines="-DBS_LABELER_STANDALONE"; flatten="flatten;"
+    params="-set MAX_WIDTH 16 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
+    [ "$check" = labeler_frame ] && defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME"
+    if [ "$check" = labeler_w32 ]; then
+      params="-set MAX_WIDTH 32 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
+      defines="$defines -DBS_LABELER_DEEP_COVER"
+    fi ;;
   top)
     files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_axil_regs.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $(cd "$rtl" && ls bs_labeler*.v) bs_record_builder.v bs_data_selector.v blinkspot_top.v"
     top=blinkspot_top; depth=12
@@ -59,7 +71,7 @@ mkdir -p "$work/$check" && cd "$work/$check"
 chparam=""
 [ -n "$params" ] && chparam="chparam $params $top;"
 yosys -q -l yosys.log -p "read_verilog -formal -DFORMAL $defines -I$rtl/include $srcs; \
-  $chparam prep -top $top; async2sync; memory_map; opt -fast; techmap; opt -fast; abc -g AND; \
+  $chparam prep -top $top; $flatten async2sync; memory_map; opt -fast; techmap; opt -fast; abc -g AND; \
   opt_clean; dffunmap; write_smt2 -wires $check.smt2"
 flag=""
 [ "$mode" = induction ] && flag="-i"

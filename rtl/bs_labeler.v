@@ -1248,7 +1248,7 @@ module bs_labeler #(
 
 `ifdef FORMAL
   // ---------------------------------------------------------------------------------------------
-  // Formal properties (testbenches/formal/run.sh labeler, labeler_w32; docs/results/
+  // Formal properties (testbenches/formal/run.sh labeler, labeler_frame, labeler_w32; docs/results/
   // verification.md "Formal checks"). With BS_LABELER_STANDALONE the input contract below is
   // assumed; without it (blinkspot_top) it is asserted against the real bs_cell_accumulator.
   reg f_past_valid = 1'b0;
@@ -1484,16 +1484,21 @@ module bs_labeler #(
       if (setup_now) assert (pipe_empty);
 
       // reachability (run.sh ... cover): a label handed out, a REGION, a TRAILER with and one
-      // without MALFORMED, a label freed by COMP; deeper (BS_LABELER_DEEP_COVER): a label freed by
-      // FREE, a recycled label handed out, exhaustion; with several frames: a dropped frame
+      // without MALFORMED, a label freed by COMP; 32 pixels wide (BS_LABELER_DEEP_COVER): a
+      // LABELS_EXHAUSTED TRAILER; with several frames: a dropped frame
       cover (f_alloc);
       cover (f_is_reg);
       cover (f_is_trl && !item_flags_o[BS_FLAG_MALFORMED]);
       cover (f_comp_free);
 `ifdef BS_LABELER_DEEP_COVER
+      cover (f_need && f_all_used);  // a label needed, none free: exhaustion
+      cover (f_is_trl && item_flags_o[BS_FLAG_LABELS_EXHAUSTED]);
+`endif
+`ifdef BS_LABELER_RECYCLE_COVER
+      // not run: a FREE-phase push and a label taken back from the free FIFO need a third cell
+      // row (MAX_HEIGHT >= 12), about 60 clocks, beyond what z3 reaches in minutes here
       cover (f_free_free);
       cover (f_alloc && alloc_pop);
-      cover (f_is_trl && item_flags_o[BS_FLAG_LABELS_EXHAUSTED]);
 `endif
       cover (f_is_trl && item_flags_o[BS_FLAG_MALFORMED]);
 `ifndef BS_LABELER_FORMAL_ONE_FRAME

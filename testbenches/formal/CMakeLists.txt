@@ -31,10 +31,23 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
       "bs_fifo_formal_reaches_full_cover_20_clocks fifo 20 cover"
       "bs_axil_regs_formal_reaches_okay_slverr_read_cover_40_clocks axil_regs 40 cover"
       "bs_frame_sync_formal_reaches_frame_end_and_missing_sof_cover_30_clocks frame_sync 30 cover"
-      "bs_cell_accumulator_formal_reaches_last_cell_cover_22_clocks cell_accumulator 22 cover")
+      "bs_cell_accumulator_formal_reaches_last_cell_cover_22_clocks cell_accumulator 22 cover"
+      # bs_labeler alone (16 x 8 pixels, 4 labels): any frames to 14 clocks (HEADERs, dropped
+      # frames, malformed TRAILERs, the first labels), one frame right after reset to 27 clocks
+      # (a REGION, a label freed, a complete TRAILER), and what those 27 clocks reach
+      "bs_labeler_formal_item_stream_and_label_bookkeeping_bmc_14_clocks labeler 14 bmc"
+      "bs_labeler_formal_one_frame_regions_and_label_bookkeeping_bmc_27_clocks labeler_frame 27 bmc"
+      "bs_labeler_formal_reaches_region_label_freed_trailer_cover_27_clocks labeler_frame 27 cover")
   if(BLINKSPOT_WITH_LONG_TESTS)
     # the whole core: about 2 minutes of one core, most of it Yosys
     list(APPEND checks "blinkspot_top_formal_axis_stream_rules_bmc_12_clocks top 12 bmc")
+    # the labeler deeper: any frames to 17 clocks (about 1 minute); one frame up to 32 pixels
+    # wide to 35 clocks (about 10 minutes), where its 4 labels run out (a LABELS_EXHAUSTED
+    # TRAILER at clock 34)
+    list(APPEND checks
+         "bs_labeler_formal_item_stream_and_label_bookkeeping_bmc_17_clocks labeler 17 bmc"
+         "bs_labeler_formal_w32_exhaustion_bmc_35_clocks labeler_w32 35 bmc"
+         "bs_labeler_formal_w32_reaches_exhaustion_cover_35_clocks labeler_w32 35 cover")
   endif()
   foreach(entry ${checks})
     separate_arguments(entry)
@@ -46,6 +59,10 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
     set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "Status: PASSED"
                          FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 600)
   endforeach()
+  if(BLINKSPOT_WITH_LONG_TESTS)
+    # about 10 minutes of one core (z3's time per clock grows past clock 30)
+    set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_35_clocks PROPERTIES TIMEOUT 1800)
+  endif()
   # The checks can fail: a planted bug (bs_axil_regs drops bvalid without bready) must make the
   # AXI4-Lite check fail with an assertion and a counterexample trace.
   add_test(NAME bs_axil_regs_formal_catches_a_planted_response_drop
@@ -53,5 +70,13 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
                    ${work}/mutation bs_axil_regs.v
                    "s/end else if (s_axil_bvalid && s_axil_bready) begin/end else if (s_axil_bvalid) begin/" 24)
   set_tests_properties(bs_axil_regs_formal_catches_a_planted_response_drop PROPERTIES
+                       PASS_REGULAR_EXPRESSION "the planted bug is caught" TIMEOUT 300)
+  # A planted labeler bug (the allocator hands out the same never-used label again: alloc_new_q
+  # is not advanced) must make the one-frame labeler check fail.
+  add_test(NAME bs_labeler_formal_catches_a_label_handed_out_twice
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mutate.sh labeler_frame ${BLINKSPOT_RTL_DIR}
+                   ${work}/labeler_mutation bs_labeler.v
+                   "s/else alloc_new_d = alloc_new_q + 1'b1;/else alloc_new_d = alloc_new_q;/" 20)
+  set_tests_properties(bs_labeler_formal_catches_a_label_handed_out_twice PROPERTIES
                        PASS_REGULAR_EXPRESSION "the planted bug is caught" TIMEOUT 300)
 endif()

@@ -45,15 +45,18 @@ case "$check" in
     defines="-DBS_RECORD_BUILDER_STANDALONE"; params="-set OUT_FIFO_DEPTH 16"
     [ "$check" = record_builder_fifo8 ] && params="-set OUT_FIFO_DEPTH 8" ;;
   labeler|labeler_frame|labeler_w32)
-    # bs_labeler alone, its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4
-    # labels; or 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32)
-    files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v)"; top=bs_labeler; depth=24
+    # bs_labeler alone (flattened: z3 is about 2.5 times faster on it), its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4 labels, any frames (labeler);
+    # the same with one frame right after reset (labeler_frame: deep enough for a REGION); one
+    # frame 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32)
+    files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v)"; top=bs_labeler; depth=14
     defines="-DBS_LABELER_STANDALONE"; flatten="flatten;"
     params="-set MAX_WIDTH 16 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
-    [ "$check" = labeler_frame ] && defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME"
+    if [ "$check" = labeler_frame ]; then
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME"; depth=27
+    fi
     if [ "$check" = labeler_w32 ]; then
       params="-set MAX_WIDTH 32 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
-      defines="$defines -DBS_LABELER_DEEP_COVER"
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_DEEP_COVER"; depth=35
     fi ;;
   top)
     files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_axil_regs.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $(cd "$rtl" && ls bs_labeler*.v) bs_record_builder.v bs_data_selector.v blinkspot_top.v"

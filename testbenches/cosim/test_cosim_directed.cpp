@@ -703,3 +703,30 @@ TEST_CASE("STATUS.BUSY reads 1 from a frame's start until its last word has left
     }
   }
 }
+
+TEST_CASE("STATUS.BUSY stays 0 while a frame that starts with ENABLE = 0 is discarded", "[cosim]") {
+  REQUIRE_LOCKSTEP("busy_disabled", Build::Default, kSeed,
+                   [](model::TopDriver& d, Lockstep&) -> std::string {
+                     d.reset();
+                     Config c;
+                     c.width = 64;
+                     c.height = 32;
+                     c.enable = false;
+                     program(d, c);
+                     std::mt19937_64 rng(22);
+                     const Frame f = random_spots(rng, c.width, c.height, 5);
+                     d.queue_beats(model::frame_beats(f.px.data(), c.width, c.height));
+                     int polls = 0;
+                     while (d.beats_pending() != 0) {
+                       const std::uint32_t st = d.read(kRegStatus);
+                       CHECK_OR_RETURN(!(st & status_bit(kStatusBusy)),
+                                       "BUSY read 1 at clock " + std::to_string(d.cycle()));
+                       CHECK_OR_RETURN(!(st & status_bit(kStatusInFrame)), "IN_FRAME read 1");
+                       ++polls;
+                     }
+                     CHECK_OR_RETURN(polls > 100, "too few reads during the frame");
+                     drain(d);
+                     CHECK_OR_RETURN(d.received.empty(), "a disabled frame produced output");
+                     return "";
+                   });
+}

@@ -6,6 +6,8 @@
 # (yosys-smtbmc -i), which together with the bounded check of at least K clocks proves the
 # properties for every depth. A "cover_N_clocks" test requires every cover() statement to be
 # reached within N clocks (yosys-smtbmc -c): the bounded check of that depth is not vacuous.
+option(BLINKSPOT_WITH_DEEP_FORMAL
+       "Register the formal checks that take ten minutes or more (scripts/formal_deep.sh)" OFF)
 find_program(BS_YOSYS yosys)
 find_program(BS_SMTBMC yosys-smtbmc)
 find_program(BS_Z3 z3)
@@ -41,13 +43,16 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
   if(BLINKSPOT_WITH_LONG_TESTS)
     # the whole core: about 2 minutes of one core, most of it Yosys
     list(APPEND checks "blinkspot_top_formal_axis_stream_rules_bmc_12_clocks top 12 bmc")
-    # the labeler deeper: any frames to 17 clocks (about 1 minute); one frame up to 32 pixels
-    # wide to 35 clocks (about 10 minutes), where its 4 labels run out (a LABELS_EXHAUSTED
-    # TRAILER at clock 34)
+    # the labeler deeper: any frames to 17 clocks (about 1 minute); that one frame up to 32
+    # pixels wide reaches the exhaustion of its 4 labels (a LABELS_EXHAUSTED TRAILER at clock 34)
     list(APPEND checks
          "bs_labeler_formal_item_stream_and_label_bookkeeping_bmc_17_clocks labeler 17 bmc"
-         "bs_labeler_formal_w32_exhaustion_bmc_35_clocks labeler_w32 35 bmc"
          "bs_labeler_formal_w32_reaches_exhaustion_cover_35_clocks labeler_w32 35 cover")
+  endif()
+  if(BLINKSPOT_WITH_DEEP_FORMAL)
+    # the properties through that exhaustion, 35 clocks: about 10 minutes of one core, so out of
+    # the CI run (scripts/formal_deep.sh runs it)
+    list(APPEND checks "bs_labeler_formal_w32_exhaustion_bmc_35_clocks labeler_w32 35 bmc")
   endif()
   foreach(entry ${checks})
     separate_arguments(entry)
@@ -59,7 +64,7 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
     set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "Status: PASSED"
                          FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 600)
   endforeach()
-  if(BLINKSPOT_WITH_LONG_TESTS)
+  if(BLINKSPOT_WITH_DEEP_FORMAL)
     # about 10 minutes of one core (z3's time per clock grows past clock 30)
     set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_35_clocks PROPERTIES TIMEOUT 1800)
   endif()

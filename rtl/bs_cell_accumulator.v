@@ -208,43 +208,26 @@ module bs_cell_accumulator #(
   reg f_past_valid = 1'b0;
   always @(posedge clk) f_past_valid <= 1'b1;
   always @(*) if (!f_past_valid) assume (!rst_n);
-  reg f_in = 1'b0;  // between sof_o and the frame's eof cell or abort
-  reg [COL_WIDTH:0] f_cx = 0;  // cell column and row of the next cell
-  reg [`BS_IMAGE_SIZE_BITS-1:0] f_cy = 0;
-  reg [`BS_IMAGE_SIZE_BITS-1:0] f_w4 = 0;  // cells per row, cell rows
-  reg [`BS_IMAGE_SIZE_BITS-1:0] f_h4 = 0;
-  wire f_row_end = (f_cx == f_w4 - 1'b1);
-  always @(posedge clk) begin
-    if (!rst_n) f_in <= 1'b0;
-    else begin
-      if (cell_valid_o) begin
-        f_cx <= f_row_end ? 0 : f_cx + 1'b1;
-        if (f_row_end) f_cy <= f_cy + 1'b1;
-        if (cell_eof_o) f_in <= 1'b0;
-      end
-      if (abort_o) f_in <= 1'b0;
-      if (sof_o) begin
-        f_in <= 1'b1;
-        f_cx <= 0;
-        f_cy <= 0;
-        f_w4 <= frame_width_o >> 2;
-        f_h4 <= frame_height_o >> 2;
-      end
-    end
-  end
+  // the rules themselves: testbenches/formal/bs_formal_cell_stream.v, shared with bs_labeler
+  wire f_stream_ok;
+  bs_formal_cell_stream u_f_stream (
+      .clk           (clk),
+      .rst_n         (rst_n),
+      .sof_i         (sof_o),
+      .abort_i       (abort_o),
+      .cell_valid_i  (cell_valid_o),
+      .cell_eof_i    (cell_eof_o),
+      .cell_m00_i    (cell_m00_o),
+      .cell_sx_i     (cell_sx_o),
+      .cell_sy_i     (cell_sy_o),
+      .frame_width_i (frame_width_o),
+      .frame_height_i(frame_height_o),
+      .ok_o          (f_stream_ok)
+  );
   always @(posedge clk) begin
     if (f_past_valid && rst_n) begin
-      assert (!(sof_o && cell_valid_o));
-      assert (!(abort_o && cell_valid_o));
-      assert (!cell_eof_o || cell_valid_o);
-      if (cell_valid_o) begin
-        assert (f_in);
-        assert (f_cy < f_h4);
-        assert (cell_eof_o == (f_row_end && f_cy == f_h4 - 1'b1));
-        assert (cell_m00_o <= 5'd16 && cell_sx_o <= 5'd24 && cell_sy_o <= 6'd24);
-      end
+      assert (f_stream_ok);
       cover (cell_eof_o);  // reachability: a frame's last cell
-      if (abort_o) assert (f_in);
     end
   end
 `endif

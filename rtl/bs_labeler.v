@@ -1261,7 +1261,7 @@ module bs_labeler #(
 
   // ---- Input contract (docs/architecture.md 2.1): what bs_cell_accumulator drives. These are
   // bs_cell_accumulator's own FORMAL assertions on its outputs (proven with the real
-  // bs_frame_sync in front: check cell_accumulator), restated on this side: sof never with a
+  // bs_frame_sync in front: check cell_accumulator), the same module on this side: sof never with a
   // cell, abort never with a cell, eof only on a cell; cells only inside a frame (from sof to its
   // eof or abort), in raster order of cells of the frame's size, the last one and only it with
   // eof; abort only inside a frame; the cell sums within their ranges. The frame size at sof_i
@@ -1269,35 +1269,27 @@ module bs_labeler #(
   // that is a multiple of 4 in 16 .. MAX_WIDTH, a height that is a multiple of 4 in 4 .. 2048
   // (above MAX_HEIGHT: the labeler's MALFORMED case). A sof inside a frame without abort
   // (outside the contract; the labeler treats it as an abort) is left free.
-  reg f_cin = 1'b0;  // between sof_i and the frame's eof cell or abort_i
-  reg [`BS_IMAGE_SIZE_BITS-1:0] f_cx = 0, f_cy = 0;  // cell column and row of the next cell
-  reg [`BS_IMAGE_SIZE_BITS-1:0] f_w4 = 0, f_h4 = 0;  // cells per row, cell rows
-  wire f_row_end = (f_cx == f_w4 - 1'b1);
-  always @(posedge clk) begin
-    if (!rst_n) f_cin <= 1'b0;
-    else begin
-      if (cell_valid_i) begin
-        f_cx <= f_row_end ? 0 : f_cx + 1'b1;
-        if (f_row_end) f_cy <= f_cy + 1'b1;
-        if (cell_eof_i) f_cin <= 1'b0;
-      end
-      if (abort_i) f_cin <= 1'b0;
-      if (sof_i) begin
-        f_cin <= 1'b1;
-        f_cx <= 0;
-        f_cy <= 0;
-        f_w4 <= frame_width_i >> 2;
-        f_h4 <= frame_height_i >> 2;
-      end
-    end
-  end
-  wire f_in_ok = !(sof_i && cell_valid_i) && !(abort_i && cell_valid_i) &&
-      (!cell_eof_i || cell_valid_i) && (!abort_i || f_cin) &&
+  // The rules themselves: testbenches/formal/bs_formal_cell_stream.v, shared with
+  // bs_cell_accumulator; the frame size at sof_i is constrained here.
+  wire f_stream_ok;
+  bs_formal_cell_stream u_f_stream (
+      .clk           (clk),
+      .rst_n         (rst_n),
+      .sof_i         (sof_i),
+      .abort_i       (abort_i),
+      .cell_valid_i  (cell_valid_i),
+      .cell_eof_i    (cell_eof_i),
+      .cell_m00_i    (cell_m00_i),
+      .cell_sx_i     (cell_sx_i),
+      .cell_sy_i     (cell_sy_i),
+      .frame_width_i (frame_width_i),
+      .frame_height_i(frame_height_i),
+      .ok_o          (f_stream_ok)
+  );
+  wire f_in_ok = f_stream_ok &&
       (!sof_i || (frame_width_i[1:0] == 2'b00 && frame_width_i >= BS_MIN_WIDTH &&
                   frame_width_i <= MAX_WIDTH && frame_height_i[1:0] == 2'b00 &&
-                  frame_height_i >= BS_MIN_HEIGHT && frame_height_i <= BS_LARGEST_MAX_HEIGHT)) &&
-      (!cell_valid_i || (f_cin && f_cy < f_h4 && cell_eof_i == (f_row_end && f_cy == f_h4 - 1'b1) &&
-                         cell_m00_i <= 5'd16 && cell_sx_i <= 5'd24 && cell_sy_i <= 6'd24));
+                  frame_height_i >= BS_MIN_HEIGHT && frame_height_i <= BS_LARGEST_MAX_HEIGHT));
   always @(*)
     if (f_run) begin
 `ifdef BS_LABELER_STANDALONE

@@ -29,7 +29,7 @@ case "$check" in
     defines="-DBS_FRAME_SYNC_STANDALONE"; params="-set COL_WIDTH 3" ;;
   cell_accumulator)
     # the front end as wired in blinkspot_top: frame_sync -> binarize -> cell_accumulator
-    files="bs_sdp_ram.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $here/bs_formal_front_end.v"
+    files="bs_sdp_ram.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $here/bs_formal_front_end.v $here/bs_formal_cell_stream.v"
     top=bs_formal_front_end; depth=22
     defines="-DBS_FRAME_SYNC_STANDALONE"; params="-set COL_WIDTH 2" ;;
   data_selector)
@@ -48,7 +48,7 @@ case "$check" in
     # bs_labeler alone (flattened: z3 is about 2.5 times faster on it), its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4 labels, any frames (labeler);
     # the same with one frame right after reset (labeler_frame: deep enough for a REGION); one
     # frame 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32)
-    files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v)"; top=bs_labeler; depth=14
+    files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v) $here/bs_formal_cell_stream.v"; top=bs_labeler; depth=14
     defines="-DBS_LABELER_STANDALONE"; flatten="flatten;"
     params="-set MAX_WIDTH 16 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
     if [ "$check" = labeler_frame ]; then
@@ -59,7 +59,7 @@ case "$check" in
       defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_DEEP_COVER"; depth=35
     fi ;;
   top)
-    files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_axil_regs.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $(cd "$rtl" && ls bs_labeler*.v) bs_record_builder.v bs_data_selector.v blinkspot_top.v"
+    files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_axil_regs.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $(cd "$rtl" && ls bs_labeler*.v) bs_record_builder.v bs_data_selector.v blinkspot_top.v $here/bs_formal_cell_stream.v"
     top=blinkspot_top; depth=12
     params="-set MAX_WIDTH 16 -set MAX_HEIGHT 16 -set MAX_LABELS 4 -set OUT_FIFO_DEPTH 16 -set ITEM_FIFO_DEPTH 4" ;;
   *) echo "run.sh: unknown check $check" >&2; exit 2 ;;

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # board_study.sh [BUILD_DIR] [-- board_study args]: the virtual board's FIFO sizing study and
 # latency distribution (sim/board/tools/board_study.cpp) -> docs/results/board.md and its PNGs.
+# board_study args: --pixel-clock-mhz F, --line-blanking N, --fps LIST (e.g. the ECP5's clock:
+# -- --pixel-clock-mhz 128 --fps 500,1700), --quick, --jobs N (board_study --help).
 # BUILD_DIR (default build) is configured with the board if needed; only board_study is built.
 # Takes 10-30 minutes on the project's 2-CPU machine (two simulations at a time).
 set -euo pipefail
@@ -25,6 +27,10 @@ load=$(cut -d' ' -f1-3 /proc/loadavg)
 cp "$out/board_fifo_depth.png" docs/results/board_fifo_depth.png
 cp "$out/board_latency.png" docs/results/board_latency.png
 read -r readout thesis < "$out/latency_readout_us.txt"
+# The camera head of the runs (board_study --pixel-clock-mhz, --line-blanking, --fps).
+read -r mhz blanking fps_list < "$out/camera.txt"
+fps_first=${fps_list%%,*}
+fps_last=${fps_list##*,}
 {
 cat <<MD
 # Virtual board: FIFO sizing and end-to-end latency
@@ -39,8 +45,8 @@ $(verilator --version | cut -d' ' -f2), SystemC 2.3.4 (Debian). Commit $commit.
 
 ## What is measured
 
-The board (docs/board.md): camera head at 151.2 MHz pixel clock, 4 pixels per clock, 512 × 512
-frames, 16 clocks of line blanking and the rest of the frame period as frame blanking; the
+The board (docs/board.md): camera head at $mhz MHz pixel clock, 4 pixels per clock, 512 × 512
+frames at $(echo "$fps_list" | sed 's/,/, /g') fps, $blanking clocks of line blanking and the rest of the frame period as frame blanking; the
 **Verilated RTL** as DUT (its output FIFO \`OUT_FIFO_DEPTH\` = 1024 words, item FIFO 256
 items); the board FIFO; DMA at 800 MB/s in 256-byte bursts with 1 µs latency; the host
 consumer at 256 ns per region.
@@ -82,7 +88,7 @@ cat <<MD
 
 ![minimum FIFO depth](board_fifo_depth.png)
 
-Dashed: 500 fps, solid: 2000 fps.
+Dashed: $fps_first fps, solid: the other rates.
 
 Detail per point:
 
@@ -92,7 +98,7 @@ cat <<MD
 
 ## End-to-end latency at the default settings
 
-\`blinkspot board\` defaults (2000 fps, board FIFO 4096 words, 800 MB/s DMA, steady host) on
+\`blinkspot board\` defaults at $fps_last fps (board FIFO 4096 words, 800 MB/s DMA, steady host) on
 the built-in scene \`cuboid\` (16 × 16 blink spots, the thesis's geometry), 200 frames rendered
 in process, then the same with a host that stalls for 100 µs every 4.3 ms (a period that is no
 multiple of the frame period, so that the stalls fall on every phase of the frame). Latency is from the end
@@ -105,10 +111,12 @@ cat "$out/latency_table.md"
 cat <<MD
 
 The readout of a 512 × 512 frame takes ${readout} µs at this clock (512 lines of 128 beats and
-16 clocks of blanking), and most of the latency is that: the pipeline emits each region a few
-rows after the region ends and the trailer a few hundred clocks after the last pixel. The
+$blanking clocks of blanking), and most of the latency is that: the pipeline emits each region within
+a bounded number of clocks after the cell row below its last one, and the trailer within
+429 + 5 R clocks after the last pixel at this width, R being the regions that end in the last two
+cell rows, while m_axis is ready (docs/pipeline.md, "Latency bound"). The
 thesis's pipeline reads a frame's results out during the *next* frame (seed §4.2.2): its
-latency to the record is at least the readout plus one frame period, ${thesis} µs at 2000 fps
+latency to the record is at least the readout plus one frame period, ${thesis} µs at $fps_last fps
 (the black line in the plot).
 
 ![latency per frame](board_latency.png)

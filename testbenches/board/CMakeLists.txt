@@ -7,4 +7,6 @@ endif()
 blinkspot_catch_test(NAME board_tests SOURCES test_board.cpp test_board_units.cpp
                      LIBS blinkspot_board)
 add_dependencies(board_tests blinkspot)
-target_compile_definitions(board_tests PRIVATE BLINKSPOT_EXE="$<TARGET_FILE:blinkspot>")
+add_dependencies(board_tests board_study)
+target_compile_definitions(board_tests PRIVATE BLINKSPOT_EXE="$<TARGET_FILE:blinkspot>"
+                                              BOARD_STUDY_EXE="$<TARGET_FILE:board_study>")

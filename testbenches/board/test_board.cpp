@@ -85,6 +85,7 @@ int run_cli(const std::string& args, std::string& out) {
   return blinkspot::test::run_command(std::string(BLINKSPOT_EXE) + " board", args, out);
 }
 
+using blinkspot::test::run_command;
 using blinkspot::test::slurp;
 
 }  // namespace
@@ -366,4 +367,28 @@ TEST_CASE("board_command_streams_image_folders_and_raw_recordings", "[board]") {
   // A raw file that is not a whole number of frames is bad input.
   REQUIRE(run_cli("--quiet --raw 128x120 " + dir + ".raw", out) == 1);
   REQUIRE(std::system(("rm -rf " + dir + " " + dir + ".raw").c_str()) == 0);
+}
+
+TEST_CASE("board_study_rejects_bad_arguments_and_unreachable_rates_before_simulating",
+          "[board]") {
+  std::string out;
+  const std::string study = BOARD_STUDY_EXE;
+  const std::string dir = "/tmp/board_study_args_" + std::to_string(::getpid());
+  REQUIRE(run_command(study, "--help", out) == 0);
+  REQUIRE_THAT(out, Catch::Contains("--pixel-clock-mhz") && Catch::Contains("--fps"));
+  REQUIRE(run_command(study, "--quick", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("OUTDIR is missing"));
+  REQUIRE(run_command(study, dir + " --jobs abc", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("--jobs 'abc'"));
+  REQUIRE(run_command(study, dir + " --dut vhdl", out) == 2);
+  REQUIRE(run_command(study, dir + " --fps 500,x", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("--fps 'x'"));
+  // 2000 fps needs 73,728 clocks per 512 x 512 frame with 16 clocks of line blanking; 128 MHz
+  // gives 64,000 per period: refused at once, naming the highest rate (rounded down).
+  REQUIRE(run_command(study, dir + " --pixel-clock-mhz 128", out) == 2);
+  REQUIRE_THAT(out, Catch::Contains("at 128 MHz") &&
+                        Catch::Contains("the frame rate must be at most 1736.11 fps"));
+  REQUIRE(run_command(study, "/proc/no_such_dir/study --quick", out) == 1);
+  REQUIRE_THAT(out, Catch::Contains("/proc/no_such_dir/study"));
+  std::system(("rm -rf '" + dir + "'").c_str());
 }

@@ -2,12 +2,24 @@
 #include "blinkspot/board/frame_timing.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "blinkspot/params.hpp"
 
 namespace blinkspot::board {
+
+namespace {
+
+// printf-formatted number for the messages below ("%.6g": 151.2, 128; "%.2f": 1736.11).
+std::string format(const char* spec, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, spec, v);
+  return b;
+}
+
+}  // namespace
 
 FrameTiming frame_timing(int width, int height, double fps, double pixel_clock_hz,
                          int line_blanking) {
@@ -28,9 +40,11 @@ FrameTiming frame_timing(int width, int height, double fps, double pixel_clock_h
     throw std::invalid_argument(
         std::to_string(width) + "x" + std::to_string(height) + " frames need " +
         std::to_string(readout) + " clocks each (with " + std::to_string(line_blanking) +
-        " clocks of line blanking); at " + std::to_string(pixel_clock_hz / 1e6) +
+        " clocks of line blanking); at " + format("%.6g", pixel_clock_hz / 1e6) +
         " MHz a frame period holds " + std::to_string(t.clocks_per_frame) +
-        ": the frame rate must be at most " + std::to_string(max_fps) + " fps");
+        ": the frame rate must be at most " +
+        // rounded down: the figure is a bound the rate must not exceed
+        format("%.2f", std::floor(max_fps * 100.0) / 100.0) + " fps");
   }
   t.frame_blanking = t.clocks_per_frame - readout;
   t.clock_period_ps = 1e12 / pixel_clock_hz;

@@ -11,7 +11,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -20,8 +22,10 @@
 #include <vector>
 
 #include "blinkspot/board/board.hpp"
+#include "blinkspot/board/defaults.hpp"
 #include "blinkspot/board/frame_input.hpp"
 #include "blinkspot/board/report.hpp"
+#include "blinkspot/host/args.hpp"
 #include "blinkspot/host/output_file.hpp"
 #include "blinkspot/scene/evaluate.hpp"
 
@@ -60,9 +64,23 @@ struct Point {
   std::string error;
 };
 
-BoardConfig point_config(const Point& p, board::DutKind dut, int depth) {
-  BoardConfig c;
-  c.dut = dut;
+// The board of every run: the study's camera head and DUT, the defaults otherwise.
+struct Camera {
+  board::DutKind dut = board::DutKind::kRtl;
+  double pixel_clock_hz = board::defaults::kPixelClockHz;
+  int line_blanking = board::defaults::kLineBlankingClocks;
+
+  BoardConfig board() const {
+    BoardConfig c;
+    c.dut = dut;
+    c.pixel_clock_hz = pixel_clock_hz;
+    c.line_blanking = line_blanking;
+    return c;
+  }
+};
+
+BoardConfig point_config(const Point& p, const Camera& camera, int depth) {
+  BoardConfig c = camera.board();
   c.fps = p.fps;
   c.frames = p.frames;
   c.fifo_depth = depth;
@@ -75,7 +93,7 @@ BoardConfig point_config(const Point& p, board::DutKind dut, int depth) {
   return c;
 }
 
-void solve(Point& p, board::DutKind dut) {
+void solve(Point& p, const Camera& camera) {
   board::HostSetup host;
   board::FrameSet set;
   set.frames.push_back(board::grid_frame(p.spots_axis, p.spots_axis, board::defaults::kGridWidth,
@@ -84,7 +102,7 @@ void solve(Point& p, board::DutKind dut) {
   p.frames = 1 + static_cast<int>(std::ceil(p.stall_us / period_us)) + kRecoveryFrames;
   auto run = [&](int depth) {
     ++p.runs;
-    BoardResult r = board::run_board(point_config(p, dut, depth), set, host);
+    BoardResult r = board::run_board(point_config(p, camera, depth), set, host);
     p.seconds += r.wall_seconds;
     if (!r.error.empty()) throw std::runtime_error(r.error);
     return r;
@@ -123,38 +141,119 @@ std::string fmt(double v, int d) {
   return b;
 }
 
+// The study's settings (board_study --help).
+struct StudyOptions {
+  std::string out;
+  Camera camera;
+  int jobs = 2;
+  int latency_frames = 200;
+  std::string scene = "cuboid";
+  bool quick = false;
+  // Frame rates of the sizing table; the latency run takes the last (the board's default
+  // frame rate, 2000 fps, unless the list says otherwise).
+  std::vector<double> fps = {500, board::defaults::kFps};
+};
+
+constexpr int kMaxJobs = 64;
+constexpr int kMaxLatencyFrames = 100000;
+constexpr double kMaxMhz = 2000.0;
+constexpr int kMaxLineBlanking = 1 << 20;
+constexpr double kMaxFps = 1e6;
+
+// "500,2000" -> {500, 2000}; each in (0, kMaxFps].
+std::vector<double> parse_fps_list(const std::string& value) {
+  std::vector<double> list;
+  std::stringstream in(value);
+  std::string item;
+  while (std::getline(in, item, ','))
+    list.push_back(host::parse_number("--fps", item, std::numeric_limits<double>::min(), kMaxFps));
+  if (list.empty()) throw host::UsageError("--fps needs at least one frame rate");
+  return list;
+}
+
+// Throws host::UsageError on a bad argument; returns false for --help.
+bool parse_options(int argc, char** argv, StudyOptions& o) {
+  host::Args args("board_study OUTDIR [options]",
+                  "The board FIFO sizing study and latency distribution of docs/results/board.md.");
+  args.option("dut", "rtl|model", "the pipeline in the board (default rtl)");
+  args.option("jobs", "N", "simulations at a time (default 2)");
+  args.option("scene", "NAME", "scene of the latency run (default cuboid)");
+  args.option("latency-frames", "N", "frames of the latency run (default 200)");
+  args.option("pixel-clock-mhz", "F", "pipeline clock of every run (default 151.2)");
+  args.option("line-blanking", "N", "clocks of blanking after each line (default 16)");
+  args.option("fps", "LIST", "frame rates of the sizing table, comma-separated (default 500,2000)");
+  args.flag("quick", "16 x 16 spots and stalls of 0 and 250 us only");
+  // OUTDIR comes first (the tool's usage since it was written); the rest are options.
+  std::vector<std::string> rest(argv + 1, argv + argc);
+  if (!rest.empty() && !host::is_option(rest.front())) {
+    o.out = rest.front();
+    rest.erase(rest.begin());
+  }
+  args.parse(rest);
+  if (args.help_requested()) {
+    std::fputs(args.help().c_str(), stdout);
+    return false;
+  }
+  if (o.out.empty()) throw host::UsageError("OUTDIR is missing");
+  if (auto v = args.get("dut")) {
+    if (*v != "rtl" && *v != "model") throw host::UsageError("--dut must be rtl or model");
+    o.camera.dut = *v == "model" ? board::DutKind::kModel : board::DutKind::kRtl;
+  }
+  if (auto v = args.get("jobs")) o.jobs = host::parse_int("--jobs", *v, 1, kMaxJobs);
+  if (auto v = args.get("scene")) o.scene = *v;
+  if (auto v = args.get("latency-frames"))
+    o.latency_frames = host::parse_int("--latency-frames", *v, 1, kMaxLatencyFrames);
+  if (auto v = args.get("pixel-clock-mhz"))
+    o.camera.pixel_clock_hz =
+        host::parse_number("--pixel-clock-mhz", *v, std::numeric_limits<double>::min(), kMaxMhz) *
+        1e6;
+  if (auto v = args.get("line-blanking"))
+    o.camera.line_blanking = host::parse_int("--line-blanking", *v, 0, kMaxLineBlanking);
+  if (auto v = args.get("fps")) o.fps = parse_fps_list(*v);
+  o.quick = args.has("quick");
+  // Every frame rate must fit the clock before hours of simulation start, not fail in them.
+  for (double f : o.fps) {
+    BoardConfig c = o.camera.board();
+    c.fps = f;
+    const std::string problem = board::frame_rate_problem(c, board::defaults::kGridWidth,
+                                                          board::defaults::kGridHeight);
+    if (!problem.empty()) throw host::UsageError(problem);
+  }
+  return true;
+}
+
+// Shortest exact-enough form of a clock in MHz: 151.2, 128.
+std::string fmt_g(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::fprintf(stderr,
-                 "usage: board_study OUTDIR [--dut rtl|model] [--jobs N] [--scene NAME] "
-                 "[--latency-frames N] [--quick]\n");
+  StudyOptions o;
+  try {
+    if (!parse_options(argc, argv, o)) return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "board_study: %s (see --help)\n", e.what());
     return 2;
   }
-  const std::string out = argv[1];
-  board::DutKind dut = board::DutKind::kRtl;
-  int jobs = 2, latency_frames = 200;
-  std::string scene = "cuboid";
-  bool quick = false;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--dut" && i + 1 < argc) {
-      dut = std::string(argv[++i]) == "model" ? board::DutKind::kModel : board::DutKind::kRtl;
-    } else if (a == "--jobs" && i + 1 < argc) {
-      jobs = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--scene" && i + 1 < argc) {
-      scene = argv[++i];
-    } else if (a == "--latency-frames" && i + 1 < argc) {
-      latency_frames = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--quick") {
-      quick = true;
-    } else {
-      std::fprintf(stderr, "board_study: unknown argument %s\n", a.c_str());
-      return 2;
-    }
+  const std::string& out = o.out;
+  // The output folder is made and tried before the simulations, not found missing after them.
+  try {
+    std::filesystem::create_directories(out);
+    host::write_file(out + "/camera.txt", "");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "board_study: OUTDIR %s: %s\n", out.c_str(), e.what());
+    return 1;
   }
-  const std::vector<double> fps = {500, 2000};
+  const Camera& camera = o.camera;
+  const board::DutKind dut = camera.dut;
+  const int jobs = o.jobs, latency_frames = o.latency_frames;
+  const std::string& scene = o.scene;
+  const bool quick = o.quick;
+  const std::vector<double>& fps = o.fps;
   const std::vector<int> axes = quick ? std::vector<int>{16} : std::vector<int>{16, 32, 64};
   const std::vector<double> stalls =
       quick ? std::vector<double>{0, 250} : std::vector<double>{0, 100, 250, 500, 750, 1000};
@@ -187,7 +286,7 @@ int main(int argc, char** argv) {
       if (k >= order.size()) return;
       Point& p = points[order[k]];
       try {
-        solve(p, dut);
+        solve(p, camera);
       } catch (const std::exception& e) {
         p.ok = false;
         p.error = e.what();
@@ -268,8 +367,8 @@ int main(int argc, char** argv) {
   board::HostSetup host;
   const board::FrameSet set = board::load_frames(in, host);
   // The default board, then the same with an OS that stalls the host now and then.
-  BoardConfig c;
-  c.dut = dut;
+  BoardConfig c = camera.board();
+  c.fps = fps.back();
   BoardConfig cj = c;
   cj.stall.kind = board::StallSpec::Kind::kPeriodic;
   cj.stall.stall_us = kJitterStallUs;
@@ -328,6 +427,11 @@ int main(int argc, char** argv) {
   scene::write_plot(out + "/board_latency.png",
                     "Latency per frame, default board, " + set.description, "frame",
                     "from end of exposure (us)", ls);
+  // The camera head the runs used, for scripts/board_study.sh's prose.
+  std::ostringstream cam;
+  cam << fmt_g(camera.pixel_clock_hz / 1e6) << " " << camera.line_blanking << " ";
+  for (std::size_t i = 0; i < fps.size(); ++i) cam << (i ? "," : "") << fmt(fps[i], 0);
+  host::write_file(out + "/camera.txt", cam.str() + "\n");
   host::write_file(out + "/latency_readout_us.txt",
                    fmt(readout_us, 1) + " " + fmt(thesis_us, 1) + "\n");
   const bool lat_ok = r.error.empty() && rj.error.empty();

@@ -369,8 +369,7 @@ TEST_CASE("board_command_streams_image_folders_and_raw_recordings", "[board]") {
   REQUIRE(std::system(("rm -rf " + dir + " " + dir + ".raw").c_str()) == 0);
 }
 
-TEST_CASE("board_study_rejects_bad_arguments_and_unreachable_rates_before_simulating",
-          "[board]") {
+TEST_CASE("board_study_rejects_bad_arguments_and_unreachable_rates_before_simulating", "[board]") {
   std::string out;
   const std::string study = BOARD_STUDY_EXE;
   const std::string dir = "/tmp/board_study_args_" + std::to_string(::getpid());

@@ -37,14 +37,14 @@ FrameTiming frame_timing(int width, int height, double fps, double pixel_clock_h
   const std::uint64_t readout = t.line_clocks * static_cast<std::uint64_t>(height);
   if (readout > t.clocks_per_frame) {
     const double max_fps = pixel_clock_hz / static_cast<double>(readout);
-    throw std::invalid_argument(
-        std::to_string(width) + "x" + std::to_string(height) + " frames need " +
-        std::to_string(readout) + " clocks each (with " + std::to_string(line_blanking) +
-        " clocks of line blanking); at " + format("%.6g", pixel_clock_hz / 1e6) +
-        " MHz a frame period holds " + std::to_string(t.clocks_per_frame) +
-        ": the frame rate must be at most " +
-        // rounded down: the figure is a bound the rate must not exceed
-        format("%.2f", std::floor(max_fps * 100.0) / 100.0) + " fps");
+    throw std::invalid_argument(std::to_string(width) + "x" + std::to_string(height) +
+                                " frames need " + std::to_string(readout) + " clocks each (with " +
+                                std::to_string(line_blanking) + " clocks of line blanking); at " +
+                                format("%.6g", pixel_clock_hz / 1e6) +
+                                " MHz a frame period holds " + std::to_string(t.clocks_per_frame) +
+                                ": the frame rate must be at most " +
+                                // rounded down: the figure is a bound the rate must not exceed
+                                format("%.2f", std::floor(max_fps * 100.0) / 100.0) + " fps");
   }
   t.frame_blanking = t.clocks_per_frame - readout;
   t.clock_period_ps = 1e12 / pixel_clock_hz;

@@ -215,8 +215,8 @@ bool parse_options(int argc, char** argv, StudyOptions& o) {
   for (double f : o.fps) {
     BoardConfig c = o.camera.board();
     c.fps = f;
-    const std::string problem = board::frame_rate_problem(c, board::defaults::kGridWidth,
-                                                          board::defaults::kGridHeight);
+    const std::string problem =
+        board::frame_rate_problem(c, board::defaults::kGridWidth, board::defaults::kGridHeight);
     if (!problem.empty()) throw host::UsageError(problem);
   }
   return true;

@@ -98,7 +98,7 @@ cat <<MD
 
 ## End-to-end latency at the default settings
 
-\`blinkspot board\` defaults at $fps_last fps (board FIFO 4096 words, 800 MB/s DMA, steady host) on
+\`blinkspot board\` at $fps_last fps and the clock above, its defaults otherwise (board FIFO 4096 words, 800 MB/s DMA, steady host), on
 the built-in scene \`cuboid\` (16 × 16 blink spots, the thesis's geometry), 200 frames rendered
 in process, then the same with a host that stalls for 100 µs every 4.3 ms (a period that is no
 multiple of the frame period, so that the stalls fall on every phase of the frame). Latency is from the end

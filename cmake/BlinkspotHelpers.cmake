@@ -20,3 +20,19 @@ function(blinkspot_catch_test)
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" EXTRA_ARGS -w NoTests
                        PROPERTIES TIMEOUT 600)
 endfunction()
+
+# blinkspot_verilator_flags(OUT_VAR)
+# The Verilator options of every blinkspot_top build, from sim/verilator_flags.vc (also read by
+# scripts/rtl_speed_probe.sh), as a list: its lines without the // comment lines. CMake runs
+# again when the file changes, so that a changed option re-verilates.
+function(blinkspot_verilator_flags out_var)
+  set(file ${PROJECT_SOURCE_DIR}/sim/verilator_flags.vc)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+  file(STRINGS ${file} lines REGEX "^[ \t]*[^/ \t]")
+  set(flags "")
+  foreach(line IN LISTS lines)
+    separate_arguments(words UNIX_COMMAND "${line}")
+    list(APPEND flags ${words})
+  endforeach()
+  set(${out_var} ${flags} PARENT_SCOPE)
+endfunction()

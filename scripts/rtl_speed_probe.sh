@@ -3,7 +3,7 @@
 # clock rate on one core behind the thinnest harness there is
 # (testbenches/bench/rtl_speed_probe.cpp), built in about 15 s straight from RTL_DIR (default:
 # rtl/ of this checkout), so that an RTL change can be measured without the project build. The
-# Verilator flags are the project's (sim/cosim/CMakeLists.txt, BLINKSPOT_VERILATOR_ARGS) and the
+# Verilator flags are the project's (sim/verilator_flags.vc, which its CMake builds read) and the
 # C++ is compiled at -O3 as in a Release build; no trace is compiled in (that costs about 2 %).
 #
 # Prints the median of N runs (default 5, `taskset -c 1`) of 20 frames of 512 x 512; fails when a
@@ -38,7 +38,7 @@ clocks_per_frame=$((512 * 512 / 4 + 1200))  # rtl_speed_probe.cpp: the beats and
 
 echo "building from $rtl (log: $work/build.log)"
 verilator --cc --exe --build -j 2 --top-module blinkspot_top -I"$rtl/include" -y "$rtl" \
-  -Wno-fatal -Wno-DECLFILENAME --x-assign 0 --x-initial 0 -O3 \
+  -f "$root/sim/verilator_flags.vc" \
   "$rtl/blinkspot_top.v" "$root/testbenches/bench/rtl_speed_probe.cpp" \
   -CFLAGS "-g -std=c++17 -I$root/cmodel/include" \
   -MAKEFLAGS "OPT_FAST=-O3 OPT_SLOW=-O1 OPT_GLOBAL=-O3" \

@@ -21,9 +21,10 @@ message(STATUS "sim/board: SystemC ${SYSTEMC_VERSION} found, building the virtua
 
 # The same Verilator arguments as sim/cosim's builds of blinkspot_top, here for `--sc`.
 file(GLOB BLINKSPOT_BOARD_RTL_SOURCES CONFIGURE_DEPENDS ${BLINKSPOT_RTL_DIR}/*.v)
+blinkspot_verilator_flags(BLINKSPOT_BOARD_VERILATOR_FLAGS)
 set(BLINKSPOT_BOARD_VERILATOR_ARGS
     --top-module blinkspot_top -I${BLINKSPOT_RTL_DIR}/include -y ${BLINKSPOT_RTL_DIR}
-    -Wno-fatal -Wno-DECLFILENAME --x-assign 0 --x-initial 0 -O3)
+    ${BLINKSPOT_BOARD_VERILATOR_FLAGS})
 
 file(GLOB BLINKSPOT_BOARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(blinkspot_board STATIC ${BLINKSPOT_BOARD_SOURCES})

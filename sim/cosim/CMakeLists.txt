@@ -6,9 +6,10 @@ if(NOT BLINKSPOT_WITH_RTL)
 endif()
 
 file(GLOB BLINKSPOT_RTL_SOURCES CONFIGURE_DEPENDS ${BLINKSPOT_RTL_DIR}/*.v)
+blinkspot_verilator_flags(BLINKSPOT_VERILATOR_FLAGS)
 set(BLINKSPOT_VERILATOR_ARGS
     --top-module blinkspot_top -I${BLINKSPOT_RTL_DIR}/include -y ${BLINKSPOT_RTL_DIR}
-    -Wno-fatal -Wno-DECLFILENAME --x-assign 0 --x-initial 0 -O3)
+    ${BLINKSPOT_VERILATOR_FLAGS})
 
 # The project warnings apply to our sources only, not to the Verilator-generated code.
 function(blinkspot_cosim_warnings)

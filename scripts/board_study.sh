@@ -2,13 +2,17 @@
 # board_study.sh [BUILD_DIR] [-- board_study args]: the virtual board's FIFO sizing study and
 # latency distribution (sim/board/tools/board_study.cpp) -> docs/results/board.md and its PNGs.
 # board_study args: --pixel-clock-mhz F, --line-blanking N, --fps LIST (e.g. the ECP5's clock:
-# -- --pixel-clock-mhz 128 --fps 500,1700), --quick, --jobs N (board_study --help).
-# BUILD_DIR (default build) is configured with the board if needed; only board_study is built.
-# Takes 10-30 minutes on the project's 2-CPU machine (two simulations at a time).
+# -- --pixel-clock-mhz 128 --fps 500,1700), --quick, --jobs N (default 2 here; board_study --help).
+# BUILD_DIR (default build; `board_study.sh -- ARGS` uses it too) is configured with the board if
+# needed; only board_study is built. Takes 6-30 minutes on the project's 2-CPU machine (the
+# committed run: 351 s with --jobs 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build}
-shift || true
+build=build
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then
+  build=$1
+  shift
+fi
 [ "${1:-}" = "--" ] && shift
 extra=("$@")
 [ -f "$build/CMakeCache.txt" ] || cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null

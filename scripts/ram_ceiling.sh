@@ -2,7 +2,7 @@
 # ram_ceiling.sh: the Fmax that an inferred block RAM allows on ECP5 (LFE5U-85F, speed 8) with
 # the open tools, for the two path shapes of testbenches/synth/ram_ceiling.v (read data into a
 # register; read data through a 2:1 multiplexer into another RAM's address), three placement
-# seeds each. Out of context, like `OOC=... scripts/synth.sh`. About two minutes.
+# seeds each. Out of context, like `OOC=... scripts/synth.sh`. About 20 s (Debian's Yosys).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$root/build-synth/ram-ceiling

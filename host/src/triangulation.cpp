@@ -16,6 +16,22 @@ Triangulator::Triangulator(const Calibration& c, double tolerance, int iteration
       dist_(c.camera_distortion),
       tolerance_(tolerance),
       iterations_(iterations) {
+  // The batch triangulation's coordinates (Y = M_c X + p_c, see triangulate_lanes()): X =
+  // M_c^-1 (Y - p_c), and P_p [X; 1] = P_p M_c^-1 Y + (p_p - P_p M_c^-1 p_c).
+  const cv::Matx33d m_c = pc_.get_minor<3, 3>(0, 0), m_p = pp_.get_minor<3, 3>(0, 0);
+  const cv::Vec3d p_c(pc_(0, 3), pc_(1, 3), pc_(2, 3)), p_p(pp_(0, 3), pp_(1, 3), pp_(2, 3));
+  const cv::Matx33d m_c_inv = m_c.inv(cv::DECOMP_LU);
+  const cv::Vec3d offset = -(m_c_inv * p_c);
+  const cv::Matx33d q = m_p * m_c_inv;
+  const cv::Vec3d q_offset = p_p + m_p * offset;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      camera_to_world_(r, c) = m_c_inv(r, c);
+      proj_in_camera_(r, c) = q(r, c);
+    }
+    camera_to_world_(r, 3) = offset(r);
+    proj_in_camera_(r, 3) = q_offset(r);
+  }
   for (int i = 0; i < 5; ++i) has_distortion_ = has_distortion_ || dist_(i) != 0.0;
   if (!has_distortion_ || grid <= 0 || c.camera_size.width <= 0 || c.camera_size.height <= 0)
     return;
@@ -402,25 +418,32 @@ inline unsigned regular_mask(double det, double bound) { return std::fabs(det) >
 // x - x is 0 only for finite x (the per-point version's allFinite and isfinite).
 inline unsigned finite_mask(double x) { return (x - x) == 0.0; }
 
-// The per-point triangulate() for one lane type T (double, or two lanes of SSE2): every sum
-// associated as Eigen associates it there (left to right, but for the solve's last row), which
-// keeps the results bitwise equal (tested). The projector's two rows come from its pixel, as in
-// prepare(). Returns the success mask.
-// The entries of P_c and P_p (row-major, 12 each) and the constants of the kernel, broadcast to
-// the lane type once per batch rather than once per point.
+// The batch kernel solves the per-point triangulate()'s least squares in the camera's own
+// projective coordinates Y = M_c X + p_c (M_c, p_c: the left 3 x 3 block and last column of
+// P_c), in which P_c is [I | 0] and the camera's two equations u Y_2 - Y_0 = 0 and
+// v Y_2 - Y_1 = 0 have the constant rows (-1, 0, u) and (0, -1, v) and zero right-hand sides.
+// An invertible affine change of the unknowns leaves every equation's value at a given 3D point
+// unchanged, so the minimizer is the same point; only the rounding differs from the per-point
+// version (tested: within 1e-9 mm and px). The camera's share of the normal equations is then
+// five additions instead of 16 products and 12 sums of the camera's rows, its residual terms
+// two products, and X = M_c^-1 (Y - p_c) costs nine multiply-adds. The projector matrix in
+// these coordinates and the way back are worked out once, in the constructor.
+// The entries of P_p M_c^-1 | (p_p - P_p M_c^-1 p_c) and M_c^-1 | -M_c^-1 p_c (row-major, 12
+// each) and the kernel's constants, broadcast to the lane type once per batch rather than once
+// per point.
 template <class T>
 struct KernelConstants {
-  T pc[12], pp[12];
-  T singular, one, four;
-  KernelConstants(const cv::Matx34d& c, const cv::Matx34d& p) {
+  T q[12], back[12];
+  T singular, one, quarter;
+  KernelConstants(const cv::Matx34d& proj_in_camera, const cv::Matx34d& camera_to_world) {
     const T lane{};
     for (int i = 0; i < 12; ++i) {
-      pc[i] = splat(c.val[i], lane);
-      pp[i] = splat(p.val[i], lane);
+      q[i] = splat(proj_in_camera.val[i], lane);
+      back[i] = splat(camera_to_world.val[i], lane);
     }
     singular = splat(kSingular, lane);
     one = splat(1.0, lane);
-    four = splat(4.0, lane);
+    quarter = splat(0.25, lane);
   }
 };
 
@@ -432,29 +455,28 @@ struct KernelConstants {
 #define BLINKSPOT_ALWAYS_INLINE inline
 #endif
 
+// One lane type T (double, or two, four or eight lanes): the point (x0, x1, x2) and its
+// residual from the ideal camera pixel (u, v) and the projector pixel (s, t). Returns the
+// success mask (regular normal equations, finite point and residual).
 template <class T>
 BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t,
                                                T& x0, T& x1, T& x2, T& res) {
-  auto pc = [&](int row, int col) { return k.pc[4 * row + col]; };
-  auto pp = [&](int row, int col) { return k.pp[4 * row + col]; };
-  // Projector rows (prepare()).
-  const T c0 = s * pp(2, 0) - pp(0, 0), c1 = s * pp(2, 1) - pp(0, 1), c2 = s * pp(2, 2) - pp(0, 2);
-  const T d0 = t * pp(2, 0) - pp(1, 0), d1 = t * pp(2, 1) - pp(1, 1), d2 = t * pp(2, 2) - pp(1, 2);
-  const T bc = pp(0, 3) - s * pp(2, 3), bd = pp(1, 3) - t * pp(2, 3);
-  // Camera rows.
-  const T a0 = u * pc(2, 0) - pc(0, 0), a1 = u * pc(2, 1) - pc(0, 1), a2 = u * pc(2, 2) - pc(0, 2);
-  const T e0 = v * pc(2, 0) - pc(1, 0), e1 = v * pc(2, 1) - pc(1, 1), e2 = v * pc(2, 2) - pc(1, 2);
-  const T ba = pc(0, 3) - u * pc(2, 3), be = pc(1, 3) - v * pc(2, 3);
-  // Normal equations: the projector's share first, then the camera's rows one by one.
-  const T m00 = ((c0 * c0 + d0 * d0) + a0 * a0) + e0 * e0;
-  const T m01 = ((c0 * c1 + d0 * d1) + a0 * a1) + e0 * e1;
-  const T m02 = ((c0 * c2 + d0 * d2) + a0 * a2) + e0 * e2;
-  const T m11 = ((c1 * c1 + d1 * d1) + a1 * a1) + e1 * e1;
-  const T m12 = ((c1 * c2 + d1 * d2) + a1 * a2) + e1 * e2;
-  const T m22 = ((c2 * c2 + d2 * d2) + a2 * a2) + e2 * e2;
-  const T r0 = ((c0 * bc + d0 * bd) + ba * a0) + be * e0;
-  const T r1 = ((c1 * bc + d1 * bd) + ba * a1) + be * e1;
-  const T r2 = ((c2 * bc + d2 * bd) + ba * a2) + be * e2;
+  auto q = [&](int row, int col) { return k.q[4 * row + col]; };
+  auto back = [&](int row, int col) { return k.back[4 * row + col]; };
+  // Projector rows (prepare()'s, in camera coordinates).
+  const T c0 = s * q(2, 0) - q(0, 0), c1 = s * q(2, 1) - q(0, 1), c2 = s * q(2, 2) - q(0, 2);
+  const T d0 = t * q(2, 0) - q(1, 0), d1 = t * q(2, 1) - q(1, 1), d2 = t * q(2, 2) - q(1, 2);
+  const T bc = q(0, 3) - s * q(2, 3), bd = q(1, 3) - t * q(2, 3);
+  // Normal equations: the projector's share, plus the camera's rows (-1, 0, u), (0, -1, v).
+  const T m00 = (c0 * c0 + d0 * d0) + k.one;
+  const T m01 = c0 * c1 + d0 * d1;
+  const T m02 = (c0 * c2 + d0 * d2) - u;
+  const T m11 = (c1 * c1 + d1 * d1) + k.one;
+  const T m12 = (c1 * c2 + d1 * d2) - v;
+  const T m22 = (c2 * c2 + d2 * d2) + (u * u + v * v);
+  const T r0 = c0 * bc + d0 * bd;
+  const T r1 = c1 * bc + d1 * bd;
+  const T r2 = c2 * bc + d2 * bd;
   const T k00 = m11 * m22 - m12 * m12;
   const T k01 = m02 * m12 - m01 * m22;
   const T k02 = m01 * m12 - m02 * m11;
@@ -464,35 +486,40 @@ BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u,
   const T det = m00 * k00 + m01 * k01 + m02 * k02;
   const auto regular = regular_mask(det, k.singular * m00 * m11 * m22);
   const T inv_det = k.one / det;
-  x0 = (k00 * r0 + k01 * r1 + k02 * r2) * inv_det;
-  x1 = (k01 * r0 + k11 * r1 + k12 * r2) * inv_det;
-  x2 = (k02 * r0 + (k12 * r1 + k22 * r2)) * inv_det;
-  // Each row's residual is its device's depth times that coordinate's reprojection error.
-  const T wc = (pc(2, 0) * x0 + pc(2, 1) * x1 + pc(2, 2) * x2) + pc(2, 3);
-  const T wp = pp(2, 0) * x0 + pp(2, 1) * x1 + pp(2, 2) * x2 + pp(2, 3);
-  const T f1 = (a0 * x0 + a1 * x1 + a2 * x2) - ba, f2 = (e0 * x0 + e1 * x1 + e2 * x2) - be;
-  const T f3 = (c0 * x0 + c1 * x1 + c2 * x2) - bc, f4 = (d0 * x0 + d1 * x1 + d2 * x2) - bd;
-  const T inv = k.one / (wc * wp), iwc = wp * inv, iwp = wc * inv;
-  res = lanes_sqrt(((f1 * f1 + f2 * f2) * iwc * iwc + (f3 * f3 + f4 * f4) * iwp * iwp) / k.four);
+  const T y0 = (k00 * r0 + k01 * r1 + k02 * r2) * inv_det;
+  const T y1 = (k01 * r0 + k11 * r1 + k12 * r2) * inv_det;
+  const T y2 = (k02 * r0 + k12 * r1 + k22 * r2) * inv_det;
+  // Each row's residual is its device's depth times that coordinate's reprojection error; the
+  // camera's depth is Y_2.
+  const T wp = (q(2, 0) * y0 + q(2, 1) * y1 + q(2, 2) * y2) + q(2, 3);
+  const T f1 = u * y2 - y0, f2 = v * y2 - y1;
+  const T f3 = (c0 * y0 + c1 * y1 + c2 * y2) - bc, f4 = (d0 * y0 + d1 * y1 + d2 * y2) - bd;
+  const T inv = k.one / (y2 * wp), iwc = wp * inv, iwp = y2 * inv;
+  res = lanes_sqrt(((f1 * f1 + f2 * f2) * iwc * iwc + (f3 * f3 + f4 * f4) * iwp * iwp) * k.quarter);
+  x0 = (back(0, 0) * y0 + back(0, 1) * y1 + back(0, 2) * y2) + back(0, 3);
+  x1 = (back(1, 0) * y0 + back(1, 1) * y1 + back(1, 2) * y2) + back(1, 3);
+  x2 = (back(2, 0) * y0 + back(2, 1) * y1 + back(2, 2) * y2) + back(2, 3);
   return regular & finite_mask(x0) & finite_mask(x1) & finite_mask(x2) & finite_mask(res);
 }
 
-// The batch solve over n points. Compiled twice, for plain SSE2 and for AVX, and the AVX copy
-// chosen at load time where the CPU has it: there the four-lane vectors are single 256-bit
-// registers, and the two-lane code uses AVX's three-operand (VEX) forms, which drop the register
-// copies SSE2's two-operand forms need in this long chain of operations on many live values.
-// AVX has no fused multiply-add (that is FMA, not enabled here), so every operation still rounds
-// as the per-point version's does.
+// The batch solve over n points. Compiled three times, for plain SSE2, for AVX and for AVX with
+// FMA, and the best copy the CPU has chosen at load time: with AVX the four-lane vectors are
+// single 256-bit registers, and the two-lane code uses the three-operand (VEX) forms, which drop
+// the register copies SSE2's two-operand forms need in this long chain of operations on many
+// live values; with FMA GCC fuses each product with the sum or difference it feeds (about half
+// of the kernel's operations), which rounds once instead of twice (the copies' results differ in
+// the last bits; tested against the per-point version with a tolerance).
 #if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx", "default")))
+__attribute__((target_clones("fma", "avx", "default")))
 #endif
-void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t n,
+void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& camera_to_world,
+                       std::size_t n,
                        const double* cam_x, const double* cam_y, const double* proj_x,
                        const double* proj_y, double* px, double* py, double* pz,
                        double* residual, std::uint8_t* ok) {
   std::size_t i = 0;
 #if defined(__SSE2__)
-  const KernelConstants<Lanes2> k2(pc, pp);
+  const KernelConstants<Lanes2> k2(proj_in_camera, camera_to_world);
   auto pair = [&](std::size_t j) __attribute__((always_inline)) {
     Lanes2 x0, x1, x2, res;
     const Lanes2 good = triangulate_lanes(
@@ -509,7 +536,7 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
 #if defined(BLINKSPOT_LANES4)
   // Four points per step (the solve is one long chain of dependent operations, two divisions
   // and a square root, which the other lanes' work fills).
-  const KernelConstants<Lanes4> k4(pc, pp);
+  const KernelConstants<Lanes4> k4(proj_in_camera, camera_to_world);
   auto load4 = [](const double* p) { return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}}; };
   // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
   // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
@@ -522,7 +549,7 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
     std::memcpy(ok + j, &kOkBytes[mask_bits(good)], 4);
   };
   // Eight points per step, two groups of four interleaved (Lanes8).
-  const KernelConstants<Lanes8> k8(pc, pp);
+  const KernelConstants<Lanes8> k8(proj_in_camera, camera_to_world);
   auto load8 = [&](const double* p) { return Lanes8{load4(p), load4(p + 4)}; };
   for (; i + 8 <= n; i += 8) {
     Lanes8 x0, x1, x2, res;
@@ -549,7 +576,7 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
 #endif
   for (; i + 2 <= n; i += 2) pair(i);
 #endif
-  const KernelConstants<double> k1(pc, pp);
+  const KernelConstants<double> k1(proj_in_camera, camera_to_world);
   for (; i < n; ++i) {
     const bool good = triangulate_lanes(k1, cam_x[i], cam_y[i], proj_x[i], proj_y[i], px[i], py[i],
                                         pz[i], residual[i]);
@@ -562,7 +589,8 @@ void triangulate_batch(const cv::Matx34d& pc, const cv::Matx34d& pp, std::size_t
 void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
                                const double* proj_x, const double* proj_y, double* px, double* py,
                                double* pz, double* residual, std::uint8_t* ok) const {
-  triangulate_batch(pc_, pp_, n, cam_x, cam_y, proj_x, proj_y, px, py, pz, residual, ok);
+  triangulate_batch(proj_in_camera_, camera_to_world_, n, cam_x, cam_y, proj_x, proj_y, px, py, pz,
+                    residual, ok);
 }
 
 }  // namespace blinkspot::host

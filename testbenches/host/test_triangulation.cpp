@@ -1,7 +1,9 @@
 // Triangulation (seed Eq. 3.8-3.9) against exact synthetic geometry and against OpenCV's
 // cv::triangulatePoints on the same data; undistortion against cv::undistortPoints; the
 // calibration file (docs/interfaces.md 4.4).
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -134,7 +136,9 @@ TEST_CASE("undistortion matches cv::undistortPoints and inverts the distortion m
   }
 }
 
-TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and failures") {
+TEST_CASE(
+    "batch triangulation gives the per-point points and residuals within rounding, and its "
+    "failures") {
   const Calibration c = oblique_rig();
   const Triangulator t(c);
   std::mt19937 rng(5);
@@ -161,7 +165,10 @@ TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and
   cy[n - 1] = std::numeric_limits<double>::infinity();
   t.triangulate(n, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
                 res.data(), ok.data());
+  // The batch solves the same least squares in the camera's coordinates (and with fused
+  // multiply-adds where the CPU has them): the same point but for the rounding.
   std::size_t failed = 0;
+  double max_point = 0, max_residual = 0;
   for (std::size_t i = 0; i < n; ++i) {
     cv::Vec3d X;
     double r = 0;
@@ -172,11 +179,14 @@ TEST_CASE("batch triangulation gives bitwise the per-point points, residuals and
       ++failed;
       continue;
     }
-    REQUIRE(px[i] == X(0));
-    REQUIRE(py[i] == X(1));
-    REQUIRE(pz[i] == X(2));
-    REQUIRE(res[i] == r);
+    max_point = std::max(
+        {max_point, std::fabs(px[i] - X(0)), std::fabs(py[i] - X(1)), std::fabs(pz[i] - X(2))});
+    max_residual = std::max(max_residual, std::fabs(res[i] - r));
   }
+  INFO("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
+  WARN("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
+  REQUIRE(max_point < 1e-9);
+  REQUIRE(max_residual < 1e-9);
   REQUIRE(failed == 5);
 }
 

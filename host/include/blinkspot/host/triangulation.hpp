@@ -40,10 +40,12 @@ class Triangulator {
   ProjectorRows prepare(cv::Point2d projector) const;
   bool triangulate(cv::Point2d camera, const ProjectorRows& rows, cv::Vec3d& point,
                    double& residual) const;
-  // Batch forms for all spots of a frame (structure of arrays, no allocation, vectorizable):
-  // the arithmetic of the per-point functions above in the same order, so the results are
-  // bitwise theirs (tested). undistort_fast over n points: (x, y) measured -> (ux, uy) ideal;
-  // the outputs may alias the inputs.
+  // Batch forms for all spots of a frame (structure of arrays, no allocation, vectorizable).
+  // undistort_fast: the arithmetic of the per-point function above in the same order, so the
+  // results are bitwise its (tested). triangulate: the per-point least squares solved in the
+  // camera's coordinates with fused multiply-adds where the CPU has them, equal to the per-point
+  // results within rounding (tested: 1e-9 mm and px). undistort_fast over n points: (x, y) measured
+  // -> (ux, uy) ideal; the outputs may alias the inputs.
   void undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
                       double* uy) const;
   // n points from ideal camera pixels (cam_x, cam_y) and projector pixels (proj_x, proj_y):
@@ -60,6 +62,10 @@ class Triangulator {
  private:
   cv::Matx34d pc_;
   cv::Matx34d pp_;
+  // The batch triangulation's camera coordinates Y = M_c X + p_c (P_c = [M_c | p_c]): P_p in
+  // them, and the way back to X.
+  cv::Matx34d proj_in_camera_;
+  cv::Matx34d camera_to_world_;
   cv::Matx33d k_;
   cv::Vec<double, 5> dist_;
   bool has_distortion_ = false;

@@ -71,11 +71,18 @@ class Triangulator {
   bool has_distortion_ = false;
   double tolerance_;
   int iterations_;
-  // Ideal minus measured pixel position at nodes `grid_step_` pixels apart, row-major.
+  // The undistortion table: the ideal minus measured pixel position at nodes `grid_step_`
+  // pixels apart (grid_w_ x grid_h_ of them), interpolated bilinearly in each cell between four
+  // nodes, n00 + fu (n01 - n00) + fv ((n10 - n00) + fu (n11 - n10 - n01 + n00)) at the
+  // fractions (fu, fv) of the cell, with the coefficients stored per cell: one cell's lookup
+  // is two loads from one cache line instead of four nodes from two rows.
   int grid_step_ = 0;
   int grid_w_ = 0, grid_h_ = 0;
   double grid_inv_ = 0.0;
-  std::vector<float> grid_;  // (dx, dy) per node
+  struct alignas(32) UndistortCell {
+    float v[8];  // (a, b, c, d) as (X, Y) pairs: n00, n01 - n00, n10 - n00, n11 - n10 - n01 + n00
+  };
+  std::vector<UndistortCell> cells_;  // (grid_w_ - 1) x (grid_h_ - 1), row-major
   void undistort_normalized(double x0, double y0, double& x, double& y) const;
 };
 

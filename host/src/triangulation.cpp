@@ -40,33 +40,14 @@ Triangulator::Triangulator(const Calibration& c, double tolerance, int iteration
   // One node beyond the last pixel on each side, so every pixel has four nodes around it.
   grid_w_ = (c.camera_size.width - 1) / grid + 2;
   grid_h_ = (c.camera_size.height - 1) / grid + 2;
-  // Ideal minus measured position at the nodes, then each cell's bilinear form from its four
-  // corners (see UndistortCell).
-  std::vector<float> nodes(static_cast<std::size_t>(2 * grid_w_ * grid_h_));
+  grid_.resize(static_cast<std::size_t>(2 * grid_w_ * grid_h_));
   for (int gy = 0; gy < grid_h_; ++gy) {
     for (int gx = 0; gx < grid_w_; ++gx) {
       const cv::Point2d m(gx * grid, gy * grid);
       const cv::Point2d u = undistort(m);
-      float* node = &nodes[static_cast<std::size_t>(2 * (gy * grid_w_ + gx))];
+      float* node = &grid_[static_cast<std::size_t>(2 * (gy * grid_w_ + gx))];
       node[0] = static_cast<float>(u.x - m.x);
       node[1] = static_cast<float>(u.y - m.y);
-    }
-  }
-  cells_.resize(static_cast<std::size_t>((grid_w_ - 1) * (grid_h_ - 1)));
-  for (int gy = 0; gy + 1 < grid_h_; ++gy) {
-    for (int gx = 0; gx + 1 < grid_w_; ++gx) {
-      const float* n00 = &nodes[static_cast<std::size_t>(2 * (gy * grid_w_ + gx))];
-      const float* n01 = n00 + 2;
-      const float* n10 = n00 + 2 * grid_w_;
-      const float* n11 = n10 + 2;
-      float* c = cells_[static_cast<std::size_t>(gy * (grid_w_ - 1) + gx)].v;
-      for (int xy = 0; xy < 2; ++xy) {
-        c[xy] = n00[xy];
-        c[2 + xy] = static_cast<float>(static_cast<double>(n01[xy]) - n00[xy]);
-        c[4 + xy] = static_cast<float>(static_cast<double>(n10[xy]) - n00[xy]);
-        c[6 + xy] = static_cast<float>((static_cast<double>(n11[xy]) - n10[xy]) -
-                                       (static_cast<double>(n01[xy]) - n00[xy]));
-      }
     }
   }
 }
@@ -105,9 +86,11 @@ cv::Point2d Triangulator::undistort_fast(cv::Point2d measured) const {
     return undistort(measured);
   const int iu = static_cast<int>(gu), iv = static_cast<int>(gv);
   const double fu = gu - iu, fv = gv - iv;
-  const float* c = cells_[static_cast<std::size_t>(iv * (grid_w_ - 1) + iu)].v;
-  return {((measured.x + c[0]) + fu * c[2]) + fv * (c[4] + fu * c[6]),
-          ((measured.y + c[1]) + fu * c[3]) + fv * (c[5] + fu * c[7])};
+  const float* n00 = &grid_[static_cast<std::size_t>(2 * (iv * grid_w_ + iu))];
+  const float* n10 = n00 + 2 * grid_w_;
+  const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
+  return {measured.x + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2],
+          measured.y + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3]};
 }
 
 void Triangulator::undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
@@ -119,21 +102,22 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     }
     return;
   }
-  const UndistortCell* const cells = cells_.data();
+  const float* grid = grid_.data();
+  const std::size_t row = static_cast<std::size_t>(2 * grid_w_);
   // The table's constants in locals: the stores to ux and uy (doubles) may alias the members,
   // which GCC would otherwise reload for every point.
   const bool has_grid = grid_step_ > 0;
   const double inv = grid_inv_;
-  const int cw = grid_w_ - 1;  // cells per row
+  const int gw = grid_w_;
   const double last_u = grid_w_ - 1, last_v = grid_h_ - 1;
 #if defined(__SSE2__)
   // A point's X in the low lane, Y in the high one throughout: (gu, gv), the bounds test, the
-  // truncation to the cell (iu, iv), (fu, fv) and the cell's bilinear form each one two-lane
+  // truncation to the cell (iu, iv), (fu, fv) and the weights' factors each one two-lane
   // operation instead of two scalar ones. Each lane rounds as the scalar code below does (the
-  // same operations in the same order; float to double and int to double are exact), so the
-  // results are bitwise the same.
+  // products are the same pairs of factors; float to double and int to double are exact), so
+  // the results are bitwise the same.
   const __m128d inv2 = _mm_set1_pd(inv), last2 = _mm_set_pd(last_v, last_u);
-  const __m128d zero2 = _mm_setzero_pd();
+  const __m128d zero2 = _mm_setzero_pd(), one2 = _mm_set1_pd(1.0);
   // A point's (mx, my) and (gu, gv), and whether it lies inside the table (both lanes).
   struct Lookup {
     __m128d m, g;
@@ -154,35 +138,42 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     uy[i] = u.y;
   };
   // The interpolation of points a and b (both inside), each operation applied to a and then to
-  // b: two chains of dependent operations (the cell, its loads, the bilinear form) interleaved
-  // in program order, so that one point's operations run while the other's wait. One point is
-  // the same with b = a (its duplicate results discarded).
+  // b: two chains of dependent operations (the cell, the node loads, the four products added in
+  // turn) interleaved in program order, so that one point's operations run while the other's
+  // wait. One point is the same with b = a (its duplicate results discarded).
   auto interpolate = [&](const Lookup& a, const Lookup& b, std::size_t ia, std::size_t ib,
                          bool pair) __attribute__((always_inline)) {
     const __m128i cell_a = _mm_cvttpd_epi32(a.g), cell_b = _mm_cvttpd_epi32(b.g);  // (iu, iv)
     const __m128d fa = _mm_sub_pd(a.g, _mm_cvtepi32_pd(cell_a));                   // (fu, fv)
     const __m128d fb = _mm_sub_pd(b.g, _mm_cvtepi32_pd(cell_b));
-    const float* ca =
-        cells[_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_a, 1)) * cw + _mm_cvtsi128_si32(cell_a)].v;
-    const float* cb =
-        cells[_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_b, 1)) * cw + _mm_cvtsi128_si32(cell_b)].v;
-    const __m128d fua = _mm_unpacklo_pd(fa, fa), fub = _mm_unpacklo_pd(fb, fb);  // (fu, fu)
-    const __m128d fva = _mm_unpackhi_pd(fa, fa), fvb = _mm_unpackhi_pd(fb, fb);  // (fv, fv)
-    // X in the low lane, Y in the high one: a coefficient's X and Y floats are adjacent, so one
-    // conversion gives both; the cell is 32 bytes on a 32-byte boundary, two loads.
-    const __m128 ab_a = _mm_load_ps(ca), ab_b = _mm_load_ps(cb);
-    const __m128 cd_a = _mm_load_ps(ca + 4), cd_b = _mm_load_ps(cb + 4);
-    // ((m + a) + fu b) + fv (c + fu d)
-    const __m128d ta =
-        _mm_add_pd(_mm_cvtps_pd(cd_a), _mm_mul_pd(fua, _mm_cvtps_pd(_mm_movehl_ps(cd_a, cd_a))));
-    const __m128d tb =
-        _mm_add_pd(_mm_cvtps_pd(cd_b), _mm_mul_pd(fub, _mm_cvtps_pd(_mm_movehl_ps(cd_b, cd_b))));
-    __m128d ra = _mm_add_pd(a.m, _mm_cvtps_pd(ab_a));
-    __m128d rb = _mm_add_pd(b.m, _mm_cvtps_pd(ab_b));
-    ra = _mm_add_pd(ra, _mm_mul_pd(fua, _mm_cvtps_pd(_mm_movehl_ps(ab_a, ab_a))));
-    rb = _mm_add_pd(rb, _mm_mul_pd(fub, _mm_cvtps_pd(_mm_movehl_ps(ab_b, ab_b))));
-    ra = _mm_add_pd(ra, _mm_mul_pd(fva, ta));
-    rb = _mm_add_pd(rb, _mm_mul_pd(fvb, tb));
+    const float* na =
+        grid + static_cast<std::size_t>(2 * (_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_a, 1)) * gw +
+                                             _mm_cvtsi128_si32(cell_a)));
+    const float* nb =
+        grid + static_cast<std::size_t>(2 * (_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_b, 1)) * gw +
+                                             _mm_cvtsi128_si32(cell_b)));
+    const __m128d oma = _mm_sub_pd(one2, fa), omb = _mm_sub_pd(one2, fb);        // (1 - fu, 1 - fv)
+    const __m128d xa = _mm_unpacklo_pd(oma, fa), xb = _mm_unpacklo_pd(omb, fb);  // (1 - fu, fu)
+    const __m128d w0a = _mm_mul_pd(xa, _mm_unpackhi_pd(oma, oma));               // (w00, w01)
+    const __m128d w0b = _mm_mul_pd(xb, _mm_unpackhi_pd(omb, omb));
+    const __m128d w1a = _mm_mul_pd(xa, _mm_unpackhi_pd(fa, fa));  // (w10, w11)
+    const __m128d w1b = _mm_mul_pd(xb, _mm_unpackhi_pd(fb, fb));
+    // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
+    // and one conversion give both.
+    const __m128 top_a = _mm_loadu_ps(na), top_b = _mm_loadu_ps(nb);
+    const __m128 bottom_a = _mm_loadu_ps(na + row), bottom_b = _mm_loadu_ps(nb + row);
+    __m128d ra = _mm_add_pd(a.m, _mm_mul_pd(_mm_unpacklo_pd(w0a, w0a), _mm_cvtps_pd(top_a)));
+    __m128d rb = _mm_add_pd(b.m, _mm_mul_pd(_mm_unpacklo_pd(w0b, w0b), _mm_cvtps_pd(top_b)));
+    ra = _mm_add_pd(
+        ra, _mm_mul_pd(_mm_unpackhi_pd(w0a, w0a), _mm_cvtps_pd(_mm_movehl_ps(top_a, top_a))));
+    rb = _mm_add_pd(
+        rb, _mm_mul_pd(_mm_unpackhi_pd(w0b, w0b), _mm_cvtps_pd(_mm_movehl_ps(top_b, top_b))));
+    ra = _mm_add_pd(ra, _mm_mul_pd(_mm_unpacklo_pd(w1a, w1a), _mm_cvtps_pd(bottom_a)));
+    rb = _mm_add_pd(rb, _mm_mul_pd(_mm_unpacklo_pd(w1b, w1b), _mm_cvtps_pd(bottom_b)));
+    ra = _mm_add_pd(
+        ra, _mm_mul_pd(_mm_unpackhi_pd(w1a, w1a), _mm_cvtps_pd(_mm_movehl_ps(bottom_a, bottom_a))));
+    rb = _mm_add_pd(
+        rb, _mm_mul_pd(_mm_unpackhi_pd(w1b, w1b), _mm_cvtps_pd(_mm_movehl_ps(bottom_b, bottom_b))));
     ux[ia] = _mm_cvtsd_f64(ra);
     uy[ia] = _mm_cvtsd_f64(_mm_unpackhi_pd(ra, ra));
     if (pair) {
@@ -220,9 +211,11 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     }
     const int iu = static_cast<int>(gu), iv = static_cast<int>(gv);
     const double fu = gu - iu, fv = gv - iv;
-    const float* c = cells[iv * cw + iu].v;
-    ux[i] = ((mx + c[0]) + fu * c[2]) + fv * (c[4] + fu * c[6]);
-    uy[i] = ((my + c[1]) + fu * c[3]) + fv * (c[5] + fu * c[7]);
+    const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
+    const float* n10 = n00 + row;
+    const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
+    ux[i] = mx + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2];
+    uy[i] = my + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3];
   }
 #endif
 }
@@ -500,8 +493,8 @@ BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u,
   // camera's depth is Y_2.
   // The projector's rows as s W_2 - W_0 and t W_2 - W_1 with W = P_p [X; 1] (the same values
   // as c . Y - bc and d . Y - bd): two more operations than the rows' dot products, but the rows
-  // are then dead after the normal equations, which leaves 16 registers enough for two groups
-  // of four lanes (with the rows live to the end, half the kernel's stores were spills).
+  // are then dead after the normal equations, which leaves fewer values to spill in the two
+  // groups of four lanes.
   const T wp = (q(2, 0) * y0 + q(2, 1) * y1 + q(2, 2) * y2) + q(2, 3);
   const T w0 = (q(0, 0) * y0 + q(0, 1) * y1 + q(0, 2) * y2) + q(0, 3);
   const T w1 = (q(1, 0) * y0 + q(1, 1) * y1 + q(1, 2) * y2) + q(1, 3);

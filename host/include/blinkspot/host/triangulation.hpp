@@ -42,10 +42,10 @@ class Triangulator {
                    double& residual) const;
   // Batch forms for all spots of a frame (structure of arrays, no allocation, vectorizable).
   // undistort_fast: the arithmetic of the per-point function above in the same order, so the
-  // results are bitwise its (tested). triangulate: the per-point least squares solved in the
-  // camera's coordinates with fused multiply-adds where the CPU has them, equal to the per-point
-  // results within rounding (tested: 1e-9 mm and px). undistort_fast over n points: (x, y) measured
-  // -> (ux, uy) ideal; the outputs may alias the inputs.
+  // results are bitwise its (tested); (x, y) measured -> (ux, uy) ideal, the outputs may alias
+  // the inputs. triangulate: the per-point least squares solved in the camera's coordinates,
+  // with fused multiply-adds where the CPU has them: the per-point results within rounding
+  // (tested: 1e-9 mm and px).
   void undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
                       double* uy) const;
   // n points from ideal camera pixels (cam_x, cam_y) and projector pixels (proj_x, proj_y):
@@ -71,18 +71,11 @@ class Triangulator {
   bool has_distortion_ = false;
   double tolerance_;
   int iterations_;
-  // The undistortion table: the ideal minus measured pixel position at nodes `grid_step_`
-  // pixels apart (grid_w_ x grid_h_ of them), interpolated bilinearly in each cell between four
-  // nodes, n00 + fu (n01 - n00) + fv ((n10 - n00) + fu (n11 - n10 - n01 + n00)) at the
-  // fractions (fu, fv) of the cell, with the coefficients stored per cell: one cell's lookup
-  // is two loads from one cache line instead of four nodes from two rows.
+  // Ideal minus measured pixel position at nodes `grid_step_` pixels apart, row-major.
   int grid_step_ = 0;
   int grid_w_ = 0, grid_h_ = 0;
   double grid_inv_ = 0.0;
-  struct alignas(32) UndistortCell {
-    float v[8];  // (a, b, c, d) as (X, Y) pairs: n00, n01 - n00, n10 - n00, n11 - n10 - n01 + n00
-  };
-  std::vector<UndistortCell> cells_;  // (grid_w_ - 1) x (grid_h_ - 1), row-major
+  std::vector<float> grid_;  // (dx, dy) per node
   void undistort_normalized(double x0, double y0, double& x, double& y) const;
 };
 

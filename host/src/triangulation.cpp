@@ -79,6 +79,34 @@ cv::Point2d Triangulator::undistort(cv::Point2d measured) const {
   return {fx * x + skew * y + cx, fy * y + cy};
 }
 
+namespace {
+
+// The bilinear weights of a cell at fractions (fu, fv) and their sum over the four nodes, in
+// single precision: the nodes are floats (the table's resolution, about 1e-7 of a displacement
+// of a few pixels, is the same), and four float lanes hold two nodes' X and Y, so the batch
+// needs half the operations of double lanes. The result, a displacement of a few pixels, is
+// within about 1e-6 px of the double-precision sum; it is added to the measured position in
+// double. The batch's lanes round exactly as this does (same operations, same order).
+struct Weights {
+  float w00, w01, w10, w11;
+  Weights(double fu, double fv) {
+    const float u = static_cast<float>(fu), v = static_cast<float>(fv);
+    const float ou = 1.0f - u, ov = 1.0f - v;
+    w00 = ou * ov;
+    w01 = u * ov;
+    w10 = ou * v;
+    w11 = u * v;
+  }
+  // Coordinate xy (0: X, 1: Y) of the displacement: n00 and n10 the cell's top-left and
+  // bottom-left nodes, each followed by its right neighbour.
+  double apply(const float* n00, const float* n10, int xy) const {
+    return static_cast<double>((n00[xy] * w00 + n10[xy] * w10) +
+                               (n00[2 + xy] * w01 + n10[2 + xy] * w11));
+  }
+};
+
+}  // namespace
+
 cv::Point2d Triangulator::undistort_fast(cv::Point2d measured) const {
   if (!has_distortion_) return measured;
   const double gu = measured.x * grid_inv_, gv = measured.y * grid_inv_;
@@ -88,9 +116,8 @@ cv::Point2d Triangulator::undistort_fast(cv::Point2d measured) const {
   const double fu = gu - iu, fv = gv - iv;
   const float* n00 = &grid_[static_cast<std::size_t>(2 * (iv * grid_w_ + iu))];
   const float* n10 = n00 + 2 * grid_w_;
-  const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
-  return {measured.x + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2],
-          measured.y + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3]};
+  const Weights w(fu, fv);
+  return {measured.x + w.apply(n00, n10, 0), measured.y + w.apply(n00, n10, 1)};
 }
 
 void Triangulator::undistort_fast(std::size_t n, const double* x, const double* y, double* ux,
@@ -112,12 +139,13 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
   const double last_u = grid_w_ - 1, last_v = grid_h_ - 1;
 #if defined(__SSE2__)
   // A point's X in the low lane, Y in the high one throughout: (gu, gv), the bounds test, the
-  // truncation to the cell (iu, iv), (fu, fv) and the weights' factors each one two-lane
-  // operation instead of two scalar ones. Each lane rounds as the scalar code below does (the
-  // products are the same pairs of factors; float to double and int to double are exact), so
-  // the results are bitwise the same.
+  // truncation to the cell (iu, iv) and (fu, fv) each one two-lane operation instead of two
+  // scalar ones, the weights and products (Weights) four float lanes. Each lane rounds as the
+  // scalar code below does (the products are the same pairs of factors, added in the same
+  // order; float to double and int to double are exact), so the results are bitwise the same.
   const __m128d inv2 = _mm_set1_pd(inv), last2 = _mm_set_pd(last_v, last_u);
-  const __m128d zero2 = _mm_setzero_pd(), one2 = _mm_set1_pd(1.0);
+  const __m128d zero2 = _mm_setzero_pd();
+  const __m128 one4 = _mm_set1_ps(1.0f);
   // A point's (mx, my) and (gu, gv), and whether it lies inside the table (both lanes).
   struct Lookup {
     __m128d m, g;
@@ -152,28 +180,29 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     const float* nb =
         grid + static_cast<std::size_t>(2 * (_mm_cvtsi128_si32(_mm_shuffle_epi32(cell_b, 1)) * gw +
                                              _mm_cvtsi128_si32(cell_b)));
-    const __m128d oma = _mm_sub_pd(one2, fa), omb = _mm_sub_pd(one2, fb);        // (1 - fu, 1 - fv)
-    const __m128d xa = _mm_unpacklo_pd(oma, fa), xb = _mm_unpacklo_pd(omb, fb);  // (1 - fu, fu)
-    const __m128d w0a = _mm_mul_pd(xa, _mm_unpackhi_pd(oma, oma));               // (w00, w01)
-    const __m128d w0b = _mm_mul_pd(xb, _mm_unpackhi_pd(omb, omb));
-    const __m128d w1a = _mm_mul_pd(xa, _mm_unpackhi_pd(fa, fa));  // (w10, w11)
-    const __m128d w1b = _mm_mul_pd(xb, _mm_unpackhi_pd(fb, fb));
-    // X in the low lane, Y in the high one: a node's (dx, dy) floats are adjacent, so one load
-    // and one conversion give both.
+    // The weights and the four products in single precision (the nodes are floats): four
+    // lanes, a node's X and Y and its neighbour's, per operation. (fu, fv) -> floats.
+    const __m128 fa32 = _mm_cvtpd_ps(fa), fb32 = _mm_cvtpd_ps(fb);  // (fu, fv, 0, 0)
+    const __m128 oma = _mm_sub_ps(one4, fa32),
+                 omb = _mm_sub_ps(one4, fb32);  // (1 - fu, 1 - fv, ..)
+    // (1 - fu, 1 - fu, fu, fu): the X weight of the left and right node, for X and Y
+    const __m128 xa = _mm_shuffle_ps(_mm_unpacklo_ps(oma, fa32), _mm_unpacklo_ps(oma, fa32),
+                                     _MM_SHUFFLE(1, 1, 0, 0));
+    const __m128 xb = _mm_shuffle_ps(_mm_unpacklo_ps(omb, fb32), _mm_unpacklo_ps(omb, fb32),
+                                     _MM_SHUFFLE(1, 1, 0, 0));
+    const __m128 wta = _mm_mul_ps(xa, _mm_shuffle_ps(oma, oma, _MM_SHUFFLE(1, 1, 1, 1)));
+    const __m128 wtb = _mm_mul_ps(xb, _mm_shuffle_ps(omb, omb, _MM_SHUFFLE(1, 1, 1, 1)));
+    const __m128 wba = _mm_mul_ps(xa, _mm_shuffle_ps(fa32, fa32, _MM_SHUFFLE(1, 1, 1, 1)));
+    const __m128 wbb = _mm_mul_ps(xb, _mm_shuffle_ps(fb32, fb32, _MM_SHUFFLE(1, 1, 1, 1)));
+    // X in lanes 0 and 2, Y in 1 and 3: a node's (dx, dy) floats are adjacent, one row's two
+    // nodes one load.
     const __m128 top_a = _mm_loadu_ps(na), top_b = _mm_loadu_ps(nb);
     const __m128 bottom_a = _mm_loadu_ps(na + row), bottom_b = _mm_loadu_ps(nb + row);
-    __m128d ra = _mm_add_pd(a.m, _mm_mul_pd(_mm_unpacklo_pd(w0a, w0a), _mm_cvtps_pd(top_a)));
-    __m128d rb = _mm_add_pd(b.m, _mm_mul_pd(_mm_unpacklo_pd(w0b, w0b), _mm_cvtps_pd(top_b)));
-    ra = _mm_add_pd(
-        ra, _mm_mul_pd(_mm_unpackhi_pd(w0a, w0a), _mm_cvtps_pd(_mm_movehl_ps(top_a, top_a))));
-    rb = _mm_add_pd(
-        rb, _mm_mul_pd(_mm_unpackhi_pd(w0b, w0b), _mm_cvtps_pd(_mm_movehl_ps(top_b, top_b))));
-    ra = _mm_add_pd(ra, _mm_mul_pd(_mm_unpacklo_pd(w1a, w1a), _mm_cvtps_pd(bottom_a)));
-    rb = _mm_add_pd(rb, _mm_mul_pd(_mm_unpacklo_pd(w1b, w1b), _mm_cvtps_pd(bottom_b)));
-    ra = _mm_add_pd(
-        ra, _mm_mul_pd(_mm_unpackhi_pd(w1a, w1a), _mm_cvtps_pd(_mm_movehl_ps(bottom_a, bottom_a))));
-    rb = _mm_add_pd(
-        rb, _mm_mul_pd(_mm_unpackhi_pd(w1b, w1b), _mm_cvtps_pd(_mm_movehl_ps(bottom_b, bottom_b))));
+    // (w00 n00 + w10 n10) + (w01 n01 + w11 n11), then added to the measured position in double.
+    const __m128 pa = _mm_add_ps(_mm_mul_ps(top_a, wta), _mm_mul_ps(bottom_a, wba));
+    const __m128 pb = _mm_add_ps(_mm_mul_ps(top_b, wtb), _mm_mul_ps(bottom_b, wbb));
+    const __m128d ra = _mm_add_pd(a.m, _mm_cvtps_pd(_mm_add_ps(pa, _mm_movehl_ps(pa, pa))));
+    const __m128d rb = _mm_add_pd(b.m, _mm_cvtps_pd(_mm_add_ps(pb, _mm_movehl_ps(pb, pb))));
     ux[ia] = _mm_cvtsd_f64(ra);
     uy[ia] = _mm_cvtsd_f64(_mm_unpackhi_pd(ra, ra));
     if (pair) {
@@ -213,9 +242,9 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
     const double fu = gu - iu, fv = gv - iv;
     const float* n00 = grid + static_cast<std::size_t>(2 * (iv * gw + iu));
     const float* n10 = n00 + row;
-    const double w00 = (1 - fu) * (1 - fv), w01 = fu * (1 - fv), w10 = (1 - fu) * fv, w11 = fu * fv;
-    ux[i] = mx + w00 * n00[0] + w01 * n00[2] + w10 * n10[0] + w11 * n10[2];
-    uy[i] = my + w00 * n00[1] + w01 * n00[3] + w10 * n10[1] + w11 * n10[3];
+    const Weights w(fu, fv);
+    ux[i] = mx + w.apply(n00, n10, 0);
+    uy[i] = my + w.apply(n00, n10, 1);
   }
 #endif
 }

@@ -33,8 +33,10 @@ def read_ply(path):
 class Result:
     def __init__(self):
         self.ok = True
-        self.max_point = 0.0
-        self.max_residual = 0.0
+        # Largest differences per kind of file: the CSVs print 4-5 decimals, the PLY floats.
+        self.max_point = {}
+        self.max_residual = {}
+        self.kind = ""
         self.files = 0
 
     def fail(self, message):
@@ -42,10 +44,10 @@ class Result:
         self.ok = False
 
     def point(self, a, b):
-        self.max_point = max(self.max_point, abs(a - b))
+        self.max_point[self.kind] = max(self.max_point.get(self.kind, 0.0), abs(a - b))
 
     def residual(self, a, b):
-        self.max_residual = max(self.max_residual, abs(a - b))
+        self.max_residual[self.kind] = max(self.max_residual.get(self.kind, 0.0), abs(a - b))
 
 
 def compare_ply(ref, new, res, name):
@@ -128,6 +130,7 @@ def main():
             with open(ref, "rb") as f0, open(new, "rb") as f1:
                 if f0.read() == f1.read():
                     continue
+            res.kind = os.path.splitext(fname)[1]
             if fname.endswith(".ply"):
                 compare_ply(ref, new, res, rel)
             elif fname.endswith(".csv"):
@@ -136,8 +139,10 @@ def main():
                 compare_json(ref, new, res, rel)
             else:
                 res.fail(rel)
-    print(f"compare_host_outputs.py: {res.files} files; largest difference: point "
-          f"{res.max_point:.3g} mm, residual {res.max_residual:.3g} px; "
+    kinds = sorted(set(res.max_point) | set(res.max_residual))
+    diffs = "; ".join(f"{k}: point {res.max_point.get(k, 0.0):.3g} mm, residual "
+                      f"{res.max_residual.get(k, 0.0):.3g} px" for k in kinds) or "none"
+    print(f"compare_host_outputs.py: {res.files} files; largest differences ({diffs}); "
           + ("the rest identical" if res.ok else "OTHER FIELDS DIFFER"))
     return 0 if res.ok else 1
 

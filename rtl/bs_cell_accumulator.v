@@ -53,6 +53,18 @@ module bs_cell_accumulator #(
     output reg  [    `BS_CELL_SY_BITS-1:0] cell_sy_o,
     output reg                             cell_eof_o,
     output reg                             abort_o
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+    ,
+    // the position tracker of this module's input stream (formal only, the FORMAL block
+    // below): testbenches/formal/bs_formal_front_end.v ties it to bs_frame_sync's tracker
+    output wire                            f_in_frame_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_line_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_col_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_w4_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_h_o
+`endif
+`endif
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -116,6 +128,11 @@ module bs_cell_accumulator #(
   wire [`BS_CELL_SX_BITS-1:0] sum_sx = prev_sx + {{(`BS_CELL_SX_BITS - B_SX_W) {1'b0}}, s1_sx_q};
   wire [`BS_CELL_SY_BITS-1:0] sum_sy = prev_sy + {{(`BS_CELL_SY_BITS - B_SY_W) {1'b0}}, s1_sy_q};
   wire        lb_we = s1_valid_q & (s1_line_q != 2'd3);
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+  wire [LB_W*(1<<COL_WIDTH)-1:0] f_lb_mem;  // the line buffer's words (FORMAL block below)
+`endif
+`endif
 
   bs_sdp_ram #(
       .DATA_WIDTH(LB_W),
@@ -128,6 +145,12 @@ module bs_cell_accumulator #(
       .re_i   (1'b1),
       .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+      ,
+      .f_mem_o(f_lb_mem)
+`endif
+`endif
   );
 
   always @(posedge clk) begin
@@ -222,8 +245,174 @@ module bs_cell_accumulator #(
       .cell_sy_i     (cell_sy_o),
       .frame_width_i (frame_width_o),
       .frame_height_i(frame_height_o),
-      .ok_o          (f_stream_ok)
+      .ok_o          (f_stream_ok),
+      .in_frame_o    (f_c_in),
+      .next_cx_o     (f_c_cx),
+      .next_cy_o     (f_c_cy),
+      .cells_per_row_o(f_c_w4),
+      .cell_rows_o   (f_c_h4)
   );
+  localparam integer F_S = `BS_IMAGE_SIZE_BITS;
+  wire f_c_in;  // the cell stream's tracker: in a frame, next cell, cells per row, cell rows
+  wire [F_S-1:0] f_c_cx, f_c_cy, f_c_w4, f_c_h4;
+`ifdef BS_FORMAL_FRONT_END
+  // k-induction invariants of the front-end check (run.sh cell_accumulator defines
+  // BS_FORMAL_FRONT_END). The stream position is tracked at this module's input (f_a_*: the
+  // position of the next records-mode beat, as bs_frame_sync counts it) and tied, through the
+  // two stages in flight (s1_*, then the output registers), to the cell stream tracker above;
+  // bs_formal_front_end.v ties f_a_* through bs_binarize to bs_frame_sync's tracker.
+  // f_a_*: advanced by every records-mode beat taken (in_valid, as the pipeline does), the
+  // frame's events in the order the pipeline applies them (abort, sof, beat). It keeps counting
+  // through the frame's last beat (line becomes the height), as the cell tracker keeps counting
+  // cells.
+  reg f_a_in = 1'b0;
+  reg [F_S-1:0] f_a_line = 0, f_a_col = 0, f_a_w4 = 0, f_a_h = 0;
+  wire [F_S-1:0] f_b_line = rec_sof_i ? {F_S{1'b0}} : f_a_line;  // the beat's own position
+  wire [F_S-1:0] f_b_col = rec_sof_i ? {F_S{1'b0}} : f_a_col;
+  wire [F_S-1:0] f_b_w4 = rec_sof_i ? (frame_width_i >> 2) : f_a_w4;
+  wire [F_S-1:0] f_b_h = rec_sof_i ? frame_height_i : f_a_h;
+  wire f_b_in = rec_sof_i | (f_a_in & ~rec_abort_i);  // a records frame is in progress for it
+  wire f_b_end = (f_b_col == f_b_w4 - 1'b1);
+  always @(posedge clk) begin
+    if (!rst_n) begin
+      f_a_in <= 1'b0;
+      f_a_line <= 0;
+      f_a_col <= 0;
+    end else begin
+      f_a_in <= f_b_in & ~(in_valid & beat_eof_i);
+      f_a_w4 <= f_b_w4;
+      f_a_h <= f_b_h;
+      f_a_line <= f_b_line;
+      f_a_col <= f_b_col;
+      if (in_valid) begin
+        f_a_col <= f_b_end ? {F_S{1'b0}} : f_b_col + 1'b1;
+        if (f_b_end) f_a_line <= f_b_line + 1'b1;
+      end
+    end
+  end
+  assign f_in_frame_o = f_a_in;
+  assign f_line_o = f_a_line;
+  assign f_col_o = f_a_col;
+  assign f_w4_o = f_a_w4;
+  assign f_h_o = f_a_h;
+
+  // the cell tracker advanced by one stage's events (the labeler's view of a stage: sof, abort,
+  // a cell, its eof), in the cell tracker's own order
+  localparam integer F_CP = 1 + 4 * F_S;  // {in, cx, cy, w4, h4}
+  function [F_CP-1:0] f_cells_after;
+    input [F_CP-1:0] pos;
+    input sof, abort, cell, eof;
+    input [F_S-1:0] width, height;
+    reg in;
+    reg [F_S-1:0] cx, cy, w4, h4;
+    begin
+      {in, cx, cy, w4, h4} = pos;
+      if (cell) begin
+        if (eof) in = 1'b0;
+        if (cx == w4 - 1'b1) begin
+          cx = 0;
+          cy = cy + 1'b1;
+        end else cx = cx + 1'b1;
+      end
+      if (abort) in = 1'b0;
+      if (sof) begin
+        in = 1'b1;
+        cx = 0;
+        cy = 0;
+        w4 = width >> 2;
+        h4 = height >> 2;
+      end
+      f_cells_after = {in, cx, cy, w4, h4};
+    end
+  endfunction
+  // after the output registers' events, then after stage 1's: the cells of every beat up to
+  // the latest one taken, which is what f_a_* has counted
+  wire [F_CP-1:0] f_after_out = f_cells_after({f_c_in, f_c_cx, f_c_cy, f_c_w4, f_c_h4}, sof_o,
+      abort_o, cell_valid_o, cell_eof_o, frame_width_o, frame_height_o);
+  wire [F_CP-1:0] f_after_s1 = f_cells_after(f_after_out, s1_sof_q, s1_abort_q,
+      s1_valid_q & (s1_line_q == 2'd3), s1_eof_q, s1_frame_width_q, s1_frame_height_q);
+  wire f_e_in;
+  wire [F_S-1:0] f_e_cx, f_e_cy, f_e_w4, f_e_h4;
+  assign {f_e_in, f_e_cx, f_e_cy, f_e_w4, f_e_h4} = f_after_s1;
+  // beats of lines 0..2 of a cell row complete no cell: the next cell is the row's first until
+  // line 3, where it is the next beat's column
+  wire [F_S-1:0] f_a_cx = (f_a_line[1:0] == 2'd3) ? f_a_col : {F_S{1'b0}};
+  wire [F_S-1:0] f_s1_w4_m1 = f_a_w4 - 1'b1;
+  wire f_s1_end = ({{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} == f_s1_w4_m1);
+
+  // line buffer: a word holds the sums of the lines of the current cell row already written to
+  // its column. Writes go in raster order, so with (L, c) the position of the next write (the
+  // stage-1 beat, or else the next beat to be taken) a column before c holds lines 0..L, one
+  // from c on lines 0..L-1; line 3 writes nothing. On line 0 the columns from c on are not
+  // bounded: they hold an earlier row's (or an aborted frame's) sums, or whatever stage 1
+  // wrote during a reset (the RAM is not reset), and line 0 never reads them.
+  wire [1:0] f_w_line = s1_valid_q ? s1_line_q : f_a_line[1:0];
+  wire [F_S-1:0] f_w_col = s1_valid_q ? {{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} : f_a_col;
+  function f_sums_within;  // at most k lines' worth: m00 <= 4k, sx <= 6k, sy <= 4 (0 + .. + k-1)
+    input [LB_W-1:0] w;
+    input [2:0] k;
+    begin
+      f_sums_within = (w[0+:`BS_CELL_M00_BITS] <= 4 * k) &&
+          (w[LB_SX_LSB+:`BS_CELL_SX_BITS] <= 6 * k) &&
+          (w[LB_SY_LSB+:`BS_CELL_SY_BITS] <= 2 * k * (k - 1));
+    end
+  endfunction
+  function [2:0] f_lines_in;  // lines of the current cell row in column j's word
+    input [F_S-1:0] j;
+    begin
+      if (f_w_line == 2'd3) f_lines_in = 3'd3;
+      else if (j < f_w_col) f_lines_in = {1'b0, f_w_line} + 3'd1;
+      else f_lines_in = {1'b0, f_w_line};
+    end
+  endfunction
+  integer f_j;
+  always @(*) begin
+    if (f_past_valid) begin
+      for (f_j = 0; f_j < (1 << COL_WIDTH); f_j = f_j + 1)
+        if (f_w_line != 2'd0 || f_j < f_w_col)
+          assert (f_sums_within(f_lb_mem[f_j*LB_W+:LB_W], f_lines_in(f_j)));
+    end
+  end
+
+  always @(posedge clk) begin
+    if (f_past_valid) begin
+      // the cell tracker, advanced by the two stages in flight, is where f_a_* counted to
+      assert (f_e_in == f_a_in);
+      if (f_a_in) begin
+        assert (f_e_cx == f_a_cx && f_e_cy == (f_a_line >> 2));
+        assert (f_e_w4 == f_a_w4 && f_e_h4 == (f_a_h >> 2));
+        assert (f_a_col < f_a_w4 && f_a_line < f_a_h);
+        // the frame size is a legal one (bs_frame_sync latched it from the checked
+        // configuration): whole cells, so a frame's last beat is on line 3 of a cell row
+        assert (f_a_h[1:0] == 2'd0 && f_a_h >= BS_MIN_HEIGHT && f_a_w4 >= BS_MIN_WIDTH / 4 &&
+                f_a_w4 <= (1 << COL_WIDTH));
+      end
+      // the stage-1 beat is the one just counted: f_a_* is the position after it
+      if (s1_valid_q) begin
+        assert (f_a_col == (f_s1_end ? {F_S{1'b0}} : {{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} + 1'b1));
+        assert (f_a_line[1:0] == (f_s1_end ? s1_line_q + 2'd1 : s1_line_q));
+        assert (s1_eof_q == (f_s1_end && f_a_line == f_a_h));
+        assert (f_a_in == !s1_eof_q);
+      end
+      // the prefetch address is the next beat's column (except before a frame's first beat,
+      // which is on line 0 and reads nothing)
+      if (f_a_line != 0 || f_a_col != 0) assert ({{(F_S - COL_WIDTH) {1'b0}}, next_col_q} == f_a_col);
+      // the registered read data holds the stage-1 beat's column: lines 0..line-1
+      if (s1_valid_q && s1_line_q != 2'd0) assert (f_sums_within(lb_q, {1'b0, s1_line_q}));
+      // the input beats follow the tracker (bs_frame_sync's tags, one clock later in
+      // bs_binarize): a records-mode beat exactly inside a records frame, at the tracked column
+      // and line, last column and end of frame where the tracker says
+      if (rst_n && beat_valid_i) begin
+        assert ((beat_mode_i == BS_MODE_RECORDS) == f_b_in);
+        if (f_b_in) begin
+          assert (beat_col_i == f_b_col[COL_WIDTH-1:0] && beat_line_i == f_b_line[1:0]);
+          assert (beat_last_col_i == f_b_end && beat_eof_i == (f_b_end && f_b_line == f_b_h - 1'b1));
+        end
+      end
+      if (rst_n && rec_abort_i) assert (f_a_in);
+    end
+  end
+`endif
   always @(posedge clk) begin
     if (f_past_valid && rst_n) begin
       assert (f_stream_ok);

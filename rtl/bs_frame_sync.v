@@ -63,6 +63,21 @@ module bs_frame_sync #(
     output reg                             malformed_o,     // one malformed event
     output wire                            in_frame_o,      // STATUS.IN_FRAME
     output reg                             active_enable_o  // STATUS.ACTIVE_ENABLE
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+    ,
+    // the spec tracker below (formal only): testbenches/formal/bs_formal_front_end.v ties the
+    // cell accumulator's stream position to it (Yosys 0.23 has no hierarchical references)
+    output wire [                     1:0] f_state_o,
+    output wire                            f_records_o,
+    output wire                            f_pend_o,
+    output wire                            f_pend_img_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_line_o,
+    output wire [             COL_WIDTH:0] f_col_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_w4_o,
+    output wire [ `BS_IMAGE_SIZE_BITS-1:0] f_h_o
+`endif
+`endif
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -243,6 +258,16 @@ module bs_frame_sync #(
   reg f_pend = 1'b0, f_pend_img = 1'b0;  // tlast on a start-of-frame beat: abort one clock later
   reg f_new = 1'b0;  // a frame was accepted at the previous clock: the descriptor is new
   wire f_at_last = (f_col == f_w4 - 1'b1);
+`ifdef BS_FORMAL_FRONT_END
+  assign f_state_o = f_state;
+  assign f_records_o = f_records;
+  assign f_pend_o = f_pend;
+  assign f_pend_img_o = f_pend_img;
+  assign f_line_o = f_line;
+  assign f_col_o = f_col;
+  assign f_w4_o = f_w4;
+  assign f_h_o = f_h;
+`endif
   always @(posedge clk) begin
     f_beat <= 1'b0;
     f_first <= 1'b0;

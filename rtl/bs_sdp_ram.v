@@ -23,6 +23,14 @@ module bs_sdp_ram #(
     input  wire                  re_i,
     input  wire [ADDR_WIDTH-1:0] raddr_i,
     output reg  [DATA_WIDTH-1:0] rdata_o
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+    ,
+    // every word, word i at [i*DATA_WIDTH +: DATA_WIDTH] (formal only): the cell accumulator
+    // bounds its line buffer's partial sums for k-induction
+    output wire [DATA_WIDTH*(1<<ADDR_WIDTH)-1:0] f_mem_o
+`endif
+`endif
 );
 
   // verilator lint_off UNUSEDPARAM
@@ -59,6 +67,17 @@ module bs_sdp_ram #(
   always @(posedge clk) begin
     if (re_i) rdata_o <= mem_q[raddr_i];
   end
+
+`ifdef FORMAL
+`ifdef BS_FORMAL_FRONT_END
+  genvar f_i;
+  generate
+    for (f_i = 0; f_i < (1 << ADDR_WIDTH); f_i = f_i + 1) begin : g_f_mem
+      assign f_mem_o[f_i*DATA_WIDTH+:DATA_WIDTH] = mem_q[f_i];
+    end
+  endgenerate
+`endif
+`endif
 
 endmodule
 

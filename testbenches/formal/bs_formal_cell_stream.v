@@ -23,7 +23,14 @@ module bs_formal_cell_stream (
     input  wire [  `BS_CELL_SY_BITS-1:0]   cell_sy_i,
     input  wire [`BS_IMAGE_SIZE_BITS-1:0]  frame_width_i,
     input  wire [`BS_IMAGE_SIZE_BITS-1:0]  frame_height_i,
-    output wire                            ok_o
+    output wire                            ok_o,
+    // the tracker's state, for invariants that tie it to the cell producer's pipeline
+    // (bs_cell_accumulator's k-induction in the front-end check)
+    output wire                            in_frame_o,
+    output wire [`BS_IMAGE_SIZE_BITS-1:0]  next_cx_o,
+    output wire [`BS_IMAGE_SIZE_BITS-1:0]  next_cy_o,
+    output wire [`BS_IMAGE_SIZE_BITS-1:0]  cells_per_row_o,
+    output wire [`BS_IMAGE_SIZE_BITS-1:0]  cell_rows_o
 );
   localparam integer SIZE_W = `BS_IMAGE_SIZE_BITS;
   localparam [`BS_CELL_M00_BITS-1:0] MAX_CELL_M00 = 16;  // pixels of a 4 x 4 cell
@@ -34,6 +41,11 @@ module bs_formal_cell_stream (
   reg [SIZE_W-1:0] cx_q = 0, cy_q = 0;  // cell column and row of the next cell
   reg [SIZE_W-1:0] w4_q = 0, h4_q = 0;  // cells per row, cell rows
   wire row_end = (cx_q == w4_q - 1'b1);
+  assign in_frame_o = in_frame_q;
+  assign next_cx_o = cx_q;
+  assign next_cy_o = cy_q;
+  assign cells_per_row_o = w4_q;
+  assign cell_rows_o = h4_q;
   always @(posedge clk) begin
     if (!rst_n) in_frame_q <= 1'b0;
     else begin

@@ -34,6 +34,12 @@ module bs_formal_front_end #(
   wire [`BS_THETA_B_BITS-1:0] fs_frame_theta_b;
   wire [`BS_THETA_L_BITS-1:0] fs_frame_theta_l;
   wire fs_malformed, fs_in_frame, fs_active_enable;
+  wire [1:0] fs_f_state;  // bs_frame_sync's spec tracker (formal-only ports)
+  wire fs_f_records, fs_f_pend, fs_f_pend_img;
+  wire [`BS_IMAGE_SIZE_BITS-1:0] fs_f_line, fs_f_w4, fs_f_h;
+  wire [COL_WIDTH:0] fs_f_col;
+  wire ca_f_in;  // bs_cell_accumulator's input position tracker (formal-only ports)
+  wire [`BS_IMAGE_SIZE_BITS-1:0] ca_f_line, ca_f_col, ca_f_w4, ca_f_h;
 
   wire bz_valid, bz_first, bz_last_col, bz_eof, bz_rec_sof, bz_rec_abort, bz_img_abort;
   wire [31:0] bz_data;
@@ -67,7 +73,10 @@ module bs_formal_front_end #(
       .frame_width_o(fs_frame_width), .frame_height_o(fs_frame_height),
       .frame_theta_b_o(fs_frame_theta_b), .frame_theta_l_o(fs_frame_theta_l),
       .frame_count_o(fs_frame_count), .malformed_o(fs_malformed), .in_frame_o(fs_in_frame),
-      .active_enable_o(fs_active_enable));
+      .active_enable_o(fs_active_enable),
+      .f_state_o(fs_f_state), .f_records_o(fs_f_records), .f_pend_o(fs_f_pend),
+      .f_pend_img_o(fs_f_pend_img), .f_line_o(fs_f_line), .f_col_o(fs_f_col),
+      .f_w4_o(fs_f_w4), .f_h_o(fs_f_h));
 
   bs_binarize #(.COL_WIDTH(COL_WIDTH)) u_binarize (
       .clk(clk), .rst_n(rst_n), .beat_valid_i(fs_valid), .beat_data_i(fs_data),
@@ -95,7 +104,98 @@ module bs_formal_front_end #(
       .frame_height_o(ca_frame_height), .frame_theta_b_o(ca_frame_theta_b),
       .frame_theta_l_o(ca_frame_theta_l), .cell_valid_o(ca_cell_valid),
       .cell_m00_o(ca_cell_m00), .cell_sx_o(ca_cell_sx), .cell_sy_o(ca_cell_sy),
-      .cell_eof_o(ca_cell_eof), .abort_o(ca_abort));
+      .cell_eof_o(ca_cell_eof), .abort_o(ca_abort), .f_in_frame_o(ca_f_in),
+      .f_line_o(ca_f_line), .f_col_o(ca_f_col), .f_w4_o(ca_f_w4), .f_h_o(ca_f_h));
+
+  // k-induction invariants across the pipeline (run.sh cell_accumulator, with
+  // BS_FORMAL_FRONT_END: the trackers come out of the modules on formal-only ports).
+  // bs_cell_accumulator tracks the position of its input stream (ca_f_*: in a records frame,
+  // the line and column of the next records-mode beat, the frame's beats per line and lines),
+  // and ties it to its own pipeline and to the cell stream's tracker. Here that position,
+  // advanced by the events of the two stages in front of it (bs_binarize's output registers,
+  // then bs_frame_sync's), must be bs_frame_sync's spec tracker (fs_f_*: the next input
+  // beat's position), and every beat in those stages must carry the tags the position gives:
+  // the cell accumulator's frame tracker is bs_frame_sync's state three stages later.
+  localparam integer S = `BS_IMAGE_SIZE_BITS;
+  localparam integer P = 1 + 4 * S;  // a position: {in a records frame, line, column, w4, h}
+  function [P-1:0] after;  // the position after one stage's events (abort, sof, beat)
+    input [P-1:0] pos;
+    input sof, abort, beat, eof;
+    input [S-1:0] width, height;
+    reg in;
+    reg [S-1:0] line, col, w4, h;
+    begin
+      {in, line, col, w4, h} = pos;
+      if (abort) in = 1'b0;
+      if (sof) begin
+        in = 1'b1;
+        line = 0;
+        col = 0;
+        w4 = width >> 2;
+        h = height;
+      end
+      if (beat) begin
+        if (eof) in = 1'b0;
+        if (col == w4 - 1'b1) begin
+          col = 0;
+          line = line + 1'b1;
+        end else col = col + 1'b1;
+      end
+      after = {in, line, col, w4, h};
+    end
+  endfunction
+  function tags_ok;  // a stage's beat carries the tags of the position before it
+    input [P-1:0] pos;  // the position before the stage
+    input sof, abort, valid, records, first, last_col, eof;
+    input [1:0] line_tag;
+    input [COL_WIDTH-1:0] col_tag;
+    input [S-1:0] width, height;
+    reg in;
+    reg [S-1:0] line, col, w4, h;
+    begin
+      {in, line, col, w4, h} = pos;
+      in = sof | (in & ~abort);
+      if (sof) begin
+        line = 0;
+        col = 0;
+        w4 = width >> 2;
+        h = height;
+      end
+      tags_ok = !valid || (records == in && (!in ||
+          (col_tag == col[COL_WIDTH-1:0] && line_tag == line[1:0] && first == sof &&
+           last_col == (col == w4 - 1'b1) && eof == (last_col && line == h - 1'b1))));
+    end
+  endfunction
+  wire [P-1:0] pos_ca = {ca_f_in, ca_f_line, ca_f_col, ca_f_w4, ca_f_h};
+  wire bz_records = (bz_mode == 2'd0), fs_records = (fs_mode == 2'd0);  // BS_MODE_RECORDS
+  wire [P-1:0] pos_bz = after(pos_ca, bz_rec_sof, bz_rec_abort, bz_valid & bz_records, bz_eof,
+      bz_frame_width, bz_frame_height);
+  wire [P-1:0] pos_fs = after(pos_bz, fs_rec_sof, fs_rec_abort, fs_valid & fs_records, fs_eof,
+      fs_frame_width, fs_frame_height);
+  wire p_in;
+  wire [S-1:0] p_line, p_col, p_w4, p_h;
+  assign {p_in, p_line, p_col, p_w4, p_h} = pos_fs;
+  // bs_frame_sync's tracker: a records frame is in progress (or its start of frame was just
+  // sent with tlast, its abort follows in the next clock)
+  wire fs_in_records = (fs_f_state == 2'd1 && fs_f_records) || (fs_f_pend && !fs_f_pend_img);
+  // (no f_past_valid here: every register involved is reset, and the modules assume a reset
+  // in the first clock; a guard of this module's own would be free in the induction step)
+  always @(posedge clk) begin
+    if (rst_n) begin
+      assert (p_in == fs_in_records);
+      if (fs_f_state == 2'd1 && fs_f_records) begin
+        assert (p_line == fs_f_line && p_col == fs_f_col && p_w4 == fs_f_w4 && p_h == fs_f_h);
+        // the latched height is legal (bs_frame_sync takes it from the checked configuration)
+        assert (fs_f_h[1:0] == 2'b00 && fs_f_h >= 4);
+      end
+      assert (tags_ok(pos_ca, bz_rec_sof, bz_rec_abort, bz_valid, bz_records, bz_first,
+                      bz_last_col, bz_eof, bz_line, bz_col, bz_frame_width, bz_frame_height));
+      assert (tags_ok(pos_bz, fs_rec_sof, fs_rec_abort, fs_valid, fs_records, fs_first,
+                      fs_last_col, fs_eof, fs_line, fs_col, fs_frame_width, fs_frame_height));
+      if (bz_rec_abort) assert (ca_f_in);
+      if (fs_rec_abort) assert (pos_bz[P-1]);
+    end
+  end
 endmodule
 
 `default_nettype wire

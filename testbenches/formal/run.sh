@@ -27,11 +27,19 @@ case "$check" in
   frame_sync)
     files="bs_frame_sync.v"; top=bs_frame_sync; depth=30
     defines="-DBS_FRAME_SYNC_STANDALONE"; params="-set COL_WIDTH 3" ;;
-  cell_accumulator)
-    # the front end as wired in blinkspot_top: frame_sync -> binarize -> cell_accumulator
+  cell_accumulator|cell_accumulator_proof)
+    # the front end as wired in blinkspot_top: frame_sync -> binarize -> cell_accumulator;
+    # cell_accumulator_proof adds the cross-stage invariants that k-induction needs
+    # (BS_FORMAL_FRONT_END: the trackers on formal-only ports, bs_formal_front_end.v); they
+    # make a bounded run about four times slower (22 clocks: 257 s instead of 57 s), hence two
+    # cases: the bounded check without them, the proof (base case and induction step, k = 4)
+    # with them
     files="bs_sdp_ram.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $here/bs_formal_front_end.v $here/bs_formal_cell_stream.v"
     top=bs_formal_front_end; depth=22
-    defines="-DBS_FRAME_SYNC_STANDALONE"; params="-set COL_WIDTH 2" ;;
+    defines="-DBS_FRAME_SYNC_STANDALONE"; params="-set COL_WIDTH 2"
+    if [ "$check" = cell_accumulator_proof ]; then
+      defines="$defines -DBS_FORMAL_FRONT_END"; depth=4
+    fi ;;
   data_selector)
     files="bs_data_selector.v"; top=bs_data_selector; depth=24
     defines="-DBS_DATA_SELECTOR_STANDALONE"; params="-set FREE_WIDTH 5" ;;

@@ -25,6 +25,10 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
       "bs_data_selector_formal_records_images_never_interleave_bmc_40_clocks data_selector 40 bmc"
       "bs_data_selector_formal_records_images_never_interleave_induction_6 data_selector 6 induction"
       "bs_cell_accumulator_formal_labeler_interface_bmc_22_clocks cell_accumulator 22 bmc"
+      # the front end's proof: the same properties with the cross-stage invariants
+      # (cell_accumulator_proof), base case and k-induction step at k = 4
+      "bs_cell_accumulator_formal_labeler_interface_invariants_bmc_4_clocks cell_accumulator_proof 4 bmc"
+      "bs_cell_accumulator_formal_labeler_interface_induction_4 cell_accumulator_proof 4 induction"
       "bs_record_builder_formal_output_stream_and_record_format_bmc_17_clocks record_builder 17 bmc"
       "bs_record_builder_formal_drop_policy_output_fifo_8_bmc_16_clocks record_builder_fifo8 16 bmc"
       # reachability: every cover() of the design is reached within the bounded check's depth

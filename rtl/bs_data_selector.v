@@ -43,6 +43,14 @@ module bs_data_selector #(
     output reg                           rec_ready_o,  // the record word is taken this clock
     output wire                          hold_o,       // an image frame owns the output
     output reg                           img_drop_o    // an image frame was dropped (one clock)
+`ifdef FORMAL
+`ifdef BS_FORMAL_OUTPUT_PATH
+    ,
+    // the record tracker of the FORMAL block (formal only): bs_formal_output_path.v ties it
+    // to the record builder's format monitor (Yosys 0.23 has no hierarchical references)
+    output wire                          f_rec_open_o
+`endif
+`endif
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -114,6 +122,9 @@ module bs_data_selector #(
   reg f_rec_open = 1'b0;  // a record's first word was pushed, its last not yet
   reg f_img_open = 1'b0;  // an image frame's first beat was pushed, its end not yet
   reg f_img_dropped = 1'b0;  // the current image frame was dropped: none of its beats follow
+`ifdef BS_FORMAL_OUTPUT_PATH
+  assign f_rec_open_o = f_rec_open;
+`endif
   always @(posedge clk) begin
     if (!rst_n) begin
       f_rec_open <= 1'b0;

@@ -25,6 +25,17 @@ module bs_fifo #(
     output reg  [$clog2(DEPTH):0]    count_o,      // words in the RAM
     output reg  [$clog2(DEPTH):0]    free_o,       // DEPTH - count_o
     output wire                      nonempty_o    // any word anywhere in the FIFO
+`ifdef FORMAL
+`ifdef BS_FORMAL_RAM_PEEK
+    ,
+    // the queue's storage (formal only): the RAM's words, the read pointer, the read register
+    // (k-induction invariants on the items queued, bs_record_builder)
+    output wire [DATA_WIDTH*DEPTH-1:0] f_mem_o,
+    output wire [$clog2(DEPTH)-1:0]  f_rptr_o,
+    output wire                      f_mid_valid_o,
+    output wire [    DATA_WIDTH-1:0] f_mid_data_o
+`endif
+`endif
 );
   localparam integer AW = $clog2(DEPTH);  // RAM address bits
 
@@ -83,6 +94,12 @@ module bs_fifo #(
       .re_i   (re),
       .raddr_i(rptr_q),
       .rdata_o(ram_rdata)
+`ifdef FORMAL
+`ifdef BS_FORMAL_RAM_PEEK
+      ,
+      .f_mem_o(f_mem_o)
+`endif
+`endif
   );
 
   always @(posedge clk) begin
@@ -114,6 +131,11 @@ module bs_fifo #(
   // The producers' contract: never push into a full RAM (checked as an assertion where the
   // producer is in the design, assumed when this module is proven on its own). The counts are
   // consistent; the output is AXI-stable while the consumer stalls.
+`ifdef BS_FORMAL_RAM_PEEK
+  assign f_rptr_o = rptr_q;
+  assign f_mid_valid_o = mid_valid_q;
+  assign f_mid_data_o = ram_rdata;
+`endif
   reg past_valid_q = 1'b0;
   always @(posedge clk) past_valid_q <= 1'b1;
   always @(*) if (!past_valid_q) assume (!rst_n);
@@ -127,6 +149,9 @@ module bs_fifo #(
       cover (count_o == DEPTH[AW:0]);  // reachability: the RAM full
       assert (count_o + free_o == DEPTH[AW:0]);
       assert (count_o <= DEPTH[AW:0]);
+      // the RAM's words are the count_o from the read pointer on (k-induction of the queues'
+      // contents)
+      assert (wptr_q == rptr_q + count_o[AW-1:0]);
       if ($past(rst_n) && $past(out_valid_o && !pop_i)) begin
         assert (out_valid_o);
         assert (out_data_o == $past(out_data_o));

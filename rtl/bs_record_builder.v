@@ -65,6 +65,14 @@ module bs_record_builder #(
     output reg  [                       1:0] region_drop_o,
     output reg                               record_done_o,  // a trailer was completed
     output reg  [`BS_TRAILER_FLAGS_BITS-1:0] record_flags_o  // its flags
+`ifdef FORMAL
+`ifdef BS_FORMAL_OUTPUT_PATH
+    ,
+    // the format monitor's phase (formal only): bs_formal_output_path.v ties the selector's
+    // record tracker to it
+    output wire [                       2:0] f_phase_o
+`endif
+`endif
 );
   // verilator lint_off UNUSEDPARAM
 `include "bs_defs.vh"
@@ -211,6 +219,14 @@ module bs_record_builder #(
   // the output register, one clock after the load (crc_en_q), so that the word multiplexer and
   // the CRC's XOR trees are not one path (timing). One clock per record.
   wire load = seq_active_q & (~out_valid_o | out_accept) & ~(is_t3 & crc_en_q);
+`ifdef FORMAL
+`ifdef BS_FORMAL_OUTPUT_PATH
+  wire [ITEM_W*ITEM_FIFO_DEPTH-1:0] f_iq_mem;  // the item FIFO's storage (FORMAL block below)
+  wire [IAW-1:0] f_iq_rptr;
+  wire f_iq_mid_valid;
+  wire [ITEM_W-1:0] f_iq_mid;
+`endif
+`endif
 
   // Next thresholds: base grows by the words reserved at a commit and shrinks by the word the
   // selector takes (a load moves one word from owed into the output register: base unchanged).
@@ -310,6 +326,15 @@ module bs_record_builder #(
       .count_o    (ififo_count),
       .free_o     (ififo_free),
       .nonempty_o (ififo_nonempty)
+`ifdef FORMAL
+`ifdef BS_FORMAL_OUTPUT_PATH
+      ,
+      .f_mem_o      (f_iq_mem),
+      .f_rptr_o     (f_iq_rptr),
+      .f_mid_valid_o(f_iq_mid_valid),
+      .f_mid_data_o (f_iq_mid)
+`endif
+`endif
   );
 
   bs_crc32 u_crc (
@@ -459,19 +484,19 @@ module bs_record_builder #(
   localparam [2:0] F_IDLE = 3'd0, F_HDR = 3'd1, F_BOUND = 3'd2, F_ENTRY = 3'd3, F_TRL = 3'd4;
   reg [2:0] f_phase = F_IDLE;
   reg [2:0] f_k = 3'd0;  // the word's index within its header, entry or trailer
-  reg [7:0] f_entries = 8'd0;
+  reg [31:0] f_entries = 32'd0;  // as wide as T1: a record may have 256 entries or more
   always @(posedge clk) begin
     if (!rst_n) begin
       f_phase <= F_IDLE;
       f_k <= 3'd0;
-      f_entries <= 8'd0;
+      f_entries <= 32'd0;
     end else if (out_accept) begin
       f_k <= f_k + 3'd1;
       case (f_phase)
         F_IDLE: begin
           f_phase <= F_HDR;
           f_k <= 3'd1;
-          f_entries <= 8'd0;
+          f_entries <= 32'd0;
         end
         F_HDR: if (f_k == 3'd3) f_phase <= F_BOUND;
         F_BOUND: begin
@@ -479,7 +504,7 @@ module bs_record_builder #(
           if (out_data_o == BS_SYNC_TRAILER) f_phase <= F_TRL;
           else begin
             f_phase <= F_ENTRY;
-            f_entries <= f_entries + 8'd1;
+            f_entries <= f_entries + 32'd1;
           end
         end
         F_ENTRY: if (f_k == 3'd4) f_phase <= F_BOUND;
@@ -507,7 +532,7 @@ module bs_record_builder #(
           F_IDLE: assert (out_data_o == BS_SYNC_HEADER);
           F_BOUND: assert (out_data_o == BS_SYNC_TRAILER || out_data_o <= {9'd0, F_M00_MAX});
           F_TRL: begin
-            if (f_k == 3'd1) assert (out_data_o == {24'd0, f_entries});
+            if (f_k == 3'd1) assert (out_data_o == f_entries);
             if (f_k == 3'd2) begin
               assert (out_data_o[15:FLAGS_W] == 0);
               if (out_data_o[31:16] != 16'd0) assert (out_data_o[BS_FLAG_REGIONS_DROPPED]);
@@ -523,6 +548,139 @@ module bs_record_builder #(
       if (hold_i) assert (!out_accept);
     end
   end
+
+`ifdef BS_FORMAL_OUTPUT_PATH
+  // k-induction invariants of the output path (run.sh record_builder_proof defines
+  // BS_FORMAL_OUTPUT_PATH). The format monitor counts the words taken; the serializer's
+  // (seq_kind_q, wcnt_q) is the next word to load, one word ahead of the monitor while the
+  // output register holds a word. So: the serializer's position, read as a monitor position,
+  // is the monitor's own (output register empty), or the monitor's after taking that word.
+  assign f_phase_o = f_phase;
+  reg [2:0] f_ld_phase, f_ld_k;  // the next load as a monitor position
+  always @(*) begin
+    f_ld_k = wcnt_q;
+    if (!seq_active_q) f_ld_phase = in_record_q ? F_BOUND : F_IDLE;
+    else if (seq_kind_q == BS_ITEM_HEADER) f_ld_phase = (wcnt_q == 3'd0) ? F_IDLE : F_HDR;
+    else if (seq_kind_q == BS_ITEM_REGION) f_ld_phase = (wcnt_q == 3'd0) ? F_BOUND : F_ENTRY;
+    else f_ld_phase = (wcnt_q == 3'd0) ? F_BOUND : F_TRL;
+  end
+  reg [2:0] f_nx_phase, f_nx_k;  // the monitor's position after taking the output word
+  always @(*) begin
+    f_nx_k = f_k + 3'd1;
+    f_nx_phase = f_phase;
+    case (f_phase)
+      F_IDLE: begin
+        f_nx_phase = F_HDR;
+        f_nx_k = 3'd1;
+      end
+      F_HDR: if (f_k == 3'd3) f_nx_phase = F_BOUND;
+      F_BOUND: begin
+        f_nx_k = 3'd1;
+        f_nx_phase = (out_data_o == BS_SYNC_TRAILER) ? F_TRL : F_ENTRY;
+      end
+      F_ENTRY: if (f_k == 3'd4) f_nx_phase = F_BOUND;
+      default: if (f_k == 3'd3) f_nx_phase = F_IDLE;
+    endcase
+  end
+  // words committed but not loaded: the rest of the item being emitted, and the trailer
+  // reserved at its header's commit until the trailer itself is being emitted
+  wire [FREE_WIDTH+1:0] f_item_left = !seq_active_q ? 0 :
+      (((seq_kind_q == BS_ITEM_REGION) ? 3'd5 : 3'd4) - wcnt_q);
+  wire [FREE_WIDTH+1:0] f_owed = f_item_left +
+      ((in_record_q && !(seq_active_q && seq_kind_q == BS_ITEM_TRAILER)) ? 4 : 0);
+  wire [2:0] f_acc_phase = out_valid_o ? f_nx_phase : f_phase;  // after the word in the register
+  wire f_r0_pending = seq_active_q && seq_kind_q == BS_ITEM_REGION &&
+      (wcnt_q == 3'd0 || (wcnt_q == 3'd1 && out_valid_o));
+  function f_trl_flag_ok;  // a TRAILER payload: dropped_regions != 0 only with its flag
+    input [PAYLOAD_W-1:0] payload;
+    f_trl_flag_ok = (payload[TRL_DROPPED_LSB+:DROP_W] == 0) ||
+        payload[TRL_FLAGS_LSB+BS_FLAG_REGIONS_DROPPED];
+  endfunction
+  // the item contract over the queue: the output register, the read register, then the RAM's
+  // words from the read pointer on; f_q_in = "inside a frame" after each item
+  reg f_q_in, f_q_ok;
+  reg [ITEM_W-1:0] f_q_item;
+  reg [IAW-1:0] f_q_addr;
+  integer f_q_i;
+  task f_q_step;
+    input [ITEM_W-1:0] item;
+    begin
+      case (item[ITEM_W-1:PAYLOAD_W])
+        BS_ITEM_HEADER: begin
+          f_q_ok = f_q_ok && !f_q_in;
+          f_q_in = 1'b1;
+        end
+        BS_ITEM_REGION: f_q_ok = f_q_ok && f_q_in && item[REG_M00_LSB+:`BS_M00_BITS] <= F_M00_MAX;
+        BS_ITEM_TRAILER: begin
+          f_q_ok = f_q_ok && f_q_in && f_trl_flag_ok(item[PAYLOAD_W-1:0]);
+          f_q_in = 1'b0;
+        end
+        default: f_q_ok = 1'b0;
+      endcase
+    end
+  endtask
+  always @(*) begin
+    f_q_in = (in_record_q && !(seq_active_q && seq_kind_q == BS_ITEM_TRAILER)) || rec_drop_q;
+    f_q_ok = 1'b1;
+    if (ififo_valid) f_q_step(ififo_data);
+    if (f_iq_mid_valid) f_q_step(f_iq_mid);
+    for (f_q_i = 0; f_q_i < ITEM_FIFO_DEPTH; f_q_i = f_q_i + 1) begin
+      f_q_addr = f_iq_rptr + f_q_i[IAW-1:0];
+      f_q_item = f_iq_mem[f_q_addr*ITEM_W+:ITEM_W];
+      if (f_q_i < ififo_count) f_q_step(f_q_item);
+    end
+  end
+  wire [2:0] f_acc_k = out_valid_o ? f_nx_k : f_k;
+  always @(posedge clk) begin
+    if (f_past_valid && rst_n) begin
+      assert (f_ld_phase == f_acc_phase);
+      if (f_ld_phase == F_HDR || f_ld_phase == F_ENTRY || f_ld_phase == F_TRL)
+        assert (f_ld_k == f_acc_k);
+      if (f_phase == F_HDR || f_phase == F_TRL) assert (f_k >= 3'd1 && f_k <= 3'd3);
+      if (f_phase == F_ENTRY) assert (f_k >= 3'd1 && f_k <= 3'd4);
+      // an item is emitted only inside a record; it never runs past its last word
+      if (seq_active_q) begin
+        assert (in_record_q && seq_kind_q != 2'd3);
+        assert (wcnt_q <= ((seq_kind_q == BS_ITEM_REGION) ? 3'd4 : 3'd3));
+      end
+      // the room accounting: thr_reg_q is base + 5, base = the words committed but not yet in
+      // the selector (those still to load, the trailer reserved with its header, the output
+      // register); the output FIFO's free words cover them and the selector's word
+      assert (thr_reg_q == NEED_REG + f_owed + {{(FREE_WIDTH + 1) {1'b0}}, out_valid_o});
+      assert (free_ext >= f_owed + {{(FREE_WIDTH + 1) {1'b0}}, out_valid_o} +
+                          {{(FREE_WIDTH + 1) {1'b0}}, sel_valid_i});
+      // the queue keeps a slot for the open frame's TRAILER (a HEADER or REGION is queued only
+      // with two free); a frame is dropped at the queue only between its HEADER and TRAILER
+      if (f_item_in && !in_drop_frame_q) assert (ififo_free != 0);
+      if (!f_item_in) assert (!in_drop_frame_q);
+      // the items queued, oldest first, follow the item contract from the serializer's state
+      // (in a record, or discarding a dropped one: REGIONs and a TRAILER come first; else a
+      // HEADER) to the enqueue side's (a frame open and not dropped: its TRAILER is still to
+      // come), and the queued regions have the contract's m00
+      assert (f_q_ok && f_q_in == (f_item_in && !in_drop_frame_q));
+      assert (!(in_record_q && rec_drop_q));
+      // the regions committed in this record are the entries taken (the monitor counts R0
+      // words) and the one whose R0 is still to load or in the output register
+      if (f_phase != F_IDLE) assert (region_count_q == f_entries + {31'd0, f_r0_pending});
+      // an image frame owns the output only when no record was in progress at its start (the
+      // selector's rule), and no item is taken while it does
+      if (hold_i) assert (!in_record_q && !out_valid_o);
+      // REGIONS_DROPPED is set wherever a dropped-regions count is not 0: the enqueue side's
+      // and the output side's counters, every queued TRAILER, the trailer being emitted; its
+      // registered dropped_regions is the sum of the two from T1 on (cur_q and drop_count_q do
+      // not change while an item is emitted)
+      if (in_dropped_q != 0) assert (in_drop_flag_q);
+      if (drop_count_q != 0) assert (drop_flag_q);
+      if (seq_active_q && seq_kind_q == BS_ITEM_TRAILER) begin
+        assert (f_trl_flag_ok(cur_q));
+        if (wcnt_q != 3'd0)
+          assert (drop_total_q == (drop_sum[DROP_W] ? DROP_MAX : drop_sum[DROP_W-1:0]));
+      end
+      // a region being emitted has the m00 of the item contract
+      if (seq_active_q && seq_kind_q == BS_ITEM_REGION) assert (cur_q[REG_M00_LSB+:`BS_M00_BITS] <= F_M00_MAX);
+    end
+  end
+`endif
 `endif
 
 endmodule

@@ -24,10 +24,11 @@ module bs_sdp_ram #(
     input  wire [ADDR_WIDTH-1:0] raddr_i,
     output reg  [DATA_WIDTH-1:0] rdata_o
 `ifdef FORMAL
-`ifdef BS_FORMAL_FRONT_END
+`ifdef BS_FORMAL_RAM_PEEK
     ,
-    // every word, word i at [i*DATA_WIDTH +: DATA_WIDTH] (formal only): the cell accumulator
-    // bounds its line buffer's partial sums for k-induction
+    // every word, word i at [i*DATA_WIDTH +: DATA_WIDTH] (formal only): k-induction
+    // invariants on a RAM's contents (the cell accumulator's line buffer, the record
+    // builder's item FIFO)
     output wire [DATA_WIDTH*(1<<ADDR_WIDTH)-1:0] f_mem_o
 `endif
 `endif
@@ -69,7 +70,7 @@ module bs_sdp_ram #(
   end
 
 `ifdef FORMAL
-`ifdef BS_FORMAL_FRONT_END
+`ifdef BS_FORMAL_RAM_PEEK
   genvar f_i;
   generate
     for (f_i = 0; f_i < (1 << ADDR_WIDTH); f_i = f_i + 1) begin : g_f_mem

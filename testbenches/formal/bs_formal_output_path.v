@@ -57,6 +57,10 @@ module bs_formal_output_path #(
   wire [FREE_WIDTH-1:0] of_free, of_count;
   wire [33:0] of_data;
   wire of_nonempty;
+`ifdef BS_FORMAL_OUTPUT_PATH
+  wire ds_f_rec_open;  // the selector's record tracker (formal-only port)
+  wire [2:0] rb_f_phase;  // the record builder's format monitor (formal-only port)
+`endif
 
   bs_record_builder #(.ITEM_FIFO_DEPTH(ITEM_FIFO_DEPTH), .FREE_WIDTH(FREE_WIDTH)) u_record_builder (
       .clk(clk), .rst_n(rst_n), .item_valid_i(item_valid_i), .item_kind_i(item_kind_i),
@@ -69,7 +73,11 @@ module bs_formal_output_path #(
       .sel_ready_i(ds_rec_ready), .hold_i(ds_hold), .out_valid_o(rb_valid),
       .out_data_o(rb_data), .out_last_o(rb_last), .busy_o(rb_busy), .rec_drop_o(rb_rec_drop),
       .region_drop_o(rb_region_drop), .record_done_o(rb_record_done),
-      .record_flags_o(rb_record_flags));
+      .record_flags_o(rb_record_flags)
+`ifdef BS_FORMAL_OUTPUT_PATH
+      , .f_phase_o(rb_f_phase)
+`endif
+      );
 
   bs_data_selector #(.FREE_WIDTH(FREE_WIDTH)) u_data_selector (
       .clk(clk), .rst_n(rst_n), .beat_valid_i(beat_valid_i), .beat_data_i(beat_data_i),
@@ -78,7 +86,11 @@ module bs_formal_output_path #(
       .rec_valid_i(rb_valid), .rec_data_i(rb_data), .rec_last_i(rb_last), .rec_busy_i(rb_busy),
       .lab_busy_i(lab_busy_i), .fifo_free_i(of_free), .out_valid_o(ds_valid),
       .out_data_o(ds_data), .out_last_o(ds_last), .out_user_o(ds_user),
-      .rec_ready_o(ds_rec_ready), .hold_o(ds_hold), .img_drop_o(ds_img_drop));
+      .rec_ready_o(ds_rec_ready), .hold_o(ds_hold), .img_drop_o(ds_img_drop)
+`ifdef BS_FORMAL_OUTPUT_PATH
+      , .f_rec_open_o(ds_f_rec_open)
+`endif
+      );
 
   bs_fifo #(.DATA_WIDTH(34), .DEPTH(OUT_FIFO_DEPTH)) u_out_fifo (
       .clk(clk), .rst_n(rst_n), .push_i(ds_valid), .push_data_i({ds_user, ds_last, ds_data}),
@@ -98,6 +110,12 @@ module bs_formal_output_path #(
     if (f_past_valid && rst_n && $past(rst_n) && $past(m_axis_tvalid && !m_axis_tready))
       assert (m_axis_tvalid && $stable(m_axis_tdata) && $stable(m_axis_tlast) &&
               $stable(m_axis_tuser));
+`ifdef BS_FORMAL_OUTPUT_PATH
+  // k-induction (run.sh record_builder_proof): both trackers count the record words the
+  // selector takes, so the selector's "a record is open" is the monitor's "not idle"
+  always @(posedge clk)
+    if (f_past_valid && rst_n) assert (ds_f_rec_open == (rb_f_phase != 3'd0));
+`endif
 `endif
 endmodule
 

@@ -31,6 +31,13 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
       "bs_cell_accumulator_formal_labeler_interface_induction_4 cell_accumulator_proof 4 induction"
       "bs_record_builder_formal_output_stream_and_record_format_bmc_17_clocks record_builder 17 bmc"
       "bs_record_builder_formal_drop_policy_output_fifo_8_bmc_16_clocks record_builder_fifo8 16 bmc"
+      # the output path's proofs (both FIFO depths): the same properties with the cross-stage
+      # invariants (record_builder_proof, record_builder_fifo8_proof), base case and k-induction
+      # step at k = 4
+      "bs_record_builder_formal_output_stream_and_record_format_invariants_bmc_4_clocks record_builder_proof 4 bmc"
+      "bs_record_builder_formal_output_stream_and_record_format_induction_4 record_builder_proof 4 induction"
+      "bs_record_builder_formal_drop_policy_output_fifo_8_invariants_bmc_4_clocks record_builder_fifo8_proof 4 bmc"
+      "bs_record_builder_formal_drop_policy_output_fifo_8_induction_4 record_builder_fifo8_proof 4 induction"
       # reachability: every cover() of the design is reached within the bounded check's depth
       # (a full RAM; both write responses and a read; a complete frame and a missing start of
       # frame; a frame's last cell)

@@ -43,7 +43,7 @@ case "$check" in
   data_selector)
     files="bs_data_selector.v"; top=bs_data_selector; depth=24
     defines="-DBS_DATA_SELECTOR_STANDALONE"; params="-set FREE_WIDTH 5" ;;
-  record_builder|record_builder_fifo8|record_builder_proof)
+  record_builder|record_builder_fifo8|record_builder_proof|record_builder_fifo8_proof)
     # the output path as wired in blinkspot_top: record_builder -> data_selector -> output FIFO,
     # at blinkspot_top's smallest output FIFO (16 words) or at the record builder's own smallest
     # (8 words, FREE_WIDTH 4: room for exactly a header and its trailer), which fills within the
@@ -51,12 +51,13 @@ case "$check" in
     files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_record_builder.v bs_data_selector.v $here/bs_formal_output_path.v"
     top=bs_formal_output_path; depth=17
     defines="-DBS_RECORD_BUILDER_STANDALONE"; params="-set OUT_FIFO_DEPTH 16"
-    [ "$check" = record_builder_fifo8 ] && params="-set OUT_FIFO_DEPTH 8"
-    # record_builder_proof: the cross-stage invariants for k-induction (not closed yet,
-    # docs/results/verification.md "Formal checks")
-    if [ "$check" = record_builder_proof ]; then
-      defines="$defines -DBS_FORMAL_OUTPUT_PATH -DBS_FORMAL_RAM_PEEK"; depth=4
-    fi ;;
+    case "$check" in *fifo8*) params="-set OUT_FIFO_DEPTH 8" ;; esac
+    # *_proof: the same check with the cross-stage invariants that k-induction needs
+    # (BS_FORMAL_OUTPUT_PATH, BS_FORMAL_RAM_PEEK: trackers and the item FIFO's storage on
+    # formal-only ports); base case and induction step at k = 4
+    case "$check" in
+      *_proof) defines="$defines -DBS_FORMAL_OUTPUT_PATH -DBS_FORMAL_RAM_PEEK"; depth=4 ;;
+    esac ;;
   labeler|labeler_frame|labeler_w32)
     # bs_labeler alone (flattened: z3 is about 2.5 times faster on it), its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4 labels, any frames (labeler);
     # the same with one frame right after reset (labeler_frame: deep enough for a REGION); one

@@ -34,12 +34,14 @@ module bs_formal_front_end #(
   wire [`BS_THETA_B_BITS-1:0] fs_frame_theta_b;
   wire [`BS_THETA_L_BITS-1:0] fs_frame_theta_l;
   wire fs_malformed, fs_in_frame, fs_active_enable;
+`ifdef BS_FORMAL_FRONT_END
   wire [1:0] fs_f_state;  // bs_frame_sync's spec tracker (formal-only ports)
   wire fs_f_records, fs_f_pend, fs_f_pend_img;
   wire [`BS_IMAGE_SIZE_BITS-1:0] fs_f_line, fs_f_w4, fs_f_h;
   wire [COL_WIDTH:0] fs_f_col;
   wire ca_f_in;  // bs_cell_accumulator's input position tracker (formal-only ports)
   wire [`BS_IMAGE_SIZE_BITS-1:0] ca_f_line, ca_f_col, ca_f_w4, ca_f_h;
+`endif
 
   wire bz_valid, bz_first, bz_last_col, bz_eof, bz_rec_sof, bz_rec_abort, bz_img_abort;
   wire [31:0] bz_data;
@@ -73,10 +75,13 @@ module bs_formal_front_end #(
       .frame_width_o(fs_frame_width), .frame_height_o(fs_frame_height),
       .frame_theta_b_o(fs_frame_theta_b), .frame_theta_l_o(fs_frame_theta_l),
       .frame_count_o(fs_frame_count), .malformed_o(fs_malformed), .in_frame_o(fs_in_frame),
-      .active_enable_o(fs_active_enable),
-      .f_state_o(fs_f_state), .f_records_o(fs_f_records), .f_pend_o(fs_f_pend),
+      .active_enable_o(fs_active_enable)
+`ifdef BS_FORMAL_FRONT_END
+      , .f_state_o(fs_f_state), .f_records_o(fs_f_records), .f_pend_o(fs_f_pend),
       .f_pend_img_o(fs_f_pend_img), .f_line_o(fs_f_line), .f_col_o(fs_f_col),
-      .f_w4_o(fs_f_w4), .f_h_o(fs_f_h));
+      .f_w4_o(fs_f_w4), .f_h_o(fs_f_h)
+`endif
+      );
 
   bs_binarize #(.COL_WIDTH(COL_WIDTH)) u_binarize (
       .clk(clk), .rst_n(rst_n), .beat_valid_i(fs_valid), .beat_data_i(fs_data),
@@ -104,8 +109,14 @@ module bs_formal_front_end #(
       .frame_height_o(ca_frame_height), .frame_theta_b_o(ca_frame_theta_b),
       .frame_theta_l_o(ca_frame_theta_l), .cell_valid_o(ca_cell_valid),
       .cell_m00_o(ca_cell_m00), .cell_sx_o(ca_cell_sx), .cell_sy_o(ca_cell_sy),
-      .cell_eof_o(ca_cell_eof), .abort_o(ca_abort), .f_in_frame_o(ca_f_in),
-      .f_line_o(ca_f_line), .f_col_o(ca_f_col), .f_w4_o(ca_f_w4), .f_h_o(ca_f_h));
+      .cell_eof_o(ca_cell_eof), .abort_o(ca_abort)
+`ifdef BS_FORMAL_FRONT_END
+      , .f_in_frame_o(ca_f_in), .f_line_o(ca_f_line), .f_col_o(ca_f_col), .f_w4_o(ca_f_w4),
+      .f_h_o(ca_f_h)
+`endif
+      );
+
+`ifdef BS_FORMAL_FRONT_END
 
   // k-induction invariants across the pipeline (run.sh cell_accumulator, with
   // BS_FORMAL_FRONT_END: the trackers come out of the modules on formal-only ports).
@@ -196,6 +207,7 @@ module bs_formal_front_end #(
       if (fs_rec_abort) assert (pos_bz[P-1]);
     end
   end
+`endif
 endmodule
 
 `default_nettype wire

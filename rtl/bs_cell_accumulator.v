@@ -256,7 +256,7 @@ module bs_cell_accumulator #(
   wire f_c_in;  // the cell stream's tracker: in a frame, next cell, cells per row, cell rows
   wire [F_S-1:0] f_c_cx, f_c_cy, f_c_w4, f_c_h4;
 `ifdef BS_FORMAL_FRONT_END
-  // k-induction invariants of the front-end check (run.sh cell_accumulator defines
+  // k-induction invariants of the front-end proof (run.sh cell_accumulator_proof defines
   // BS_FORMAL_FRONT_END). The stream position is tracked at this module's input (f_a_*: the
   // position of the next records-mode beat, as bs_frame_sync counts it) and tied, through the
   // two stages in flight (s1_*, then the output registers), to the cell stream tracker above;

@@ -3,7 +3,9 @@
 // bs_cell_accumulator, wired exactly as in rtl/blinkspot_top.v, with the video input and the
 // configuration as free inputs. bs_cell_accumulator's FORMAL properties (the labeler interface
 // of docs/architecture.md 2.1) are then checked on the beats the real frame_sync and binarize
-// produce from any input stream, malformed ones included, instead of on assumed beats.
+// produce from any input stream, malformed ones included, instead of on assumed beats. With
+// BS_FORMAL_FRONT_END (run.sh cell_accumulator_proof) the k-induction invariants that tie the
+// three modules' trackers together, below.
 `default_nettype none
 `include "bs_widths.vh"
 

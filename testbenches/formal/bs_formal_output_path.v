@@ -7,7 +7,10 @@
 // the labeler's busy flag and m_axis_tready are free inputs. Checked here: the record builder's
 // and the selector's properties against each other (the selector's input contract is asserted,
 // not assumed), bs_fifo's "no push into a full RAM" (asserted: the drop policy never overflows
-// the output FIFO) and the AXI4-Stream master rule on m_axis below.
+// the output FIFO) and the AXI4-Stream master rule on m_axis below. With BS_FORMAL_OUTPUT_PATH
+// (run.sh record_builder_proof, record_builder_fifo8_proof) the k-induction invariants across the
+// modules too: the selector's record tracker against the record builder's format monitor here,
+// the record builder's own in its FORMAL block.
 `default_nettype none
 `include "bs_widths.vh"
 

@@ -31,7 +31,7 @@ case "$check" in
     # the front end as wired in blinkspot_top: frame_sync -> binarize -> cell_accumulator;
     # cell_accumulator_proof adds the cross-stage invariants that k-induction needs
     # (BS_FORMAL_FRONT_END: the trackers on formal-only ports, bs_formal_front_end.v); they
-    # make a bounded run about four times slower (22 clocks: 257 s instead of 57 s), hence two
+    # make a bounded run about four times slower (22 clocks: 239 s instead of 57 s), hence two
     # cases: the bounded check without them, the proof (base case and induction step, k = 4)
     # with them
     files="bs_sdp_ram.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $here/bs_formal_front_end.v $here/bs_formal_cell_stream.v"

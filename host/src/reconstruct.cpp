@@ -312,12 +312,15 @@ struct PendingFrame {
   }
 };
 
+// The cell rows a region's bounding box spans (0 for an empty box).
+int cell_rows(const Region& r) { return r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0; }
+
 }  // namespace
 
 Spot spot_from_region(const Region& r) {
   Spot s;
   s.size = r.m00;
-  s.cell_rows = r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0;
+  s.cell_rows = cell_rows(r);
   if (r.m00 > 0) {
     const double inv = 1.0 / r.m00;
     s.x = static_cast<double>(r.m10) * inv;
@@ -1687,10 +1690,8 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
       _mm_storeu_pd(y + i, _mm_and_pd(has, _mm_mul_pd(m01, inv)));
       _mm_storeu_pd(size + i, m00);
       sum = _mm_add_pd(sum, m00);
-      for (std::size_t j = i; j < i + 2; ++j) {
-        const Region& r = regions[j];
-        rows[j] = r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0;
-      }
+      rows[i] = cell_rows(regions[i]);
+      rows[i + 1] = cell_rows(regions[i + 1]);
     }
     total = _mm_cvtsd_f64(sum) + _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
   }

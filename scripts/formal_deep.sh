@@ -6,5 +6,5 @@
 # counterexample's path. WORK_DIR defaults to build-formal-deep/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-work=${1:-$root/build-formal-deep}
+work=$(realpath -m "${1:-$root/build-formal-deep}")
 "$root/testbenches/formal/run.sh" labeler_w32 "$root/rtl" "$work" 35 bmc

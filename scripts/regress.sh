@@ -10,7 +10,8 @@ set -euo pipefail
 frames=${1:?usage: regress.sh FRAMES SEED [--coverage]}
 seed=${2:?usage: regress.sh FRAMES SEED [--coverage]}
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${BUILD:-$root/build}
+# Absolute, so that a BUILD relative to the caller still names it after the cd below.
+build=$(realpath -m "${BUILD:-$root/build}")
 [ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 mkdir -p "$build/regress"
 cd "$build/regress"

@@ -109,7 +109,9 @@ fi
 
 yosys_version=$("${YOSYS[@]}" -V 2>/dev/null | head -1)
 nextpnr_version=$("$NEXTPNR" --version 2>&1 | head -1)
-machine="$(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+# The model name alone ("AMD EPYC") does not tell one generation from the next: family and model too.
+cpu_field() { grep -m1 "^$1[[:space:]]*:" /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'; }
+machine="$(uname -m), $(nproc) cores, $(cpu_field 'model name') (family $(cpu_field 'cpu family') model $(cpu_field model))"
 
 python3 - "$out" "$work" "$yosys_version" "$nextpnr_version" "$machine" "$(cat run_seconds.txt 2>/dev/null || echo '?')" "$(cat ecp5_flags.txt 2>/dev/null || echo '')" <<'PY'
 import json, os, re, sys
@@ -170,6 +172,12 @@ if placed:
     by_seed = sorted(placed, key=lambda p: p[1])
     seed_note = ("median of %d placements (seed: MHz) %s; the critical path below is seed %d's"
                  % (len(placed), ", ".join("%d: %.1f" % (p[1], p[0]) for p in by_seed), seed))
+    if len(placed) % 2 == 0:
+        # An even count has two middle placements: the lower one is reported, so that the
+        # figure and the critical path are one placement's.
+        upper = placed[len(placed) // 2][0]
+        seed_note += (" (of the two middle placements the lower; the mean of the two is %.1f MHz)"
+                      % ((achieved + upper) / 2))
     util = rep.get("utilization", {})
     for cp in rep.get("critical_paths", []):
         if cp["from"] == cp["to"] and cp["path"]:
@@ -233,7 +241,9 @@ STEPS = [
      "u_labeler.s2_op_q_TRELLIS_FF_Q_1 -> u_labeler.u_p_b.mem_q.0.1, 7.81 ns"),
     ("session 7: ABC9 mapping (`synth_ecp5 -abc9`, the new default; 3024 instead of 5346 LUT4); the labeler's `frame_drop_o` counted as a dropped record (one flip-flop)", "131.4 MHz",
      "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_31 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_23, 7.61 ns"),
-    ("session 9: `STATUS.BUSY` (`core_busy`, an OR of 18 stage outputs, sampled in one flip-flop) (this run)", fmax.split(" (")[0], crit),
+    ("session 9: `STATUS.BUSY` (`core_busy`, an OR of 18 stage outputs, sampled in one flip-flop); median of 5 seeds (127.4 MHz over ten)", "128.5 MHz",
+     "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.2, 7.78 ns"),
+    ("session 11: the same synthesizable RTL (session 10 added formal-only ports and checks under `ifdef FORMAL`; the sources without FORMAL preprocess identically) but a different ABC9 netlist, 3074 instead of 3342 LUT4; median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -451,8 +461,38 @@ lines.append("reach 131.07 MHz against 2 of 10. Not adopted: the gain is not sho
 lines.append("been through scripts/gatesim.sh. The worst path is the labeler's P_a or P_b read address fed")
 lines.append("from a RAM's read data in 7 of the ten `-dff` placements and 4 of the five `-abc9` ones above,")
 lines.append("the record builder's CRC-32 fold in the others: the two kinds named above.\n")
+lines.append("Session 11 (2026-12-13, on another machine of the same kind: AMD EPYC family 25 model 17, Zen 4,")
+lines.append("where sessions 1-10 ran on family 23 model 1, Zen 1; the tools give the same LUT counts on both, as")
+lines.append("below). The RTL is session 10's, whose sources without FORMAL preprocess to session 9's")
+lines.append("(`iverilog -E` of every file, blank lines and `line directives aside; session 10 added")
+lines.append("formal-only ports and checks under `ifdef FORMAL`). Yet `synth_ecp5 -abc9` maps it to 3074")
+lines.append("instead of 3342 LUT4 (2048 x 2048: 3318 instead of 3114; 8192 labels: 3777 instead of 3766),")
+lines.append("with the same cell counts before mapping (`proc; flatten; opt -full; stat`). The session-9")
+lines.append("sources (`git archive 8aff323^1 rtl`) synthesized on this machine give 3342 again, so the tools")
+lines.append("are deterministic and the text of the sources steers ABC9; one comment line added at the top of")
+lines.append("bs_labeler.v, or of bs_record_builder.v, bs_sdp_ram.v and bs_fifo.v, leaves 3074 unchanged, so")
+lines.append("which difference does it was not found. The LUT4 count of this design thus moves by some 9 %")
+lines.append("with edits that do not change it, as the ten-seed Fmax moves by a few MHz: session 9's")
+lines.append("netlist 127.4 MHz over ten seeds (2 of 10 reaching 131.07 MHz), this one 129.5 MHz (the lower")
+lines.append("of the two middle placements; their mean 130.6 MHz; 122.4-137.5, 5 of 10 reaching it). The new")
+lines.append("netlist passes scripts/gatesim.sh on both stimuli (docs/results/verification.md, Session 11).\n")
+lines.append("Placement options, again, over ten seeds each on this netlist (`scripts/pnr_options.sh")
+lines.append("build-synth/ecp5.json`, new: the same nextpnr command as above plus the options named, every")
+lines.append("option set over the same seeds 1-10; 2026-12-13 07:58-08:53 UTC, at most one placement per CPU;")
+lines.append("MHz, medians as the mean of the two middle placements):\n")
+lines.append("| option set | seeds 1-10 | median |")
+lines.append("| --- | --- | --- |")
+lines.append("| none (this report's flow) | 131.7, 123.5, 129.5, 129.2, 131.8, 122.4, 125.3, 137.5, 131.7, 134.4 | 130.6 |")
+lines.append("| `--tmg-ripup` | 135.6, 124.6, 130.9, 130.3, 132.2, 120.0, 124.0, 136.2, 129.2, 133.3 | 130.6 |")
+lines.append("| `--placer-heap-timingweight 30` (default 10) | 130.9, 131.5, 126.8, 134.8, 136.5, 123.0, 132.0, 135.5, 125.1, 129.7 | 131.2 |")
+lines.append("| `--placer-heap-critexp 4` (default 2) | the placements of no options, seed for seed | 130.6 |\n")
+lines.append("None moves the median by more than 0.6 MHz against a spread of 13-16 MHz, and `--tmg-ripup`")
+lines.append("made each run two to five times longer here; the critexp setting does not act on this flow at all.")
+lines.append("None is adopted. (Session 6 had found `--router router2` worse in every seed, so it was not")
+lines.append("placed again.)\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
-lines.append("Command: `scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
+run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
+lines.append("Command: `SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")
 open(out, "w").write("\n".join(lines) + "\n")
 print("synth.sh: wrote", out)
 PY

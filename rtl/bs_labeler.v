@@ -1487,10 +1487,13 @@ module bs_labeler #(
       cover (f_is_trl && item_flags_o[BS_FLAG_LABELS_EXHAUSTED]);
 `endif
 `ifdef BS_LABELER_RECYCLE_COVER
-      // not run: a FREE-phase push and a label taken back from the free FIFO need a third cell
-      // row (MAX_HEIGHT >= 12), about 60 clocks, beyond what z3 reaches in minutes here
-      cover (f_free_free);
+      // three cell rows (run.sh labeler_recycle): a label taken back from the free FIFO, the
+      // reuse of a completed region's label within its frame (reached at clock 43)
       cover (f_alloc && alloc_pop);
+`endif
+`ifdef BS_LABELER_FREE_PUSH_COVER
+      // not run: a FREE-phase push (a merge's loser) was not reached within 42 clocks there
+      cover (f_free_free);
 `endif
       cover (f_is_trl && item_flags_o[BS_FLAG_MALFORMED]);
 `ifndef BS_LABELER_FORMAL_ONE_FRAME

@@ -61,7 +61,8 @@ case "$check" in
   labeler|labeler_frame|labeler_w32|labeler_recycle)
     # bs_labeler alone (flattened: z3 is about 2.5 times faster on it), its input contract assumed: 16 pixels (4 cells) wide, 2 cell rows, 4 labels, any frames (labeler);
     # the same with one frame right after reset (labeler_frame: deep enough for a REGION); one
-    # frame 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32)
+    # frame 32 pixels (8 cells) wide, where 4 labels can run out (labeler_w32); one frame of
+    # three cell rows, where a label is reused within the frame (labeler_recycle)
     files="bs_sdp_ram.v $(cd "$rtl" && ls bs_labeler*.v) $here/bs_formal_cell_stream.v"; top=bs_labeler; depth=14
     defines="-DBS_LABELER_STANDALONE"; flatten="flatten;"
     params="-set MAX_WIDTH 16 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
@@ -72,7 +73,7 @@ case "$check" in
       # one frame of three cell rows: a region of row 0 completes and its label is freed, and
       # row 2 takes it back from the free FIFO (label reuse within a frame)
       params="-set MAX_WIDTH 16 -set MAX_HEIGHT 12 -set MAX_LABELS 4"
-      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_RECYCLE_COVER"; depth=60
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_RECYCLE_COVER"; depth=46
     fi
     if [ "$check" = labeler_w32 ]; then
       params="-set MAX_WIDTH 32 -set MAX_HEIGHT 8 -set MAX_LABELS 4"

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
@@ -400,6 +401,7 @@ struct Reconstructor::Impl {
   std::vector<double> in_x, in_y, in_size;  // measured centroids and sizes
   std::vector<int> in_rows;                 // cell rows of each region's bounding box (0: unknown)
   std::vector<double> in_ux, in_uy;         // undistorted
+  std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
@@ -561,60 +563,16 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // Eq. 4.13's column model, copied into a local for the per-frame pass (the stores to the
-  // regions' records would otherwise reload each field from the Impl for every region).
-  struct ColumnModel {
-    const double* x;
-    const double* slope;
-    double y_ref, inv_pitch, theta_d;
-    int lx;
-    double guess_hi;  // lx + 0.5
-    double column_x(int xi, double y) const { return x[xi] + slope[xi] * (y - y_ref); }
-    // Eq. 4.13: the nearest column within θ_D, or kNone.
-    int assign(double px, double py) const {
-      if (lx == 1) return std::fabs(px - column_x(0, py)) <= theta_d ? 0 : kNone;
-      const double guess = (px - column_x(0, py)) * inv_pitch;
-      if (!(guess > -1.5 && guess < guess_hi)) return kNone;
-      int best = kNone;
-      double best_d = theta_d;
-      // floor(guess + 0.5) without the libm call: truncation, one less below zero (rounded > -1
-      // here, so truncation is off by one only below zero).
-      const double rounded = guess + 0.5;
-      const int g = static_cast<int>(rounded) - (rounded < 0 ? 1 : 0);
-      if (g > 0 && g < lx - 1) {
-        // All three neighbours exist (the usual case): the loop below unrolled, its distances
-        // and comparisons in the same order.
-        const double dy = py - y_ref;
-        const double d0 = std::fabs(px - (x[g - 1] + slope[g - 1] * dy));
-        const double d1 = std::fabs(px - (x[g] + slope[g] * dy));
-        const double d2 = std::fabs(px - (x[g + 1] + slope[g + 1] * dy));
-        if (d0 <= best_d) {
-          best_d = d0;
-          best = g - 1;
-        }
-        if (d1 <= best_d) {
-          best_d = d1;
-          best = g;
-        }
-        if (d2 <= best_d) best = g + 1;
-        return best;
-      }
-      for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
-        const double d = std::fabs(px - column_x(xi, py));
-        if (d <= best_d) {
-          best_d = d;
-          best = xi;
-        }
-      }
-      return best;
-    }
-  };
-
   // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
   // regions per column counted into col_begin[column + 1].
   void assign_columns(std::size_t n) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
+    // Eq. 4.13 for every region in one batch (four per step where the CPU has AVX2); a region
+    // without a size is given none below.
+    in_col.resize(n);
+    host::assign_columns(cm, n, in_ux.data(), in_uy.data(), in_col.data());
+    const int* const col = in_col.data();
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
@@ -623,7 +581,6 @@ struct Reconstructor::Impl {
     // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
     const double* const sz = in_size.data();
-    const double* const ux = in_ux.data();
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
     WorkSpot* const ws = work.data();
@@ -644,7 +601,7 @@ struct Reconstructor::Impl {
       w.tall = rows[i] > rows_limit;
       if (!(sz[i] > 0)) continue;
       w.uy = uy[i];
-      w.column = cm.assign(ux[i], uy[i]);
+      w.column = col[i];
       if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
     }
   }

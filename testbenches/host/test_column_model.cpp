@@ -1,0 +1,125 @@
+// The column assignment of Eq. 4.13 as the tracker runs it (column_model.hpp): the batch gives
+// ColumnModel::assign()'s column for every point, on the vector path (AVX2, where this CPU has
+// it) exactly as on the scalar one, including ties, edge columns, points off every column and
+// non-finite centroids.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "blinkspot/host/column_model.hpp"
+
+using namespace blinkspot::host;
+using bsp::kUnknown;
+
+namespace {
+
+struct Columns {
+  std::vector<double> x, slope;
+  ColumnModel model(double y_ref, double pitch, double theta_d) const {
+    const int lx = static_cast<int>(x.size());
+    return {x.data(), slope.data(), y_ref, 1.0 / pitch, theta_d, lx, lx + 0.5};
+  }
+};
+
+// Both batch functions against assign(), point by point.
+void require_batch_matches(const ColumnModel& m, const std::vector<double>& ux,
+                           const std::vector<double>& uy) {
+  const std::size_t n = ux.size();
+  std::vector<int> fast(n, -7), scalar(n, -7);
+  assign_columns(m, n, ux.data(), uy.data(), fast.data());
+  assign_columns_scalar(m, n, ux.data(), uy.data(), scalar.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    INFO("point " << i << " of " << n << " at (" << ux[i] << ", " << uy[i] << "), lx " << m.lx);
+    REQUIRE(scalar[i] == m.assign(ux[i], uy[i]));
+    REQUIRE(fast[i] == scalar[i]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE(
+    "column batch: the nearest column within theta_D on a hand-made model, ties to the "
+    "right-hand column") {
+  const Columns c{{100, 110, 120, 130}, {0, 0, 0, 0}};
+  const ColumnModel m = c.model(0, 10, 4);
+  // Midway between two columns both are 5 away, beyond theta_D = 4: none; with theta_D 6 the
+  // later column wins the tie (the scalar loop's `<=`).
+  const std::vector<double> ux = {100, 103.9, 104.1, 115, 126, 130, 134, 134.1, 95.9, 96.5, 0, 1e9};
+  const std::vector<double> uy(ux.size(), 0.0);
+  std::vector<int> col(ux.size());
+  assign_columns(m, ux.size(), ux.data(), uy.data(), col.data());
+  const std::vector<int> want = {0, 0,        kUnknown, kUnknown, 3,        3,
+                                 3, kUnknown, kUnknown, 0,        kUnknown, kUnknown};
+  REQUIRE(col == want);
+  const ColumnModel wide = c.model(0, 10, 6);
+  int tie = -7;
+  const double mid = 115, y0 = 0;
+  assign_columns(wide, 1, &mid, &y0, &tie);
+  REQUIRE(tie == 2);
+  require_batch_matches(wide, ux, uy);
+}
+
+TEST_CASE(
+    "column batch: vector and scalar paths agree point for point on random models, "
+    "sizes that are no multiple of four, edges, ties and non-finite points") {
+  INFO("vector path on this CPU: " << assign_columns_vectorized());
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int lx : {1, 2, 3, 4, 5, 16, 64}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const double pitch = 5 + 30 * unit(rng);
+      const double y_ref = 500 * unit(rng);
+      Columns c;
+      double x = 50 * unit(rng);
+      for (int xi = 0; xi < lx; ++xi) {
+        c.x.push_back(x);
+        c.slope.push_back((unit(rng) - 0.5) * 0.2);
+        x += pitch * (0.8 + 0.4 * unit(rng));
+      }
+      const double theta_d = trial % 5 == 0 ? 1e6 : pitch * (0.2 + 0.6 * unit(rng));
+      const ColumnModel m = c.model(y_ref, pitch, theta_d);
+      for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 13u, 1001u}) {
+        std::vector<double> ux(n), uy(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double y = 1000 * unit(rng);
+          uy[i] = y;
+          switch (i % 7) {
+            case 0:  // anywhere from three pitches left of the first column to right of the last
+              ux[i] = c.x[0] - 3 * pitch + (lx + 6) * pitch * unit(rng);
+              break;
+            case 1: {  // exactly on a column
+              const int xi = static_cast<int>(unit(rng) * lx) % lx;
+              ux[i] = m.column_x(xi, y);
+              break;
+            }
+            case 2: {  // exactly midway between two columns (a tie where they are parallel)
+              const int xi = static_cast<int>(unit(rng) * lx) % lx;
+              const int next = std::min(xi + 1, lx - 1);
+              ux[i] = 0.5 * (m.column_x(xi, y) + m.column_x(next, y));
+              break;
+            }
+            case 3:  // around the range limits of the guess
+              ux[i] = m.column_x(0, y) + pitch * (unit(rng) < 0.5 ? -1.5 : lx + 0.5) +
+                      (unit(rng) - 0.5) * 1e-9 * pitch;
+              break;
+            case 4:
+              ux[i] = (i / 7) % 3 == 0 ? nan : (i / 7) % 3 == 1 ? inf : -inf;
+              break;
+            case 5:
+              uy[i] = (i / 7) % 2 == 0 ? nan : inf;
+              ux[i] = c.x[0];
+              break;
+            default:  // far off
+              ux[i] = (unit(rng) - 0.5) * 1e12;
+              break;
+          }
+        }
+        require_batch_matches(m, ux, uy);
+      }
+    }
+  }
+}

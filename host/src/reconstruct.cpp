@@ -16,10 +16,6 @@
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace blinkspot::host {
 namespace {
 
@@ -313,22 +309,7 @@ struct PendingFrame {
   }
 };
 
-// The cell rows a region's bounding box spans (0 for an empty box).
-int cell_rows(const Region& r) { return r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0; }
-
 }  // namespace
-
-Spot spot_from_region(const Region& r) {
-  Spot s;
-  s.size = r.m00;
-  s.cell_rows = cell_rows(r);
-  if (r.m00 > 0) {
-    const double inv = 1.0 / r.m00;
-    s.x = static_cast<double>(r.m10) * inv;
-    s.y = static_cast<double>(r.m01) * inv;
-  }
-  return s;
-}
 
 std::size_t FrameResult::identified_count() const {
   std::size_t n = 0;
@@ -1604,63 +1585,8 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
-  // Through local pointers (the double stores could otherwise alias the vectors' own).
-  const Region* const regions = record.regions.data();
-  double* const x = m.in_x.data();
-  double* const y = m.in_y.data();
-  double* const size = m.in_size.data();
-  int* const rows = m.in_rows.data();
-  // The total is a sum of integers below 2^53 (each m00 < 2^32, at most 2^17 regions): exact in
-  // any order, so it is added up in two lanes.
-  double total = 0;
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  {
-    // Two regions per step, spot_from_region()'s arithmetic per lane (the same conversions,
-    // reciprocal and products, so bitwise its results), with one two-lane division instead of
-    // two scalar ones (the divider bounded this loop). A region's m00, m10, m01 are its first 12
-    // bytes; the 16-byte load also reads cell_x0 and cell_y0, inside the record.
-    static_assert(offsetof(Region, m00) == 0 && offsetof(Region, m10) == 4 &&
-                  offsetof(Region, m01) == 8 && sizeof(Region) >= 16);
-    const __m128i sign = _mm_set1_epi32(std::numeric_limits<std::int32_t>::min());
-    const __m128d two31 = _mm_set1_pd(2147483648.0), one = _mm_set1_pd(1.0);
-    const __m128d zero = _mm_setzero_pd();
-    // The low two 32-bit lanes as unsigned integers to doubles (exact): SSE2 converts signed
-    // ones, so flip the sign bit and add 2^31 back.
-    auto to_double = [&](__m128i v) {
-      return _mm_add_pd(_mm_cvtepi32_pd(_mm_xor_si128(v, sign)), two31);
-    };
-    __m128d sum = zero;
-    for (; i + 2 <= n; i += 2) {
-      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&regions[i]));
-      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&regions[i + 1]));
-      const __m128i lo = _mm_unpacklo_epi32(a, b);  // m00 a, m00 b, m10 a, m10 b
-      const __m128i hi = _mm_unpackhi_epi32(a, b);  // m01 a, m01 b, ...
-      const __m128d m00 = to_double(lo);
-      const __m128d m10 = to_double(_mm_srli_si128(lo, 8));
-      const __m128d m01 = to_double(hi);
-      // m00 = 0: no centroid (0, 0), as spot_from_region() leaves it; the masked lanes' inf and
-      // NaN are dropped.
-      const __m128d has = _mm_cmpgt_pd(m00, zero);
-      const __m128d inv = _mm_div_pd(one, m00);
-      _mm_storeu_pd(x + i, _mm_and_pd(has, _mm_mul_pd(m10, inv)));
-      _mm_storeu_pd(y + i, _mm_and_pd(has, _mm_mul_pd(m01, inv)));
-      _mm_storeu_pd(size + i, m00);
-      sum = _mm_add_pd(sum, m00);
-      rows[i] = cell_rows(regions[i]);
-      rows[i + 1] = cell_rows(regions[i + 1]);
-    }
-    total = _mm_cvtsd_f64(sum) + _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
-  }
-#endif
-  for (; i < n; ++i) {
-    const Spot s = spot_from_region(regions[i]);
-    x[i] = s.x;
-    y[i] = s.y;
-    size[i] = s.size;
-    rows[i] = s.cell_rows;
-    total += s.size;
-  }
+  const double total = spots_from_regions(record.regions.data(), n, m.in_x.data(), m.in_y.data(),
+                                          m.in_size.data(), m.in_rows.data());
   m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,

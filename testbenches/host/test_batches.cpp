@@ -1,14 +1,17 @@
-// The column assignment of Eq. 4.13 as the tracker runs it (column_model.hpp): the batch gives
-// ColumnModel::assign()'s column for every point, on the vector path (AVX2, where this CPU has
-// it) exactly as on the scalar one, including ties, edge columns, points off every column and
-// non-finite centroids.
+// The tracker's per-frame batch kernels against their one-at-a-time definitions, bit for bit on
+// this CPU's vector path (AVX2 where it has it): the record conversion (spots_from_regions()
+// against spot_from_region()) and the column assignment of Eq. 4.13 (column_model.hpp: the batch
+// against ColumnModel::assign(), including ties, edge columns, points off every column and
+// non-finite centroids).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "blinkspot/host/column_model.hpp"
+#include "blinkspot/host/reconstruct.hpp"
 
 using namespace blinkspot::host;
 using bsp::kUnknown;
@@ -120,6 +123,46 @@ TEST_CASE(
         }
         require_batch_matches(m, ux, uy);
       }
+    }
+  }
+}
+
+TEST_CASE(
+    "record conversion: spots_from_regions gives spot_from_region's spot for every region, "
+    "bit for bit, and the exact total size") {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::uint32_t> any;
+  std::uniform_int_distribution<int> cell(0, 511);
+  for (std::size_t n : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 9u, 253u, 4097u}) {
+    std::vector<blinkspot::Region> regions(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      blinkspot::Region& r = regions[i];
+      // Small and full-range moments, an empty region, the largest m00, an empty cell box.
+      const int kind = static_cast<int>(i % 5);
+      r.m00 = kind == 0 ? 0u : kind == 1 ? 0xFFFFFFFFu : kind == 2 ? 1u + any(rng) % 300 : any(rng);
+      r.m10 = kind == 2 ? r.m00 * (any(rng) % 2048) : any(rng);
+      r.m01 = any(rng);
+      r.cell_x0 = static_cast<std::uint16_t>(cell(rng));
+      r.cell_x1 = static_cast<std::uint16_t>(cell(rng));
+      r.cell_y0 = static_cast<std::uint16_t>(kind == 3 ? 65535 : cell(rng));
+      r.cell_y1 = static_cast<std::uint16_t>(kind == 4 ? 65535 : cell(rng));
+    }
+    for (const bool portable : {false, true}) {
+      std::vector<double> x(n, -1), y(n, -1), size(n, -1);
+      std::vector<int> rows(n, -1);
+      const double total = (portable ? spots_from_regions_portable : spots_from_regions)(
+          regions.data(), n, x.data(), y.data(), size.data(), rows.data());
+      double want_total = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        INFO("region " << i << " of " << n << (portable ? ", portable path" : ""));
+        const Spot s = spot_from_region(regions[i]);
+        REQUIRE(std::memcmp(&x[i], &s.x, sizeof(double)) == 0);
+        REQUIRE(std::memcmp(&y[i], &s.y, sizeof(double)) == 0);
+        REQUIRE(size[i] == s.size);
+        REQUIRE(rows[i] == s.cell_rows);
+        want_total += s.size;
+      }
+      REQUIRE(total == want_total);
     }
   }
 }

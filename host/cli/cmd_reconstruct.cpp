@@ -207,7 +207,7 @@ int run_reconstruct(const std::vector<std::string>& argv) {
           if (r) waiting.pop_front();
         }
       }
-      frames.clear();
+      rec.recycle(frames);  // their memory serves the next frames
     };
 
     auto last_progress = Clock::now();

@@ -43,6 +43,9 @@ constexpr double kFallbackDepthPerBaseline = 10.0;
 constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
+// recycle() keeps at most this many spot arrays: more than the K_f + 1 frames that one push()
+// or flush() can return at once are needed only by a caller that holds results back.
+constexpr std::size_t kMaxSpareResults = 64;
 
 // What the frame order τ of a frame makes of its blink-state step (Eq. 4.18): unknown (no
 // step), the start bit (small reference), the end bit (large reference), or an ID frame
@@ -404,6 +407,9 @@ struct Reconstructor::Impl {
   std::vector<int> tri_spot;
   std::vector<double> tri_cx, tri_cy, tri_px, tri_py, tri_x, tri_y, tri_z, tri_res;
   std::vector<std::uint8_t> tri_ok;
+  // Spot arrays handed back by recycle(), reused by finalize() with their old size and
+  // contents (every field of every record is written again). At most kMaxSpareResults.
+  std::vector<std::vector<SpotResult>> spare_results;
   // Duplicate-ID detection without clearing a table per frame.
   std::uint64_t serial = 0;
   // Per spot ID: the serial of the latest frame in which a region claimed it. final_ids() only
@@ -1183,6 +1189,10 @@ struct Reconstructor::Impl {
     fr.frame_index = pf.frame_index;
     fr.tau = pf.tau;
     fr.complete = pf.complete;
+    if (!spare_results.empty()) {
+      fr.spots.swap(spare_results.back());
+      spare_results.pop_back();
+    }
     fr.spots.resize(n);
     // The records in one pass, each region's point and T22 with it: the regions that kept an ID
     // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
@@ -1218,6 +1228,10 @@ struct Reconstructor::Impl {
       r.y_c = y_c[i];
       r.size = size[i];
       r.xi = st[i].column;
+      // A recycled record holds an earlier frame's values: every field is written.
+      r.has_point = false;
+      r.point = cv::Vec3d();
+      r.residual = 0.0;
       int eta = eta_final[i];
       if (eta != kNone && points_on) {
         const std::size_t e = j++;
@@ -1608,6 +1622,13 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
   m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }
+void Reconstructor::recycle(std::vector<FrameResult>& done) {
+  auto& spare = impl_->spare_results;
+  for (FrameResult& f : done)
+    if (spare.size() < kMaxSpareResults && f.spots.capacity() > 0)
+      spare.push_back(std::move(f.spots));
+  done.clear();
+}
 double Reconstructor::column_x(int xi, double y) const { return impl_->column_x(xi, y); }
 int Reconstructor::row_order() const { return impl_->order; }
 int Reconstructor::latency_frames() const { return impl_->cfg.tracking.k_f; }

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
         wall.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
         regions += recs[static_cast<std::size_t>(k)].regions.size();
       }
-      out.clear();
+      rec.recycle(out);  // (outside the timed call: what a streaming caller does)
     }
     std::sort(us.begin(), us.end());
     std::sort(wall.begin(), wall.end());

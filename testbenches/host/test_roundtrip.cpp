@@ -157,3 +157,73 @@ TEST_CASE("a spot jumping half a row pitch at a depth edge keeps its ID (docs/ho
     REQUIRE(wrong > 0);
   }
 }
+
+TEST_CASE(
+    "recycle: results handed back and reused give every frame the same records as fresh "
+    "ones, with no stale point, ID or region left from an earlier frame") {
+  const Rig rig = make_rig();
+  Motion m;
+  m.amplitude = 15.0;
+  m.period = 150.0;
+  // Faults that vary the region count and the identified share from frame to frame, so that a
+  // reused array is longer or shorter than the frame and its old records had points and IDs
+  // where the new ones have none.
+  Faults f;
+  f.missing = 0.05;
+  f.split = 0.02;
+  f.strays = 3.0;
+  f.size_jitter = 4.0;
+  f.xy_jitter = 0.3;
+  f.occ_xi0 = 2;
+  f.occ_xi1 = 9;
+  f.occ_eta0 = 0;
+  f.occ_eta1 = 12;
+  f.occ_k0 = 100;
+  f.occ_k1 = 140;
+  Generator gen(rig, m, f, 3);
+  const HostConfig cfg = config_for(rig);
+  Reconstructor fresh(cfg, rig.calib), reused(cfg, rig.calib);
+  std::vector<FrameResult> a, b;
+  std::size_t frames = 0, points = 0;
+  auto same = [&]() {
+    REQUIRE(a.size() == b.size());
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      const FrameResult& x = a[j];
+      const FrameResult& y = b[j];
+      INFO("frame " << x.frame_index);
+      REQUIRE(x.frame_index == y.frame_index);
+      REQUIRE(x.tau == y.tau);
+      REQUIRE(x.complete == y.complete);
+      REQUIRE(x.spots.size() == y.spots.size());
+      for (std::size_t i = 0; i < x.spots.size(); ++i) {
+        const SpotResult& p = x.spots[i];
+        const SpotResult& q = y.spots[i];
+        REQUIRE(p.region == q.region);
+        REQUIRE(p.x_c == q.x_c);
+        REQUIRE(p.y_c == q.y_c);
+        REQUIRE(p.size == q.size);
+        REQUIRE(p.xi == q.xi);
+        REQUIRE(p.eta == q.eta);
+        REQUIRE(p.has_point == q.has_point);
+        REQUIRE(p.point == q.point);
+        REQUIRE(p.residual == q.residual);
+        points += p.has_point ? 1 : 0;
+      }
+      ++frames;
+    }
+    a.clear();
+    reused.recycle(b);
+    REQUIRE(b.empty());
+  };
+  for (int k = 0; k < 400; ++k) {
+    const blinkspot::Record r = Generator::to_record(gen.frame(k), rig.calib.camera_size.width);
+    fresh.push(r, a);
+    reused.push(r, b);
+    same();
+  }
+  fresh.flush(a);
+  reused.flush(b);
+  same();
+  REQUIRE(frames == 400);
+  REQUIRE(points > 50000);
+}

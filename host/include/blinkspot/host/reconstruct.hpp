@@ -91,6 +91,10 @@ class Reconstructor {
                   std::vector<FrameResult>& out);
   // End of stream: the frames still waiting for their future frames, with what there is.
   void flush(std::vector<FrameResult>& out);
+  // Empties `done` (results the caller has finished with), keeping their spot arrays for later
+  // frames: a caller that hands its results back instead of clearing them makes a steady stream
+  // allocate nothing per frame. Optional; any results may be handed back, in any order.
+  void recycle(std::vector<FrameResult>& done);
 
   // X_c^xi of every column at camera row y (undistorted pixels).
   double column_x(int xi, double y) const;

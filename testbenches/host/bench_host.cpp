@@ -2,7 +2,9 @@
 // triangulation: Reconstructor::push on a record) at 16x16, 32x32 and 64x64 spots, on the
 // synthetic moving-plane scene of synthetic.hpp with the thesis's parameters (K_p = K_f = 18).
 // bench_host [FRAMES [SPOTS]] runs one case only. Prints the median and the 90th percentile over
-// FRAMES frames, after a warm-up. Not a test: docs/results/performance.md quotes its output.
+// FRAMES frames, after a warm-up, and first what the clock reads add to each frame's figure.
+// Results are handed back with Reconstructor::recycle(), as a streaming caller does. Not a test:
+// docs/results/performance.md quotes its output.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,6 +39,19 @@ int main(int argc, char** argv) {
   // Optional: only the case with this many spots per axis.
   const int only = argc > 2 ? std::atoi(argv[2]) : 0;
   const Case cases[] = {{16, 512, 7, 0, 0}, {32, 1024, 8, 0, 100}, {64, 2048, 8, 1140, 100}};
+  {
+    // What the timing itself adds to each frame's figure (the two clock reads around an empty
+    // interval; the thread CPU clock is a system call, not a vDSO read): printed, not subtracted.
+    std::vector<double> empty;
+    for (int i = 0; i < 10000; ++i) {
+      const double c0 = cpu_us();
+      const double c1 = cpu_us();
+      empty.push_back(c1 - c0);
+    }
+    std::sort(empty.begin(), empty.end());
+    std::printf("# timer: an empty interval measures %.2f us (median of 10000)\n",
+                empty[empty.size() / 2]);
+  }
   std::printf("%-8s %8s %10s %10s %10s %10s %12s %7s\n", "spots", "regions", "cpu_med_us",
               "cpu_p90_us", "ns/spot", "wall_med_us", "identified", "frames");
   for (const Case& c : cases) {

@@ -1,8 +1,7 @@
-// The tracker's per-frame batch kernels against their one-at-a-time definitions, bit for bit on
-// this CPU's vector path (AVX2 where it has it): the record conversion (spots_from_regions()
-// against spot_from_region()) and the column assignment of Eq. 4.13 (column_model.hpp: the batch
-// against ColumnModel::assign(), including ties, edge columns, points off every column and
-// non-finite centroids).
+// The tracker's per-frame batch kernels against their one-at-a-time definitions, bit for bit:
+// the record conversion (spots_from_regions() against spot_from_region(), SSE2) and the column
+// assignment of Eq. 4.13 (column_model.hpp: the batch against ColumnModel::assign(), including
+// ties, edge columns, points off every column and non-finite centroids).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -147,22 +146,20 @@ TEST_CASE(
       r.cell_y0 = static_cast<std::uint16_t>(kind == 3 ? 65535 : cell(rng));
       r.cell_y1 = static_cast<std::uint16_t>(kind == 4 ? 65535 : cell(rng));
     }
-    for (const bool portable : {false, true}) {
-      std::vector<double> x(n, -1), y(n, -1), size(n, -1);
-      std::vector<int> rows(n, -1);
-      const double total = (portable ? spots_from_regions_portable : spots_from_regions)(
-          regions.data(), n, x.data(), y.data(), size.data(), rows.data());
-      double want_total = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        INFO("region " << i << " of " << n << (portable ? ", portable path" : ""));
-        const Spot s = spot_from_region(regions[i]);
-        REQUIRE(std::memcmp(&x[i], &s.x, sizeof(double)) == 0);
-        REQUIRE(std::memcmp(&y[i], &s.y, sizeof(double)) == 0);
-        REQUIRE(size[i] == s.size);
-        REQUIRE(rows[i] == s.cell_rows);
-        want_total += s.size;
-      }
-      REQUIRE(total == want_total);
+    std::vector<double> x(n, -1), y(n, -1), size(n, -1);
+    std::vector<int> rows(n, -1);
+    const double total =
+        spots_from_regions(regions.data(), n, x.data(), y.data(), size.data(), rows.data());
+    double want_total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      INFO("region " << i << " of " << n);
+      const Spot s = spot_from_region(regions[i]);
+      REQUIRE(std::memcmp(&x[i], &s.x, sizeof(double)) == 0);
+      REQUIRE(std::memcmp(&y[i], &s.y, sizeof(double)) == 0);
+      REQUIRE(size[i] == s.size);
+      REQUIRE(rows[i] == s.cell_rows);
+      want_total += s.size;
     }
+    REQUIRE(total == want_total);
   }
 }

@@ -29,13 +29,10 @@ struct Spot {
 // Spot from a record entry: (m10 / m00, m01 / m00), m00, cell_y1 - cell_y0 + 1.
 Spot spot_from_region(const Region& r);
 // spot_from_region() for regions[0 .. n): the spots' x, y, size and cell_rows into four arrays
-// of n; returns the sum of the sizes (exact: integers below 2^53). Two or four regions per step
-// (SSE2, AVX2 where the CPU has it), bit for bit spot_from_region()'s results.
+// of n; returns the sum of the sizes (exact: integers below 2^53). Two regions per step with
+// SSE2, bit for bit spot_from_region()'s results.
 double spots_from_regions(const Region* regions, std::size_t n, double* x, double* y, double* size,
                           int* cell_rows);
-// The same without AVX2 (SSE2 where there is SSE2): the path of CPUs without AVX2, tested here.
-double spots_from_regions_portable(const Region* regions, std::size_t n, double* x, double* y,
-                                   double* size, int* cell_rows);
 
 struct SpotResult {
   int region = -1;   // index of the region in its frame's record (or spot list)

@@ -6,6 +6,12 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The AVX2 paths are compiled for their own target (function attributes) and chosen at run time,
+// so the library as a whole still runs on any x86-64.
+#if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
+#define BLINKSPOT_X86_DISPATCH 1
+#include <immintrin.h>
+#endif
 
 namespace blinkspot::host {
 
@@ -104,6 +110,81 @@ struct Weights {
                                (n00[2 + xy] * w01 + n10[2 + xy] * w11));
   }
 };
+
+#if defined(BLINKSPOT_X86_DISPATCH)
+// Read once at load time; before that (a static initializer elsewhere calling in) it is false,
+// which only selects the SSE2 path.
+const bool kHasAvx2 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+
+// The table's constants for the AVX2 batch.
+struct TableView {
+  const float* grid;
+  double inv, last_u, last_v;
+  int gw;
+};
+
+// Four points per step: (gu, gv), the bounds test, the cell and (fu, fv) as four double lanes,
+// each node's (dx, dy) float pair fetched for the four points by one 64-bit gather, and the
+// weights and products as eight float lanes (a point's X and Y side by side). Each lane does
+// Weights' operations in its order (the target has no FMA, so nothing is contracted), so the
+// results are bitwise the per-point undistort_fast(). A group with a point outside the table
+// goes to `outside` point by point (the table where it reaches, else the iteration). Returns the
+// number of points done (a multiple of four).
+template <class Outside>
+__attribute__((target("avx2"))) std::size_t undistort_avx2(const TableView& t, std::size_t n,
+                                                           const double* x, const double* y,
+                                                           double* ux, double* uy,
+                                                           Outside& outside) {
+  const __m256d inv = _mm256_set1_pd(t.inv), last_u = _mm256_set1_pd(t.last_u),
+                last_v = _mm256_set1_pd(t.last_v), zero = _mm256_setzero_pd();
+  const __m128i gw = _mm_set1_epi32(t.gw);
+  // The gathers with an explicit mask and source: the unmasked intrinsic's undefined source
+  // draws GCC 12's -Wmaybe-uninitialized.
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256i pairs = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);  // a point's weight twice
+  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);  // the four X, then the Y
+  // A node's (dx, dy) as one 64-bit element: the right neighbour is the next one, the node
+  // below gw further.
+  const double* n00 = reinterpret_cast<const double*>(t.grid);
+  const double *n01 = n00 + 1, *n10 = n00 + t.gw, *n11 = n10 + 1;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d mx = _mm256_loadu_pd(x + i), my = _mm256_loadu_pd(y + i);
+    const __m256d gu = _mm256_mul_pd(mx, inv), gv = _mm256_mul_pd(my, inv);
+    const __m256d inside = _mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(gu, zero, _CMP_GE_OQ), _mm256_cmp_pd(gv, zero, _CMP_GE_OQ)),
+        _mm256_and_pd(_mm256_cmp_pd(gu, last_u, _CMP_LT_OQ),
+                      _mm256_cmp_pd(gv, last_v, _CMP_LT_OQ)));
+    if (_mm256_movemask_pd(inside) != 15) {
+      for (std::size_t k = i; k < i + 4; ++k) outside(k);
+      continue;
+    }
+    const __m128i iu = _mm256_cvttpd_epi32(gu), iv = _mm256_cvttpd_epi32(gv);
+    const __m256d fu = _mm256_sub_pd(gu, _mm256_cvtepi32_pd(iu));
+    const __m256d fv = _mm256_sub_pd(gv, _mm256_cvtepi32_pd(iv));
+    const __m128i node = _mm_add_epi32(_mm_mullo_epi32(iv, gw), iu);
+    const __m256 a00 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n00, node, all, 8));
+    const __m256 a01 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n01, node, all, 8));
+    const __m256 a10 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n10, node, all, 8));
+    const __m256 a11 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n11, node, all, 8));
+    const __m256 u = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(fu)), pairs);
+    const __m256 v = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(fv)), pairs);
+    const __m256 ou = _mm256_sub_ps(one, u), ov = _mm256_sub_ps(one, v);
+    const __m256 w00 = _mm256_mul_ps(ou, ov), w01 = _mm256_mul_ps(u, ov);
+    const __m256 w10 = _mm256_mul_ps(ou, v), w11 = _mm256_mul_ps(u, v);
+    const __m256 d = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a00, w00), _mm256_mul_ps(a10, w10)),
+                                   _mm256_add_ps(_mm256_mul_ps(a01, w01), _mm256_mul_ps(a11, w11)));
+    const __m256 dxy = _mm256_permutevar8x32_ps(d, split);
+    _mm256_storeu_pd(ux + i, _mm256_add_pd(mx, _mm256_cvtps_pd(_mm256_castps256_ps128(dxy))));
+    _mm256_storeu_pd(uy + i, _mm256_add_pd(my, _mm256_cvtps_pd(_mm256_extractf128_ps(dxy, 1))));
+  }
+  return i;
+}
+#endif
 
 }  // namespace
 
@@ -218,6 +299,12 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
       iterate(i);
   };
   std::size_t i = 0;
+#if defined(BLINKSPOT_X86_DISPATCH)
+  if (kHasAvx2 && has_grid) {
+    const TableView table{grid, inv, last_u, last_v, gw};
+    i = undistort_avx2(table, n, x, y, ux, uy, one);
+  }
+#endif
   for (; i + 2 <= n; i += 2) {
     const Lookup a = locate(i), b = locate(i + 1);
     if (a.inside && b.inside) {

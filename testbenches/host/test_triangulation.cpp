@@ -195,7 +195,10 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
   const Triangulator t(c, 1e-12, 50, 4);
   std::mt19937 rng(6);
   // Inside the table, on its last cells and outside it (the iterated fallback); odd, so that the
-  // batch's pairs (both inside, or one of them outside) and a last point alone all run.
+  // batch's pairs (both inside, or one of them outside) and a last point alone all run. Where
+  // the CPU has AVX2, groups of four (all inside, or one of them outside) run first and the
+  // batches of n - 1, n - 2 and n - 3 points below leave tails of 0, 3 and 2 points to the
+  // pairs.
   std::uniform_real_distribution<double> u(-3.0, 515.0);
   const std::size_t n = 2001;
   std::vector<cv::Point2d> pts(n);
@@ -204,6 +207,19 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
     pts[i] = {u(rng), u(rng)};
     x[i] = pts[i].x;
     y[i] = pts[i].y;
+  }
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  WARN("AVX2 batch path " << (__builtin_cpu_supports("avx2") ? "runs" : "does not run") << " here");
+#endif
+  for (std::size_t m : {n - 3, n - 2, n - 1, std::size_t(3)}) {
+    std::vector<double> mx(m), my(m);
+    t.undistort_fast(m, x.data(), y.data(), mx.data(), my.data());
+    for (std::size_t i = 0; i < m; ++i) {
+      const cv::Point2d one = t.undistort_fast(pts[i]);
+      INFO("batch of " << m << ", point " << i);
+      REQUIRE(mx[i] == one.x);
+      REQUIRE(my[i] == one.y);
+    }
   }
   t.undistort_fast(n, x.data(), y.data(), bx.data(), by.data());
   std::vector<cv::Point2d> ref;

@@ -432,6 +432,13 @@ bool Triangulator::triangulate(cv::Point2d camera, const ProjectorRows& pr, cv::
 
 namespace {
 
+// Inlined whatever the optimization level (the AVX-512 lane type's operations must be).
+#if defined(__GNUC__)
+#define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define BLINKSPOT_ALWAYS_INLINE inline
+#endif
+
 #if defined(__SSE2__)
 // Two doubles in one SSE2 register (every x86-64 CPU has SSE2): the batch kernel below runs on
 // these two lanes at a time. Each operation rounds exactly as its scalar counterpart does.
@@ -504,6 +511,52 @@ template <class L>
 struct Interleaved {
   L a, b;
 };
+// Eight doubles in one GCC vector, for the AVX-512 copy of the batch (triangulate_batch_avx512)
+// only, where every operation is one 512-bit instruction.
+typedef double Doubles8 __attribute__((vector_size(64)));
+typedef long long Mask8 __attribute__((vector_size(64)));
+struct Lanes8w {
+  Doubles8 v;
+};
+// The lanes' bits, as AVX-512 comparisons give them.
+struct Lanes8wMask {
+  __mmask8 m;
+};
+// (Passed and returned only within always-inlined code, up to the AVX-512 batch below: GCC's
+// -Wpsabi note on the ABI of 64-byte vector arguments outside AVX-512 code does not apply, and
+// host/CMakeLists.txt turns it off for this file.)
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator+(Lanes8w a, Lanes8w b) { return {a.v + b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator-(Lanes8w a, Lanes8w b) { return {a.v - b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator*(Lanes8w a, Lanes8w b) { return {a.v * b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator/(Lanes8w a, Lanes8w b) { return {a.v / b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w splat(double x, Lanes8w) {
+  return {Doubles8{x, x, x, x, x, x, x, x}};
+}
+// The square root and the comparisons by GCC's builtins, not the intrinsics: an intrinsic needs
+// the AVX-512 target on the function that calls it, and these are inlined into the
+// lane-type-generic kernel (whose own target is the default), which is only ever inlined into
+// the AVX-512 batch. (Generic vector comparisons of 64-byte vectors became one scalar compare
+// per lane there.)
+BLINKSPOT_ALWAYS_INLINE Lanes8w lanes_sqrt(Lanes8w a) {
+  return {
+      __builtin_ia32_sqrtpd512_mask(a.v, a.v, static_cast<__mmask8>(-1), _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask regular_mask(Lanes8w det, Lanes8w bound) {
+  const long long abs_bits = 0x7FFFFFFFFFFFFFFF;
+  const Mask8 abs8 = {abs_bits, abs_bits, abs_bits, abs_bits,
+                      abs_bits, abs_bits, abs_bits, abs_bits};
+  const Doubles8 magnitude = reinterpret_cast<Doubles8>(reinterpret_cast<Mask8>(det.v) & abs8);
+  return {__builtin_ia32_cmppd512_mask(magnitude, bound.v, _CMP_GT_OQ, static_cast<__mmask8>(-1),
+                                       _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask finite_mask(Lanes8w x) {
+  return {__builtin_ia32_cmppd512_mask(x.v - x.v, Doubles8{}, _CMP_EQ_OQ, static_cast<__mmask8>(-1),
+                                       _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask operator&(Lanes8wMask a, Lanes8wMask b) {
+  return {static_cast<__mmask8>(a.m & b.m)};
+}
+
 using Lanes8 = Interleaved<Lanes4>;
 using Lanes8Mask = Interleaved<Lanes4Mask>;
 inline Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
@@ -563,17 +616,11 @@ struct KernelConstants {
   }
 };
 
-// Always inlined: as a call (GCC's choice for a body this long) it passed and returned every
-// lane through memory, and it would run as SSE2 code inside the AVX copy of the batch.
-#if defined(__GNUC__)
-#define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
-#else
-#define BLINKSPOT_ALWAYS_INLINE inline
-#endif
-
 // One lane type T (double, or two, four or eight lanes): the point (x0, x1, x2) and its
 // residual from the ideal camera pixel (u, v) and the projector pixel (s, t). Returns the
-// success mask (regular normal equations, finite point and residual).
+// success mask (regular normal equations, finite point and residual). Always inlined: as a call
+// (GCC's choice for a body this long) it passed and returned every lane through memory, and it
+// would run as SSE2 code inside the AVX copy of the batch.
 template <class T>
 BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t,
                                                T& x0, T& x1, T& x2, T& res) {
@@ -706,11 +753,78 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   }
 }
 
+#if defined(BLINKSPOT_LANES4)
+const bool kHasAvx512 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+}();
+
+// The batch as triangulate_batch's FMA copy computes it, eight points per 512-bit vector, the
+// last group with masked loads and stores (the lanes beyond n compute on zeros and are never
+// stored). Same source expressions, so GCC fuses the same products: the results are bitwise the
+// FMA copy's. One group per step: two interleaved (as Lanes8 does with four lanes) spilled more
+// of the 32 registers and ran no faster (in a loop over 253 points, 1.19-1.21 us against
+// 1.18-1.20; 4,055 points: 17.8-18.2 against 17.3-17.5 us).
+#define BLINKSPOT_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl,avx2,fma")))
+// (Helpers with the batch's target, not lambdas: a lambda does not inherit it.)
+BLINKSPOT_AVX512 BLINKSPOT_ALWAYS_INLINE Lanes8w load8(const double* p, __mmask8 lanes) {
+  return Lanes8w{static_cast<Doubles8>(_mm512_maskz_loadu_pd(lanes, p))};
+}
+struct Outputs {
+  double *px, *py, *pz, *residual;
+  std::uint8_t* ok;
+};
+BLINKSPOT_AVX512 BLINKSPOT_ALWAYS_INLINE void store8(const Outputs& out, std::size_t j,
+                                                     __mmask8 lanes, Lanes8w x0, Lanes8w x1,
+                                                     Lanes8w x2, Lanes8w res, Lanes8wMask good) {
+  _mm512_mask_storeu_pd(out.px + j, lanes, x0.v);
+  _mm512_mask_storeu_pd(out.py + j, lanes, x1.v);
+  _mm512_mask_storeu_pd(out.pz + j, lanes, x2.v);
+  _mm512_mask_storeu_pd(out.residual + j, lanes, res.v);
+  _mm_mask_storeu_epi8(out.ok + j, lanes, _mm_maskz_set1_epi8(good.m, 1));
+}
+BLINKSPOT_AVX512 void triangulate_batch_avx512(const cv::Matx34d& proj_in_camera,
+                                               const cv::Matx34d& camera_to_world, std::size_t n,
+                                               const double* cam_x, const double* cam_y,
+                                               const double* proj_x, const double* proj_y,
+                                               const Outputs& out) {
+  const KernelConstants<Lanes8w> k8(proj_in_camera, camera_to_world);
+  std::size_t i = 0;
+  // An odd last point alone in double, as triangulate_batch does: GCC fuses that copy's scalar
+  // expressions slightly differently from its vector ones, and this keeps the results bitwise.
+  const std::size_t even = n & ~std::size_t(1);
+  for (; i < even; i += 8) {
+    const __mmask8 lanes =
+        even - i >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (even - i)) - 1);
+    Lanes8w x0, x1, x2, res;
+    const auto good =
+        triangulate_lanes(k8, load8(cam_x + i, lanes), load8(cam_y + i, lanes),
+                          load8(proj_x + i, lanes), load8(proj_y + i, lanes), x0, x1, x2, res);
+    store8(out, i, lanes, x0, x1, x2, res, good);
+  }
+  if (even < n) {
+    const KernelConstants<double> k1(proj_in_camera, camera_to_world);
+    const std::size_t j = even;
+    out.ok[j] = static_cast<std::uint8_t>(triangulate_lanes(k1, cam_x[j], cam_y[j], proj_x[j],
+                                                            proj_y[j], out.px[j], out.py[j],
+                                                            out.pz[j], out.residual[j]));
+  }
+}
+#endif
+
 }  // namespace
 
 void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
                                const double* proj_x, const double* proj_y, double* px, double* py,
                                double* pz, double* residual, std::uint8_t* ok) const {
+#if defined(BLINKSPOT_LANES4)
+  if (kHasAvx512) {
+    triangulate_batch_avx512(proj_in_camera_, camera_to_world_, n, cam_x, cam_y, proj_x, proj_y,
+                             {px, py, pz, residual, ok});
+    return;
+  }
+#endif
   triangulate_batch(proj_in_camera_, camera_to_world_, n, cam_x, cam_y, proj_x, proj_y, px, py, pz,
                     residual, ok);
 }

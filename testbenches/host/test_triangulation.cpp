@@ -163,31 +163,41 @@ TEST_CASE(
   cx[n - 6] = std::numeric_limits<double>::quiet_NaN();
   cx[n - 2] = std::numeric_limits<double>::quiet_NaN();
   cy[n - 1] = std::numeric_limits<double>::infinity();
-  t.triangulate(n, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
-                res.data(), ok.data());
-  // The batch solves the same least squares in the camera's coordinates (and with fused
-  // multiply-adds where the CPU has them): the same point but for the rounding.
-  std::size_t failed = 0;
-  double max_point = 0, max_residual = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    cv::Vec3d X;
-    double r = 0;
-    const bool good = t.triangulate(cv::Point2d(cx[i], cy[i]), cv::Point2d(sx[i], sy[i]), X, r);
-    INFO("point " << i);
-    REQUIRE(good == (ok[i] != 0));
-    if (!good) {
-      ++failed;
-      continue;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  WARN("AVX-512 batch path " << (__builtin_cpu_supports("avx512f") ? "runs" : "does not run")
+                             << " here");
+#endif
+  // Also n - 1 and n - 7 points: where the CPU has AVX-512, groups of eight run, the last one
+  // masked to 6, 6 and no lanes, and a last odd point alone in double (n, n - 7).
+  for (const std::size_t m : {n, n - 1, n - 7}) {
+    t.triangulate(m, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
+                  res.data(), ok.data());
+    // The batch solves the same least squares in the camera's coordinates (and with fused
+    // multiply-adds where the CPU has them): the same point but for the rounding.
+    std::size_t failed = 0;
+    double max_point = 0, max_residual = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      cv::Vec3d X;
+      double r = 0;
+      const bool good = t.triangulate(cv::Point2d(cx[i], cy[i]), cv::Point2d(sx[i], sy[i]), X, r);
+      INFO("batch of " << m << ", point " << i);
+      REQUIRE(good == (ok[i] != 0));
+      if (!good) {
+        ++failed;
+        continue;
+      }
+      max_point = std::max(
+          {max_point, std::fabs(px[i] - X(0)), std::fabs(py[i] - X(1)), std::fabs(pz[i] - X(2))});
+      max_residual = std::max(max_residual, std::fabs(res[i] - r));
     }
-    max_point = std::max(
-        {max_point, std::fabs(px[i] - X(0)), std::fabs(py[i] - X(1)), std::fabs(pz[i] - X(2))});
-    max_residual = std::max(max_residual, std::fabs(res[i] - r));
+    INFO("batch of " << m << ": largest difference: point " << max_point << " mm, residual "
+                     << max_residual << " px");
+    WARN("batch of " << m << ": largest difference: point " << max_point << " mm, residual "
+                     << max_residual << " px");
+    REQUIRE(max_point < 1e-9);
+    REQUIRE(max_residual < 1e-9);
+    REQUIRE(failed == (m == n ? 5u : m == n - 1 ? 4u : 2u));
   }
-  INFO("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
-  WARN("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
-  REQUIRE(max_point < 1e-9);
-  REQUIRE(max_residual < 1e-9);
-  REQUIRE(failed == 5);
 }
 
 TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 px of OpenCV") {

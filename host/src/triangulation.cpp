@@ -127,12 +127,15 @@ struct TableView {
 };
 
 // Four points per step: (gu, gv), the bounds test, the cell and (fu, fv) as four double lanes,
-// each node's (dx, dy) float pair fetched for the four points by one 64-bit gather, and the
-// weights and products as eight float lanes (a point's X and Y side by side). Each lane does
-// Weights' operations in its order (the target has no FMA, so nothing is contracted), so the
-// results are bitwise the per-point undistort_fast(). A group with a point outside the table
-// goes to `outside` point by point (the table where it reaches, else the iteration). Returns the
-// number of points done (a multiple of four).
+// the weights and products as eight float lanes, two points per vector in the layout of the
+// SSE2 pairs below (a cell's row: two nodes' (dx, dy)). Each lane does Weights' operations in
+// its order (the target has no FMA, so nothing is contracted), so the results are bitwise the
+// per-point undistort_fast(). The nodes by eight 16-byte loads, not 64-bit gathers (one per
+// node for the four points): those took four instructions fewer per point (4.2 k against 6.2 k
+// per 253) but ran slower, 0.77 against 0.72 us per 253 points and 13.0 against 11.0 us per
+// 4,055 in a loop. A group with a point outside the table goes to `outside` point by point (the
+// table where it reaches, else the iteration). Returns the number of points done (a multiple of
+// four).
 template <class Outside>
 __attribute__((target("avx2"))) std::size_t undistort_avx2(const TableView& t, std::size_t n,
                                                            const double* x, const double* y,
@@ -141,16 +144,8 @@ __attribute__((target("avx2"))) std::size_t undistort_avx2(const TableView& t, s
   const __m256d inv = _mm256_set1_pd(t.inv), last_u = _mm256_set1_pd(t.last_u),
                 last_v = _mm256_set1_pd(t.last_v), zero = _mm256_setzero_pd();
   const __m128i gw = _mm_set1_epi32(t.gw);
-  // The gathers with an explicit mask and source: the unmasked intrinsic's undefined source
-  // draws GCC 12's -Wmaybe-uninitialized.
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256i pairs = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);  // a point's weight twice
-  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);  // the four X, then the Y
-  // A node's (dx, dy) as one 64-bit element: the right neighbour is the next one, the node
-  // below gw further.
-  const double* n00 = reinterpret_cast<const double*>(t.grid);
-  const double *n01 = n00 + 1, *n10 = n00 + t.gw, *n11 = n10 + 1;
+  const __m128 one = _mm_set1_ps(1.0f);
+  const std::size_t row = 2 * static_cast<std::size_t>(t.gw);
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4) {
     const __m256d mx = _mm256_loadu_pd(x + i), my = _mm256_loadu_pd(y + i);
@@ -167,18 +162,45 @@ __attribute__((target("avx2"))) std::size_t undistort_avx2(const TableView& t, s
     const __m256d fu = _mm256_sub_pd(gu, _mm256_cvtepi32_pd(iu));
     const __m256d fv = _mm256_sub_pd(gv, _mm256_cvtepi32_pd(iv));
     const __m128i node = _mm_add_epi32(_mm_mullo_epi32(iv, gw), iu);
-    const __m256 a00 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n00, node, all, 8));
-    const __m256 a01 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n01, node, all, 8));
-    const __m256 a10 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n10, node, all, 8));
-    const __m256 a11 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(zero, n11, node, all, 8));
-    const __m256 u = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(fu)), pairs);
-    const __m256 v = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(fv)), pairs);
-    const __m256 ou = _mm256_sub_ps(one, u), ov = _mm256_sub_ps(one, v);
-    const __m256 w00 = _mm256_mul_ps(ou, ov), w01 = _mm256_mul_ps(u, ov);
-    const __m256 w10 = _mm256_mul_ps(ou, v), w11 = _mm256_mul_ps(u, v);
-    const __m256 d = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a00, w00), _mm256_mul_ps(a10, w10)),
-                                   _mm256_add_ps(_mm256_mul_ps(a01, w01), _mm256_mul_ps(a11, w11)));
-    const __m256 dxy = _mm256_permutevar8x32_ps(d, split);
+    const float* c0 = t.grid + 2 * static_cast<unsigned>(_mm_cvtsi128_si32(node));
+    const float* c1 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 1));
+    const float* c2 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 2));
+    const float* c3 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 3));
+    // A cell's top (n00, n01) and bottom (n10, n11) rows, (dx, dy) each, two points per vector.
+    const __m256 t01 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c0)), _mm_loadu_ps(c1), 1);
+    const __m256 t23 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c2)), _mm_loadu_ps(c3), 1);
+    const __m256 b01 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c0 + row)),
+                                            _mm_loadu_ps(c1 + row), 1);
+    const __m256 b23 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c2 + row)),
+                                            _mm_loadu_ps(c3 + row), 1);
+    // Weights' u, v, 1 - u, 1 - v for the four points, then per pair of points the lanes of
+    // their rows: x01 = (1 - u, 1 - u, u, u) of point 0 and of point 1, ov01 = 1 - v and v01 = v
+    // of point 0 four times and of point 1, so that x01 ov01 = (w00, w00, w01, w01) and x01 v01
+    // = (w10, w10, w11, w11), each point's.
+    const __m128 u4 = _mm256_cvtpd_ps(fu), v4 = _mm256_cvtpd_ps(fv);
+    const __m128 ou4 = _mm_sub_ps(one, u4), ov4 = _mm_sub_ps(one, v4);
+    const __m256 uu = _mm256_insertf128_ps(_mm256_castps128_ps256(ou4), u4, 1);
+    const __m256 vv = _mm256_insertf128_ps(_mm256_castps128_ps256(ov4), v4, 1);
+    const __m256 x01 = _mm256_permutevar8x32_ps(uu, _mm256_setr_epi32(0, 0, 4, 4, 1, 1, 5, 5));
+    const __m256 x23 = _mm256_permutevar8x32_ps(uu, _mm256_setr_epi32(2, 2, 6, 6, 3, 3, 7, 7));
+    const __m256 ov01 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1));
+    const __m256 v01 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5));
+    const __m256 ov23 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3));
+    const __m256 v23 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(6, 6, 6, 6, 7, 7, 7, 7));
+    // (w00 n00 + w10 n10) and (w01 n01 + w11 n11), X and Y, then their sum (the other half of
+    // each point's four lanes swapped in: addition is commutative, so this is Weights' order).
+    const __m256 p01 = _mm256_add_ps(_mm256_mul_ps(t01, _mm256_mul_ps(x01, ov01)),
+                                     _mm256_mul_ps(b01, _mm256_mul_ps(x01, v01)));
+    const __m256 p23 = _mm256_add_ps(_mm256_mul_ps(t23, _mm256_mul_ps(x23, ov23)),
+                                     _mm256_mul_ps(b23, _mm256_mul_ps(x23, v23)));
+    const __m256 s01 = _mm256_add_ps(p01, _mm256_permute_ps(p01, _MM_SHUFFLE(1, 0, 3, 2)));
+    const __m256 s23 = _mm256_add_ps(p23, _mm256_permute_ps(p23, _MM_SHUFFLE(1, 0, 3, 2)));
+    // The four X, then the four Y.
+    const __m256 dxy =
+        _mm256_permutevar8x32_ps(_mm256_shuffle_ps(s01, s23, _MM_SHUFFLE(1, 0, 1, 0)),
+                                 _mm256_setr_epi32(0, 4, 2, 6, 1, 5, 3, 7));
     _mm256_storeu_pd(ux + i, _mm256_add_pd(mx, _mm256_cvtps_pd(_mm256_castps256_ps128(dxy))));
     _mm256_storeu_pd(uy + i, _mm256_add_pd(my, _mm256_cvtps_pd(_mm256_extractf128_ps(dxy, 1))));
   }

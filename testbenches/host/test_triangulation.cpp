@@ -206,9 +206,10 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
   std::mt19937 rng(6);
   // Inside the table, on its last cells and outside it (the iterated fallback); odd, so that the
   // batch's pairs (both inside, or one of them outside) and a last point alone all run. Where
-  // the CPU has AVX2, groups of four (all inside, or one of them outside) run first and the
-  // batches of n - 1, n - 2 and n - 3 points below leave tails of 0, 3 and 2 points to the
-  // pairs.
+  // the CPU has AVX-512 groups of eight run first, where it has AVX2 groups of four (all inside,
+  // or one of them outside) after them, and the batches of n - 3, n - 2, n - 1 and 3 points
+  // below leave tails of 6, 7, 0 and 3 points after the groups of eight, 2, 3, 0 and 3 after
+  // those of four. (Under valgrind, which has no AVX-512, the groups of four do it all.)
   std::uniform_real_distribution<double> u(-3.0, 515.0);
   const std::size_t n = 2001;
   std::vector<cv::Point2d> pts(n);
@@ -219,7 +220,9 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
     y[i] = pts[i].y;
   }
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-  WARN("AVX2 batch path " << (__builtin_cpu_supports("avx2") ? "runs" : "does not run") << " here");
+  WARN("AVX-512 batch path " << (__builtin_cpu_supports("avx512f") ? "runs" : "does not run")
+                             << " here, AVX2 "
+                             << (__builtin_cpu_supports("avx2") ? "runs" : "does not run"));
 #endif
   for (std::size_t m : {n - 3, n - 2, n - 1, std::size_t(3)}) {
     std::vector<double> mx(m), my(m);

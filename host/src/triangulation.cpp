@@ -552,7 +552,10 @@ bool Triangulator::triangulate(cv::Point2d camera, const ProjectorRows& pr, cv::
 
 namespace {
 
-// Inlined whatever the optimization level (the AVX-512 lane type's operations must be).
+// The lane types' operations inlined whatever the optimization level: at -O0 a call from the
+// AVX or AVX-512 copy of the batch into one compiled for the default target passed the 32- or
+// 64-byte vectors by a different convention (the test crashed in a -O0 build, before these
+// too), and the AVX-512 type's builtins need the caller's target.
 #if defined(__GNUC__)
 #define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
@@ -565,21 +568,21 @@ namespace {
 struct Lanes2 {
   __m128d v;
 };
-inline Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
-inline Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
-inline Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
-inline Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
-inline Lanes2 lanes_sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
-inline Lanes2 splat(double x, Lanes2) { return {_mm_set1_pd(x)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 lanes_sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 splat(double x, Lanes2) { return {_mm_set1_pd(x)}; }
 // Lane masks: all ones where the condition holds.
-inline Lanes2 regular_mask(Lanes2 det, Lanes2 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes2 regular_mask(Lanes2 det, Lanes2 bound) {
   const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
   return {_mm_cmpgt_pd(_mm_and_pd(det.v, abs_mask), bound.v)};
 }
-inline Lanes2 finite_mask(Lanes2 x) {
+BLINKSPOT_ALWAYS_INLINE Lanes2 finite_mask(Lanes2 x) {
   return {_mm_cmpeq_pd(_mm_sub_pd(x.v, x.v), _mm_setzero_pd())};
 }
-inline Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
 #endif
 
 #if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
@@ -595,27 +598,29 @@ struct Lanes4 {
 struct Lanes4Mask {
   Mask4 v;
 };
-inline Lanes4 operator+(Lanes4 a, Lanes4 b) { return {a.v + b.v}; }
-inline Lanes4 operator-(Lanes4 a, Lanes4 b) { return {a.v - b.v}; }
-inline Lanes4 operator*(Lanes4 a, Lanes4 b) { return {a.v * b.v}; }
-inline Lanes4 operator/(Lanes4 a, Lanes4 b) { return {a.v / b.v}; }
-inline Lanes4 splat(double x, Lanes4) { return {Doubles4{x, x, x, x}}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator+(Lanes4 a, Lanes4 b) { return {a.v + b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator-(Lanes4 a, Lanes4 b) { return {a.v - b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator*(Lanes4 a, Lanes4 b) { return {a.v * b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator/(Lanes4 a, Lanes4 b) { return {a.v / b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 splat(double x, Lanes4) { return {Doubles4{x, x, x, x}}; }
 // The square root two lanes at a time (SSE2's, exactly rounded as std::sqrt is).
-inline Lanes4 lanes_sqrt(Lanes4 a) {
+BLINKSPOT_ALWAYS_INLINE Lanes4 lanes_sqrt(Lanes4 a) {
   const __m128d lo = _mm_sqrt_pd(_mm_set_pd(a.v[1], a.v[0]));
   const __m128d hi = _mm_sqrt_pd(_mm_set_pd(a.v[3], a.v[2]));
   return {Doubles4{_mm_cvtsd_f64(lo), _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)), _mm_cvtsd_f64(hi),
                    _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi))}};
 }
-inline Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
   const Mask4 abs_bits = {0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF,
                           0x7FFFFFFFFFFFFFFF};
   return {reinterpret_cast<Doubles4>(reinterpret_cast<Mask4>(det.v) & abs_bits) > bound.v};
 }
-inline Lanes4Mask finite_mask(Lanes4 x) { return {(x.v - x.v) == Doubles4{0, 0, 0, 0}}; }
-inline Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask finite_mask(Lanes4 x) {
+  return {(x.v - x.v) == Doubles4{0, 0, 0, 0}};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
 // The mask's lanes as bits 0-3 (each lane is all ones or all zeros, so its sign bit says which).
-inline int mask_bits(Lanes4Mask m) {
+BLINKSPOT_ALWAYS_INLINE int mask_bits(Lanes4Mask m) {
   const __m128d lo = _mm_castsi128_pd(_mm_set_epi64x(m.v[1], m.v[0]));
   const __m128d hi = _mm_castsi128_pd(_mm_set_epi64x(m.v[3], m.v[2]));
   return _mm_movemask_pd(lo) | (_mm_movemask_pd(hi) << 2);
@@ -679,17 +684,23 @@ BLINKSPOT_ALWAYS_INLINE Lanes8wMask operator&(Lanes8wMask a, Lanes8wMask b) {
 
 using Lanes8 = Interleaved<Lanes4>;
 using Lanes8Mask = Interleaved<Lanes4Mask>;
-inline Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
-inline Lanes8 operator-(Lanes8 x, Lanes8 y) { return {x.a - y.a, x.b - y.b}; }
-inline Lanes8 operator*(Lanes8 x, Lanes8 y) { return {x.a * y.a, x.b * y.b}; }
-inline Lanes8 operator/(Lanes8 x, Lanes8 y) { return {x.a / y.a, x.b / y.b}; }
-inline Lanes8 splat(double x, Lanes8) { return {splat(x, Lanes4{}), splat(x, Lanes4{})}; }
-inline Lanes8 lanes_sqrt(Lanes8 x) { return {lanes_sqrt(x.a), lanes_sqrt(x.b)}; }
-inline Lanes8Mask regular_mask(Lanes8 det, Lanes8 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator-(Lanes8 x, Lanes8 y) { return {x.a - y.a, x.b - y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator*(Lanes8 x, Lanes8 y) { return {x.a * y.a, x.b * y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator/(Lanes8 x, Lanes8 y) { return {x.a / y.a, x.b / y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 splat(double x, Lanes8) {
+  return {splat(x, Lanes4{}), splat(x, Lanes4{})};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8 lanes_sqrt(Lanes8 x) { return {lanes_sqrt(x.a), lanes_sqrt(x.b)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask regular_mask(Lanes8 det, Lanes8 bound) {
   return {regular_mask(det.a, bound.a), regular_mask(det.b, bound.b)};
 }
-inline Lanes8Mask finite_mask(Lanes8 x) { return {finite_mask(x.a), finite_mask(x.b)}; }
-inline Lanes8Mask operator&(Lanes8Mask x, Lanes8Mask y) { return {x.a & y.a, x.b & y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask finite_mask(Lanes8 x) {
+  return {finite_mask(x.a), finite_mask(x.b)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask operator&(Lanes8Mask x, Lanes8Mask y) {
+  return {x.a & y.a, x.b & y.b};
+}
 
 // Four 0/1 bytes per 4-bit mask, in memory order (lane 0 first).
 constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {1, 1, 0, 0},
@@ -698,14 +709,16 @@ constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 
                                           {0, 0, 1, 1}, {1, 0, 1, 1}, {0, 1, 1, 1}, {1, 1, 1, 1}};
 #endif
 
-inline double lanes_sqrt(double a) { return std::sqrt(a); }
-inline double splat(double x, double) { return x; }
+BLINKSPOT_ALWAYS_INLINE double lanes_sqrt(double a) { return std::sqrt(a); }
+BLINKSPOT_ALWAYS_INLINE double splat(double x, double) { return x; }
 // The one-lane masks are 0 / 1 integers, not bool: triangulate_lanes combines every lane type's
 // masks with a branch-free `&`, which on bool operands clang's -Wbitwise-instead-of-logical
 // rejects.
-inline unsigned regular_mask(double det, double bound) { return std::fabs(det) > bound; }
+BLINKSPOT_ALWAYS_INLINE unsigned regular_mask(double det, double bound) {
+  return std::fabs(det) > bound;
+}
 // x - x is 0 only for finite x (the per-point version's allFinite and isfinite).
-inline unsigned finite_mask(double x) { return (x - x) == 0.0; }
+BLINKSPOT_ALWAYS_INLINE unsigned finite_mask(double x) { return (x - x) == 0.0; }
 
 // The batch kernel solves the per-point triangulate()'s least squares in the camera's own
 // projective coordinates Y = M_c X + p_c (M_c, p_c: the left 3 x 3 block and last column of
@@ -744,8 +757,10 @@ struct KernelConstants {
 template <class T>
 BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t,
                                                T& x0, T& x1, T& x2, T& res) {
-  auto q = [&](int row, int col) { return k.q[4 * row + col]; };
-  auto back = [&](int row, int col) { return k.back[4 * row + col]; };
+  auto q = [&](int row, int col) __attribute__((always_inline)) { return k.q[4 * row + col]; };
+  auto back = [&](int row, int col) __attribute__((always_inline)) {
+    return k.back[4 * row + col];
+  };
   // Projector rows (prepare()'s, in camera coordinates).
   const T c0 = s * q(2, 0) - q(0, 0), c1 = s * q(2, 1) - q(0, 1), c2 = s * q(2, 2) - q(0, 2);
   const T d0 = t * q(2, 0) - q(1, 0), d1 = t * q(2, 1) - q(1, 1), d2 = t * q(2, 2) - q(1, 2);
@@ -826,7 +841,9 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   // Four points per step (the solve is one long chain of dependent operations, two divisions
   // and a square root, which the other lanes' work fills).
   const KernelConstants<Lanes4> k4(proj_in_camera, camera_to_world);
-  auto load4 = [](const double* p) { return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}}; };
+  auto load4 = [](const double* p) __attribute__((always_inline)) {
+    return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}};
+  };
   // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
   // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
   auto store4 = [&](std::size_t j, Lanes4 x0, Lanes4 x1, Lanes4 x2, Lanes4 res, Lanes4Mask good)
@@ -839,7 +856,9 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   };
   // Eight points per step, two groups of four interleaved (Lanes8).
   const KernelConstants<Lanes8> k8(proj_in_camera, camera_to_world);
-  auto load8 = [&](const double* p) { return Lanes8{load4(p), load4(p + 4)}; };
+  auto load8 = [&](const double* p) __attribute__((always_inline)) {
+    return Lanes8{load4(p), load4(p + 4)};
+  };
   for (; i + 8 <= n; i += 8) {
     Lanes8 x0, x1, x2, res;
     const Lanes8Mask good =

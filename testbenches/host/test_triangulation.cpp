@@ -163,31 +163,41 @@ TEST_CASE(
   cx[n - 6] = std::numeric_limits<double>::quiet_NaN();
   cx[n - 2] = std::numeric_limits<double>::quiet_NaN();
   cy[n - 1] = std::numeric_limits<double>::infinity();
-  t.triangulate(n, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
-                res.data(), ok.data());
-  // The batch solves the same least squares in the camera's coordinates (and with fused
-  // multiply-adds where the CPU has them): the same point but for the rounding.
-  std::size_t failed = 0;
-  double max_point = 0, max_residual = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    cv::Vec3d X;
-    double r = 0;
-    const bool good = t.triangulate(cv::Point2d(cx[i], cy[i]), cv::Point2d(sx[i], sy[i]), X, r);
-    INFO("point " << i);
-    REQUIRE(good == (ok[i] != 0));
-    if (!good) {
-      ++failed;
-      continue;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  WARN("AVX-512 batch path " << (__builtin_cpu_supports("avx512f") ? "runs" : "does not run")
+                             << " here");
+#endif
+  // Also n - 1 and n - 7 points: where the CPU has AVX-512, groups of eight run, the last one
+  // masked to 6, 6 and no lanes, and a last odd point alone in double (n, n - 7).
+  for (const std::size_t m : {n, n - 1, n - 7}) {
+    t.triangulate(m, cx.data(), cy.data(), sx.data(), sy.data(), px.data(), py.data(), pz.data(),
+                  res.data(), ok.data());
+    // The batch solves the same least squares in the camera's coordinates (and with fused
+    // multiply-adds where the CPU has them): the same point but for the rounding.
+    std::size_t failed = 0;
+    double max_point = 0, max_residual = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      cv::Vec3d X;
+      double r = 0;
+      const bool good = t.triangulate(cv::Point2d(cx[i], cy[i]), cv::Point2d(sx[i], sy[i]), X, r);
+      INFO("batch of " << m << ", point " << i);
+      REQUIRE(good == (ok[i] != 0));
+      if (!good) {
+        ++failed;
+        continue;
+      }
+      max_point = std::max(
+          {max_point, std::fabs(px[i] - X(0)), std::fabs(py[i] - X(1)), std::fabs(pz[i] - X(2))});
+      max_residual = std::max(max_residual, std::fabs(res[i] - r));
     }
-    max_point = std::max(
-        {max_point, std::fabs(px[i] - X(0)), std::fabs(py[i] - X(1)), std::fabs(pz[i] - X(2))});
-    max_residual = std::max(max_residual, std::fabs(res[i] - r));
+    INFO("batch of " << m << ": largest difference: point " << max_point << " mm, residual "
+                     << max_residual << " px");
+    WARN("batch of " << m << ": largest difference: point " << max_point << " mm, residual "
+                     << max_residual << " px");
+    REQUIRE(max_point < 1e-9);
+    REQUIRE(max_residual < 1e-9);
+    REQUIRE(failed == (m == n ? 5u : m == n - 1 ? 4u : 2u));
   }
-  INFO("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
-  WARN("largest difference: point " << max_point << " mm, residual " << max_residual << " px");
-  REQUIRE(max_point < 1e-9);
-  REQUIRE(max_residual < 1e-9);
-  REQUIRE(failed == 5);
 }
 
 TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 px of OpenCV") {
@@ -195,7 +205,11 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
   const Triangulator t(c, 1e-12, 50, 4);
   std::mt19937 rng(6);
   // Inside the table, on its last cells and outside it (the iterated fallback); odd, so that the
-  // batch's pairs (both inside, or one of them outside) and a last point alone all run.
+  // batch's pairs (both inside, or one of them outside) and a last point alone all run. Where
+  // the CPU has AVX-512 groups of eight run first, where it has AVX2 groups of four (all inside,
+  // or one of them outside) after them, and the batches of n - 3, n - 2, n - 1 and 3 points
+  // below leave tails of 6, 7, 0 and 3 points after the groups of eight, 2, 3, 0 and 3 after
+  // those of four. (Under valgrind, which has no AVX-512, the groups of four do it all.)
   std::uniform_real_distribution<double> u(-3.0, 515.0);
   const std::size_t n = 2001;
   std::vector<cv::Point2d> pts(n);
@@ -204,6 +218,21 @@ TEST_CASE("batch undistortion: bitwise the per-point table lookup, within 1e-3 p
     pts[i] = {u(rng), u(rng)};
     x[i] = pts[i].x;
     y[i] = pts[i].y;
+  }
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  WARN("AVX-512 batch path " << (__builtin_cpu_supports("avx512f") ? "runs" : "does not run")
+                             << " here, AVX2 "
+                             << (__builtin_cpu_supports("avx2") ? "runs" : "does not run"));
+#endif
+  for (std::size_t m : {n - 3, n - 2, n - 1, std::size_t(3)}) {
+    std::vector<double> mx(m), my(m);
+    t.undistort_fast(m, x.data(), y.data(), mx.data(), my.data());
+    for (std::size_t i = 0; i < m; ++i) {
+      const cv::Point2d one = t.undistort_fast(pts[i]);
+      INFO("batch of " << m << ", point " << i);
+      REQUIRE(mx[i] == one.x);
+      REQUIRE(my[i] == one.y);
+    }
   }
   t.undistort_fast(n, x.data(), y.data(), bx.data(), by.data());
   std::vector<cv::Point2d> ref;

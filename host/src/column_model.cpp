@@ -15,14 +15,26 @@ void assign_columns_scalar(const ColumnModel& model, std::size_t n, const double
 #if BLINKSPOT_COLUMNS_AVX2
 namespace {
 
-// ColumnModel::assign() in four lanes. Every lane takes the general path (the loop over the
-// existing neighbours g - 1 .. g + 1, of which the interior case is the unrolled copy): a
-// neighbour outside 0 .. lx - 1 gets the distance NaN, which no `d <= best_d` accepts, as the
-// loop never visits it. The products and sums are the scalar expressions' in the same order;
-// this function enables AVX2 but not FMA, so none is fused and every lane rounds as assign().
+// The vector path's column limit: its (x, slope) table lives on the stack. The patterns have at
+// most 64 columns; a larger model takes the scalar path.
+constexpr int kMaxVectorColumns = 64;
+
+// ColumnModel::assign() in four lanes, for 3 <= lx <= kMaxVectorColumns. Each lane searches the
+// three columns b - 1 .. b + 1 around b = g clamped to 1 .. lx - 2, which hold the columns
+// g - 1 .. g + 1 that exist (the scalar loop's; of which the interior case is the unrolled
+// copy), in the same ascending order; a column farther than one from g gets the distance NaN,
+// which no `d <= best_d` accepts, as the loop never visits it. Each lane's three columns come
+// from two loads of an interleaved (x, slope) table, transposed (gathers cost more here than
+// they save). The products and sums are the scalar expressions' in the same order; this
+// function enables AVX2 but not FMA, so none is fused and every lane rounds as assign().
 __attribute__((target("avx2"))) void assign_columns_avx2(const ColumnModel& m, std::size_t n,
                                                          const double* ux, const double* uy,
                                                          int* column) {
+  alignas(32) double table[2 * kMaxVectorColumns];
+  for (int c = 0; c < m.lx; ++c) {
+    table[2 * c] = m.x[c];
+    table[2 * c + 1] = m.slope[c];
+  }
   const __m256d y_ref = _mm256_set1_pd(m.y_ref);
   const __m256d x0 = _mm256_set1_pd(m.x[0]), slope0 = _mm256_set1_pd(m.slope[0]);
   const __m256d inv_pitch = _mm256_set1_pd(m.inv_pitch);
@@ -32,10 +44,8 @@ __attribute__((target("avx2"))) void assign_columns_avx2(const ColumnModel& m, s
   const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFFLL));
   const __m256d none = _mm256_set1_pd(static_cast<double>(bsp::kUnknown));
   const __m256d nan = _mm256_set1_pd(std::nan(""));
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const __m128i last = _mm_set1_epi32(m.lx - 1), count = _mm_set1_epi32(m.lx);
-  const __m128i zero_i = _mm_setzero_si128();
-  const __m128i minus_one = _mm_set1_epi32(-1), one = _mm_set1_epi32(1);
+  const __m128i lowest = _mm_set1_epi32(1), highest = _mm_set1_epi32(m.lx - 2);
+  const __m128i one = _mm_set1_epi32(1), two = _mm_set1_epi32(2);
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4) {
     const __m256d px = _mm256_loadu_pd(ux + i);
@@ -52,25 +62,45 @@ __attribute__((target("avx2"))) void assign_columns_avx2(const ColumnModel& m, s
         _mm_shuffle_ps(_mm_castsi128_ps(_mm256_castsi256_si128(below)),
                        _mm_castsi128_ps(_mm256_extracti128_si256(below, 1)), 0x88));
     const __m128i g = _mm_add_epi32(_mm256_cvttpd_epi32(rounded), below32);
+    // A lane out of range (or with no finite guess) reads columns 0 .. 2 and drops them.
+    const __m128i b = _mm_max_epi32(_mm_min_epi32(g, highest), lowest);
+    alignas(16) int base[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(base), b);
+    const double* const p0 = table + 2 * (base[0] - 1);
+    const double* const p1 = table + 2 * (base[1] - 1);
+    const double* const p2 = table + 2 * (base[2] - 1);
+    const double* const p3 = table + 2 * (base[3] - 1);
+    // Lane l: (x, slope) of columns b - 1 and b in one load, of b + 1 in another; transposed
+    // into one vector per column and quantity.
+    const __m256d a0 = _mm256_loadu_pd(p0), a1 = _mm256_loadu_pd(p1);
+    const __m256d a2 = _mm256_loadu_pd(p2), a3 = _mm256_loadu_pd(p3);
+    const __m256d xs01 = _mm256_unpacklo_pd(a0, a1), ss01 = _mm256_unpackhi_pd(a0, a1);
+    const __m256d xs23 = _mm256_unpacklo_pd(a2, a3), ss23 = _mm256_unpackhi_pd(a2, a3);
+    const __m128d b0 = _mm_loadu_pd(p0 + 4), b1 = _mm_loadu_pd(p1 + 4);
+    const __m128d b2 = _mm_loadu_pd(p2 + 4), b3 = _mm_loadu_pd(p3 + 4);
+    const __m256d cx[3] = {_mm256_permute2f128_pd(xs01, xs23, 0x20),
+                           _mm256_permute2f128_pd(xs01, xs23, 0x31),
+                           _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpacklo_pd(b0, b1)),
+                                                _mm_unpacklo_pd(b2, b3), 1)};
+    const __m256d cs[3] = {_mm256_permute2f128_pd(ss01, ss23, 0x20),
+                           _mm256_permute2f128_pd(ss01, ss23, 0x31),
+                           _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpackhi_pd(b0, b1)),
+                                                _mm_unpackhi_pd(b2, b3), 1)};
     __m256d best_d = theta_d;
     __m256d best = none;
-    __m128i xi = _mm_add_epi32(g, minus_one);
-    for (int k = 0; k < 3; ++k, xi = _mm_add_epi32(xi, one)) {
-      const __m128i exists =
-          _mm_and_si128(_mm_cmpgt_epi32(xi, minus_one), _mm_cmpgt_epi32(count, xi));
-      // A clamped index for the loads (a lane out of range or without a column reads a valid
-      // entry and drops it).
-      const __m128i at = _mm_max_epi32(_mm_min_epi32(xi, last), zero_i);
-      // (The masked form with every lane on: GCC 12's plain gather warns of an uninitialized
-      // source register.)
-      const __m256d cx = _mm256_mask_i32gather_pd(zero, m.x, at, all, 8);
-      const __m256d cs = _mm256_mask_i32gather_pd(zero, m.slope, at, all, 8);
-      const __m256d d_all =
-          _mm256_and_pd(_mm256_sub_pd(px, _mm256_add_pd(cx, _mm256_mul_pd(cs, dy))), abs_mask);
+    // Column b - 1 + k is one of g's neighbours when g - 1 <= b - 1 + k <= g + 1, i.e. when
+    // 0 <= b - g + k <= 2 (unsigned: below 3).
+    const __m128i offset = _mm_sub_epi32(b, g);
+    for (int k = 0; k < 3; ++k) {
+      const __m128i rel = _mm_add_epi32(offset, _mm_set1_epi32(k));
+      const __m128i near = _mm_cmpeq_epi32(_mm_min_epu32(rel, two), rel);
+      const __m256d d_all = _mm256_and_pd(
+          _mm256_sub_pd(px, _mm256_add_pd(cx[k], _mm256_mul_pd(cs[k], dy))), abs_mask);
       const __m256d d =
-          _mm256_blendv_pd(nan, d_all, _mm256_castsi256_pd(_mm256_cvtepi32_epi64(exists)));
+          _mm256_blendv_pd(nan, d_all, _mm256_castsi256_pd(_mm256_cvtepi32_epi64(near)));
       const __m256d take = _mm256_cmp_pd(d, best_d, _CMP_LE_OQ);
       best_d = _mm256_blendv_pd(best_d, d, take);
+      const __m128i xi = _mm_add_epi32(_mm_sub_epi32(b, one), _mm_set1_epi32(k));
       best = _mm256_blendv_pd(best, _mm256_cvtepi32_pd(xi), take);
     }
     best = _mm256_blendv_pd(none, best, in_range);
@@ -94,8 +124,8 @@ bool assign_columns_vectorized() {
 void assign_columns(const ColumnModel& model, std::size_t n, const double* ux, const double* uy,
                     int* column) {
 #if BLINKSPOT_COLUMNS_AVX2
-  // One column: assign() has no guess to round (and no neighbours to search).
-  if (model.lx > 1 && assign_columns_vectorized()) {
+  // Fewer than three columns: no three to search around a guess (one: no guess at all).
+  if (model.lx >= 3 && model.lx <= kMaxVectorColumns && assign_columns_vectorized()) {
     assign_columns_avx2(model, n, ux, uy, column);
     return;
   }

@@ -71,7 +71,7 @@ void assign_columns(const ColumnModel& model, std::size_t n, const double* ux, c
 // The same, one point at a time on any CPU: the reference the vector path is tested against.
 void assign_columns_scalar(const ColumnModel& model, std::size_t n, const double* ux,
                            const double* uy, int* column);
-// Whether assign_columns() takes four points per step (AVX2) on this CPU.
+// Whether assign_columns() takes four points per step (AVX2) on this CPU (for 3 to 64 columns).
 bool assign_columns_vectorized();
 
 }  // namespace blinkspot::host

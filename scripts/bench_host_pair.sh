@@ -3,11 +3,11 @@
 # the per-frame CPU-time medians of two (or more) bench_host binaries, run alternately on one
 # CPU, so that the machine's drift (shared hosts change speed by up to 1.5 x within minutes)
 # falls on all of them alike. Prints each run's median, then per binary the median of its runs,
-# the lowest run and the ratio of both to the first binary's. Defaults: 15 rounds of 1000 frames
-# at 16 x 16 spots on CPU 1.
+# the lowest run, and its ratios to the first binary: of the medians, of the lowest runs, and the
+# median of the rounds' ratios. Defaults: 15 rounds of 1000 frames at 16 x 16 spots on CPU 1.
 set -euo pipefail
 rounds=15 frames=1000 spots=16 cpu=1
-usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --rounds) rounds=$2; shift 2 ;;
@@ -50,6 +50,9 @@ names = sys.argv[2:]
 med0, low0 = statistics.median(runs[1]), min(runs[1])
 for j, name in enumerate(names, 1):
     med, low = statistics.median(runs[j]), min(runs[j])
-    print(f"{name}: median of runs {med:.2f} us, lowest {low:.2f} us, "
-          f"ratio to the first {med / med0:.3f} (lowest: {low / low0:.3f})")
+    # The runs of one round are neighbours in time: their ratio is the least touched by drift.
+    pair = statistics.median(b / a for a, b in zip(runs[1], runs[j]))
+    print(f"{name}: median of runs {med:.2f} us, lowest {low:.2f} us, ratio to the first: "
+          f"{med / med0:.3f} (medians), {low / low0:.3f} (lowest), {pair:.3f} (median of the "
+          f"rounds' ratios)")
 PY

@@ -10,14 +10,11 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace blinkspot::host {
 namespace {
@@ -46,6 +43,9 @@ constexpr double kFallbackDepthPerBaseline = 10.0;
 constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
+// recycle() keeps at most this many spot arrays: more than the K_f + 1 frames that one push()
+// or flush() can return at once are needed only by a caller that holds results back.
+constexpr std::size_t kMaxSpareResults = 64;
 
 // What the frame order τ of a frame makes of its blink-state step (Eq. 4.18): unknown (no
 // step), the start bit (small reference), the end bit (large reference), or an ID frame
@@ -312,22 +312,7 @@ struct PendingFrame {
   }
 };
 
-// The cell rows a region's bounding box spans (0 for an empty box).
-int cell_rows(const Region& r) { return r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.cell_y0 + 1 : 0; }
-
 }  // namespace
-
-Spot spot_from_region(const Region& r) {
-  Spot s;
-  s.size = r.m00;
-  s.cell_rows = cell_rows(r);
-  if (r.m00 > 0) {
-    const double inv = 1.0 / r.m00;
-    s.x = static_cast<double>(r.m10) * inv;
-    s.y = static_cast<double>(r.m01) * inv;
-  }
-  return s;
-}
 
 std::size_t FrameResult::identified_count() const {
   std::size_t n = 0;
@@ -400,6 +385,7 @@ struct Reconstructor::Impl {
   std::vector<double> in_x, in_y, in_size;  // measured centroids and sizes
   std::vector<int> in_rows;                 // cell rows of each region's bounding box (0: unknown)
   std::vector<double> in_ux, in_uy;         // undistorted
+  std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
@@ -421,6 +407,9 @@ struct Reconstructor::Impl {
   std::vector<int> tri_spot;
   std::vector<double> tri_cx, tri_cy, tri_px, tri_py, tri_x, tri_y, tri_z, tri_res;
   std::vector<std::uint8_t> tri_ok;
+  // Spot arrays handed back by recycle(), reused by finalize() with their old size and
+  // contents (every field of every record is written again). At most kMaxSpareResults.
+  std::vector<std::vector<SpotResult>> spare_results;
   // Duplicate-ID detection without clearing a table per frame.
   std::uint64_t serial = 0;
   // Per spot ID: the serial of the latest frame in which a region claimed it. final_ids() only
@@ -561,60 +550,16 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // Eq. 4.13's column model, copied into a local for the per-frame pass (the stores to the
-  // regions' records would otherwise reload each field from the Impl for every region).
-  struct ColumnModel {
-    const double* x;
-    const double* slope;
-    double y_ref, inv_pitch, theta_d;
-    int lx;
-    double guess_hi;  // lx + 0.5
-    double column_x(int xi, double y) const { return x[xi] + slope[xi] * (y - y_ref); }
-    // Eq. 4.13: the nearest column within θ_D, or kNone.
-    int assign(double px, double py) const {
-      if (lx == 1) return std::fabs(px - column_x(0, py)) <= theta_d ? 0 : kNone;
-      const double guess = (px - column_x(0, py)) * inv_pitch;
-      if (!(guess > -1.5 && guess < guess_hi)) return kNone;
-      int best = kNone;
-      double best_d = theta_d;
-      // floor(guess + 0.5) without the libm call: truncation, one less below zero (rounded > -1
-      // here, so truncation is off by one only below zero).
-      const double rounded = guess + 0.5;
-      const int g = static_cast<int>(rounded) - (rounded < 0 ? 1 : 0);
-      if (g > 0 && g < lx - 1) {
-        // All three neighbours exist (the usual case): the loop below unrolled, its distances
-        // and comparisons in the same order.
-        const double dy = py - y_ref;
-        const double d0 = std::fabs(px - (x[g - 1] + slope[g - 1] * dy));
-        const double d1 = std::fabs(px - (x[g] + slope[g] * dy));
-        const double d2 = std::fabs(px - (x[g + 1] + slope[g + 1] * dy));
-        if (d0 <= best_d) {
-          best_d = d0;
-          best = g - 1;
-        }
-        if (d1 <= best_d) {
-          best_d = d1;
-          best = g;
-        }
-        if (d2 <= best_d) best = g + 1;
-        return best;
-      }
-      for (int xi = std::max(0, g - 1); xi <= std::min(lx - 1, g + 1); ++xi) {
-        const double d = std::fabs(px - column_x(xi, py));
-        if (d <= best_d) {
-          best_d = d;
-          best = xi;
-        }
-      }
-      return best;
-    }
-  };
-
   // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
   // regions per column counted into col_begin[column + 1].
   void assign_columns(std::size_t n) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
+    // Eq. 4.13 for every region in one batch (four per step where the CPU has AVX2); a region
+    // without a size is given none below.
+    in_col.resize(n);
+    host::assign_columns(cm, n, in_ux.data(), in_uy.data(), in_col.data());
+    const int* const col = in_col.data();
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
@@ -623,7 +568,6 @@ struct Reconstructor::Impl {
     // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
     const double* const sz = in_size.data();
-    const double* const ux = in_ux.data();
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
     WorkSpot* const ws = work.data();
@@ -644,7 +588,7 @@ struct Reconstructor::Impl {
       w.tall = rows[i] > rows_limit;
       if (!(sz[i] > 0)) continue;
       w.uy = uy[i];
-      w.column = cm.assign(ux[i], uy[i]);
+      w.column = col[i];
       if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
     }
   }
@@ -1245,6 +1189,10 @@ struct Reconstructor::Impl {
     fr.frame_index = pf.frame_index;
     fr.tau = pf.tau;
     fr.complete = pf.complete;
+    if (!spare_results.empty()) {
+      fr.spots.swap(spare_results.back());
+      spare_results.pop_back();
+    }
     fr.spots.resize(n);
     // The records in one pass, each region's point and T22 with it: the regions that kept an ID
     // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
@@ -1280,6 +1228,10 @@ struct Reconstructor::Impl {
       r.y_c = y_c[i];
       r.size = size[i];
       r.xi = st[i].column;
+      // A recycled record holds an earlier frame's values: every field is written.
+      r.has_point = false;
+      r.point = cv::Vec3d();
+      r.residual = 0.0;
       int eta = eta_final[i];
       if (eta != kNone && points_on) {
         const std::size_t e = j++;
@@ -1647,63 +1599,8 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_y.resize(n);
   m.in_size.resize(n);
   m.in_rows.resize(n);
-  // Through local pointers (the double stores could otherwise alias the vectors' own).
-  const Region* const regions = record.regions.data();
-  double* const x = m.in_x.data();
-  double* const y = m.in_y.data();
-  double* const size = m.in_size.data();
-  int* const rows = m.in_rows.data();
-  // The total is a sum of integers below 2^53 (each m00 < 2^32, at most 2^17 regions): exact in
-  // any order, so it is added up in two lanes.
-  double total = 0;
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  {
-    // Two regions per step, spot_from_region()'s arithmetic per lane (the same conversions,
-    // reciprocal and products, so bitwise its results), with one two-lane division instead of
-    // two scalar ones (the divider bounded this loop). A region's m00, m10, m01 are its first 12
-    // bytes; the 16-byte load also reads cell_x0 and cell_y0, inside the record.
-    static_assert(offsetof(Region, m00) == 0 && offsetof(Region, m10) == 4 &&
-                  offsetof(Region, m01) == 8 && sizeof(Region) >= 16);
-    const __m128i sign = _mm_set1_epi32(std::numeric_limits<std::int32_t>::min());
-    const __m128d two31 = _mm_set1_pd(2147483648.0), one = _mm_set1_pd(1.0);
-    const __m128d zero = _mm_setzero_pd();
-    // The low two 32-bit lanes as unsigned integers to doubles (exact): SSE2 converts signed
-    // ones, so flip the sign bit and add 2^31 back.
-    auto to_double = [&](__m128i v) {
-      return _mm_add_pd(_mm_cvtepi32_pd(_mm_xor_si128(v, sign)), two31);
-    };
-    __m128d sum = zero;
-    for (; i + 2 <= n; i += 2) {
-      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&regions[i]));
-      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&regions[i + 1]));
-      const __m128i lo = _mm_unpacklo_epi32(a, b);  // m00 a, m00 b, m10 a, m10 b
-      const __m128i hi = _mm_unpackhi_epi32(a, b);  // m01 a, m01 b, ...
-      const __m128d m00 = to_double(lo);
-      const __m128d m10 = to_double(_mm_srli_si128(lo, 8));
-      const __m128d m01 = to_double(hi);
-      // m00 = 0: no centroid (0, 0), as spot_from_region() leaves it; the masked lanes' inf and
-      // NaN are dropped.
-      const __m128d has = _mm_cmpgt_pd(m00, zero);
-      const __m128d inv = _mm_div_pd(one, m00);
-      _mm_storeu_pd(x + i, _mm_and_pd(has, _mm_mul_pd(m10, inv)));
-      _mm_storeu_pd(y + i, _mm_and_pd(has, _mm_mul_pd(m01, inv)));
-      _mm_storeu_pd(size + i, m00);
-      sum = _mm_add_pd(sum, m00);
-      rows[i] = cell_rows(regions[i]);
-      rows[i + 1] = cell_rows(regions[i + 1]);
-    }
-    total = _mm_cvtsd_f64(sum) + _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
-  }
-#endif
-  for (; i < n; ++i) {
-    const Spot s = spot_from_region(regions[i]);
-    x[i] = s.x;
-    y[i] = s.y;
-    size[i] = s.size;
-    rows[i] = s.cell_rows;
-    total += s.size;
-  }
+  const double total = spots_from_regions(record.regions.data(), n, m.in_x.data(), m.in_y.data(),
+                                          m.in_size.data(), m.in_rows.data());
   m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
@@ -1725,6 +1622,13 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
   m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }
+void Reconstructor::recycle(std::vector<FrameResult>& done) {
+  auto& spare = impl_->spare_results;
+  for (FrameResult& f : done)
+    if (spare.size() < kMaxSpareResults && f.spots.capacity() > 0)
+      spare.push_back(std::move(f.spots));
+  done.clear();
+}
 double Reconstructor::column_x(int xi, double y) const { return impl_->column_x(xi, y); }
 int Reconstructor::row_order() const { return impl_->order; }
 int Reconstructor::latency_frames() const { return impl_->cfg.tracking.k_f; }

@@ -6,6 +6,12 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The AVX2 paths are compiled for their own target (function attributes) and chosen at run time,
+// so the library as a whole still runs on any x86-64.
+#if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
+#define BLINKSPOT_X86_DISPATCH 1
+#include <immintrin.h>
+#endif
 
 namespace blinkspot::host {
 
@@ -104,6 +110,200 @@ struct Weights {
                                (n00[2 + xy] * w01 + n10[2 + xy] * w11));
   }
 };
+
+#if defined(BLINKSPOT_X86_DISPATCH)
+// Read once at load time; before that (a static initializer elsewhere calling in) it is false,
+// which only selects the SSE2 path.
+const bool kHasAvx2 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+
+// The table's constants for the AVX2 batch.
+struct TableView {
+  const float* grid;
+  double inv, last_u, last_v;
+  int gw;
+};
+
+// Four points per step: (gu, gv), the bounds test, the cell and (fu, fv) as four double lanes,
+// the weights and products as eight float lanes, two points per vector in the layout of the
+// SSE2 pairs below (a cell's row: two nodes' (dx, dy)). Each lane does Weights' operations in
+// its order (the target has no FMA, so nothing is contracted), so the results are bitwise the
+// per-point undistort_fast(). The nodes by eight 16-byte loads, not 64-bit gathers (one per
+// node for the four points): those took four instructions fewer per point (4.2 k against 6.2 k
+// per 253) but ran slower, 0.77 against 0.72 us per 253 points and 13.0 against 11.0 us per
+// 4,055 in a loop. A group with a point outside the table goes to `outside` point by point (the
+// table where it reaches, else the iteration). Returns the number of points done (a multiple of
+// four).
+template <class Outside>
+__attribute__((target("avx2"))) std::size_t undistort_avx2(const TableView& t, std::size_t i,
+                                                           std::size_t n, const double* x,
+                                                           const double* y, double* ux, double* uy,
+                                                           Outside& outside) {
+  const __m256d inv = _mm256_set1_pd(t.inv), last_u = _mm256_set1_pd(t.last_u),
+                last_v = _mm256_set1_pd(t.last_v), zero = _mm256_setzero_pd();
+  const __m128i gw = _mm_set1_epi32(t.gw);
+  const __m128 one = _mm_set1_ps(1.0f);
+  const std::size_t row = 2 * static_cast<std::size_t>(t.gw);
+  for (; i + 4 <= n; i += 4) {
+    const __m256d mx = _mm256_loadu_pd(x + i), my = _mm256_loadu_pd(y + i);
+    const __m256d gu = _mm256_mul_pd(mx, inv), gv = _mm256_mul_pd(my, inv);
+    const __m256d inside = _mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(gu, zero, _CMP_GE_OQ), _mm256_cmp_pd(gv, zero, _CMP_GE_OQ)),
+        _mm256_and_pd(_mm256_cmp_pd(gu, last_u, _CMP_LT_OQ),
+                      _mm256_cmp_pd(gv, last_v, _CMP_LT_OQ)));
+    if (_mm256_movemask_pd(inside) != 15) {
+      for (std::size_t k = i; k < i + 4; ++k) outside(k);
+      continue;
+    }
+    const __m128i iu = _mm256_cvttpd_epi32(gu), iv = _mm256_cvttpd_epi32(gv);
+    const __m256d fu = _mm256_sub_pd(gu, _mm256_cvtepi32_pd(iu));
+    const __m256d fv = _mm256_sub_pd(gv, _mm256_cvtepi32_pd(iv));
+    const __m128i node = _mm_add_epi32(_mm_mullo_epi32(iv, gw), iu);
+    const float* c0 = t.grid + 2 * static_cast<unsigned>(_mm_cvtsi128_si32(node));
+    const float* c1 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 1));
+    const float* c2 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 2));
+    const float* c3 = t.grid + 2 * static_cast<unsigned>(_mm_extract_epi32(node, 3));
+    // A cell's top (n00, n01) and bottom (n10, n11) rows, (dx, dy) each, two points per vector.
+    const __m256 t01 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c0)), _mm_loadu_ps(c1), 1);
+    const __m256 t23 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c2)), _mm_loadu_ps(c3), 1);
+    const __m256 b01 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c0 + row)),
+                                            _mm_loadu_ps(c1 + row), 1);
+    const __m256 b23 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c2 + row)),
+                                            _mm_loadu_ps(c3 + row), 1);
+    // Weights' u, v, 1 - u, 1 - v for the four points, then per pair of points the lanes of
+    // their rows: x01 = (1 - u, 1 - u, u, u) of point 0 and of point 1, ov01 = 1 - v and v01 = v
+    // of point 0 four times and of point 1, so that x01 ov01 = (w00, w00, w01, w01) and x01 v01
+    // = (w10, w10, w11, w11), each point's.
+    const __m128 u4 = _mm256_cvtpd_ps(fu), v4 = _mm256_cvtpd_ps(fv);
+    const __m128 ou4 = _mm_sub_ps(one, u4), ov4 = _mm_sub_ps(one, v4);
+    const __m256 uu = _mm256_insertf128_ps(_mm256_castps128_ps256(ou4), u4, 1);
+    const __m256 vv = _mm256_insertf128_ps(_mm256_castps128_ps256(ov4), v4, 1);
+    const __m256 x01 = _mm256_permutevar8x32_ps(uu, _mm256_setr_epi32(0, 0, 4, 4, 1, 1, 5, 5));
+    const __m256 x23 = _mm256_permutevar8x32_ps(uu, _mm256_setr_epi32(2, 2, 6, 6, 3, 3, 7, 7));
+    const __m256 ov01 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1));
+    const __m256 v01 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5));
+    const __m256 ov23 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3));
+    const __m256 v23 = _mm256_permutevar8x32_ps(vv, _mm256_setr_epi32(6, 6, 6, 6, 7, 7, 7, 7));
+    // (w00 n00 + w10 n10) and (w01 n01 + w11 n11), X and Y, then their sum (the other half of
+    // each point's four lanes swapped in: addition is commutative, so this is Weights' order).
+    const __m256 p01 = _mm256_add_ps(_mm256_mul_ps(t01, _mm256_mul_ps(x01, ov01)),
+                                     _mm256_mul_ps(b01, _mm256_mul_ps(x01, v01)));
+    const __m256 p23 = _mm256_add_ps(_mm256_mul_ps(t23, _mm256_mul_ps(x23, ov23)),
+                                     _mm256_mul_ps(b23, _mm256_mul_ps(x23, v23)));
+    const __m256 s01 = _mm256_add_ps(p01, _mm256_permute_ps(p01, _MM_SHUFFLE(1, 0, 3, 2)));
+    const __m256 s23 = _mm256_add_ps(p23, _mm256_permute_ps(p23, _MM_SHUFFLE(1, 0, 3, 2)));
+    // The four X, then the four Y.
+    const __m256 dxy =
+        _mm256_permutevar8x32_ps(_mm256_shuffle_ps(s01, s23, _MM_SHUFFLE(1, 0, 1, 0)),
+                                 _mm256_setr_epi32(0, 4, 2, 6, 1, 5, 3, 7));
+    _mm256_storeu_pd(ux + i, _mm256_add_pd(mx, _mm256_cvtps_pd(_mm256_castps256_ps128(dxy))));
+    _mm256_storeu_pd(uy + i, _mm256_add_pd(my, _mm256_cvtps_pd(_mm256_extractf128_ps(dxy, 1))));
+  }
+  return i;
+}
+
+const bool kHasAvx512Undistort = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}();
+
+// AVX-512F has fused multiply-adds of its own (without the FMA extension): contraction off for
+// the 512-bit undistortion, which must round as the per-point lookup does.
+#define BLINKSPOT_AVX512_NO_FMA \
+  __attribute__((target("avx512f,avx512dq"), optimize("fp-contract=off")))
+
+// The rows (two nodes' (dx, dy)) of four cells `off` floats below the cells' top-left nodes.
+BLINKSPOT_AVX512_NO_FMA __attribute__((always_inline)) inline __m512 cell_rows(const float* grid,
+                                                                               const unsigned* node,
+                                                                               std::size_t off) {
+  auto row = [&](int k) __attribute__((always_inline)) {
+    return _mm_loadu_ps(grid + 2 * static_cast<std::size_t>(node[k]) + off);
+  };
+  __m512 r = _mm512_castps128_ps512(row(0));
+  r = _mm512_insertf32x4(r, row(1), 1);
+  r = _mm512_insertf32x4(r, row(2), 2);
+  return _mm512_insertf32x4(r, row(3), 3);
+}
+
+// Eight points per step, undistort_avx2()'s operations on 512-bit vectors (four points' rows
+// per vector): bitwise the per-point lookup as well. In a loop over 253 points 0.59 against
+// 0.72 us for the AVX2 groups, over 4,055 8.8 against 11.0 us. Returns the index after the last
+// point done (the rest, fewer than eight, to undistort_avx2()).
+template <class Outside>
+BLINKSPOT_AVX512_NO_FMA std::size_t undistort_avx512(const TableView& t, std::size_t i,
+                                                     std::size_t n, const double* x,
+                                                     const double* y, double* ux, double* uy,
+                                                     Outside& outside) {
+  const __m512d inv = _mm512_set1_pd(t.inv), last_u = _mm512_set1_pd(t.last_u),
+                last_v = _mm512_set1_pd(t.last_v), zero = _mm512_setzero_pd();
+  const __m256i gw = _mm256_set1_epi32(t.gw);
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const std::size_t row = 2 * static_cast<std::size_t>(t.gw);
+  // (The maskz forms of the conversions and permutes: the plain intrinsics' undefined sources
+  // draw GCC 12's -Wmaybe-uninitialized.)
+  const __mmask8 all8 = 0xFF;
+  const __mmask16 all16 = 0xFFFF;
+  for (; i + 8 <= n; i += 8) {
+    const __m512d mx = _mm512_loadu_pd(x + i), my = _mm512_loadu_pd(y + i);
+    const __m512d gu = _mm512_mul_pd(mx, inv), gv = _mm512_mul_pd(my, inv);
+    const __mmask8 inside =
+        _mm512_cmp_pd_mask(gu, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(gv, zero, _CMP_GE_OQ) &
+        _mm512_cmp_pd_mask(gu, last_u, _CMP_LT_OQ) & _mm512_cmp_pd_mask(gv, last_v, _CMP_LT_OQ);
+    if (inside != 0xFF) {
+      for (std::size_t k = i; k < i + 8; ++k) outside(k);
+      continue;
+    }
+    const __m256i iu = _mm512_maskz_cvttpd_epi32(all8, gu);
+    const __m256i iv = _mm512_maskz_cvttpd_epi32(all8, gv);
+    const __m512d fu = _mm512_sub_pd(gu, _mm512_maskz_cvtepi32_pd(all8, iu));
+    const __m512d fv = _mm512_sub_pd(gv, _mm512_maskz_cvtepi32_pd(all8, iv));
+    alignas(32) unsigned node[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(node),
+                       _mm256_add_epi32(_mm256_mullo_epi32(iv, gw), iu));
+    const __m512 t0 = cell_rows(t.grid, node, 0), t1 = cell_rows(t.grid, node + 4, 0);
+    const __m512 b0 = cell_rows(t.grid, node, row), b1 = cell_rows(t.grid, node + 4, row);
+    // As in undistort_avx2(), four points per vector: x0 ov0 = (w00, w00, w01, w01) and x0 v0 =
+    // (w10, w10, w11, w11) of points 0-3, x1 ov1 and x1 v1 of points 4-7.
+    const __m256 u8 = _mm512_maskz_cvtpd_ps(all8, fu), v8 = _mm512_maskz_cvtpd_ps(all8, fv);
+    const __m256 ou8 = _mm256_sub_ps(one, u8), ov8 = _mm256_sub_ps(one, v8);
+    const __m512 uu = _mm512_insertf32x8(_mm512_castps256_ps512(ou8), u8, 1);
+    const __m512 vv = _mm512_insertf32x8(_mm512_castps256_ps512(ov8), v8, 1);
+    const __m512i ix0 = _mm512_setr_epi32(0, 0, 8, 8, 1, 1, 9, 9, 2, 2, 10, 10, 3, 3, 11, 11);
+    const __m512i ix1 = _mm512_setr_epi32(4, 4, 12, 12, 5, 5, 13, 13, 6, 6, 14, 14, 7, 7, 15, 15);
+    const __m512i iov0 = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const __m512i iov1 = _mm512_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7);
+    const __m512i eight = _mm512_set1_epi32(8);
+    const __m512 x0 = _mm512_maskz_permutexvar_ps(all16, ix0, uu);
+    const __m512 x1 = _mm512_maskz_permutexvar_ps(all16, ix1, uu);
+    const __m512 ov0 = _mm512_maskz_permutexvar_ps(all16, iov0, vv);
+    const __m512 v0 = _mm512_maskz_permutexvar_ps(all16, _mm512_add_epi32(iov0, eight), vv);
+    const __m512 ov1 = _mm512_maskz_permutexvar_ps(all16, iov1, vv);
+    const __m512 v1 = _mm512_maskz_permutexvar_ps(all16, _mm512_add_epi32(iov1, eight), vv);
+    const __m512 p0 = _mm512_add_ps(_mm512_mul_ps(t0, _mm512_mul_ps(x0, ov0)),
+                                    _mm512_mul_ps(b0, _mm512_mul_ps(x0, v0)));
+    const __m512 p1 = _mm512_add_ps(_mm512_mul_ps(t1, _mm512_mul_ps(x1, ov1)),
+                                    _mm512_mul_ps(b1, _mm512_mul_ps(x1, v1)));
+    const __m512 s0 =
+        _mm512_add_ps(p0, _mm512_maskz_permute_ps(all16, p0, _MM_SHUFFLE(1, 0, 3, 2)));
+    const __m512 s1 =
+        _mm512_add_ps(p1, _mm512_maskz_permute_ps(all16, p1, _MM_SHUFFLE(1, 0, 3, 2)));
+    // (X, Y) in lanes 0 and 1 of each point's four: the eight X, then the eight Y.
+    const __m512 dxy = _mm512_permutex2var_ps(
+        s0, _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29), s1);
+    _mm512_storeu_pd(
+        ux + i,
+        _mm512_add_pd(mx, _mm512_maskz_cvtps_pd(all8, _mm512_maskz_extractf32x8_ps(all8, dxy, 0))));
+    _mm512_storeu_pd(
+        uy + i,
+        _mm512_add_pd(my, _mm512_maskz_cvtps_pd(all8, _mm512_maskz_extractf32x8_ps(all8, dxy, 1))));
+  }
+  return i;
+}
+#endif
 
 }  // namespace
 
@@ -218,6 +418,13 @@ void Triangulator::undistort_fast(std::size_t n, const double* x, const double* 
       iterate(i);
   };
   std::size_t i = 0;
+#if defined(BLINKSPOT_X86_DISPATCH)
+  if (kHasAvx2 && has_grid) {
+    const TableView table{grid, inv, last_u, last_v, gw};
+    if (kHasAvx512Undistort) i = undistort_avx512(table, i, n, x, y, ux, uy, one);
+    i = undistort_avx2(table, i, n, x, y, ux, uy, one);
+  }
+#endif
   for (; i + 2 <= n; i += 2) {
     const Lookup a = locate(i), b = locate(i + 1);
     if (a.inside && b.inside) {
@@ -345,27 +552,37 @@ bool Triangulator::triangulate(cv::Point2d camera, const ProjectorRows& pr, cv::
 
 namespace {
 
+// The lane types' operations inlined whatever the optimization level: at -O0 a call from the
+// AVX or AVX-512 copy of the batch into one compiled for the default target passed the 32- or
+// 64-byte vectors by a different convention (the test crashed in a -O0 build, before these
+// too), and the AVX-512 type's builtins need the caller's target.
+#if defined(__GNUC__)
+#define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define BLINKSPOT_ALWAYS_INLINE inline
+#endif
+
 #if defined(__SSE2__)
 // Two doubles in one SSE2 register (every x86-64 CPU has SSE2): the batch kernel below runs on
 // these two lanes at a time. Each operation rounds exactly as its scalar counterpart does.
 struct Lanes2 {
   __m128d v;
 };
-inline Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
-inline Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
-inline Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
-inline Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
-inline Lanes2 lanes_sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
-inline Lanes2 splat(double x, Lanes2) { return {_mm_set1_pd(x)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator+(Lanes2 a, Lanes2 b) { return {_mm_add_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator-(Lanes2 a, Lanes2 b) { return {_mm_sub_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator*(Lanes2 a, Lanes2 b) { return {_mm_mul_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator/(Lanes2 a, Lanes2 b) { return {_mm_div_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 lanes_sqrt(Lanes2 a) { return {_mm_sqrt_pd(a.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 splat(double x, Lanes2) { return {_mm_set1_pd(x)}; }
 // Lane masks: all ones where the condition holds.
-inline Lanes2 regular_mask(Lanes2 det, Lanes2 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes2 regular_mask(Lanes2 det, Lanes2 bound) {
   const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
   return {_mm_cmpgt_pd(_mm_and_pd(det.v, abs_mask), bound.v)};
 }
-inline Lanes2 finite_mask(Lanes2 x) {
+BLINKSPOT_ALWAYS_INLINE Lanes2 finite_mask(Lanes2 x) {
   return {_mm_cmpeq_pd(_mm_sub_pd(x.v, x.v), _mm_setzero_pd())};
 }
-inline Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes2 operator&(Lanes2 a, Lanes2 b) { return {_mm_and_pd(a.v, b.v)}; }
 #endif
 
 #if defined(__SSE2__) && defined(__GNUC__) && !defined(__clang__)
@@ -381,27 +598,29 @@ struct Lanes4 {
 struct Lanes4Mask {
   Mask4 v;
 };
-inline Lanes4 operator+(Lanes4 a, Lanes4 b) { return {a.v + b.v}; }
-inline Lanes4 operator-(Lanes4 a, Lanes4 b) { return {a.v - b.v}; }
-inline Lanes4 operator*(Lanes4 a, Lanes4 b) { return {a.v * b.v}; }
-inline Lanes4 operator/(Lanes4 a, Lanes4 b) { return {a.v / b.v}; }
-inline Lanes4 splat(double x, Lanes4) { return {Doubles4{x, x, x, x}}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator+(Lanes4 a, Lanes4 b) { return {a.v + b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator-(Lanes4 a, Lanes4 b) { return {a.v - b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator*(Lanes4 a, Lanes4 b) { return {a.v * b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 operator/(Lanes4 a, Lanes4 b) { return {a.v / b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4 splat(double x, Lanes4) { return {Doubles4{x, x, x, x}}; }
 // The square root two lanes at a time (SSE2's, exactly rounded as std::sqrt is).
-inline Lanes4 lanes_sqrt(Lanes4 a) {
+BLINKSPOT_ALWAYS_INLINE Lanes4 lanes_sqrt(Lanes4 a) {
   const __m128d lo = _mm_sqrt_pd(_mm_set_pd(a.v[1], a.v[0]));
   const __m128d hi = _mm_sqrt_pd(_mm_set_pd(a.v[3], a.v[2]));
   return {Doubles4{_mm_cvtsd_f64(lo), _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)), _mm_cvtsd_f64(hi),
                    _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi))}};
 }
-inline Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask regular_mask(Lanes4 det, Lanes4 bound) {
   const Mask4 abs_bits = {0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF, 0x7FFFFFFFFFFFFFFF,
                           0x7FFFFFFFFFFFFFFF};
   return {reinterpret_cast<Doubles4>(reinterpret_cast<Mask4>(det.v) & abs_bits) > bound.v};
 }
-inline Lanes4Mask finite_mask(Lanes4 x) { return {(x.v - x.v) == Doubles4{0, 0, 0, 0}}; }
-inline Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask finite_mask(Lanes4 x) {
+  return {(x.v - x.v) == Doubles4{0, 0, 0, 0}};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes4Mask operator&(Lanes4Mask a, Lanes4Mask b) { return {a.v & b.v}; }
 // The mask's lanes as bits 0-3 (each lane is all ones or all zeros, so its sign bit says which).
-inline int mask_bits(Lanes4Mask m) {
+BLINKSPOT_ALWAYS_INLINE int mask_bits(Lanes4Mask m) {
   const __m128d lo = _mm_castsi128_pd(_mm_set_epi64x(m.v[1], m.v[0]));
   const __m128d hi = _mm_castsi128_pd(_mm_set_epi64x(m.v[3], m.v[2]));
   return _mm_movemask_pd(lo) | (_mm_movemask_pd(hi) << 2);
@@ -417,19 +636,71 @@ template <class L>
 struct Interleaved {
   L a, b;
 };
+// Eight doubles in one GCC vector, for the AVX-512 copy of the batch (triangulate_batch_avx512)
+// only, where every operation is one 512-bit instruction.
+typedef double Doubles8 __attribute__((vector_size(64)));
+typedef long long Mask8 __attribute__((vector_size(64)));
+struct Lanes8w {
+  Doubles8 v;
+};
+// The lanes' bits, as AVX-512 comparisons give them.
+struct Lanes8wMask {
+  __mmask8 m;
+};
+// (Passed and returned only within always-inlined code, up to the AVX-512 batch below: GCC's
+// -Wpsabi note on the ABI of 64-byte vector arguments outside AVX-512 code does not apply, and
+// host/CMakeLists.txt turns it off for this file.)
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator+(Lanes8w a, Lanes8w b) { return {a.v + b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator-(Lanes8w a, Lanes8w b) { return {a.v - b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator*(Lanes8w a, Lanes8w b) { return {a.v * b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w operator/(Lanes8w a, Lanes8w b) { return {a.v / b.v}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8w splat(double x, Lanes8w) {
+  return {Doubles8{x, x, x, x, x, x, x, x}};
+}
+// The square root and the comparisons by GCC's builtins, not the intrinsics: an intrinsic needs
+// the AVX-512 target on the function that calls it, and these are inlined into the
+// lane-type-generic kernel (whose own target is the default), which is only ever inlined into
+// the AVX-512 batch. (Generic vector comparisons of 64-byte vectors became one scalar compare
+// per lane there.)
+BLINKSPOT_ALWAYS_INLINE Lanes8w lanes_sqrt(Lanes8w a) {
+  return {
+      __builtin_ia32_sqrtpd512_mask(a.v, a.v, static_cast<__mmask8>(-1), _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask regular_mask(Lanes8w det, Lanes8w bound) {
+  const long long abs_bits = 0x7FFFFFFFFFFFFFFF;
+  const Mask8 abs8 = {abs_bits, abs_bits, abs_bits, abs_bits,
+                      abs_bits, abs_bits, abs_bits, abs_bits};
+  const Doubles8 magnitude = reinterpret_cast<Doubles8>(reinterpret_cast<Mask8>(det.v) & abs8);
+  return {__builtin_ia32_cmppd512_mask(magnitude, bound.v, _CMP_GT_OQ, static_cast<__mmask8>(-1),
+                                       _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask finite_mask(Lanes8w x) {
+  return {__builtin_ia32_cmppd512_mask(x.v - x.v, Doubles8{}, _CMP_EQ_OQ, static_cast<__mmask8>(-1),
+                                       _MM_FROUND_CUR_DIRECTION)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8wMask operator&(Lanes8wMask a, Lanes8wMask b) {
+  return {static_cast<__mmask8>(a.m & b.m)};
+}
+
 using Lanes8 = Interleaved<Lanes4>;
 using Lanes8Mask = Interleaved<Lanes4Mask>;
-inline Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
-inline Lanes8 operator-(Lanes8 x, Lanes8 y) { return {x.a - y.a, x.b - y.b}; }
-inline Lanes8 operator*(Lanes8 x, Lanes8 y) { return {x.a * y.a, x.b * y.b}; }
-inline Lanes8 operator/(Lanes8 x, Lanes8 y) { return {x.a / y.a, x.b / y.b}; }
-inline Lanes8 splat(double x, Lanes8) { return {splat(x, Lanes4{}), splat(x, Lanes4{})}; }
-inline Lanes8 lanes_sqrt(Lanes8 x) { return {lanes_sqrt(x.a), lanes_sqrt(x.b)}; }
-inline Lanes8Mask regular_mask(Lanes8 det, Lanes8 bound) {
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator+(Lanes8 x, Lanes8 y) { return {x.a + y.a, x.b + y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator-(Lanes8 x, Lanes8 y) { return {x.a - y.a, x.b - y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator*(Lanes8 x, Lanes8 y) { return {x.a * y.a, x.b * y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 operator/(Lanes8 x, Lanes8 y) { return {x.a / y.a, x.b / y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8 splat(double x, Lanes8) {
+  return {splat(x, Lanes4{}), splat(x, Lanes4{})};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8 lanes_sqrt(Lanes8 x) { return {lanes_sqrt(x.a), lanes_sqrt(x.b)}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask regular_mask(Lanes8 det, Lanes8 bound) {
   return {regular_mask(det.a, bound.a), regular_mask(det.b, bound.b)};
 }
-inline Lanes8Mask finite_mask(Lanes8 x) { return {finite_mask(x.a), finite_mask(x.b)}; }
-inline Lanes8Mask operator&(Lanes8Mask x, Lanes8Mask y) { return {x.a & y.a, x.b & y.b}; }
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask finite_mask(Lanes8 x) {
+  return {finite_mask(x.a), finite_mask(x.b)};
+}
+BLINKSPOT_ALWAYS_INLINE Lanes8Mask operator&(Lanes8Mask x, Lanes8Mask y) {
+  return {x.a & y.a, x.b & y.b};
+}
 
 // Four 0/1 bytes per 4-bit mask, in memory order (lane 0 first).
 constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {1, 1, 0, 0},
@@ -438,14 +709,16 @@ constexpr std::uint8_t kOkBytes[16][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 
                                           {0, 0, 1, 1}, {1, 0, 1, 1}, {0, 1, 1, 1}, {1, 1, 1, 1}};
 #endif
 
-inline double lanes_sqrt(double a) { return std::sqrt(a); }
-inline double splat(double x, double) { return x; }
+BLINKSPOT_ALWAYS_INLINE double lanes_sqrt(double a) { return std::sqrt(a); }
+BLINKSPOT_ALWAYS_INLINE double splat(double x, double) { return x; }
 // The one-lane masks are 0 / 1 integers, not bool: triangulate_lanes combines every lane type's
 // masks with a branch-free `&`, which on bool operands clang's -Wbitwise-instead-of-logical
 // rejects.
-inline unsigned regular_mask(double det, double bound) { return std::fabs(det) > bound; }
+BLINKSPOT_ALWAYS_INLINE unsigned regular_mask(double det, double bound) {
+  return std::fabs(det) > bound;
+}
 // x - x is 0 only for finite x (the per-point version's allFinite and isfinite).
-inline unsigned finite_mask(double x) { return (x - x) == 0.0; }
+BLINKSPOT_ALWAYS_INLINE unsigned finite_mask(double x) { return (x - x) == 0.0; }
 
 // The batch kernel solves the per-point triangulate()'s least squares in the camera's own
 // projective coordinates Y = M_c X + p_c (M_c, p_c: the left 3 x 3 block and last column of
@@ -476,22 +749,18 @@ struct KernelConstants {
   }
 };
 
-// Always inlined: as a call (GCC's choice for a body this long) it passed and returned every
-// lane through memory, and it would run as SSE2 code inside the AVX copy of the batch.
-#if defined(__GNUC__)
-#define BLINKSPOT_ALWAYS_INLINE __attribute__((always_inline)) inline
-#else
-#define BLINKSPOT_ALWAYS_INLINE inline
-#endif
-
 // One lane type T (double, or two, four or eight lanes): the point (x0, x1, x2) and its
 // residual from the ideal camera pixel (u, v) and the projector pixel (s, t). Returns the
-// success mask (regular normal equations, finite point and residual).
+// success mask (regular normal equations, finite point and residual). Always inlined: as a call
+// (GCC's choice for a body this long) it passed and returned every lane through memory, and it
+// would run as SSE2 code inside the AVX copy of the batch.
 template <class T>
 BLINKSPOT_ALWAYS_INLINE auto triangulate_lanes(const KernelConstants<T>& k, T u, T v, T s, T t,
                                                T& x0, T& x1, T& x2, T& res) {
-  auto q = [&](int row, int col) { return k.q[4 * row + col]; };
-  auto back = [&](int row, int col) { return k.back[4 * row + col]; };
+  auto q = [&](int row, int col) __attribute__((always_inline)) { return k.q[4 * row + col]; };
+  auto back = [&](int row, int col) __attribute__((always_inline)) {
+    return k.back[4 * row + col];
+  };
   // Projector rows (prepare()'s, in camera coordinates).
   const T c0 = s * q(2, 0) - q(0, 0), c1 = s * q(2, 1) - q(0, 1), c2 = s * q(2, 2) - q(0, 2);
   const T d0 = t * q(2, 0) - q(1, 0), d1 = t * q(2, 1) - q(1, 1), d2 = t * q(2, 2) - q(1, 2);
@@ -572,7 +841,9 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   // Four points per step (the solve is one long chain of dependent operations, two divisions
   // and a square root, which the other lanes' work fills).
   const KernelConstants<Lanes4> k4(proj_in_camera, camera_to_world);
-  auto load4 = [](const double* p) { return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}}; };
+  auto load4 = [](const double* p) __attribute__((always_inline)) {
+    return Lanes4{Doubles4{p[0], p[1], p[2], p[3]}};
+  };
   // Whole-vector stores (unaligned), and the four success bytes from the mask's sign bits as
   // one 32-bit store: element by element, GCC extracted every lane and tested every mask word.
   auto store4 = [&](std::size_t j, Lanes4 x0, Lanes4 x1, Lanes4 x2, Lanes4 res, Lanes4Mask good)
@@ -585,7 +856,9 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   };
   // Eight points per step, two groups of four interleaved (Lanes8).
   const KernelConstants<Lanes8> k8(proj_in_camera, camera_to_world);
-  auto load8 = [&](const double* p) { return Lanes8{load4(p), load4(p + 4)}; };
+  auto load8 = [&](const double* p) __attribute__((always_inline)) {
+    return Lanes8{load4(p), load4(p + 4)};
+  };
   for (; i + 8 <= n; i += 8) {
     Lanes8 x0, x1, x2, res;
     const Lanes8Mask good =
@@ -619,11 +892,78 @@ void triangulate_batch(const cv::Matx34d& proj_in_camera, const cv::Matx34d& cam
   }
 }
 
+#if defined(BLINKSPOT_LANES4)
+const bool kHasAvx512 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+}();
+
+// The batch as triangulate_batch's FMA copy computes it, eight points per 512-bit vector, the
+// last group with masked loads and stores (the lanes beyond n compute on zeros and are never
+// stored). Same source expressions, so GCC fuses the same products: the results are bitwise the
+// FMA copy's. One group per step: two interleaved (as Lanes8 does with four lanes) spilled more
+// of the 32 registers and ran no faster (in a loop over 253 points, 1.19-1.21 us against
+// 1.18-1.20; 4,055 points: 17.8-18.2 against 17.3-17.5 us).
+#define BLINKSPOT_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl,avx2,fma")))
+// (Helpers with the batch's target, not lambdas: a lambda does not inherit it.)
+BLINKSPOT_AVX512 BLINKSPOT_ALWAYS_INLINE Lanes8w load8(const double* p, __mmask8 lanes) {
+  return Lanes8w{static_cast<Doubles8>(_mm512_maskz_loadu_pd(lanes, p))};
+}
+struct Outputs {
+  double *px, *py, *pz, *residual;
+  std::uint8_t* ok;
+};
+BLINKSPOT_AVX512 BLINKSPOT_ALWAYS_INLINE void store8(const Outputs& out, std::size_t j,
+                                                     __mmask8 lanes, Lanes8w x0, Lanes8w x1,
+                                                     Lanes8w x2, Lanes8w res, Lanes8wMask good) {
+  _mm512_mask_storeu_pd(out.px + j, lanes, x0.v);
+  _mm512_mask_storeu_pd(out.py + j, lanes, x1.v);
+  _mm512_mask_storeu_pd(out.pz + j, lanes, x2.v);
+  _mm512_mask_storeu_pd(out.residual + j, lanes, res.v);
+  _mm_mask_storeu_epi8(out.ok + j, lanes, _mm_maskz_set1_epi8(good.m, 1));
+}
+BLINKSPOT_AVX512 void triangulate_batch_avx512(const cv::Matx34d& proj_in_camera,
+                                               const cv::Matx34d& camera_to_world, std::size_t n,
+                                               const double* cam_x, const double* cam_y,
+                                               const double* proj_x, const double* proj_y,
+                                               const Outputs& out) {
+  const KernelConstants<Lanes8w> k8(proj_in_camera, camera_to_world);
+  std::size_t i = 0;
+  // An odd last point alone in double, as triangulate_batch does: GCC fuses that copy's scalar
+  // expressions slightly differently from its vector ones, and this keeps the results bitwise.
+  const std::size_t even = n & ~std::size_t(1);
+  for (; i < even; i += 8) {
+    const __mmask8 lanes =
+        even - i >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (even - i)) - 1);
+    Lanes8w x0, x1, x2, res;
+    const auto good =
+        triangulate_lanes(k8, load8(cam_x + i, lanes), load8(cam_y + i, lanes),
+                          load8(proj_x + i, lanes), load8(proj_y + i, lanes), x0, x1, x2, res);
+    store8(out, i, lanes, x0, x1, x2, res, good);
+  }
+  if (even < n) {
+    const KernelConstants<double> k1(proj_in_camera, camera_to_world);
+    const std::size_t j = even;
+    out.ok[j] = static_cast<std::uint8_t>(triangulate_lanes(k1, cam_x[j], cam_y[j], proj_x[j],
+                                                            proj_y[j], out.px[j], out.py[j],
+                                                            out.pz[j], out.residual[j]));
+  }
+}
+#endif
+
 }  // namespace
 
 void Triangulator::triangulate(std::size_t n, const double* cam_x, const double* cam_y,
                                const double* proj_x, const double* proj_y, double* px, double* py,
                                double* pz, double* residual, std::uint8_t* ok) const {
+#if defined(BLINKSPOT_LANES4)
+  if (kHasAvx512) {
+    triangulate_batch_avx512(proj_in_camera_, camera_to_world_, n, cam_x, cam_y, proj_x, proj_y,
+                             {px, py, pz, residual, ok});
+    return;
+  }
+#endif
   triangulate_batch(proj_in_camera_, camera_to_world_, n, cam_x, cam_y, proj_x, proj_y, px, py, pz,
                     residual, ok);
 }

@@ -28,6 +28,11 @@ struct Spot {
 
 // Spot from a record entry: (m10 / m00, m01 / m00), m00, cell_y1 - cell_y0 + 1.
 Spot spot_from_region(const Region& r);
+// spot_from_region() for regions[0 .. n): the spots' x, y, size and cell_rows into four arrays
+// of n; returns the sum of the sizes (exact: integers below 2^53). Two regions per step with
+// SSE2, bit for bit spot_from_region()'s results.
+double spots_from_regions(const Region* regions, std::size_t n, double* x, double* y, double* size,
+                          int* cell_rows);
 
 struct SpotResult {
   int region = -1;   // index of the region in its frame's record (or spot list)
@@ -83,6 +88,10 @@ class Reconstructor {
                   std::vector<FrameResult>& out);
   // End of stream: the frames still waiting for their future frames, with what there is.
   void flush(std::vector<FrameResult>& out);
+  // Empties `done` (results the caller has finished with), keeping their spot arrays for later
+  // frames: a caller that hands its results back instead of clearing them makes a steady stream
+  // allocate nothing per frame. Optional; any results may be handed back, in any order.
+  void recycle(std::vector<FrameResult>& done);
 
   // X_c^xi of every column at camera row y (undistorted pixels).
   double column_x(int xi, double y) const;

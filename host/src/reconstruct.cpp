@@ -16,6 +16,10 @@
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace blinkspot::host {
 namespace {
 
@@ -251,6 +255,9 @@ class VotePool {
 struct Track {
   double y = 0.0;   // last undistorted Y
   double vy = 0.0;  // velocity along the column, pixels per frame
+  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
+  // an established track (MatchFrame::established_gate).
+  double gate = 0.0;
   std::int64_t last_frame = kNever;
   // The observation before the current one (to pick up the end-bit size retroactively).
   std::int64_t prev_frame = kNever;
@@ -390,18 +397,23 @@ struct Reconstructor::Impl {
   std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
-  // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
-  // spot that claims it so far (claim, at distance claim_d).
-  struct Candidate {
-    double y = 0.0;
-    double gate = 0.0;
-    double claim_d = 0.0;
-    int id = kNone;
-    int claim = kNone;
+  // The live tracks of the column being matched (candidates), as arrays: each one's predicted
+  // Y, its gate (θ_G or θ_J), its track, and the spot that claims it so far (claim, at distance
+  // claim_d). cand_y has a sentinel on each side (-inf before the first, +inf after the last),
+  // so that the test of continues_in_place() needs no case for the column's ends.
+  std::vector<double> cand_y, cand_gate, cand_claim_d;
+  std::vector<int> cand_id, cand_claim;
+  struct Candidates {
+    double* y;  // y[-1] and y[n] are the sentinels
+    double* gate;
+    double* claim_d;
+    int* id;
+    int* claim;
   };
-  std::vector<Candidate> cand;
+  // Per column of the frame being tracked: whether one of its regions is kept from continuing a
+  // track (T16: larger than any one spot; T20: taller).
+  std::vector<std::uint8_t> col_excluded;
   std::vector<int> col_q, col_q1, col_q2;
-  std::vector<std::int8_t> eta_of;  // q* of each region of the frame being finalized
   std::vector<int> col_anchor, col_next, col_interp;  // T21
   // Batched triangulation of a frame's identified spots.
   std::vector<int> tri_spot;
@@ -866,7 +878,10 @@ struct Reconstructor::Impl {
   // (its matched candidate's, or a new one), then its blink state and blink-word ID; returns the
   // column's ColumnIds. `kOrder`: the frame's FrameOrder (mf.order).
   template <FrameOrder kOrder>
-  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidate* cd) {
+  // `in_place`: continues_in_place() held, and spot i continues candidate i (its `track` is
+  // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
+  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
+                          bool in_place) {
     std::vector<int>& list = column_tracks[col];
     WorkSpot* const ws = work.data();
     const std::int64_t kk = mf.k;
@@ -877,29 +892,36 @@ struct Reconstructor::Impl {
     ColumnIds ids;
     // The last known q times the row order: the IDs are strictly monotone while it grows.
     int last_key = std::numeric_limits<int>::min();
-    for (int si : spots) {
-      WorkSpot& s = ws[si];
+    const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
+    const double established_gate = mf.established_gate;
+    const double first_gate = mf.theta_g;
+    for (std::size_t i = 0; i < ns; ++i) {
+      WorkSpot& s = ws[spots.b[i]];
+      const int candidate = in_place ? static_cast<int>(i) : s.track;
       // The region's track, located once (new_track() may move the tracks: after it, again).
       Track* tp;
-      if (s.track != kNone) {
-        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
-        s.track = c.id;
-        tp = &tracks[static_cast<std::size_t>(c.id)];
+      if (candidate != kNone) {
+        const std::size_t c = static_cast<std::size_t>(candidate);
+        s.track = cd.id[c];
+        tp = &tracks[static_cast<std::size_t>(s.track)];
         Track& t = *tp;
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && t.prev_frame != kNever;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
         t.vy += gain * (step - t.vy);
         if (dt != 1) t.seen_since = kk;
+        // A candidate has a last frame, which becomes its prev_frame below.
+        t.gate = established_gate;
       } else {
         s.track = new_track();
         list.push_back(s.track);
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
+        tp->gate = first_gate;  // (its prev_frame stays kNever below)
       }
       Track& t = *tp;
       t.y = s.uy;
@@ -923,25 +945,33 @@ struct Reconstructor::Impl {
   }
 
   // Returns the column's ColumnIds, worked out in the pass that finds them.
+  // `ys`: the spots' undistorted Y, in the order of [spots_begin, spots_end).
   ColumnIds match_column(const MatchFrame& mf, int col, const int* spots_begin,
-                         const int* spots_end) {
+                         const int* spots_end, const double* ys) {
     const Span spots{spots_begin, spots_end};
+    const std::size_t spots_count = static_cast<std::size_t>(spots_end - spots_begin);
     std::vector<int>& list = column_tracks[col];
     // The frame's constants in locals: the stores to the tracks, candidates and regions below
     // would otherwise reload them for each one.
     const std::int64_t kk = mf.k;
     const int gap_max = mf.gap_max;
     const bool predict = mf.predict;
-    const double tg = mf.theta_g;
     const std::int64_t keep = mf.keep;
-    const double established_gate = mf.established_gate;
-    // The candidates in one array of records (no push_back per field); sized for the whole list
-    // once, nt of them used.
-    if (cand.size() < list.size()) cand.resize(list.size());
-    Candidate* const cd = cand.data();
-    WorkSpot* const ws = work.data();
+    // The candidates' arrays (no push_back per field), sized for the whole list once, nt of
+    // them used.
+    if (cand_y.size() < list.size() + 2) {
+      cand_y.resize(list.size() + 2);
+      for (auto* v : {&cand_gate, &cand_claim_d}) v->resize(list.size());
+      for (auto* v : {&cand_id, &cand_claim}) v->resize(list.size());
+      cand_y[0] = -std::numeric_limits<double>::infinity();
+    }
+    const Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_id.data(),
+                        cand_claim.data()};
     std::size_t nt = 0;
     std::size_t w = 0;
+    // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
+    bool unsorted = false;
+    double last_y = -std::numeric_limits<double>::infinity();
     {
       // Through local pointers (the stores to the candidates and the list would otherwise reload
       // the vectors' own).
@@ -958,11 +988,14 @@ struct Reconstructor::Impl {
         }
         ls[w++] = id;
         if (age <= gap_max) {
-          Candidate& c = cd[nt++];
-          c.id = id;
-          c.y = predict ? t.y + t.vy * static_cast<double>(kk - t.last_frame) : t.y;
-          c.gate = t.prev_frame != kNever ? established_gate : tg;
-          c.claim = kNone;  // (claim_d is read only with a claim)
+          cd.id[nt] = id;
+          const double y = predict ? t.y + t.vy * static_cast<double>(age) : t.y;
+          unsorted |= last_y > y;
+          last_y = y;
+          cd.y[nt] = y;
+          cd.gate[nt] = t.gate;
+          cd.claim[nt] = kNone;  // (claim_d is read only with a claim)
+          ++nt;
         }
       }
     }
@@ -972,97 +1005,44 @@ struct Reconstructor::Impl {
     // seen frames ago) can predict past its neighbours, and left in track order it stopped the
     // walk there and cut every later spot of the column off its track (they all started new
     // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
-    for (std::size_t a = 1; a < nt; ++a) {
-      if (!(cd[a - 1].y > cd[a].y)) continue;  // in place (the usual case): no copy
-      const Candidate moving = cd[a];
+    for (std::size_t a = unsorted ? 1 : nt; a < nt; ++a) {
+      if (!(cd.y[a - 1] > cd.y[a])) continue;  // in place: no copy
+      const double y = cd.y[a], gate = cd.gate[a];
+      const int id = cd.id[a];
       std::size_t b = a;
-      for (; b > 0 && cd[b - 1].y > moving.y; --b) cd[b] = cd[b - 1];
-      cd[b] = moving;
+      for (; b > 0 && cd.y[b - 1] > y; --b) {
+        cd.y[b] = cd.y[b - 1];
+        cd.gate[b] = cd.gate[b - 1];
+        cd.id[b] = cd.id[b - 1];
+      }
+      cd.y[b] = y;
+      cd.gate[b] = gate;
+      cd.id[b] = id;
     }
-    std::size_t j = 0;
+    cd.y[nt] = std::numeric_limits<double>::infinity();
     const double merged_size = mf.merged_size;  // T16
-    // Whether a region near a track lost it (the pass for the losers is skipped without one).
-    bool losers = false;
-    // The regions' track and near are still kNone from assign_columns().
-    for (int si : nt > 0 ? spots : Span{spots.e, spots.e}) {
-      WorkSpot& s = ws[si];
-      // T20: nor does a region taller than one spot, for the same reason.
-      if (s.size > merged_size || s.tall) continue;
-      double dj = std::fabs(cd[j].y - s.uy);
-      bool walked = false;
-      for (; j + 1 < nt; ++j) {
-        const double next = std::fabs(cd[j + 1].y - s.uy);
-        if (!(next <= dj)) break;
-        dj = next;
-        walked = true;
-      }
-      // Predictions may cross by a little: look one further on each side. The walk has already
-      // compared the next one (it stopped because that one is not nearer, or there is none), so
-      // only the one before can be nearer (strictly: a tie keeps j); and when the walk came
-      // from it, it is not (the walk moved on because this one is at least as near).
-      std::size_t best = j;
-      double bd = dj;
-      if (!walked && j > 0) {
-        const double d = std::fabs(cd[j - 1].y - s.uy);
-        if (d < bd) {
-          bd = d;
-          best = j - 1;
-        }
-      }
-      // `near` is read only for a region that ends up without a track (the losers' pass): it
-      // is written when a region loses, not for each claim.
-      Candidate& b = cd[best];
-      if (bd >= b.gate) {
-        s.near = static_cast<int>(best);
-        losers = true;
-        continue;
-      }
-      if (b.claim == kNone || bd < b.claim_d) {
-        if (b.claim != kNone) {
-          ws[b.claim].track = kNone;
-          ws[b.claim].near = static_cast<int>(best);  // its nearest, as this region's
-          losers = true;
-        }
-        b.claim = si;
-        b.claim_d = bd;
-        s.track = static_cast<int>(best);
-      } else {
-        s.near = static_cast<int>(best);
-        losers = true;
-      }
-    }
-    // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
-    // take an unclaimed track next to their nearest within θ_G, else start one of their own.
-    for (int si : losers ? spots : Span{spots.e, spots.e}) {
-      WorkSpot& s = ws[si];
-      if (s.track != kNone || s.near == kNone) continue;
-      const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
-      const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
-      double bd = tg;
-      for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cd[c].y - s.uy);
-        if (cd[c].claim == kNone && d < bd && d < cd[c].gate) {
-          bd = d;
-          s.track = static_cast<int>(c);
-        }
-      }
-      if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
-    }
+    // Each spot claims the candidate at its own place, as merge() would: no losers.
+    const bool in_place =
+        !col_excluded[static_cast<std::size_t>(col)] && continues_in_place(spots, ys, cd, nt);
+    if (!in_place) merge(spots, cd, nt, merged_size);
     ColumnIds ids;
     switch (mf.order) {
       case FrameOrder::kUnknown:
-        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kStart:
-        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kEnd:
-        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kId:
-        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place);
         break;
     }
+    // The list is already in the order of the tracks' new Y when every track of it was a
+    // candidate, the candidates were in its order, and each took the next spot in Y order.
+    if (in_place && !unsorted && nt == list.size() && nt == spots_count) return ids;
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();
     int* const ls = list.data();
@@ -1085,6 +1065,122 @@ struct Reconstructor::Impl {
       ls[b] = id;
     }
     return ids;
+  }
+
+  // Whether merge() would give every spot of the column the candidate at its own place (spot i
+  // the i-th candidate in predicted-Y order), the usual case of a column whose spots all moved a
+  // little: then its walk steps exactly once per spot and claims each candidate once. Per spot:
+  // it is not excluded (T16, T20), lies within its candidate's gate, no farther from it than
+  // from the candidate before (the walk steps onto it) and nearer to it than to the next (the
+  // walk stops there). A NaN distance fails every test, and so leaves the column to merge().
+  // The caller has checked that no spot of the column is excluded (col_excluded); the
+  // sentinels stand in for the candidates before the first and after the last.
+  static bool continues_in_place(Span spots, const double* ys, const Candidates& cd,
+                                 std::size_t nt) {
+    const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
+    if (ns == 0 || ns > nt) return false;
+    const double* const cy = cd.y;
+    const double* const gate = cd.gate;
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    // Two spots per step (|x| as x without its sign bit, as std::fabs; the comparisons are
+    // ordered, false with a NaN, as the scalar ones).
+    const __m128d sign = _mm_set1_pd(-0.0);
+    __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1));
+    for (; i + 2 <= ns; i += 2) {
+      const __m128d y = _mm_loadu_pd(ys + i);
+      const __m128d d = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i), y));
+      const __m128d before = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i - 1), y));
+      const __m128d after = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i + 1), y));
+      const __m128d ok = _mm_and_pd(_mm_cmplt_pd(d, _mm_loadu_pd(gate + i)),
+                                    _mm_and_pd(_mm_cmple_pd(d, before), _mm_cmpgt_pd(after, d)));
+      all = _mm_and_pd(all, ok);
+    }
+    if (_mm_movemask_pd(all) != 3) return false;
+#endif
+    for (; i < ns; ++i) {
+      const double y = ys[i];
+      const double d = std::fabs(cy[i] - y);
+      if (!(d < gate[i]) || !(d <= std::fabs(cy[i - 1] - y)) || !(std::fabs(cy[i + 1] - y) > d))
+        return false;
+    }
+    return true;
+  }
+
+  // Eq. 4.15-4.16 along the column: each spot claims its nearest candidate within the gate, a
+  // nearer spot taking it over; the spots left without one (losers) then take an unclaimed
+  // candidate next to their nearest. Sets each spot's `track` to its candidate's index in cd.
+  void merge(Span spots, const Candidates& cd, std::size_t nt, double merged_size) {
+    WorkSpot* const ws = work.data();
+    const double tg = cfg.tracking.theta_g;
+    std::size_t j = 0;
+    // Whether a region near a track lost it (the pass for the losers is skipped without one).
+    bool losers = false;
+    // The regions' track and near are still kNone from assign_columns().
+    for (int si : nt > 0 ? spots : Span{spots.e, spots.e}) {
+      WorkSpot& s = ws[si];
+      // T20: nor does a region taller than one spot, for the same reason.
+      if (s.size > merged_size || s.tall) continue;
+      double dj = std::fabs(cd.y[j] - s.uy);
+      bool walked = false;
+      for (; j + 1 < nt; ++j) {
+        const double next = std::fabs(cd.y[j + 1] - s.uy);
+        if (!(next <= dj)) break;
+        dj = next;
+        walked = true;
+      }
+      // Predictions may cross by a little: look one further on each side. The walk has already
+      // compared the next one (it stopped because that one is not nearer, or there is none), so
+      // only the one before can be nearer (strictly: a tie keeps j); and when the walk came
+      // from it, it is not (the walk moved on because this one is at least as near).
+      std::size_t best = j;
+      double bd = dj;
+      if (!walked && j > 0) {
+        const double d = std::fabs(cd.y[j - 1] - s.uy);
+        if (d < bd) {
+          bd = d;
+          best = j - 1;
+        }
+      }
+      // `near` is read only for a region that ends up without a track (the losers' pass): it
+      // is written when a region loses, not for each claim.
+      int& claim = cd.claim[best];
+      if (bd >= cd.gate[best]) {
+        s.near = static_cast<int>(best);
+        losers = true;
+        continue;
+      }
+      if (claim == kNone || bd < cd.claim_d[best]) {
+        if (claim != kNone) {
+          ws[claim].track = kNone;
+          ws[claim].near = static_cast<int>(best);  // its nearest, as this region's
+          losers = true;
+        }
+        claim = si;
+        cd.claim_d[best] = bd;
+        s.track = static_cast<int>(best);
+      } else {
+        s.near = static_cast<int>(best);
+        losers = true;
+      }
+    }
+    // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
+    // take an unclaimed track next to their nearest within θ_G, else start one of their own.
+    for (int si : losers ? spots : Span{spots.e, spots.e}) {
+      WorkSpot& s = ws[si];
+      if (s.track != kNone || s.near == kNone) continue;
+      const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
+      const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
+      double bd = tg;
+      for (std::size_t c = lo; c < hi; ++c) {
+        const double d = std::fabs(cd.y[c] - s.uy);
+        if (cd.claim[c] == kNone && d < bd && d < cd.gate[c]) {
+          bd = d;
+          s.track = static_cast<int>(c);
+        }
+      }
+      if (s.track != kNone) cd.claim[static_cast<std::size_t>(s.track)] = si;
+    }
   }
 
   // Eq. 4.21-4.22 over one column, spots in Y order, and the regions' votes (Eq. 4.23); `ids`
@@ -1167,23 +1263,12 @@ struct Reconstructor::Impl {
       if (col_q2[j] == kNone && col_anchor[j] == kNone) col_q2[j] = col_interp[j];
   }
 
-  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The IDs are
-  // worked out in the compact per-frame array eta_of (one byte per region) and the frame's
-  // SpotResult records written once, at the end. The steps share their passes over the regions
-  // (q* and the claims of the duplicate check; the duplicates' withdrawal and the list of
-  // identified regions; T22 and the points), each pass a loop of its own costing about as much
-  // as the work it does.
+  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The frame's
+  // SpotResult records are written in the pass that works out q* (final_ids()); the later steps
+  // revisit only the regions with an ID (the duplicates' withdrawal, the triangulation batch and
+  // T22 with the points).
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
-    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
-    // check's second pass only in a frame where some ID was claimed twice.
-    tri_spot.resize(n);
-    std::size_t m = 0;
-    if (final_ids(pf, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf);
-    tri_spot.resize(m);
-    stats.identified += m;
-    if (tri) triangulate_all(pf);
-
     out.emplace_back();
     FrameResult& fr = out.back();
     fr.frame_index = pf.frame_index;
@@ -1194,80 +1279,73 @@ struct Reconstructor::Impl {
       spare_results.pop_back();
     }
     fr.spots.resize(n);
-    // The records in one pass, each region's point and T22 with it: the regions that kept an ID
-    // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
-    // the batch replaces a second pass through the identified list. Through local pointers and
-    // constants (the bool stores may alias anything).
     SpotResult* const rs = fr.spots.data();
-    const double* const x_c = pf.x_c.data();
-    const double* const y_c = pf.y_c.data();
-    const double* const size = pf.size.data();
-    const WorkSpot* const st = pf.state.data();
-    const std::int8_t* const eta_final = eta_of.data();
-    const bool points_on = tri.has_value();
+    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
+    // check's second pass only in a frame where some ID was claimed twice.
+    tri_spot.resize(n);
+    std::size_t m = 0;
+    if (final_ids(pf, rs, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf, rs);
+    tri_spot.resize(m);
+    stats.identified += m;
+    if (tri) {
+      triangulate_all(pf, rs);
+      add_points(rs);
+    }
+  }
+
+  // The points of the triangulation batch into their records, with T22: an identified region
+  // whose triangulation residual exceeds max_id_residual loses its ID (and its point): its
+  // undistorted centroid lies off the epipolar line of the projector spot its ID names, which a
+  // whole spot's centroid does not (residual < 0.5 px), so the ID names another spot (where a
+  // column's rows do not share one epipolar line) or the region is a fragment whose centroid a
+  // cut moved along X. Off (0): a limit no residual exceeds (NaN residuals come only with
+  // ok = 0, which skips the test). Through local pointers and constants (the bool stores may
+  // alias anything).
+  void add_points(SpotResult* rs) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
+    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
     const std::uint8_t* const ok = tri_ok.data();
     const double* const res = tri_res.data();
     const double* const px = tri_x.data();
     const double* const py = tri_y.data();
     const double* const pz = tri_z.data();
-    // T22: an identified region whose triangulation residual exceeds max_id_residual loses its
-    // ID (and its point): its undistorted centroid lies off the epipolar line of the projector
-    // spot its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID
-    // names another spot (where a column's rows do not share one epipolar line) or the region is
-    // a fragment whose centroid a cut moved along X. Off (0): a limit no residual exceeds (NaN
-    // residuals come only with ok = 0, which skips the test).
-    const double inf = std::numeric_limits<double>::infinity();
-    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
-    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
+    const int* const spot = tri_spot.data();
+    const std::size_t m = tri_spot.size();
     std::size_t withdrawn = 0, points = 0;
-    std::size_t j = 0;  // the batch entry of the next identified region
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      r.region = static_cast<int>(i);
-      r.x_c = x_c[i];
-      r.y_c = y_c[i];
-      r.size = size[i];
-      r.xi = st[i].column;
-      // A recycled record holds an earlier frame's values: every field is written.
-      r.has_point = false;
-      r.point = cv::Vec3d();
-      r.residual = 0.0;
-      int eta = eta_final[i];
-      if (eta != kNone && points_on) {
-        const std::size_t e = j++;
-        if (ok[e]) {
-          if (res[e] > id_limit) {
-            eta = kNone;
-            ++withdrawn;
-          } else {
-            r.point = cv::Vec3d(px[e], py[e], pz[e]);
-            if (!(res[e] > max_res)) {
-              r.has_point = true;
-              r.residual = res[e];
-              ++points;
-            }
-          }
-        }
+    for (std::size_t e = 0; e < m; ++e) {
+      if (!ok[e]) continue;
+      SpotResult& r = rs[spot[e]];
+      if (res[e] > id_limit) {
+        r.eta = kNone;
+        ++withdrawn;
+        continue;
       }
-      r.eta = eta;
+      r.point = cv::Vec3d(px[e], py[e], pz[e]);
+      if (!(res[e] > max_res)) {
+        r.has_point = true;
+        r.residual = res[e];
+        ++points;
+      }
     }
     stats.points += points;
     stats.identified -= withdrawn;
     stats.inconsistent_ids += withdrawn;
   }
 
-  // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
+  // The records of the pending frame's regions, with q* (Eq. 4.23), withdrawn when the region
   // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
-  // no ID. The regions with an ID are listed in `identified` (m of them, in order), and the
+  // no ID; no point yet. (A recycled record holds an earlier frame's values: every field is
+  // written.) The regions with an ID are listed in `identified` (m of them, in order), and the
   // pass notes whether some ID was claimed by more than one region: the return value (else the
   // duplicate check has nothing to withdraw).
   // The frame's thresholds are worked out once, per expected blink state, and the frame's
-  // arrays read through local pointers (the ID array is bytes, which may alias them).
-  bool final_ids(const PendingFrame& pf, int* identified, std::size_t& m) {
+  // arrays read through local pointers (the bool stores may alias them).
+  bool final_ids(const PendingFrame& pf, SpotResult* rs, int* identified, std::size_t& m) {
     const std::size_t n = pf.n;
-    eta_of.resize(n);
-    std::int8_t* const out = eta_of.data();
     const WorkSpot* const st = pf.state.data();
+    const double* const x_c = pf.x_c.data();
+    const double* const y_c = pf.y_c.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1312,7 +1390,8 @@ struct Reconstructor::Impl {
       const bool tall = st[i].tall;
       // Level 1: only a definite contradiction; level 2: also a size of neither state.
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
-      if (contradicts || fragment || merged || partial || tall ||
+      // (Evaluated together, without a branch each: they are cheap and usually all false.)
+      if ((contradicts | fragment | merged | partial | tall) ||
           (check_cycle && cycle_contradicts(track, pf, eta))) {
         ++inconsistent;
         return kNone;
@@ -1320,14 +1399,24 @@ struct Reconstructor::Impl {
       return eta;
     };
     for (std::size_t i = 0; i < n; ++i) {
+      SpotResult& r = rs[i];
       const int track = st[i].track;
       const int column = st[i].column;
-      if (track == kNone || column == kNone) {
-        out[i] = static_cast<std::int8_t>(kNone);
+      r.region = static_cast<int>(i);
+      r.x_c = x_c[i];
+      r.y_c = y_c[i];
+      r.size = sizes[i];
+      r.xi = column;
+      r.has_point = false;
+      r.point = cv::Vec3d();
+      r.residual = 0.0;
+      // (A region in no column has no track.)
+      if (track == kNone) {
+        r.eta = kNone;
         continue;
       }
       const int eta = q_star(i, track);
-      out[i] = static_cast<std::int8_t>(eta);
+      r.eta = eta;
       if (eta == kNone) continue;
       identified[listed++] = static_cast<int>(i);
       std::uint64_t& c = claimed[static_cast<std::size_t>(eta * nx + column)];
@@ -1343,10 +1432,10 @@ struct Reconstructor::Impl {
   // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
   // `identified` lists the m regions with an ID, in order; those that keep it stay listed, in
   // order; returns their count.
-  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf) {
-    // Local pointers and constants: the stores below (bytes among them) would otherwise reload
-    // them for each region.
-    std::int8_t* const eta = eta_of.data();
+  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf,
+                                  SpotResult* rs) {
+    // Local pointers and constants: the stores below would otherwise reload them for each
+    // region.
     const WorkSpot* const st = pf.state.data();
     IdClaims* const claims = id_claims.data();
     const int nx = lx;
@@ -1355,14 +1444,14 @@ struct Reconstructor::Impl {
     const std::uint64_t stamp = ++serial;
     for (std::size_t j = 0; j < m_in; ++j) {
       const std::size_t i = static_cast<std::size_t>(identified[j]);
-      IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
+      IdClaims& c = claims[static_cast<std::size_t>(rs[i].eta * nx + st[i].column)];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
       }
       ++c.count;
-      if (st[i].q2 == eta[i]) {
+      if (st[i].q2 == rs[i].eta) {
         ++c.voters;
         c.owner = static_cast<int>(i);
       }
@@ -1371,10 +1460,10 @@ struct Reconstructor::Impl {
     std::uint64_t duplicates = 0;
     for (std::size_t j = 0; j < m_in; ++j) {
       const std::size_t i = static_cast<std::size_t>(identified[j]);
-      const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
+      const IdClaims& c = claims[static_cast<std::size_t>(rs[i].eta * nx + st[i].column)];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;
-        eta[i] = kNone;
+        rs[i].eta = kNone;
         continue;
       }
       identified[m++] = static_cast<int>(i);
@@ -1398,7 +1487,7 @@ struct Reconstructor::Impl {
   }
 
   // Triangulation (Eq. 3.8-3.9) of the frame's identified regions (tri_spot) in one batch.
-  void triangulate_all(const PendingFrame& pf) {
+  void triangulate_all(const PendingFrame& pf, const SpotResult* rs) {
     const std::size_t m = tri_spot.size();
     for (auto* v : {&tri_cx, &tri_cy, &tri_px, &tri_py, &tri_x, &tri_y, &tri_z, &tri_res})
       v->resize(m);
@@ -1408,7 +1497,7 @@ struct Reconstructor::Impl {
       tri_cx[j] = pf.ux[i];
       tri_cy[j] = pf.uy[i];
       tri_px[j] = proj_x[static_cast<std::size_t>(pf.state[i].column)];
-      tri_py[j] = proj_y[static_cast<std::size_t>(eta_of[i])];
+      tri_py[j] = proj_y[static_cast<std::size_t>(rs[i].eta)];
     }
     tri->triangulate(m, tri_cx.data(), tri_cy.data(), tri_px.data(), tri_py.data(), tri_x.data(),
                      tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
@@ -1468,24 +1557,29 @@ struct Reconstructor::Impl {
     for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
     by_column.resize(static_cast<std::size_t>(col_begin[lx]));
     by_column_y.resize(by_column.size());
+    const MatchFrame mf = match_frame();
+    col_excluded.assign(static_cast<std::size_t>(lx), 0);
     {
       // Through local pointers (the key stores are doubles, which may alias the vectors').
       const WorkSpot* const ws = work.data();
       int* const idx = by_column.data();
       double* const key = by_column_y.data();
       int* const next = col_begin.data();
+      std::uint8_t* const excluded = col_excluded.data();
+      const double merged_size = mf.merged_size;
       for (std::size_t i = 0; i < n; ++i) {
         const int c = ws[i].column;
         if (c == kNone) continue;
         const int pos = next[c]++;
         idx[pos] = static_cast<int>(i);
         key[pos] = ws[i].uy;
+        // The regions that continue no track (T16, T20; match_column()).
+        excluded[c] |= static_cast<std::uint8_t>((ws[i].size > merged_size) | ws[i].tall);
       }
     }
     // The scatter advanced each column's start to the next column's: shift back.
     for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
     col_begin[0] = 0;
-    const MatchFrame mf = match_frame();
     for (int col = 0; col < lx; ++col) {
       int* const cs = by_column.data() + col_begin[col];
       int* const ce = by_column.data() + col_begin[col + 1];
@@ -1505,7 +1599,7 @@ struct Reconstructor::Impl {
         key[b] = y;
         cs[b] = id;
       }
-      check_column({cs, ce}, match_column(mf, col, cs, ce));
+      check_column({cs, ce}, match_column(mf, col, cs, ce, key));
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];

@@ -84,18 +84,23 @@ int main(int argc, char** argv) {
     std::vector<double> us;
     std::size_t regions = 0;
     double cpu_timed = 0;
+    // The record a stream reader has just written (RecordReader::next() into the caller's
+    // Record): copied from the pre-generated ones outside the timed call, so that it is as warm
+    // in the cache as a freshly parsed record, not one of FRAMES records megabytes apart.
+    blinkspot::Record current;
     for (int k = 0; k < warm + frames; ++k) {
       if (k == warm) cpu_timed = -cpu_us();
+      current = recs[static_cast<std::size_t>(k)];
       const auto t0 = Clock::now();
-      rec.push(recs[static_cast<std::size_t>(k)], out);
+      rec.push(current, out);
       const auto t1 = Clock::now();
       if (k >= warm) {
         us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-        regions += recs[static_cast<std::size_t>(k)].regions.size();
+        regions += current.regions.size();
       }
       rec.recycle(out);  // (outside the timed call: what a streaming caller does)
     }
-    cpu_timed += cpu_us();  // (includes the recycle() calls and the steady-clock reads)
+    cpu_timed += cpu_us();  // (includes the copies, the recycle() calls and the clock reads)
     std::sort(us.begin(), us.end());
     const double median = us[us.size() / 2], p90 = us[us.size() * 9 / 10];
     const double per_frame_regions = static_cast<double>(regions) / frames;

@@ -252,12 +252,16 @@ class VotePool {
   std::vector<VoteCursor, LineAllocator<VoteCursor>> blocks_;
 };
 
-struct Track {
+// On cache-line boundaries, its fields in the order of use: the matching reads the first line,
+// the blink-state step the second.
+struct alignas(64) Track {
   double y = 0.0;   // last undistorted Y
   double vy = 0.0;  // velocity along the column, pixels per frame
   // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
-  // an established track (MatchFrame::established_gate).
+  // an established track (MatchFrame::established_gate); and T19's limit on its next region's
+  // distance from its prediction, which applies only to an established track (+inf before).
   double gate = 0.0;
+  double shift_limit = 0.0;
   std::int64_t last_frame = kNever;
   // The observation before the current one (to pick up the end-bit size retroactively).
   std::int64_t prev_frame = kNever;
@@ -268,14 +272,15 @@ struct Track {
   double large_ref = 0.0;
   std::int64_t small_frame = kNever;
   std::int64_t large_frame = kNever;
+  // The first frame of the run of consecutive frames the track was seen in, up to its last.
+  std::int64_t seen_since = kNever;
   // The blink states below packed as decode() reads them, bit Q-2-τ for frame order τ: the
   // known states' values, and the unknown ones (kNone).
   std::uint8_t word_bits = 0, unknown_bits = 0;
-  // Blink state per frame order τ = 1..Q-2 and the frame it was seen in.
+  // Blink state per frame order τ = 1..Q-2 and the frame it was seen in (read only where the
+  // packed word may hold states older than Q frames: last, apart from the fields above).
   std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
-  // The first frame of the run of consecutive frames the track was seen in, up to its last.
-  std::int64_t seen_since = kNever;
 };
 
 // What finalize() needs of a region from its own frame, as one record.
@@ -678,8 +683,12 @@ struct Reconstructor::Impl {
   // `all_recent`: every blink state of the track's word was written within the last Q frames
   // (it was seen in each of them, in one τ run), so the packed word is its word.
   // `t` is track slot `track` (located once by the caller).
-  int decode(const Track& t, int track, bool all_recent) {
-    std::uint32_t word = t.word_bits, unknown = t.unknown_bits;
+  // `word`, `unknown`: t's packed word and unknown bits (t.word_bits, t.unknown_bits), passed
+  // as the caller has them in registers (the byte stores to the track would otherwise make
+  // this reload them from memory, one more step in each region's chain of dependent work).
+  // `rows`: row_of_word's table.
+  int decode(const Track& t, int track, bool all_recent, std::uint32_t word,
+             std::uint32_t unknown, const std::int8_t* rows) {
     if (!all_recent) {
       // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it;
       // a state older than Q frames is unknown.
@@ -696,10 +705,10 @@ struct Reconstructor::Impl {
           word |= static_cast<std::uint32_t>(b);
       }
     }
-    if (unknown == 0) return row_of_word[word];
+    if (unknown == 0) return rows[word];
     if ((unknown & (unknown - 1)) != 0) return kNone;  // more than one
-    const int a = row_of_word[word];
-    const int b = row_of_word[word | unknown];
+    const int a = rows[word];
+    const int b = rows[word | unknown];
     if (a == kNone || b == kNone) return a == kNone ? b : a;
     const int m = votes.mode(track);
     return (m == a || m == b) ? m : kNone;
@@ -723,6 +732,7 @@ struct Reconstructor::Impl {
     // track seen since then has every blink state of its word within them (decode()).
     std::int64_t window_start;
     unsigned bit_mask;  // of τ in the packed word: bit Q - 2 - τ (ID frames)
+    const std::int8_t* row_of_word;
   };
   BlinkFrame blink_frame() const {
     BlinkFrame f;
@@ -740,6 +750,7 @@ struct Reconstructor::Impl {
     f.large_min = k - tau - 1 - q_count;
     f.window_start = tau_since <= k - q_count + 1 ? k - q_count + 1 : kNever;
     f.bit_mask = 1u << (tau > 0 && tau < q_count - 1 ? static_cast<unsigned>(bits - tau) : 0u);
+    f.row_of_word = row_of_word.data();
     return f;
   }
 
@@ -809,15 +820,18 @@ struct Reconstructor::Impl {
       t.bit[ta] = static_cast<std::int8_t>(b);
       t.bit_frame[ta] = kk;
       const unsigned pos = f.bit_mask;
-      if (b == kNone) {
-        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits | pos);
-        t.word_bits = static_cast<std::uint8_t>(t.word_bits & ~pos);
-      } else {
-        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits & ~pos);
-        t.word_bits = static_cast<std::uint8_t>((t.word_bits & ~pos) | (b ? pos : 0u));
-      }
+      unsigned word = t.word_bits & ~pos, unknown = t.unknown_bits & ~pos;
+      if (b == kNone)
+        unknown |= pos;
+      else if (b)
+        word |= pos;
+      t.word_bits = static_cast<std::uint8_t>(word);
+      t.unknown_bits = static_cast<std::uint8_t>(unknown);
+      s.q = decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word);
+      return;
     }
-    s.q = decode(t, s.track, t.seen_since <= f.window_start);
+    s.q = decode(t, s.track, t.seen_since <= f.window_start, t.word_bits, t.unknown_bits,
+                 f.row_of_word);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -907,7 +921,7 @@ struct Reconstructor::Impl {
         Track& t = *tp;
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && t.prev_frame != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > t.shift_limit;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
@@ -915,6 +929,7 @@ struct Reconstructor::Impl {
         if (dt != 1) t.seen_since = kk;
         // A candidate has a last frame, which becomes its prev_frame below.
         t.gate = established_gate;
+        t.shift_limit = shift_limit;
       } else {
         s.track = new_track();
         list.push_back(s.track);
@@ -922,6 +937,7 @@ struct Reconstructor::Impl {
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
         tp->gate = first_gate;  // (its prev_frame stays kNever below)
+        tp->shift_limit = std::numeric_limits<double>::infinity();
       }
       Track& t = *tp;
       t.y = s.uy;
@@ -994,7 +1010,6 @@ struct Reconstructor::Impl {
           last_y = y;
           cd.y[nt] = y;
           cd.gate[nt] = t.gate;
-          cd.claim[nt] = kNone;  // (claim_d is read only with a claim)
           ++nt;
         }
       }
@@ -1113,6 +1128,7 @@ struct Reconstructor::Impl {
   void merge(Span spots, const Candidates& cd, std::size_t nt, double merged_size) {
     WorkSpot* const ws = work.data();
     const double tg = cfg.tracking.theta_g;
+    std::fill(cd.claim, cd.claim + nt, kNone);  // (claim_d is read only with a claim)
     std::size_t j = 0;
     // Whether a region near a track lost it (the pass for the losers is skipped without one).
     bool losers = false;

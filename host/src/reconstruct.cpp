@@ -10,15 +10,12 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "blinkspot/host/column_match.hpp"
 #include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/triangulation.hpp"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace blinkspot::host {
 namespace {
@@ -405,7 +402,7 @@ struct Reconstructor::Impl {
   // The live tracks of the column being matched (candidates), as arrays: each one's predicted
   // Y, its gate (θ_G or θ_J), its track, and the spot that claims it so far (claim, at distance
   // claim_d). cand_y has a sentinel on each side (-inf before the first, +inf after the last),
-  // so that the test of continues_in_place() needs no case for the column's ends.
+  // so that spots_continue_in_place() needs no case for the column's ends.
   std::vector<double> cand_y, cand_gate, cand_claim_d;
   std::vector<int> cand_id, cand_claim;
   struct Candidates {
@@ -687,8 +684,8 @@ struct Reconstructor::Impl {
   // as the caller has them in registers (the byte stores to the track would otherwise make
   // this reload them from memory, one more step in each region's chain of dependent work).
   // `rows`: row_of_word's table.
-  int decode(const Track& t, int track, bool all_recent, std::uint32_t word,
-             std::uint32_t unknown, const std::int8_t* rows) {
+  int decode(const Track& t, int track, bool all_recent, std::uint32_t word, std::uint32_t unknown,
+             const std::int8_t* rows) {
     if (!all_recent) {
       // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it;
       // a state older than Q frames is unknown.
@@ -892,7 +889,7 @@ struct Reconstructor::Impl {
   // (its matched candidate's, or a new one), then its blink state and blink-word ID; returns the
   // column's ColumnIds. `kOrder`: the frame's FrameOrder (mf.order).
   template <FrameOrder kOrder>
-  // `in_place`: continues_in_place() held, and spot i continues candidate i (its `track` is
+  // `in_place`: spots_continue_in_place() held, and spot i continues candidate i (its `track` is
   // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
   ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
                           bool in_place) {
@@ -1037,8 +1034,8 @@ struct Reconstructor::Impl {
     cd.y[nt] = std::numeric_limits<double>::infinity();
     const double merged_size = mf.merged_size;  // T16
     // Each spot claims the candidate at its own place, as merge() would: no losers.
-    const bool in_place =
-        !col_excluded[static_cast<std::size_t>(col)] && continues_in_place(spots, ys, cd, nt);
+    const bool in_place = !col_excluded[static_cast<std::size_t>(col)] &&
+                          spots_continue_in_place(ys, spots_count, cd.y, cd.gate, nt);
     if (!in_place) merge(spots, cd, nt, merged_size);
     ColumnIds ids;
     switch (mf.order) {
@@ -1080,46 +1077,6 @@ struct Reconstructor::Impl {
       ls[b] = id;
     }
     return ids;
-  }
-
-  // Whether merge() would give every spot of the column the candidate at its own place (spot i
-  // the i-th candidate in predicted-Y order), the usual case of a column whose spots all moved a
-  // little: then its walk steps exactly once per spot and claims each candidate once. Per spot:
-  // it is not excluded (T16, T20), lies within its candidate's gate, no farther from it than
-  // from the candidate before (the walk steps onto it) and nearer to it than to the next (the
-  // walk stops there). A NaN distance fails every test, and so leaves the column to merge().
-  // The caller has checked that no spot of the column is excluded (col_excluded); the
-  // sentinels stand in for the candidates before the first and after the last.
-  static bool continues_in_place(Span spots, const double* ys, const Candidates& cd,
-                                 std::size_t nt) {
-    const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
-    if (ns == 0 || ns > nt) return false;
-    const double* const cy = cd.y;
-    const double* const gate = cd.gate;
-    std::size_t i = 0;
-#if defined(__SSE2__)
-    // Two spots per step (|x| as x without its sign bit, as std::fabs; the comparisons are
-    // ordered, false with a NaN, as the scalar ones).
-    const __m128d sign = _mm_set1_pd(-0.0);
-    __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1));
-    for (; i + 2 <= ns; i += 2) {
-      const __m128d y = _mm_loadu_pd(ys + i);
-      const __m128d d = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i), y));
-      const __m128d before = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i - 1), y));
-      const __m128d after = _mm_andnot_pd(sign, _mm_sub_pd(_mm_loadu_pd(cy + i + 1), y));
-      const __m128d ok = _mm_and_pd(_mm_cmplt_pd(d, _mm_loadu_pd(gate + i)),
-                                    _mm_and_pd(_mm_cmple_pd(d, before), _mm_cmpgt_pd(after, d)));
-      all = _mm_and_pd(all, ok);
-    }
-    if (_mm_movemask_pd(all) != 3) return false;
-#endif
-    for (; i < ns; ++i) {
-      const double y = ys[i];
-      const double d = std::fabs(cy[i] - y);
-      if (!(d < gate[i]) || !(d <= std::fabs(cy[i - 1] - y)) || !(std::fabs(cy[i + 1] - y) > d))
-        return false;
-    }
-    return true;
   }
 
   // Eq. 4.15-4.16 along the column: each spot claims its nearest candidate within the gate, a

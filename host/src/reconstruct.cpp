@@ -14,6 +14,7 @@
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
+#include "blinkspot/host/select.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
 namespace blinkspot::host {
@@ -357,8 +358,9 @@ struct Reconstructor::Impl {
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
   double med_small = 0.0, med_large = 0.0;
   int med_rows_large = 0;  // cell rows of the median region of the latest end-bit frame (T20)
-  std::vector<int> rows_scratch;
-  std::vector<double> size_scratch;
+  // The order keys of the sizes and cell rows whose median is taken (select.hpp).
+  std::vector<std::uint32_t> rows_scratch;
+  std::vector<std::uint64_t> size_scratch;
 
   std::vector<Track> tracks;
   VotePool votes;
@@ -1548,21 +1550,21 @@ struct Reconstructor::Impl {
   }
 
   // The median of values[i] over the frame's regions with a size (in_size[i] > 0), or `none`
-  // when there is none; `scratch` is reused frame to frame.
-  template <typename T>
-  T median_of_regions(const T* values, std::size_t n, std::vector<T>& scratch, T none) const {
-    // Filled through a cursor (no push_back's capacity test per region).
+  // when there is none: the value nth_element would put in the middle, selected on order keys
+  // (select.hpp: no data-dependent branch per comparison). `scratch` is reused frame to frame.
+  template <typename T, typename K>
+  T median_of_regions(const T* values, std::size_t n, std::vector<K>& scratch, T none) const {
     scratch.resize(n);
-    T* const kept = scratch.data();
+    K* const kept = scratch.data();
     const double* const size = in_size.data();
+    // Every key written, the cursor advanced only past the kept ones (no branch per region).
     std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (size[i] > 0) kept[count++] = values[i];
-    scratch.resize(count);
-    if (scratch.empty()) return none;
-    const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
-    std::nth_element(scratch.begin(), mid, scratch.end());
-    return *mid;
+    for (std::size_t i = 0; i < n; ++i) {
+      kept[count] = order_key(values[i]);
+      count += size[i] > 0 ? 1 : 0;
+    }
+    if (count == 0) return none;
+    return from_order_key(select_rank(kept, count, count / 2));
   }
 
   void reset_stream() {

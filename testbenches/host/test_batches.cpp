@@ -1,7 +1,9 @@
 // The tracker's per-frame batch kernels against their one-at-a-time definitions, bit for bit:
 // the record conversion (spots_from_regions() against spot_from_region(), SSE2) and the column
 // assignment of Eq. 4.13 (column_model.hpp: the batch against ColumnModel::assign(), including
-// ties, edge columns, points off every column and non-finite centroids).
+// ties, edge columns, points off every column and non-finite centroids), and the rank selection
+// of the frames' median sizes (select.hpp, against std::nth_element).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -11,6 +13,7 @@
 
 #include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/reconstruct.hpp"
+#include "blinkspot/host/select.hpp"
 
 using namespace blinkspot::host;
 using bsp::kUnknown;
@@ -162,4 +165,55 @@ TEST_CASE(
     }
     REQUIRE(total == want_total);
   }
+}
+
+namespace {
+
+// select_rank() against nth_element at every rank of `values` (as order keys).
+template <class T>
+void require_ranks_match(const std::vector<T>& values) {
+  using K = decltype(order_key(T{}));
+  std::vector<K> keys(values.size()), scratch;
+  for (std::size_t i = 0; i < values.size(); ++i) keys[i] = order_key(values[i]);
+  for (std::size_t rank = 0; rank < values.size(); ++rank) {
+    std::vector<T> sorted = values;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(rank),
+                     sorted.end());
+    scratch = keys;
+    const T got = from_order_key(select_rank(scratch.data(), scratch.size(), rank));
+    INFO("rank " << rank << " of " << values.size());
+    REQUIRE(std::memcmp(&got, &sorted[rank], sizeof(T)) == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE(
+    "rank selection: select_rank gives nth_element's value at every rank, for positive doubles "
+    "(integral sizes, clustered, spread over many binades, with outliers, ties, +inf) and ints "
+    "of either sign") {
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> small(1, 60), jitter(-3, 3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 8u, 31u, 253u, 600u}) {
+    std::vector<double> clustered(n), spread(n), outliers(n), tied(n, 49.0), real(n);
+    std::vector<int> rows(n), wide(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      // A frame of large spots (49 +- 3 pixels), one of every size, one with merged regions.
+      clustered[i] = 49 + jitter(rng);
+      spread[i] = std::ldexp(1.0 + unit(rng), small(rng) - 30);
+      outliers[i] = i % 17 == 0 ? 4.0e9 : i % 23 == 0 ? (i % 2 ? inf : 1.0) : 20 + small(rng);
+      real[i] = 1e-300 + unit(rng) * 1e6;
+      rows[i] = small(rng) % 5;
+      wide[i] = static_cast<int>(rng()) / (i % 3 == 0 ? 1 : 65536);
+    }
+    for (const auto* v : {&clustered, &spread, &outliers, &tied, &real}) require_ranks_match(*v);
+    require_ranks_match(rows);
+    require_ranks_match(wide);
+  }
+  require_ranks_match(std::vector<int>{std::numeric_limits<int>::min(), -1, 0, 1,
+                                       std::numeric_limits<int>::max(), 0, -1});
+  require_ranks_match(std::vector<double>{std::numeric_limits<double>::denorm_min(),
+                                          std::numeric_limits<double>::max(), inf, 1.0, 1.0});
 }

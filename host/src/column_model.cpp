@@ -1,5 +1,7 @@
 #include "blinkspot/host/column_model.hpp"
 
+#include <cstdint>
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define BLINKSPOT_COLUMNS_AVX2 1
@@ -109,28 +111,150 @@ __attribute__((target("avx2"))) void assign_columns_avx2(const ColumnModel& m, s
   for (; i < n; ++i) column[i] = m.assign(ux[i], uy[i]);
 }
 
+// AVX-512F has fused multiply-adds of its own (without the FMA extension): contraction off, so
+// that every lane rounds as assign() does.
+#define BLINKSPOT_COLUMNS_AVX512 \
+  __attribute__((target("avx512f,avx512dq"), optimize("fp-contract=off")))
+
+// A vpermt2pd reads one of 16 table entries per lane (the index's low four bits).
+constexpr int kPermuteColumns = 16;
+
+// The x or slope of column idx in each lane, from the table's blocks of 16 columns in
+// registers: each block's permute, taken where the index reaches that block.
+template <int kBlocks>
+BLINKSPOT_COLUMNS_AVX512 __attribute__((always_inline)) inline __m512d lookup(
+    const __m512d (&lo)[kBlocks], const __m512d (&hi)[kBlocks], __m512i idx) {
+  __m512d v = _mm512_permutex2var_pd(lo[0], idx, hi[0]);
+  for (int j = 1; j < kBlocks; ++j) {
+    const __mmask8 in_block =
+        _mm512_cmpge_epi64_mask(idx, _mm512_set1_epi64(std::int64_t{kPermuteColumns} * j));
+    v = _mm512_mask_mov_pd(v, in_block, _mm512_permutex2var_pd(lo[j], idx, hi[j]));
+  }
+  return v;
+}
+
+// assign_columns_avx2()'s lanes, eight per step, with the (x, slope) table in registers: each
+// lane's three columns b - 1 .. b + 1 by permutes of the table (kBlocks blocks of 16 columns)
+// instead of loads and transposes, the guess and column numbers as 64-bit integers, and a
+// column more than one from g masked out of the comparison (as the scalar loop never visits
+// it). The last, partial group with masked loads and stores (masked-out lanes do not fault).
+template <int kBlocks>
+BLINKSPOT_COLUMNS_AVX512 void assign_columns_avx512(const ColumnModel& m, std::size_t n,
+                                                    const double* ux, const double* uy,
+                                                    int* column) {
+  constexpr int kEntries = kBlocks * kPermuteColumns;
+  alignas(64) double xs[kEntries] = {}, ss[kEntries] = {};
+  for (int c = 0; c < m.lx; ++c) {
+    xs[c] = m.x[c];
+    ss[c] = m.slope[c];
+  }
+  __m512d x_lo[kBlocks], x_hi[kBlocks], s_lo[kBlocks], s_hi[kBlocks];
+  constexpr int kLanes = 8;
+  for (int j = 0; j < kBlocks; ++j) {
+    x_lo[j] = _mm512_load_pd(xs + kPermuteColumns * j);
+    x_hi[j] = _mm512_load_pd(xs + kPermuteColumns * j + kLanes);
+    s_lo[j] = _mm512_load_pd(ss + kPermuteColumns * j);
+    s_hi[j] = _mm512_load_pd(ss + kPermuteColumns * j + kLanes);
+  }
+  const __m512d y_ref = _mm512_set1_pd(m.y_ref);
+  const __m512d x0 = _mm512_set1_pd(m.x[0]), slope0 = _mm512_set1_pd(m.slope[0]);
+  const __m512d inv_pitch = _mm512_set1_pd(m.inv_pitch);
+  const __m512d theta_d = _mm512_set1_pd(m.theta_d);
+  const __m512d guess_lo = _mm512_set1_pd(-1.5), guess_hi = _mm512_set1_pd(m.guess_hi);
+  const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+  const __m512i none = _mm512_set1_epi64(bsp::kUnknown);
+  const __m512i lowest = _mm512_set1_epi64(1), highest = _mm512_set1_epi64(m.lx - 2);
+  const __m512i one = _mm512_set1_epi64(1), two = _mm512_set1_epi64(2);
+  // (The maskz forms of min and max: the plain intrinsics' undefined sources draw GCC 12's
+  // -Wmaybe-uninitialized.)
+  const __mmask8 all = 0xFF;
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const __mmask8 lanes = n - i >= kLanes ? all : static_cast<__mmask8>((1u << (n - i)) - 1);
+    const __m512d px = _mm512_maskz_loadu_pd(lanes, ux + i);
+    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, uy + i), y_ref);
+    const __m512d c0 = _mm512_add_pd(x0, _mm512_mul_pd(slope0, dy));
+    const __m512d guess = _mm512_mul_pd(_mm512_sub_pd(px, c0), inv_pitch);
+    const __mmask8 in_range = _mm512_cmp_pd_mask(guess, guess_lo, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(guess, guess_hi, _CMP_LT_OQ);
+    const __m512d rounded = _mm512_add_pd(guess, half);
+    // Truncation, one less below zero: the scalar floor. (A lane out of range, or with no
+    // finite guess, reads columns 0 .. 2 and drops them.)
+    const __m512i truncated = _mm512_cvttpd_epi64(rounded);
+    const __m512i g = _mm512_mask_sub_epi64(
+        truncated, _mm512_cmp_pd_mask(rounded, zero, _CMP_LT_OQ), truncated, one);
+    const __m512i b = _mm512_maskz_max_epi64(all, _mm512_maskz_min_epi64(all, g, highest), lowest);
+    __m512d best_d = theta_d;
+    __m512i best = none;
+    // Column b - 1 + k is one of g's neighbours when 0 <= b - g + k <= 2 (unsigned: at most 2).
+    const __m512i offset = _mm512_sub_epi64(b, g);
+    for (int k = 0; k < 3; ++k) {
+      const __m512i kk = _mm512_set1_epi64(k);
+      const __m512i xi = _mm512_add_epi64(_mm512_sub_epi64(b, one), kk);
+      const __mmask8 near = _mm512_cmple_epu64_mask(_mm512_add_epi64(offset, kk), two);
+      const __m512d cx = lookup<kBlocks>(x_lo, x_hi, xi);
+      const __m512d cs = lookup<kBlocks>(s_lo, s_hi, xi);
+      const __m512d d = _mm512_abs_pd(_mm512_sub_pd(px, _mm512_add_pd(cx, _mm512_mul_pd(cs, dy))));
+      const __mmask8 take = _mm512_mask_cmp_pd_mask(near, d, best_d, _CMP_LE_OQ);
+      best_d = _mm512_mask_mov_pd(best_d, take, d);
+      best = _mm512_mask_mov_epi64(best, take, xi);
+    }
+    best = _mm512_mask_mov_epi64(none, in_range, best);
+    _mm512_mask_cvtepi64_storeu_epi32(column + i, lanes, best);
+  }
+}
+
 }  // namespace
 #endif
 
-bool assign_columns_vectorized() {
+ColumnPath assign_columns_path() {
 #if BLINKSPOT_COLUMNS_AVX2
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  return has_avx2;
+  static const ColumnPath path =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") ? ColumnPath::kAvx512
+      : __builtin_cpu_supports("avx2")                                        ? ColumnPath::kAvx2
+                                                                              : ColumnPath::kScalar;
+  return path;
 #else
-  return false;
+  return ColumnPath::kScalar;
 #endif
+}
+
+void assign_columns_on(ColumnPath path, const ColumnModel& model, std::size_t n, const double* ux,
+                       const double* uy, int* column) {
+#if BLINKSPOT_COLUMNS_AVX2
+  path = std::min(path, assign_columns_path());
+  // Fewer than three columns: no three to search around a guess (one: no guess at all).
+  if (model.lx >= 3 && model.lx <= kMaxVectorColumns) {
+    if (path == ColumnPath::kAvx512) {
+      // The table's blocks of 16 columns, as few as hold lx.
+      switch ((model.lx + kPermuteColumns - 1) / kPermuteColumns) {
+        case 1:
+          assign_columns_avx512<1>(model, n, ux, uy, column);
+          return;
+        case 2:
+          assign_columns_avx512<2>(model, n, ux, uy, column);
+          return;
+        case 3:
+          assign_columns_avx512<3>(model, n, ux, uy, column);
+          return;
+        default:
+          assign_columns_avx512<4>(model, n, ux, uy, column);
+          return;
+      }
+    }
+    if (path == ColumnPath::kAvx2) {
+      assign_columns_avx2(model, n, ux, uy, column);
+      return;
+    }
+  }
+#else
+  (void)path;
+#endif
+  assign_columns_scalar(model, n, ux, uy, column);
 }
 
 void assign_columns(const ColumnModel& model, std::size_t n, const double* ux, const double* uy,
                     int* column) {
-#if BLINKSPOT_COLUMNS_AVX2
-  // Fewer than three columns: no three to search around a guess (one: no guess at all).
-  if (model.lx >= 3 && model.lx <= kMaxVectorColumns && assign_columns_vectorized()) {
-    assign_columns_avx2(model, n, ux, uy, column);
-    return;
-  }
-#endif
-  assign_columns_scalar(model, n, ux, uy, column);
+  assign_columns_on(ColumnPath::kAvx512, model, n, ux, uy, column);
 }
 
 }  // namespace blinkspot::host

@@ -28,18 +28,26 @@ struct Columns {
   }
 };
 
-// Both batch functions against assign(), point by point.
+// Every batch path this CPU runs, and the scalar loop, against assign(), point by point.
 void require_batch_matches(const ColumnModel& m, const std::vector<double>& ux,
                            const std::vector<double>& uy) {
   const std::size_t n = ux.size();
-  std::vector<int> fast(n, -7), scalar(n, -7);
-  assign_columns(m, n, ux.data(), uy.data(), fast.data());
+  std::vector<int> scalar(n, -7);
   assign_columns_scalar(m, n, ux.data(), uy.data(), scalar.data());
   for (std::size_t i = 0; i < n; ++i) {
     INFO("point " << i << " of " << n << " at (" << ux[i] << ", " << uy[i] << "), lx " << m.lx);
     REQUIRE(scalar[i] == m.assign(ux[i], uy[i]));
-    REQUIRE(fast[i] == scalar[i]);
   }
+  for (ColumnPath path : {ColumnPath::kScalar, ColumnPath::kAvx2, ColumnPath::kAvx512}) {
+    if (path > assign_columns_path()) continue;
+    std::vector<int> fast(n, -7);
+    assign_columns_on(path, m, n, ux.data(), uy.data(), fast.data());
+    INFO("path " << static_cast<int>(path) << ", lx " << m.lx << ", " << n << " points");
+    REQUIRE(fast == scalar);
+  }
+  std::vector<int> dispatched(n, -7);
+  assign_columns(m, n, ux.data(), uy.data(), dispatched.data());
+  REQUIRE(dispatched == scalar);
 }
 
 }  // namespace
@@ -67,14 +75,15 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "column batch: vector and scalar paths agree point for point on random models, "
-    "sizes that are no multiple of four, edges, ties and non-finite points") {
-  INFO("vector path on this CPU: " << assign_columns_vectorized());
+    "column batch: the AVX-512, AVX2 and scalar paths agree point for point on random models "
+    "of 1 to 64 columns (one to four 16-column permute blocks), sizes that are no multiple of "
+    "four or eight, edges, ties and non-finite points") {
+  INFO("widest path on this CPU: " << static_cast<int>(assign_columns_path()));
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (int lx : {1, 2, 3, 4, 5, 16, 64}) {
+  for (int lx : {1, 2, 3, 4, 5, 8, 9, 16, 17, 31, 32, 33, 48, 49, 64}) {
     for (int trial = 0; trial < 20; ++trial) {
       const double pitch = 5 + 30 * unit(rng);
       const double y_ref = 500 * unit(rng);
@@ -87,7 +96,7 @@ TEST_CASE(
       }
       const double theta_d = trial % 5 == 0 ? 1e6 : pitch * (0.2 + 0.6 * unit(rng));
       const ColumnModel m = c.model(y_ref, pitch, theta_d);
-      for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 13u, 1001u}) {
+      for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 9u, 13u, 15u, 16u, 17u, 1001u}) {
         std::vector<double> ux(n), uy(n);
         for (std::size_t i = 0; i < n; ++i) {
           const double y = 1000 * unit(rng);

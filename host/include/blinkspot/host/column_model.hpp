@@ -1,8 +1,9 @@
 // column_model.hpp: Eq. 4.13 as the tracker runs it, for a whole frame at once. The columns'
 // camera lines X_c^xi(y) = x[xi] + slope[xi] (y - y_ref), monotone in xi, about one pitch
 // apart; a point belongs to the nearest column within θ_D, searched among the three columns
-// around the one its X suggests. The batch takes four points per step with AVX2 where the CPU
-// has it, the same operations per lane as assign(), so the columns are the scalar ones exactly.
+// around the one its X suggests. The batch takes eight points per step with AVX-512, four with
+// AVX2, where the CPU has them, the same operations per lane as assign(), so the columns are the
+// scalar ones exactly.
 #pragma once
 
 #include <algorithm>
@@ -71,7 +72,14 @@ void assign_columns(const ColumnModel& model, std::size_t n, const double* ux, c
 // The same, one point at a time on any CPU: the reference the vector path is tested against.
 void assign_columns_scalar(const ColumnModel& model, std::size_t n, const double* ux,
                            const double* uy, int* column);
-// Whether assign_columns() takes four points per step (AVX2) on this CPU (for 3 to 64 columns).
-bool assign_columns_vectorized();
+// The batch's paths, widest last: one point at a time, four per step (AVX2), eight (AVX-512F
+// and DQ, the column table in registers).
+enum class ColumnPath { kScalar, kAvx2, kAvx512 };
+// The widest path this CPU runs; assign_columns() takes it for 3 to 64 columns.
+ColumnPath assign_columns_path();
+// assign_columns() on `path`, or on the widest this CPU runs if that is narrower: each path's
+// results are the scalar ones, which the tests check path by path.
+void assign_columns_on(ColumnPath path, const ColumnModel& model, std::size_t n, const double* ux,
+                       const double* uy, int* column);
 
 }  // namespace blinkspot::host

@@ -1,8 +1,8 @@
 // The tracker's per-frame batch kernels against their one-at-a-time definitions, bit for bit:
-// the record conversion (spots_from_regions() against spot_from_region(), SSE2) and the column
-// assignment of Eq. 4.13 (column_model.hpp: the batch against ColumnModel::assign(), including
-// ties, edge columns, points off every column and non-finite centroids), and the rank selection
-// of the frames' median sizes (select.hpp, against std::nth_element).
+// the record conversion (spots_from_regions() against spot_from_region(), SSE2 and AVX-512) and the
+// column assignment of Eq. 4.13 (column_model.hpp: the batch against ColumnModel::assign(),
+// including ties, edge columns, points off every column and non-finite centroids), and the rank
+// selection of the frames' median sizes (select.hpp, against std::nth_element).
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -140,11 +140,11 @@ TEST_CASE(
 
 TEST_CASE(
     "record conversion: spots_from_regions gives spot_from_region's spot for every region, "
-    "bit for bit, and the exact total size") {
+    "bit for bit, and the exact total size, on each path (scalar, SSE2, AVX-512) the CPU runs") {
   std::mt19937 rng(5);
   std::uniform_int_distribution<std::uint32_t> any;
   std::uniform_int_distribution<int> cell(0, 511);
-  for (std::size_t n : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 9u, 253u, 4097u}) {
+  for (std::size_t n : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 15u, 16u, 17u, 253u, 4097u}) {
     std::vector<blinkspot::Region> regions(n);
     for (std::size_t i = 0; i < n; ++i) {
       blinkspot::Region& r = regions[i];
@@ -158,21 +158,29 @@ TEST_CASE(
       r.cell_y0 = static_cast<std::uint16_t>(kind == 3 ? 65535 : cell(rng));
       r.cell_y1 = static_cast<std::uint16_t>(kind == 4 ? 65535 : cell(rng));
     }
-    std::vector<double> x(n, -1), y(n, -1), size(n, -1);
-    std::vector<int> rows(n, -1);
-    const double total =
-        spots_from_regions(regions.data(), n, x.data(), y.data(), size.data(), rows.data());
     double want_total = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      INFO("region " << i << " of " << n);
-      const Spot s = spot_from_region(regions[i]);
-      REQUIRE(std::memcmp(&x[i], &s.x, sizeof(double)) == 0);
-      REQUIRE(std::memcmp(&y[i], &s.y, sizeof(double)) == 0);
-      REQUIRE(size[i] == s.size);
-      REQUIRE(rows[i] == s.cell_rows);
-      want_total += s.size;
+    for (const blinkspot::Region& r : regions) want_total += spot_from_region(r).size;
+    for (int p = 0; p <= static_cast<int>(spots_from_regions_path()) + 1; ++p) {
+      // Each path this CPU runs, then the dispatching call.
+      const bool dispatched = p > static_cast<int>(spots_from_regions_path());
+      INFO("path " << p << (dispatched ? " (dispatched)" : "") << ", " << n << " regions");
+      std::vector<double> x(n, -1), y(n, -1), size(n, -1);
+      std::vector<int> rows(n, -1);
+      const double total =
+          dispatched
+              ? spots_from_regions(regions.data(), n, x.data(), y.data(), size.data(), rows.data())
+              : spots_from_regions_on(static_cast<SpotPath>(p), regions.data(), n, x.data(),
+                                      y.data(), size.data(), rows.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        INFO("region " << i << " of " << n);
+        const Spot s = spot_from_region(regions[i]);
+        REQUIRE(std::memcmp(&x[i], &s.x, sizeof(double)) == 0);
+        REQUIRE(std::memcmp(&y[i], &s.y, sizeof(double)) == 0);
+        REQUIRE(size[i] == s.size);
+        REQUIRE(rows[i] == s.cell_rows);
+      }
+      REQUIRE(total == want_total);
     }
-    REQUIRE(total == want_total);
   }
 }
 

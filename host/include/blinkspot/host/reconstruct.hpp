@@ -29,10 +29,18 @@ struct Spot {
 // Spot from a record entry: (m10 / m00, m01 / m00), m00, cell_y1 - cell_y0 + 1.
 Spot spot_from_region(const Region& r);
 // spot_from_region() for regions[0 .. n): the spots' x, y, size and cell_rows into four arrays
-// of n; returns the sum of the sizes (exact: integers below 2^53). Two regions per step with
-// SSE2, bit for bit spot_from_region()'s results.
+// of n; returns the sum of the sizes (exact: integers below 2^53). Eight regions per step with
+// AVX-512F where the CPU has it, else two with SSE2, bit for bit spot_from_region()'s results.
 double spots_from_regions(const Region* regions, std::size_t n, double* x, double* y, double* size,
                           int* cell_rows);
+// spots_from_regions()'s paths, widest last: one region at a time, two per step, eight.
+enum class SpotPath { kScalar, kSse2, kAvx512 };
+// The widest path this CPU runs (the one spots_from_regions() takes).
+SpotPath spots_from_regions_path();
+// spots_from_regions() on `path`, or on the widest this CPU runs if that is narrower (for the
+// tests of each path).
+double spots_from_regions_on(SpotPath path, const Region* regions, std::size_t n, double* x,
+                             double* y, double* size, int* cell_rows);
 
 struct SpotResult {
   int region = -1;   // index of the region in its frame's record (or spot list)

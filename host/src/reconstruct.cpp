@@ -44,6 +44,8 @@ constexpr double kFallbackDepthPerBaseline = 10.0;
 constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
+// A column's room for regions in by_column: at least this many more than the most it has had.
+constexpr std::size_t kMinColumnMargin = 4;
 // recycle() keeps at most this many spot arrays: more than the K_f + 1 frames that one push()
 // or flush() can return at once are needed only by a caller that holds results back.
 constexpr std::size_t kMaxSpareResults = 64;
@@ -389,7 +391,12 @@ struct Reconstructor::Impl {
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
-  std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
+  // Spots of column c: by_column[c column_room .. col_end[c]), each column with room for the
+  // most regions a column has had (and a margin), so that the regions are bucketed as they are
+  // assigned: no counting pass before a scatter pass. (Room for every region of the frame in
+  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
+  std::size_t column_room = 0;
+  std::vector<int> col_end;
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
   // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
@@ -492,7 +499,7 @@ struct Reconstructor::Impl {
     id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
-    col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
+    col_end.assign(static_cast<std::size_t>(lx), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -552,8 +559,9 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
-  // regions per column counted into col_begin[column + 1].
+  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13); each
+  // region in a column appended to the column's bucket (by_column, by_column_y, col_end), which
+  // keeps the record order within each column.
   void assign_columns(std::size_t n) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
@@ -561,7 +569,6 @@ struct Reconstructor::Impl {
     // without a size is given none below.
     in_col.resize(n);
     host::assign_columns(cm, n, in_ux.data(), in_uy.data(), in_col.data());
-    const int* const col = in_col.data();
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
@@ -569,11 +576,35 @@ struct Reconstructor::Impl {
     if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
     // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
+    while (!bucket_regions(n, rows_limit)) {
+      // A column outgrew its room: room for the most regions a column has now, half as many
+      // again, and the frame bucketed again.
+      std::size_t most = 0;
+      for (int c = 0; c < lx; ++c)
+        most = std::max(most, static_cast<std::size_t>(col_end[c]) - c * column_room);
+      column_room = most + most / 2 + kMinColumnMargin;
+    }
+  }
+
+  // assign_columns()'s pass over the regions, with the columns' room as it is; false if a
+  // column outgrew it (its regions beyond the room not stored).
+  bool bucket_regions(std::size_t n, int rows_limit) {
+    const std::size_t room = column_room;
+    if (by_column.size() < lx * room) {
+      by_column.resize(lx * room);
+      by_column_y.resize(lx * room);
+    }
     const double* const sz = in_size.data();
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
+    const int* const col = in_col.data();
     WorkSpot* const ws = work.data();
-    int* const counts = col_begin.data();
+    // Through local pointers (the key stores are doubles, which may alias the vectors').
+    int* const end = col_end.data();
+    int* const idx = by_column.data();
+    double* const key = by_column_y.data();
+    for (int c = 0; c < lx; ++c) end[c] = static_cast<int>(c * room);
+    bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
@@ -589,10 +620,19 @@ struct Reconstructor::Impl {
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
       w.tall = rows[i] > rows_limit;
       if (!(sz[i] > 0)) continue;
+      const int c = col[i];
       w.uy = uy[i];
-      w.column = col[i];
-      if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
+      w.column = c;
+      if (c == kNone) continue;
+      const int pos = end[c]++;
+      if (static_cast<std::size_t>(pos) < (static_cast<std::size_t>(c) + 1) * room) {
+        idx[pos] = static_cast<int>(i);
+        key[pos] = uy[i];
+      } else {
+        fit = false;
+      }
     }
+    return fit;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -1454,8 +1494,7 @@ struct Reconstructor::Impl {
       if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
         med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
     }
-    // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
-    // record order within each column).
+    // Undistort (one batch), assign columns and bucket the regions by column.
     in_ux.resize(n);
     in_uy.resize(n);
     if (tri) {
@@ -1465,35 +1504,15 @@ struct Reconstructor::Impl {
       std::copy(in_y.begin(), in_y.end(), in_uy.begin());
     }
     work.resize(n);
-    std::fill(col_begin.begin(), col_begin.end(), 0);
     assign_columns(n);
-    for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
-    by_column.resize(static_cast<std::size_t>(col_begin[lx]));
-    by_column_y.resize(by_column.size());
-    {
-      // Through local pointers (the key stores are doubles, which may alias the vectors').
-      const WorkSpot* const ws = work.data();
-      int* const idx = by_column.data();
-      double* const key = by_column_y.data();
-      int* const next = col_begin.data();
-      for (std::size_t i = 0; i < n; ++i) {
-        const int c = ws[i].column;
-        if (c == kNone) continue;
-        const int pos = next[c]++;
-        idx[pos] = static_cast<int>(i);
-        key[pos] = ws[i].uy;
-      }
-    }
-    // The scatter advanced each column's start to the next column's: shift back.
-    for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
-    col_begin[0] = 0;
     const MatchFrame mf = match_frame();
     for (int col = 0; col < lx; ++col) {
-      int* const cs = by_column.data() + col_begin[col];
-      int* const ce = by_column.data() + col_begin[col + 1];
+      const std::size_t begin = static_cast<std::size_t>(col) * column_room;
+      int* const cs = by_column.data() + begin;
+      int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
       // indices; the regions usually come in Y order already.
-      double* const key = by_column_y.data() + col_begin[col];
+      double* const key = by_column_y.data() + begin;
       const std::ptrdiff_t len = ce - cs;
       for (std::ptrdiff_t a = 1; a < len; ++a) {
         const double y = key[a];

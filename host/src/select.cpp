@@ -21,8 +21,8 @@ template <class K>
 K select(K* keys, std::size_t n, std::size_t rank) {
   K lo = keys[0], hi = keys[0];
   for (std::size_t i = 1; i < n; ++i) {
-    lo = std::min(lo, keys[i]);
-    hi = std::max(hi, keys[i]);
+    lo = keys[i] < lo ? keys[i] : lo;
+    hi = keys[i] > hi ? keys[i] : hi;
   }
   std::uint32_t counts[kWays][kBuckets];
   while (lo != hi) {
@@ -44,16 +44,18 @@ K select(K* keys, std::size_t n, std::size_t rank) {
     }
     rank -= below;
     // Bucket b's keys, moved to the front (each is written at or before the index it is read
-    // from), and their range.
+    // from), and their range; without a branch on whether a key is kept, which would mispredict
+    // (a key outside the bucket takes part in the range as the largest key, or as 0).
     K new_lo = std::numeric_limits<K>::max(), new_hi = 0;
     std::size_t m = 0;
     for (i = 0; i < n; ++i) {
       const K k = keys[i];
-      const bool kept = bucket(k) == b;
+      const K kept = static_cast<K>(0) - static_cast<K>(bucket(k) == b);  // all ones or 0
       keys[m] = k;
-      m += kept ? 1 : 0;
-      new_lo = kept && k < new_lo ? k : new_lo;
-      new_hi = kept && k > new_hi ? k : new_hi;
+      m += static_cast<std::size_t>(kept & 1);
+      const K as_lo = k | static_cast<K>(~kept), as_hi = k & kept;
+      new_lo = as_lo < new_lo ? as_lo : new_lo;
+      new_hi = as_hi > new_hi ? as_hi : new_hi;
     }
     n = m;
     lo = new_lo;

@@ -9,6 +9,9 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
@@ -292,6 +295,32 @@ struct WorkSpot : SpotState {
   int near = kNone;  // nearest track slot during matching
   int q = kNone;     // Eq. 4.19-4.20
 };
+
+// A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
+// store where the CPU has SSE2 (Impl::bucket_regions(), which is bound by its stores).
+// (offsetof on a class with a base is conditionally supported; GCC and Clang support it.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Winvalid-offsetof"
+static_assert(offsetof(SpotState, track) == offsetof(SpotState, column) + sizeof(int) &&
+              offsetof(WorkSpot, size) == offsetof(WorkSpot, uy) + sizeof(double));
+#pragma GCC diagnostic pop
+inline void store_column_track(WorkSpot& w, int column, int track) {
+#if defined(__SSE2__)
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(&w.column),
+                   _mm_unpacklo_epi32(_mm_cvtsi32_si128(column), _mm_cvtsi32_si128(track)));
+#else
+  w.column = column;
+  w.track = track;
+#endif
+}
+inline void store_y_size(WorkSpot& w, double uy, double size) {
+#if defined(__SSE2__)
+  _mm_storeu_pd(&w.uy, _mm_set_pd(size, uy));
+#else
+  w.uy = uy;
+  w.size = size;
+#endif
+}
 
 // A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
 // keep their capacity from frame to frame (a ring of these; no allocation per frame).
@@ -609,20 +638,18 @@ struct Reconstructor::Impl {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
       // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column.
+      // of every region in a column. The loop is bound by its stores: the column and track go
+      // as one 8-byte store, Y and size as one 16-byte one (a region without a size, in no
+      // column, has its Y written but never read).
       WorkSpot& w = ws[i];
-      w.column = kNone;
-      w.track = kNone;
+      const int c = sz[i] > 0 ? col[i] : kNone;
+      store_column_track(w, c, kNone);
       w.near = kNone;
-      w.size = sz[i];
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
       w.tall = rows[i] > rows_limit;
-      if (!(sz[i] > 0)) continue;
-      const int c = col[i];
-      w.uy = uy[i];
-      w.column = c;
+      store_y_size(w, uy[i], sz[i]);
       if (c == kNone) continue;
       const int pos = end[c]++;
       if (static_cast<std::size_t>(pos) < (static_cast<std::size_t>(c) + 1) * room) {

@@ -389,9 +389,11 @@ struct Reconstructor::Impl {
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
   double med_small = 0.0, med_large = 0.0;
   int med_rows_large = 0;  // cell rows of the median region of the latest end-bit frame (T20)
-  // The order keys of the sizes and cell rows whose median is taken (select.hpp).
-  std::vector<std::uint32_t> rows_scratch;
-  std::vector<std::uint64_t> size_scratch;
+  // The keys of the sizes and cell rows whose median is taken (select.hpp).
+  std::vector<std::uint32_t> key32_scratch;
+  std::vector<std::uint64_t> key64_scratch;
+  // The frame's sizes are m00 values (integers below 2^32): it came as a record.
+  bool integral_sizes = false;
 
   std::vector<Track> tracks;
   VotePool votes;
@@ -1517,9 +1519,9 @@ struct Reconstructor::Impl {
 
     if (tau == 0 || tau == q_count - 1) {
       double& med = tau == 0 ? med_small : med_large;
-      med = median_of_regions(in_size.data(), n, size_scratch, med);
+      med = median_size(n, med);
       if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
-        med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
+        med_rows_large = median_rows(n, med_rows_large);
     }
     // Undistort (one batch), assign columns and bucket the regions by column.
     in_ux.resize(n);
@@ -1595,22 +1597,40 @@ struct Reconstructor::Impl {
     }
   }
 
-  // The median of values[i] over the frame's regions with a size (in_size[i] > 0), or `none`
-  // when there is none: the value nth_element would put in the middle, selected on order keys
-  // (select.hpp: no data-dependent branch per comparison). `scratch` is reused frame to frame.
-  template <typename T, typename K>
-  T median_of_regions(const T* values, std::size_t n, std::vector<K>& scratch, T none) const {
+  // The median of key(i) over the frame's regions with a size (in_size[i] > 0), as select_rank()
+  // takes it: the value nth_element would put in the middle (select.hpp: no data-dependent
+  // branch per comparison), or `none` when no region has a size. `scratch` is reused frame to
+  // frame.
+  template <typename K, typename Key>
+  K median_key(std::size_t n, std::vector<K>& scratch, Key key, K none) const {
     scratch.resize(n);
     K* const kept = scratch.data();
     const double* const size = in_size.data();
     // Every key written, the cursor advanced only past the kept ones (no branch per region).
     std::size_t count = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      kept[count] = order_key(values[i]);
+      kept[count] = key(i);
       count += size[i] > 0 ? 1 : 0;
     }
-    if (count == 0) return none;
-    return from_order_key(select_rank(kept, count, count / 2));
+    return count == 0 ? none : select_rank(kept, count, count / 2);
+  }
+  // The median region size (T14): from a record, the sizes are m00 values, so their keys are
+  // those integers (a range of small integers, which select_rank() resolves in one round);
+  // a spot list's sizes by their bits (positive doubles).
+  double median_size(std::size_t n, double none) {
+    const double* const size = in_size.data();
+    if (integral_sizes)
+      return median_key(
+          n, key32_scratch, [size](std::size_t i) { return static_cast<std::uint32_t>(size[i]); },
+          static_cast<std::uint32_t>(none));
+    return from_order_key(median_key(
+        n, key64_scratch, [size](std::size_t i) { return order_key(size[i]); }, order_key(none)));
+  }
+  // The median cell rows (T20) of the regions with a size.
+  int median_rows(std::size_t n, int none) {
+    const int* const rows = in_rows.data();
+    return from_order_key(median_key(
+        n, key32_scratch, [rows](std::size_t i) { return order_key(rows[i]); }, order_key(none)));
   }
 
   void reset_stream() {
@@ -1649,6 +1669,7 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_rows.resize(n);
   const double total = spots_from_regions(record.regions.data(), n, m.in_x.data(), m.in_y.data(),
                                           m.in_size.data(), m.in_rows.data());
+  m.integral_sizes = true;
   m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
@@ -1667,6 +1688,7 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
     m.in_rows[i] = spots[i].cell_rows;
     total += spots[i].size;
   }
+  m.integral_sizes = false;
   m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }

@@ -43,6 +43,8 @@ K select(K* keys, std::size_t n, std::size_t rank) {
       below += in;
     }
     rank -= below;
+    // Buckets one key wide: bucket b holds one value.
+    if (shift == 0) return static_cast<K>(lo + b);
     // Bucket b's keys, moved to the front (each is written at or before the index it is read
     // from), and their range; without a branch on whether a key is kept, which would mispredict
     // (a key outside the bucket takes part in the range as the largest key, or as 0).

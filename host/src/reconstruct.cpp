@@ -428,6 +428,8 @@ struct Reconstructor::Impl {
   // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
   std::size_t column_room = 0;
   std::vector<int> col_end;
+  // Whether a column's regions came out of Y order (then its bucket is sorted).
+  std::vector<std::uint8_t> col_unsorted;
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
   // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
@@ -531,6 +533,7 @@ struct Reconstructor::Impl {
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
     col_end.assign(static_cast<std::size_t>(lx), 0);
+    col_unsorted.assign(static_cast<std::size_t>(lx), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -634,7 +637,11 @@ struct Reconstructor::Impl {
     int* const end = col_end.data();
     int* const idx = by_column.data();
     double* const key = by_column_y.data();
-    for (int c = 0; c < lx; ++c) end[c] = static_cast<int>(c * room);
+    std::uint8_t* const unsorted = col_unsorted.data();
+    for (int c = 0; c < lx; ++c) {
+      end[c] = static_cast<int>(c * room);
+      unsorted[c] = 0;
+    }
     bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
@@ -654,9 +661,12 @@ struct Reconstructor::Impl {
       store_y_size(w, uy[i], sz[i]);
       if (c == kNone) continue;
       const int pos = end[c]++;
-      if (static_cast<std::size_t>(pos) < (static_cast<std::size_t>(c) + 1) * room) {
+      const std::size_t begin = static_cast<std::size_t>(c) * room;
+      if (static_cast<std::size_t>(pos) < begin + room) {
         idx[pos] = static_cast<int>(i);
         key[pos] = uy[i];
+        // Out of Y order (the sort's test, made here where the key is at hand).
+        if (static_cast<std::size_t>(pos) > begin && key[pos - 1] > uy[i]) unsorted[c] = 1;
       } else {
         fit = false;
       }
@@ -1540,9 +1550,9 @@ struct Reconstructor::Impl {
       int* const cs = by_column.data() + begin;
       int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
-      // indices; the regions usually come in Y order already.
+      // indices; the regions usually come in Y order already (col_unsorted: not).
       double* const key = by_column_y.data() + begin;
-      const std::ptrdiff_t len = ce - cs;
+      const std::ptrdiff_t len = col_unsorted[col] ? ce - cs : 0;
       for (std::ptrdiff_t a = 1; a < len; ++a) {
         const double y = key[a];
         if (!(key[a - 1] > y)) continue;

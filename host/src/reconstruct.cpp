@@ -1609,10 +1609,10 @@ struct Reconstructor::Impl {
 
   // The median of key(i) over the frame's regions with a size (in_size[i] > 0), as select_rank()
   // takes it: the value nth_element would put in the middle (select.hpp: no data-dependent
-  // branch per comparison), or `none` when no region has a size. `scratch` is reused frame to
-  // frame.
+  // branch per comparison) into `median`; false (median untouched) when no region has a size.
+  // `scratch` is reused frame to frame.
   template <typename K, typename Key>
-  K median_key(std::size_t n, std::vector<K>& scratch, Key key, K none) const {
+  bool median_key(std::size_t n, std::vector<K>& scratch, Key key, K& median) const {
     scratch.resize(n);
     K* const kept = scratch.data();
     const double* const size = in_size.data();
@@ -1622,25 +1622,30 @@ struct Reconstructor::Impl {
       kept[count] = key(i);
       count += size[i] > 0 ? 1 : 0;
     }
-    return count == 0 ? none : select_rank(kept, count, count / 2);
+    if (count == 0) return false;
+    median = select_rank(kept, count, count / 2);
+    return true;
   }
-  // The median region size (T14): from a record, the sizes are m00 values, so their keys are
-  // those integers (a range of small integers, which select_rank() resolves in one round);
-  // a spot list's sizes by their bits (positive doubles).
+  // The median region size (T14), or `none` when no region has a size: from a record, the
+  // sizes are m00 values, so their keys are those integers (a range of small integers, which
+  // select_rank() resolves in one round); a spot list's sizes by their bits (positive doubles).
   double median_size(std::size_t n, double none) {
     const double* const size = in_size.data();
-    if (integral_sizes)
-      return median_key(
-          n, key32_scratch, [size](std::size_t i) { return static_cast<std::uint32_t>(size[i]); },
-          static_cast<std::uint32_t>(none));
-    return from_order_key(median_key(
-        n, key64_scratch, [size](std::size_t i) { return order_key(size[i]); }, order_key(none)));
+    if (integral_sizes) {
+      std::uint32_t m = 0;
+      const auto key = [size](std::size_t i) { return static_cast<std::uint32_t>(size[i]); };
+      return median_key(n, key32_scratch, key, m) ? m : none;
+    }
+    std::uint64_t m = 0;
+    const auto key = [size](std::size_t i) { return order_key(size[i]); };
+    return median_key(n, key64_scratch, key, m) ? from_order_key(m) : none;
   }
-  // The median cell rows (T20) of the regions with a size.
+  // The median cell rows (T20) of the regions with a size, or `none` when no region has one.
   int median_rows(std::size_t n, int none) {
     const int* const rows = in_rows.data();
-    return from_order_key(median_key(
-        n, key32_scratch, [rows](std::size_t i) { return order_key(rows[i]); }, order_key(none)));
+    std::uint32_t m = 0;
+    const auto key = [rows](std::size_t i) { return order_key(rows[i]); };
+    return median_key(n, key32_scratch, key, m) ? from_order_key(m) : none;
   }
 
   void reset_stream() {

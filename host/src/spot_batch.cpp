@@ -34,9 +34,11 @@ int cell_rows(const Region& r) { return r.cell_y1 >= r.cell_y0 ? r.cell_y1 - r.c
 constexpr std::size_t kPrefetchBytes = 2048;
 constexpr std::size_t kCacheLine = 64;
 
+// (Addresses as integers: a prefetch may reach past the record, where no pointer may point.)
 void prefetch_regions(const Region* regions, std::size_t i, std::size_t count) {
-  const char* const p = reinterpret_cast<const char*>(regions + i) + kPrefetchBytes;
-  for (std::size_t b = 0; b < count * sizeof(Region); b += kCacheLine) __builtin_prefetch(p + b);
+  const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(regions + i) + kPrefetchBytes;
+  for (std::size_t b = 0; b < count * sizeof(Region); b += kCacheLine)
+    __builtin_prefetch(reinterpret_cast<const void*>(p + b));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // transposed loads 13 % faster on 253 regions (260 against 300 ns), too little for a path of its
 // own; the AVX-512 one takes each field of eight regions from their 160 bytes with two permutes.
 #include <algorithm>
+#include <climits>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -116,13 +117,28 @@ double spots_sse2(const Region* regions, std::size_t& i, std::size_t n, double* 
 #if BLINKSPOT_SPOTS_AVX512
 // A region is five 32-bit words: m00, m10, m01, (cell_x0, cell_y0), (cell_x1, cell_y1).
 constexpr int kRegionWords = 5;
+constexpr int kCellShift = 16;  // cell_y0 and cell_y1 in the high half of their words
 static_assert(sizeof(Region) == kRegionWords * sizeof(std::uint32_t) &&
-              offsetof(Region, cell_y0) == 14 && offsetof(Region, cell_y1) == 18);
+              offsetof(Region, cell_y0) == 3 * sizeof(std::uint32_t) + kCellShift / CHAR_BIT &&
+              offsetof(Region, cell_y1) == 4 * sizeof(std::uint32_t) + kCellShift / CHAR_BIT);
 constexpr int kLanes = 8;
 // Eight regions are 40 words: two 16-word vectors and eight more.
 constexpr int kVectorWords = 16;
 constexpr int kLastWords = kRegionWords * kLanes - 2 * kVectorWords;
-constexpr int kCellShift = 16;  // cell_y0 and cell_y1 in the high half of their words
+
+// A permute index: lane r (0 .. 7) takes word lo + 5 r, region r's field lo; lane 8 + r its
+// field hi.
+struct FieldIndex {
+  std::int32_t word[kVectorWords] = {};
+  constexpr FieldIndex(int lo, int hi) {
+    for (int r = 0; r < kLanes; ++r) {
+      word[r] = lo + kRegionWords * r;
+      word[kLanes + r] = hi + kRegionWords * r;
+    }
+  }
+};
+// (m00, m10), (m01, cell_x0 and cell_y0), (cell_x1 and cell_y1, again).
+constexpr FieldIndex kFields01{0, 1}, kFields23{2, 3}, kFields4{4, 4};
 
 // Eight regions per step from `i` on: each word field of the eight, two fields per 16-lane
 // vector, by a permute of the first 32 words and a masked one of the last eight (a permute reads
@@ -133,11 +149,9 @@ constexpr int kCellShift = 16;  // cell_y0 and cell_y1 in the high half of their
 __attribute__((target("avx512f"))) double spots_avx512(const Region* regions, std::size_t& i,
                                                        std::size_t n, double* x, double* y,
                                                        double* size, int* rows) {
-  // Lane r (0 .. 7) of each index takes word w + 5 r, region r's field w; lane 8 + r its field
-  // w + 1: (m00, m10), (m01, cell_x0 and cell_y0), (cell_x1 and cell_y1, again).
-  const __m512i f01 = _mm512_setr_epi32(0, 5, 10, 15, 20, 25, 30, 35, 1, 6, 11, 16, 21, 26, 31, 36);
-  const __m512i f23 = _mm512_setr_epi32(2, 7, 12, 17, 22, 27, 32, 37, 3, 8, 13, 18, 23, 28, 33, 38);
-  const __m512i f4 = _mm512_setr_epi32(4, 9, 14, 19, 24, 29, 34, 39, 4, 9, 14, 19, 24, 29, 34, 39);
+  const __m512i f01 = _mm512_loadu_si512(kFields01.word);
+  const __m512i f23 = _mm512_loadu_si512(kFields23.word);
+  const __m512i f4 = _mm512_loadu_si512(kFields4.word);
   const __m512i last = _mm512_set1_epi32(2 * kVectorWords);
   const __mmask16 f01_last = _mm512_cmpge_epi32_mask(f01, last);
   const __mmask16 f23_last = _mm512_cmpge_epi32_mask(f23, last);

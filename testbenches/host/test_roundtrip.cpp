@@ -227,3 +227,58 @@ TEST_CASE(
   REQUIRE(frames == 400);
   REQUIRE(points > 50000);
 }
+
+TEST_CASE(
+    "a record and its regions as a spot list give every frame the same results: the median "
+    "sizes of T14 on the records' integer sizes and on the spot lists' doubles agree") {
+  const Rig rig = make_rig();
+  Motion m;
+  m.amplitude = 15.0;
+  m.period = 150.0;
+  // Faults that spread the sizes (split halves, strays, jitter) and empty some frames' columns.
+  Faults f;
+  f.missing = 0.05;
+  f.split = 0.02;
+  f.strays = 3.0;
+  f.size_jitter = 4.0;
+  f.xy_jitter = 0.3;
+  Generator gen(rig, m, f, 8);
+  const HostConfig cfg = config_for(rig);
+  Reconstructor from_records(cfg, rig.calib), from_spots(cfg, rig.calib);
+  std::vector<FrameResult> a, b;
+  std::size_t frames = 0, identified = 0;
+  auto same = [&]() {
+    REQUIRE(a.size() == b.size());
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      INFO("frame " << a[j].frame_index);
+      REQUIRE(a[j].tau == b[j].tau);
+      REQUIRE(a[j].spots.size() == b[j].spots.size());
+      for (std::size_t i = 0; i < a[j].spots.size(); ++i) {
+        const SpotResult& p = a[j].spots[i];
+        const SpotResult& q = b[j].spots[i];
+        REQUIRE(p.xi == q.xi);
+        REQUIRE(p.eta == q.eta);
+        REQUIRE(p.has_point == q.has_point);
+        REQUIRE(p.point == q.point);
+        identified += p.identified() ? 1 : 0;
+      }
+      ++frames;
+    }
+    a.clear();
+    b.clear();
+  };
+  for (int k = 0; k < 300; ++k) {
+    const blinkspot::Record r = Generator::to_record(gen.frame(k), rig.calib.camera_size.width);
+    std::vector<Spot> spots;
+    for (const blinkspot::Region& region : r.regions) spots.push_back(spot_from_region(region));
+    from_records.push(r, a);
+    from_spots.push_spots(r.frame_index, spots, r.complete(), b);
+    same();
+  }
+  from_records.flush(a);
+  from_spots.flush(b);
+  same();
+  REQUIRE(frames == 300);
+  REQUIRE(from_records.stats().inconsistent_ids == from_spots.stats().inconsistent_ids);
+  REQUIRE(identified > 30000);
+}

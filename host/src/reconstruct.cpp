@@ -297,7 +297,8 @@ struct WorkSpot : SpotState {
 };
 
 // A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
-// store where the CPU has SSE2 (Impl::bucket_regions(), which is bound by its stores).
+// store where the CPU has SSE2 (Impl::bucket_regions(): two stores fewer per region, 2 % of a
+// 16 x 16 frame).
 // (offsetof on a class with a base is conditionally supported; GCC and Clang support it.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Winvalid-offsetof"
@@ -647,9 +648,10 @@ struct Reconstructor::Impl {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
       // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column. The loop is bound by its stores: the column and track go
-      // as one 8-byte store, Y and size as one 16-byte one (a region without a size, in no
-      // column, has its Y written but never read).
+      // of every region in a column. The column and track go as one 8-byte store, Y and size
+      // as one 16-byte one (a region without a size, in no column, has its Y written but never
+      // read). (Eight records built in AVX-512 registers and written with byte-masked stores,
+      // the same bytes: no faster.)
       WorkSpot& w = ws[i];
       const int c = sz[i] > 0 ? col[i] : kNone;
       store_column_track(w, c, kNone);

@@ -9,12 +9,16 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "blinkspot/host/column_match.hpp"
 #include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
+#include "blinkspot/host/select.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
 namespace blinkspot::host {
@@ -44,6 +48,8 @@ constexpr double kFallbackDepthPerBaseline = 10.0;
 constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
+// A column's room for regions in by_column: at least this many more than the most it has had.
+constexpr std::size_t kMinColumnMargin = 4;
 // recycle() keeps at most this many spot arrays: more than the K_f + 1 frames that one push()
 // or flush() can return at once are needed only by a caller that holds results back.
 constexpr std::size_t kMaxSpareResults = 64;
@@ -299,6 +305,33 @@ struct WorkSpot : SpotState {
   int q = kNone;     // Eq. 4.19-4.20
 };
 
+// A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
+// store where the CPU has SSE2 (Impl::bucket_regions(): two stores fewer per region, 2 % of a
+// 16 x 16 frame).
+// (offsetof on a class with a base is conditionally supported; GCC and Clang support it.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Winvalid-offsetof"
+static_assert(offsetof(SpotState, track) == offsetof(SpotState, column) + sizeof(int) &&
+              offsetof(WorkSpot, size) == offsetof(WorkSpot, uy) + sizeof(double));
+#pragma GCC diagnostic pop
+inline void store_column_track(WorkSpot& w, int column, int track) {
+#if defined(__SSE2__)
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(&w.column),
+                   _mm_unpacklo_epi32(_mm_cvtsi32_si128(column), _mm_cvtsi32_si128(track)));
+#else
+  w.column = column;
+  w.track = track;
+#endif
+}
+inline void store_y_size(WorkSpot& w, double uy, double size) {
+#if defined(__SSE2__)
+  _mm_storeu_pd(&w.uy, _mm_set_pd(size, uy));
+#else
+  w.uy = uy;
+  w.size = size;
+#endif
+}
+
 // A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
 // keep their capacity from frame to frame (a ring of these; no allocation per frame).
 struct PendingFrame {
@@ -366,8 +399,11 @@ struct Reconstructor::Impl {
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
   double med_small = 0.0, med_large = 0.0;
   int med_rows_large = 0;  // cell rows of the median region of the latest end-bit frame (T20)
-  std::vector<int> rows_scratch;
-  std::vector<double> size_scratch;
+  // The keys of the sizes and cell rows whose median is taken (select.hpp).
+  std::vector<std::uint32_t> key32_scratch;
+  std::vector<std::uint64_t> key64_scratch;
+  // The frame's sizes are m00 values (integers below 2^32): it came as a record.
+  bool integral_sizes = false;
 
   std::vector<Track> tracks;
   VotePool votes;
@@ -396,7 +432,14 @@ struct Reconstructor::Impl {
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
-  std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
+  // Spots of column c: by_column[c column_room .. col_end[c]), each column with room for the
+  // most regions a column has had (and a margin), so that the regions are bucketed as they are
+  // assigned: no counting pass before a scatter pass. (Room for every region of the frame in
+  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
+  std::size_t column_room = 0;
+  std::vector<int> col_end;
+  // Whether a column's regions came out of Y order (then its bucket is sorted).
+  std::vector<std::uint8_t> col_unsorted;
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
   // The live tracks of the column being matched (candidates), as arrays: each one's predicted
@@ -504,7 +547,9 @@ struct Reconstructor::Impl {
     id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
-    col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
+    col_end.assign(static_cast<std::size_t>(lx), 0);
+    col_unsorted.assign(static_cast<std::size_t>(lx), 0);
+    col_excluded.assign(static_cast<std::size_t>(lx), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -564,16 +609,17 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
-  // regions per column counted into col_begin[column + 1].
-  void assign_columns(std::size_t n) {
+  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13); each
+  // region in a column appended to the column's bucket (by_column, by_column_y, col_end), which
+  // keeps the record order within each column.
+  // `merged_size`: T16's limit (MatchFrame::merged_size), for col_excluded.
+  void assign_columns(std::size_t n, double merged_size) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
     // Eq. 4.13 for every region in one batch (four per step where the CPU has AVX2); a region
     // without a size is given none below.
     in_col.resize(n);
     host::assign_columns(cm, n, in_ux.data(), in_uy.data(), in_col.data());
-    const int* const col = in_col.data();
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
@@ -581,30 +627,73 @@ struct Reconstructor::Impl {
     if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
     // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
+    while (!bucket_regions(n, rows_limit, merged_size)) {
+      // A column outgrew its room: room for the most regions a column has now, half as many
+      // again, and the frame bucketed again.
+      std::size_t most = 0;
+      for (int c = 0; c < lx; ++c)
+        most = std::max(most, static_cast<std::size_t>(col_end[c]) - c * column_room);
+      column_room = most + most / 2 + kMinColumnMargin;
+    }
+  }
+
+  // assign_columns()'s pass over the regions, with the columns' room as it is; false if a
+  // column outgrew it (its regions beyond the room not stored).
+  bool bucket_regions(std::size_t n, int rows_limit, double merged_size) {
+    const std::size_t room = column_room;
+    if (by_column.size() < lx * room) {
+      by_column.resize(lx * room);
+      by_column_y.resize(lx * room);
+    }
     const double* const sz = in_size.data();
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
+    const int* const col = in_col.data();
     WorkSpot* const ws = work.data();
-    int* const counts = col_begin.data();
+    // Through local pointers (the key stores are doubles, which may alias the vectors').
+    int* const end = col_end.data();
+    int* const idx = by_column.data();
+    double* const key = by_column_y.data();
+    std::uint8_t* const unsorted = col_unsorted.data();
+    std::uint8_t* const excluded = col_excluded.data();
+    for (int c = 0; c < lx; ++c) {
+      end[c] = static_cast<int>(c * room);
+      unsorted[c] = 0;
+      excluded[c] = 0;
+    }
+    bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
       // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column.
+      // of every region in a column. The column and track go as one 8-byte store, Y and size
+      // as one 16-byte one (a region without a size, in no column, has its Y written but never
+      // read). (Eight records built in AVX-512 registers and written with byte-masked stores,
+      // the same bytes: no faster.)
       WorkSpot& w = ws[i];
-      w.column = kNone;
-      w.track = kNone;
+      const int c = sz[i] > 0 ? col[i] : kNone;
+      store_column_track(w, c, kNone);
       w.near = kNone;
-      w.size = sz[i];
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
       w.tall = rows[i] > rows_limit;
-      if (!(sz[i] > 0)) continue;
-      w.uy = uy[i];
-      w.column = col[i];
-      if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
+      store_y_size(w, uy[i], sz[i]);
+      if (c == kNone) continue;
+      const int pos = end[c]++;
+      const std::size_t begin = static_cast<std::size_t>(c) * room;
+      if (static_cast<std::size_t>(pos) < begin + room) {
+        idx[pos] = static_cast<int>(i);
+        key[pos] = uy[i];
+        // Out of Y order (the sort's test, made here where the key is at hand).
+        if (static_cast<std::size_t>(pos) > begin && key[pos - 1] > uy[i]) unsorted[c] = 1;
+        // A region that continues no track (T16, T20; match_column()).
+        excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
+      } else {
+        fit = false;
+      }
     }
+    return fit;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -1510,12 +1599,11 @@ struct Reconstructor::Impl {
 
     if (tau == 0 || tau == q_count - 1) {
       double& med = tau == 0 ? med_small : med_large;
-      med = median_of_regions(in_size.data(), n, size_scratch, med);
+      med = median_size(n, med);
       if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
-        med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
+        med_rows_large = median_rows(n, med_rows_large);
     }
-    // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
-    // record order within each column).
+    // Undistort (one batch), assign columns and bucket the regions by column.
     in_ux.resize(n);
     in_uy.resize(n);
     if (tri) {
@@ -1525,41 +1613,16 @@ struct Reconstructor::Impl {
       std::copy(in_y.begin(), in_y.end(), in_uy.begin());
     }
     work.resize(n);
-    std::fill(col_begin.begin(), col_begin.end(), 0);
-    assign_columns(n);
-    for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
-    by_column.resize(static_cast<std::size_t>(col_begin[lx]));
-    by_column_y.resize(by_column.size());
     const MatchFrame mf = match_frame();
-    col_excluded.assign(static_cast<std::size_t>(lx), 0);
-    {
-      // Through local pointers (the key stores are doubles, which may alias the vectors').
-      const WorkSpot* const ws = work.data();
-      int* const idx = by_column.data();
-      double* const key = by_column_y.data();
-      int* const next = col_begin.data();
-      std::uint8_t* const excluded = col_excluded.data();
-      const double merged_size = mf.merged_size;
-      for (std::size_t i = 0; i < n; ++i) {
-        const int c = ws[i].column;
-        if (c == kNone) continue;
-        const int pos = next[c]++;
-        idx[pos] = static_cast<int>(i);
-        key[pos] = ws[i].uy;
-        // The regions that continue no track (T16, T20; match_column()).
-        excluded[c] |= static_cast<std::uint8_t>((ws[i].size > merged_size) | ws[i].tall);
-      }
-    }
-    // The scatter advanced each column's start to the next column's: shift back.
-    for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
-    col_begin[0] = 0;
+    assign_columns(n, mf.merged_size);
     for (int col = 0; col < lx; ++col) {
-      int* const cs = by_column.data() + col_begin[col];
-      int* const ce = by_column.data() + col_begin[col + 1];
+      const std::size_t begin = static_cast<std::size_t>(col) * column_room;
+      int* const cs = by_column.data() + begin;
+      int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
-      // indices; the regions usually come in Y order already.
-      double* const key = by_column_y.data() + col_begin[col];
-      const std::ptrdiff_t len = ce - cs;
+      // indices; the regions usually come in Y order already (col_unsorted: not).
+      double* const key = by_column_y.data() + begin;
+      const std::ptrdiff_t len = col_unsorted[col] ? ce - cs : 0;
       for (std::ptrdiff_t a = 1; a < len; ++a) {
         const double y = key[a];
         if (!(key[a - 1] > y)) continue;
@@ -1614,22 +1677,45 @@ struct Reconstructor::Impl {
     }
   }
 
-  // The median of values[i] over the frame's regions with a size (in_size[i] > 0), or `none`
-  // when there is none; `scratch` is reused frame to frame.
-  template <typename T>
-  T median_of_regions(const T* values, std::size_t n, std::vector<T>& scratch, T none) const {
-    // Filled through a cursor (no push_back's capacity test per region).
+  // The median of key(i) over the frame's regions with a size (in_size[i] > 0), as select_rank()
+  // takes it: the value nth_element would put in the middle (select.hpp: no data-dependent
+  // branch per comparison) into `median`; false (median untouched) when no region has a size.
+  // `scratch` is reused frame to frame.
+  template <typename K, typename Key>
+  bool median_key(std::size_t n, std::vector<K>& scratch, Key key, K& median) const {
     scratch.resize(n);
-    T* const kept = scratch.data();
+    K* const kept = scratch.data();
     const double* const size = in_size.data();
+    // Every key written, the cursor advanced only past the kept ones (no branch per region).
     std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (size[i] > 0) kept[count++] = values[i];
-    scratch.resize(count);
-    if (scratch.empty()) return none;
-    const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
-    std::nth_element(scratch.begin(), mid, scratch.end());
-    return *mid;
+    for (std::size_t i = 0; i < n; ++i) {
+      kept[count] = key(i);
+      count += size[i] > 0 ? 1 : 0;
+    }
+    if (count == 0) return false;
+    median = select_rank(kept, count, count / 2);
+    return true;
+  }
+  // The median region size (T14), or `none` when no region has a size: from a record, the
+  // sizes are m00 values, so their keys are those integers (a range of small integers, which
+  // select_rank() resolves in one round); a spot list's sizes by their bits (positive doubles).
+  double median_size(std::size_t n, double none) {
+    const double* const size = in_size.data();
+    if (integral_sizes) {
+      std::uint32_t m = 0;
+      const auto key = [size](std::size_t i) { return static_cast<std::uint32_t>(size[i]); };
+      return median_key(n, key32_scratch, key, m) ? m : none;
+    }
+    std::uint64_t m = 0;
+    const auto key = [size](std::size_t i) { return order_key(size[i]); };
+    return median_key(n, key64_scratch, key, m) ? from_order_key(m) : none;
+  }
+  // The median cell rows (T20) of the regions with a size, or `none` when no region has one.
+  int median_rows(std::size_t n, int none) {
+    const int* const rows = in_rows.data();
+    std::uint32_t m = 0;
+    const auto key = [rows](std::size_t i) { return order_key(rows[i]); };
+    return median_key(n, key32_scratch, key, m) ? from_order_key(m) : none;
   }
 
   void reset_stream() {
@@ -1668,6 +1754,7 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_rows.resize(n);
   const double total = spots_from_regions(record.regions.data(), n, m.in_x.data(), m.in_y.data(),
                                           m.in_size.data(), m.in_rows.data());
+  m.integral_sizes = true;
   m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
@@ -1686,6 +1773,7 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
     m.in_rows[i] = spots[i].cell_rows;
     total += spots[i].size;
   }
+  m.integral_sizes = false;
   m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }

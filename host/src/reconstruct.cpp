@@ -9,11 +9,16 @@
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
+#include "blinkspot/host/column_match.hpp"
 #include "blinkspot/host/column_model.hpp"
 #include "blinkspot/host/decode.hpp"
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
+#include "blinkspot/host/select.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
 namespace blinkspot::host {
@@ -43,6 +48,8 @@ constexpr double kFallbackDepthPerBaseline = 10.0;
 constexpr int kCycleContradictions = 2;
 // An empty slot of a track's vote ring (row IDs are below 64).
 constexpr std::uint8_t kNoVote = 0xFF;
+// A column's room for regions in by_column: at least this many more than the most it has had.
+constexpr std::size_t kMinColumnMargin = 4;
 // recycle() keeps at most this many spot arrays: more than the K_f + 1 frames that one push()
 // or flush() can return at once are needed only by a caller that holds results back.
 constexpr std::size_t kMaxSpareResults = 64;
@@ -248,9 +255,16 @@ class VotePool {
   std::vector<VoteCursor, LineAllocator<VoteCursor>> blocks_;
 };
 
-struct Track {
+// On cache-line boundaries, its fields in the order of use: the matching reads the first line,
+// the blink-state step the second.
+struct alignas(64) Track {
   double y = 0.0;   // last undistorted Y
   double vy = 0.0;  // velocity along the column, pixels per frame
+  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
+  // an established track (MatchFrame::established_gate); and T19's limit on its next region's
+  // distance from its prediction, which applies only to an established track (+inf before).
+  double gate = 0.0;
+  double shift_limit = 0.0;
   std::int64_t last_frame = kNever;
   // The observation before the current one (to pick up the end-bit size retroactively).
   std::int64_t prev_frame = kNever;
@@ -261,14 +275,15 @@ struct Track {
   double large_ref = 0.0;
   std::int64_t small_frame = kNever;
   std::int64_t large_frame = kNever;
+  // The first frame of the run of consecutive frames the track was seen in, up to its last.
+  std::int64_t seen_since = kNever;
   // The blink states below packed as decode() reads them, bit Q-2-τ for frame order τ: the
   // known states' values, and the unknown ones (kNone).
   std::uint8_t word_bits = 0, unknown_bits = 0;
-  // Blink state per frame order τ = 1..Q-2 and the frame it was seen in.
+  // Blink state per frame order τ = 1..Q-2 and the frame it was seen in (read only where the
+  // packed word may hold states older than Q frames: last, apart from the fields above).
   std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
-  // The first frame of the run of consecutive frames the track was seen in, up to its last.
-  std::int64_t seen_since = kNever;
 };
 
 // What finalize() needs of a region from its own frame, as one record.
@@ -289,6 +304,33 @@ struct WorkSpot : SpotState {
   int near = kNone;  // nearest track slot during matching
   int q = kNone;     // Eq. 4.19-4.20
 };
+
+// A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
+// store where the CPU has SSE2 (Impl::bucket_regions(): two stores fewer per region, 2 % of a
+// 16 x 16 frame).
+// (offsetof on a class with a base is conditionally supported; GCC and Clang support it.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Winvalid-offsetof"
+static_assert(offsetof(SpotState, track) == offsetof(SpotState, column) + sizeof(int) &&
+              offsetof(WorkSpot, size) == offsetof(WorkSpot, uy) + sizeof(double));
+#pragma GCC diagnostic pop
+inline void store_column_track(WorkSpot& w, int column, int track) {
+#if defined(__SSE2__)
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(&w.column),
+                   _mm_unpacklo_epi32(_mm_cvtsi32_si128(column), _mm_cvtsi32_si128(track)));
+#else
+  w.column = column;
+  w.track = track;
+#endif
+}
+inline void store_y_size(WorkSpot& w, double uy, double size) {
+#if defined(__SSE2__)
+  _mm_storeu_pd(&w.uy, _mm_set_pd(size, uy));
+#else
+  w.uy = uy;
+  w.size = size;
+#endif
+}
 
 // A frame waiting K_f frames for its mode-filtered IDs: what finalize() needs, as arrays that
 // keep their capacity from frame to frame (a ring of these; no allocation per frame).
@@ -357,8 +399,11 @@ struct Reconstructor::Impl {
   // T14: median region size of the latest start-bit (all small) and end-bit (all large) frames.
   double med_small = 0.0, med_large = 0.0;
   int med_rows_large = 0;  // cell rows of the median region of the latest end-bit frame (T20)
-  std::vector<int> rows_scratch;
-  std::vector<double> size_scratch;
+  // The keys of the sizes and cell rows whose median is taken (select.hpp).
+  std::vector<std::uint32_t> key32_scratch;
+  std::vector<std::uint64_t> key64_scratch;
+  // The frame's sizes are m00 values (integers below 2^32): it came as a record.
+  bool integral_sizes = false;
 
   std::vector<Track> tracks;
   VotePool votes;
@@ -387,21 +432,33 @@ struct Reconstructor::Impl {
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
-  std::vector<int> col_begin;  // spots of column c: by_column[col_begin[c] .. col_begin[c + 1])
+  // Spots of column c: by_column[c column_room .. col_end[c]), each column with room for the
+  // most regions a column has had (and a margin), so that the regions are bucketed as they are
+  // assigned: no counting pass before a scatter pass. (Room for every region of the frame in
+  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
+  std::size_t column_room = 0;
+  std::vector<int> col_end;
+  // Whether a column's regions came out of Y order (then its bucket is sorted).
+  std::vector<std::uint8_t> col_unsorted;
   std::vector<int> by_column;
   std::vector<double> by_column_y;  // the undistorted Y of each by_column entry (the sort key)
-  // A live track of the column being matched: its predicted Y, its gate (θ_G or θ_J), and the
-  // spot that claims it so far (claim, at distance claim_d).
-  struct Candidate {
-    double y = 0.0;
-    double gate = 0.0;
-    double claim_d = 0.0;
-    int id = kNone;
-    int claim = kNone;
+  // The live tracks of the column being matched (candidates), as arrays: each one's predicted
+  // Y, its gate (θ_G or θ_J), its track, and the spot that claims it so far (claim, at distance
+  // claim_d). cand_y has a sentinel on each side (-inf before the first, +inf after the last),
+  // so that spots_continue_in_place() needs no case for the column's ends.
+  std::vector<double> cand_y, cand_gate, cand_claim_d;
+  std::vector<int> cand_id, cand_claim;
+  struct Candidates {
+    double* y;  // y[-1] and y[n] are the sentinels
+    double* gate;
+    double* claim_d;
+    int* id;
+    int* claim;
   };
-  std::vector<Candidate> cand;
+  // Per column of the frame being tracked: whether one of its regions is kept from continuing a
+  // track (T16: larger than any one spot; T20: taller).
+  std::vector<std::uint8_t> col_excluded;
   std::vector<int> col_q, col_q1, col_q2;
-  std::vector<std::int8_t> eta_of;  // q* of each region of the frame being finalized
   std::vector<int> col_anchor, col_next, col_interp;  // T21
   // Batched triangulation of a frame's identified spots.
   std::vector<int> tri_spot;
@@ -490,7 +547,9 @@ struct Reconstructor::Impl {
     id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
-    col_begin.assign(static_cast<std::size_t>(lx + 1), 0);
+    col_end.assign(static_cast<std::size_t>(lx), 0);
+    col_unsorted.assign(static_cast<std::size_t>(lx), 0);
+    col_excluded.assign(static_cast<std::size_t>(lx), 0);
   }
 
   // Each column's camera line is the epipolar line of its middle spot (the thesis's columns
@@ -550,16 +609,17 @@ struct Reconstructor::Impl {
 
   double column_x(int xi, double y) const { return col_x[xi] + col_slope[xi] * (y - y_ref); }
 
-  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13), with the
-  // regions per column counted into col_begin[column + 1].
-  void assign_columns(std::size_t n) {
+  // The frame's regions into `work`: size, T20, undistorted Y and column (Eq. 4.13); each
+  // region in a column appended to the column's bucket (by_column, by_column_y, col_end), which
+  // keeps the record order within each column.
+  // `merged_size`: T16's limit (MatchFrame::merged_size), for col_excluded.
+  void assign_columns(std::size_t n, double merged_size) {
     const ColumnModel cm{col_x.data(), col_slope.data(), y_ref, inv_pitch, cfg.tracking.theta_d,
                          lx,           lx + 0.5};
     // Eq. 4.13 for every region in one batch (four per step where the CPU has AVX2); a region
     // without a size is given none below.
     in_col.resize(n);
     host::assign_columns(cm, n, in_ux.data(), in_uy.data(), in_col.data());
-    const int* const col = in_col.data();
     // T20's limit: max_cell_rows, or one row more than the median large spot spans where the
     // spots are larger (med_rows_large: the latest end-bit frame's median). Before the first
     // end-bit frame the spots' height is not known yet: no region counts as tall.
@@ -567,30 +627,73 @@ struct Reconstructor::Impl {
     if (max_rows > 0) max_rows = med_rows_large > 0 ? std::max(max_rows, med_rows_large + 1) : 0;
     // No limit (0): a limit no region exceeds.
     const int rows_limit = max_rows > 0 ? max_rows : std::numeric_limits<int>::max();
+    while (!bucket_regions(n, rows_limit, merged_size)) {
+      // A column outgrew its room: room for the most regions a column has now, half as many
+      // again, and the frame bucketed again.
+      std::size_t most = 0;
+      for (int c = 0; c < lx; ++c)
+        most = std::max(most, static_cast<std::size_t>(col_end[c]) - c * column_room);
+      column_room = most + most / 2 + kMinColumnMargin;
+    }
+  }
+
+  // assign_columns()'s pass over the regions, with the columns' room as it is; false if a
+  // column outgrew it (its regions beyond the room not stored).
+  bool bucket_regions(std::size_t n, int rows_limit, double merged_size) {
+    const std::size_t room = column_room;
+    if (by_column.size() < lx * room) {
+      by_column.resize(lx * room);
+      by_column_y.resize(lx * room);
+    }
     const double* const sz = in_size.data();
     const double* const uy = in_uy.data();
     const int* const rows = in_rows.data();
+    const int* const col = in_col.data();
     WorkSpot* const ws = work.data();
-    int* const counts = col_begin.data();
+    // Through local pointers (the key stores are doubles, which may alias the vectors').
+    int* const end = col_end.data();
+    int* const idx = by_column.data();
+    double* const key = by_column_y.data();
+    std::uint8_t* const unsorted = col_unsorted.data();
+    std::uint8_t* const excluded = col_excluded.data();
+    for (int c = 0; c < lx; ++c) {
+      end[c] = static_cast<int>(c * room);
+      unsorted[c] = 0;
+      excluded[c] = 0;
+    }
+    bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
       // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column.
+      // of every region in a column. The column and track go as one 8-byte store, Y and size
+      // as one 16-byte one (a region without a size, in no column, has its Y written but never
+      // read). (Eight records built in AVX-512 registers and written with byte-masked stores,
+      // the same bytes: no faster.)
       WorkSpot& w = ws[i];
-      w.column = kNone;
-      w.track = kNone;
+      const int c = sz[i] > 0 ? col[i] : kNone;
+      store_column_track(w, c, kNone);
       w.near = kNone;
-      w.size = sz[i];
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
       w.tall = rows[i] > rows_limit;
-      if (!(sz[i] > 0)) continue;
-      w.uy = uy[i];
-      w.column = col[i];
-      if (w.column != kNone) ++counts[static_cast<std::size_t>(w.column + 1)];
+      store_y_size(w, uy[i], sz[i]);
+      if (c == kNone) continue;
+      const int pos = end[c]++;
+      const std::size_t begin = static_cast<std::size_t>(c) * room;
+      if (static_cast<std::size_t>(pos) < begin + room) {
+        idx[pos] = static_cast<int>(i);
+        key[pos] = uy[i];
+        // Out of Y order (the sort's test, made here where the key is at hand).
+        if (static_cast<std::size_t>(pos) > begin && key[pos - 1] > uy[i]) unsorted[c] = 1;
+        // A region that continues no track (T16, T20; match_column()).
+        excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
+      } else {
+        fit = false;
+      }
     }
+    return fit;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -666,8 +769,12 @@ struct Reconstructor::Impl {
   // `all_recent`: every blink state of the track's word was written within the last Q frames
   // (it was seen in each of them, in one τ run), so the packed word is its word.
   // `t` is track slot `track` (located once by the caller).
-  int decode(const Track& t, int track, bool all_recent) {
-    std::uint32_t word = t.word_bits, unknown = t.unknown_bits;
+  // `word`, `unknown`: t's packed word and unknown bits (t.word_bits, t.unknown_bits), passed
+  // as the caller has them in registers (the byte stores to the track would otherwise make
+  // this reload them from memory, one more step in each region's chain of dependent work).
+  // `rows`: row_of_word's table.
+  int decode(const Track& t, int track, bool all_recent, std::uint32_t word, std::uint32_t unknown,
+             const std::int8_t* rows) {
     if (!all_recent) {
       // The word is built MSB (slot 1) first by shifting, the unknown bits as a mask beside it;
       // a state older than Q frames is unknown.
@@ -684,10 +791,10 @@ struct Reconstructor::Impl {
           word |= static_cast<std::uint32_t>(b);
       }
     }
-    if (unknown == 0) return row_of_word[word];
+    if (unknown == 0) return rows[word];
     if ((unknown & (unknown - 1)) != 0) return kNone;  // more than one
-    const int a = row_of_word[word];
-    const int b = row_of_word[word | unknown];
+    const int a = rows[word];
+    const int b = rows[word | unknown];
     if (a == kNone || b == kNone) return a == kNone ? b : a;
     const int m = votes.mode(track);
     return (m == a || m == b) ? m : kNone;
@@ -711,6 +818,7 @@ struct Reconstructor::Impl {
     // track seen since then has every blink state of its word within them (decode()).
     std::int64_t window_start;
     unsigned bit_mask;  // of τ in the packed word: bit Q - 2 - τ (ID frames)
+    const std::int8_t* row_of_word;
   };
   BlinkFrame blink_frame() const {
     BlinkFrame f;
@@ -728,6 +836,7 @@ struct Reconstructor::Impl {
     f.large_min = k - tau - 1 - q_count;
     f.window_start = tau_since <= k - q_count + 1 ? k - q_count + 1 : kNever;
     f.bit_mask = 1u << (tau > 0 && tau < q_count - 1 ? static_cast<unsigned>(bits - tau) : 0u);
+    f.row_of_word = row_of_word.data();
     return f;
   }
 
@@ -797,15 +906,18 @@ struct Reconstructor::Impl {
       t.bit[ta] = static_cast<std::int8_t>(b);
       t.bit_frame[ta] = kk;
       const unsigned pos = f.bit_mask;
-      if (b == kNone) {
-        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits | pos);
-        t.word_bits = static_cast<std::uint8_t>(t.word_bits & ~pos);
-      } else {
-        t.unknown_bits = static_cast<std::uint8_t>(t.unknown_bits & ~pos);
-        t.word_bits = static_cast<std::uint8_t>((t.word_bits & ~pos) | (b ? pos : 0u));
-      }
+      unsigned word = t.word_bits & ~pos, unknown = t.unknown_bits & ~pos;
+      if (b == kNone)
+        unknown |= pos;
+      else if (b)
+        word |= pos;
+      t.word_bits = static_cast<std::uint8_t>(word);
+      t.unknown_bits = static_cast<std::uint8_t>(unknown);
+      s.q = decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word);
+      return;
     }
-    s.q = decode(t, s.track, t.seen_since <= f.window_start);
+    s.q = decode(t, s.track, t.seen_since <= f.window_start, t.word_bits, t.unknown_bits,
+                 f.row_of_word);
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -866,7 +978,10 @@ struct Reconstructor::Impl {
   // (its matched candidate's, or a new one), then its blink state and blink-word ID; returns the
   // column's ColumnIds. `kOrder`: the frame's FrameOrder (mf.order).
   template <FrameOrder kOrder>
-  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidate* cd) {
+  // `in_place`: spots_continue_in_place() held, and spot i continues candidate i (its `track` is
+  // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
+  ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
+                          bool in_place) {
     std::vector<int>& list = column_tracks[col];
     WorkSpot* const ws = work.data();
     const std::int64_t kk = mf.k;
@@ -877,29 +992,38 @@ struct Reconstructor::Impl {
     ColumnIds ids;
     // The last known q times the row order: the IDs are strictly monotone while it grows.
     int last_key = std::numeric_limits<int>::min();
-    for (int si : spots) {
-      WorkSpot& s = ws[si];
+    const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
+    const double established_gate = mf.established_gate;
+    const double first_gate = mf.theta_g;
+    for (std::size_t i = 0; i < ns; ++i) {
+      WorkSpot& s = ws[spots.b[i]];
+      const int candidate = in_place ? static_cast<int>(i) : s.track;
       // The region's track, located once (new_track() may move the tracks: after it, again).
       Track* tp;
-      if (s.track != kNone) {
-        const Candidate& c = cd[static_cast<std::size_t>(s.track)];
-        s.track = c.id;
-        tp = &tracks[static_cast<std::size_t>(c.id)];
+      if (candidate != kNone) {
+        const std::size_t c = static_cast<std::size_t>(candidate);
+        s.track = cd.id[c];
+        tp = &tracks[static_cast<std::size_t>(s.track)];
         Track& t = *tp;
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - c.y) > shift_limit && t.prev_frame != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > t.shift_limit;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
         t.vy += gain * (step - t.vy);
         if (dt != 1) t.seen_since = kk;
+        // A candidate has a last frame, which becomes its prev_frame below.
+        t.gate = established_gate;
+        t.shift_limit = shift_limit;
       } else {
         s.track = new_track();
         list.push_back(s.track);
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
+        tp->gate = first_gate;  // (its prev_frame stays kNever below)
+        tp->shift_limit = std::numeric_limits<double>::infinity();
       }
       Track& t = *tp;
       t.y = s.uy;
@@ -923,25 +1047,33 @@ struct Reconstructor::Impl {
   }
 
   // Returns the column's ColumnIds, worked out in the pass that finds them.
+  // `ys`: the spots' undistorted Y, in the order of [spots_begin, spots_end).
   ColumnIds match_column(const MatchFrame& mf, int col, const int* spots_begin,
-                         const int* spots_end) {
+                         const int* spots_end, const double* ys) {
     const Span spots{spots_begin, spots_end};
+    const std::size_t spots_count = static_cast<std::size_t>(spots_end - spots_begin);
     std::vector<int>& list = column_tracks[col];
     // The frame's constants in locals: the stores to the tracks, candidates and regions below
     // would otherwise reload them for each one.
     const std::int64_t kk = mf.k;
     const int gap_max = mf.gap_max;
     const bool predict = mf.predict;
-    const double tg = mf.theta_g;
     const std::int64_t keep = mf.keep;
-    const double established_gate = mf.established_gate;
-    // The candidates in one array of records (no push_back per field); sized for the whole list
-    // once, nt of them used.
-    if (cand.size() < list.size()) cand.resize(list.size());
-    Candidate* const cd = cand.data();
-    WorkSpot* const ws = work.data();
+    // The candidates' arrays (no push_back per field), sized for the whole list once, nt of
+    // them used.
+    if (cand_y.size() < list.size() + 2) {
+      cand_y.resize(list.size() + 2);
+      for (auto* v : {&cand_gate, &cand_claim_d}) v->resize(list.size());
+      for (auto* v : {&cand_id, &cand_claim}) v->resize(list.size());
+      cand_y[0] = -std::numeric_limits<double>::infinity();
+    }
+    const Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_id.data(),
+                        cand_claim.data()};
     std::size_t nt = 0;
     std::size_t w = 0;
+    // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
+    bool unsorted = false;
+    double last_y = -std::numeric_limits<double>::infinity();
     {
       // Through local pointers (the stores to the candidates and the list would otherwise reload
       // the vectors' own).
@@ -958,11 +1090,13 @@ struct Reconstructor::Impl {
         }
         ls[w++] = id;
         if (age <= gap_max) {
-          Candidate& c = cd[nt++];
-          c.id = id;
-          c.y = predict ? t.y + t.vy * static_cast<double>(kk - t.last_frame) : t.y;
-          c.gate = t.prev_frame != kNever ? established_gate : tg;
-          c.claim = kNone;  // (claim_d is read only with a claim)
+          cd.id[nt] = id;
+          const double y = predict ? t.y + t.vy * static_cast<double>(age) : t.y;
+          unsorted |= last_y > y;
+          last_y = y;
+          cd.y[nt] = y;
+          cd.gate[nt] = t.gate;
+          ++nt;
         }
       }
     }
@@ -972,97 +1106,44 @@ struct Reconstructor::Impl {
     // seen frames ago) can predict past its neighbours, and left in track order it stopped the
     // walk there and cut every later spot of the column off its track (they all started new
     // tracks and lost their IDs for a cycle; docs/host.md T15). Nearly sorted: insertion sort.
-    for (std::size_t a = 1; a < nt; ++a) {
-      if (!(cd[a - 1].y > cd[a].y)) continue;  // in place (the usual case): no copy
-      const Candidate moving = cd[a];
+    for (std::size_t a = unsorted ? 1 : nt; a < nt; ++a) {
+      if (!(cd.y[a - 1] > cd.y[a])) continue;  // in place: no copy
+      const double y = cd.y[a], gate = cd.gate[a];
+      const int id = cd.id[a];
       std::size_t b = a;
-      for (; b > 0 && cd[b - 1].y > moving.y; --b) cd[b] = cd[b - 1];
-      cd[b] = moving;
+      for (; b > 0 && cd.y[b - 1] > y; --b) {
+        cd.y[b] = cd.y[b - 1];
+        cd.gate[b] = cd.gate[b - 1];
+        cd.id[b] = cd.id[b - 1];
+      }
+      cd.y[b] = y;
+      cd.gate[b] = gate;
+      cd.id[b] = id;
     }
-    std::size_t j = 0;
+    cd.y[nt] = std::numeric_limits<double>::infinity();
     const double merged_size = mf.merged_size;  // T16
-    // Whether a region near a track lost it (the pass for the losers is skipped without one).
-    bool losers = false;
-    // The regions' track and near are still kNone from assign_columns().
-    for (int si : nt > 0 ? spots : Span{spots.e, spots.e}) {
-      WorkSpot& s = ws[si];
-      // T20: nor does a region taller than one spot, for the same reason.
-      if (s.size > merged_size || s.tall) continue;
-      double dj = std::fabs(cd[j].y - s.uy);
-      bool walked = false;
-      for (; j + 1 < nt; ++j) {
-        const double next = std::fabs(cd[j + 1].y - s.uy);
-        if (!(next <= dj)) break;
-        dj = next;
-        walked = true;
-      }
-      // Predictions may cross by a little: look one further on each side. The walk has already
-      // compared the next one (it stopped because that one is not nearer, or there is none), so
-      // only the one before can be nearer (strictly: a tie keeps j); and when the walk came
-      // from it, it is not (the walk moved on because this one is at least as near).
-      std::size_t best = j;
-      double bd = dj;
-      if (!walked && j > 0) {
-        const double d = std::fabs(cd[j - 1].y - s.uy);
-        if (d < bd) {
-          bd = d;
-          best = j - 1;
-        }
-      }
-      // `near` is read only for a region that ends up without a track (the losers' pass): it
-      // is written when a region loses, not for each claim.
-      Candidate& b = cd[best];
-      if (bd >= b.gate) {
-        s.near = static_cast<int>(best);
-        losers = true;
-        continue;
-      }
-      if (b.claim == kNone || bd < b.claim_d) {
-        if (b.claim != kNone) {
-          ws[b.claim].track = kNone;
-          ws[b.claim].near = static_cast<int>(best);  // its nearest, as this region's
-          losers = true;
-        }
-        b.claim = si;
-        b.claim_d = bd;
-        s.track = static_cast<int>(best);
-      } else {
-        s.near = static_cast<int>(best);
-        losers = true;
-      }
-    }
-    // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
-    // take an unclaimed track next to their nearest within θ_G, else start one of their own.
-    for (int si : losers ? spots : Span{spots.e, spots.e}) {
-      WorkSpot& s = ws[si];
-      if (s.track != kNone || s.near == kNone) continue;
-      const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
-      const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
-      double bd = tg;
-      for (std::size_t c = lo; c < hi; ++c) {
-        const double d = std::fabs(cd[c].y - s.uy);
-        if (cd[c].claim == kNone && d < bd && d < cd[c].gate) {
-          bd = d;
-          s.track = static_cast<int>(c);
-        }
-      }
-      if (s.track != kNone) cd[static_cast<std::size_t>(s.track)].claim = si;
-    }
+    // Each spot claims the candidate at its own place, as merge() would: no losers.
+    const bool in_place = !col_excluded[static_cast<std::size_t>(col)] &&
+                          spots_continue_in_place(ys, spots_count, cd.y, cd.gate, nt);
+    if (!in_place) merge(spots, cd, nt, merged_size);
     ColumnIds ids;
     switch (mf.order) {
       case FrameOrder::kUnknown:
-        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kStart:
-        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kEnd:
-        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place);
         break;
       case FrameOrder::kId:
-        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd);
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place);
         break;
     }
+    // The list is already in the order of the tracks' new Y when every track of it was a
+    // candidate, the candidates were in its order, and each took the next spot in Y order.
+    if (in_place && !unsorted && nt == list.size() && nt == spots_count) return ids;
     // Insertion sort by y: the order changes little from frame to frame.
     const Track* const tr = tracks.data();
     int* const ls = list.data();
@@ -1085,6 +1166,83 @@ struct Reconstructor::Impl {
       ls[b] = id;
     }
     return ids;
+  }
+
+  // Eq. 4.15-4.16 along the column: each spot claims its nearest candidate within the gate, a
+  // nearer spot taking it over; the spots left without one (losers) then take an unclaimed
+  // candidate next to their nearest. Sets each spot's `track` to its candidate's index in cd.
+  void merge(Span spots, const Candidates& cd, std::size_t nt, double merged_size) {
+    WorkSpot* const ws = work.data();
+    const double tg = cfg.tracking.theta_g;
+    std::fill(cd.claim, cd.claim + nt, kNone);  // (claim_d is read only with a claim)
+    std::size_t j = 0;
+    // Whether a region near a track lost it (the pass for the losers is skipped without one).
+    bool losers = false;
+    // The regions' track and near are still kNone from assign_columns().
+    for (int si : nt > 0 ? spots : Span{spots.e, spots.e}) {
+      WorkSpot& s = ws[si];
+      // T20: nor does a region taller than one spot, for the same reason.
+      if (s.size > merged_size || s.tall) continue;
+      double dj = std::fabs(cd.y[j] - s.uy);
+      bool walked = false;
+      for (; j + 1 < nt; ++j) {
+        const double next = std::fabs(cd.y[j + 1] - s.uy);
+        if (!(next <= dj)) break;
+        dj = next;
+        walked = true;
+      }
+      // Predictions may cross by a little: look one further on each side. The walk has already
+      // compared the next one (it stopped because that one is not nearer, or there is none), so
+      // only the one before can be nearer (strictly: a tie keeps j); and when the walk came
+      // from it, it is not (the walk moved on because this one is at least as near).
+      std::size_t best = j;
+      double bd = dj;
+      if (!walked && j > 0) {
+        const double d = std::fabs(cd.y[j - 1] - s.uy);
+        if (d < bd) {
+          bd = d;
+          best = j - 1;
+        }
+      }
+      // `near` is read only for a region that ends up without a track (the losers' pass): it
+      // is written when a region loses, not for each claim.
+      int& claim = cd.claim[best];
+      if (bd >= cd.gate[best]) {
+        s.near = static_cast<int>(best);
+        losers = true;
+        continue;
+      }
+      if (claim == kNone || bd < cd.claim_d[best]) {
+        if (claim != kNone) {
+          ws[claim].track = kNone;
+          ws[claim].near = static_cast<int>(best);  // its nearest, as this region's
+          losers = true;
+        }
+        claim = si;
+        cd.claim_d[best] = bd;
+        s.track = static_cast<int>(best);
+      } else {
+        s.near = static_cast<int>(best);
+        losers = true;
+      }
+    }
+    // Losers (two spots nearest to one track: a split ghost, or a spot entering the column)
+    // take an unclaimed track next to their nearest within θ_G, else start one of their own.
+    for (int si : losers ? spots : Span{spots.e, spots.e}) {
+      WorkSpot& s = ws[si];
+      if (s.track != kNone || s.near == kNone) continue;
+      const std::size_t lo = s.near > 0 ? static_cast<std::size_t>(s.near - 1) : 0;
+      const std::size_t hi = std::min(nt, static_cast<std::size_t>(s.near + 2));
+      double bd = tg;
+      for (std::size_t c = lo; c < hi; ++c) {
+        const double d = std::fabs(cd.y[c] - s.uy);
+        if (cd.claim[c] == kNone && d < bd && d < cd.gate[c]) {
+          bd = d;
+          s.track = static_cast<int>(c);
+        }
+      }
+      if (s.track != kNone) cd.claim[static_cast<std::size_t>(s.track)] = si;
+    }
   }
 
   // Eq. 4.21-4.22 over one column, spots in Y order, and the regions' votes (Eq. 4.23); `ids`
@@ -1167,23 +1325,12 @@ struct Reconstructor::Impl {
       if (col_q2[j] == kNone && col_anchor[j] == kNone) col_q2[j] = col_interp[j];
   }
 
-  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The IDs are
-  // worked out in the compact per-frame array eta_of (one byte per region) and the frame's
-  // SpotResult records written once, at the end. The steps share their passes over the regions
-  // (q* and the claims of the duplicate check; the duplicates' withdrawal and the list of
-  // identified regions; T22 and the points), each pass a loop of its own costing about as much
-  // as the work it does.
+  // Eq. 4.23 for the oldest pending frame, then duplicates and triangulation. The frame's
+  // SpotResult records are written in the pass that works out q* (final_ids()); the later steps
+  // revisit only the regions with an ID (the duplicates' withdrawal, the triangulation batch and
+  // T22 with the points).
   void finalize(PendingFrame& pf, std::vector<FrameResult>& out) {
     const std::size_t n = pf.n;
-    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
-    // check's second pass only in a frame where some ID was claimed twice.
-    tri_spot.resize(n);
-    std::size_t m = 0;
-    if (final_ids(pf, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf);
-    tri_spot.resize(m);
-    stats.identified += m;
-    if (tri) triangulate_all(pf);
-
     out.emplace_back();
     FrameResult& fr = out.back();
     fr.frame_index = pf.frame_index;
@@ -1194,80 +1341,73 @@ struct Reconstructor::Impl {
       spare_results.pop_back();
     }
     fr.spots.resize(n);
-    // The records in one pass, each region's point and T22 with it: the regions that kept an ID
-    // are the batch's entries in order (withdraw_duplicates() listed them so), so a cursor over
-    // the batch replaces a second pass through the identified list. Through local pointers and
-    // constants (the bool stores may alias anything).
     SpotResult* const rs = fr.spots.data();
-    const double* const x_c = pf.x_c.data();
-    const double* const y_c = pf.y_c.data();
-    const double* const size = pf.size.data();
-    const WorkSpot* const st = pf.state.data();
-    const std::int8_t* const eta_final = eta_of.data();
-    const bool points_on = tri.has_value();
+    // The identified regions (the triangulation batch), listed by final_ids(); the duplicate
+    // check's second pass only in a frame where some ID was claimed twice.
+    tri_spot.resize(n);
+    std::size_t m = 0;
+    if (final_ids(pf, rs, tri_spot.data(), m)) m = withdraw_duplicates(tri_spot.data(), m, pf, rs);
+    tri_spot.resize(m);
+    stats.identified += m;
+    if (tri) {
+      triangulate_all(pf, rs);
+      add_points(rs);
+    }
+  }
+
+  // The points of the triangulation batch into their records, with T22: an identified region
+  // whose triangulation residual exceeds max_id_residual loses its ID (and its point): its
+  // undistorted centroid lies off the epipolar line of the projector spot its ID names, which a
+  // whole spot's centroid does not (residual < 0.5 px), so the ID names another spot (where a
+  // column's rows do not share one epipolar line) or the region is a fragment whose centroid a
+  // cut moved along X. Off (0): a limit no residual exceeds (NaN residuals come only with
+  // ok = 0, which skips the test). Through local pointers and constants (the bool stores may
+  // alias anything).
+  void add_points(SpotResult* rs) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
+    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
     const std::uint8_t* const ok = tri_ok.data();
     const double* const res = tri_res.data();
     const double* const px = tri_x.data();
     const double* const py = tri_y.data();
     const double* const pz = tri_z.data();
-    // T22: an identified region whose triangulation residual exceeds max_id_residual loses its
-    // ID (and its point): its undistorted centroid lies off the epipolar line of the projector
-    // spot its ID names, which a whole spot's centroid does not (residual < 0.5 px), so the ID
-    // names another spot (where a column's rows do not share one epipolar line) or the region is
-    // a fragment whose centroid a cut moved along X. Off (0): a limit no residual exceeds (NaN
-    // residuals come only with ok = 0, which skips the test).
-    const double inf = std::numeric_limits<double>::infinity();
-    const double id_limit = cfg.tracking.max_id_residual > 0 ? cfg.tracking.max_id_residual : inf;
-    const double max_res = cfg.output.max_residual > 0 ? cfg.output.max_residual : inf;
+    const int* const spot = tri_spot.data();
+    const std::size_t m = tri_spot.size();
     std::size_t withdrawn = 0, points = 0;
-    std::size_t j = 0;  // the batch entry of the next identified region
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      r.region = static_cast<int>(i);
-      r.x_c = x_c[i];
-      r.y_c = y_c[i];
-      r.size = size[i];
-      r.xi = st[i].column;
-      // A recycled record holds an earlier frame's values: every field is written.
-      r.has_point = false;
-      r.point = cv::Vec3d();
-      r.residual = 0.0;
-      int eta = eta_final[i];
-      if (eta != kNone && points_on) {
-        const std::size_t e = j++;
-        if (ok[e]) {
-          if (res[e] > id_limit) {
-            eta = kNone;
-            ++withdrawn;
-          } else {
-            r.point = cv::Vec3d(px[e], py[e], pz[e]);
-            if (!(res[e] > max_res)) {
-              r.has_point = true;
-              r.residual = res[e];
-              ++points;
-            }
-          }
-        }
+    for (std::size_t e = 0; e < m; ++e) {
+      if (!ok[e]) continue;
+      SpotResult& r = rs[spot[e]];
+      if (res[e] > id_limit) {
+        r.eta = kNone;
+        ++withdrawn;
+        continue;
       }
-      r.eta = eta;
+      r.point = cv::Vec3d(px[e], py[e], pz[e]);
+      if (!(res[e] > max_res)) {
+        r.has_point = true;
+        r.residual = res[e];
+        ++points;
+      }
     }
     stats.points += points;
     stats.identified -= withdrawn;
     stats.inconsistent_ids += withdrawn;
   }
 
-  // q* of each region of the pending frame (Eq. 4.23) into eta_of, withdrawn when the region
+  // The records of the pending frame's regions, with q* (Eq. 4.23), withdrawn when the region
   // contradicts it (T13, T14, T16, T17, T19, T20); kNone when the region is in no column or has
-  // no ID. The regions with an ID are listed in `identified` (m of them, in order), and the
+  // no ID; no point yet. (A recycled record holds an earlier frame's values: every field is
+  // written.) The regions with an ID are listed in `identified` (m of them, in order), and the
   // pass notes whether some ID was claimed by more than one region: the return value (else the
   // duplicate check has nothing to withdraw).
   // The frame's thresholds are worked out once, per expected blink state, and the frame's
-  // arrays read through local pointers (the ID array is bytes, which may alias them).
-  bool final_ids(const PendingFrame& pf, int* identified, std::size_t& m) {
+  // arrays read through local pointers (the bool stores may alias them).
+  bool final_ids(const PendingFrame& pf, SpotResult* rs, int* identified, std::size_t& m) {
     const std::size_t n = pf.n;
-    eta_of.resize(n);
-    std::int8_t* const out = eta_of.data();
     const WorkSpot* const st = pf.state.data();
+    const double* const x_c = pf.x_c.data();
+    const double* const y_c = pf.y_c.data();
     const TrackingParams& tp = cfg.tracking;
     const int tau_f = pf.tau;
     // T14 and T16 limits by expected state (0: small, 1: large); a check that is off, or whose
@@ -1312,7 +1452,8 @@ struct Reconstructor::Impl {
       const bool tall = st[i].tall;
       // Level 1: only a definite contradiction; level 2: also a size of neither state.
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
-      if (contradicts || fragment || merged || partial || tall ||
+      // (Evaluated together, without a branch each: they are cheap and usually all false.)
+      if ((contradicts | fragment | merged | partial | tall) ||
           (check_cycle && cycle_contradicts(track, pf, eta))) {
         ++inconsistent;
         return kNone;
@@ -1320,14 +1461,24 @@ struct Reconstructor::Impl {
       return eta;
     };
     for (std::size_t i = 0; i < n; ++i) {
+      SpotResult& r = rs[i];
       const int track = st[i].track;
       const int column = st[i].column;
-      if (track == kNone || column == kNone) {
-        out[i] = static_cast<std::int8_t>(kNone);
+      r.region = static_cast<int>(i);
+      r.x_c = x_c[i];
+      r.y_c = y_c[i];
+      r.size = sizes[i];
+      r.xi = column;
+      r.has_point = false;
+      r.point = cv::Vec3d();
+      r.residual = 0.0;
+      // (A region in no column has no track.)
+      if (track == kNone) {
+        r.eta = kNone;
         continue;
       }
       const int eta = q_star(i, track);
-      out[i] = static_cast<std::int8_t>(eta);
+      r.eta = eta;
       if (eta == kNone) continue;
       identified[listed++] = static_cast<int>(i);
       std::uint64_t& c = claimed[static_cast<std::size_t>(eta * nx + column)];
@@ -1343,10 +1494,10 @@ struct Reconstructor::Impl {
   // that ID (q'' = q*) if there is exactly one such, else withdraw the ID from all of them.
   // `identified` lists the m regions with an ID, in order; those that keep it stay listed, in
   // order; returns their count.
-  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf) {
-    // Local pointers and constants: the stores below (bytes among them) would otherwise reload
-    // them for each region.
-    std::int8_t* const eta = eta_of.data();
+  std::size_t withdraw_duplicates(int* identified, std::size_t m_in, const PendingFrame& pf,
+                                  SpotResult* rs) {
+    // Local pointers and constants: the stores below would otherwise reload them for each
+    // region.
     const WorkSpot* const st = pf.state.data();
     IdClaims* const claims = id_claims.data();
     const int nx = lx;
@@ -1355,14 +1506,14 @@ struct Reconstructor::Impl {
     const std::uint64_t stamp = ++serial;
     for (std::size_t j = 0; j < m_in; ++j) {
       const std::size_t i = static_cast<std::size_t>(identified[j]);
-      IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
+      IdClaims& c = claims[static_cast<std::size_t>(rs[i].eta * nx + st[i].column)];
       if (c.stamp != stamp) {
         c.stamp = stamp;
         c.count = 0;
         c.voters = 0;
       }
       ++c.count;
-      if (st[i].q2 == eta[i]) {
+      if (st[i].q2 == rs[i].eta) {
         ++c.voters;
         c.owner = static_cast<int>(i);
       }
@@ -1371,10 +1522,10 @@ struct Reconstructor::Impl {
     std::uint64_t duplicates = 0;
     for (std::size_t j = 0; j < m_in; ++j) {
       const std::size_t i = static_cast<std::size_t>(identified[j]);
-      const IdClaims& c = claims[static_cast<std::size_t>(eta[i] * nx + st[i].column)];
+      const IdClaims& c = claims[static_cast<std::size_t>(rs[i].eta * nx + st[i].column)];
       if (c.count > 1 && !(c.voters == 1 && c.owner == static_cast<int>(i))) {
         ++duplicates;
-        eta[i] = kNone;
+        rs[i].eta = kNone;
         continue;
       }
       identified[m++] = static_cast<int>(i);
@@ -1398,7 +1549,7 @@ struct Reconstructor::Impl {
   }
 
   // Triangulation (Eq. 3.8-3.9) of the frame's identified regions (tri_spot) in one batch.
-  void triangulate_all(const PendingFrame& pf) {
+  void triangulate_all(const PendingFrame& pf, const SpotResult* rs) {
     const std::size_t m = tri_spot.size();
     for (auto* v : {&tri_cx, &tri_cy, &tri_px, &tri_py, &tri_x, &tri_y, &tri_z, &tri_res})
       v->resize(m);
@@ -1408,7 +1559,7 @@ struct Reconstructor::Impl {
       tri_cx[j] = pf.ux[i];
       tri_cy[j] = pf.uy[i];
       tri_px[j] = proj_x[static_cast<std::size_t>(pf.state[i].column)];
-      tri_py[j] = proj_y[static_cast<std::size_t>(eta_of[i])];
+      tri_py[j] = proj_y[static_cast<std::size_t>(rs[i].eta)];
     }
     tri->triangulate(m, tri_cx.data(), tri_cy.data(), tri_px.data(), tri_py.data(), tri_x.data(),
                      tri_y.data(), tri_z.data(), tri_res.data(), tri_ok.data());
@@ -1448,12 +1599,11 @@ struct Reconstructor::Impl {
 
     if (tau == 0 || tau == q_count - 1) {
       double& med = tau == 0 ? med_small : med_large;
-      med = median_of_regions(in_size.data(), n, size_scratch, med);
+      med = median_size(n, med);
       if (tau == q_count - 1)  // T20: the cell rows a whole large spot spans
-        med_rows_large = median_of_regions(in_rows.data(), n, rows_scratch, med_rows_large);
+        med_rows_large = median_rows(n, med_rows_large);
     }
-    // Undistort (one batch), assign columns, bucket by column (a counting sort that keeps the
-    // record order within each column).
+    // Undistort (one batch), assign columns and bucket the regions by column.
     in_ux.resize(n);
     in_uy.resize(n);
     if (tri) {
@@ -1463,36 +1613,16 @@ struct Reconstructor::Impl {
       std::copy(in_y.begin(), in_y.end(), in_uy.begin());
     }
     work.resize(n);
-    std::fill(col_begin.begin(), col_begin.end(), 0);
-    assign_columns(n);
-    for (int col = 0; col < lx; ++col) col_begin[col + 1] += col_begin[col];
-    by_column.resize(static_cast<std::size_t>(col_begin[lx]));
-    by_column_y.resize(by_column.size());
-    {
-      // Through local pointers (the key stores are doubles, which may alias the vectors').
-      const WorkSpot* const ws = work.data();
-      int* const idx = by_column.data();
-      double* const key = by_column_y.data();
-      int* const next = col_begin.data();
-      for (std::size_t i = 0; i < n; ++i) {
-        const int c = ws[i].column;
-        if (c == kNone) continue;
-        const int pos = next[c]++;
-        idx[pos] = static_cast<int>(i);
-        key[pos] = ws[i].uy;
-      }
-    }
-    // The scatter advanced each column's start to the next column's: shift back.
-    for (int col = lx; col > 0; --col) col_begin[col] = col_begin[col - 1];
-    col_begin[0] = 0;
     const MatchFrame mf = match_frame();
+    assign_columns(n, mf.merged_size);
     for (int col = 0; col < lx; ++col) {
-      int* const cs = by_column.data() + col_begin[col];
-      int* const ce = by_column.data() + col_begin[col + 1];
+      const std::size_t begin = static_cast<std::size_t>(col) * column_room;
+      int* const cs = by_column.data() + begin;
+      int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the
-      // indices; the regions usually come in Y order already.
-      double* const key = by_column_y.data() + col_begin[col];
-      const std::ptrdiff_t len = ce - cs;
+      // indices; the regions usually come in Y order already (col_unsorted: not).
+      double* const key = by_column_y.data() + begin;
+      const std::ptrdiff_t len = col_unsorted[col] ? ce - cs : 0;
       for (std::ptrdiff_t a = 1; a < len; ++a) {
         const double y = key[a];
         if (!(key[a - 1] > y)) continue;
@@ -1505,7 +1635,7 @@ struct Reconstructor::Impl {
         key[b] = y;
         cs[b] = id;
       }
-      check_column({cs, ce}, match_column(mf, col, cs, ce));
+      check_column({cs, ce}, match_column(mf, col, cs, ce, key));
     }
 
     PendingFrame& pf = pending[(pending_head + pending_count) % pending.size()];
@@ -1547,22 +1677,45 @@ struct Reconstructor::Impl {
     }
   }
 
-  // The median of values[i] over the frame's regions with a size (in_size[i] > 0), or `none`
-  // when there is none; `scratch` is reused frame to frame.
-  template <typename T>
-  T median_of_regions(const T* values, std::size_t n, std::vector<T>& scratch, T none) const {
-    // Filled through a cursor (no push_back's capacity test per region).
+  // The median of key(i) over the frame's regions with a size (in_size[i] > 0), as select_rank()
+  // takes it: the value nth_element would put in the middle (select.hpp: no data-dependent
+  // branch per comparison) into `median`; false (median untouched) when no region has a size.
+  // `scratch` is reused frame to frame.
+  template <typename K, typename Key>
+  bool median_key(std::size_t n, std::vector<K>& scratch, Key key, K& median) const {
     scratch.resize(n);
-    T* const kept = scratch.data();
+    K* const kept = scratch.data();
     const double* const size = in_size.data();
+    // Every key written, the cursor advanced only past the kept ones (no branch per region).
     std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (size[i] > 0) kept[count++] = values[i];
-    scratch.resize(count);
-    if (scratch.empty()) return none;
-    const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
-    std::nth_element(scratch.begin(), mid, scratch.end());
-    return *mid;
+    for (std::size_t i = 0; i < n; ++i) {
+      kept[count] = key(i);
+      count += size[i] > 0 ? 1 : 0;
+    }
+    if (count == 0) return false;
+    median = select_rank(kept, count, count / 2);
+    return true;
+  }
+  // The median region size (T14), or `none` when no region has a size: from a record, the
+  // sizes are m00 values, so their keys are those integers (a range of small integers, which
+  // select_rank() resolves in one round); a spot list's sizes by their bits (positive doubles).
+  double median_size(std::size_t n, double none) {
+    const double* const size = in_size.data();
+    if (integral_sizes) {
+      std::uint32_t m = 0;
+      const auto key = [size](std::size_t i) { return static_cast<std::uint32_t>(size[i]); };
+      return median_key(n, key32_scratch, key, m) ? m : none;
+    }
+    std::uint64_t m = 0;
+    const auto key = [size](std::size_t i) { return order_key(size[i]); };
+    return median_key(n, key64_scratch, key, m) ? from_order_key(m) : none;
+  }
+  // The median cell rows (T20) of the regions with a size, or `none` when no region has one.
+  int median_rows(std::size_t n, int none) {
+    const int* const rows = in_rows.data();
+    std::uint32_t m = 0;
+    const auto key = [rows](std::size_t i) { return order_key(rows[i]); };
+    return median_key(n, key32_scratch, key, m) ? from_order_key(m) : none;
   }
 
   void reset_stream() {
@@ -1601,6 +1754,7 @@ void Reconstructor::push(const Record& record, std::vector<FrameResult>& out) {
   m.in_rows.resize(n);
   const double total = spots_from_regions(record.regions.data(), n, m.in_x.data(), m.in_y.data(),
                                           m.in_size.data(), m.in_rows.data());
+  m.integral_sizes = true;
   m.push_frame(record.frame_index, record.complete(), total, out);
 }
 void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot>& spots,
@@ -1619,6 +1773,7 @@ void Reconstructor::push_spots(std::uint32_t frame_index, const std::vector<Spot
     m.in_rows[i] = spots[i].cell_rows;
     total += spots[i].size;
   }
+  m.integral_sizes = false;
   m.push_frame(frame_index, complete, total, out);
 }
 void Reconstructor::flush(std::vector<FrameResult>& out) { impl_->flush(out); }

@@ -769,9 +769,8 @@ struct Reconstructor::Impl {
   // `all_recent`: every blink state of the track's word was written within the last Q frames
   // (it was seen in each of them, in one τ run), so the packed word is its word.
   // `t` is track slot `track` (located once by the caller).
-  // `word`, `unknown`: t's packed word and unknown bits (t.word_bits, t.unknown_bits), passed
-  // as the caller has them in registers (the byte stores to the track would otherwise make
-  // this reload them from memory, one more step in each region's chain of dependent work).
+  // `word`, `unknown`: t's packed word and unknown bits (t.word_bits, t.unknown_bits), as the
+  // caller has just worked them out (in an ID frame), not read back from the track.
   // `rows`: row_of_word's table.
   int decode(const Track& t, int track, bool all_recent, std::uint32_t word, std::uint32_t unknown,
              const std::int8_t* rows) {

@@ -17,6 +17,58 @@ void print(const char* name, Score& s) {
       s.wrong_split, s.median_error());
 }
 
+// A surface sweeping along the columns, for the tests that compare two trackers frame by frame.
+Motion sweep() {
+  Motion m;
+  m.amplitude = 15.0;
+  m.period = 150.0;
+  return m;
+}
+
+// Faults that vary the region count, the sizes and the identified share from frame to frame
+// (missing spots, split halves, strays, jitter), so that the compared paths meet frames of every
+// length and records with and without points and IDs.
+Faults varied_faults() {
+  Faults f;
+  f.missing = 0.05;
+  f.split = 0.02;
+  f.strays = 3.0;
+  f.size_jitter = 4.0;
+  f.xy_jitter = 0.3;
+  return f;
+}
+
+// Two trackers' results for the same frames, record for record and field for field; counts
+// the frames and the records with a point.
+void require_same_results(const std::vector<FrameResult>& a, const std::vector<FrameResult>& b,
+                          std::size_t& frames, std::size_t& points) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    const FrameResult& x = a[j];
+    const FrameResult& y = b[j];
+    INFO("frame " << x.frame_index);
+    REQUIRE(x.frame_index == y.frame_index);
+    REQUIRE(x.tau == y.tau);
+    REQUIRE(x.complete == y.complete);
+    REQUIRE(x.spots.size() == y.spots.size());
+    for (std::size_t i = 0; i < x.spots.size(); ++i) {
+      const SpotResult& p = x.spots[i];
+      const SpotResult& q = y.spots[i];
+      REQUIRE(p.region == q.region);
+      REQUIRE(p.x_c == q.x_c);
+      REQUIRE(p.y_c == q.y_c);
+      REQUIRE(p.size == q.size);
+      REQUIRE(p.xi == q.xi);
+      REQUIRE(p.eta == q.eta);
+      REQUIRE(p.has_point == q.has_point);
+      REQUIRE(p.point == q.point);
+      REQUIRE(p.residual == q.residual);
+      points += p.has_point ? 1 : 0;
+    }
+    ++frames;
+  }
+}
+
 }  // namespace
 
 TEST_CASE("clean static scene: every spot identified, no wrong ID, points exact") {
@@ -162,55 +214,23 @@ TEST_CASE(
     "recycle: results handed back and reused give every frame the same records as fresh "
     "ones, with no stale point, ID or region left from an earlier frame") {
   const Rig rig = make_rig();
-  Motion m;
-  m.amplitude = 15.0;
-  m.period = 150.0;
   // Faults that vary the region count and the identified share from frame to frame, so that a
   // reused array is longer or shorter than the frame and its old records had points and IDs
-  // where the new ones have none.
-  Faults f;
-  f.missing = 0.05;
-  f.split = 0.02;
-  f.strays = 3.0;
-  f.size_jitter = 4.0;
-  f.xy_jitter = 0.3;
+  // where the new ones have none; an occluded block empties a stretch of records.
+  Faults f = varied_faults();
   f.occ_xi0 = 2;
   f.occ_xi1 = 9;
   f.occ_eta0 = 0;
   f.occ_eta1 = 12;
   f.occ_k0 = 100;
   f.occ_k1 = 140;
-  Generator gen(rig, m, f, 3);
+  Generator gen(rig, sweep(), f, 3);
   const HostConfig cfg = config_for(rig);
   Reconstructor fresh(cfg, rig.calib), reused(cfg, rig.calib);
   std::vector<FrameResult> a, b;
   std::size_t frames = 0, points = 0;
   auto same = [&]() {
-    REQUIRE(a.size() == b.size());
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      const FrameResult& x = a[j];
-      const FrameResult& y = b[j];
-      INFO("frame " << x.frame_index);
-      REQUIRE(x.frame_index == y.frame_index);
-      REQUIRE(x.tau == y.tau);
-      REQUIRE(x.complete == y.complete);
-      REQUIRE(x.spots.size() == y.spots.size());
-      for (std::size_t i = 0; i < x.spots.size(); ++i) {
-        const SpotResult& p = x.spots[i];
-        const SpotResult& q = y.spots[i];
-        REQUIRE(p.region == q.region);
-        REQUIRE(p.x_c == q.x_c);
-        REQUIRE(p.y_c == q.y_c);
-        REQUIRE(p.size == q.size);
-        REQUIRE(p.xi == q.xi);
-        REQUIRE(p.eta == q.eta);
-        REQUIRE(p.has_point == q.has_point);
-        REQUIRE(p.point == q.point);
-        REQUIRE(p.residual == q.residual);
-        points += p.has_point ? 1 : 0;
-      }
-      ++frames;
-    }
+    require_same_results(a, b, frames, points);
     a.clear();
     reused.recycle(b);
     REQUIRE(b.empty());
@@ -232,38 +252,14 @@ TEST_CASE(
     "a record and its regions as a spot list give every frame the same results: the median "
     "sizes of T14 on the records' integer sizes and on the spot lists' doubles agree") {
   const Rig rig = make_rig();
-  Motion m;
-  m.amplitude = 15.0;
-  m.period = 150.0;
   // Faults that spread the sizes (split halves, strays, jitter) and empty some frames' columns.
-  Faults f;
-  f.missing = 0.05;
-  f.split = 0.02;
-  f.strays = 3.0;
-  f.size_jitter = 4.0;
-  f.xy_jitter = 0.3;
-  Generator gen(rig, m, f, 8);
+  Generator gen(rig, sweep(), varied_faults(), 8);
   const HostConfig cfg = config_for(rig);
   Reconstructor from_records(cfg, rig.calib), from_spots(cfg, rig.calib);
   std::vector<FrameResult> a, b;
-  std::size_t frames = 0, identified = 0;
+  std::size_t frames = 0, points = 0;
   auto same = [&]() {
-    REQUIRE(a.size() == b.size());
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      INFO("frame " << a[j].frame_index);
-      REQUIRE(a[j].tau == b[j].tau);
-      REQUIRE(a[j].spots.size() == b[j].spots.size());
-      for (std::size_t i = 0; i < a[j].spots.size(); ++i) {
-        const SpotResult& p = a[j].spots[i];
-        const SpotResult& q = b[j].spots[i];
-        REQUIRE(p.xi == q.xi);
-        REQUIRE(p.eta == q.eta);
-        REQUIRE(p.has_point == q.has_point);
-        REQUIRE(p.point == q.point);
-        identified += p.identified() ? 1 : 0;
-      }
-      ++frames;
-    }
+    require_same_results(a, b, frames, points);
     a.clear();
     b.clear();
   };
@@ -280,5 +276,7 @@ TEST_CASE(
   same();
   REQUIRE(frames == 300);
   REQUIRE(from_records.stats().inconsistent_ids == from_spots.stats().inconsistent_ids);
-  REQUIRE(identified > 30000);
+  REQUIRE(from_records.stats().identified == from_spots.stats().identified);
+  REQUIRE(from_records.stats().identified > 30000);
+  REQUIRE(points > 30000);
 }

@@ -261,10 +261,8 @@ struct alignas(64) Track {
   double y = 0.0;   // last undistorted Y
   double vy = 0.0;  // velocity along the column, pixels per frame
   // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
-  // an established track (MatchFrame::established_gate); and T19's limit on its next region's
-  // distance from its prediction, which applies only to an established track (+inf before).
+  // an established track (MatchFrame::established_gate).
   double gate = 0.0;
-  double shift_limit = 0.0;
   std::int64_t last_frame = kNever;
   // The observation before the current one (to pick up the end-bit size retroactively).
   std::int64_t prev_frame = kNever;
@@ -1006,7 +1004,7 @@ struct Reconstructor::Impl {
         Track& t = *tp;
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > t.shift_limit;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && t.prev_frame != kNever;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - t.last_frame;
         const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
@@ -1014,7 +1012,6 @@ struct Reconstructor::Impl {
         if (dt != 1) t.seen_since = kk;
         // A candidate has a last frame, which becomes its prev_frame below.
         t.gate = established_gate;
-        t.shift_limit = shift_limit;
       } else {
         s.track = new_track();
         list.push_back(s.track);
@@ -1022,7 +1019,6 @@ struct Reconstructor::Impl {
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
         tp->gate = first_gate;  // (its prev_frame stays kNever below)
-        tp->shift_limit = std::numeric_limits<double>::infinity();
       }
       Track& t = *tp;
       t.y = s.uy;

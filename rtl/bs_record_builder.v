@@ -215,10 +215,12 @@ module bs_record_builder #(
 
   wire out_accept = out_valid_o & sel_ready_i;
   wire is_t3 = (seq_kind_q == BS_ITEM_TRAILER) & (wcnt_q == 3'd3);
-  // T3 (the CRC) waits while the fold of the word before it (T2) is still pending: the CRC folds
-  // the output register, one clock after the load (crc_en_q), so that the word multiplexer and
-  // the CRC's XOR trees are not one path (timing). One clock per record.
-  wire load = seq_active_q & (~out_valid_o | out_accept) & ~(is_t3 & crc_en_q);
+  // T3 (the CRC) waits while the fold of the word before it (T2) is still pending: the CRC takes
+  // the output register one clock after the load (crc_en_q), so that the word multiplexer and
+  // the CRC's XOR trees are not one path, and folds it a clock later still (crc_busy, bs_crc32's
+  // two stages; timing). Two clocks per record.
+  wire crc_busy;
+  wire load = seq_active_q & (~out_valid_o | out_accept) & ~(is_t3 & (crc_en_q | crc_busy));
 `ifdef FORMAL
 `ifdef BS_FORMAL_OUTPUT_PATH
   wire [ITEM_W*ITEM_FIFO_DEPTH-1:0] f_iq_mem;  // the item FIFO's storage (FORMAL block below)
@@ -343,7 +345,8 @@ module bs_record_builder #(
       .init_i(crc_init_q),
       .en_i  (crc_en_q),
       .data_i(out_data_o),
-      .crc_o (crc)
+      .crc_o (crc),
+      .busy_o(crc_busy)
   );
 
   assign busy_o = in_record_q | out_valid_o | ififo_nonempty;

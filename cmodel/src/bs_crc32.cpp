@@ -5,16 +5,22 @@
 
 namespace blinkspot::model {
 
-bs_crc32::bs_crc32() : crc_q(kCrcInit) {}
+bs_crc32::bs_crc32() { reset(); }
 
-void bs_crc32::reset() { crc_q = kCrcInit; }
+void bs_crc32::reset() {
+  crc_q = kCrcInit;
+  busy_q = false;
+  data_q = 0;
+}
 
 void bs_crc32::step(const Inputs& in) {
-  const std::uint32_t base = in.init ? kCrcInit : crc_q;
-  if (in.en)
-    crc_q = crc32_update_word(base, in.data);
+  if (in.init && busy_q) ++restart_violations_;
+  if (busy_q)
+    crc_q = crc32_update_word(crc_q, 0) ^ data_q;
   else if (in.init)
     crc_q = kCrcInit;
+  busy_q = in.en;
+  if (in.en) data_q = crc32_update_word(0, in.data);
 }
 
 }  // namespace blinkspot::model

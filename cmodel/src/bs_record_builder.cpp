@@ -106,8 +106,11 @@ void bs_record_builder::step(const Inputs& in) {
 
   const bool out_accept = out_valid_q && in.sel_ready;
   const bool is_t3 = seq_kind_q == kItemTrailer && wcnt_q == kTrailerLastWord;
-  // T3 waits while the CRC fold of T2 (from the output register, one clock later) is pending
-  const bool load = seq_active_q && (!out_valid_q || out_accept) && !(is_t3 && crc_en_q);
+  // T3 waits while the CRC fold of T2 is pending: the CRC takes the output register one clock
+  // after the load (crc_en_q) and folds it a clock later (bs_crc32's busy)
+  const bool crc_busy = crc_.outputs().busy;
+  const bool load =
+      seq_active_q && (!out_valid_q || out_accept) && !(is_t3 && (crc_en_q || crc_busy));
 
   const std::uint32_t drop_sum = cur_q.dropped + drop_count_q;
   const std::uint32_t trl_flags = cur_q.flags | (drop_flag_q ? 1u << kFlagRegionsDropped : 0u);

@@ -54,8 +54,9 @@ constexpr long kCompToItem = 6;
 constexpr long kTakeToFirstWord = 6;
 // a REGION occupies the serializer 6 clocks (5 words + the next take);
 constexpr long kRegionSerialize = kRegionWords + 1;
-// taken in cycle c -> T3's handshake in c + 10 (T3 waits one clock for the CRC of T2).
-constexpr long kTakeToT3 = kTakeToFirstWord + kTrailerWords;
+// taken in cycle c -> T3's handshake in c + 11 (T3 waits two clocks for the CRC of T2:
+// bs_crc32 takes it a clock after its load and folds it a clock later).
+constexpr long kTakeToT3 = kTakeToFirstWord + kTrailerWords + 1;
 // the drains of the flatten and complete phases, of the free phase, and NEXT + ROW.
 constexpr long kPhaseDrain = 5;
 constexpr long kFreeDrain = 2;

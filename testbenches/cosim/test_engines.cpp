@@ -13,18 +13,33 @@
 using namespace blinkspot;
 using namespace blinkspot::cosim::test;
 
-TEST_CASE("the bs_crc32 twin equals record.hpp's crc32_update_word word by word", "[model]") {
+TEST_CASE(
+    "the bs_crc32 twin folds each word taken into crc one clock later, equal to record.hpp's "
+    "crc32_update_word, with busy in that clock",
+    "[model]") {
   model::bs_crc32 c;
   std::mt19937_64 rng(1);
-  std::uint32_t ref = kCrcInit;
-  for (int i = 0; i < 1000; ++i) {
+  std::uint32_t ref = kCrcInit;  // the CRC of every word taken before the last step
+  std::uint32_t pending = 0;     // the word taken in the last step, if pending_valid
+  bool pending_valid = false;
+  for (int i = 0; i < 3000; ++i) {
+    // back-to-back words (as the record builder's words), restarts after an idle clock, gaps
+    const bool en = rng() % 4 != 0;
+    const bool init = en && !pending_valid && rng() % 8 == 0;
     const std::uint32_t w = static_cast<std::uint32_t>(rng());
-    const bool init = i % 97 == 0;
+    if (pending_valid) ref = crc32_update_word(ref, pending);
     if (init) ref = kCrcInit;
-    ref = crc32_update_word(ref, w);
-    c.step({init, true, w});
+    c.step({init, en, w});
+    pending = w;
+    pending_valid = en;
+    REQUIRE(c.outputs().busy == en);
     REQUIRE(c.outputs().crc == ref);
   }
+  REQUIRE(c.restart_violations() == 0);
+  // A restart in the clock of a pending fold would lose that word: counted.
+  c.step({false, true, 1});
+  c.step({true, true, 2});
+  REQUIRE(c.restart_violations() == 1);
 }
 
 TEST_CASE(

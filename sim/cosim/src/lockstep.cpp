@@ -24,6 +24,9 @@ void Lockstep::step(const model::TopInputs& in) {
   rtl_->step(in);
   ++cycle_;
   if (!mismatch_) compare(model_.outputs(), rtl_->outputs());
+  // The model's twin of the RTL's formal assertion in bs_crc32 (a restart would lose a fold).
+  if (!mismatch_ && model_.top().record_builder().crc().restart_violations() != 0)
+    mismatch_ = Mismatch{cycle_, frame, "model: CRC restarted during a fold", 0, 1};
 }
 
 void Lockstep::compare(const model::TopOutputs& e, const model::TopOutputs& a) {

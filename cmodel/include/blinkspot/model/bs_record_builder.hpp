@@ -61,6 +61,7 @@ class bs_record_builder {
   void step(const Inputs& in);
   // The item FIFO, for tests.
   const bs_fifo<RecordItem>& item_fifo() const { return item_fifo_; }
+  const bs_crc32& crc() const { return crc_; }
 
  private:
   bs_fifo<RecordItem> item_fifo_;

@@ -200,8 +200,9 @@ module bs_record_builder #(
   localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
   localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
   // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy)
-  wire room_hdr = free_ext >= (sel_valid_i ? thr_hdr_sv_q : thr_hdr_q);
-  wire room_reg = free_ext >= (sel_valid_i ? thr_reg_sv_q : thr_reg_q);
+  // (both comparisons of each from registers, sel_valid_i selecting last: timing)
+  wire room_hdr = sel_valid_i ? free_ext >= thr_hdr_sv_q : free_ext >= thr_hdr_q;
+  wire room_reg = sel_valid_i ? free_ext >= thr_reg_sv_q : free_ext >= thr_reg_q;
 
   wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
   wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
@@ -232,18 +233,27 @@ module bs_record_builder #(
 
   // Next thresholds: base grows by the words reserved at a commit and shrinks by the word the
   // selector takes (a load moves one word from owed into the output register: base unchanged).
-  // The three candidates come from registers only; the commit decision just selects one.
+  // The six candidates of each come from its register only (six adders side by side); the
+  // commit decision and the selector's take (out_accept, from sel_ready_i) just select one, so
+  // neither is in front of a carry chain (timing).
   localparam [FREE_WIDTH+1:0] ADD_HDR = NEED_HDR[FREE_WIDTH+1:0];
   localparam [FREE_WIDTH+1:0] ADD_REG = NEED_REG[FREE_WIDTH+1:0];
-  wire [FREE_WIDTH+1:0] dec = {{(FREE_WIDTH + 1) {1'b0}}, out_accept};
-  wire [FREE_WIDTH+1:0] thr_hdr_d = commit_hdr ? thr_hdr_q + ADD_HDR - dec :
-      commit_reg ? thr_hdr_q + ADD_REG - dec : thr_hdr_q - dec;
-  wire [FREE_WIDTH+1:0] thr_hdr_sv_d = commit_hdr ? thr_hdr_sv_q + ADD_HDR - dec :
-      commit_reg ? thr_hdr_sv_q + ADD_REG - dec : thr_hdr_sv_q - dec;
-  wire [FREE_WIDTH+1:0] thr_reg_d = commit_hdr ? thr_reg_q + ADD_HDR - dec :
-      commit_reg ? thr_reg_q + ADD_REG - dec : thr_reg_q - dec;
-  wire [FREE_WIDTH+1:0] thr_reg_sv_d = commit_hdr ? thr_reg_sv_q + ADD_HDR - dec :
-      commit_reg ? thr_reg_sv_q + ADD_REG - dec : thr_reg_sv_q - dec;
+  localparam [FREE_WIDTH+1:0] ONE = {{(FREE_WIDTH + 1) {1'b0}}, 1'b1};
+  function [FREE_WIDTH+1:0] next_threshold;
+    input [FREE_WIDTH+1:0] thr;
+    input hdr, reg_entry, take;  // commit_hdr, commit_reg, out_accept
+    begin
+      if (hdr) next_threshold = take ? thr + (ADD_HDR - ONE) : thr + ADD_HDR;
+      else if (reg_entry) next_threshold = take ? thr + (ADD_REG - ONE) : thr + ADD_REG;
+      else next_threshold = take ? thr - ONE : thr;
+    end
+  endfunction
+  wire [FREE_WIDTH+1:0] thr_hdr_d = next_threshold(thr_hdr_q, commit_hdr, commit_reg, out_accept);
+  wire [FREE_WIDTH+1:0] thr_hdr_sv_d =
+      next_threshold(thr_hdr_sv_q, commit_hdr, commit_reg, out_accept);
+  wire [FREE_WIDTH+1:0] thr_reg_d = next_threshold(thr_reg_q, commit_hdr, commit_reg, out_accept);
+  wire [FREE_WIDTH+1:0] thr_reg_sv_d =
+      next_threshold(thr_reg_sv_q, commit_hdr, commit_reg, out_accept);
 
   // trailer fields; dropped_regions is registered (drop_total_q, timing): the trailer's payload
   // is in cur_q from the clock after it is taken and T2 is loaded two clocks later at the

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# synth_modules.sh [OUT_MD]: every module of blinkspot_top synthesized and placed alone, out of
+# context (`OOC=<module> scripts/synth.sh`: Yosys synth_ecp5 with the report's flags, nextpnr-ecp5
+# LFE5U-85F CABGA381 speed 8 --freq 200 --out-of-context, seeds 1-3), and the median Fmax, the
+# worst path and the resources of each written to OUT_MD (default
+# docs/results/synth_modules.md). It tells which modules stand between the design and the 200 MHz
+# target on their own, before placement in the whole chip adds its routing. About 15 minutes.
+# MODULES overrides the list; SEEDS (default "1 2 3") the placement seeds.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-$root/docs/results/synth_modules.md}
+# shellcheck disable=SC2206  # space-separated lists
+modules=(${MODULES:-bs_frame_sync bs_binarize bs_cell_accumulator bs_labeler bs_crc32 bs_record_builder bs_data_selector bs_axil_regs})
+# shellcheck disable=SC2206
+seeds=(${SEEDS:-1 2 3})
+work=$root/build-synth
+# shellcheck source=scripts/ecp5_flow.sh
+. "$root/scripts/ecp5_flow.sh"
+rows=$(mktemp)
+trap 'rm -f "$rows"' EXIT
+start=$(date +%s)
+for m in "${modules[@]}"; do
+  echo "synth_modules.sh: $m" >&2
+  OOC=$m "$root/scripts/synth.sh" >/dev/null 2>&1 || { echo "synth_modules.sh: $m failed" >&2; exit 1; }
+  dir=$work/ooc-$m
+  for seed in "${seeds[@]}"; do
+    "$NEXTPNR" "${ECP5_PART[@]}" --speed "$ECP5_SPEED" --freq "$ECP5_TARGET_MHZ" --out-of-context \
+      --json "$dir/ecp5.json" --log "$dir/nextpnr_seed$seed.log" --seed "$seed" \
+      --timing-allow-fail >/dev/null 2>&1 || true
+  done
+  python3 - "$m" "$dir" "${seeds[@]}" >> "$rows" <<'PY'
+import re, statistics, sys
+m, d, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
+fmax = {}
+for s in seeds:
+    text = open(f"{d}/nextpnr_seed{s}.log").read()
+    hits = re.findall(r"Max frequency for clock +'clk': ([0-9.]+) MHz", text)
+    if hits:
+        fmax[s] = (float(hits[-1]), text)
+stat = open(f"{d}/ecp5_stat.txt").read()
+def cells(name):
+    hits = re.findall(r"^\s+%s\s+(\d+)" % name, stat, re.M)
+    return int(hits[-1]) if hits else 0
+res = "%d LUT4, %d CCU2C, %d FF, %d DP16KD" % (cells("LUT4"), cells("CCU2C"), cells("TRELLIS_FF"), cells("DP16KD"))
+if not fmax:
+    print("| `%s` | no register-to-register path | | %s |" % (m, res))
+    sys.exit(0)
+values = sorted(v for v, _ in fmax.values())
+med = statistics.median(values)
+# the critical path of the seed nearest the median
+seed = min(fmax, key=lambda s: abs(fmax[s][0] - med))
+text = fmax[seed][1]
+rep = text.split("Critical path report for clock")[-1]
+src = re.search(r"clk-to-q\s+[0-9.]+\s+[0-9.]+ Source (\S+)", rep)
+sinks = re.findall(r"setup\s+[0-9.]+\s+([0-9.]+) Source (\S+)", rep)
+split = re.findall(r"([0-9.]+) ns logic, ([0-9.]+) ns routing", rep)
+path = ""
+if src and sinks:
+    path = "%s -> %s, %s ns" % (src.group(1), sinks[-1][1], sinks[-1][0])
+    if split:
+        path += " (%s ns logic, %s ns routing)" % split[-1]
+status = "meets" if min(values) >= 200 else ("median meets" if med >= 200 else "misses")
+print("| `%s` | %.1f MHz (%s), %s 200 MHz | %s | %s |" % (
+    m, med, ", ".join("%.1f" % v for v in values), status, path, res))
+PY
+done
+secs=$(($(date +%s) - start))
+cpu_field() { awk -F': ' -v k="$1" '$1 ~ "^"k"[ \t]*$" {print $2; exit}' /proc/cpuinfo; }
+machine="$(uname -m), $(nproc) cores, $(cpu_field 'model name') (family $(cpu_field 'cpu family') model $(cpu_field model))"
+{
+  echo "# Modules out of context (ECP5)"
+  echo
+  echo "Written by \`scripts/synth_modules.sh\` (do not edit by hand), $(date -u '+%Y-%m-%d %H:%M UTC'),"
+  echo "commit $(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet -- rtl || echo ' with uncommitted rtl/ changes')."
+  echo "Each module of blinkspot_top (default parameters) alone: \`OOC=<module> scripts/synth.sh\`"
+  echo "(Yosys \`synth_ecp5 ${ECP5_FLAGS--abc9}\`), then nextpnr-ecp5 \`${ECP5_PART[*]} --speed $ECP5_SPEED --freq $ECP5_TARGET_MHZ --out-of-context\`"
+  echo "with seeds ${seeds[*]}: the median Fmax, the critical path of the seed nearest it, the cells."
+  echo "Out of context the ports are not pins and the clock is not on a global net; in the whole"
+  echo "chip routing adds to every path (docs/results/synth.md has the full design's figure)."
+  echo
+  echo "| module | Fmax: median (seeds) | critical path | cells |"
+  echo "| --- | --- | --- | --- |"
+  cat "$rows"
+  echo
+  echo "Tools: $("${YOSYS[@]}" -V 2>/dev/null | head -1); $("$NEXTPNR" --version 2>&1 | head -1). Machine: $machine. Time $secs s."
+} > "$out"
+echo "synth_modules.sh: wrote $out" >&2

@@ -21,8 +21,12 @@ trap 'rm -f "$rows"' EXIT
 start=$(date +%s)
 for m in "${modules[@]}"; do
   echo "synth_modules.sh: $m" >&2
-  OOC=$m "$root/scripts/synth.sh" >/dev/null 2>&1 || { echo "synth_modules.sh: $m failed" >&2; exit 1; }
   dir=$work/ooc-$m
+  rm -f "$dir/ecp5.json"
+  # (synth.sh's OOC mode exits non-zero when nextpnr reports no Fmax: a module without
+  # register-to-register paths; the netlist is what counts here)
+  OOC=$m "$root/scripts/synth.sh" >/dev/null 2>&1 || true
+  [ -s "$dir/ecp5.json" ] || { echo "synth_modules.sh: $m did not synthesize (see $dir/ecp5.log)" >&2; exit 1; }
   for seed in "${seeds[@]}"; do
     "$NEXTPNR" "${ECP5_PART[@]}" --speed "$ECP5_SPEED" --freq "$ECP5_TARGET_MHZ" --out-of-context \
       --json "$dir/ecp5.json" --log "$dir/nextpnr_seed$seed.log" --seed "$seed" \
@@ -66,7 +70,7 @@ PY
 done
 secs=$(($(date +%s) - start))
 cpu_field() { awk -F': ' -v k="$1" '$1 ~ "^"k"[ \t]*$" {print $2; exit}' /proc/cpuinfo; }
-machine="$(uname -m), $(nproc) cores, $(cpu_field 'model name') (family $(cpu_field 'cpu family') model $(cpu_field model))"
+machine="$(uname -m), $(nproc --all) cores, $(cpu_field 'model name') (family $(cpu_field 'cpu family') model $(cpu_field model))"
 {
   echo "# Modules out of context (ECP5)"
   echo

@@ -19,7 +19,13 @@
 #   shows whether the output depends on what such a read returns.
 # Before the netlists, the DP16KD model itself is checked: testbenches/synth/dp16kd_check.v (RAMs
 #   of every width Yosys maps to DP16KD, non-zero initial contents, read/write collisions) is
-#   synthesized with synth_ecp5 and its netlist must give the RTL's read data for 20000 clocks.
+#   synthesized with synth_ecp5 and its netlist must give the RTL's read data for 20000 clocks;
+#   the netlist is first put through scripts/ecp5_outreg.py, which must move the second read
+#   register of exactly two of its RAMs (x18 with a clock enable, x4 without) into the DP16KD
+#   (REGMODE OUTREG) and leave the third (x9, a register with a reset) alone, so the OUTREG part
+#   of the model is checked against the RTL too.
+# A netlist JSON given as an argument may have been through scripts/ecp5_outreg.py (REGMODE
+#   OUTREG on some DP16KD ports; `OUTREG=1 scripts/synth.sh` writes build-synth/ecp5_outreg.json).
 # FAULT (self-test of the check; both must FAIL): FAULT=expected flips one output bit in the
 #   expected file; FAULT=ram compiles dp16kd_sim.v with DP16KD_FAULT (byte enable 1 of the x18
 #   mode ignored: the upper byte is never written).
@@ -55,13 +61,13 @@ fi
 awk '/^module DP16KD[ (]/{skip=1} !skip{print} skip && /^endmodule/{skip=0}' "$lib/cells_sim.v" \
   > "$work/cells_sim_nodp16kd.v"
 
-# shellcheck disable=SC2086  # GEN_ARGS is a list of words
 # the DP16KD model against Yosys's own view of the block (RTL of dp16kd_check vs its netlist)
 chk=$work/dp16kd_check
 mkdir -p "$chk"
 "${YOSYS[@]}" -q -l "$chk/synth.log" -p "read_verilog $root/testbenches/synth/dp16kd_check.v; \
-  hierarchy -check -top dp16kd_check; synth_ecp5 -top dp16kd_check -json $chk/net.json; \
-  write_verilog -noattr $chk/net.v"
+  hierarchy -check -top dp16kd_check; synth_ecp5 -top dp16kd_check -json $chk/net_noreg.json"
+python3 "$root/scripts/ecp5_outreg.py" "$chk/net_noreg.json" "$chk/net.json" > "$chk/outreg.txt"
+"${YOSYS[@]}" -q -p "read_json $chk/net.json; write_verilog -noattr $chk/net.v"
 iverilog -g2005 -s dp16kd_check_tb -o "$chk/rtl.vvp" "$root/testbenches/synth/dp16kd_check.v"
 iverilog -g2005 -DDP16KD_CHECK_NETLIST -I "$lib" -s dp16kd_check_tb -o "$chk/net.vvp" \
   "$root/testbenches/synth/dp16kd_check.v" "$chk/net.v" "$work/cells_sim_nodp16kd.v" \
@@ -69,12 +75,17 @@ iverilog -g2005 -DDP16KD_CHECK_NETLIST -I "$lib" -s dp16kd_check_tb -o "$chk/net
 vvp -n "$chk/rtl.vvp" +out="$chk/rtl.txt" >/dev/null
 vvp -n "$chk/net.vvp" +out="$chk/net.txt" > "$chk/vvp.log"
 nram=$(grep -c '^mapping memory' "$chk/synth.log" || true)
-if [ "$nram" -ne 6 ] || ! cmp -s "$chk/rtl.txt" "$chk/net.txt" || [ -s "$chk/vvp.log" ]; then
+nabs=$(grep -c ': absorbed ' "$chk/outreg.txt" || true)
+if [ "$nram" -ne 9 ] || [ "$nabs" -ne 2 ] || ! grep -q 'u18o\..*: absorbed 18 ' "$chk/outreg.txt" ||
+  ! grep -q 'u4o\..*: absorbed 4 ' "$chk/outreg.txt" || grep -q 'u9r\..*: absorbed' "$chk/outreg.txt" ||
+  ! cmp -s "$chk/rtl.txt" "$chk/net.txt" || [ -s "$chk/vvp.log" ]; then
   echo "gatesim.sh: the DP16KD model check failed (build-gate/dp16kd_check/)"
   exit 1
 fi
-echo "gatesim.sh: DP16KD model check: 6 RAMs (x1 x2 x4 x9 x18 36-bit), 20000 clocks, netlist = RTL" >&2
+echo "gatesim.sh: DP16KD model check: 9 RAMs (x1 x2 x4 x9 x18 36-bit NOREG; x18 and x4 with" \
+  "REGMODE OUTREG from ecp5_outreg.py, x9 refused by it), 20000 clocks, netlist = RTL" >&2
 
+# shellcheck disable=SC2086  # GEN_ARGS is a list of words
 "$gen" "$work/stim.txt" "$work/expected.txt" ${GEN_ARGS:-} >&2
 if [ -n "${CLOCKS:-}" ]; then  # the first CLOCKS clocks only (the comparison is per clock)
   for f in stim expected; do

@@ -17,11 +17,14 @@ add_test(NAME params_header_matches_rtl_defs
 # (its summary counts the problem, and the script exits non-zero exactly when there is one).
 add_test(NAME params_check_catches_a_deliberate_mismatch
          COMMAND sh -c "python3 '${CMAKE_SOURCE_DIR}/scripts/check_params.py' '${CMAKE_CURRENT_SOURCE_DIR}/bad_params/bs_widths.vh' '${CMAKE_SOURCE_DIR}/cmodel/include/blinkspot/params.hpp' > params_bad.log 2>&1; rc=$?; cat params_bad.log; [ $rc -ne 0 ] && grep -q 'differs: BS_M00_BITS = 0x16 but kM00Bits = 0x17' params_bad.log && grep -q '^1 constants checked, 1 problems' params_bad.log")
-# The synthesis probe of scripts/ram_ceiling.sh (not part of blinkspot_top), in both variants.
-foreach(variant register address_mux)
+# The synthesis probe of scripts/ram_ceiling.sh (not part of blinkspot_top), in all four variants.
+foreach(variant register address_mux register_outreg address_mux_outreg)
   set(define)
-  if(variant STREQUAL "address_mux")
-    set(define -DADDRESS_MUX)
+  if(variant MATCHES "^address_mux")
+    list(APPEND define -DADDRESS_MUX)
+  endif()
+  if(variant MATCHES "_outreg$")
+    list(APPEND define -DSECOND_REGISTER)
   endif()
   add_test(NAME synth_probe_ram_ceiling_${variant}_lint_clean
            COMMAND verilator --lint-only -Wall ${define} -I${CMAKE_SOURCE_DIR}/rtl/include

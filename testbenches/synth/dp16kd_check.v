@@ -3,7 +3,10 @@
 // non-zero initial content, a registered read with a read enable and the read-during-write
 // rule of bs_sdp_ram (no_rw_check, old data). dp16kd_check_tb drives them with pseudo-random
 // addresses (narrow address ranges too, so that reads hit the addresses being written) and
-// writes every read word, so that the RTL and its synthesized netlist can be compared.
+// writes every read word, so that the RTL and its synthesized netlist can be compared. Three
+// more RAMs (x18, x4, x9) register their read data a second time, for the REGMODE OUTREG that
+// scripts/ecp5_outreg.py sets (gatesim.sh runs it on this netlist: two of them must be
+// absorbed, the x9 one, whose second register has a reset, not).
 `default_nettype none
 
 `ifndef DP16KD_CHECK_NETLIST  // the RTL (else the synthesized netlist of dp16kd_check is compiled)
@@ -31,10 +34,38 @@ module dp16kd_check_ram #(
   always @(posedge clk) if (re) rd <= mem[ra];
 endmodule
 
+// dp16kd_check_ram2: the same RAM with its read data registered a second time in the fabric,
+// the register that scripts/ecp5_outreg.py moves into the DP16KD's output register (REGMODE
+// OUTREG, OCE = ce) unless it has a reset (RST = 1: a synchronous reset, which the pass
+// refuses, so that register stays a flip-flop)
+module dp16kd_check_ram2 #(
+    parameter integer DW = 9,
+    parameter integer AW = 11,
+    parameter integer SEED = 1,
+    parameter integer RST = 0
+) (
+    input  wire          clk,
+    input  wire          we,
+    input  wire [AW-1:0] wa,
+    input  wire [DW-1:0] wd,
+    input  wire          re,
+    input  wire [AW-1:0] ra,
+    input  wire          ce,   // the second register's clock enable
+    input  wire          rst,  // its synchronous reset (RST = 1 only)
+    output reg  [DW-1:0] rd2
+);
+  wire [DW-1:0] rd;
+  dp16kd_check_ram #(.DW(DW), .AW(AW), .SEED(SEED)) u_ram (clk, we, wa, wd, re, ra, rd);
+  initial rd2 = {DW{1'b0}};  // as the flip-flop (REGSET RESET) and the output register start
+  always @(posedge clk)
+    if (RST != 0 && rst) rd2 <= {DW{1'b0}};
+    else if (ce) rd2 <= rd;
+endmodule
+
 module dp16kd_check (
     input  wire        clk,
     input  wire [63:0] r,  // random bits
-    output wire [69:0] q
+    output wire [100:0] q
 );
   // every RAM gets its own slice of the random bits; small address ranges (mask) make
   // read/write collisions frequent
@@ -45,6 +76,11 @@ module dp16kd_check (
   dp16kd_check_ram #(.DW(9),  .AW(11), .SEED(9)) u9  (clk, r[43], wa[10:0], r[52:44], r[53], ra[10:0], q[15:7]);
   dp16kd_check_ram #(.DW(18), .AW(10), .SEED(11)) u18 (clk, r[54], wa[9:0], {r[63:46]}, r[55], ra[9:0], q[33:16]);
   dp16kd_check_ram #(.DW(36), .AW(9),  .SEED(13)) u36 (clk, r[56], wa[8:0], {r[63:28]}, r[57], ra[8:0], q[69:34]);
+  // REGMODE OUTREG after scripts/ecp5_outreg.py: x18 with a clock enable, x4 without one; the
+  // x9 one has a reset on its second register and is left alone by the pass
+  dp16kd_check_ram2 #(.DW(18), .AW(10), .SEED(15)) u18o (clk, r[58], wa[9:0], r[53:36], r[59], ra[9:0], r[60], 1'b0, q[87:70]);
+  dp16kd_check_ram2 #(.DW(4),  .AW(12), .SEED(17)) u4o  (clk, r[61], wa[11:0], r[19:16], r[47], ra[11:0], 1'b1, 1'b0, q[91:88]);
+  dp16kd_check_ram2 #(.DW(9),  .AW(11), .SEED(19), .RST(1)) u9r (clk, r[63], wa[10:0], r[27:19], r[50], ra[10:0], r[51], r[52], q[100:92]);
 endmodule
 `endif
 
@@ -52,7 +88,7 @@ endmodule
 module dp16kd_check_tb;
   reg clk = 1'b0;
   reg [63:0] r = 64'h0123456789abcdef;
-  wire [69:0] q;
+  wire [100:0] q;
   dp16kd_check dut (.clk(clk), .r(r), .q(q));
   integer n, fout;
   reg [1023:0] out_name;

@@ -4,7 +4,14 @@
 //
 // Modelled: the configurations Yosys 0.23 synth_ecp5 maps (brams_map.v: $__ECP5_DP16KD_ true
 // dual port with widths 1, 2, 4, 9, 18 per port, and $__ECP5_PDPW16KD_, port A writing 36 bits,
-// port B reading 1..36): REGMODE NOREG only (read data straight from the read register),
+// port B reading 1..36), REGMODE NOREG (read data straight from the read register) and, for
+// widths 1..18, REGMODE OUTREG, which Yosys never sets but scripts/ecp5_outreg.py does: the
+// output register after the read register, loaded on the port's clock when OCE is 1, cleared
+// by RST (SYNC: at the clock, only with OCE 1; ASYNC: at once), 0 at start. That is how
+// Lattice's own simulation models of the EBR with OCE (ECP3 DP16KC) behave; TN1264 itself was
+// not at hand. dp16kd_check.v checks OUTREG with OCE and without (OCE = 1) against the RTL
+// through ecp5_outreg.py, with RST tied to 0 (the only case ecp5_outreg.py produces): the RST
+// part of OUTREG is not checked. The 36-bit mode with OUTREG stops the simulation;
 // WRITEMODE NORMAL / WRITETHROUGH / READBEFOREWRITE per port, CE gating reads and writes,
 // chip selects compared with CSDECODE, RST (RESETMODE SYNC: at the clock, over CE; ASYNC: at
 // once) clearing the read data, INITVAL_00..3F as Yosys writes them (16 cells of 18 bits in the
@@ -18,9 +25,10 @@
 // A read on one port of a cell that the other port writes in the same clock returns the OLD
 // bit (what bs_sdp_ram's no_rw_check promises; the silicon's collision behaviour is not
 // modelled; with DP16KD_COLLISION_X defined such a bit reads as x instead, and the first such
-// read of each block is reported). Unused data outputs are 0. Anything else (REGMODE OUTREG,
-// an unknown WRITEMODE or RESETMODE, a width or CSDECODE outside the list, a write on the read
-// port of the 36-bit mode, a write to an unknown address) stops the simulation with a message.
+// read of each block is reported). Unused data outputs are 0. Anything else (REGMODE OUTREG in
+// the 36-bit mode, another REGMODE, an unknown WRITEMODE or RESETMODE, a width or CSDECODE
+// outside the list, a write on the read port of the 36-bit mode, a write to an unknown address)
+// stops the simulation with a message.
 `default_nettype none
 
 module DP16KD (
@@ -140,8 +148,12 @@ module DP16KD (
       $display("DP16KD %m: DATA_WIDTH_A %0d / DATA_WIDTH_B %0d not modelled", DATA_WIDTH_A, DATA_WIDTH_B);
       $finish;
     end
-    if (REGMODE_A != "NOREG" || REGMODE_B != "NOREG") begin
-      $display("DP16KD %m: only REGMODE NOREG is modelled");
+    if ((REGMODE_A != "NOREG" && REGMODE_A != "OUTREG") || (REGMODE_B != "NOREG" && REGMODE_B != "OUTREG")) begin
+      $display("DP16KD %m: REGMODE_A %0s / REGMODE_B %0s not modelled", REGMODE_A, REGMODE_B);
+      $finish;
+    end
+    if ((DATA_WIDTH_A == 36 || DATA_WIDTH_B == 36) && (REGMODE_A != "NOREG" || REGMODE_B != "NOREG")) begin
+      $display("DP16KD %m: REGMODE OUTREG in the 36-bit mode not modelled");
       $finish;
     end
     if (RESETMODE != "SYNC" && RESETMODE != "ASYNC") begin
@@ -309,9 +321,24 @@ module DP16KD (
 
   wire async_a = (RESETMODE == "ASYNC") && RSTA;
   wire async_b = (RESETMODE == "ASYNC") && RSTB;
-  wire [17:0] doa = DATA_WIDTH_B == 36 ? (async_b ? 18'd0 : dob_q[17:0]) :
-                    DATA_WIDTH_A == 36 ? 18'd0 : (async_a ? 18'd0 : doa_q[17:0]);
-  wire [17:0] dob = async_b ? 18'd0 : (DATA_WIDTH_B == 36 ? dob_q[35:18] : dob_q[17:0]);
+  // the read latch as the NOREG outputs show it
+  wire [17:0] lat_a = DATA_WIDTH_B == 36 ? (async_b ? 18'd0 : dob_q[17:0]) :
+                      DATA_WIDTH_A == 36 ? 18'd0 : (async_a ? 18'd0 : doa_q[17:0]);
+  wire [17:0] lat_b = async_b ? 18'd0 : (DATA_WIDTH_B == 36 ? dob_q[35:18] : dob_q[17:0]);
+
+  // REGMODE OUTREG (widths 1..18 only): the output register after the read latch, on the
+  // port's clock, loading the latch when OCE is 1 (holding otherwise), cleared by RST: SYNC at
+  // the clock and only with OCE 1, ASYNC at once (as Lattice's EBR simulation models do;
+  // TN1264: OCE is the output register's clock enable, RST resets it per RESETMODE); 0 at start.
+  reg  [17:0] oreg_a = 18'd0, oreg_b = 18'd0;
+  always @(posedge clka_i)
+    if (OCEA) oreg_a <= RSTA ? 18'd0 : lat_a;
+  always @(posedge clkb_i)
+    if (OCEB) oreg_b <= RSTB ? 18'd0 : lat_b;
+  always @(posedge async_a) oreg_a <= 18'd0;
+  always @(posedge async_b) oreg_b <= 18'd0;
+  wire [17:0] doa = (REGMODE_A == "OUTREG") ? (async_a ? 18'd0 : oreg_a) : lat_a;
+  wire [17:0] dob = (REGMODE_B == "OUTREG") ? (async_b ? 18'd0 : oreg_b) : lat_b;
   assign {DOA17, DOA16, DOA15, DOA14, DOA13, DOA12, DOA11, DOA10, DOA9, DOA8, DOA7, DOA6, DOA5, DOA4, DOA3, DOA2, DOA1, DOA0} = doa;
   assign {DOB17, DOB16, DOB15, DOB14, DOB13, DOB12, DOB11, DOB10, DOB9, DOB8, DOB7, DOB6, DOB5, DOB4, DOB3, DOB2, DOB1, DOB0} = dob;
 endmodule

@@ -8,6 +8,10 @@
 //   default:      read data straight into a fabric register (the best any design can do);
 //   ADDRESS_MUX:  read data through one 2:1 multiplexer into another RAM's read address (the
 //                 labeler's list read -> label select -> P_a address).
+// SECOND_REGISTER (with either): every read data is registered once more in the fabric before
+// it is used (`*_rdata_r`, one clock later), the RTL a design needs so that
+// scripts/ecp5_outreg.py can move that register into the DP16KD (REGMODE OUTREG); the paths
+// above then start at the block's output register.
 // Not part of blinkspot_top; synthesis experiment only.
 `default_nettype none
 
@@ -30,8 +34,26 @@ module ram_ceiling #(
   end
 
   wire [DATA_WIDTH-1:0] a_rdata, b_rdata;
-  reg  [ADDR_WIDTH-1:0] a_raddr_q;
-  reg  [DATA_WIDTH-1:0] a_rdata_q, b_rdata_q;
+  // initial values: the netlist's flip-flops start at 0 (REGSET RESET), and so does the RTL, so
+  // that the two can be compared clock by clock from the start (ram_ceiling_tb.v)
+  reg  [ADDR_WIDTH-1:0] a_raddr_q = {ADDR_WIDTH{1'b0}};
+  reg  [DATA_WIDTH-1:0] a_rdata_q = {DATA_WIDTH{1'b0}}, b_rdata_q = {DATA_WIDTH{1'b0}};
+  initial data_o = {DATA_WIDTH{1'b0}};
+
+  // the read data as the rest of the module uses it
+  wire [DATA_WIDTH-1:0] a_rd, b_rd;
+`ifdef SECOND_REGISTER
+  reg [DATA_WIDTH-1:0] a_rdata_r = {DATA_WIDTH{1'b0}}, b_rdata_r = {DATA_WIDTH{1'b0}};
+  always @(posedge clk) begin
+    a_rdata_r <= a_rdata;
+    b_rdata_r <= b_rdata;
+  end
+  assign a_rd = a_rdata_r;
+  assign b_rd = b_rdata_r;
+`else
+  assign a_rd = a_rdata;
+  assign b_rd = b_rdata;
+`endif
 
   bs_sdp_ram #(
       .DATA_WIDTH(DATA_WIDTH),
@@ -48,8 +70,7 @@ module ram_ceiling #(
 
 `ifdef ADDRESS_MUX
   // verilator lint_off UNUSEDSIGNAL
-  wire [ADDR_WIDTH-1:0] b_raddr = sel_i ? a_rdata[ADDR_WIDTH-1:0] :
-      a_rdata[DATA_WIDTH-1-:ADDR_WIDTH];
+  wire [ADDR_WIDTH-1:0] b_raddr = sel_i ? a_rd[ADDR_WIDTH-1:0] : a_rd[DATA_WIDTH-1-:ADDR_WIDTH];
   // verilator lint_on UNUSEDSIGNAL
 `else
   // verilator lint_off UNUSEDSIGNAL
@@ -72,8 +93,8 @@ module ram_ceiling #(
   );
 
   always @(posedge clk) begin
-    a_rdata_q <= a_rdata;
-    b_rdata_q <= b_rdata;
+    a_rdata_q <= a_rd;
+    b_rdata_q <= b_rd;
     a_raddr_q <= b_rdata_q[ADDR_WIDTH-1:0] ^ addr_i;
     data_o    <= b_rdata_q;
   end

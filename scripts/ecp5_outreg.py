@@ -155,7 +155,8 @@ def process_module(mname, module, log):
                 u = users[b]
                 if len(u) != 1:
                     why = "%s drives %d inputs (%s)" % (pin, len(u), ", ".join(
-                        "%s.%s" % (cells[n]["type"] if n in cells else n, p) for n, p in u[:4]))
+                        "%s.%s" % (cells[n]["type"], p) if n in cells else "module port " + p
+                        for n, p in u[:4]))
                     break
                 fname, fpin = u[0]
                 ff = cells.get(fname)
@@ -204,6 +205,7 @@ def process_module(mname, module, log):
                     why = "flip-flop %s has no Q net" % fname
                     break
                 ffs.append((pin, fname, q))
+            port_init_fix = []
             if why is None:
                 # an `init` attribute on a Q net must agree with the power-up value 0
                 qbits = {q for _, _, q in ffs}
@@ -218,10 +220,11 @@ def process_module(mname, module, log):
                             if v == "1":
                                 why = "net %s has init 1 on a flip-flop's Q" % nname
                             elif v == "0":
-                                init_fix.append((nname, i))
+                                port_init_fix.append((nname, i))
             if why is not None:
                 log.append("%s: not absorbed: %s" % (tag, why))
                 continue
+            init_fix += port_init_fix
             ram["parameters"]["REGMODE_" + port] = "OUTREG"
             ram["connections"]["OCE" + port] = [ce]
             for pin, fname, q in ffs:

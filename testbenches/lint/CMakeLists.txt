@@ -31,3 +31,8 @@ foreach(variant register address_mux register_outreg address_mux_outreg)
                    -y ${CMAKE_SOURCE_DIR}/rtl --top-module ram_ceiling
                    ${CMAKE_SOURCE_DIR}/testbenches/synth/ram_ceiling.v)
 endforeach()
+# scripts/ecp5_outreg.py's rules on small hand-made netlists: what it absorbs into a DP16KD's
+# output register and what it must refuse (reset, power-up 1, other clock, two clock enables,
+# read data used elsewhere, RST used, GSR, the 36-bit mode, ...).
+add_test(NAME ecp5_outreg_absorbs_only_what_it_can_prove
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/testbenches/synth/test_ecp5_outreg.py)

@@ -153,11 +153,16 @@ module bs_cell_accumulator #(
 `endif
   );
 
+  // lb_q has no reset: it reloads every clock and is read only with s1_valid_q (0 after a
+  // reset), so no reset value is ever seen; without one the register can be the line buffer
+  // DP16KD's own output register (scripts/ecp5_outreg.py, which refuses a register with a reset),
+  // which takes the RAM's 4.26 ns clock-to-output off the fabric path.
+  always @(posedge clk) lb_q <= lb_rdata;
+
   always @(posedge clk) begin
     if (!rst_n) begin
       s1_valid_q         <= 1'b0;
       next_col_q         <= {COL_WIDTH{1'b0}};
-      lb_q               <= {LB_W{1'b0}};
       s1_m00_q           <= {B_M00_W{1'b0}};
       s1_sx_q            <= {B_SX_W{1'b0}};
       s1_sy_q            <= {B_SY_W{1'b0}};
@@ -186,7 +191,6 @@ module bs_cell_accumulator #(
     end else begin
       s1_valid_q <= in_valid;
       if (in_valid) next_col_q <= beat_next_col;
-      lb_q       <= lb_rdata;
       s1_m00_q   <= b_m00;
       s1_sx_q    <= b_sx;
       s1_sy_q    <= b_sy;

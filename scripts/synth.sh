@@ -262,7 +262,9 @@ STEPS = [
      "u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_31 -> u_record_builder.u_crc.crc_o_TRELLIS_FF_Q_23, 7.61 ns"),
     ("session 9: `STATUS.BUSY` (`core_busy`, an OR of 18 stage outputs, sampled in one flip-flop); median of 5 seeds (127.4 MHz over ten)", "128.5 MHz",
      "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.2, 7.78 ns"),
-    ("session 11: the same synthesizable RTL (session 10 added formal-only ports and checks under `ifdef FORMAL`; the sources without FORMAL preprocess identically) but a different ABC9 netlist, 3074 instead of 3342 LUT4; median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 11: the same synthesizable RTL (session 10 added formal-only ports and checks under `ifdef FORMAL`; the sources without FORMAL preprocess identically) but a different ABC9 netlist, 3074 instead of 3342 LUT4; median of 10 seeds", "129.5 MHz",
+     "u_labeler.u_merge.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.72 ns"),
+    ("session 14: `bs_crc32` in two stages with its XOR trees as three kept LUT4 levels (T3 one clock later); the record builder's room comparisons and next thresholds from registers; the cell accumulator's `lb_q` without a reset (so that `OUTREG=1` can absorb it; not used for this row); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []

@@ -25,7 +25,7 @@ void bs_cell_accumulator::reset() {
   s1_m00_q = s1_sx_q = s1_sy_q = s1_line_q = s1_col_q = 0;
   s1_eof_q = s1_sof_q = s1_abort_q = false;
   next_col_q = 0;
-  lb_q = 0;
+  // lb_q: no reset (as in the RTL; it is read only with s1_valid_q, and reloads every clock)
   s1_frame_q = FrameDescriptor{};
   out_q = Outputs{};
 }

@@ -286,10 +286,14 @@ module bs_axil_regs #(
       end else if (s_axil_rvalid && s_axil_rready) begin
         s_axil_rvalid <= 1'b0;
       end
-      // status and counters (a clear wins over this clock's events)
+      // status and counters. The counters clear one clock after the write, from clear_o (as the
+      // frame counter in bs_frame_sync does), and that clear wins over the clock's events: the
+      // write's decode then reaches the counters' 160 flip-flops from one register, not through
+      // its compare and decode logic (that path, 7.5 ns of routing across the chip, was the
+      // worst in 2 of 10 placements of session 14's netlist).
       if (do_write || events) status_q <= (status_q & ~w1c) | status_set;
       clear_o <= w_clear;
-      if (w_clear) begin
+      if (clear_o) begin
         malformed_count_q <= 32'd0;
         dropped_records_q <= 32'd0;
         exhausted_count_q <= 32'd0;

@@ -240,8 +240,10 @@ void bs_axil_regs::step(const Inputs& in) {
   }
   status_q = (status_q & ~w1c) | status_set;
   core_busy_q = in.core_busy;
+  // the counters clear one clock after the write (from clear_q, as the RTL from clear_o)
+  const bool clearing = clear_q;
   clear_q = w_clear;
-  if (w_clear) {
+  if (clearing) {
     malformed_count_q = dropped_records_q = exhausted_count_q = dropped_regions_q = 0;
     record_count_q = 0;
   } else {

@@ -80,13 +80,20 @@ module bs_crc32 (
     end
   endfunction
 
-  // Each bit of both stages is an XOR of at most TERMS inputs (a matrix row has at most 17 ones;
-  // the fold adds the word's share): three LUT4 levels, the first two kept as nets so that the
-  // LUT mapping cannot merge them into wide-LUT multiplexer chains (which it did: 5-7 levels).
+  reg [31:0] data_q;  // crc32_word(0, the word taken): the word's share of the fold
+
+`ifdef SYNTHESIS
+  // For synthesis (Yosys defines SYNTHESIS), each bit of both stages is an XOR of at most TERMS
+  // inputs (a matrix row has at most 17 ones; the fold adds the word's share): three LUT4
+  // levels, the first two kept as nets so that the LUT mapping cannot merge them into wide-LUT
+  // multiplexer chains (which it did: 5-7 levels). Simulators (Verilator, Icarus; Yosys's
+  // formal reading) take the same function as crc32_word calls in the clocked block below,
+  // evaluated only in the clocks that use them: Verilator evaluates continuous assignments in
+  // every clock, and these 64 trees cost it 40 % of its clock rate. scripts/gatesim.sh checks
+  // the trees (the netlist) against the C++ model.
   localparam integer TERMS = 20;
   localparam integer GROUPS = TERMS / 4;
 
-  reg  [31:0] data_q;  // crc32_word(0, the word taken): the word's share of the fold
   wire [31:0] fold_d;  // crc32_word(crc_o, 0) ^ data_q
   wire [31:0] share_d;  // crc32_word(0, data_i)
 
@@ -116,6 +123,12 @@ module bs_crc32 (
       assign share_d[b] = share_l2 ^ share_l1[4];
     end
   endgenerate
+`define BS_CRC_FOLD fold_d
+`define BS_CRC_SHARE share_d
+`else
+`define BS_CRC_FOLD (crc32_word(crc_o, 32'd0) ^ data_q)
+`define BS_CRC_SHARE crc32_word(32'd0, data_i)
+`endif
 
   always @(posedge clk) begin
     if (!rst_n) begin
@@ -123,10 +136,10 @@ module bs_crc32 (
       busy_o <= 1'b0;
       data_q <= 32'd0;
     end else begin
-      if (busy_o) crc_o <= fold_d;
+      if (busy_o) crc_o <= `BS_CRC_FOLD;
       else if (init_i) crc_o <= BS_CRC_INIT;
       busy_o <= en_i;
-      if (en_i) data_q <= share_d;
+      if (en_i) data_q <= `BS_CRC_SHARE;
     end
   end
 
@@ -139,4 +152,6 @@ module bs_crc32 (
 
 endmodule
 
+`undef BS_CRC_FOLD
+`undef BS_CRC_SHARE
 `default_nettype wire

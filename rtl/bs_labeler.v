@@ -10,24 +10,29 @@
 // The labeler works on one cell row r at a time, once the whole row is in the cell FIFO, so the
 // scan never stalls mid-row. Every phase feeds one item per clock into one shared pipeline:
 //   S0  issue: cell FIFO + label row buffer (scan) or a list RAM (other phases) are read
-//   S1  the label x (provisional label above, or list entry) is known: read P_a[x]
-//   S2  p = P[x] (forwarded) is known: read P_b[p.parent]; the cell's 4*cx*m00, 4*cy*m00
-//   S3  e = P[p] (forwarded) is registered (s4_e_q), with the cell's moments (s4_m10_q, ...)
-//   S4  e is forwarded once more from the P write of the clock before (one more hop when that
+//   S1  their read data are registered as they come (s2_*)
+//   S2  the label x (provisional label above, or list entry) is selected: read P_a[x]
+//   S3  P_a's read data are registered as they come (s4_pa_q)
+//   S4  p = P[x] (forwarded) is known: read P_b[p.parent]
+//   S5  P_b's read data are registered as they come (s6_pb_q); the cell's 4*cx*m00, 4*cy*m00
+//   S6  e = P[p] (forwarded) is registered (s7_e_q), with the cell's moments (s7_m10_q, ...)
+//   S7  e is forwarded once more from the P write of the clock before (one more hop when that
 //       write hit e's parent): act (merge decision, P write, list writes, acc read)
-//   S5  acc read data is registered (facc_q) for the fold (scan) or output as REGION (complete)
-//   S6  the registered fold is added into the run totals (t_*)
+//   S8  acc read data is registered (facc_q) for the fold (scan) or output as REGION (complete)
+//   S9  the registered fold is added into the run totals (t_*)
+// Every RAM read feeds a register before any logic (S1, S3, S5, facc_q), so no RAM's
+// clock-to-output precedes logic (timing: 4.26 ns in a DP16KD without its output register; the
+// register can be moved into it by scripts/ecp5_outreg.py where it has no reset).
 // A RAM read returns the memory before the write of the same clock. The P write port is
-// registered (timing: the S4 decision ends in registers, wr_prev_*_q, and the RAMs are written
-// from them one clock later), so a P read misses the writes decided in the clock it was issued
-// in and in the clock before; every P read is forwarded from both (wr_prev_*_q, newest first,
-// and wr_prev2_*_q), which gives exactly the P as of all writes decided before the read, and
-// the registered e of S4 from the write of S3's clock. S3 exists only to cut the path from the
-// P_b read data to the P write address (timing). The row buffer, merge list and free FIFO
-// write ports are registered too (lb_*_q, mrg_*_q, fr_*_q: the S4 decision does not reach a
-// RAM port); each of them is read at least two clocks after the write lands (row buffer: next
-// row; merge list: after the scan's drain; free FIFO: the argument at free_head_q). Between
-// phases the pipeline drains.
+// registered (timing: the S7 decision ends in registers, wr_prev_*_q, and the RAMs are written
+// from them one clock later), and the P reads are used one clock after their data arrive, so a
+// P read misses the writes decided in the three clocks before its use; every P read is
+// forwarded from them (wr_prev_*_q, newest first, wr_prev2_*_q, wr_prev3_*_q), which gives
+// exactly the P as of all writes decided before the use, and the registered e of S7 from the
+// write of S6's clock. The row buffer, merge list and free FIFO write ports are registered too
+// (lb_*_q, mrg_*_q, fr_*_q: the S7 decision does not reach a RAM port); each of them is read at
+// least two clocks after the write lands (row buffer: next row; merge list: after the scan's
+// drain; free FIFO: the argument at free_head_q). Between phases the pipeline drains.
 //
 // Phases of row r:
 //   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
@@ -60,9 +65,13 @@
 //    After it, w's class connects, through the rows above and through row r, a point left of
 //    y's class with the current scan position: y's row r-1 cells are enclosed between them, and
 //    a cell of y's class right of the scan position would have to cross w's class.
-// So a label read from the row buffer is at most two hops from its root. With S3 (timing) the
-// two reads are one clock older than the decision; only roots are ever written, so the extra
-// forwarding hop of S4 (the write of S3's clock, at e's parent) restores what they miss. With
+// So a label read from the row buffer is at most two hops from its root. The second read (e) is
+// one clock older than the decision, the first (p) three clocks (timing); only roots are ever
+// written, so the extra forwarding hop of S7 (the write of S6's clock, at e's parent) restores
+// what e misses. What p misses does not matter: P[x] changes only when x is a root that loses a
+// merge (to z), and a p that missed it is x itself, whose entry as e reads it (every write before
+// S6's clock) or as the hop restores it (the write of S6's clock) yields z; by the claim z does
+// not lose again before this decision. With
 // BS_LABELER_CHECKS defined the RTL checks it on every use (stops otherwise); the C++ twin
 // counts the same check in two_hop_violations(), asserted 0 by every test.
 //
@@ -158,7 +167,7 @@ module bs_labeler #(
   localparam integer ACC_M10_LSB = ACC_M01_LSB + `BS_M01_BITS;
   localparam integer ACC_M00_LSB = ACC_M10_LSB + `BS_M10_BITS;
   localparam integer ACC_W = ACC_M00_LSB + `BS_M00_BITS;
-  // A cell's 4*cx*m00 and 4*cy*m00 (S2): the product of a (CO + CELL_SHIFT)-bit pixel
+  // A cell's 4*cx*m00 and 4*cy*m00 (S5): the product of a (CO + CELL_SHIFT)-bit pixel
   // coordinate and an m00 of BS_CELL_M00_BITS fits in the sum of the two widths (16 bits).
   localparam integer PM_W = CO + CELL_SHIFT + `BS_CELL_M00_BITS;
   // Zero-extension width for the column and row counters before their low CO bits are taken:
@@ -249,37 +258,46 @@ module bs_labeler #(
   // FIFO write (never during a scan) or at the frame's setup (>= 5 clocks before the first cell).
   reg alloc_ok_q, alloc_pop_q;
   // Pipeline.
-  reg s1_v_q, s2_v_q, s3_v_q, s4_v_q;
-  reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q;
-  reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q;
+  reg s1_v_q, s2_v_q, s3_v_q, s4_v_q, s5_v_q, s6_v_q, s7_v_q;
+  reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q, s5_op_q, s6_op_q, s7_op_q;
+  reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q, s5_col_q, s6_col_q, s7_col_q;
   // S2 registers the row buffer / list read data as they come (timing: RAM -> register, no
   // logic); the label and its validity are selected from them in S2 (s2_lab, s2_lab_v)
   reg [LB:0] s2_lb_q;
   reg [LB-1:0] s2_live_q, s2_mrg_q;
-  reg [LB-1:0] s3_lab_q, s4_lab_q;
-  reg s3_lab_v_q, s4_lab_v_q;
-  reg [`BS_CELL_M00_BITS-1:0] s2_m00_q, s3_m00_q, s4_m00_q;
-  reg [`BS_CELL_SX_BITS-1:0] s2_sx_q, s3_sx_q;
-  reg [`BS_CELL_SY_BITS-1:0] s2_sy_q, s3_sy_q;
-  // 4*cx*m00 and 4*cy*m00 of the cell at S3, multiplied in S2 (timing: the multiplier and the
-  // adders of c3_m10 / c3_m01 are in different clocks; row_q is constant during a scan)
-  reg [PM_W-1:0] s3_pm10_q, s3_pm01_q;
-  reg [LB-1:0] s3_p_q, s4_p_q;  // P[x].parent, forwarded
-  reg [PW-1:0] s4_e_q;  // P[p], forwarded from the write of S2's clock
-  reg s4_active_q;  // the cell at S4 is active
-  reg [`BS_M10_BITS-1:0] s4_m10_q;  // the cell's moments
-  reg [`BS_M01_BITS-1:0] s4_m01_q;
+  reg [LB-1:0] s3_lab_q, s4_lab_q, s5_lab_q, s6_lab_q, s7_lab_q;
+  reg s3_lab_v_q, s4_lab_v_q, s5_lab_v_q, s6_lab_v_q, s7_lab_v_q;
+  // the cell's sums, carried to S5 (products) and S6 (moments, activity)
+  reg [`BS_CELL_M00_BITS-1:0] s2_m00_q, s3_m00_q, s4_m00_q, s5_m00_q, s6_m00_q, s7_m00_q;
+  reg [`BS_CELL_SX_BITS-1:0] s2_sx_q, s3_sx_q, s4_sx_q, s5_sx_q, s6_sx_q;
+  reg [`BS_CELL_SY_BITS-1:0] s2_sy_q, s3_sy_q, s4_sy_q, s5_sy_q, s6_sy_q;
+  // 4*cx*m00 and 4*cy*m00 of the cell at S6, multiplied in S5 (timing: the multiplier and the
+  // adders of c6_m10 / c6_m01 are in different clocks; row_q is constant during a scan)
+  reg [PM_W-1:0] s6_pm10_q, s6_pm01_q;
+  // The P RAMs' read data, registered as they come (timing: RAM -> register without logic, no
+  // reset, so that a flow step can take them into the DP16KD's output register): P_a's of S2's
+  // read in S4, P_b's of S4's read in S6. Assigned in their own always block below.
+  reg [LB-1:0] s4_pa_q;
+  reg [PW-1:0] s6_pb_q;
+  reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
+  reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
+  reg s7_active_q;  // the cell at S7 is active
+  reg [`BS_M10_BITS-1:0] s7_m10_q;  // the cell's moments
+  reg [`BS_M01_BITS-1:0] s7_m01_q;
   reg wr_prev_we_q;  // the P write decided in the previous clock (the P RAMs' write port)
   reg [LB-1:0] wr_prev_addr_q;
   reg [PW-1:0] wr_prev_data_q;
   reg wr_prev2_we_q;  // the one decided two clocks ago (written to the P RAMs in the clock before)
   reg [LB-1:0] wr_prev2_addr_q;
   reg [PW-1:0] wr_prev2_data_q;
+  reg wr_prev3_we_q;  // three clocks ago (in the RAMs now, but not yet in the reads arriving now)
+  reg [LB-1:0] wr_prev3_addr_q;
+  reg [PW-1:0] wr_prev3_data_q;
   // Registered write ports of the row buffer, the merge list and the free FIFO (timing).
   reg lb_we_q;
   reg [CB-1:0] lb_waddr_q;
   // the row buffer's write data is {1, run_lab_q} for an active cell, else 0: in the clock after
-  // the S4 decision run_lab_q holds the run label decided then (timing: the decision ends in
+  // the S7 decision run_lab_q holds the run label decided then (timing: the decision ends in
   // run_lab_q, not in a copy of it), so only the activity is registered for the write
   reg lb_val_q;
   reg mrg_we_q;
@@ -367,9 +385,9 @@ module bs_labeler #(
       .rdata_o(lb_rdata)
   );
 
-  // Two copies of P: P_a serves S1, P_b serves S2. Both are written from the registered write
-  // (wr_prev_*_q), one clock after the S4 decision. S1 uses only the parent field, so P_a holds
-  // only that (LB bits: two DP16KD instead of three on the S1 read address, timing).
+  // Two copies of P: P_a serves S2, P_b serves S4. Both are written from the registered write
+  // (wr_prev_*_q), one clock after the S7 decision. S2 uses only the parent field, so P_a holds
+  // only that (LB bits: two DP16KD instead of three on its read address, timing).
   reg p_we;
   reg [LB-1:0] p_waddr;
   reg [PW-1:0] p_wdata;
@@ -385,7 +403,7 @@ module bs_labeler #(
       .waddr_i(wr_prev_addr_q),
       .wdata_i(wr_prev_data_q[PW-1-:LB]),
       .re_i(1'b1),
-      .raddr_i(s1_lab),
+      .raddr_i(s2_lab),
       .rdata_o(pa_rdata)
   );
   bs_sdp_ram #(
@@ -488,30 +506,35 @@ module bs_labeler #(
   wire [YB-1:0] dq_rows = dq_height[CELL_SHIFT+:YB];
   wire [INT_W-1:0] dq_width_ext = {{(INT_W - `BS_IMAGE_SIZE_BITS) {1'b0}}, dq_width};
   wire [INT_W-1:0] dq_height_ext = {{(INT_W - `BS_IMAGE_SIZE_BITS) {1'b0}}, dq_height};
-  // The RAM read data pass one multiplexer on their way to the next RAM's read address (timing):
-  // its selects are formed from registers beside the RAMs' clock-to-output and kept as signals
-  // of their own (keep: synthesis must not fold them into the read data's LUTs).
-  (* keep *) wire s1_sel_lb = (s1_op_q == OP_CELL);
-  (* keep *) wire s1_sel_live = (s1_op_q == OP_COMP);
-  wire [LB-1:0] s1_lab = s1_sel_lb ? lb_rdata[LB-1:0] : s1_sel_live ? live_rdata : mrg_rdata;
+  // The label read from the row buffer or a list, selected in S2 from the registered read data
+  // (s2_lb_q, ...: RAM -> register without logic), so that the P_a read address comes from
+  // registers through one multiplexer (timing).
   wire [LB-1:0] s2_lab = (s2_op_q == OP_CELL) ? s2_lb_q[LB-1:0] :
                          (s2_op_q == OP_COMP) ? s2_live_q : s2_mrg_q;
   wire s2_lab_v = (s2_op_q == OP_CELL) ? (s2_lb_q[LB] && row_q != {YB{1'b0}}) : 1'b1;
-  // Forwarded P reads: the RAM misses the writes decided in the clock the read was issued in
-  // (wr_prev_*_q now) and in the clock before (wr_prev2_*_q now); the newer one wins.
+  // Forwarded P reads. A read issued in clock i returns the writes decided up to clock i - 2 (the
+  // write port is registered), and its data are registered before use (s4_pa_q, s6_pb_q), so at
+  // its use in clock i + 2 it misses the writes decided in the three clocks before:
+  // wr_prev_*_q (newest), wr_prev2_*_q, wr_prev3_*_q; the newest hit wins, which gives exactly P
+  // as of every write decided before the use.
   // Only the parent field of the first read is used (p1_par); of the cell coordinates only CO
-  // bits. The forwarded parent and the hit are formed from registers (kept, as s1_sel_*), so the
-  // P_a read data pass one 2:1 multiplexer to the P_b read address (timing).
-  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s2_lab);
-  (* keep *) wire p1_hit = p1_hit1 || (wr_prev2_we_q && wr_prev2_addr_q == s2_lab);
-  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
-  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : pa_rdata;
-  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s3_p_q) ? wr_prev_data_q :
-                     (wr_prev2_we_q && wr_prev2_addr_q == s3_p_q) ? wr_prev2_data_q : pb_rdata;
-  // S4: e forwarded from the write of the clock before, when it hit the address read by S2
-  // (s4_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
+  // bits. The forwarded parent and the hit are formed from registers (kept: synthesis must not
+  // fold them into the LUTs after the read data), so the P_a read data pass one 2:1 multiplexer
+  // to the P_b read address (timing).
+  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
+  (* keep *) wire p1_hit2 = wr_prev2_we_q && (wr_prev2_addr_q == s4_lab_q);
+  (* keep *) wire p1_hit = p1_hit1 || p1_hit2 || (wr_prev3_we_q && wr_prev3_addr_q == s4_lab_q);
+  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] :
+                                    p1_hit2 ? wr_prev2_data_q[PW-1-:LB] :
+                                              wr_prev3_data_q[PW-1-:LB];
+  wire [LB-1:0] p1_par = p1_hit ? p1_fwd : s4_pa_q;
+  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s6_p_q) ? wr_prev_data_q :
+                     (wr_prev2_we_q && wr_prev2_addr_q == s6_p_q) ? wr_prev2_data_q :
+                     (wr_prev3_we_q && wr_prev3_addr_q == s6_p_q) ? wr_prev3_data_q : s6_pb_q;
+  // S7: e forwarded from the write of the clock before, when it hit the address read by S4
+  // (s7_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
-  // In the scan and the complete phase every P write hits a root, so a write that hit s4_p_q hit
+  // In the scan and the complete phase every P write hits a root, so a write that hit s7_p_q hit
   // e's parent too (p was a root, e = P[p] has parent p): there the forwarding tests e's parent
   // only (fwd4s, timing; the same result as fwd4, which the flatten needs). And L == v exactly
   // when v is touched with L's stamp column (run_col_q): v is a root carrying its current stamp
@@ -526,19 +549,19 @@ module bs_labeler #(
   // first cell (no P write in the clock before) uses e directly. The twin checks all three
   // equivalences (two_hop_violations()), the RTL too under BS_LABELER_CHECKS.
   wire row_par = row_q[0];
-  wire [LB-1:0] e_lab = s4_e_q[PW-1-:LB];
+  wire [LB-1:0] e_lab = s7_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
   wire fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
-  wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
-  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s4_e_q;  // flatten: P[x] <- p3
-  wire [CB-1:0] e_col = s4_e_q[CB-1:0];
+  wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s7_p_q);
+  wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s7_e_q;  // flatten: P[x] <- p3
+  wire [CB-1:0] e_col = s7_e_q[CB-1:0];
   wire w_touched = (wr_prev_data_q[CB] == row_par);
-  wire e_touched = (s4_e_q[CB] == row_par);
+  wire e_touched = (s7_e_q[CB] == row_par);
   wire e_col_lt = (e_col < run_col_q);
   wire e_col_eq = (e_col == run_col_q);
   // complete phase: v = the forwarded root
   wire v_touched = fwd4s ? w_touched : e_touched;
-  wire v_is_p = fwd4s ? (w_lab == s4_p_q) : (e_lab == s4_p_q);
+  wire v_is_p = fwd4s ? (w_lab == s7_p_q) : (e_lab == s7_p_q);
   // scan: v != L (a merge), and L loses (v touched first)
   wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
   wire sc_lose = !fwd4s && e_touched && e_col_lt;
@@ -550,7 +573,7 @@ module bs_labeler #(
   wire [CO-1:0] a_y0 = acc_rdata[ACC_Y0_LSB+:CO];
   wire [CO-1:0] a_x1 = acc_rdata[ACC_X1_LSB+:CO];
   wire [CO-1:0] a_y1 = acc_rdata[ACC_Y1_LSB+:CO];
-  // Registered fold data (a fold requested in S4 of clock n is in facc_q in clock n + 2).
+  // Registered fold data (a fold requested in S7 of clock n is in facc_q in clock n + 2).
   wire [`BS_M00_BITS-1:0] fa_m00 = facc_q[ACC_M00_LSB+:`BS_M00_BITS];
   wire [`BS_M10_BITS-1:0] fa_m10 = facc_q[ACC_M10_LSB+:`BS_M10_BITS];
   wire [`BS_M01_BITS-1:0] fa_m01 = facc_q[ACC_M01_LSB+:`BS_M01_BITS];
@@ -567,31 +590,31 @@ module bs_labeler #(
   wire [CO-1:0] t_x0 = (ffold_q && fa_x0 < run_x0_q) ? fa_x0 : run_x0_q;
   wire [CO-1:0] t_y0 = (ffold_q && fa_y0 < run_y0_q) ? fa_y0 : run_y0_q;
   wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
-  // The cell at S3 (moments, registered for S4) and at S4 in frame coordinates.
+  // The cell at S5 (products), S6 (moments, registered for S7) and at S7 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [EXT_W-1:0] col2_ext = {{(EXT_W - CB) {1'b0}}, s2_col_q};
-  wire [EXT_W-1:0] col_ext = {{(EXT_W - CB) {1'b0}}, s4_col_q};
+  wire [EXT_W-1:0] col5_ext = {{(EXT_W - CB) {1'b0}}, s5_col_q};
+  wire [EXT_W-1:0] col_ext = {{(EXT_W - CB) {1'b0}}, s7_col_q};
   wire [EXT_W-1:0] row_ext = {{(EXT_W - YB) {1'b0}}, row_q};
   /* verilator lint_on UNUSEDSIGNAL */
-  wire [CO-1:0] c2_x = col2_ext[CO-1:0];
+  wire [CO-1:0] c5_x = col5_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
   // {cx, 00} = 4 * cx (CELL_SHIFT zero bits: the cell's left pixel column), times m00; both
   // operands zero-extended to PM_W, the width of the product
-  wire [PM_W-1:0] c2_m00_ext = {{(PM_W - `BS_CELL_M00_BITS) {1'b0}}, s2_m00_q};
-  wire [PM_W-1:0] c2_pm10 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c2_x, {CELL_SHIFT{1'b0}}} *
-                            c2_m00_ext;
-  wire [PM_W-1:0] c2_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c_y, {CELL_SHIFT{1'b0}}} *
-                            c2_m00_ext;
-  wire [`BS_M10_BITS-1:0] c3_m10 = {{(`BS_M10_BITS - PM_W) {1'b0}}, s3_pm10_q} +
-                                   {{(`BS_M10_BITS - `BS_CELL_SX_BITS) {1'b0}}, s3_sx_q};
-  wire [`BS_M01_BITS-1:0] c3_m01 = {{(`BS_M01_BITS - PM_W) {1'b0}}, s3_pm01_q} +
-                                   {{(`BS_M01_BITS - `BS_CELL_SY_BITS) {1'b0}}, s3_sy_q};
-  wire s3_active = (s3_op_q == OP_CELL) && (s3_m00_q >= fr_theta_l_q);
-  wire [`BS_M00_BITS-1:0] c_m00 = {{(`BS_M00_BITS - `BS_CELL_M00_BITS) {1'b0}}, s4_m00_q};
-  wire [`BS_M10_BITS-1:0] c_m10 = s4_m10_q;
-  wire [`BS_M01_BITS-1:0] c_m01 = s4_m01_q;
-  wire s4_active = s4_active_q;
+  wire [PM_W-1:0] c5_m00_ext = {{(PM_W - `BS_CELL_M00_BITS) {1'b0}}, s5_m00_q};
+  wire [PM_W-1:0] c5_pm10 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c5_x, {CELL_SHIFT{1'b0}}} *
+                            c5_m00_ext;
+  wire [PM_W-1:0] c5_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c_y, {CELL_SHIFT{1'b0}}} *
+                            c5_m00_ext;
+  wire [`BS_M10_BITS-1:0] c6_m10 = {{(`BS_M10_BITS - PM_W) {1'b0}}, s6_pm10_q} +
+                                   {{(`BS_M10_BITS - `BS_CELL_SX_BITS) {1'b0}}, s6_sx_q};
+  wire [`BS_M01_BITS-1:0] c6_m01 = {{(`BS_M01_BITS - PM_W) {1'b0}}, s6_pm01_q} +
+                                   {{(`BS_M01_BITS - `BS_CELL_SY_BITS) {1'b0}}, s6_sy_q};
+  wire s6_active = (s6_op_q == OP_CELL) && (s6_m00_q >= fr_theta_l_q);
+  wire [`BS_M00_BITS-1:0] c_m00 = {{(`BS_M00_BITS - `BS_CELL_M00_BITS) {1'b0}}, s7_m00_q};
+  wire [`BS_M10_BITS-1:0] c_m10 = s7_m10_q;
+  wire [`BS_M01_BITS-1:0] c_m01 = s7_m01_q;
+  wire s7_active = s7_active_q;
   // max(cell, t_x1) = max(fold, cell, run) from three comparisons of registers in parallel
   // (timing: no comparison depends on another's result; the fold wins only when it exceeds
   // both, otherwise the larger of cell and run).
@@ -606,7 +629,7 @@ module bs_labeler #(
   wire [FA:0] end_left = end_ptr - rd_wc_q;
   wire row_in_fifo = !(end_seen_q ? end_left[FA] : wr_left[FA]);
   wire [FA:0] cells_used = cell_wr_ptr_q - cell_rd_ptr_q;
-  wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
+  wire pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q && !s5_v_q && !s6_v_q && !s7_v_q;
   wire final_row = (row_q == fr_rows_q);
 
   // ---------------------------------------------------------------------------------------------
@@ -636,7 +659,7 @@ module bs_labeler #(
   reg [3:0] after_scan, after_flat, after_comp, after_free;
   reg [LB-1:0] alloc_lab;
   reg alloc_ok, alloc_pop;
-  reg use_free;  // S4 takes a label from the free FIFO (a register-only condition)
+  reg use_free;  // S7 takes a label from the free FIFO (a register-only condition)
   reg size_bad;
 
   always @* begin
@@ -813,10 +836,10 @@ module bs_labeler #(
       default: state_d = ST_IDLE;
     endcase
 
-    // ---- S2: read P_b at p.parent
+    // ---- S4: read P_b at p.parent
     pb_raddr = p1_par;
 
-    // ---- S3 and S4
+    // ---- S7
     exhausted_d = exhausted_q;
     alloc_new_d = alloc_new_q;
     free_wr_d = free_wr_q;
@@ -834,7 +857,7 @@ module bs_labeler #(
     run_y0_d = t_y0;
     run_x1_d = t_x1;
     p_we = 1'b0;
-    p_wdata = {e_lab, row_par, s4_col_q};
+    p_wdata = {e_lab, row_par, s7_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
     // the run's last active cell, is in facc_q): the acc write is built from registers only.
     acc_we = accw_q;
@@ -842,7 +865,7 @@ module bs_labeler #(
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
     // the acc read address from registers only (timing: it fans out to every acc DP16KD): the
     // complete phase always reads at rho (used only when it emits), the scan at e's label
-    acc_raddr = (s4_op_q == OP_COMP) ? s4_p_q : e_lab;
+    acc_raddr = (s7_op_q == OP_COMP) ? s7_p_q : e_lab;
     live_we = 1'b0;
     live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
     mrg_we = 1'b0;
@@ -850,15 +873,15 @@ module bs_labeler #(
     mrg_wdata = e_lab;
     lb_we = 1'b0;
     fr_we = 1'b0;
-    fr_wdata = s4_p_q;
+    fr_wdata = s7_p_q;
     // never-used labels first (alloc_new_q < MAX_LABELS), then the free FIFO's head
     alloc_ok = alloc_ok_q;
     alloc_pop = alloc_pop_q;
     alloc_lab = alloc_pop_q ? free_head_q : alloc_new_q[LB-1:0];
 
-    if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) begin
-      lb_we = (s4_op_q == OP_CELL);
-      if (!s4_active) begin
+    if (s7_v_q && !exhausted_q && (s7_op_q == OP_CELL || s7_op_q == OP_SEND)) begin
+      lb_we = (s7_op_q == OP_CELL);
+      if (!s7_active) begin
         if (run_q) begin
           // Run end: the run registers hold the whole class in the next clock, acc write then.
           accw_d = 1'b1;
@@ -875,7 +898,7 @@ module bs_labeler #(
           run_y0_d = c_y;
           run_x1_d = c_x;
           run_d = 1'b1;
-          if (s4_lab_v_q) begin
+          if (s7_lab_v_q) begin
             run_lab_d = e_lab;
             if (accw_q && !sc_ne_run) begin
               // v is the class of the run that ended in the clock before, whose acc write is
@@ -890,13 +913,13 @@ module bs_labeler #(
             end else fold_d = 1'b1;
             if (!e_touched) begin
               p_we = 1'b1;  // first touch of v in this row: stamp it
-              run_col_d = s4_col_q;
+              run_col_d = s7_col_q;
             end else run_col_d = e_col;
           end else if (alloc_ok) begin
             run_lab_d = alloc_lab;
-            run_col_d = s4_col_q;
+            run_col_d = s7_col_q;
             p_we = 1'b1;
-            p_wdata = {alloc_lab, row_par, s4_col_q};
+            p_wdata = {alloc_lab, row_par, s7_col_q};
             if (alloc_pop) free_rd_d = free_rd_q + 1'b1;
             else alloc_new_d = alloc_new_q + 1'b1;
           end else begin
@@ -910,7 +933,7 @@ module bs_labeler #(
           run_m10_d = (run_m10_q + c_m10) + f_m10;
           run_m01_d = (run_m01_q + c_m01) + f_m01;
           run_x1_d = tc_x1;
-          if (s4_lab_v_q && sc_ne_run) begin
+          if (s7_lab_v_q && sc_ne_run) begin
             fold_d = 1'b1;
             p_we = 1'b1;
             mrg_we = 1'b1;
@@ -929,15 +952,15 @@ module bs_labeler #(
       end
     end
 
-    if (s4_v_q && s4_op_q == OP_FLAT) begin
+    if (s7_v_q && s7_op_q == OP_FLAT) begin
       p_we = 1'b1;
       p_wdata = p3;
     end
 
-    if (s4_v_q && s4_op_q == OP_COMP && v_is_p && !v_touched) begin
+    if (s7_v_q && s7_op_q == OP_COMP && v_is_p && !v_touched) begin
       // A root not touched in row r: its region has ended.
       p_we = 1'b1;
-      p_wdata = {s4_p_q, row_par, {CB{1'b0}}};
+      p_wdata = {s7_p_q, row_par, {CB{1'b0}}};
       emit_d = 1'b1;
       fr_we = 1'b1;
     end
@@ -949,10 +972,10 @@ module bs_labeler #(
 
     // The same writes again when the label comes from the free FIFO, selected by a register-only
     // condition, to shorten the path from its head register to the P write port and run label.
-    use_free = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
-               !s4_lab_v_q && alloc_pop;
+    use_free = s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active && !run_q &&
+               !s7_lab_v_q && alloc_pop;
     if (use_free) begin
-      p_wdata = {free_head_q, row_par, s4_col_q};
+      p_wdata = {free_head_q, row_par, s7_col_q};
       run_lab_d = free_head_q;
     end
 
@@ -960,9 +983,9 @@ module bs_labeler #(
     // register-only cases (flatten, complete, a fresh label) select first and the data-dependent
     // one (a merge where L loses: run_lab_q, else the root v) is formed for both forwarding
     // candidates in parallel, fwd4s choosing last. Same address as the cases above whenever p_we.
-    if (s4_op_q == OP_FLAT) p_waddr = s4_lab_q;
-    else if (s4_op_q == OP_COMP) p_waddr = s4_p_q;
-    else if (!run_q && !s4_lab_v_q) p_waddr = alloc_lab;
+    if (s7_op_q == OP_FLAT) p_waddr = s7_lab_q;
+    else if (s7_op_q == OP_COMP) p_waddr = s7_p_q;
+    else if (!run_q && !s7_lab_v_q) p_waddr = alloc_lab;
     else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
 
     if (setup_now) begin
@@ -1009,42 +1032,70 @@ module bs_labeler #(
       s2_v_q <= 1'b0;
       s3_v_q <= 1'b0;
       s4_v_q <= 1'b0;
+      s5_v_q <= 1'b0;
+      s6_v_q <= 1'b0;
+      s7_v_q <= 1'b0;
       s1_op_q <= OP_CELL;
       s2_op_q <= OP_CELL;
       s3_op_q <= OP_CELL;
       s4_op_q <= OP_CELL;
+      s5_op_q <= OP_CELL;
+      s6_op_q <= OP_CELL;
+      s7_op_q <= OP_CELL;
       s1_col_q <= {CB{1'b0}};
       s2_col_q <= {CB{1'b0}};
       s3_col_q <= {CB{1'b0}};
       s4_col_q <= {CB{1'b0}};
+      s5_col_q <= {CB{1'b0}};
+      s6_col_q <= {CB{1'b0}};
+      s7_col_q <= {CB{1'b0}};
       s2_lb_q <= {(LB + 1) {1'b0}};
       s2_live_q <= {LB{1'b0}};
       s2_mrg_q <= {LB{1'b0}};
       s3_lab_q <= {LB{1'b0}};
       s4_lab_q <= {LB{1'b0}};
+      s5_lab_q <= {LB{1'b0}};
+      s6_lab_q <= {LB{1'b0}};
+      s7_lab_q <= {LB{1'b0}};
       s3_lab_v_q <= 1'b0;
       s4_lab_v_q <= 1'b0;
+      s5_lab_v_q <= 1'b0;
+      s6_lab_v_q <= 1'b0;
+      s7_lab_v_q <= 1'b0;
       s2_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s3_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s4_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s5_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s6_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
+      s7_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s2_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s3_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
+      s4_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
+      s5_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
+      s6_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s2_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s3_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
-      s3_pm10_q <= {PM_W{1'b0}};
-      s3_pm01_q <= {PM_W{1'b0}};
-      s3_p_q <= {LB{1'b0}};
-      s4_p_q <= {LB{1'b0}};
-      s4_e_q <= {PW{1'b0}};
-      s4_active_q <= 1'b0;
-      s4_m10_q <= {`BS_M10_BITS{1'b0}};
-      s4_m01_q <= {`BS_M01_BITS{1'b0}};
+      s4_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
+      s5_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
+      s6_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
+      s6_pm10_q <= {PM_W{1'b0}};
+      s6_pm01_q <= {PM_W{1'b0}};
+      s5_p_q <= {LB{1'b0}};
+      s6_p_q <= {LB{1'b0}};
+      s7_p_q <= {LB{1'b0}};
+      s7_e_q <= {PW{1'b0}};
+      s7_active_q <= 1'b0;
+      s7_m10_q <= {`BS_M10_BITS{1'b0}};
+      s7_m01_q <= {`BS_M01_BITS{1'b0}};
       wr_prev_we_q <= 1'b0;
       wr_prev_addr_q <= {LB{1'b0}};
       wr_prev_data_q <= {PW{1'b0}};
       wr_prev2_we_q <= 1'b0;
       wr_prev2_addr_q <= {LB{1'b0}};
       wr_prev2_data_q <= {PW{1'b0}};
+      wr_prev3_we_q <= 1'b0;
+      wr_prev3_addr_q <= {LB{1'b0}};
+      wr_prev3_data_q <= {PW{1'b0}};
       lb_we_q <= 1'b0;
       lb_waddr_q <= {CB{1'b0}};
       lb_val_q <= 1'b0;
@@ -1118,7 +1169,7 @@ module bs_labeler #(
       free_head_q <= fr_rdata;
       alloc_ok_q <= (alloc_new_q != MAX_LABELS[LB:0]) || (free_wr_q != free_rd_q);
       alloc_pop_q <= (alloc_new_q == MAX_LABELS[LB:0]) && (free_wr_q != free_rd_q);
-      // Pipeline advance: S1 <- S0, ..., S4 <- S3 (FREE ends in S1).
+      // Pipeline advance: S1 <- S0, ..., S7 <- S6 (FREE ends in S1).
       s1_v_q <= s1_v_d;
       s1_op_q <= s1_op_d;
       s1_col_q <= s1_col_d;
@@ -1139,29 +1190,57 @@ module bs_labeler #(
       s3_m00_q <= s2_m00_q;
       s3_sx_q <= s2_sx_q;
       s3_sy_q <= s2_sy_q;
-      s3_pm10_q <= c2_pm10;
-      s3_pm01_q <= c2_pm01;
-      s3_p_q <= p1_par;
       s4_v_q <= s3_v_q;
       s4_op_q <= s3_op_q;
       s4_col_q <= s3_col_q;
       s4_lab_q <= s3_lab_q;
       s4_lab_v_q <= s3_lab_v_q;
       s4_m00_q <= s3_m00_q;
-      s4_p_q <= s3_p_q;
-      s4_e_q <= p2;
-      s4_active_q <= s3_active;
-      s4_m10_q <= c3_m10;
-      s4_m01_q <= c3_m01;
+      s4_sx_q <= s3_sx_q;
+      s4_sy_q <= s3_sy_q;
+      s5_v_q <= s4_v_q;
+      s5_op_q <= s4_op_q;
+      s5_col_q <= s4_col_q;
+      s5_lab_q <= s4_lab_q;
+      s5_lab_v_q <= s4_lab_v_q;
+      s5_m00_q <= s4_m00_q;
+      s5_sx_q <= s4_sx_q;
+      s5_sy_q <= s4_sy_q;
+      s5_p_q <= p1_par;
+      s6_v_q <= s5_v_q;
+      s6_op_q <= s5_op_q;
+      s6_col_q <= s5_col_q;
+      s6_lab_q <= s5_lab_q;
+      s6_lab_v_q <= s5_lab_v_q;
+      s6_m00_q <= s5_m00_q;
+      s6_sx_q <= s5_sx_q;
+      s6_sy_q <= s5_sy_q;
+      s6_pm10_q <= c5_pm10;
+      s6_pm01_q <= c5_pm01;
+      s6_p_q <= s5_p_q;
+      s7_v_q <= s6_v_q;
+      s7_op_q <= s6_op_q;
+      s7_col_q <= s6_col_q;
+      s7_lab_q <= s6_lab_q;
+      s7_lab_v_q <= s6_lab_v_q;
+      s7_m00_q <= s6_m00_q;
+      s7_p_q <= s6_p_q;
+      s7_e_q <= p2;
+      s7_active_q <= s6_active;
+      s7_m10_q <= c6_m10;
+      s7_m01_q <= c6_m01;
       wr_prev_we_q <= p_we;
       wr_prev_addr_q <= p_waddr;
       wr_prev_data_q <= p_wdata;
       wr_prev2_we_q <= wr_prev_we_q;
       wr_prev2_addr_q <= wr_prev_addr_q;
       wr_prev2_data_q <= wr_prev_data_q;
+      wr_prev3_we_q <= wr_prev2_we_q;
+      wr_prev3_addr_q <= wr_prev2_addr_q;
+      wr_prev3_data_q <= wr_prev2_data_q;
       lb_we_q <= lb_we;
-      lb_waddr_q <= s4_col_q;
-      lb_val_q <= s4_active_q;
+      lb_waddr_q <= s7_col_q;
+      lb_val_q <= s7_active_q;
       mrg_we_q <= mrg_we;
       mrg_waddr_q <= mrg_waddr;
       mrg_wdata_q <= mrg_wdata;
@@ -1182,7 +1261,7 @@ module bs_labeler #(
       run_x0_q <= run_x0_d;
       run_y0_q <= run_y0_d;
       run_x1_q <= run_x1_d;
-      // Items: at most one source per clock (HEADER in IDLE, REGION from S4 of COMP, TRAILER in
+      // Items: at most one source per clock (HEADER in IDLE, REGION from S7 of COMP, TRAILER in
       // END; the pipeline is empty in IDLE and END).
       item_valid_o <= hdr_now | trl_now | emit_q;
       if (hdr_now) begin
@@ -1210,37 +1289,45 @@ module bs_labeler #(
     end
   end
 
+  // The P RAMs' read data as they come: no reset (they are used only with a valid pipeline
+  // stage, s4_v_q / s6_v_q), so that scripts/ecp5_outreg.py can move them into the DP16KD's
+  // output register.
+  always @(posedge clk) begin
+    s4_pa_q <= pa_rdata;
+    s6_pb_q <= pb_rdata;
+  end
+
 `ifdef BS_LABELER_CHECKS
   // Two-hop check (see the header): every root a scan uses is a root in P (the RAM and the
   // write decided in the clock before, which it receives in this clock).
   // v as the forwarding gives it (the scan uses e, see sc_*)
-  wire [PW-1:0] chk_p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  wire [PW-1:0] chk_p3s = fwd4s ? wr_prev_data_q : s7_e_q;
   wire [LB-1:0] v_lab = chk_p3s[PW-1-:LB];
   wire [CB-1:0] v_col = chk_p3s[CB-1:0];
   wire chk_v_touched = (chk_p3s[CB] == row_par);
   wire [LB-1:0] chk_parent = (wr_prev_we_q && wr_prev_addr_q == v_lab) ?
                              wr_prev_data_q[PW-1-:LB] : u_p_a.mem_q[v_lab];
   always @(posedge clk) begin
-    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+    if (rst_n && s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active && s7_lab_v_q &&
         chk_parent != v_lab) begin
-      $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s4_col_q);
+      $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
-    // The timing equivalences of S4 (fwd4s, the stamp test for v != L; see there).
-    if (rst_n && s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) &&
+    // The timing equivalences of S7 (fwd4s, the stamp test for v != L; see there).
+    if (rst_n && s7_v_q && (s7_op_q == OP_COMP || (s7_op_q == OP_CELL && s7_lab_v_q)) &&
         fwd4s != fwd4) begin
-      $display("bs_labeler: fwd4s != fwd4 at row %0d col %0d", row_q, s4_col_q);
+      $display("bs_labeler: fwd4s != fwd4 at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
-    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+    if (rst_n && s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active && s7_lab_v_q &&
         (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q)) begin
-      $display("bs_labeler: stamp test != label test at row %0d col %0d", row_q, s4_col_q);
+      $display("bs_labeler: stamp test != label test at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
-    if (rst_n && s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && s4_lab_v_q &&
+    if (rst_n && s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active && s7_lab_v_q &&
         (run_q ? (sc_lose != (chk_v_touched && v_col < run_col_q)) :
                  (fwd4s || v_lab != e_lab))) begin
-      $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s4_col_q);
+      $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
   end
@@ -1357,10 +1444,10 @@ module bs_labeler #(
 
   // ---- Label bookkeeping: a shadow bitmap of the labels in use (handed out by the allocator
   // and not yet pushed on the free FIFO), reset with the allocator at each frame's setup.
-  wire f_need = s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active && !run_q &&
-                !s4_lab_v_q;  // a run starts with no label above: it needs a fresh label
+  wire f_need = s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active && !run_q &&
+                !s7_lab_v_q;  // a run starts with no label above: it needs a fresh label
   wire f_alloc = f_need && alloc_ok;
-  wire f_comp_free = s4_v_q && s4_op_q == OP_COMP && v_is_p && !v_touched;
+  wire f_comp_free = s7_v_q && s7_op_q == OP_COMP && v_is_p && !v_touched;
   wire f_free_free = s1_v_q && s1_op_q == OP_FREE;
   reg [MAX_LABELS-1:0] f_used = {MAX_LABELS{1'b0}};
   reg f_exh = 1'b0;  // this frame needed a label when all were in use

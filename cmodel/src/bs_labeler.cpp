@@ -103,24 +103,30 @@ void bs_labeler::reset() {
   free_head_q = 0;
   alloc_ok_q = true;
   alloc_pop_q = false;
-  s1_v_q = s2_v_q = s3_v_q = s4_v_q = false;
-  s1_op_q = s2_op_q = s3_op_q = s4_op_q = OP_CELL;
-  s1_col_q = s2_col_q = s3_col_q = s4_col_q = 0;
+  s1_v_q = s2_v_q = s3_v_q = s4_v_q = s5_v_q = s6_v_q = s7_v_q = false;
+  s1_op_q = s2_op_q = s3_op_q = s4_op_q = s5_op_q = s6_op_q = s7_op_q = OP_CELL;
+  s1_col_q = s2_col_q = s3_col_q = s4_col_q = s5_col_q = s6_col_q = s7_col_q = 0;
   s2_lb_q = s2_live_q = s2_mrg_q = 0;
-  s3_lab_q = s4_lab_q = 0;
-  s3_lab_v_q = s4_lab_v_q = false;
-  s2_m00_q = s3_m00_q = s4_m00_q = s2_sx_q = s3_sx_q = s2_sy_q = s3_sy_q = 0;
-  s3_pm10_q = s3_pm01_q = 0;
-  s3_p_q = s4_p_q = 0;
-  s4_e_q = 0;
-  s4_active_q = false;
-  s4_m10_q = s4_m01_q = 0;
+  s3_lab_q = s4_lab_q = s5_lab_q = s6_lab_q = s7_lab_q = 0;
+  s3_lab_v_q = s4_lab_v_q = s5_lab_v_q = s6_lab_v_q = s7_lab_v_q = false;
+  s2_m00_q = s3_m00_q = s4_m00_q = s5_m00_q = s6_m00_q = s7_m00_q = 0;
+  s2_sx_q = s3_sx_q = s4_sx_q = s5_sx_q = s6_sx_q = 0;
+  s2_sy_q = s3_sy_q = s4_sy_q = s5_sy_q = s6_sy_q = 0;
+  s6_pm10_q = s6_pm01_q = 0;
+  // s4_pa_q and s6_pb_q have no reset (as in the RTL)
+  s5_p_q = s6_p_q = s7_p_q = 0;
+  s7_e_q = 0;
+  s7_active_q = false;
+  s7_m10_q = s7_m01_q = 0;
   wr_prev_we_q = false;
   wr_prev_addr_q = 0;
   wr_prev_data_q = 0;
   wr_prev2_we_q = false;
   wr_prev2_addr_q = 0;
   wr_prev2_data_q = 0;
+  wr_prev3_we_q = false;
+  wr_prev3_addr_q = 0;
+  wr_prev3_data_q = 0;
   lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
   lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
@@ -150,35 +156,35 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint32_t cf_rdata = u_cell_fifo.rdata();
   const std::uint32_t lbr = u_lbuf.rdata();
   const std::uint32_t live_r = u_live.rdata(), mrg_r = u_merge.rdata();
-  const std::uint32_t s1_lab = s1_op_q == OP_CELL   ? (lbr & lmask_)
-                               : s1_op_q == OP_COMP ? u_live.rdata()
-                                                    : u_merge.rdata();
-  // S2 holds the read data as they came (as the RTL, timing); the label is selected there
+  // S2 holds the read data as they came (as the RTL, timing); the label is selected there and
+  // read from P_a
   const std::uint32_t s2_lab = s2_op_q == OP_CELL   ? (s2_lb_q & lmask_)
                                : s2_op_q == OP_COMP ? s2_live_q
                                                     : s2_mrg_q;
   const bool s2_lab_v = s2_op_q == OP_CELL ? (((s2_lb_q >> lb_) & 1u) && row_q != 0) : true;
-  // P reads miss the writes decided in their own clock (wr_prev_*_q now) and in the clock before
-  // (wr_prev2_*_q now: the P write port is registered); the newer one wins.
+  // A P read issued in clock i returns the writes decided up to i - 2 (the write port is
+  // registered) and is used, registered, in i + 2: it misses the writes decided in the three
+  // clocks before the use (wr_prev_*_q, wr_prev2_*_q, wr_prev3_*_q now); the newest hit wins.
   auto fwd = [&](std::uint32_t addr, std::uint64_t rdata) {
     if (wr_prev_we_q && wr_prev_addr_q == addr) return wr_prev_data_q;
     if (wr_prev2_we_q && wr_prev2_addr_q == addr) return wr_prev2_data_q;
+    if (wr_prev3_we_q && wr_prev3_addr_q == addr) return wr_prev3_data_q;
     return rdata;
   };
-  // P_a holds only the parent field (the only one S1 uses), P_b the whole entry
-  const std::uint64_t pa_entry = u_p_a.rdata() << (1 + cb_);
-  const std::uint64_t p1 = fwd(s2_lab, pa_entry);
-  const std::uint64_t p2 = fwd(s3_p_q, u_p_b.rdata());
+  // P_a holds only the parent field (the only one its read uses), P_b the whole entry
+  const std::uint64_t pa_entry = s4_pa_q << (1 + cb_);
+  const std::uint64_t p1 = fwd(s4_lab_q, pa_entry);
+  const std::uint64_t p2 = fwd(s6_p_q, s6_pb_q);
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
-  // S4: the registered e, forwarded from the write of the clock before when that write hit the
-  // address S2 read (s4_p_q) or e's parent (fwd4, the flatten's P[P[x]]). In the scan and the
+  // S7: the registered e, forwarded from the write of the clock before when that write hit the
+  // address S4 read (s7_p_q) or e's parent (fwd4, the flatten's P[P[x]]). In the scan and the
   // complete phase every P write hits a root, so testing e's parent alone is the same (fwd4s,
   // as the RTL forms it for timing; checked below).
-  const std::uint32_t e_lab = static_cast<std::uint32_t>(s4_e_q >> (1 + cb_)) & lmask_;
+  const std::uint32_t e_lab = static_cast<std::uint32_t>(s7_e_q >> (1 + cb_)) & lmask_;
   const bool fwd4s = wr_prev_we_q && wr_prev_addr_q == e_lab;
-  const bool fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s4_p_q);
-  const std::uint64_t p3 = fwd4 ? wr_prev_data_q : s4_e_q;
-  const std::uint64_t p3s = fwd4s ? wr_prev_data_q : s4_e_q;
+  const bool fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s7_p_q);
+  const std::uint64_t p3 = fwd4 ? wr_prev_data_q : s7_e_q;
+  const std::uint64_t p3s = fwd4s ? wr_prev_data_q : s7_e_q;
   const std::uint32_t v_lab = static_cast<std::uint32_t>(p3s >> (1 + cb_)) & lmask_;
   const std::uint32_t v_par = static_cast<std::uint32_t>(p3s >> cb_) & 1u;
   const std::uint32_t v_col = static_cast<std::uint32_t>(p3s) & cmask_;
@@ -189,12 +195,12 @@ void bs_labeler::step(const Inputs& in) {
   // The scan decides from e alone, gated by !fwd4s (the RTL's sc_*): every scan write is {the new
   // run label, its stamp} and leaves the run open, so a forwarding hit in the scan means v = L
   // (no merge, no stamp), and a run's first cell has no write in the clock before (checked below).
-  const std::uint32_t e_col = static_cast<std::uint32_t>(s4_e_q) & cmask_;
-  const bool e_touched = (static_cast<std::uint32_t>(s4_e_q >> cb_) & 1u) == row_par;
+  const std::uint32_t e_col = static_cast<std::uint32_t>(s7_e_q) & cmask_;
+  const bool e_touched = (static_cast<std::uint32_t>(s7_e_q >> cb_) & 1u) == row_par;
   const bool sc_ne_run = !fwd4s && !(e_touched && e_col == run_col_q);
   const bool sc_lose = !fwd4s && e_touched && e_col < run_col_q;
   const Acc a = u_acc.rdata();
-  // Run totals: run registers plus the registered fold (a fold requested in S4 of clock n is in
+  // Run totals: run registers plus the registered fold (a fold requested in S7 of clock n is in
   // facc_q in clock n + 2).
   const Acc& fa = facc_q;
   Acc t;
@@ -204,17 +210,17 @@ void bs_labeler::step(const Inputs& in) {
   t.x0 = (ffold_q && fa.x0 < run_x0_q) ? fa.x0 : run_x0_q;
   t.y0 = (ffold_q && fa.y0 < run_y0_q) ? fa.y0 : run_y0_q;
   t.x1 = (ffold_q && fa.x1 > run_x1_q) ? fa.x1 : run_x1_q;
-  // The cell at S3 (moments, registered for S4) and at S4.
-  const std::uint32_t c_x = s4_col_q & coord_mask;
+  // The cell at S5 (products), S6 (moments, registered for S7) and at S7.
+  const std::uint32_t c_x = s7_col_q & coord_mask;
   const std::uint32_t c_y = row_q & coord_mask;
-  // the products 4*cx*m00, 4*cy*m00 are formed in S2 (s3_pm10_q, s3_pm01_q), the sums in S3
-  cell_math::CellSums cs2;
-  cs2.m00 = s2_m00_q;
-  const std::uint32_t c2_pm10 = cell_math::cell_m10(cs2, s2_col_q & coord_mask);
-  const std::uint32_t c2_pm01 = cell_math::cell_m01(cs2, c_y);
-  const std::uint32_t c3_m10 = s3_pm10_q + s3_sx_q;
-  const std::uint32_t c3_m01 = s3_pm01_q + s3_sy_q;
-  const bool s3_active = s3_op_q == OP_CELL && cell_math::cell_active(s3_m00_q, fr_theta_l_q);
+  // the products 4*cx*m00, 4*cy*m00 are formed in S5 (s6_pm10_q, s6_pm01_q), the sums in S6
+  cell_math::CellSums cs5;
+  cs5.m00 = s5_m00_q;
+  const std::uint32_t c5_pm10 = cell_math::cell_m10(cs5, s5_col_q & coord_mask);
+  const std::uint32_t c5_pm01 = cell_math::cell_m01(cs5, c_y);
+  const std::uint32_t c6_m10 = s6_pm10_q + s6_sx_q;
+  const std::uint32_t c6_m01 = s6_pm01_q + s6_sy_q;
+  const bool s6_active = s6_op_q == OP_CELL && cell_math::cell_active(s6_m00_q, fr_theta_l_q);
   // max(cell, t.x1) = max(fold, cell, run) from three comparisons in parallel, as the RTL forms
   // it (timing): the fold wins only when it exceeds both, otherwise the larger of cell and run.
   const bool cx_gt_run = c_x > run_x1_q;
@@ -222,15 +228,15 @@ void bs_labeler::step(const Inputs& in) {
   const bool fx_gt_cx = fa.x1 > c_x;
   const std::uint32_t tc_x1 =
       (ffold_q && fx_gt_run && fx_gt_cx) ? fa.x1 : (cx_gt_run ? c_x : run_x1_q);
-  const std::uint32_t c_m10 = s4_m10_q;
-  const std::uint32_t c_m01 = s4_m01_q;
-  const bool s4_active = s4_active_q;
+  const std::uint32_t c_m10 = s7_m10_q;
+  const std::uint32_t c_m01 = s7_m01_q;
+  const bool s7_active = s7_active_q;
   // a whole row is in the FIFO: the sign of (available - fr_wc_q) mod 2^(FA+1), from rd_wc_q =
   // cell_rd_ptr_q + fr_wc_q of the clock before (timing, as the RTL forms it)
   const std::uint32_t row_left = ((end_seen_q ? end_ptr : cell_wr_ptr_q) - rd_wc_q) & fmask_;
   const bool row_in_fifo = (row_left >> fa_) == 0;
   const std::uint32_t cells_used = (cell_wr_ptr_q - cell_rd_ptr_q) & fmask_;
-  const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q;
+  const bool pipe_empty = !s1_v_q && !s2_v_q && !s3_v_q && !s4_v_q && !s5_v_q && !s6_v_q && !s7_v_q;
   const bool final_row = row_q == fr_rows_q;
 
   const std::uint32_t after_free = final_row ? ST_END : ST_NEXT;
@@ -403,10 +409,10 @@ void bs_labeler::step(const Inputs& in) {
       break;
   }
 
-  // ---- S2
+  // ---- S4
   const std::uint32_t pb_raddr = p1_parent;
 
-  // ---- S3 and S4
+  // ---- S7
   bool exhausted_d = exhausted_q;
   std::uint32_t alloc_new_d = alloc_new_q, free_wr_d = free_wr_q, free_rd_d = free_rd_q;
   bool fold_d = false, emit_d = false, accw_d = false;
@@ -430,24 +436,24 @@ void bs_labeler::step(const Inputs& in) {
   // label above) and the complete phase fwd4s == fwd4; where the scan compares v with L (inside a
   // run, or a run starting right after one ended) the stamp test sc_ne_run == (v != L); the scan's
   // decision from e (sc_lose inside a run, e itself at a run's first cell) equals the one from v.
-  if (s4_v_q && (s4_op_q == OP_COMP || (s4_op_q == OP_CELL && s4_lab_v_q)) && fwd4s != fwd4)
+  if (s7_v_q && (s7_op_q == OP_COMP || (s7_op_q == OP_CELL && s7_lab_v_q)) && fwd4s != fwd4)
     ++two_hop_violations_;
-  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+  if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q))
     ++two_hop_violations_;
-  if (s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && s4_lab_v_q &&
+  if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
     ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = e_lab;
-  p_in.wdata = pent(e_lab, row_par, s4_col_q);
+  p_in.wdata = pent(e_lab, row_par, s7_col_q);
   // The acc write of a run comes in the clock after its end, from the run totals (registers).
   bs_sdp_ram<Acc>::Inputs acc_in;
   acc_in.we = accw_q;
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
   // from registers only, as the RTL (timing): the complete phase always reads at rho
-  acc_in.raddr = s4_op_q == OP_COMP ? s4_p_q : e_lab;
+  acc_in.raddr = s7_op_q == OP_COMP ? s7_p_q : e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
@@ -455,10 +461,10 @@ void bs_labeler::step(const Inputs& in) {
   mrg_in.waddr = ((row_q & 1u) << rb_) | (merge_cnt_cur_q & rb_mask);
   mrg_in.wdata = e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs lb_in;
-  lb_in.waddr = s4_col_q;  // the data: {1, run_lab_q} a clock later when active (lb_val_q)
+  lb_in.waddr = s7_col_q;  // the data: {1, run_lab_q} a clock later when active (lb_val_q)
   bs_sdp_ram<std::uint32_t>::Inputs fr_in;
   fr_in.waddr = free_wr_q & lmask_;
-  fr_in.wdata = s4_p_q;
+  fr_in.wdata = s7_p_q;
   // never-used labels first, then the free FIFO's head (registered flags, as the RTL)
   const bool alloc_ok = alloc_ok_q, alloc_pop = alloc_pop_q;
   const std::uint32_t alloc_lab = alloc_pop_q ? free_head_q : alloc_new_q & lmask_;
@@ -467,13 +473,13 @@ void bs_labeler::step(const Inputs& in) {
     const bool exact_ok = alloc_new_q != max_labels || free_wr_q != free_rd_q;
     const bool exact_pop = alloc_new_q == max_labels && free_wr_q != free_rd_q;
     const bool attempt =
-        s4_v_q && !exhausted_q && s4_op_q == OP_CELL && s4_active_q && !run_q && !s4_lab_v_q;
+        s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && !run_q && !s7_lab_v_q;
     if (attempt && (alloc_ok_q != exact_ok || alloc_pop_q != exact_pop)) ++prefetch_violations_;
   }
 
-  if (s4_v_q && !exhausted_q && (s4_op_q == OP_CELL || s4_op_q == OP_SEND)) {
-    lb_in.we = s4_op_q == OP_CELL;
-    if (!s4_active) {
+  if (s7_v_q && !exhausted_q && (s7_op_q == OP_CELL || s7_op_q == OP_SEND)) {
+    lb_in.we = s7_op_q == OP_CELL;
+    if (!s7_active) {
       if (run_q) {
         accw_d = true;
         live_in.we = true;
@@ -482,21 +488,21 @@ void bs_labeler::step(const Inputs& in) {
       run_d = false;
     } else {
       if (!run_q) {
-        run_m00_d = s4_m00_q;
+        run_m00_d = s7_m00_q;
         run_m10_d = c_m10;
         run_m01_d = c_m01;
         run_x0_d = c_x;
         run_y0_d = c_y;
         run_x1_d = c_x;
         run_d = true;
-        if (s4_lab_v_q) {
+        if (s7_lab_v_q) {
           // Simulation check of the two-hop argument: v must be a root in P.
           if (!p_is_root(v_lab)) ++two_hop_violations_;
           run_lab_d = e_lab;
           if (accw_q && !sc_ne_run) {
             // v's acc write (the run that just ended) is this clock's: continue from the run
             // registers, which hold its totals, instead of folding.
-            run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
+            run_m00_d = (t.m00 + s7_m00_q) & m00_mask;
             run_m10_d = t.m10 + c_m10;
             run_m01_d = t.m01 + c_m01;
             run_x0_d = t.x0;
@@ -507,16 +513,16 @@ void bs_labeler::step(const Inputs& in) {
           }
           if (!e_touched) {
             p_in.we = true;
-            run_col_d = s4_col_q;
+            run_col_d = s7_col_q;
           } else {
             run_col_d = e_col;
           }
         } else if (alloc_ok) {
           run_lab_d = alloc_lab;
-          run_col_d = s4_col_q;
+          run_col_d = s7_col_q;
           p_in.we = true;
           p_in.waddr = alloc_lab;
-          p_in.wdata = pent(alloc_lab, row_par, s4_col_q);
+          p_in.wdata = pent(alloc_lab, row_par, s7_col_q);
           if (alloc_pop) {
             free_rd_d = (free_rd_q + 1) & lpmask_;
             // the prefetch argument (rtl/bs_labeler.v, free_head_q): the register is the head
@@ -530,14 +536,14 @@ void bs_labeler::step(const Inputs& in) {
           run_d = false;
         }
       } else {
-        run_m00_d = (t.m00 + s4_m00_q) & m00_mask;
+        run_m00_d = (t.m00 + s7_m00_q) & m00_mask;
         run_m10_d = t.m10 + c_m10;
         run_m01_d = t.m01 + c_m01;
         run_x1_d = tc_x1;
-        if (s4_lab_v_q) {
+        if (s7_lab_v_q) {
           if (!p_is_root(v_lab)) ++two_hop_violations_;
         }
-        if (s4_lab_v_q && sc_ne_run) {
+        if (s7_lab_v_q && sc_ne_run) {
           fold_d = true;
           p_in.we = true;
           mrg_in.we = true;
@@ -556,16 +562,16 @@ void bs_labeler::step(const Inputs& in) {
     }
   }
 
-  if (s4_v_q && s4_op_q == OP_FLAT) {
+  if (s7_v_q && s7_op_q == OP_FLAT) {
     p_in.we = true;
-    p_in.waddr = s4_lab_q;
+    p_in.waddr = s7_lab_q;
     p_in.wdata = p3;
   }
 
-  if (s4_v_q && s4_op_q == OP_COMP && v_lab == s4_p_q && v_par != row_par) {
+  if (s7_v_q && s7_op_q == OP_COMP && v_lab == s7_p_q && v_par != row_par) {
     p_in.we = true;
-    p_in.waddr = s4_p_q;
-    p_in.wdata = pent(s4_p_q, row_par, 0);
+    p_in.waddr = s7_p_q;
+    p_in.wdata = pent(s7_p_q, row_par, 0);
     emit_d = true;
     fr_in.we = true;
   }
@@ -577,11 +583,11 @@ void bs_labeler::step(const Inputs& in) {
 
   // The P write address as the RTL forms it (flat, for timing): equal to the cases above
   // whenever the write is enabled; wr_prev_addr_q holds it either way.
-  if (s4_op_q == OP_FLAT)
-    p_in.waddr = s4_lab_q;
-  else if (s4_op_q == OP_COMP)
-    p_in.waddr = s4_p_q;
-  else if (!run_q && !s4_lab_v_q)
+  if (s7_op_q == OP_FLAT)
+    p_in.waddr = s7_lab_q;
+  else if (s7_op_q == OP_COMP)
+    p_in.waddr = s7_p_q;
+  else if (!run_q && !s7_lab_v_q)
     p_in.waddr = alloc_lab;
   else
     p_in.waddr = (run_q && e_touched && e_col < run_col_q) ? run_lab_q : e_lab;
@@ -649,15 +655,17 @@ void bs_labeler::step(const Inputs& in) {
   // The row buffer, merge list, free FIFO and P are written from their registered write ports.
   // Ports as {we, waddr, wdata, re, raddr}.
   // The row buffer's data: {1, run_lab_q} for an active cell (run_lab_q holds the run label the
-  // S4 decision of the clock before chose), else 0.
+  // S7 decision of the clock before chose), else 0.
   u_lbuf.step({lb_we_q, lb_waddr_q, lb_val_q ? (1u << lb_) | run_lab_q : 0u, true, lb_raddr});
+  // the P RAMs' read data before this edge, as s4_pa_q and s6_pb_q sample them
+  const std::uint64_t pa_rdata = u_p_a.rdata(), pb_rdata = u_p_b.rdata();
   bs_sdp_ram<std::uint64_t>::Inputs pa_in, pb_in;
   pa_in.we = pb_in.we = wr_prev_we_q;
   pa_in.waddr = pb_in.waddr = wr_prev_addr_q;
   pa_in.wdata = (wr_prev_data_q >> (1 + cb_)) & lmask_;  // the parent field only
   pb_in.wdata = wr_prev_data_q;
   pa_in.re = true;
-  pa_in.raddr = s1_lab;
+  pa_in.raddr = s2_lab;
   pb_in.re = true;
   pb_in.raddr = pb_raddr;
   u_p_a.step(pa_in);
@@ -704,19 +712,49 @@ void bs_labeler::step(const Inputs& in) {
   free_wr_q = free_wr_d;
   free_rd_q = free_rd_d;
   free_head_q = fr_rdata;
-  lb_val_q = s4_active_q;  // before S4 advances
-  // Pipeline: S4 <- S3, S3 <- S2, S2 <- S1, S1 <- S0 (FREE ends in S1).
+  lb_val_q = s7_active_q;  // before S7 advances
+  // Pipeline: S7 <- S6, ..., S2 <- S1, S1 <- S0 (FREE ends in S1).
+  s7_v_q = s6_v_q;
+  s7_op_q = s6_op_q;
+  s7_col_q = s6_col_q;
+  s7_lab_q = s6_lab_q;
+  s7_lab_v_q = s6_lab_v_q;
+  s7_m00_q = s6_m00_q;
+  s7_p_q = s6_p_q;
+  s7_e_q = p2;
+  s7_active_q = s6_active;
+  s7_m10_q = c6_m10;
+  s7_m01_q = c6_m01;
+  s6_v_q = s5_v_q;
+  s6_op_q = s5_op_q;
+  s6_col_q = s5_col_q;
+  s6_lab_q = s5_lab_q;
+  s6_lab_v_q = s5_lab_v_q;
+  s6_m00_q = s5_m00_q;
+  s6_sx_q = s5_sx_q;
+  s6_sy_q = s5_sy_q;
+  s6_pm10_q = c5_pm10;
+  s6_pm01_q = c5_pm01;
+  s6_p_q = s5_p_q;
+  s6_pb_q = pb_rdata;
+  s5_v_q = s4_v_q;
+  s5_op_q = s4_op_q;
+  s5_col_q = s4_col_q;
+  s5_lab_q = s4_lab_q;
+  s5_lab_v_q = s4_lab_v_q;
+  s5_m00_q = s4_m00_q;
+  s5_sx_q = s4_sx_q;
+  s5_sy_q = s4_sy_q;
+  s5_p_q = p1_parent;
   s4_v_q = s3_v_q;
   s4_op_q = s3_op_q;
   s4_col_q = s3_col_q;
   s4_lab_q = s3_lab_q;
   s4_lab_v_q = s3_lab_v_q;
   s4_m00_q = s3_m00_q;
-  s4_p_q = s3_p_q;
-  s4_e_q = p2;
-  s4_active_q = s3_active;
-  s4_m10_q = c3_m10;
-  s4_m01_q = c3_m01;
+  s4_sx_q = s3_sx_q;
+  s4_sy_q = s3_sy_q;
+  s4_pa_q = pa_rdata;
   s3_v_q = s2_v_q;
   s3_op_q = s2_op_q;
   s3_col_q = s2_col_q;
@@ -725,9 +763,6 @@ void bs_labeler::step(const Inputs& in) {
   s3_m00_q = s2_m00_q;
   s3_sx_q = s2_sx_q;
   s3_sy_q = s2_sy_q;
-  s3_pm10_q = c2_pm10;
-  s3_pm01_q = c2_pm01;
-  s3_p_q = p1_parent;
   s2_v_q = s1_v_q && s1_op_q != OP_FREE;
   s2_op_q = s1_op_q;
   s2_col_q = s1_col_q;
@@ -740,6 +775,9 @@ void bs_labeler::step(const Inputs& in) {
   s1_v_q = s1_v_d;
   s1_op_q = s1_op_d;
   s1_col_q = s1_col_d;
+  wr_prev3_we_q = wr_prev2_we_q;
+  wr_prev3_addr_q = wr_prev2_addr_q;
+  wr_prev3_data_q = wr_prev2_data_q;
   wr_prev2_we_q = wr_prev_we_q;
   wr_prev2_addr_q = wr_prev_addr_q;
   wr_prev2_data_q = wr_prev_data_q;

@@ -43,12 +43,13 @@ inline long runs_max(long wc) { return (wc + 1) / 2; }
 // The fixed parts of the pipeline, in clocks:
 // input beat in cycle t -> the labeler's SCAN of that row starts in cycle t + 6;
 constexpr long kBeatToScan = 6;
-// scan: wc cells + the end-of-row item, then the 5-clock drain of S1..S4;
-constexpr long kScanExtra = 1 + 5;
+// scan: wc cells + the end-of-row item, then the 8-clock drain of S1..S7;
+constexpr long kScanExtra = 1 + 8;
 // labeler item visible in cycle e -> the record builder takes it in e + 3 at the earliest;
 constexpr long kItemToTake = 3;
-// a complete-phase entry issued in cycle c -> its REGION item is visible in c + 6;
-constexpr long kCompToItem = 6;
+// a complete-phase entry issued in cycle c -> its REGION item is visible in c + 9 (S7 in c + 7,
+// emit_q, the item register);
+constexpr long kCompToItem = 9;
 // taken in cycle c -> first word's handshake on m_axis in c + 6 (load c + 1, data selector,
 // output FIFO 3);
 constexpr long kTakeToFirstWord = 6;
@@ -58,7 +59,7 @@ constexpr long kRegionSerialize = kRegionWords + 1;
 // bs_crc32 takes it a clock after its load and folds it a clock later).
 constexpr long kTakeToT3 = kTakeToFirstWord + kTrailerWords + 1;
 // the drains of the flatten and complete phases, of the free phase, and NEXT + ROW.
-constexpr long kPhaseDrain = 5;
+constexpr long kPhaseDrain = 8;
 constexpr long kFreeDrain = 2;
 constexpr long kNextAndRow = 2;
 
@@ -89,24 +90,24 @@ inline long last_row_phases(long n) {
 
 // The row's scan starts kBeatToScan after its reference beat and its complete phase at pre + F.
 inline long pre_comp(long wc) { return kBeatToScan + wc + kScanExtra; }
-// A complete-phase entry issued in cycle c: the first word of its REGION leaves in c + 15
+// A complete-phase entry issued in cycle c: the first word of its REGION leaves in c + 18
 // when the serializer is free.
 constexpr long kEntryToFirstWord = kCompToItem + kItemToTake + kTakeToFirstWord;
 
 // A mid-frame region (its last cell row y1 is not the frame's last), the k-th (0-based) of the
 // regions ending in row y1: first word's handshake - the beat completing row y1 + 1 is at most
-//   wc + 27 + F + j + 5k <= wc + 2n + 30 + 4k (k <= n - 2), wc + 6n + 21 (k = n - 1).
+//   wc + 33 + F + j + 5k <= wc + 2n + 39 + 4k (k <= n - 2), wc + 6n + 27 (k = n - 1).
 inline long mid_region_first(long wc, long k) {
   return pre_comp(wc) + kEntryToFirstWord + flat_entry_queue(runs_max(wc), k);
 }
-// Same, over every k: the largest of the above (wc + 6n + 22).
+// Same, over every k: the largest of the above (wc + 6n + 31).
 inline long mid_region_first_w(long wc) {
   const long n = runs_max(wc);
   return std::max(mid_region_first(wc, std::max(0L, n - 2)), mid_region_first(wc, n - 1));
 }
 
 // A region of the frame's last cell row, the k-th of them: first word - the frame's last beat
-//   <= wc + max(6n + 28 + 6k, 4n + 40 + 5k).
+//   <= wc + max(6n + 37 + 6k, 4n + 52 + 5k).
 inline long last_region_first(long wc, long k) {
   const long n = runs_max(wc);
   // queued behind the whole complete phase of the last real row (the E_a regions of row y1 - 1)
@@ -120,7 +121,7 @@ inline long last_region_first_w(long wc) { return last_region_first(wc, runs_max
 
 // The trailer: T3's handshake - the frame's last beat, with R = the regions ending in the last
 // two cell rows:
-//   wc + 10 + max(min(2n + 26 + 6R, 12n + 22), min(4n + 35 + 5R, 9n + 35)).
+//   wc + max(min(2n + 46 + 6R, 12n + 42), 4n + 58 + 5 min(R, n)).
 inline long trailer_bound(long wc, long r_end) {
   const long n = runs_max(wc);
   const long to_t3 = kCompToItem + kItemToTake + kTakeToT3;
@@ -133,9 +134,9 @@ inline long trailer_bound(long wc, long r_end) {
 }
 inline long trailer_bound_w(long wc) { return trailer_bound(wc, 2 * runs_max(wc)); }
 
-// Below 56 pixels a cell row can cost the labeler more than the W clocks the input needs for
+// Below 80 pixels a cell row can cost the labeler more than the W clocks the input needs for
 // it, and the labeler falls behind by at most this many clocks per row: the row bound
-// wc + 3n + 20 (ROW, scan and its drain, three phases' drains, NEXT) minus W.
+// wc + 3n + 29 (ROW, scan and its drain, three phases' drains, NEXT) minus W.
 constexpr long kRowFixed = 1 + kScanExtra + kPhaseDrain + kPhaseDrain + kFreeDrain + 1;
 inline long lateness_per_row(long wc) {
   const long n = runs_max(wc);
@@ -249,7 +250,7 @@ struct Worst {
 
 // How the input is sent. Back to back: every beat queued at once (frames follow each other
 // without a gap). Otherwise each frame waits until the previous record has left (the bound
-// below 56 pixels assumes that the frame finds the pipeline idle). tvalid is high with
+// below 80 pixels assumes that the frame finds the pipeline idle). tvalid is high with
 // in_valid_prob while beats wait; after a line, with pause_prob, the input stops for up to
 // pause_max clocks.
 // With out_ready_prob < 1 (and stalls) the sink applies backpressure: each word's bound then
@@ -325,7 +326,7 @@ inline Worst run_and_check(const std::vector<PixelFrame>& frames, const Stim& st
 
   const long wc = w / kCellSize, hc = h / kCellSize, wb = w / kPixelsPerBeat;
   const long lines_per_row = kCellSize;
-  // the labeler's lateness at the reference row (0 from 56 pixels on); assumes an idle start
+  // the labeler's lateness at the reference row (0 from 80 pixels on); assumes an idle start
   const long late = lateness_per_row(wc);
   if (late > 0) REQUIRE(!stim.back_to_back);
   Worst worst;

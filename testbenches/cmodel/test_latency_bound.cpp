@@ -14,12 +14,12 @@ using namespace latency_tb;
 
 TEST_CASE(
     "every region and trailer of the directed patterns leaves m_axis within the documented "
-    "latency bound at widths 64 to 2048 (worst ratios printed)") {
+    "latency bound at widths 80 to 2048 (worst ratios printed)") {
   std::mt19937 rng(31);
   report_head("pattern");
   // hc cell rows per width: enough rows for the mid-frame case, few at 2048 (runtime)
   for (const auto& [w, hc] :
-       std::vector<std::pair<int, int>>{{64, 24}, {128, 32}, {512, 32}, {2048, 8}}) {
+       std::vector<std::pair<int, int>>{{80, 24}, {128, 32}, {512, 32}, {2048, 8}}) {
     for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
       INFO(name << " at " << w);
       report(name, w, run_and_check({from_cells(cells)}, Stim{}, 1));
@@ -29,18 +29,32 @@ TEST_CASE(
   const int full = blinkspot::kDefaultMaxWidth / kCellSize;
   report("checkerboard 512 x 512", blinkspot::kDefaultMaxWidth,
          run_and_check({from_cells(labeler_tb::checkerboard(full, full))}, Stim{}, 1));
+  // The figures docs/pipeline.md quotes for whole frames: all black (the trailer alone) at 64 x 64
+  // and 512 x 512, one all-white region at 512 x 512.
+  // (64 pixels are below the envelope of back-to-back frames: a frame that finds the pipeline idle)
+  const int small = 64 / kCellSize;
+  Stim idle;
+  idle.back_to_back = false;
+  report("all black 64 x 64", 64,
+         run_and_check({from_cells(labeler_tb::blank(small, small))}, idle, 1));
+  report("all black 512 x 512", blinkspot::kDefaultMaxWidth,
+         run_and_check({from_cells(labeler_tb::blank(full, full))}, Stim{}, 1));
+  cv::Mat white = labeler_tb::blank(full, full);
+  white.setTo(1);
+  report("all white 512 x 512", blinkspot::kDefaultMaxWidth,
+         run_and_check({from_cells(white)}, Stim{}, 1));
 }
 
 TEST_CASE(
     "regions and trailers of random frames back to back, with and without input bubbles and "
-    "output backpressure, stay within the documented latency bound (plus the stalls) at widths 56 "
+    "output backpressure, stay within the documented latency bound (plus the stalls) at widths 80 "
     "to 2048") {
   std::mt19937 rng(32);
   report_head("random frames");
   struct Case {
     int w, h, frames;
   };
-  for (const Case c : {Case{56, 64, 12}, Case{128, 96, 8}, Case{512, 64, 4}, Case{2048, 16, 2}}) {
+  for (const Case c : {Case{80, 64, 12}, Case{128, 96, 8}, Case{512, 64, 4}, Case{2048, 16, 2}}) {
     std::vector<PixelFrame> frames;
     std::uniform_real_distribution<double> density(0.005, 0.15);
     for (int i = 0; i < c.frames; ++i) frames.push_back(random_pixels(c.w, c.h, density(rng), rng));
@@ -59,15 +73,15 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "below 56 pixels, regions and trailers of frames that start on an idle pipeline stay within "
-    "the bound plus the labeler's lateness per row (directed and random frames, 16 to 52 wide)") {
+    "below 80 pixels, regions and trailers of frames that start on an idle pipeline stay within "
+    "the bound plus the labeler's lateness per row (directed and random frames, 16 to 76 wide)") {
   std::mt19937 rng(33);
   report_head("narrow frames");
   Stim idle;
   idle.back_to_back = false;
   // 32 cell rows: the lateness stays far below what the default cell FIFO (256 cells) absorbs
   const int hc = 32;
-  for (const int w : {16, 32, 48, 52}) {
+  for (const int w : {16, 32, 48, 64, 76}) {
     for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
       INFO(name << " at " << w);
       report(name, w, run_and_check({from_cells(cells)}, idle, 4));

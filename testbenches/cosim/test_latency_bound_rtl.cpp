@@ -41,7 +41,7 @@ TEST_CASE(
     "frames under backpressure leave the Verilated RTL within the documented latency bound") {
   std::mt19937 rng(41);
   report_head("rtl: pattern");
-  for (const auto& [w, hc] : std::vector<std::pair<int, int>>{{64, 16}, {512, 16}}) {
+  for (const auto& [w, hc] : std::vector<std::pair<int, int>>{{80, 16}, {512, 16}}) {
     for (const auto& [name, cells] : directed(w / kCellSize, hc, rng)) {
       INFO(name << " at " << w);
       report(name, w, run_and_check({from_cells(cells)}, Stim{}, 1, make_lockstep_dut));

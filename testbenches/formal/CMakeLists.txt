@@ -46,24 +46,24 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
       "bs_frame_sync_formal_reaches_frame_end_and_missing_sof_cover_30_clocks frame_sync 30 cover"
       "bs_cell_accumulator_formal_reaches_last_cell_cover_22_clocks cell_accumulator 22 cover"
       # bs_labeler alone (16 x 8 pixels, 4 labels): any frames to 14 clocks (HEADERs, dropped
-      # frames, malformed TRAILERs, the first labels), one frame right after reset to 27 clocks
-      # (a REGION, a label freed, a complete TRAILER), and what those 27 clocks reach
+      # frames, malformed TRAILERs, the first labels), one frame right after reset to 33 clocks
+      # (a REGION, a label freed, a complete TRAILER), and what those 33 clocks reach
       "bs_labeler_formal_item_stream_and_label_bookkeeping_bmc_14_clocks labeler 14 bmc"
-      "bs_labeler_formal_one_frame_regions_and_label_bookkeeping_bmc_27_clocks labeler_frame 27 bmc"
-      "bs_labeler_formal_reaches_region_label_freed_trailer_cover_27_clocks labeler_frame 27 cover")
+      "bs_labeler_formal_one_frame_regions_and_label_bookkeeping_bmc_33_clocks labeler_frame 33 bmc"
+      "bs_labeler_formal_reaches_region_label_freed_trailer_cover_33_clocks labeler_frame 33 cover")
   if(BLINKSPOT_WITH_LONG_TESTS)
     # the whole core: about 2 minutes of one core, most of it Yosys
     list(APPEND checks "blinkspot_top_formal_axis_stream_rules_bmc_12_clocks top 12 bmc")
     # the labeler deeper: any frames to 17 clocks (about 1 minute); that one frame up to 32
-    # pixels wide reaches the exhaustion of its 4 labels (a LABELS_EXHAUSTED TRAILER at clock 34)
+    # pixels wide reaches the exhaustion of its 4 labels (a LABELS_EXHAUSTED TRAILER at clock 40)
     list(APPEND checks
          "bs_labeler_formal_item_stream_and_label_bookkeeping_bmc_17_clocks labeler 17 bmc"
-         "bs_labeler_formal_w32_reaches_exhaustion_cover_35_clocks labeler_w32 35 cover")
+         "bs_labeler_formal_w32_reaches_exhaustion_cover_41_clocks labeler_w32 41 cover")
   endif()
   if(BLINKSPOT_WITH_DEEP_FORMAL)
-    # the properties through that exhaustion, 35 clocks: about 10 minutes of one core, so out of
+    # the properties through that exhaustion, 41 clocks: more than 10 minutes of one core, so out of
     # the CI run (scripts/formal_deep.sh runs it)
-    list(APPEND checks "bs_labeler_formal_w32_exhaustion_bmc_35_clocks labeler_w32 35 bmc")
+    list(APPEND checks "bs_labeler_formal_w32_exhaustion_bmc_41_clocks labeler_w32 41 bmc")
     # label reuse within a frame (three cell rows): reached at clock 43, and the properties
     # through it
     list(APPEND checks
@@ -82,7 +82,7 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
   endforeach()
   if(BLINKSPOT_WITH_DEEP_FORMAL)
     # about 10 minutes of one core (z3's time per clock grows past clock 30)
-    set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_35_clocks PROPERTIES TIMEOUT 1800)
+    set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_41_clocks PROPERTIES TIMEOUT 3600)
     # the reuse bmc: 21 CPU-minutes on the Zen 4 machine of session 11 (z3 near 3 minutes a clock
     # at its end), so an hour
     set_tests_properties(bs_labeler_formal_recycle_label_reuse_bmc_46_clocks PROPERTIES TIMEOUT 3600)

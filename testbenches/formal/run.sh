@@ -67,7 +67,7 @@ case "$check" in
     defines="-DBS_LABELER_STANDALONE"; flatten="flatten;"
     params="-set MAX_WIDTH 16 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
     if [ "$check" = labeler_frame ]; then
-      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME"; depth=27
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME"; depth=33
     fi
     if [ "$check" = labeler_recycle ]; then
       # one frame of three cell rows: a region of row 0 completes and its label is freed, and
@@ -77,7 +77,7 @@ case "$check" in
     fi
     if [ "$check" = labeler_w32 ]; then
       params="-set MAX_WIDTH 32 -set MAX_HEIGHT 8 -set MAX_LABELS 4"
-      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_DEEP_COVER"; depth=35
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_DEEP_COVER"; depth=41
     fi ;;
   top)
     files="bs_sdp_ram.v bs_fifo.v bs_crc32.v bs_axil_regs.v bs_frame_sync.v bs_binarize.v bs_cell_accumulator.v $(cd "$rtl" && ls bs_labeler*.v) bs_record_builder.v bs_data_selector.v blinkspot_top.v $here/bs_formal_cell_stream.v"

@@ -408,8 +408,10 @@ TEST_CASE("throughput envelope: gapless input (no horizontal blanking) on worst-
       for (const auto& it : r.frames) flags |= it.trailer.item_flags;
       std::cout << "| " << w << " | " << p.first << " | " << r.max_row_cycles << " | " << w << " | "
                 << flags << " |\n";
-      if (w >= 48) {
-        // Inside the envelope: no overrun, exact regions.
+      if (w >= 32) {
+        // Inside the envelope (W >= 80; docs/labeler.md 4) no overrun and exact regions; from 32
+        // to 76 pixels the cell FIFO absorbs the rows that cost more than their period, for
+        // these three frames (measured, not guaranteed).
         REQUIRE(flags == 0);
         for (std::size_t i = 0; i < frames.size(); ++i)
           REQUIRE(r.frames[i].regions == oracle_regions(frames[i].img, 1));
@@ -532,7 +534,11 @@ void exhaustive(int wc, int hc, bool with_rtl) {
   const std::uint32_t batch = 512;
   Timing tm;
   tm.hblank = 2;
-  tm.vblank = 4;
+  // Frames this small are far outside the throughput envelope (docs/labeler.md 4): vertical
+  // blanking above a frame's deficit (rows costing up to wc + 3n + 29 clocks against 4 lines of
+  // wc + hblank beats, plus the final completion: under 100 clocks at 5 x 4 cells), so that the
+  // 4-frame queue never fills and every map is labeled.
+  tm.vblank = 128;
   for (std::uint32_t base = 0; base < n; base += batch) {
     std::vector<FrameSpec> frames;
     for (std::uint32_t m = base; m < base + batch && m < n; ++m) {

@@ -112,26 +112,38 @@ class bs_labeler {
   bool alloc_ok_q = true;         // a label is available for the next allocation
   bool alloc_pop_q = false;       // ... and it comes from the free FIFO
   // Pipeline.
-  bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false;
-  std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0;
-  std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0;
+  bool s1_v_q = false, s2_v_q = false, s3_v_q = false, s4_v_q = false, s5_v_q = false,
+       s6_v_q = false, s7_v_q = false;
+  std::uint32_t s1_op_q = 0, s2_op_q = 0, s3_op_q = 0, s4_op_q = 0, s5_op_q = 0, s6_op_q = 0,
+                s7_op_q = 0;
+  std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0, s5_col_q = 0, s6_col_q = 0,
+                s7_col_q = 0;
   std::uint32_t s2_lb_q = 0, s2_live_q = 0, s2_mrg_q = 0;  // S0 read data, registered as they came
-  std::uint32_t s3_lab_q = 0, s4_lab_q = 0;
-  bool s3_lab_v_q = false, s4_lab_v_q = false;
-  std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0;
-  std::uint32_t s2_sx_q = 0, s3_sx_q = 0;
-  std::uint32_t s2_sy_q = 0, s3_sy_q = 0;
-  std::uint32_t s3_pm10_q = 0, s3_pm01_q = 0;  // 4*cx*m00, 4*cy*m00 (formed in S2)
-  std::uint32_t s3_p_q = 0, s4_p_q = 0;
-  std::uint64_t s4_e_q = 0;  // P[p], forwarded from the write of S2's clock
-  bool s4_active_q = false;
-  std::uint32_t s4_m10_q = 0, s4_m01_q = 0;  // the cell's moments
+  std::uint32_t s3_lab_q = 0, s4_lab_q = 0, s5_lab_q = 0, s6_lab_q = 0, s7_lab_q = 0;
+  bool s3_lab_v_q = false, s4_lab_v_q = false, s5_lab_v_q = false, s6_lab_v_q = false,
+       s7_lab_v_q = false;
+  // the cell's sums, carried to S5 (products) and S6 (moments, activity)
+  std::uint32_t s2_m00_q = 0, s3_m00_q = 0, s4_m00_q = 0, s5_m00_q = 0, s6_m00_q = 0, s7_m00_q = 0;
+  std::uint32_t s2_sx_q = 0, s3_sx_q = 0, s4_sx_q = 0, s5_sx_q = 0, s6_sx_q = 0;
+  std::uint32_t s2_sy_q = 0, s3_sy_q = 0, s4_sy_q = 0, s5_sy_q = 0, s6_sy_q = 0;
+  std::uint32_t s6_pm10_q = 0, s6_pm01_q = 0;  // 4*cx*m00, 4*cy*m00 (formed in S5)
+  // The P RAMs' read data as they came (no reset in the RTL; reset() leaves them): P_a's of S2's
+  // read in S4, P_b's of S4's read in S6.
+  std::uint64_t s4_pa_q = 0;
+  std::uint64_t s6_pb_q = 0;
+  std::uint32_t s5_p_q = 0, s6_p_q = 0, s7_p_q = 0;  // P[x].parent (S4), the P_b read address
+  std::uint64_t s7_e_q = 0;                          // P[p], forwarded (S6)
+  bool s7_active_q = false;
+  std::uint32_t s7_m10_q = 0, s7_m01_q = 0;  // the cell's moments
   bool wr_prev_we_q = false;  // the P write decided in the clock before (the P RAMs' write port)
   std::uint32_t wr_prev_addr_q = 0;
   std::uint64_t wr_prev_data_q = 0;
   bool wr_prev2_we_q = false;  // the one decided two clocks ago
   std::uint32_t wr_prev2_addr_q = 0;
   std::uint64_t wr_prev2_data_q = 0;
+  bool wr_prev3_we_q = false;  // three clocks ago
+  std::uint32_t wr_prev3_addr_q = 0;
+  std::uint64_t wr_prev3_data_q = 0;
   // Registered write ports of the row buffer, the merge list and the free FIFO.
   bool lb_we_q = false;
   std::uint32_t lb_waddr_q = 0;
@@ -159,7 +171,7 @@ class bs_labeler {
   bs_sdp_ram<Desc> u_desc_q;
   bs_sdp_ram<std::uint32_t> u_end_q;  // {aborted, overrun, cell write pointer}
   bs_sdp_ram<std::uint32_t> u_lbuf;   // {valid, label}
-  bs_sdp_ram<std::uint64_t> u_p_a;    // parent (S1 uses no other field)
+  bs_sdp_ram<std::uint64_t> u_p_a;    // parent (S2's read uses no other field)
   bs_sdp_ram<std::uint64_t> u_p_b;
   bs_sdp_ram<Acc> u_acc;
   bs_sdp_ram<std::uint32_t> u_live;

@@ -261,8 +261,9 @@ module bs_labeler #(
   reg s1_v_q, s2_v_q, s3_v_q, s4_v_q, s5_v_q, s6_v_q, s7_v_q;
   reg [2:0] s1_op_q, s2_op_q, s3_op_q, s4_op_q, s5_op_q, s6_op_q, s7_op_q;
   reg [CB-1:0] s1_col_q, s2_col_q, s3_col_q, s4_col_q, s5_col_q, s6_col_q, s7_col_q;
-  // S2 registers the row buffer / list read data as they come (timing: RAM -> register, no
-  // logic); the label and its validity are selected from them in S2 (s2_lab, s2_lab_v)
+  // S2 registers the row buffer / list / cell FIFO read data as they come (timing: RAM ->
+  // register, no logic; no reset, see the always block below); the label and its validity are
+  // selected from them in S2 (s2_lab, s2_lab_v)
   reg [LB:0] s2_lb_q;
   reg [LB-1:0] s2_live_q, s2_mrg_q;
   reg [LB-1:0] s3_lab_q, s4_lab_q, s5_lab_q, s6_lab_q, s7_lab_q;
@@ -279,6 +280,11 @@ module bs_labeler #(
   // read in S4, P_b's of S4's read in S6. Assigned in their own always block below.
   reg [LB-1:0] s4_pa_q;
   reg [PW-1:0] s6_pb_q;
+  // S3's part of the first read's forwarding, for S4 (timing: S4 then compares with one write
+  // only): x hit one of the two writes that S4 sees as wr_prev2_*_q / wr_prev3_*_q, and the
+  // parent that write gave it (the newer one's when both hit)
+  reg s4_hit23_q;
+  reg [LB-1:0] s4_fwd23_q;
   reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
   reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
   reg s7_active_q;  // the cell at S7 is active
@@ -521,12 +527,14 @@ module bs_labeler #(
   // bits. The forwarded parent and the hit are formed from registers (kept: synthesis must not
   // fold them into the LUTs after the read data), so the P_a read data pass one 2:1 multiplexer
   // to the P_b read address (timing).
+  // The two older writes are compared in S3, a clock before they become wr_prev2_*_q and
+  // wr_prev3_*_q (s3_hit2, s3_hit3 -> s4_hit23_q, s4_fwd23_q), so S4 compares with the newest
+  // write only.
+  wire s3_hit2 = wr_prev_we_q && (wr_prev_addr_q == s3_lab_q);
+  wire s3_hit3 = wr_prev2_we_q && (wr_prev2_addr_q == s3_lab_q);
   (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
-  (* keep *) wire p1_hit2 = wr_prev2_we_q && (wr_prev2_addr_q == s4_lab_q);
-  (* keep *) wire p1_hit = p1_hit1 || p1_hit2 || (wr_prev3_we_q && wr_prev3_addr_q == s4_lab_q);
-  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] :
-                                    p1_hit2 ? wr_prev2_data_q[PW-1-:LB] :
-                                              wr_prev3_data_q[PW-1-:LB];
+  (* keep *) wire p1_hit = p1_hit1 || s4_hit23_q;
+  (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : s4_fwd23_q;
   wire [LB-1:0] p1_par = p1_hit ? p1_fwd : s4_pa_q;
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s6_p_q) ? wr_prev_data_q :
                      (wr_prev2_we_q && wr_prev2_addr_q == s6_p_q) ? wr_prev2_data_q :
@@ -1049,9 +1057,6 @@ module bs_labeler #(
       s5_col_q <= {CB{1'b0}};
       s6_col_q <= {CB{1'b0}};
       s7_col_q <= {CB{1'b0}};
-      s2_lb_q <= {(LB + 1) {1'b0}};
-      s2_live_q <= {LB{1'b0}};
-      s2_mrg_q <= {LB{1'b0}};
       s3_lab_q <= {LB{1'b0}};
       s4_lab_q <= {LB{1'b0}};
       s5_lab_q <= {LB{1'b0}};
@@ -1062,24 +1067,23 @@ module bs_labeler #(
       s5_lab_v_q <= 1'b0;
       s6_lab_v_q <= 1'b0;
       s7_lab_v_q <= 1'b0;
-      s2_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s3_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s4_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s5_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s6_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
       s7_m00_q <= {`BS_CELL_M00_BITS{1'b0}};
-      s2_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s3_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s4_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s5_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
       s6_sx_q <= {`BS_CELL_SX_BITS{1'b0}};
-      s2_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s3_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s4_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s5_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s6_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s6_pm10_q <= {PM_W{1'b0}};
       s6_pm01_q <= {PM_W{1'b0}};
+      s4_hit23_q <= 1'b0;
+      s4_fwd23_q <= {LB{1'b0}};
       s5_p_q <= {LB{1'b0}};
       s6_p_q <= {LB{1'b0}};
       s7_p_q <= {LB{1'b0}};
@@ -1176,12 +1180,6 @@ module bs_labeler #(
       s2_v_q <= s1_v_q && (s1_op_q != OP_FREE);
       s2_op_q <= s1_op_q;
       s2_col_q <= s1_col_q;
-      s2_lb_q <= lb_rdata;
-      s2_live_q <= live_rdata;
-      s2_mrg_q <= mrg_rdata;
-      s2_m00_q <= cf_rdata[CF_M00_LSB+:`BS_CELL_M00_BITS];
-      s2_sx_q <= cf_rdata[CF_SX_LSB+:`BS_CELL_SX_BITS];
-      s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
       s3_v_q <= s2_v_q;
       s3_op_q <= s2_op_q;
       s3_col_q <= s2_col_q;
@@ -1198,6 +1196,8 @@ module bs_labeler #(
       s4_m00_q <= s3_m00_q;
       s4_sx_q <= s3_sx_q;
       s4_sy_q <= s3_sy_q;
+      s4_hit23_q <= s3_hit2 || s3_hit3;
+      s4_fwd23_q <= s3_hit2 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
       s5_v_q <= s4_v_q;
       s5_op_q <= s4_op_q;
       s5_col_q <= s4_col_q;
@@ -1289,10 +1289,17 @@ module bs_labeler #(
     end
   end
 
-  // The P RAMs' read data as they come: no reset (they are used only with a valid pipeline
-  // stage, s4_v_q / s6_v_q), so that scripts/ecp5_outreg.py can move them into the DP16KD's
-  // output register.
+  // The RAMs' read data as they come: no reset (they are used only with a valid pipeline stage,
+  // s2_v_q, s4_v_q, s6_v_q, and the RAMs power up as zeros in simulation), so that
+  // scripts/ecp5_outreg.py can move them into the DP16KD's output register. (The merge list's
+  // read data also feed the FREE phase's free FIFO push, so that port keeps its fabric register.)
   always @(posedge clk) begin
+    s2_lb_q <= lb_rdata;
+    s2_live_q <= live_rdata;
+    s2_mrg_q <= mrg_rdata;
+    s2_m00_q <= cf_rdata[CF_M00_LSB+:`BS_CELL_M00_BITS];
+    s2_sx_q <= cf_rdata[CF_SX_LSB+:`BS_CELL_SX_BITS];
+    s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
     s4_pa_q <= pa_rdata;
     s6_pb_q <= pb_rdata;
   end

@@ -106,12 +106,14 @@ void bs_labeler::reset() {
   s1_v_q = s2_v_q = s3_v_q = s4_v_q = s5_v_q = s6_v_q = s7_v_q = false;
   s1_op_q = s2_op_q = s3_op_q = s4_op_q = s5_op_q = s6_op_q = s7_op_q = OP_CELL;
   s1_col_q = s2_col_q = s3_col_q = s4_col_q = s5_col_q = s6_col_q = s7_col_q = 0;
-  s2_lb_q = s2_live_q = s2_mrg_q = 0;
   s3_lab_q = s4_lab_q = s5_lab_q = s6_lab_q = s7_lab_q = 0;
   s3_lab_v_q = s4_lab_v_q = s5_lab_v_q = s6_lab_v_q = s7_lab_v_q = false;
-  s2_m00_q = s3_m00_q = s4_m00_q = s5_m00_q = s6_m00_q = s7_m00_q = 0;
-  s2_sx_q = s3_sx_q = s4_sx_q = s5_sx_q = s6_sx_q = 0;
-  s2_sy_q = s3_sy_q = s4_sy_q = s5_sy_q = s6_sy_q = 0;
+  // the S0 read data (s2_lb_q, s2_live_q, s2_mrg_q, s2_m00_q, s2_sx_q, s2_sy_q) have no reset
+  s3_m00_q = s4_m00_q = s5_m00_q = s6_m00_q = s7_m00_q = 0;
+  s3_sx_q = s4_sx_q = s5_sx_q = s6_sx_q = 0;
+  s3_sy_q = s4_sy_q = s5_sy_q = s6_sy_q = 0;
+  s4_hit23_q = false;
+  s4_fwd23_q = 0;
   s6_pm10_q = s6_pm01_q = 0;
   // s4_pa_q and s6_pb_q have no reset (as in the RTL)
   s5_p_q = s6_p_q = s7_p_q = 0;
@@ -173,7 +175,14 @@ void bs_labeler::step(const Inputs& in) {
   };
   // P_a holds only the parent field (the only one its read uses), P_b the whole entry
   const std::uint64_t pa_entry = s4_pa_q << (1 + cb_);
-  const std::uint64_t p1 = fwd(s4_lab_q, pa_entry);
+  // the first read: the two older writes compared in S3 (s4_hit23_q, s4_fwd23_q, as the RTL
+  // forms them for timing), the newest in S4
+  const bool s3_hit2 = wr_prev_we_q && wr_prev_addr_q == s3_lab_q;
+  const bool s3_hit3 = wr_prev2_we_q && wr_prev2_addr_q == s3_lab_q;
+  const bool p1_hit1 = wr_prev_we_q && wr_prev_addr_q == s4_lab_q;
+  const std::uint64_t p1 =
+      p1_hit1 ? wr_prev_data_q
+              : (s4_hit23_q ? static_cast<std::uint64_t>(s4_fwd23_q) << (1 + cb_) : pa_entry);
   const std::uint64_t p2 = fwd(s6_p_q, s6_pb_q);
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S7: the registered e, forwarded from the write of the clock before when that write hit the
@@ -755,6 +764,9 @@ void bs_labeler::step(const Inputs& in) {
   s4_sx_q = s3_sx_q;
   s4_sy_q = s3_sy_q;
   s4_pa_q = pa_rdata;
+  s4_hit23_q = s3_hit2 || s3_hit3;
+  s4_fwd23_q = static_cast<std::uint32_t>(
+      ((s3_hit2 ? wr_prev_data_q : wr_prev2_data_q) >> (1 + cb_)) & lmask_);
   s3_v_q = s2_v_q;
   s3_op_q = s2_op_q;
   s3_col_q = s2_col_q;

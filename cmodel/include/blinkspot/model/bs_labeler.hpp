@@ -118,7 +118,8 @@ class bs_labeler {
                 s7_op_q = 0;
   std::uint32_t s1_col_q = 0, s2_col_q = 0, s3_col_q = 0, s4_col_q = 0, s5_col_q = 0, s6_col_q = 0,
                 s7_col_q = 0;
-  std::uint32_t s2_lb_q = 0, s2_live_q = 0, s2_mrg_q = 0;  // S0 read data, registered as they came
+  // S0 read data, registered as they came (no reset in the RTL; reset() leaves them)
+  std::uint32_t s2_lb_q = 0, s2_live_q = 0, s2_mrg_q = 0;
   std::uint32_t s3_lab_q = 0, s4_lab_q = 0, s5_lab_q = 0, s6_lab_q = 0, s7_lab_q = 0;
   bool s3_lab_v_q = false, s4_lab_v_q = false, s5_lab_v_q = false, s6_lab_v_q = false,
        s7_lab_v_q = false;
@@ -131,6 +132,9 @@ class bs_labeler {
   // read in S4, P_b's of S4's read in S6.
   std::uint64_t s4_pa_q = 0;
   std::uint64_t s6_pb_q = 0;
+  // S3's part of the first read's forwarding (the writes S4 sees as wr_prev2 / wr_prev3)
+  bool s4_hit23_q = false;
+  std::uint32_t s4_fwd23_q = 0;
   std::uint32_t s5_p_q = 0, s6_p_q = 0, s7_p_q = 0;  // P[x].parent (S4), the P_b read address
   std::uint64_t s7_e_q = 0;                          // P[p], forwarded (S6)
   bool s7_active_q = false;

@@ -1582,7 +1582,7 @@ module bs_labeler #(
 `endif
 `ifdef BS_LABELER_RECYCLE_COVER
       // three cell rows (run.sh labeler_recycle): a label taken back from the free FIFO, the
-      // reuse of a completed region's label within its frame (reached at clock 43)
+      // reuse of a completed region's label within its frame (reached at clock 55)
       cover (f_alloc && alloc_pop);
 `endif
 `ifdef BS_LABELER_FREE_PUSH_COVER

@@ -264,7 +264,9 @@ STEPS = [
      "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.2, 7.78 ns"),
     ("session 11: the same synthesizable RTL (session 10 added formal-only ports and checks under `ifdef FORMAL`; the sources without FORMAL preprocess identically) but a different ABC9 netlist, 3074 instead of 3342 LUT4; median of 10 seeds", "129.5 MHz",
      "u_labeler.u_merge.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.72 ns"),
-    ("session 14: `bs_crc32` in two stages with its XOR trees as three kept LUT4 levels (T3 one clock later); the record builder's room comparisons and next thresholds from registers; the cell accumulator's `lb_q` without a reset (so that `OUTREG=1` can absorb it; not used for this row); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 14: `bs_crc32` in two stages with its XOR trees as three kept LUT4 levels (T3 one clock later); the record builder's room comparisons and next thresholds from registers; the cell accumulator's `lb_q` without a reset (so that `OUTREG=1` can absorb it; not used for this row); median of 10 seeds", "127.4 MHz",
+     "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.1, 7.85 ns"),
+    ("session 15: the labeler's fifth timing round (docs/labeler.md): every RAM read registered before its logic (the P_a read one stage later, from registers; P_a and P_b read data registered, forwarded over three writes; three pipeline stages, 9 clocks more per cell row); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -572,6 +574,20 @@ lines.append("-> P_b address, list read -> P_a address, 7.8-8.0 ns) set the Fmax
 lines.append("ceiling above predicts, and what would remove them is the labeler's redesign of docs/labeler.md")
 lines.append("(a register after each RAM read that feeds logic, which `OUTREG=1` then takes into the DP16KD,")
 lines.append("and two clocks per cell in the scan's S4), not done.\n")
+lines.append("Session 15 (2026-12-13, same machine): the labeler's RAM paths. Every RAM read of the labeler")
+lines.append("now feeds a register before any logic: the P_a read is issued a stage later from the registered")
+lines.append("row buffer / list data, the P_a and P_b read data are registered as they come and forwarded")
+lines.append("a clock later over the three writes a read then misses, and the first read's two older")
+lines.append("comparisons are made a clock early (docs/labeler.md, Timing, fifth round; the same regions in")
+lines.append("the same order, three pipeline stages and 9 clocks more per cell row, every latency bound 3-9")
+lines.append("clocks later, the envelope of back-to-back frames W >= 80 instead of 56). The labeler alone")
+lines.append("(seeds 1-3, out of context) went from 124.8 to 142.8 MHz after the first step; the whole")
+lines.append("design (this run, seeds 1-10) from 127.4 to the median above. Its worst paths are no longer one")
+lines.append("kind: in 5 of the 10 placements the record builder's room thresholds (`thr_*_q` -> comparison")
+lines.append("with the output FIFO's free count -> commit -> next threshold), in 2 the accumulator read ->")
+lines.append("REGION item registers, in one each the fold (`facc_q` -> run totals), the first read's newest")
+lines.append("forwarding comparison -> P_b read address, and the cell write pointer -> the end queue (a")
+lines.append("distributed RAM).\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
 lines.append("Command: `" + ("OUTREG=1 " if outreg_summary else "") + "SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")

@@ -64,11 +64,11 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
     # the properties through that exhaustion, 41 clocks: more than 10 minutes of one core, so out of
     # the CI run (scripts/formal_deep.sh runs it)
     list(APPEND checks "bs_labeler_formal_w32_exhaustion_bmc_41_clocks labeler_w32 41 bmc")
-    # label reuse within a frame (three cell rows): reached at clock 43, and the properties
+    # label reuse within a frame (three cell rows): reached at clock 55, and the properties
     # through it
     list(APPEND checks
-         "bs_labeler_formal_recycle_reaches_label_reuse_cover_44_clocks labeler_recycle 44 cover"
-         "bs_labeler_formal_recycle_label_reuse_bmc_46_clocks labeler_recycle 46 bmc")
+         "bs_labeler_formal_recycle_reaches_label_reuse_cover_56_clocks labeler_recycle 56 cover"
+         "bs_labeler_formal_recycle_label_reuse_bmc_58_clocks labeler_recycle 58 bmc")
   endif()
   foreach(entry ${checks})
     separate_arguments(entry)
@@ -81,11 +81,12 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
                          FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 600)
   endforeach()
   if(BLINKSPOT_WITH_DEEP_FORMAL)
-    # about 10 minutes of one core (z3's time per clock grows past clock 30)
-    set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_41_clocks PROPERTIES TIMEOUT 3600)
-    # the reuse bmc: 21 CPU-minutes on the Zen 4 machine of session 11 (z3 near 3 minutes a clock
-    # at its end), so an hour
-    set_tests_properties(bs_labeler_formal_recycle_label_reuse_bmc_46_clocks PROPERTIES TIMEOUT 3600)
+    # at 35 clocks about 10 minutes of one core (z3's time per clock grows past clock 30); the
+    # 41 clocks since session 15's three pipeline stages have not been timed yet
+    set_tests_properties(bs_labeler_formal_w32_exhaustion_bmc_41_clocks PROPERTIES TIMEOUT 7200)
+    # the reuse bmc: 21 CPU-minutes at 46 clocks on the Zen 4 machine of session 11 (z3 near 3
+    # minutes a clock at its end); 58 clocks since session 15, not timed yet: four hours
+    set_tests_properties(bs_labeler_formal_recycle_label_reuse_bmc_58_clocks PROPERTIES TIMEOUT 14400)
   endif()
   # The checks can fail: each planted bug must make its check fail with an assertion and a
   # counterexample trace (mutate.sh CHECK RTL WORK FILE SED DEPTH).

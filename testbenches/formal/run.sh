@@ -73,7 +73,7 @@ case "$check" in
       # one frame of three cell rows: a region of row 0 completes and its label is freed, and
       # row 2 takes it back from the free FIFO (label reuse within a frame)
       params="-set MAX_WIDTH 16 -set MAX_HEIGHT 12 -set MAX_LABELS 4"
-      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_RECYCLE_COVER"; depth=46
+      defines="$defines -DBS_LABELER_FORMAL_ONE_FRAME -DBS_LABELER_RECYCLE_COVER"; depth=58
     fi
     if [ "$check" = labeler_w32 ]; then
       params="-set MAX_WIDTH 32 -set MAX_HEIGHT 8 -set MAX_LABELS 4"

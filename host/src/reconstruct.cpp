@@ -19,6 +19,7 @@
 #include "blinkspot/host/patterns.hpp"
 #include "blinkspot/host/record_reader.hpp"
 #include "blinkspot/host/select.hpp"
+#include "blinkspot/host/track_batch.hpp"
 #include "blinkspot/host/triangulation.hpp"
 
 namespace blinkspot::host {
@@ -255,19 +256,9 @@ class VotePool {
   std::vector<VoteCursor, LineAllocator<VoteCursor>> blocks_;
 };
 
-// On cache-line boundaries, its fields in the order of use: the matching reads the first line,
-// the blink-state step the second.
+// A track's blink-state part (Eq. 4.18-4.20), by track slot; its motion part (what the
+// matching reads and moves) is in its column's ColumnTracks. On cache-line boundaries, two lines.
 struct alignas(64) Track {
-  double y = 0.0;   // last undistorted Y
-  double vy = 0.0;  // velocity along the column, pixels per frame
-  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
-  // an established track (MatchFrame::established_gate).
-  double gate = 0.0;
-  std::int64_t last_frame = kNever;
-  // The observation before the current one (to pick up the end-bit size retroactively).
-  std::int64_t prev_frame = kNever;
-  double last_size = 0.0;
-  double prev_size = 0.0;
   // Reference sizes at the latest start-bit and end-bit frames (Eq. 4.18).
   double small_ref = 0.0;
   double large_ref = 0.0;
@@ -282,6 +273,65 @@ struct alignas(64) Track {
   // packed word may hold states older than Q frames: last, apart from the fields above).
   std::array<std::int8_t, kMaxIdBits + 2> bit{};
   std::array<std::int64_t, kMaxIdBits + 2> bit_frame{};
+};
+static_assert(sizeof(Track) == 128);
+
+// The live tracks of one column, in the order of their last Y (after each frame's matching), as
+// arrays of their motion fields (structure of arrays): the matching's passes over a column read
+// and write them in that order, and the usual case, each spot continuing the track at its own
+// place, runs over contiguous entries (a slot's blink-state part stays in `Track`).
+struct ColumnTracks {
+  std::vector<int> id;     // the track slot
+  std::vector<double> y;   // last undistorted Y
+  std::vector<double> vy;  // velocity along the column, pixels per frame
+  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
+  // an established track (MatchFrame::established_gate).
+  std::vector<double> gate;
+  // The latest observation's frame and size (which the next frame's blink-state step receives
+  // as the one before: the end-bit size picked up retroactively), and the frame of the one
+  // before it (T19: kNever while the track has been seen once).
+  std::vector<double> last_size;
+  std::vector<std::int64_t> last_frame, prev_frame;
+  // One entry, to move it (the list's sorts and its compaction).
+  struct Entry {
+    int id;
+    double y, vy, gate, last_size;
+    std::int64_t last_frame, prev_frame;
+  };
+  std::size_t size() const { return id.size(); }
+  Entry get(std::size_t a) const {
+    return {id[a], y[a], vy[a], gate[a], last_size[a], last_frame[a], prev_frame[a]};
+  }
+  void set(std::size_t a, const Entry& e) {
+    id[a] = e.id;
+    y[a] = e.y;
+    vy[a] = e.vy;
+    gate[a] = e.gate;
+    last_size[a] = e.last_size;
+    last_frame[a] = e.last_frame;
+    prev_frame[a] = e.prev_frame;
+  }
+  void push(const Entry& e) {
+    resize(size() + 1);
+    set(size() - 1, e);
+  }
+  void resize(std::size_t n) {
+    id.resize(n);
+    for (auto* v : {&y, &vy, &gate, &last_size}) v->resize(n);
+    last_frame.resize(n);
+    prev_frame.resize(n);
+  }
+  // The arrays' storage, as local pointers for a pass (the byte stores to the regions' records
+  // would otherwise reload each vector's own); valid until the next push() or resize().
+  struct View {
+    int* id;
+    double *y, *vy, *gate, *last_size;
+    std::int64_t *last_frame, *prev_frame;
+  };
+  View view() {
+    return {id.data(),        y.data(),          vy.data(),        gate.data(),
+            last_size.data(), last_frame.data(), prev_frame.data()};
+  }
 };
 
 // What finalize() needs of a region from its own frame, as one record.
@@ -418,7 +468,7 @@ struct Reconstructor::Impl {
   std::int64_t cycle_start = kNever;  // of the current frame (τ known)
   std::size_t cycle_slot = 0;
   std::vector<int> free_tracks;
-  std::vector<std::vector<int>> column_tracks;  // live tracks per column, sorted by y
+  std::vector<ColumnTracks> column_tracks;  // live tracks per column, sorted by y
   // Frames waiting for their future frames: a ring of K_f + 1 slots.
   std::vector<PendingFrame> pending;
   std::size_t pending_head = 0, pending_count = 0;
@@ -445,12 +495,13 @@ struct Reconstructor::Impl {
   // claim_d). cand_y has a sentinel on each side (-inf before the first, +inf after the last),
   // so that spots_continue_in_place() needs no case for the column's ends.
   std::vector<double> cand_y, cand_gate, cand_claim_d;
-  std::vector<int> cand_id, cand_claim;
+  std::vector<std::uint8_t> track_flags;  // move_tracks()'s, for the column being matched
+  std::vector<int> cand_pos, cand_claim;
   struct Candidates {
     double* y;  // y[-1] and y[n] are the sentinels
     double* gate;
     double* claim_d;
-    int* id;
+    int* pos;  // the candidate's entry in its column's ColumnTracks
     int* claim;
   };
   // Per column of the frame being tracked: whether one of its regions is kept from continuing a
@@ -709,8 +760,6 @@ struct Reconstructor::Impl {
     std::fill_n(cycle_states.begin() + static_cast<std::ptrdiff_t>(id * cycle_slots), cycle_slots,
                 CycleStates{});
     Track& t = tracks[id];
-    t.vy = 0.0;
-    t.last_frame = t.prev_frame = kNever;
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
     t.bit_frame.fill(kNever);
@@ -839,10 +888,14 @@ struct Reconstructor::Impl {
 
   // The blink state, reference sizes and blink word of a matched region (its track's state
   // after Eq. 4.18-4.20 and T13, T17, T18), right after the matching has moved the track to it.
-  // `kOrder`: f.tau's FrameOrder; `t`: the region's track (s.track), located once by the caller.
+  // `kOrder`: f.tau's FrameOrder; `t`: the region's track (s.track), located once by the caller;
+  // `prev_frame`, `prev_size`: the track's observation before this one (ColumnTracks).
   template <FrameOrder kOrder>
-  void update_blink_state(WorkSpot& s, Track& t, const BlinkFrame& f) {
+  void update_blink_state(WorkSpot& s, Track& t, std::int64_t prev_frame, double prev_size,
+                          const BlinkFrame& f) {
     if constexpr (kOrder == FrameOrder::kUnknown) {
+      (void)prev_frame;
+      (void)prev_size;
       s.obs = static_cast<std::int8_t>(kNoCheck);
       s.q = kNone;
       return;
@@ -884,8 +937,8 @@ struct Reconstructor::Impl {
         t.small_frame = kk;
       }
       // The frame before a start bit is an end bit, also when τ was only now acquired.
-      if (t.prev_frame == kk - 1 && t.large_frame != kk - 1 && f.large_sizes.ok(t.prev_size)) {
-        t.large_ref = t.prev_size;
+      if (prev_frame == kk - 1 && t.large_frame != kk - 1 && f.large_sizes.ok(prev_size)) {
+        t.large_ref = prev_size;
         t.large_frame = kk - 1;
       }
     } else if constexpr (end) {
@@ -977,9 +1030,12 @@ struct Reconstructor::Impl {
   template <FrameOrder kOrder>
   // `in_place`: spots_continue_in_place() held, and spot i continues candidate i (its `track` is
   // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
+  // `aligned`: in_place, and candidate i is entry i of the column's list (every track of it a
+  // candidate, in its order): then the tracks' motion is updated in one batch (move_tracks()).
+  // `ys`: the spots' undistorted Y, in the order of `spots`.
   ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
-                          bool in_place) {
-    std::vector<int>& list = column_tracks[col];
+                          bool in_place, bool aligned, const double* ys) {
+    ColumnTracks& list = column_tracks[col];
     WorkSpot* const ws = work.data();
     const std::int64_t kk = mf.k;
     const double shift_limit = mf.shift_limit;  // T19
@@ -992,43 +1048,77 @@ struct Reconstructor::Impl {
     const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
     const double established_gate = mf.established_gate;
     const double first_gate = mf.theta_g;
+    ColumnTracks::View lv = list.view();
+    if (aligned) {
+      // Spot i on entry i: the motion fields of the column's first ns entries as a batch
+      // (four or eight per step), then each region's blink state.
+      track_flags.resize(ns);
+      std::uint8_t* const flags = track_flags.data();
+      move_tracks(ns, ys, cd.y, {lv.y, lv.vy, lv.gate, lv.last_frame, lv.prev_frame}, kk, gain,
+                  shift_limit, established_gate, kNever, flags);
+      for (std::size_t i = 0; i < ns; ++i) {
+        WorkSpot& s = ws[spots.b[i]];
+        s.track = lv.id[i];
+        s.shifted = (flags[i] & kTrackShifted) != 0;
+        Track& t = tracks[static_cast<std::size_t>(s.track)];
+        if (flags[i] & kTrackResumed) t.seen_since = kk;
+        const double prev_size = lv.last_size[i];
+        lv.last_size[i] = s.size;
+        update_blink_state<kOrder>(s, t, lv.prev_frame[i], prev_size, bf);
+        const int v = s.q;
+        if (v == kNone) {
+          ids.complete = false;
+          continue;
+        }
+        const int key = v * row_order;
+        if (key <= last_key) ids.monotone = false;
+        last_key = key;
+      }
+      return ids;
+    }
     for (std::size_t i = 0; i < ns; ++i) {
       WorkSpot& s = ws[spots.b[i]];
       const int candidate = in_place ? static_cast<int>(i) : s.track;
-      // The region's track, located once (new_track() may move the tracks: after it, again).
+      // The region's track, located once (new_track() may move the tracks: after it, again),
+      // and its entry in the column's list.
       Track* tp;
+      std::size_t p;
       if (candidate != kNone) {
         const std::size_t c = static_cast<std::size_t>(candidate);
-        s.track = cd.id[c];
+        p = static_cast<std::size_t>(cd.pos[c]);
+        s.track = lv.id[p];
         tp = &tracks[static_cast<std::size_t>(s.track)];
-        Track& t = *tp;
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && t.prev_frame != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && lv.prev_frame[p] != kNever;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
-        const std::int64_t dt = kk - t.last_frame;
-        const double step = dt == 1 ? s.uy - t.y : (s.uy - t.y) / static_cast<double>(dt);
-        t.vy += gain * (step - t.vy);
-        if (dt != 1) t.seen_since = kk;
+        const std::int64_t dt = kk - lv.last_frame[p];
+        const double ty = lv.y[p];
+        const double step = dt == 1 ? s.uy - ty : (s.uy - ty) / static_cast<double>(dt);
+        lv.vy[p] += gain * (step - lv.vy[p]);
+        if (dt != 1) tp->seen_since = kk;
         // A candidate has a last frame, which becomes its prev_frame below.
-        t.gate = established_gate;
+        lv.gate[p] = established_gate;
       } else {
         s.track = new_track();
-        list.push_back(s.track);
+        p = list.size();
+        // (Its prev_frame stays kNever below; its sizes are read only after a frame with one.)
+        list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, kNever});
+        lv = list.view();
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
-        tp->gate = first_gate;  // (its prev_frame stays kNever below)
       }
       Track& t = *tp;
-      t.y = s.uy;
-      t.prev_frame = t.last_frame;
-      t.prev_size = t.last_size;
-      t.last_frame = kk;
-      t.last_size = s.size;
+      const std::int64_t prev_frame = lv.last_frame[p];
+      const double prev_size = lv.last_size[p];
+      lv.y[p] = s.uy;
+      lv.prev_frame[p] = prev_frame;
+      lv.last_frame[p] = kk;
+      lv.last_size[p] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
-      update_blink_state<kOrder>(s, t, bf);
+      update_blink_state<kOrder>(s, t, prev_frame, prev_size, bf);
       const int v = s.q;
       if (v == kNone) {
         ids.complete = false;
@@ -1047,7 +1137,7 @@ struct Reconstructor::Impl {
                          const int* spots_end, const double* ys) {
     const Span spots{spots_begin, spots_end};
     const std::size_t spots_count = static_cast<std::size_t>(spots_end - spots_begin);
-    std::vector<int>& list = column_tracks[col];
+    ColumnTracks& list = column_tracks[col];
     // The frame's constants in locals: the stores to the tracks, candidates and regions below
     // would otherwise reload them for each one.
     const std::int64_t kk = mf.k;
@@ -1059,43 +1149,60 @@ struct Reconstructor::Impl {
     if (cand_y.size() < list.size() + 2) {
       cand_y.resize(list.size() + 2);
       for (auto* v : {&cand_gate, &cand_claim_d}) v->resize(list.size());
-      for (auto* v : {&cand_id, &cand_claim}) v->resize(list.size());
+      for (auto* v : {&cand_pos, &cand_claim}) v->resize(list.size());
       cand_y[0] = -std::numeric_limits<double>::infinity();
     }
-    const Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_id.data(),
+    const Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_pos.data(),
                         cand_claim.data()};
     std::size_t nt = 0;
     std::size_t w = 0;
     // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
     bool unsorted = false;
     double last_y = -std::numeric_limits<double>::infinity();
-    {
+    // Usually every track of the list is a candidate: their predictions in one batch.
+    const bool all = predict_tracks(list.size(), list.last_frame.data(), list.y.data(),
+                                    list.vy.data(), kk, gap_max, predict, cd.y, unsorted);
+    // Candidate a is entry a then: `pos` is written only where it is read (the sort below, and
+    // the update of a column not matched in place).
+    bool pos_written = !all;
+    const auto write_pos = [&] {
+      for (std::size_t a = 0; a < nt; ++a) cd.pos[a] = static_cast<int>(a);
+      pos_written = true;
+    };
+    if (all) {
+      nt = w = list.size();
+      std::copy(list.gate.begin(), list.gate.end(), cd.gate);
+      if (unsorted) write_pos();
+    } else {
+      unsorted = false;
       // Through local pointers (the stores to the candidates and the list would otherwise reload
       // the vectors' own).
-      int* const ls = list.data();
       const std::size_t nl = list.size();
-      const Track* const tr = tracks.data();
+      const std::int64_t* const lf = list.last_frame.data();
+      const double* const ly_ = list.y.data();
+      const double* const lvy = list.vy.data();
+      const double* const lg = list.gate.data();
       for (std::size_t a = 0; a < nl; ++a) {
-        const int id = ls[a];
-        const Track& t = tr[id];
-        const std::int64_t age = kk - t.last_frame;
+        const std::int64_t age = kk - lf[a];
         if (age > keep) {
-          free_tracks.push_back(id);
+          free_tracks.push_back(list.id[a]);
           continue;
         }
-        ls[w++] = id;
+        // The list closes up behind a forgotten track (rare: else every entry stays).
+        if (w != a) list.set(w, list.get(a));
         if (age <= gap_max) {
-          cd.id[nt] = id;
-          const double y = predict ? t.y + t.vy * static_cast<double>(age) : t.y;
+          cd.pos[nt] = static_cast<int>(w);
+          const double y = predict ? ly_[a] + lvy[a] * static_cast<double>(age) : ly_[a];
           unsorted |= last_y > y;
           last_y = y;
           cd.y[nt] = y;
-          cd.gate[nt] = t.gate;
+          cd.gate[nt] = lg[a];
           ++nt;
         }
+        ++w;
       }
     }
-    list.resize(w);
+    if (w != list.size()) list.resize(w);
     // The merge below walks both lists in Y order, so the candidates must be in the order of
     // their *predicted* Y: a track whose velocity estimate came from a jump (or that was last
     // seen frames ago) can predict past its neighbours, and left in track order it stopped the
@@ -1104,16 +1211,16 @@ struct Reconstructor::Impl {
     for (std::size_t a = unsorted ? 1 : nt; a < nt; ++a) {
       if (!(cd.y[a - 1] > cd.y[a])) continue;  // in place: no copy
       const double y = cd.y[a], gate = cd.gate[a];
-      const int id = cd.id[a];
+      const int pos = cd.pos[a];
       std::size_t b = a;
       for (; b > 0 && cd.y[b - 1] > y; --b) {
         cd.y[b] = cd.y[b - 1];
         cd.gate[b] = cd.gate[b - 1];
-        cd.id[b] = cd.id[b - 1];
+        cd.pos[b] = cd.pos[b - 1];
       }
       cd.y[b] = y;
       cd.gate[b] = gate;
-      cd.id[b] = id;
+      cd.pos[b] = pos;
     }
     cd.y[nt] = std::numeric_limits<double>::infinity();
     const double merged_size = mf.merged_size;  // T16
@@ -1121,44 +1228,45 @@ struct Reconstructor::Impl {
     const bool in_place = !col_excluded[static_cast<std::size_t>(col)] &&
                           spots_continue_in_place(ys, spots_count, cd.y, cd.gate, nt);
     if (!in_place) merge(spots, cd, nt, merged_size);
+    const bool aligned = in_place && all && !unsorted;
+    if (!aligned && !pos_written) write_pos();
     ColumnIds ids;
     switch (mf.order) {
       case FrameOrder::kUnknown:
-        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place);
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place, aligned, ys);
         break;
       case FrameOrder::kStart:
-        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place);
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place, aligned, ys);
         break;
       case FrameOrder::kEnd:
-        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place);
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place, aligned, ys);
         break;
       case FrameOrder::kId:
-        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place);
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place, aligned, ys);
         break;
     }
     // The list is already in the order of the tracks' new Y when every track of it was a
     // candidate, the candidates were in its order, and each took the next spot in Y order.
     if (in_place && !unsorted && nt == list.size() && nt == spots_count) return ids;
     // Insertion sort by y: the order changes little from frame to frame.
-    const Track* const tr = tracks.data();
-    int* const ls = list.data();
+    const double* const ys_ = list.y.data();
     const std::size_t nl = list.size();
     // `top`: the largest y of the sorted prefix, held across the loop (an insertion below it
     // leaves it at the prefix's end).
-    double top = nl > 0 ? tr[ls[0]].y : 0.0;
+    double top = nl > 0 ? ys_[0] : 0.0;
     for (std::size_t a = 1; a < nl; ++a) {
-      const int id = ls[a];
-      const double y = tr[id].y;
+      const double y = ys_[a];
       if (!(top > y)) {
         top = y;
         continue;
       }
+      const ColumnTracks::Entry e = list.get(a);
       std::size_t b = a;
-      while (b > 0 && tr[ls[b - 1]].y > y) {
-        ls[b] = ls[b - 1];
+      while (b > 0 && ys_[b - 1] > y) {
+        list.set(b, list.get(b - 1));
         --b;
       }
-      ls[b] = id;
+      list.set(b, e);
     }
     return ids;
   }
@@ -1723,8 +1831,8 @@ struct Reconstructor::Impl {
     med_small = med_large = 0;
     med_rows_large = 0;
     for (auto& l : column_tracks) {
-      for (int id : l) free_tracks.push_back(id);
-      l.clear();
+      for (int id : l.id) free_tracks.push_back(id);
+      l.resize(0);
     }
   }
 };

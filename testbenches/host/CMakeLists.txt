@@ -4,6 +4,7 @@ blinkspot_catch_test(NAME test_host_patterns SOURCES test_patterns.cpp LIBS blin
 blinkspot_catch_test(NAME test_host_decode SOURCES test_decode.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_batches SOURCES test_batches.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_column_match SOURCES test_column_match.cpp LIBS blinkspot_host)
+blinkspot_catch_test(NAME test_host_track_batch SOURCES test_track_batch.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_record_reader SOURCES test_record_reader.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_triangulation SOURCES test_triangulation.cpp LIBS blinkspot_host)
 blinkspot_catch_test(NAME test_host_config_output SOURCES test_config_output.cpp LIBS blinkspot_host)

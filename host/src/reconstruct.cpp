@@ -495,7 +495,6 @@ struct Reconstructor::Impl {
   // claim_d). cand_y has a sentinel on each side (-inf before the first, +inf after the last),
   // so that spots_continue_in_place() needs no case for the column's ends.
   std::vector<double> cand_y, cand_gate, cand_claim_d;
-  std::vector<std::uint8_t> track_flags;  // move_tracks()'s, for the column being matched
   std::vector<int> cand_pos, cand_claim;
   struct Candidates {
     double* y;  // y[-1] and y[n] are the sentinels
@@ -889,12 +888,13 @@ struct Reconstructor::Impl {
   // The blink state, reference sizes and blink word of a matched region (its track's state
   // after Eq. 4.18-4.20 and T13, T17, T18), right after the matching has moved the track to it.
   // `kOrder`: f.tau's FrameOrder; `t`: the region's track (s.track), located once by the caller;
-  // `prev_frame`, `prev_size`: the track's observation before this one (ColumnTracks).
+  // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
+  // `prev_size` its size.
   template <FrameOrder kOrder>
-  void update_blink_state(WorkSpot& s, Track& t, std::int64_t prev_frame, double prev_size,
+  void update_blink_state(WorkSpot& s, Track& t, bool seen_before, double prev_size,
                           const BlinkFrame& f) {
     if constexpr (kOrder == FrameOrder::kUnknown) {
-      (void)prev_frame;
+      (void)seen_before;
       (void)prev_size;
       s.obs = static_cast<std::int8_t>(kNoCheck);
       s.q = kNone;
@@ -937,7 +937,7 @@ struct Reconstructor::Impl {
         t.small_frame = kk;
       }
       // The frame before a start bit is an end bit, also when τ was only now acquired.
-      if (prev_frame == kk - 1 && t.large_frame != kk - 1 && f.large_sizes.ok(prev_size)) {
+      if (seen_before && t.large_frame != kk - 1 && f.large_sizes.ok(prev_size)) {
         t.large_ref = prev_size;
         t.large_frame = kk - 1;
       }
@@ -1031,7 +1031,7 @@ struct Reconstructor::Impl {
   // `in_place`: spots_continue_in_place() held, and spot i continues candidate i (its `track` is
   // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
   // `aligned`: in_place, and candidate i is entry i of the column's list (every track of it a
-  // candidate, in its order): then the tracks' motion is updated in one batch (move_tracks()).
+  // candidate, in its order): then spot i updates entry i, without the candidates' `pos`.
   // `ys`: the spots' undistorted Y, in the order of `spots`.
   ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
                           bool in_place, bool aligned, const double* ys) {
@@ -1050,21 +1050,30 @@ struct Reconstructor::Impl {
     const double first_gate = mf.theta_g;
     ColumnTracks::View lv = list.view();
     if (aligned) {
-      // Spot i on entry i: the motion fields of the column's first ns entries as a batch
-      // (four or eight per step), then each region's blink state.
-      track_flags.resize(ns);
-      std::uint8_t* const flags = track_flags.data();
-      move_tracks(ns, ys, cd.y, {lv.y, lv.vy, lv.gate, lv.last_frame, lv.prev_frame}, kk, gain,
-                  shift_limit, established_gate, kNever, flags);
+      // Spot i on entry i: no candidate index to follow, the entries in order.
+      Track* const tr = tracks.data();  // (no new track here)
+      const double* const cy = cd.y;
       for (std::size_t i = 0; i < ns; ++i) {
         WorkSpot& s = ws[spots.b[i]];
-        s.track = lv.id[i];
-        s.shifted = (flags[i] & kTrackShifted) != 0;
-        Track& t = tracks[static_cast<std::size_t>(s.track)];
-        if (flags[i] & kTrackResumed) t.seen_since = kk;
+        const int id = lv.id[i];
+        s.track = id;
+        Track& t = tr[static_cast<std::size_t>(id)];
+        // As below, with entry i for the candidate's entry.
+        const double uy = ys[i];
+        const std::int64_t last = lv.last_frame[i];
+        s.shifted = std::fabs(uy - cy[i]) > shift_limit && lv.prev_frame[i] != kNever;
+        const std::int64_t dt = kk - last;
+        const double ty = lv.y[i];
+        const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
+        lv.vy[i] += gain * (step - lv.vy[i]);
+        if (dt != 1) t.seen_since = kk;
+        lv.gate[i] = established_gate;
+        lv.y[i] = uy;
+        lv.prev_frame[i] = last;
+        lv.last_frame[i] = kk;
         const double prev_size = lv.last_size[i];
         lv.last_size[i] = s.size;
-        update_blink_state<kOrder>(s, t, lv.prev_frame[i], prev_size, bf);
+        update_blink_state<kOrder>(s, t, dt == 1, prev_size, bf);
         const int v = s.q;
         if (v == kNone) {
           ids.complete = false;
@@ -1118,7 +1127,7 @@ struct Reconstructor::Impl {
       lv.last_size[p] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
-      update_blink_state<kOrder>(s, t, prev_frame, prev_size, bf);
+      update_blink_state<kOrder>(s, t, prev_frame == kk - 1, prev_size, bf);
       const int v = s.q;
       if (v == kNone) {
         ids.complete = false;

@@ -1161,8 +1161,8 @@ struct Reconstructor::Impl {
       for (auto* v : {&cand_pos, &cand_claim}) v->resize(list.size());
       cand_y[0] = -std::numeric_limits<double>::infinity();
     }
-    const Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_pos.data(),
-                        cand_claim.data()};
+    Candidates cd{cand_y.data() + 1, cand_gate.data(), cand_claim_d.data(), cand_pos.data(),
+                  cand_claim.data()};
     std::size_t nt = 0;
     std::size_t w = 0;
     // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
@@ -1180,8 +1180,14 @@ struct Reconstructor::Impl {
     };
     if (all) {
       nt = w = list.size();
-      std::copy(list.gate.begin(), list.gate.end(), cd.gate);
-      if (unsorted) write_pos();
+      // In the list's order the candidates' gates are the list's own (read before the update
+      // below writes them); sorted, a copy.
+      if (unsorted) {
+        std::copy(list.gate.begin(), list.gate.end(), cd.gate);
+        write_pos();
+      } else {
+        cd.gate = list.gate.data();
+      }
     } else {
       unsorted = false;
       // Through local pointers (the stores to the candidates and the list would otherwise reload

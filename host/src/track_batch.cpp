@@ -1,0 +1,158 @@
+#include "blinkspot/host/track_batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define BLINKSPOT_TRACKS_AVX2 1
+#endif
+
+namespace blinkspot::host {
+namespace {
+
+// An age the batches take: seen before frame k, within gap_max frames.
+inline bool age_ok(std::int64_t age, int gap_max) { return age >= 1 && age <= gap_max; }
+
+bool predict_tracks_scalar(std::size_t n, const std::int64_t* last_frame, const double* y,
+                           const double* vy, std::int64_t k, int gap_max, bool predict,
+                           double* pred, bool& unsorted) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!age_ok(k - last_frame[i], gap_max)) return false;
+  bool u = false;
+  double last = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double p = predict ? y[i] + vy[i] * static_cast<double>(k - last_frame[i]) : y[i];
+    u |= last > p;
+    last = p;
+    pred[i] = p;
+  }
+  unsorted = u;
+  return true;
+}
+
+#if BLINKSPOT_TRACKS_AVX2
+// The low 32 bits of four 64-bit lanes as doubles: exact for the ages the batches take.
+__attribute__((target("avx2"))) inline __m256d small_to_double(__m256i v) {
+  const __m256i low = _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6));
+  return _mm256_cvtepi32_pd(_mm256_castsi256_si128(low));
+}
+
+// Four tracks per step; the last n % 4 one at a time. This function enables AVX2 but not FMA,
+// so no product is fused with a sum: every lane rounds as the scalar code.
+__attribute__((target("avx2"))) bool predict_tracks_avx2(std::size_t n,
+                                                         const std::int64_t* last_frame,
+                                                         const double* y, const double* vy,
+                                                         std::int64_t k, int gap_max, bool predict,
+                                                         double* pred, bool& unsorted) {
+  const __m256i kv = _mm256_set1_epi64x(k);
+  const __m256i hi = _mm256_set1_epi64x(gap_max), one = _mm256_set1_epi64x(1);
+  __m256i bad = _mm256_setzero_si256();
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256i age =
+        _mm256_sub_epi64(kv, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(last_frame + i)));
+    bad = _mm256_or_si256(
+        bad, _mm256_or_si256(_mm256_cmpgt_epi64(age, hi), _mm256_cmpgt_epi64(one, age)));
+    const __m256d yv = _mm256_loadu_pd(y + i);
+    const __m256d p =
+        predict ? _mm256_add_pd(yv, _mm256_mul_pd(_mm256_loadu_pd(vy + i), small_to_double(age)))
+                : yv;
+    _mm256_storeu_pd(pred + i, p);
+  }
+  if (!_mm256_testz_si256(bad, bad)) return false;
+  for (std::size_t j = i; j < n; ++j)
+    if (!age_ok(k - last_frame[j], gap_max)) return false;
+  for (; i < n; ++i)
+    pred[i] = predict ? y[i] + vy[i] * static_cast<double>(k - last_frame[i]) : y[i];
+  // Whether some prediction is above the next one.
+  __m256d down = _mm256_setzero_pd();
+  std::size_t j = 1;
+  for (; j + 4 <= n; j += 4)
+    down = _mm256_or_pd(
+        down, _mm256_cmp_pd(_mm256_loadu_pd(pred + j - 1), _mm256_loadu_pd(pred + j), _CMP_GT_OQ));
+  bool u = _mm256_movemask_pd(down) != 0;
+  for (; j < n; ++j) u |= pred[j - 1] > pred[j];
+  unsorted = u;
+  return true;
+}
+
+// AVX-512F has fused multiply-adds of its own (without the FMA extension): contraction off, so
+// that every lane rounds as the scalar code.
+#define BLINKSPOT_TRACKS_AVX512 \
+  __attribute__((target("avx512f,avx512dq"), optimize("fp-contract=off")))
+
+// Eight tracks per step, the last partial group with masked loads and stores (masked-out lanes
+// do not fault).
+BLINKSPOT_TRACKS_AVX512 bool predict_tracks_avx512(std::size_t n, const std::int64_t* last_frame,
+                                                   const double* y, const double* vy,
+                                                   std::int64_t k, int gap_max, bool predict,
+                                                   double* pred, bool& unsorted) {
+  const __m512i kv = _mm512_set1_epi64(k);
+  const __m512i hi = _mm512_set1_epi64(gap_max), one = _mm512_set1_epi64(1);
+  const __m512d inf = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  __mmask8 bad = 0, down = 0;
+  // The previous group's last prediction in lane 7 (-inf before the first: no comparison).
+  __m512d before = inf;
+  for (std::size_t i = 0; i < n; i += 8) {
+    const __mmask8 lanes = n - i >= 8 ? 0xFF : static_cast<__mmask8>((1u << (n - i)) - 1);
+    const __m512i age = _mm512_sub_epi64(kv, _mm512_maskz_loadu_epi64(lanes, last_frame + i));
+    bad |= _mm512_mask_cmpgt_epi64_mask(lanes, age, hi) |
+           _mm512_mask_cmplt_epi64_mask(lanes, age, one);
+    const __m512d yv = _mm512_maskz_loadu_pd(lanes, y + i);
+    const __m512d p = predict
+                          ? _mm512_add_pd(yv, _mm512_mul_pd(_mm512_maskz_loadu_pd(lanes, vy + i),
+                                                            _mm512_cvtepi64_pd(age)))
+                          : yv;
+    _mm512_mask_storeu_pd(pred + i, lanes, p);
+    // Each lane's predecessor: the lane below, lane 0's the previous group's lane 7.
+    const __m512d prev =
+        _mm512_permutex2var_pd(p, _mm512_setr_epi64(15, 0, 1, 2, 3, 4, 5, 6), before);
+    down |= _mm512_mask_cmp_pd_mask(lanes, prev, p, _CMP_GT_OQ);
+    before = p;
+  }
+  if (bad) return false;
+  unsorted = down != 0;
+  return true;
+}
+
+#endif
+
+}  // namespace
+
+TrackPath track_batch_path() {
+#if BLINKSPOT_TRACKS_AVX2
+  static const TrackPath path =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") ? TrackPath::kAvx512
+      : __builtin_cpu_supports("avx2")                                        ? TrackPath::kAvx2
+                                                                              : TrackPath::kScalar;
+  return path;
+#else
+  return TrackPath::kScalar;
+#endif
+}
+
+bool predict_tracks_on(TrackPath path, std::size_t n, const std::int64_t* last_frame,
+                       const double* y, const double* vy, std::int64_t k, int gap_max, bool predict,
+                       double* pred, bool& unsorted) {
+#if BLINKSPOT_TRACKS_AVX2
+  path = std::min(path, track_batch_path());
+  if (path == TrackPath::kAvx512)
+    return predict_tracks_avx512(n, last_frame, y, vy, k, gap_max, predict, pred, unsorted);
+  if (path == TrackPath::kAvx2)
+    return predict_tracks_avx2(n, last_frame, y, vy, k, gap_max, predict, pred, unsorted);
+#else
+  (void)path;
+#endif
+  return predict_tracks_scalar(n, last_frame, y, vy, k, gap_max, predict, pred, unsorted);
+}
+
+bool predict_tracks(std::size_t n, const std::int64_t* last_frame, const double* y,
+                    const double* vy, std::int64_t k, int gap_max, bool predict, double* pred,
+                    bool& unsorted) {
+  return predict_tracks_on(TrackPath::kAvx512, n, last_frame, y, vy, k, gap_max, predict, pred,
+                           unsorted);
+}
+
+}  // namespace blinkspot::host

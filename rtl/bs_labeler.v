@@ -15,10 +15,11 @@
 //   S3  P_a's read data are registered as they come (s4_pa_q)
 //   S4  p = P[x] (forwarded) is known: read P_b[p.parent]
 //   S5  P_b's read data are registered as they come (s6_pb_q); the cell's 4*cx*m00, 4*cy*m00
-//   S6  e = P[p] (forwarded) is registered (s7_e_q), with the cell's moments (s7_m10_q, ...)
+//   S6  e = P[p] (forwarded) is registered (s7_e_q), with the cell's moments (s7_m10_q, ...);
+//       complete phase: read acc[rho]
 //   S7  e is forwarded once more from the P write of the clock before (one more hop when that
 //       write hit e's parent): act (merge decision, P write, list writes, acc read)
-//   S8  acc read data is registered (facc_q) for the fold (scan) or output as REGION (complete)
+//   S8  acc read data is registered (facc_q): for the fold (scan), or as REGION (complete)
 //   S9  the registered fold is added into the run totals (t_*)
 // Every RAM read that feeds the pipeline's logic is registered first (S1, S3, S5, facc_q), so
 // no RAM's clock-to-output precedes that logic (timing: 4.26 ns in a DP16KD without its output
@@ -432,10 +433,9 @@ module bs_labeler #(
   reg [LB-1:0] acc_waddr, acc_raddr;
   reg [ACC_W-1:0] acc_wdata;
   wire [ACC_W-1:0] acc_rdata;
-  // acc read data, registered for the fold (timing); its y1 field is not used
-  /* verilator lint_off UNUSEDSIGNAL */
+  // acc read data, registered as they come (timing; no reset, see the read registers' always
+  // block): the fold of the scan, and the REGION item of the complete phase
   reg [ACC_W-1:0] facc_q;
-  /* verilator lint_on UNUSEDSIGNAL */
   bs_sdp_ram #(
       .DATA_WIDTH(ACC_W),
       .ADDR_WIDTH(LB)
@@ -576,15 +576,12 @@ module bs_labeler #(
   // scan: v != L (a merge), and L loses (v touched first)
   wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
   wire sc_lose = !fwd4s && e_touched && e_col_lt;
-  // Acc read data.
-  wire [`BS_M00_BITS-1:0] a_m00 = acc_rdata[ACC_M00_LSB+:`BS_M00_BITS];
-  wire [`BS_M10_BITS-1:0] a_m10 = acc_rdata[ACC_M10_LSB+:`BS_M10_BITS];
-  wire [`BS_M01_BITS-1:0] a_m01 = acc_rdata[ACC_M01_LSB+:`BS_M01_BITS];
-  wire [CO-1:0] a_x0 = acc_rdata[ACC_X0_LSB+:CO];
-  wire [CO-1:0] a_y0 = acc_rdata[ACC_Y0_LSB+:CO];
-  wire [CO-1:0] a_x1 = acc_rdata[ACC_X1_LSB+:CO];
-  wire [CO-1:0] a_y1 = acc_rdata[ACC_Y1_LSB+:CO];
-  // Registered fold data (a fold requested in S7 of clock n is in facc_q in clock n + 2).
+  // Registered acc read data: a fold requested in S7 of clock n is in facc_q in clock n + 2; a
+  // complete-phase entry reads acc[rho] in S6, a clock before its S7 decision, so that its
+  // REGION is loaded from facc_q in the clock after the decision (emit_q), as the unregistered
+  // read data of an S7 read would be: the same item in the same clock, and the acc read data
+  // have one load (timing). No acc write can fall between: the complete phase writes no acc.
+  wire [CO-1:0] fa_y1 = facc_q[ACC_Y1_LSB+:CO];
   wire [`BS_M00_BITS-1:0] fa_m00 = facc_q[ACC_M00_LSB+:`BS_M00_BITS];
   wire [`BS_M10_BITS-1:0] fa_m10 = facc_q[ACC_M10_LSB+:`BS_M10_BITS];
   wire [`BS_M01_BITS-1:0] fa_m01 = facc_q[ACC_M01_LSB+:`BS_M01_BITS];
@@ -875,8 +872,9 @@ module bs_labeler #(
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
     // the acc read address from registers only (timing: it fans out to every acc DP16KD): the
-    // complete phase always reads at rho (used only when it emits), the scan at e's label
-    acc_raddr = (s7_op_q == OP_COMP) ? s7_p_q : e_lab;
+    // complete phase always reads at rho, in S6 (used only when it emits), the scan at e's label
+    // in S7; the phases never share the pipeline
+    acc_raddr = (s6_op_q == OP_COMP) ? s6_p_q : e_lab;
     live_we = 1'b0;
     live_waddr = {row_q[0], live_cnt_cur_q[RB-1:0]};
     mrg_we = 1'b0;
@@ -1116,7 +1114,6 @@ module bs_labeler #(
       emit_q <= 1'b0;
       accw_q <= 1'b0;
       ffold_q <= 1'b0;
-      facc_q <= {ACC_W{1'b0}};
       run_q <= 1'b0;
       run_lab_q <= {LB{1'b0}};
       run_col_q <= {CB{1'b0}};
@@ -1254,7 +1251,6 @@ module bs_labeler #(
       emit_q <= emit_d;
       accw_q <= accw_d;
       ffold_q <= fold_q;
-      facc_q <= acc_rdata;
       run_q <= run_d;
       run_lab_q <= run_lab_d;
       run_col_q <= run_col_d;
@@ -1278,13 +1274,13 @@ module bs_labeler #(
       if (emit_q) item_kind_o <= BS_ITEM_REGION;
       if (trl_now) item_kind_o <= BS_ITEM_TRAILER;
       if (hdr_now | trl_now | emit_q) begin
-        item_m00_o <= emit_q ? a_m00 : {`BS_M00_BITS{1'b0}};
-        item_m10_o <= emit_q ? a_m10 : {`BS_M10_BITS{1'b0}};
-        item_m01_o <= emit_q ? a_m01 : {`BS_M01_BITS{1'b0}};
-        item_cell_x0_o <= emit_q ? a_x0 : {CO{1'b0}};
-        item_cell_y0_o <= emit_q ? a_y0 : {CO{1'b0}};
-        item_cell_x1_o <= emit_q ? a_x1 : {CO{1'b0}};
-        item_cell_y1_o <= emit_q ? a_y1 : {CO{1'b0}};
+        item_m00_o <= emit_q ? fa_m00 : {`BS_M00_BITS{1'b0}};
+        item_m10_o <= emit_q ? fa_m10 : {`BS_M10_BITS{1'b0}};
+        item_m01_o <= emit_q ? fa_m01 : {`BS_M01_BITS{1'b0}};
+        item_cell_x0_o <= emit_q ? fa_x0 : {CO{1'b0}};
+        item_cell_y0_o <= emit_q ? fa_y0 : {CO{1'b0}};
+        item_cell_x1_o <= emit_q ? fa_x1 : {CO{1'b0}};
+        item_cell_y1_o <= emit_q ? fa_y1 : {CO{1'b0}};
         item_flags_o <= trl_now ? trl_flags : {`BS_TRAILER_FLAGS_BITS{1'b0}};
       end
       busy_o <= (desc_wr_ptr_d != cur_ptr_d) | trl_now;
@@ -1305,6 +1301,7 @@ module bs_labeler #(
     s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
     s4_pa_q <= pa_rdata;
     s6_pb_q <= pb_rdata;
+    facc_q <= acc_rdata;
   end
 
 `ifdef BS_LABELER_CHECKS

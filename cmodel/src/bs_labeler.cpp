@@ -132,7 +132,7 @@ void bs_labeler::reset() {
   lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
   lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
-  facc_q = Acc{};
+  // facc_q has no reset (as in the RTL)
   run_q = false;
   run_lab_q = run_col_q = 0;
   run_m00_q = run_m10_q = run_m01_q = 0;
@@ -462,7 +462,9 @@ void bs_labeler::step(const Inputs& in) {
   acc_in.waddr = run_lab_q;
   acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
   // from registers only, as the RTL (timing): the complete phase always reads at rho
-  acc_in.raddr = s7_op_q == OP_COMP ? s7_p_q : e_lab;
+  // (the complete phase at rho in S6, a clock before its decision, so that its REGION comes from
+  // facc_q: the acc read data have one load, as in the RTL; the scan at e's label in S7)
+  acc_in.raddr = s6_op_q == OP_COMP ? s6_p_q : e_lab;
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
@@ -621,13 +623,13 @@ void bs_labeler::step(const Inputs& in) {
   if (emit_q) out_d.item_kind = static_cast<std::uint32_t>(kItemRegion);
   if (trl_now) out_d.item_kind = static_cast<std::uint32_t>(kItemTrailer);
   if (hdr_now || trl_now || emit_q) {
-    out_d.item_m00 = emit_q ? a.m00 : 0;
-    out_d.item_m10 = emit_q ? a.m10 : 0;
-    out_d.item_m01 = emit_q ? a.m01 : 0;
-    out_d.item_cell_x0 = emit_q ? a.x0 : 0;
-    out_d.item_cell_y0 = emit_q ? a.y0 : 0;
-    out_d.item_cell_x1 = emit_q ? a.x1 : 0;
-    out_d.item_cell_y1 = emit_q ? a.y1 : 0;
+    out_d.item_m00 = emit_q ? facc_q.m00 : 0;
+    out_d.item_m10 = emit_q ? facc_q.m10 : 0;
+    out_d.item_m01 = emit_q ? facc_q.m01 : 0;
+    out_d.item_cell_x0 = emit_q ? facc_q.x0 : 0;
+    out_d.item_cell_y0 = emit_q ? facc_q.y0 : 0;
+    out_d.item_cell_x1 = emit_q ? facc_q.x1 : 0;
+    out_d.item_cell_y1 = emit_q ? facc_q.y1 : 0;
     out_d.item_flags = trl_now ? trl_flags : 0;
   }
   out_d.busy = desc_wr_ptr_d != cur_ptr_d || trl_now;

@@ -160,7 +160,7 @@ class bs_labeler {
   bool emit_q = false;
   bool accw_q = false;   // the run that ended in the clock before: acc write now
   bool ffold_q = false;  // facc_q holds a fold for the run
-  Acc facc_q;            // acc read data, registered for the fold
+  Acc facc_q;            // acc read data, registered (fold, REGION; no reset)
   // Run registers.
   bool run_q = false;
   std::uint32_t run_lab_q = 0;

@@ -24,9 +24,9 @@
 // Every RAM read that feeds the pipeline's logic is registered first (S1, S3, S5, facc_q), so
 // no RAM's clock-to-output precedes that logic (timing: 4.26 ns in a DP16KD without its output
 // register; scripts/ecp5_outreg.py can move the register into it where it has no reset and is
-// the read's only load). Two reads also have a second, short use: the acc read data load the
-// REGION item registers (through the zeroing of HEADER / TRAILER fields), the merge list's the
-// FREE phase's free FIFO push (through its data multiplexer).
+// the read's only load). The merge list's read data also feed the FREE phase's free FIFO push
+// (through its data multiplexer); the acc read data only facc_q (the complete phase reads in S6
+// for that, see facc_q).
 // A RAM read returns the memory before the write of the same clock. The P write port is
 // registered (timing: the S7 decision ends in registers, wr_prev_*_q, and the RAMs are written
 // from them one clock later), and the P reads are used one clock after their data arrive, so a

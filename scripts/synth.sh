@@ -266,7 +266,9 @@ STEPS = [
      "u_labeler.u_merge.mem_q.0.0 -> u_labeler.u_p_a.mem_q.0.0, 7.72 ns"),
     ("session 14: `bs_crc32` in two stages with its XOR trees as three kept LUT4 levels (T3 one clock later); the record builder's room comparisons and next thresholds from registers; the cell accumulator's `lb_q` without a reset (so that `OUTREG=1` can absorb it; not used for this row); median of 10 seeds", "127.4 MHz",
      "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.1, 7.85 ns"),
-    ("session 15: the labeler's fifth timing round (docs/labeler.md): every RAM read registered before its logic (the P_a read one stage later, from registers; P_a and P_b read data registered, forwarded over three writes; three pipeline stages, 9 clocks more per cell row); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 15: the labeler's fifth timing round (docs/labeler.md): every RAM read registered before its logic (the P_a read one stage later, from registers; P_a and P_b read data registered, forwarded over three writes; three pipeline stages, 9 clocks more per cell row); median of 10 seeds", "146.5 MHz",
+     "u_labeler.u_acc.mem_q.0.13 -> u_labeler.item_m00_o_TRELLIS_FF_Q_2, 6.82 ns"),
+    ("session 15: the complete phase's acc read a stage earlier and its REGION from `facc_q` (same item, same clock; the acc read data have one load); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
 lines = []
@@ -582,12 +584,18 @@ lines.append("comparisons are made a clock early (docs/labeler.md, Timing, fifth
 lines.append("the same order, three pipeline stages and 9 clocks more per cell row, every latency bound 3-9")
 lines.append("clocks later, the envelope of back-to-back frames W >= 80 instead of 56). The labeler alone")
 lines.append("(seeds 1-3, out of context) went from 124.8 to 142.8 MHz after the first step; the whole")
-lines.append("design (this run, seeds 1-10) from 127.4 to the median above. Its worst paths are no longer one")
-lines.append("kind: in 5 of the 10 placements the record builder's room thresholds (`thr_*_q` -> comparison")
-lines.append("with the output FIFO's free count -> commit -> next threshold), in 2 the accumulator read ->")
-lines.append("REGION item registers, in one each the fold (`facc_q` -> run totals), the first read's newest")
-lines.append("forwarding comparison -> P_b read address, and the cell write pointer -> the end queue (a")
-lines.append("distributed RAM).\n")
+lines.append("design, seeds 1-10, from 127.4 to 146.5 MHz (137.6-154.2) with the round's RAM steps, its worst")
+lines.append("paths then no longer one kind: in 5 of the 10 placements the record builder's room thresholds")
+lines.append("(`thr_*_q` -> comparison with the output FIFO's free count -> commit -> next threshold), in 2")
+lines.append("the accumulator read -> REGION item registers, in one each the fold (`facc_q` -> run totals),")
+lines.append("the first read's newest forwarding comparison -> P_b read address, and the cell write pointer")
+lines.append("-> the end queue (a distributed RAM). Last step: the complete phase reads acc[rho] a stage")
+lines.append("earlier and takes its REGION from `facc_q` (the same item in the same clock; the acc read data")
+lines.append("have one load): this run, the median above, 144.0-151.4 MHz; worst paths the fold (`ffold_q` ->")
+lines.append("run totals' adders) in 4 placements, the register block's write-address flag -> `status_q` in 2,")
+lines.append("the output FIFO's free count -> the record builder's thresholds / region count in 2, the labeler's")
+lines.append("S6/S7 recurrence (`s6_p_q` -> `s7_e_q`, `s7_e_q` -> run x1) in 2. The gate-level simulation of")
+lines.append("this netlist is in docs/results/verification.md, Session 15.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
 lines.append("Command: `" + ("OUTREG=1 " if outreg_summary else "") + "SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")

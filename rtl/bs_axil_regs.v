@@ -106,7 +106,17 @@ module bs_axil_regs #(
   reg        w_height_ok_q;
   reg        w_theta_l_ok_q;
   reg        w_theta_b_ok_q;
+  // STATUS's sticky bits. A write's effect (its W1C mask, CONFIG_REJECTED) is registered in the
+  // clock of the write (status_w1c_q, status_rej_q) and folded into status_q one clock later,
+  // with the events of the write's clock (status_set_q) protected from its clear, so the write
+  // decode does not reach status_q (timing: do_write -> status_q crossed the chip, the worst path
+  // in 2 of 10 placements of session 15's netlist). status_now is the STATUS a read returns: in
+  // every clock exactly what (status & ~w1c) | events, updated in the write's own clock, would
+  // hold (docs/pipeline.md; the C++ twin has the same registers).
   reg [STATUS_STICKY_BITS-1:0] status_q;
+  reg [STATUS_STICKY_BITS-1:0] status_w1c_q;
+  reg [STATUS_STICKY_BITS-1:0] status_set_q;
+  reg                          status_rej_q;
   reg [31:0] malformed_count_q;
   reg [31:0] dropped_records_q;
   reg [31:0] exhausted_count_q;
@@ -160,7 +170,7 @@ module bs_axil_regs #(
       w_data_q[STATUS_STICKY_BITS-1:0] : {STATUS_STICKY_BITS{1'b0}};
 
   // ---------------------------------------------------------------- status set events
-  reg [STATUS_STICKY_BITS-1:0] status_set;
+  reg [STATUS_STICKY_BITS-1:0] status_set;  // this clock's events (not the write's rejection)
   always @* begin
     status_set = {STATUS_STICKY_BITS{1'b0}};
     status_set[BS_STATUS_MALFORMED] = malformed_i;
@@ -168,8 +178,14 @@ module bs_axil_regs #(
     status_set[BS_STATUS_REGIONS_DROPPED] = (region_drop_i != 2'd0);
     status_set[BS_STATUS_LABELER_OVERRUN] = record_done_i & record_flags_i[BS_FLAG_LABELER_OVERRUN];
     status_set[BS_STATUS_RECORD_DROPPED] = (rec_drop_i != 2'd0) | img_drop_i | frame_drop_i;
-    status_set[BS_STATUS_CONFIG_REJECTED] = w_rejected;
   end
+  reg [STATUS_STICKY_BITS-1:0] status_rej;
+  always @* begin
+    status_rej = {STATUS_STICKY_BITS{1'b0}};
+    status_rej[BS_STATUS_CONFIG_REJECTED] = status_rej_q;
+  end
+  wire [STATUS_STICKY_BITS-1:0] status_now = (status_q & ~(status_w1c_q & ~status_set_q)) |
+      status_rej;
 
   // ---------------------------------------------------------------- read decode
   // A function of the read address, called in the clock the read is taken only: as a
@@ -191,7 +207,7 @@ module bs_axil_regs #(
         BS_REG_THETA_B: read_word[31:0] = {{(32 - `BS_THETA_B_BITS) {1'b0}}, cfg_theta_b_o};
         BS_REG_THETA_L: read_word[31:0] = {{(32 - `BS_THETA_L_BITS) {1'b0}}, cfg_theta_l_o};
         BS_REG_STATUS: begin
-          read_word[STATUS_STICKY_BITS-1:0] = status_q;
+          read_word[STATUS_STICKY_BITS-1:0] = status_now;
           read_word[BS_STATUS_IN_FRAME] = in_frame_i;
           read_word[BS_STATUS_ACTIVE_ENABLE] = active_enable_i;
           read_word[BS_STATUS_BUSY] = core_busy_q;
@@ -209,6 +225,7 @@ module bs_axil_regs #(
   endfunction
   // Any counter or status event this clock (simulation speed: the counters and the status are
   // updated only then or on a write; the same values, they would add zero otherwise).
+  wire status_pending = (status_w1c_q != {STATUS_STICKY_BITS{1'b0}}) | status_rej_q;
   wire events = malformed_i | (rec_drop_i != 2'd0) | img_drop_i | frame_drop_i |
       (region_drop_i != 2'd0) | record_done_i;
 
@@ -236,6 +253,9 @@ module bs_axil_regs #(
       cfg_theta_l_o     <= BS_DEFAULT_THETA_L;
       clear_o           <= 1'b0;
       status_q          <= {STATUS_STICKY_BITS{1'b0}};
+      status_w1c_q      <= {STATUS_STICKY_BITS{1'b0}};
+      status_set_q      <= {STATUS_STICKY_BITS{1'b0}};
+      status_rej_q      <= 1'b0;
       malformed_count_q <= 32'd0;
       dropped_records_q <= 32'd0;
       exhausted_count_q <= 32'd0;
@@ -291,7 +311,10 @@ module bs_axil_regs #(
       // write's decode then reaches the counters' 160 flip-flops from one register, not through
       // its compare and decode logic (that path, 7.5 ns of routing across the chip, was the
       // worst in 2 of 10 placements of session 14's netlist).
-      if (do_write || events) status_q <= (status_q & ~w1c) | status_set;
+      if (events || status_pending) status_q <= status_now | status_set;
+      status_w1c_q <= w1c;
+      status_set_q <= status_set;
+      status_rej_q <= w_rejected;
       clear_o <= w_clear;
       if (clear_o) begin
         malformed_count_q <= 32'd0;
@@ -359,6 +382,16 @@ module bs_axil_regs #(
     if (f_ar_hs) f_r_busy <= core_busy_q;
   end
 
+  // STATUS as updated in the write's own clock (the form before session 16): the deferred
+  // update must read the same in every clock
+  reg [STATUS_STICKY_BITS-1:0] f_status_ref = {STATUS_STICKY_BITS{1'b0}};
+  always @(posedge clk)
+    if (!rst_n) f_status_ref <= {STATUS_STICKY_BITS{1'b0}};
+    else begin
+      f_status_ref <= (f_status_ref & ~w1c) | status_set;
+      if (w_rejected) f_status_ref[BS_STATUS_CONFIG_REJECTED] <= 1'b1;
+    end
+
   // the read data a read of word address f_r_addr must return (the constant registers only)
   wire f_r_mapped = ({f_r_addr, 2'b00} <= BS_REG_COMMAND);
 
@@ -384,7 +417,7 @@ module bs_axil_regs #(
           $changed(cfg_height_o) || $changed(cfg_theta_b_o) || $changed(cfg_theta_l_o))
         assert ($rose(s_axil_bvalid) && s_axil_bresp == RESP_OKAY);
       // CONFIG_REJECTED is set only with an SLVERR write response
-      if ($rose(status_q[BS_STATUS_CONFIG_REJECTED]))
+      if ($rose(status_now[BS_STATUS_CONFIG_REJECTED]))
         assert ($rose(s_axil_bvalid) && s_axil_bresp == RESP_SLVERR);
       // CLEAR_COUNTERS is one clock long
       assert (!(clear_o && $past(clear_o)));
@@ -415,6 +448,7 @@ module bs_axil_regs #(
                   s_axil_rdata[31:BS_STATUS_BUSY+1] == 0);
       end
       if (f_past_valid && $past(rst_n)) assert (core_busy_q == $past(core_busy_i));
+      assert (status_now == f_status_ref);
       // reachability (run.sh CHECK RTL WORK DEPTH cover): both write responses, a read
       cover (s_axil_bvalid && s_axil_bresp == RESP_OKAY && cfg_width_o != RESET_WIDTH);
       cover (s_axil_bvalid && s_axil_bresp == RESP_SLVERR);

@@ -592,6 +592,22 @@ module bs_labeler #(
   wire [`BS_M00_BITS-1:0] f_m00 = ffold_q ? fa_m00 : {`BS_M00_BITS{1'b0}};
   wire [`BS_M10_BITS-1:0] f_m10 = ffold_q ? fa_m10 : {`BS_M10_BITS{1'b0}};
   wire [`BS_M01_BITS-1:0] f_m01 = ffold_q ? fa_m01 : {`BS_M01_BITS{1'b0}};
+  // run + cell + fold for the scan's active cells. Synthesis gets a carry-save form, one LUT
+  // level (each bit's sum and carry of the three operands) in front of one carry chain (timing:
+  // as (run + cell) + fold, Yosys shared the run + fold adder of t_* and put two 32-bit carry
+  // chains in series behind ffold_q, the worst path in 4 of 10 placements of session 15's
+  // netlist). Simulators take the plain sum, the same value (docs/labeler.md "Timing"; the
+  // gate-level runs check the synthesized form).
+  function [`BS_M10_BITS-1:0] sum3;
+    input [`BS_M10_BITS-1:0] a, b, c;
+    begin
+`ifdef SYNTHESIS
+      sum3 = (a ^ b ^ c) + {((a & b) | (a & c) | (b & c)), 1'b0};
+`else
+      sum3 = a + b + c;
+`endif
+    end
+  endfunction
   wire [`BS_M00_BITS-1:0] t_m00 = run_m00_q + f_m00;
   wire [`BS_M10_BITS-1:0] t_m10 = run_m10_q + f_m10;
   wire [`BS_M01_BITS-1:0] t_m01 = run_m01_q + f_m01;
@@ -623,6 +639,14 @@ module bs_labeler #(
   wire [`BS_M10_BITS-1:0] c_m10 = s7_m10_q;
   wire [`BS_M01_BITS-1:0] c_m01 = s7_m01_q;
   wire s7_active = s7_active_q;
+  localparam integer M00_PAD = `BS_M10_BITS - `BS_M00_BITS;
+  /* verilator lint_off UNUSEDSIGNAL */  // M00's sum in the 32-bit form: its low bits
+  wire [`BS_M10_BITS-1:0] rcf_m00_ext = sum3({{M00_PAD{1'b0}}, run_m00_q},
+                                             {{M00_PAD{1'b0}}, c_m00}, {{M00_PAD{1'b0}}, f_m00});
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [`BS_M00_BITS-1:0] rcf_m00 = rcf_m00_ext[`BS_M00_BITS-1:0];
+  wire [`BS_M10_BITS-1:0] rcf_m10 = sum3(run_m10_q, c_m10, f_m10);
+  wire [`BS_M01_BITS-1:0] rcf_m01 = sum3(run_m01_q, c_m01, f_m01);
   // max(cell, t_x1) = max(fold, cell, run) from three comparisons of registers in parallel
   // (timing: no comparison depends on another's result; the fold wins only when it exceeds
   // both, otherwise the larger of cell and run).
@@ -913,9 +937,9 @@ module bs_labeler #(
               // v is the class of the run that ended in the clock before, whose acc write is
               // this clock's (the read would miss it): its totals are the run totals t_*,
               // continue from them instead of folding.
-              run_m00_d = (run_m00_q + c_m00) + f_m00;
-              run_m10_d = (run_m10_q + c_m10) + f_m10;
-              run_m01_d = (run_m01_q + c_m01) + f_m01;
+              run_m00_d = rcf_m00;
+              run_m10_d = rcf_m10;
+              run_m01_d = rcf_m01;
               run_x0_d = t_x0;
               run_y0_d = t_y0;
               run_x1_d = tc_x1;
@@ -937,10 +961,9 @@ module bs_labeler #(
             run_d = 1'b0;
           end
         end else begin
-          // (run + cell) + fold: one adder after the acc read data (timing); same sums.
-          run_m00_d = (run_m00_q + c_m00) + f_m00;
-          run_m10_d = (run_m10_q + c_m10) + f_m10;
-          run_m01_d = (run_m01_q + c_m01) + f_m01;
+          run_m00_d = rcf_m00;
+          run_m10_d = rcf_m10;
+          run_m01_d = rcf_m01;
           run_x1_d = tc_x1;
           if (s7_lab_v_q && sc_ne_run) begin
             fold_d = 1'b1;

@@ -14,7 +14,8 @@
 // but not yet loaded). A HEADER needs room for 4 + 4 words (its trailer is reserved at once),
 // else the whole record is dropped; a REGION needs 5, else it is dropped and counted; a TRAILER
 // always has its reserved room. For timing, owed + out_valid_o + need is kept in registers
-// (thr_*_q), so the decision is one comparison with fifo_free_i.
+// (thr_*_q), so the decision is one comparison with fifo_free_i, made a clock ahead (room_*_q;
+// see there why that test still holds).
 // No item leaves the queue while hold_i (an image frame owns the output).
 //
 // C++ twin: blinkspot::model::bs_record_builder.
@@ -199,10 +200,28 @@ module bs_record_builder #(
   wire [FREE_WIDTH+1:0] free_ext = {2'b00, fifo_free_i};
   localparam integer NEED_HDR = BS_HEADER_WORDS + BS_TRAILER_WORDS;  // header + trailer
   localparam integer NEED_REG = BS_REGION_WORDS;  // one entry
-  // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy)
-  // (both comparisons of each from registers, sel_valid_i selecting last: timing)
-  wire room_hdr = sel_valid_i ? free_ext >= thr_hdr_sv_q : free_ext >= thr_hdr_q;
-  wire room_reg = sel_valid_i ? free_ext >= thr_reg_sv_q : free_ext >= thr_reg_q;
+  // room = fifo_free >= owed + out_valid + sel_valid + need (docs/pipeline.md, drop policy),
+  // tested a clock ahead and registered (timing: the comparison fed the commit and, through it,
+  // the enables of the thresholds and the region count, the worst path in 2 of 10 placements of
+  // session 15's netlist). Why the test of the clock before holds now: with R = fifo_free -
+  // threshold - sel_valid, R(k+1) = R(k) + (words the FIFO moved to its output) - (words
+  // committed in k) - (an image beat loaded into the selector in k); nothing else moves it. A
+  // take in k+1 follows no commit in k (the commit's item sets seq_active_q), so R(k+1) >=
+  // R(k) - 1 after an image beat and >= R(k) otherwise; an image beat entered the selector in k
+  // exactly when it holds a word now that it did not take from here (sel_valid_i &
+  // ~out_accept_q). Hence room_* below never claims room that the test of this clock would not
+  // find (asserted under FORMAL); it may miss one word freed by the FIFO in k (a region dropped
+  // one clock early, at most, with the output FIFO within a word of full).
+  wire room_hdr_now = sel_valid_i ? free_ext >= thr_hdr_sv_q : free_ext >= thr_hdr_q;
+  wire room_reg_now = sel_valid_i ? free_ext >= thr_reg_sv_q : free_ext >= thr_reg_q;
+  // R >= 1: room for one word more (thr_*_sv_q = thr_*_q + 1)
+  wire room_hdr_m1_now = sel_valid_i ? free_ext > thr_hdr_sv_q : free_ext >= thr_hdr_sv_q;
+  wire room_reg_m1_now = sel_valid_i ? free_ext > thr_reg_sv_q : free_ext >= thr_reg_sv_q;
+  reg  room_hdr_q, room_hdr_m1_q, room_reg_q, room_reg_m1_q;
+  reg  out_accept_q;  // the selector took a word from here in the clock before
+  wire img_beat_before = sel_valid_i & ~out_accept_q;
+  wire room_hdr = img_beat_before ? room_hdr_m1_q : room_hdr_q;
+  wire room_reg = img_beat_before ? room_reg_m1_q : room_reg_q;
 
   wire take_hdr = can_take & (head_kind == BS_ITEM_HEADER);
   wire take_reg = can_take & (head_kind == BS_ITEM_REGION);
@@ -377,6 +396,11 @@ module bs_record_builder #(
       thr_reg_q       <= ADD_REG;
       thr_reg_sv_q    <= ADD_REG + 1'b1;
       region_count_q  <= 32'd0;
+      room_hdr_q      <= 1'b0;  // no take in the clock after reset: the item FIFO is empty
+      room_hdr_m1_q   <= 1'b0;
+      room_reg_q      <= 1'b0;
+      room_reg_m1_q   <= 1'b0;
+      out_accept_q    <= 1'b0;
       drop_count_q    <= {DROP_W{1'b0}};
       drop_flag_q     <= 1'b0;
       drop_total_q    <= {DROP_W{1'b0}};
@@ -433,6 +457,11 @@ module bs_record_builder #(
       end else if (take_trl) begin
         rec_drop_q <= 1'b0;
       end
+      room_hdr_q    <= room_hdr_now;
+      room_hdr_m1_q <= room_hdr_m1_now;
+      room_reg_q    <= room_reg_now;
+      room_reg_m1_q <= room_reg_m1_now;
+      out_accept_q  <= out_accept;
       // committed words: reserved at commit, leave when the selector takes them
       thr_hdr_q    <= thr_hdr_d;
       thr_hdr_sv_q <= thr_hdr_sv_d;
@@ -533,6 +562,9 @@ module bs_record_builder #(
         assert (out_valid_o && $stable(out_data_o) && $stable(out_last_o));
     end
     if (f_past_valid && rst_n) begin
+      // the registered room test never claims room the test of this clock would not find
+      if (take_hdr) assert (!room_hdr || room_hdr_now);
+      if (take_reg) assert (!room_reg || room_reg_now);
       // a committed word always has its room: the output FIFO never overflows
       assert (free_ext + 1 + NEED_REG >= thr_reg_q + {{(FREE_WIDTH + 1) {1'b0}}, sel_valid_i});
       // the thresholds stay base + need

@@ -41,7 +41,8 @@ void bs_axil_regs::reset() {
   cfg_theta_b_q = kDefaultThetaB;
   cfg_theta_l_q = kDefaultThetaL;
   clear_q = false;
-  status_q = 0;
+  status_q = status_w1c_q = status_set_q = 0;
+  status_rej_q = false;
   malformed_count_q = dropped_records_q = exhausted_count_q = dropped_regions_q = 0;
   record_count_q = 0;
   core_busy_q = false;
@@ -123,7 +124,10 @@ void bs_axil_regs::step(const Inputs& in) {
   if (in.record_done && (in.record_flags & (1u << kFlagLabelerOverrun)))
     status_set |= 1u << kStatusLabelerOverrun;
   if (in.rec_drop != 0 || in.img_drop || in.frame_drop) status_set |= 1u << kStatusRecordDropped;
-  if (w_rejected) status_set |= 1u << kStatusConfigRejected;
+  // STATUS as a read sees it: the write of the clock before is folded in here, its clear not
+  // taking the events of its own clock (RTL status_now)
+  const std::uint32_t status_rej = status_rej_q ? 1u << kStatusConfigRejected : 0u;
+  const std::uint32_t status_now = (status_q & ~(status_w1c_q & ~status_set_q)) | status_rej;
 
   // read decode
   const std::uint32_t raddr = in.araddr & kWordAddrMask;
@@ -158,7 +162,7 @@ void bs_axil_regs::step(const Inputs& in) {
       rdata = cfg_theta_l_q;
       break;
     case kRegStatus:
-      rdata = status_q | (in.in_frame ? 1u << kStatusInFrame : 0u) |
+      rdata = status_now | (in.in_frame ? 1u << kStatusInFrame : 0u) |
               (in.active_enable ? 1u << kStatusActiveEnable : 0u) |
               (core_busy_q ? 1u << kStatusBusy : 0u);
       break;
@@ -238,7 +242,11 @@ void bs_axil_regs::step(const Inputs& in) {
   } else if (rvalid_old && in.rready) {
     rvalid_q = false;
   }
-  status_q = (status_q & ~w1c) | status_set;
+  // the write's effect on STATUS a clock later (RTL: the write decode does not reach status_q)
+  status_q = status_now | status_set;
+  status_w1c_q = w1c;
+  status_set_q = status_set;
+  status_rej_q = w_rejected;
   core_busy_q = in.core_busy;
   // the counters clear one clock after the write (from clear_q, as the RTL from clear_o)
   const bool clearing = clear_q;

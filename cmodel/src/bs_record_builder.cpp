@@ -36,6 +36,8 @@ void bs_record_builder::reset() {
   thr_reg_q = kRegionWords;
   thr_reg_sv_q = kRegionWords + 1;
   region_count_q = 0;
+  room_hdr_q = room_hdr_m1_q = room_reg_q = room_reg_m1_q = false;
+  out_accept_q = false;
   drop_count_q = 0;
   drop_flag_q = false;
   drop_total_q = 0;
@@ -91,9 +93,16 @@ void bs_record_builder::step(const Inputs& in) {
   // serializer
   const RecordItem& head = fo.out_data;
   const bool can_take = !seq_active_q && fo.out_valid && !in.hold;
-  // room = fifo_free >= owed + out_valid + sel_valid + need, from the threshold registers
-  const bool room_hdr = in.fifo_free >= (in.sel_valid ? thr_hdr_sv_q : thr_hdr_q);
-  const bool room_reg = in.fifo_free >= (in.sel_valid ? thr_reg_sv_q : thr_reg_q);
+  // room = fifo_free >= owed + out_valid + sel_valid + need, from the threshold registers,
+  // tested a clock ahead (the RTL's room_*_q; one word less after an image beat entered the
+  // selector, which this clock's test would have seen)
+  const bool room_hdr_now = in.fifo_free >= (in.sel_valid ? thr_hdr_sv_q : thr_hdr_q);
+  const bool room_reg_now = in.fifo_free >= (in.sel_valid ? thr_reg_sv_q : thr_reg_q);
+  const bool room_hdr_m1_now = in.fifo_free >= (in.sel_valid ? thr_hdr_sv_q + 1 : thr_hdr_sv_q);
+  const bool room_reg_m1_now = in.fifo_free >= (in.sel_valid ? thr_reg_sv_q + 1 : thr_reg_sv_q);
+  const bool img_beat_before = in.sel_valid && !out_accept_q;
+  const bool room_hdr = img_beat_before ? room_hdr_m1_q : room_hdr_q;
+  const bool room_reg = img_beat_before ? room_reg_m1_q : room_reg_q;
   const bool take_hdr = can_take && head.kind == kItemHeader;
   const bool take_reg = can_take && head.kind == kItemRegion;
   const bool take_trl = can_take && head.kind == kItemTrailer;
@@ -228,6 +237,11 @@ void bs_record_builder::step(const Inputs& in) {
   } else if (take_trl) {
     rec_drop_q = false;
   }
+  room_hdr_q = room_hdr_now;
+  room_hdr_m1_q = room_hdr_m1_now;
+  room_reg_q = room_reg_now;
+  room_reg_m1_q = room_reg_m1_now;
+  out_accept_q = out_accept;
   // committed words: reserved at commit, leave when the selector takes them
   const std::uint32_t add = commit_hdr   ? kHeaderWords + kTrailerWords
                             : commit_reg ? kRegionWords

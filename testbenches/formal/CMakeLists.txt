@@ -102,6 +102,15 @@ if(BS_YOSYS AND BS_SMTBMC AND BS_Z3)
   # STATUS.BUSY read from the unsampled core_busy_i (a clock early): the STATUS read check
   bs_formal_mutation(bs_axil_regs_formal_catches_an_unsampled_status_busy axil_regs bs_axil_regs.v
     "s/read_word\\[BS_STATUS_BUSY\\] = core_busy_q;/read_word[BS_STATUS_BUSY] = core_busy_i;/" 24)
+  # a STATUS write's deferred W1C clears an event of the write's own clock: the check of STATUS
+  # against its update in the write's clock
+  bs_formal_mutation(bs_axil_regs_formal_catches_a_deferred_clear_losing_an_event axil_regs
+    bs_axil_regs.v "s/(status_q \\& ~(status_w1c_q \\& ~status_set_q))/(status_q \\& ~status_w1c_q)/" 24)
+  # the registered room test without its image-beat correction: the check that it never claims
+  # room the test of the clock itself would not find
+  bs_formal_mutation(bs_record_builder_formal_catches_a_room_test_blind_to_an_image_beat
+    record_builder bs_record_builder.v
+    "s/wire room_hdr = img_beat_before ? room_hdr_m1_q : room_hdr_q;/wire room_hdr = room_hdr_q;/" 17)
   # the allocator hands out the same never-used label again (alloc_new_q not advanced): the
   # one-frame labeler check
   bs_formal_mutation(bs_labeler_formal_catches_a_label_handed_out_twice labeler_frame bs_labeler.v

@@ -76,6 +76,9 @@ class bs_axil_regs {
   std::uint32_t cfg_theta_l_q = 0;
   bool clear_q = false;
   std::uint32_t status_q = 0;
+  std::uint32_t status_w1c_q = 0;  // the W1C mask of the clock before's STATUS write
+  std::uint32_t status_set_q = 0;  // the events of the clock before (the mask does not clear them)
+  bool status_rej_q = false;       // the clock before's write was rejected (CONFIG_REJECTED)
   std::uint32_t malformed_count_q = 0;
   std::uint32_t dropped_records_q = 0;
   std::uint32_t exhausted_count_q = 0;

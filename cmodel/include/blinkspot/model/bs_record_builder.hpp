@@ -81,6 +81,12 @@ class bs_record_builder {
   std::uint32_t thr_reg_q = 0;
   std::uint32_t thr_reg_sv_q = 0;
   std::uint32_t region_count_q = 0;
+  // the room tests of the clock before (R >= 0 and R >= 1), as the RTL's room_*_q
+  bool room_hdr_q = false;
+  bool room_hdr_m1_q = false;
+  bool room_reg_q = false;
+  bool room_reg_m1_q = false;
+  bool out_accept_q = false;  // the selector took a word in the clock before
   std::uint32_t drop_count_q = 0;
   bool drop_flag_q = false;
   std::uint32_t drop_total_q = 0;  // dropped_regions of the trailer (registered)

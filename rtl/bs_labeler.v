@@ -31,9 +31,9 @@
 // registered (timing: the S7 decision ends in registers, wr_prev_*_q, and the RAMs are written
 // from them one clock later), and the P reads are used one clock after their data arrive, so a
 // P read misses the writes decided in the three clocks before its use; every P read is
-// forwarded from them (wr_prev_*_q, newest first, wr_prev2_*_q, wr_prev3_*_q), which gives
-// exactly the P as of all writes decided before the use, and the registered e of S7 from the
-// write of S6's clock. The row buffer, merge list and free FIFO write ports are registered too
+// forwarded from them (newest first: wr_prev_*_q at the use, the two older ones compared a clock
+// before it against wr_prev_*_q and wr_prev2_*_q), which gives exactly the P as of all writes
+// decided before the use, and the registered e of S7 from the write of S6's clock. The row buffer, merge list and free FIFO write ports are registered too
 // (lb_*_q, mrg_*_q, fr_*_q: the S7 decision does not reach a RAM port); each of them is read at
 // least two clocks after the write lands (row buffer: next row; merge list: after the scan's
 // drain; free FIFO: the argument at free_head_q). Between phases the pipeline drains.
@@ -285,10 +285,13 @@ module bs_labeler #(
   reg [LB-1:0] s4_pa_q;
   reg [PW-1:0] s6_pb_q;
   // S3's part of the first read's forwarding, for S4 (timing: S4 then compares with one write
-  // only): x hit one of the two writes that S4 sees as wr_prev2_*_q / wr_prev3_*_q, and the
-  // parent that write gave it (the newer one's when both hit)
+  // only): x hit one of the two writes decided two and three clocks before S4 (wr_prev_*_q /
+  // wr_prev2_*_q in S3), and the parent that write gave it (the newer one's when both hit)
   reg s4_hit23_q;
   reg [LB-1:0] s4_fwd23_q;
+  // the second read's two older forwarding hits and their data, formed in S5 (see p2)
+  reg s6_hit23_q;
+  reg [PW-1:0] s6_fwd23_q;
   reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
   reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
   reg s7_active_q;  // the cell at S7 is active
@@ -300,9 +303,6 @@ module bs_labeler #(
   reg wr_prev2_we_q;  // the one decided two clocks ago (written to the P RAMs in the clock before)
   reg [LB-1:0] wr_prev2_addr_q;
   reg [PW-1:0] wr_prev2_data_q;
-  reg wr_prev3_we_q;  // three clocks ago (in the RAMs now, but not yet in the reads arriving now)
-  reg [LB-1:0] wr_prev3_addr_q;
-  reg [PW-1:0] wr_prev3_data_q;
   // Registered write ports of the row buffer, the merge list and the free FIFO (timing).
   reg lb_we_q;
   reg [CB-1:0] lb_waddr_q;
@@ -523,25 +523,30 @@ module bs_labeler #(
   wire s2_lab_v = (s2_op_q == OP_CELL) ? (s2_lb_q[LB] && row_q != {YB{1'b0}}) : 1'b1;
   // Forwarded P reads. A read issued in clock i returns the writes decided up to clock i - 2 (the
   // write port is registered), and its data are registered before use (s4_pa_q, s6_pb_q), so at
-  // its use in clock i + 2 it misses the writes decided in the three clocks before:
-  // wr_prev_*_q (newest), wr_prev2_*_q, wr_prev3_*_q; the newest hit wins, which gives exactly P
-  // as of every write decided before the use.
+  // its use in clock i + 2 it misses the writes decided in the three clocks before: wr_prev_*_q
+  // (newest) and the two before it, which in the clock before the use are wr_prev_*_q and
+  // wr_prev2_*_q; the newest hit wins, which gives exactly P as of every write decided before the
+  // use.
   // Only the parent field of the first read is used (p1_par); of the cell coordinates only CO
   // bits. The forwarded parent and the hit are formed from registers (kept: synthesis must not
   // fold them into the LUTs after the read data), so the P_a read data pass one 2:1 multiplexer
   // to the P_b read address (timing).
-  // The two older writes are compared in S3, a clock before they become wr_prev2_*_q and
-  // wr_prev3_*_q (s3_hit2, s3_hit3 -> s4_hit23_q, s4_fwd23_q), so S4 compares with the newest
-  // write only.
+  // The two older writes are compared in S3, a clock before the use (s3_hit2, s3_hit3 ->
+  // s4_hit23_q, s4_fwd23_q), so S4 compares with the newest write only.
   wire s3_hit2 = wr_prev_we_q && (wr_prev_addr_q == s3_lab_q);
   wire s3_hit3 = wr_prev2_we_q && (wr_prev2_addr_q == s3_lab_q);
   (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
   (* keep *) wire p1_hit = p1_hit1 || s4_hit23_q;
   (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : s4_fwd23_q;
   wire [LB-1:0] p1_par = p1_hit ? p1_fwd : s4_pa_q;
+  // The second read likewise: its two older comparisons are made in S5 (s5_hit2, s5_hit3 ->
+  // s6_hit23_q, s6_fwd23_q), so S6 compares with the newest write only (timing: the three
+  // comparisons and the four-way selection were the s6_p_q -> s7_e_q path, the S6 half of the
+  // scan's recurrence; the same e).
+  wire s5_hit2 = wr_prev_we_q && (wr_prev_addr_q == s5_p_q);
+  wire s5_hit3 = wr_prev2_we_q && (wr_prev2_addr_q == s5_p_q);
   wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s6_p_q) ? wr_prev_data_q :
-                     (wr_prev2_we_q && wr_prev2_addr_q == s6_p_q) ? wr_prev2_data_q :
-                     (wr_prev3_we_q && wr_prev3_addr_q == s6_p_q) ? wr_prev3_data_q : s6_pb_q;
+                     s6_hit23_q ? s6_fwd23_q : s6_pb_q;
   // S7: e forwarded from the write of the clock before, when it hit the address read by S4
   // (s7_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
@@ -1109,6 +1114,8 @@ module bs_labeler #(
       s4_hit23_q <= 1'b0;
       s4_fwd23_q <= {LB{1'b0}};
       s5_p_q <= {LB{1'b0}};
+      s6_hit23_q <= 1'b0;
+      s6_fwd23_q <= {PW{1'b0}};
       s6_p_q <= {LB{1'b0}};
       s7_p_q <= {LB{1'b0}};
       s7_e_q <= {PW{1'b0}};
@@ -1121,9 +1128,6 @@ module bs_labeler #(
       wr_prev2_we_q <= 1'b0;
       wr_prev2_addr_q <= {LB{1'b0}};
       wr_prev2_data_q <= {PW{1'b0}};
-      wr_prev3_we_q <= 1'b0;
-      wr_prev3_addr_q <= {LB{1'b0}};
-      wr_prev3_data_q <= {PW{1'b0}};
       lb_we_q <= 1'b0;
       lb_waddr_q <= {CB{1'b0}};
       lb_val_q <= 1'b0;
@@ -1241,6 +1245,8 @@ module bs_labeler #(
       s6_pm10_q <= c5_pm10;
       s6_pm01_q <= c5_pm01;
       s6_p_q <= s5_p_q;
+      s6_hit23_q <= s5_hit2 || s5_hit3;
+      s6_fwd23_q <= s5_hit2 ? wr_prev_data_q : wr_prev2_data_q;
       s7_v_q <= s6_v_q;
       s7_op_q <= s6_op_q;
       s7_col_q <= s6_col_q;
@@ -1258,9 +1264,6 @@ module bs_labeler #(
       wr_prev2_we_q <= wr_prev_we_q;
       wr_prev2_addr_q <= wr_prev_addr_q;
       wr_prev2_data_q <= wr_prev_data_q;
-      wr_prev3_we_q <= wr_prev2_we_q;
-      wr_prev3_addr_q <= wr_prev2_addr_q;
-      wr_prev3_data_q <= wr_prev2_data_q;
       lb_we_q <= lb_we;
       lb_waddr_q <= s7_col_q;
       lb_val_q <= s7_active_q;

@@ -126,9 +126,8 @@ void bs_labeler::reset() {
   wr_prev2_we_q = false;
   wr_prev2_addr_q = 0;
   wr_prev2_data_q = 0;
-  wr_prev3_we_q = false;
-  wr_prev3_addr_q = 0;
-  wr_prev3_data_q = 0;
+  s6_hit23_q = false;
+  s6_fwd23_q = 0;
   lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
   lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
@@ -166,13 +165,9 @@ void bs_labeler::step(const Inputs& in) {
   const bool s2_lab_v = s2_op_q == OP_CELL ? (((s2_lb_q >> lb_) & 1u) && row_q != 0) : true;
   // A P read issued in clock i returns the writes decided up to i - 2 (the write port is
   // registered) and is used, registered, in i + 2: it misses the writes decided in the three
-  // clocks before the use (wr_prev_*_q, wr_prev2_*_q, wr_prev3_*_q now); the newest hit wins.
-  auto fwd = [&](std::uint32_t addr, std::uint64_t rdata) {
-    if (wr_prev_we_q && wr_prev_addr_q == addr) return wr_prev_data_q;
-    if (wr_prev2_we_q && wr_prev2_addr_q == addr) return wr_prev2_data_q;
-    if (wr_prev3_we_q && wr_prev3_addr_q == addr) return wr_prev3_data_q;
-    return rdata;
-  };
+  // clocks before the use; the newest hit wins. The newest is wr_prev_*_q at the use, the two
+  // older ones are compared a clock before it (with wr_prev_*_q and wr_prev2_*_q then), as the
+  // RTL forms them for timing.
   // P_a holds only the parent field (the only one its read uses), P_b the whole entry
   const std::uint64_t pa_entry = s4_pa_q << (1 + cb_);
   // the first read: the two older writes compared in S3 (s4_hit23_q, s4_fwd23_q, as the RTL
@@ -183,7 +178,12 @@ void bs_labeler::step(const Inputs& in) {
   const std::uint64_t p1 =
       p1_hit1 ? wr_prev_data_q
               : (s4_hit23_q ? static_cast<std::uint64_t>(s4_fwd23_q) << (1 + cb_) : pa_entry);
-  const std::uint64_t p2 = fwd(s6_p_q, s6_pb_q);
+  // the second read: the two older writes compared in S5 (s6_hit23_q, s6_fwd23_q)
+  const bool s5_hit2 = wr_prev_we_q && wr_prev_addr_q == s5_p_q;
+  const bool s5_hit3 = wr_prev2_we_q && wr_prev2_addr_q == s5_p_q;
+  const std::uint64_t p2 = (wr_prev_we_q && wr_prev_addr_q == s6_p_q) ? wr_prev_data_q
+                           : s6_hit23_q                               ? s6_fwd23_q
+                                                                      : s6_pb_q;
   const std::uint32_t p1_parent = static_cast<std::uint32_t>(p1 >> (1 + cb_)) & lmask_;
   // S7: the registered e, forwarded from the write of the clock before when that write hit the
   // address S4 read (s7_p_q) or e's parent (fwd4, the flatten's P[P[x]]). In the scan and the
@@ -747,6 +747,8 @@ void bs_labeler::step(const Inputs& in) {
   s6_pm10_q = c5_pm10;
   s6_pm01_q = c5_pm01;
   s6_p_q = s5_p_q;
+  s6_hit23_q = s5_hit2 || s5_hit3;
+  s6_fwd23_q = s5_hit2 ? wr_prev_data_q : wr_prev2_data_q;
   s6_pb_q = pb_rdata;
   s5_v_q = s4_v_q;
   s5_op_q = s4_op_q;
@@ -789,9 +791,6 @@ void bs_labeler::step(const Inputs& in) {
   s1_v_q = s1_v_d;
   s1_op_q = s1_op_d;
   s1_col_q = s1_col_d;
-  wr_prev3_we_q = wr_prev2_we_q;
-  wr_prev3_addr_q = wr_prev2_addr_q;
-  wr_prev3_data_q = wr_prev2_data_q;
   wr_prev2_we_q = wr_prev_we_q;
   wr_prev2_addr_q = wr_prev_addr_q;
   wr_prev2_data_q = wr_prev_data_q;

@@ -132,9 +132,12 @@ class bs_labeler {
   // read in S4, P_b's of S4's read in S6.
   std::uint64_t s4_pa_q = 0;
   std::uint64_t s6_pb_q = 0;
-  // S3's part of the first read's forwarding (the writes S4 sees as wr_prev2 / wr_prev3)
+  // S3's part of the first read's forwarding (the writes decided two and three clocks before S4)
   bool s4_hit23_q = false;
   std::uint32_t s4_fwd23_q = 0;
+  // S5's part of the second read's forwarding (the writes decided two and three clocks before S6)
+  bool s6_hit23_q = false;
+  std::uint64_t s6_fwd23_q = 0;
   std::uint32_t s5_p_q = 0, s6_p_q = 0, s7_p_q = 0;  // P[x].parent (S4), the P_b read address
   std::uint64_t s7_e_q = 0;                          // P[p], forwarded (S6)
   bool s7_active_q = false;
@@ -145,9 +148,6 @@ class bs_labeler {
   bool wr_prev2_we_q = false;  // the one decided two clocks ago
   std::uint32_t wr_prev2_addr_q = 0;
   std::uint64_t wr_prev2_data_q = 0;
-  bool wr_prev3_we_q = false;  // three clocks ago
-  std::uint32_t wr_prev3_addr_q = 0;
-  std::uint64_t wr_prev3_data_q = 0;
   // Registered write ports of the row buffer, the merge list and the free FIFO.
   bool lb_we_q = false;
   std::uint32_t lb_waddr_q = 0;

@@ -288,12 +288,23 @@ module bs_labeler #(
   // only): x hit one of the two writes decided two and three clocks before S4 (wr_prev_*_q /
   // wr_prev2_*_q in S3), and the parent that write gave it (the newer one's when both hit)
   reg s4_hit23_q;
+  reg s4_hit1_q;  // x hits the write decided in the clock before S4 (formed in S3)
+  reg s6_hit1_q;  // p hits the write decided in the clock before S6 (formed in S5)
   reg [LB-1:0] s4_fwd23_q;
   // the second read's two older forwarding hits and their data, formed in S5 (see p2)
   reg s6_hit23_q;
   reg [PW-1:0] s6_fwd23_q;
   reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
   reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
+  // S7's comparisons of e, made in S6 for the e of the next clock (timing: they were the head of
+  // the scan's one-cell-per-clock recurrence, e -> comparison -> merge decision -> run registers
+  // and P write, 6.6-6.8 ns): e's parent against the P write decided now (fwd4s), e's column
+  // against the run's stamp column decided now (e_col_eq, e_col_lt). Each is formed for every
+  // source of e (the newest write, S5's older hit, P_b's read data) and every source of the
+  // write address / stamp column, from registers, and the decision of this clock selects one.
+  reg s7_fwd4s_q;
+  reg s7_ecol_eq_q;
+  reg s7_ecol_lt_q;
   reg s7_active_q;  // the cell at S7 is active
   reg [`BS_M10_BITS-1:0] s7_m10_q;  // the cell's moments
   reg [`BS_M01_BITS-1:0] s7_m01_q;
@@ -535,7 +546,14 @@ module bs_labeler #(
   // s4_hit23_q, s4_fwd23_q), so S4 compares with the newest write only.
   wire s3_hit2 = wr_prev_we_q && (wr_prev_addr_q == s3_lab_q);
   wire s3_hit3 = wr_prev2_we_q && (wr_prev2_addr_q == s3_lab_q);
-  (* keep *) wire p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
+  // The newest write's hit too is made a clock ahead, against the write being decided then
+  // (s4_hit1_q, formed like s7_fwd4s_q below: timing, the compare was in front of the P_b read
+  // address, the worst path in 7 of 10 placements after session 16's first steps); chk_p1_hit1
+  // is the direct comparison it equals.
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire chk_p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
+  /* verilator lint_on UNUSEDSIGNAL */
+  (* keep *) wire p1_hit1 = s4_hit1_q;
   (* keep *) wire p1_hit = p1_hit1 || s4_hit23_q;
   (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : s4_fwd23_q;
   wire [LB-1:0] p1_par = p1_hit ? p1_fwd : s4_pa_q;
@@ -545,8 +563,12 @@ module bs_labeler #(
   // scan's recurrence; the same e).
   wire s5_hit2 = wr_prev_we_q && (wr_prev_addr_q == s5_p_q);
   wire s5_hit3 = wr_prev2_we_q && (wr_prev2_addr_q == s5_p_q);
-  wire [PW-1:0] p2 = (wr_prev_we_q && wr_prev_addr_q == s6_p_q) ? wr_prev_data_q :
-                     s6_hit23_q ? s6_fwd23_q : s6_pb_q;
+  // the newest write's hit made in S5 (s6_hit1_q, as s4_hit1_q)
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire chk_s6_hit1 = wr_prev_we_q && (wr_prev_addr_q == s6_p_q);
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire s6_hit1 = s6_hit1_q;
+  wire [PW-1:0] p2 = s6_hit1 ? wr_prev_data_q : s6_hit23_q ? s6_fwd23_q : s6_pb_q;
   // S7: e forwarded from the write of the clock before, when it hit the address read by S4
   // (s7_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
   // forwarding selects the result (timing).
@@ -567,20 +589,56 @@ module bs_labeler #(
   wire row_par = row_q[0];
   wire [LB-1:0] e_lab = s7_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
-  wire fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
+  // fwd4s, e_col_eq and e_col_lt are registered, made a clock ahead from S6 (s7_fwd4s_q, ...,
+  // below: timing); chk_* are the direct comparisons they equal in every clock (asserted under
+  // FORMAL and BS_LABELER_CHECKS; the C++ twin makes the direct ones).
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire chk_fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire fwd4s = s7_fwd4s_q;
   wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s7_p_q);
   wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s7_e_q;  // flatten: P[x] <- p3
   wire [CB-1:0] e_col = s7_e_q[CB-1:0];
   wire w_touched = (wr_prev_data_q[CB] == row_par);
   wire e_touched = (s7_e_q[CB] == row_par);
-  wire e_col_lt = (e_col < run_col_q);
-  wire e_col_eq = (e_col == run_col_q);
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire chk_e_col_lt = (e_col < run_col_q);
+  wire chk_e_col_eq = (e_col == run_col_q);
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire e_col_lt = s7_ecol_lt_q;
+  wire e_col_eq = s7_ecol_eq_q;
   // complete phase: v = the forwarded root
   wire v_touched = fwd4s ? w_touched : e_touched;
   wire v_is_p = fwd4s ? (w_lab == s7_p_q) : (e_lab == s7_p_q);
   // scan: v != L (a merge), and L loses (v touched first)
   wire sc_ne_run = !fwd4s && !(e_touched && e_col_eq);
   wire sc_lose = !fwd4s && e_touched && e_col_lt;
+  // The next clock's S7 comparisons (see s7_fwd4s_q): e' = p2 comes from one of three sources,
+  // run_col_d from one of three (rc_src), p_waddr from one of five (wa_src).
+  localparam [1:0] RC_KEEP = 2'd0, RC_CELL = 2'd1, RC_E = 2'd2;  // run_col_q, s7_col_q, e_col
+  localparam [2:0] WA_FLAT = 3'd0, WA_COMP = 3'd1, WA_ALLOC = 3'd2, WA_RUN = 3'd3, WA_E = 3'd4;
+  wire [CB-1:0] n_col0 = wr_prev_data_q[CB-1:0];  // e' if s6_hit1
+  wire [CB-1:0] n_col1 = s6_fwd23_q[CB-1:0];  // e' if s6_hit23_q
+  wire [CB-1:0] n_col2 = s6_pb_q[CB-1:0];  // e' otherwise
+  wire [LB-1:0] n_lab0 = wr_prev_data_q[PW-1-:LB];
+  wire [LB-1:0] n_lab1 = s6_fwd23_q[PW-1-:LB];
+  wire [LB-1:0] n_lab2 = s6_pb_q[PW-1-:LB];
+  wire [LB-1:0] alloc_lab_q = alloc_pop_q ? free_head_q : alloc_new_q[LB-1:0];
+  function [2:0] col_eq3;  // {== e_col, == s7_col_q, == run_col_q}
+    input [CB-1:0] c;
+    col_eq3 = {c == e_col, c == s7_col_q, c == run_col_q};
+  endfunction
+  function [2:0] col_lt3;  // {< e_col, < s7_col_q, < run_col_q}
+    input [CB-1:0] c;
+    col_lt3 = {c < e_col, c < s7_col_q, c < run_col_q};
+  endfunction
+  function [4:0] lab_eq5;  // {== e_lab, == run_lab_q, == alloc_lab, == s7_p_q, == s7_lab_q}
+    input [LB-1:0] l;
+    lab_eq5 = {l == e_lab, l == run_lab_q, l == alloc_lab_q, l == s7_p_q, l == s7_lab_q};
+  endfunction
+  wire [2:0] n_eq0 = col_eq3(n_col0), n_eq1 = col_eq3(n_col1), n_eq2 = col_eq3(n_col2);
+  wire [2:0] n_lt0 = col_lt3(n_col0), n_lt1 = col_lt3(n_col1), n_lt2 = col_lt3(n_col2);
+  wire [4:0] n_wa0 = lab_eq5(n_lab0), n_wa1 = lab_eq5(n_lab1), n_wa2 = lab_eq5(n_lab2);
   // Registered acc read data: a fold requested in S7 of clock n is in facc_q in clock n + 2; a
   // complete-phase entry reads acc[rho] in S6, a clock before its S7 decision, so that its
   // REGION is loaded from facc_q in the clock after the decision (emit_q), as the unregistered
@@ -687,6 +745,9 @@ module bs_labeler #(
   reg run_d;
   reg [LB-1:0] run_lab_d;
   reg [CB-1:0] run_col_d;
+  reg [1:0] rc_src;  // where run_col_d comes from (RC_*)
+  reg [2:0] wa_src;  // where p_waddr comes from (WA_*)
+  reg n_fwd4s, n_ecol_eq, n_ecol_lt;  // the next clock's s7_fwd4s_q, s7_ecol_eq_q, s7_ecol_lt_q
   reg [`BS_M00_BITS-1:0] run_m00_d;
   reg [`BS_M10_BITS-1:0] run_m10_d;
   reg [`BS_M01_BITS-1:0] run_m01_d;
@@ -887,6 +948,7 @@ module bs_labeler #(
     run_d = run_q;
     run_lab_d = run_lab_q;
     run_col_d = run_col_q;
+    rc_src = RC_KEEP;
     run_m00_d = t_m00;
     run_m10_d = t_m10;
     run_m01_d = t_m01;
@@ -952,10 +1014,15 @@ module bs_labeler #(
             if (!e_touched) begin
               p_we = 1'b1;  // first touch of v in this row: stamp it
               run_col_d = s7_col_q;
-            end else run_col_d = e_col;
+              rc_src = RC_CELL;
+            end else begin
+              run_col_d = e_col;
+              rc_src = RC_E;
+            end
           end else if (alloc_ok) begin
             run_lab_d = alloc_lab;
             run_col_d = s7_col_q;
+            rc_src = RC_CELL;
             p_we = 1'b1;
             p_wdata = {alloc_lab, row_par, s7_col_q};
             if (alloc_pop) free_rd_d = free_rd_q + 1'b1;
@@ -981,6 +1048,7 @@ module bs_labeler #(
               mrg_wdata = run_lab_q;
               run_lab_d = e_lab;
               run_col_d = e_col;
+              rc_src = RC_E;
             end else begin
               p_wdata = {run_lab_q, row_par, run_col_q};
             end
@@ -1020,10 +1088,22 @@ module bs_labeler #(
     // register-only cases (flatten, complete, a fresh label) select first and the data-dependent
     // one (a merge where L loses: run_lab_q, else the root v) is formed for both forwarding
     // candidates in parallel, fwd4s choosing last. Same address as the cases above whenever p_we.
-    if (s7_op_q == OP_FLAT) p_waddr = s7_lab_q;
-    else if (s7_op_q == OP_COMP) p_waddr = s7_p_q;
-    else if (!run_q && !s7_lab_v_q) p_waddr = alloc_lab;
-    else p_waddr = (run_q && e_touched && e_col_lt) ? run_lab_q : e_lab;
+    if (s7_op_q == OP_FLAT) begin
+      p_waddr = s7_lab_q;
+      wa_src = WA_FLAT;
+    end else if (s7_op_q == OP_COMP) begin
+      p_waddr = s7_p_q;
+      wa_src = WA_COMP;
+    end else if (!run_q && !s7_lab_v_q) begin
+      p_waddr = alloc_lab;
+      wa_src = WA_ALLOC;
+    end else if (run_q && e_touched && e_col_lt) begin
+      p_waddr = run_lab_q;
+      wa_src = WA_RUN;
+    end else begin
+      p_waddr = e_lab;
+      wa_src = WA_E;
+    end
 
     if (setup_now) begin
       exhausted_d = 1'b0;
@@ -1032,6 +1112,62 @@ module bs_labeler #(
       free_rd_d = {(LB + 1) {1'b0}};
       run_d = 1'b0;
     end
+  end
+
+  // The next clock's S7 comparisons: e's source (S6's forwarding) picks a row of candidates, this
+  // clock's decision (rc_src, wa_src, p_we) the entry.
+  wire [4:0] n_wa3 = lab_eq5(s3_lab_q);  // for s4_hit1_q
+  wire [4:0] n_wa5 = lab_eq5(s5_p_q);  // for s6_hit1_q
+  reg n_s4_hit1, n_s6_hit1;
+  always @* begin
+    case (wa_src)
+      WA_FLAT: begin
+        n_s4_hit1 = p_we && n_wa3[0];
+        n_s6_hit1 = p_we && n_wa5[0];
+      end
+      WA_COMP: begin
+        n_s4_hit1 = p_we && n_wa3[1];
+        n_s6_hit1 = p_we && n_wa5[1];
+      end
+      WA_ALLOC: begin
+        n_s4_hit1 = p_we && n_wa3[2];
+        n_s6_hit1 = p_we && n_wa5[2];
+      end
+      WA_RUN: begin
+        n_s4_hit1 = p_we && n_wa3[3];
+        n_s6_hit1 = p_we && n_wa5[3];
+      end
+      default: begin
+        n_s4_hit1 = p_we && n_wa3[4];
+        n_s6_hit1 = p_we && n_wa5[4];
+      end
+    endcase
+  end
+  wire [2:0] n_eq = s6_hit1 ? n_eq0 : s6_hit23_q ? n_eq1 : n_eq2;
+  wire [2:0] n_lt = s6_hit1 ? n_lt0 : s6_hit23_q ? n_lt1 : n_lt2;
+  wire [4:0] n_wa = s6_hit1 ? n_wa0 : s6_hit23_q ? n_wa1 : n_wa2;
+  always @* begin
+    case (rc_src)
+      RC_CELL: begin
+        n_ecol_eq = n_eq[1];
+        n_ecol_lt = n_lt[1];
+      end
+      RC_E: begin
+        n_ecol_eq = n_eq[2];
+        n_ecol_lt = n_lt[2];
+      end
+      default: begin
+        n_ecol_eq = n_eq[0];
+        n_ecol_lt = n_lt[0];
+      end
+    endcase
+    case (wa_src)
+      WA_FLAT: n_fwd4s = p_we && n_wa[0];
+      WA_COMP: n_fwd4s = p_we && n_wa[1];
+      WA_ALLOC: n_fwd4s = p_we && n_wa[2];
+      WA_RUN: n_fwd4s = p_we && n_wa[3];
+      default: n_fwd4s = p_we && n_wa[4];
+    endcase
   end
 
   // ---------------------------------------------------------------------------------------------
@@ -1112,6 +1248,8 @@ module bs_labeler #(
       s6_pm10_q <= {PM_W{1'b0}};
       s6_pm01_q <= {PM_W{1'b0}};
       s4_hit23_q <= 1'b0;
+      s4_hit1_q <= 1'b0;
+      s6_hit1_q <= 1'b0;
       s4_fwd23_q <= {LB{1'b0}};
       s5_p_q <= {LB{1'b0}};
       s6_hit23_q <= 1'b0;
@@ -1119,6 +1257,9 @@ module bs_labeler #(
       s6_p_q <= {LB{1'b0}};
       s7_p_q <= {LB{1'b0}};
       s7_e_q <= {PW{1'b0}};
+      s7_fwd4s_q <= 1'b0;  // the comparisons of the reset values (no write; e_col = run_col_q)
+      s7_ecol_eq_q <= 1'b1;
+      s7_ecol_lt_q <= 1'b0;
       s7_active_q <= 1'b0;
       s7_m10_q <= {`BS_M10_BITS{1'b0}};
       s7_m01_q <= {`BS_M01_BITS{1'b0}};
@@ -1224,6 +1365,7 @@ module bs_labeler #(
       s4_sx_q <= s3_sx_q;
       s4_sy_q <= s3_sy_q;
       s4_hit23_q <= s3_hit2 || s3_hit3;
+      s4_hit1_q <= n_s4_hit1;
       s4_fwd23_q <= s3_hit2 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
       s5_v_q <= s4_v_q;
       s5_op_q <= s4_op_q;
@@ -1246,6 +1388,7 @@ module bs_labeler #(
       s6_pm01_q <= c5_pm01;
       s6_p_q <= s5_p_q;
       s6_hit23_q <= s5_hit2 || s5_hit3;
+      s6_hit1_q <= n_s6_hit1;
       s6_fwd23_q <= s5_hit2 ? wr_prev_data_q : wr_prev2_data_q;
       s7_v_q <= s6_v_q;
       s7_op_q <= s6_op_q;
@@ -1255,6 +1398,9 @@ module bs_labeler #(
       s7_m00_q <= s6_m00_q;
       s7_p_q <= s6_p_q;
       s7_e_q <= p2;
+      s7_fwd4s_q <= n_fwd4s;
+      s7_ecol_eq_q <= n_ecol_eq;
+      s7_ecol_lt_q <= n_ecol_lt;
       s7_active_q <= s6_active;
       s7_m10_q <= c6_m10;
       s7_m01_q <= c6_m01;
@@ -1346,6 +1492,13 @@ module bs_labeler #(
       $display("bs_labeler: two-hop violation at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
+    // S7's comparisons made a clock ahead (s7_fwd4s_q, ...) against the direct ones.
+    if (rst_n && (s7_fwd4s_q != chk_fwd4s || s7_ecol_eq_q != chk_e_col_eq ||
+                  s7_ecol_lt_q != chk_e_col_lt || s4_hit1_q != chk_p1_hit1 ||
+                  s6_hit1_q != chk_s6_hit1)) begin
+      $display("bs_labeler: S7 comparisons made in S6 differ at row %0d col %0d", row_q, s7_col_q);
+      $stop;
+    end
     // The timing equivalences of S7 (fwd4s, the stamp test for v != L; see there).
     if (rst_n && s7_v_q && (s7_op_q == OP_COMP || (s7_op_q == OP_CELL && s7_lab_v_q)) &&
         fwd4s != fwd4) begin
@@ -1376,6 +1529,12 @@ module bs_labeler #(
   always @(*) if (!f_past_valid) assume (!rst_n);
   reg f_rst_n_q = 1'b0;  // rst_n of the clock before
   always @(posedge clk) f_rst_n_q <= rst_n;
+  // S7's comparisons made a clock ahead equal the direct ones in every clock after a reset
+  always @(*)
+    if (f_rst_n_q)
+      assert (s7_fwd4s_q == chk_fwd4s && s7_ecol_eq_q == chk_e_col_eq &&
+              s7_ecol_lt_q == chk_e_col_lt && s4_hit1_q == chk_p1_hit1 &&
+              s6_hit1_q == chk_s6_hit1);
   wire f_run = f_past_valid && rst_n;  // a clock out of reset
   wire f_run2 = f_run && f_rst_n_q;  // ... whose previous clock was out of reset too
 

@@ -131,10 +131,35 @@ module bs_axil_regs #(
   assign s_axil_arready = ~s_axil_rvalid;
 
   // ---------------------------------------------------------------- write decode
-  wire       do_write = aw_full_q & w_full_q & ~s_axil_bvalid;
-  wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};
-  wire       strb_ok = (w_strb_q == 4'hF);
+  // The write is decided a clock ahead, from the next values of the slots (the same assignments
+  // as in the clocked block below), and held in registers: do_write_q, the write's outcome
+  // (w_ok_q, w_rejected_q) and which register it writes (w_sel_*_q). They equal the decode of
+  // the held address and data in every clock (asserted under FORMAL; the C++ twin decodes those
+  // directly). Timing: do_write and its decode crossed the chip from the AXI slots to the
+  // configuration registers' enables (6.97 ns, 5.6 of it routing, after session 16's first steps).
+  wire       aw_take = s_axil_awvalid & ~aw_full_q;
+  wire       w_take = s_axil_wvalid & ~w_full_q;
+  reg        do_write_q;
+  reg        w_ok_q, w_rejected_q;
+  reg w_sel_control_q, w_sel_width_q, w_sel_height_q, w_sel_theta_b_q, w_sel_theta_l_q;
+  reg w_sel_status_q, w_sel_command_q;
+  wire       do_write = do_write_q;
+  wire       aw_full_d = (aw_full_q | aw_take) & ~do_write;
+  wire       w_full_d = (w_full_q | w_take) & ~do_write;
+  wire       bvalid_d = do_write | (s_axil_bvalid & ~s_axil_bready);
+  wire       do_write_d = aw_full_d & w_full_d & ~bvalid_d;
+  wire [3:0] w_strb_d = w_take ? s_axil_wstrb : w_strb_q;
+  wire       w_width_ok_d = w_take ? in_width_ok : w_width_ok_q;
+  wire       w_height_ok_d = w_take ? in_height_ok : w_height_ok_q;
+  wire       w_theta_l_ok_d = w_take ? in_theta_l_ok : w_theta_l_ok_q;
+  wire       w_theta_b_ok_d = w_take ? in_theta_b_ok : w_theta_b_ok_q;
+  // verilator lint_off UNUSEDSIGNAL
+  wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};  // (the formal checks' reference decode)
+  // verilator lint_on UNUSEDSIGNAL
+  wire [7:0] waddr_d = {aw_take ? s_axil_awaddr[7:2] : aw_addr_q[7:2], 2'b00};
+  wire       strb_ok_d = (w_strb_d == 4'hF);
   wire [`BS_MODE_BITS-1:0] w_mode = w_data_q[`BS_MODE_BITS:1];  // CONTROL[2:1]
+  wire [`BS_MODE_BITS-1:0] w_mode_d = w_take ? s_axil_wdata[`BS_MODE_BITS:1] : w_mode;
   wire       in_width_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_WIDTH) &&
       (s_axil_wdata <= MAX_WIDTH);
   wire       in_height_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_HEIGHT) &&
@@ -142,31 +167,41 @@ module bs_axil_regs #(
   wire       in_theta_l_ok = (s_axil_wdata >= 32'd1) && (s_axil_wdata <= BS_MAX_THETA_L);
   // THETA_B is 8 bits: a larger value is rejected, not cut to its low bits (300 would become 44)
   wire       in_theta_b_ok = (s_axil_wdata[31:`BS_THETA_B_BITS] == {(32 - `BS_THETA_B_BITS) {1'b0}});
-  reg        w_mapped;
-  reg        w_valid_value;
-  // Decoded only while a write is pending (do_write): every use is qualified by it, and the
-  // Verilated model skips the decode in the other clocks (simulation speed, docs/results/
-  // performance.md "Verilated RTL"; same registers).
-  always @* begin
-    w_mapped = 1'b1;
-    w_valid_value = 1'b1;
-    if (do_write)
-      case (waddr)
-      BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS,
-      BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
+  // The held write's decode: mapped, its value valid, for the address and data of the next
+  // clock; every use is qualified by do_write_d. (Not guarded by do_write_d as the decode of
+  // session 15 was by do_write, for simulation speed: with the guard, Debian's ABC 0.23 aborts in
+  // `&if` mapping this module alone, berkeley-abc/abc issue 55. Its inputs change only with a
+  // write, so the Verilated model evaluates it rarely anyway.)
+  function [1:0] write_decode;  // {mapped, valid value}
+    input [7:0] addr;
+    input [`BS_MODE_BITS-1:0] mode;
+    input width_ok, height_ok, theta_l_ok, theta_b_ok;
+    begin
+      write_decode = 2'b11;
+      case (addr)
+        BS_REG_ID, BS_REG_VERSION, BS_REG_MAX_SIZE, BS_REG_MAX_LABELS,
+        BS_REG_STATUS, BS_REG_FRAME_COUNT, BS_REG_MALFORMED_COUNT, BS_REG_DROPPED_RECORDS,
         BS_REG_EXHAUSTED_COUNT, BS_REG_DROPPED_REGIONS, BS_REG_RECORD_COUNT, BS_REG_COMMAND: ;
-        BS_REG_CONTROL: w_valid_value = (w_mode != 2'd3);
-        BS_REG_WIDTH: w_valid_value = w_width_ok_q;
-        BS_REG_HEIGHT: w_valid_value = w_height_ok_q;
-        BS_REG_THETA_L: w_valid_value = w_theta_l_ok_q;
-        BS_REG_THETA_B: w_valid_value = w_theta_b_ok_q;
-        default: w_mapped = 1'b0;
+        BS_REG_CONTROL: write_decode[0] = (mode != 2'd3);
+        BS_REG_WIDTH: write_decode[0] = width_ok;
+        BS_REG_HEIGHT: write_decode[0] = height_ok;
+        BS_REG_THETA_L: write_decode[0] = theta_l_ok;
+        BS_REG_THETA_B: write_decode[0] = theta_b_ok;
+        default: write_decode[1] = 1'b0;
       endcase
+    end
+  endfunction
+  reg [1:0] w_dec_d;
+  always @* begin
+    w_dec_d = write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
+                           w_theta_b_ok_d);
   end
-  wire w_ok = do_write & strb_ok & w_mapped & w_valid_value;
-  wire w_rejected = do_write & strb_ok & w_mapped & ~w_valid_value;
-  wire w_clear = w_ok & (waddr == BS_REG_COMMAND) & w_data_q[0];
-  wire [STATUS_STICKY_BITS-1:0] w1c = (w_ok && waddr == BS_REG_STATUS) ?
+  wire w_ok_d = do_write_d & strb_ok_d & w_dec_d[1] & w_dec_d[0];
+  wire w_rejected_d = do_write_d & strb_ok_d & w_dec_d[1] & ~w_dec_d[0];
+  wire w_ok = w_ok_q;
+  wire w_rejected = w_rejected_q;
+  wire w_clear = w_ok & w_sel_command_q & w_data_q[0];
+  wire [STATUS_STICKY_BITS-1:0] w1c = (w_ok && w_sel_status_q) ?
       w_data_q[STATUS_STICKY_BITS-1:0] : {STATUS_STICKY_BITS{1'b0}};
 
   // ---------------------------------------------------------------- status set events
@@ -240,6 +275,16 @@ module bs_axil_regs #(
       w_height_ok_q     <= 1'b0;
       w_theta_l_ok_q    <= 1'b0;
       w_theta_b_ok_q    <= 1'b1;  // the check of w_data_q = 0
+      do_write_q        <= 1'b0;
+      w_ok_q            <= 1'b0;
+      w_rejected_q      <= 1'b0;
+      w_sel_control_q   <= 1'b0;
+      w_sel_width_q     <= 1'b0;
+      w_sel_height_q    <= 1'b0;
+      w_sel_theta_b_q   <= 1'b0;
+      w_sel_theta_l_q   <= 1'b0;
+      w_sel_status_q    <= 1'b0;
+      w_sel_command_q   <= 1'b0;
       s_axil_bvalid     <= 1'b0;
       s_axil_bresp      <= RESP_OKAY;
       s_axil_rvalid     <= 1'b0;
@@ -265,11 +310,11 @@ module bs_axil_regs #(
     end else begin
       core_busy_q <= core_busy_i;
       // write channel
-      if (s_axil_awvalid && !aw_full_q) begin
+      if (aw_take) begin
         aw_full_q <= 1'b1;
         aw_addr_q <= s_axil_awaddr;
       end
-      if (s_axil_wvalid && !w_full_q) begin
+      if (w_take) begin
         w_full_q <= 1'b1;
         w_data_q <= s_axil_wdata;
         w_strb_q <= s_axil_wstrb;
@@ -286,19 +331,24 @@ module bs_axil_regs #(
       end else if (s_axil_bvalid && s_axil_bready) begin
         s_axil_bvalid <= 1'b0;
       end
-      if (w_ok) begin
-        case (waddr)
-          BS_REG_CONTROL: begin
-            cfg_enable_o <= w_data_q[0];
-            cfg_mode_o   <= w_mode;
-          end
-          BS_REG_WIDTH: cfg_width_o <= w_data_q[SIZE_W-1:0];
-          BS_REG_HEIGHT: cfg_height_o <= w_data_q[SIZE_W-1:0];
-          BS_REG_THETA_B: cfg_theta_b_o <= w_data_q[`BS_THETA_B_BITS-1:0];
-          BS_REG_THETA_L: cfg_theta_l_o <= w_data_q[`BS_THETA_L_BITS-1:0];
-          default: ;
-        endcase
+      do_write_q      <= do_write_d;
+      w_ok_q          <= w_ok_d;
+      w_rejected_q    <= w_rejected_d;
+      w_sel_control_q <= (waddr_d == BS_REG_CONTROL);
+      w_sel_width_q   <= (waddr_d == BS_REG_WIDTH);
+      w_sel_height_q  <= (waddr_d == BS_REG_HEIGHT);
+      w_sel_theta_b_q <= (waddr_d == BS_REG_THETA_B);
+      w_sel_theta_l_q <= (waddr_d == BS_REG_THETA_L);
+      w_sel_status_q  <= (waddr_d == BS_REG_STATUS);
+      w_sel_command_q <= (waddr_d == BS_REG_COMMAND);
+      if (w_ok && w_sel_control_q) begin
+        cfg_enable_o <= w_data_q[0];
+        cfg_mode_o   <= w_mode;
       end
+      if (w_ok && w_sel_width_q) cfg_width_o <= w_data_q[SIZE_W-1:0];
+      if (w_ok && w_sel_height_q) cfg_height_o <= w_data_q[SIZE_W-1:0];
+      if (w_ok && w_sel_theta_b_q) cfg_theta_b_o <= w_data_q[`BS_THETA_B_BITS-1:0];
+      if (w_ok && w_sel_theta_l_q) cfg_theta_l_o <= w_data_q[`BS_THETA_L_BITS-1:0];
       // read channel
       if (s_axil_arvalid && !s_axil_rvalid) begin
         s_axil_rvalid <= 1'b1;
@@ -449,6 +499,22 @@ module bs_axil_regs #(
       end
       if (f_past_valid && $past(rst_n)) assert (core_busy_q == $past(core_busy_i));
       assert (status_now == f_status_ref);
+      // the write decided a clock ahead is the decode of the held address and data
+      assert (do_write_q == (aw_full_q && w_full_q && !s_axil_bvalid));
+      assert (w_sel_control_q == (waddr == BS_REG_CONTROL) &&
+              w_sel_width_q == (waddr == BS_REG_WIDTH) &&
+              w_sel_height_q == (waddr == BS_REG_HEIGHT) &&
+              w_sel_theta_b_q == (waddr == BS_REG_THETA_B) &&
+              w_sel_theta_l_q == (waddr == BS_REG_THETA_L) &&
+              w_sel_status_q == (waddr == BS_REG_STATUS) &&
+              w_sel_command_q == (waddr == BS_REG_COMMAND));
+      if (do_write_q)
+        assert ({w_ok_q, w_rejected_q} == ((w_strb_q != 4'hF) ? 2'b00 :
+                (write_decode(waddr, w_mode, w_width_ok_q, w_height_ok_q, w_theta_l_ok_q,
+                              w_theta_b_ok_q) == 2'b11) ? 2'b10 :
+                (write_decode(waddr, w_mode, w_width_ok_q, w_height_ok_q, w_theta_l_ok_q,
+                              w_theta_b_ok_q) == 2'b10) ? 2'b01 : 2'b00));
+      else assert (!w_ok_q && !w_rejected_q);
       // reachability (run.sh CHECK RTL WORK DEPTH cover): both write responses, a read
       cover (s_axil_bvalid && s_axil_bresp == RESP_OKAY && cfg_width_o != RESET_WIDTH);
       cover (s_axil_bvalid && s_axil_bresp == RESP_SLVERR);

@@ -623,7 +623,6 @@ module bs_labeler #(
   wire [LB-1:0] n_lab0 = wr_prev_data_q[PW-1-:LB];
   wire [LB-1:0] n_lab1 = s6_fwd23_q[PW-1-:LB];
   wire [LB-1:0] n_lab2 = s6_pb_q[PW-1-:LB];
-  wire [LB-1:0] alloc_lab_q = alloc_pop_q ? free_head_q : alloc_new_q[LB-1:0];
   // (every operand an argument: a continuous assignment follows only its function's arguments
   // in event-driven simulators such as Icarus)
   function [2:0] col_eq3;  // {c == ce, c == cc, c == cr}: e's, the cell's, the run's column
@@ -636,8 +635,10 @@ module bs_labeler #(
   endfunction
   // {l == e_lab, == run_lab_q, == alloc_lab, == s7_p_q, == s7_lab_q}: bit WA_* for each p_waddr
   function [4:0] lab_eq5;
-    input [LB-1:0] l, le, lr, la, lp, ll;
-    lab_eq5 = {l == le, l == lr, l == la, l == lp, l == ll};
+    input [LB-1:0] l, le, lr, lp, ll;
+    input pop;  // alloc_pop_q: the fresh label is the free FIFO's head, else the next new one
+    input [LB-1:0] lf, ln;  // free_head_q, alloc_new_q (compared apart, pop selecting after)
+    lab_eq5 = {l == le, l == lr, pop ? (l == lf) : (l == ln), l == lp, l == ll};
   endfunction
   wire [2:0] n_eq0 = col_eq3(n_col0, e_col, s7_col_q, run_col_q);
   wire [2:0] n_eq1 = col_eq3(n_col1, e_col, s7_col_q, run_col_q);
@@ -645,9 +646,12 @@ module bs_labeler #(
   wire [2:0] n_lt0 = col_lt3(n_col0, e_col, s7_col_q, run_col_q);
   wire [2:0] n_lt1 = col_lt3(n_col1, e_col, s7_col_q, run_col_q);
   wire [2:0] n_lt2 = col_lt3(n_col2, e_col, s7_col_q, run_col_q);
-  wire [4:0] n_wa0 = lab_eq5(n_lab0, e_lab, run_lab_q, alloc_lab_q, s7_p_q, s7_lab_q);
-  wire [4:0] n_wa1 = lab_eq5(n_lab1, e_lab, run_lab_q, alloc_lab_q, s7_p_q, s7_lab_q);
-  wire [4:0] n_wa2 = lab_eq5(n_lab2, e_lab, run_lab_q, alloc_lab_q, s7_p_q, s7_lab_q);
+  wire [4:0] n_wa0 = lab_eq5(n_lab0, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
+                           alloc_new_q[LB-1:0]);
+  wire [4:0] n_wa1 = lab_eq5(n_lab1, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
+                           alloc_new_q[LB-1:0]);
+  wire [4:0] n_wa2 = lab_eq5(n_lab2, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
+                           alloc_new_q[LB-1:0]);
   // Registered acc read data: a fold requested in S7 of clock n is in facc_q in clock n + 2; a
   // complete-phase entry reads acc[rho] in S6, a clock before its S7 decision, so that its
   // REGION is loaded from facc_q in the clock after the decision (emit_q), as the unregistered
@@ -1125,8 +1129,10 @@ module bs_labeler #(
 
   // The next clock's S7 comparisons: e's source (S6's forwarding) picks a row of candidates, this
   // clock's decision (rc_src, wa_src, p_we) the entry.
-  wire [4:0] n_wa3 = lab_eq5(s3_lab_q, e_lab, run_lab_q, alloc_lab_q, s7_p_q, s7_lab_q);
-  wire [4:0] n_wa5 = lab_eq5(s5_p_q, e_lab, run_lab_q, alloc_lab_q, s7_p_q, s7_lab_q);
+  wire [4:0] n_wa3 = lab_eq5(s3_lab_q, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
+                             alloc_new_q[LB-1:0]);
+  wire [4:0] n_wa5 = lab_eq5(s5_p_q, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
+                           alloc_new_q[LB-1:0]);
   reg n_s4_hit1, n_s6_hit1;
   always @* begin
     case (wa_src)

@@ -144,6 +144,8 @@ module bs_axil_regs #(
   reg w_sel_control_q, w_sel_width_q, w_sel_height_q, w_sel_theta_b_q, w_sel_theta_l_q;
   reg w_sel_status_q, w_sel_command_q;
   wire       do_write = do_write_q;
+  wire       w_channel_active = s_axil_awvalid | s_axil_wvalid | aw_full_q | w_full_q |
+      s_axil_bvalid | do_write_q;
   wire       aw_full_d = (aw_full_q | aw_take) & ~do_write;
   wire       w_full_d = (w_full_q | w_take) & ~do_write;
   wire       bvalid_d = do_write | (s_axil_bvalid & ~s_axil_bready);
@@ -191,13 +193,8 @@ module bs_axil_regs #(
       endcase
     end
   endfunction
-  reg [1:0] w_dec_d;
-  always @* begin
-    w_dec_d = write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
-                           w_theta_b_ok_d);
-  end
-  wire w_ok_d = do_write_d & strb_ok_d & w_dec_d[1] & w_dec_d[0];
-  wire w_rejected_d = do_write_d & strb_ok_d & w_dec_d[1] & ~w_dec_d[0];
+  // (called in the clocked block, in the clocks the write channel is active: as a
+  // combinational block of the AXI inputs the Verilated model evaluated it at every eval)
   wire w_ok = w_ok_q;
   wire w_rejected = w_rejected_q;
   wire w_clear = w_ok & w_sel_command_q & w_data_q[0];
@@ -331,16 +328,24 @@ module bs_axil_regs #(
       end else if (s_axil_bvalid && s_axil_bready) begin
         s_axil_bvalid <= 1'b0;
       end
-      do_write_q      <= do_write_d;
-      w_ok_q          <= w_ok_d;
-      w_rejected_q    <= w_rejected_d;
-      w_sel_control_q <= (waddr_d == BS_REG_CONTROL);
-      w_sel_width_q   <= (waddr_d == BS_REG_WIDTH);
-      w_sel_height_q  <= (waddr_d == BS_REG_HEIGHT);
-      w_sel_theta_b_q <= (waddr_d == BS_REG_THETA_B);
-      w_sel_theta_l_q <= (waddr_d == BS_REG_THETA_L);
-      w_sel_status_q  <= (waddr_d == BS_REG_STATUS);
-      w_sel_command_q <= (waddr_d == BS_REG_COMMAND);
+      // Updated while the write channel is active only (simulation speed: in the other clocks
+      // every value below equals what it holds, as the formal check's equalities confirm).
+      if (w_channel_active) begin
+        do_write_q      <= do_write_d;
+        w_ok_q          <= do_write_d & strb_ok_d &
+            (write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
+                          w_theta_b_ok_d) == 2'b11);
+        w_rejected_q    <= do_write_d & strb_ok_d &
+            (write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
+                          w_theta_b_ok_d) == 2'b10);
+        w_sel_control_q <= (waddr_d == BS_REG_CONTROL);
+        w_sel_width_q   <= (waddr_d == BS_REG_WIDTH);
+        w_sel_height_q  <= (waddr_d == BS_REG_HEIGHT);
+        w_sel_theta_b_q <= (waddr_d == BS_REG_THETA_B);
+        w_sel_theta_l_q <= (waddr_d == BS_REG_THETA_L);
+        w_sel_status_q  <= (waddr_d == BS_REG_STATUS);
+        w_sel_command_q <= (waddr_d == BS_REG_COMMAND);
+      end
       if (w_ok && w_sel_control_q) begin
         cfg_enable_o <= w_data_q[0];
         cfg_mode_o   <= w_mode;
@@ -362,9 +367,13 @@ module bs_axil_regs #(
       // its compare and decode logic (that path, 7.5 ns of routing across the chip, was the
       // worst in 2 of 10 placements of session 14's netlist).
       if (events || status_pending) status_q <= status_now | status_set;
-      status_w1c_q <= w1c;
-      status_set_q <= status_set;
-      status_rej_q <= w_rejected;
+      // (only in a write's clock and the one after: w1c and w_rejected are 0 in any other, and
+      // status_set_q matters only beside a non-zero status_w1c_q; simulation speed)
+      if (do_write || status_pending) begin
+        status_w1c_q <= w1c;
+        status_rej_q <= w_rejected;
+      end
+      if (do_write) status_set_q <= status_set;
       clear_o <= w_clear;
       if (clear_o) begin
         malformed_count_q <= 32'd0;

@@ -553,7 +553,11 @@ module bs_labeler #(
   /* verilator lint_off UNUSEDSIGNAL */
   wire chk_p1_hit1 = wr_prev_we_q && (wr_prev_addr_q == s4_lab_q);
   /* verilator lint_on UNUSEDSIGNAL */
+`ifdef BS_SIM_FAST
+  wire p1_hit1 = chk_p1_hit1;
+`else
   (* keep *) wire p1_hit1 = s4_hit1_q;
+`endif
   (* keep *) wire p1_hit = p1_hit1 || s4_hit23_q;
   (* keep *) wire [LB-1:0] p1_fwd = p1_hit1 ? wr_prev_data_q[PW-1-:LB] : s4_fwd23_q;
   wire [LB-1:0] p1_par = p1_hit ? p1_fwd : s4_pa_q;
@@ -567,7 +571,11 @@ module bs_labeler #(
   /* verilator lint_off UNUSEDSIGNAL */
   wire chk_s6_hit1 = wr_prev_we_q && (wr_prev_addr_q == s6_p_q);
   /* verilator lint_on UNUSEDSIGNAL */
+`ifdef BS_SIM_FAST
+  wire s6_hit1 = chk_s6_hit1;
+`else
   wire s6_hit1 = s6_hit1_q;
+`endif
   wire [PW-1:0] p2 = s6_hit1 ? wr_prev_data_q : s6_hit23_q ? s6_fwd23_q : s6_pb_q;
   // S7: e forwarded from the write of the clock before, when it hit the address read by S4
   // (s7_p_q) or e's parent. Both candidates' comparisons are computed in parallel and the
@@ -591,11 +599,18 @@ module bs_labeler #(
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];
   // fwd4s, e_col_eq and e_col_lt are registered, made a clock ahead from S6 (s7_fwd4s_q, ...,
   // below: timing); chk_* are the direct comparisons they equal in every clock (asserted under
-  // FORMAL and BS_LABELER_CHECKS; the C++ twin makes the direct ones).
+  // FORMAL and BS_LABELER_CHECKS; the C++ twin makes the direct ones). BS_SIM_FAST (the
+  // Verilated blinkspot_top builds, sim/verilator_flags.vc) takes the direct ones instead, the
+  // same values, for simulation speed (the candidates cost the Verilated model about a fifth of
+  // its clock rate); the labeler's own tests, Icarus, formal, synthesis take the registers.
   /* verilator lint_off UNUSEDSIGNAL */
   wire chk_fwd4s = wr_prev_we_q && (wr_prev_addr_q == e_lab);
   /* verilator lint_on UNUSEDSIGNAL */
+`ifdef BS_SIM_FAST
+  wire fwd4s = chk_fwd4s;
+`else
   wire fwd4s = s7_fwd4s_q;
+`endif
   wire fwd4 = fwd4s || (wr_prev_we_q && wr_prev_addr_q == s7_p_q);
   wire [PW-1:0] p3 = fwd4 ? wr_prev_data_q : s7_e_q;  // flatten: P[x] <- p3
   wire [CB-1:0] e_col = s7_e_q[CB-1:0];
@@ -605,8 +620,13 @@ module bs_labeler #(
   wire chk_e_col_lt = (e_col < run_col_q);
   wire chk_e_col_eq = (e_col == run_col_q);
   /* verilator lint_on UNUSEDSIGNAL */
+`ifdef BS_SIM_FAST
+  wire e_col_lt = chk_e_col_lt;
+  wire e_col_eq = chk_e_col_eq;
+`else
   wire e_col_lt = s7_ecol_lt_q;
   wire e_col_eq = s7_ecol_eq_q;
+`endif
   // complete phase: v = the forwarded root
   wire v_touched = fwd4s ? w_touched : e_touched;
   wire v_is_p = fwd4s ? (w_lab == s7_p_q) : (e_lab == s7_p_q);
@@ -1380,7 +1400,9 @@ module bs_labeler #(
       s4_sx_q <= s3_sx_q;
       s4_sy_q <= s3_sy_q;
       s4_hit23_q <= s3_hit2 || s3_hit3;
+`ifndef BS_SIM_FAST  // (the simulation form uses the direct comparisons)
       s4_hit1_q <= n_s4_hit1;
+`endif
       s4_fwd23_q <= s3_hit2 ? wr_prev_data_q[PW-1-:LB] : wr_prev2_data_q[PW-1-:LB];
       s5_v_q <= s4_v_q;
       s5_op_q <= s4_op_q;
@@ -1403,7 +1425,9 @@ module bs_labeler #(
       s6_pm01_q <= c5_pm01;
       s6_p_q <= s5_p_q;
       s6_hit23_q <= s5_hit2 || s5_hit3;
+`ifndef BS_SIM_FAST  // (the simulation form uses the direct comparisons)
       s6_hit1_q <= n_s6_hit1;
+`endif
       s6_fwd23_q <= s5_hit2 ? wr_prev_data_q : wr_prev2_data_q;
       s7_v_q <= s6_v_q;
       s7_op_q <= s6_op_q;
@@ -1413,9 +1437,11 @@ module bs_labeler #(
       s7_m00_q <= s6_m00_q;
       s7_p_q <= s6_p_q;
       s7_e_q <= p2;
+`ifndef BS_SIM_FAST
       s7_fwd4s_q <= n_fwd4s;
       s7_ecol_eq_q <= n_ecol_eq;
       s7_ecol_lt_q <= n_ecol_lt;
+`endif
       s7_active_q <= s6_active;
       s7_m10_q <= c6_m10;
       s7_m01_q <= c6_m01;

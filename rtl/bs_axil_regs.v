@@ -137,31 +137,15 @@ module bs_axil_regs #(
   // the held address and data in every clock (asserted under FORMAL; the C++ twin decodes those
   // directly). Timing: do_write and its decode crossed the chip from the AXI slots to the
   // configuration registers' enables (6.97 ns, 5.6 of it routing, after session 16's first steps).
-  wire       aw_take = s_axil_awvalid & ~aw_full_q;
-  wire       w_take = s_axil_wvalid & ~w_full_q;
   reg        do_write_q;
   reg        w_ok_q, w_rejected_q;
   reg w_sel_control_q, w_sel_width_q, w_sel_height_q, w_sel_theta_b_q, w_sel_theta_l_q;
   reg w_sel_status_q, w_sel_command_q;
   wire       do_write = do_write_q;
-  wire       w_channel_active = s_axil_awvalid | s_axil_wvalid | aw_full_q | w_full_q |
-      s_axil_bvalid | do_write_q;
-  wire       aw_full_d = (aw_full_q | aw_take) & ~do_write;
-  wire       w_full_d = (w_full_q | w_take) & ~do_write;
-  wire       bvalid_d = do_write | (s_axil_bvalid & ~s_axil_bready);
-  wire       do_write_d = aw_full_d & w_full_d & ~bvalid_d;
-  wire [3:0] w_strb_d = w_take ? s_axil_wstrb : w_strb_q;
-  wire       w_width_ok_d = w_take ? in_width_ok : w_width_ok_q;
-  wire       w_height_ok_d = w_take ? in_height_ok : w_height_ok_q;
-  wire       w_theta_l_ok_d = w_take ? in_theta_l_ok : w_theta_l_ok_q;
-  wire       w_theta_b_ok_d = w_take ? in_theta_b_ok : w_theta_b_ok_q;
   // verilator lint_off UNUSEDSIGNAL
   wire [7:0] waddr = {aw_addr_q[7:2], 2'b00};  // (the formal checks' reference decode)
   // verilator lint_on UNUSEDSIGNAL
-  wire [7:0] waddr_d = {aw_take ? s_axil_awaddr[7:2] : aw_addr_q[7:2], 2'b00};
-  wire       strb_ok_d = (w_strb_d == 4'hF);
   wire [`BS_MODE_BITS-1:0] w_mode = w_data_q[`BS_MODE_BITS:1];  // CONTROL[2:1]
-  wire [`BS_MODE_BITS-1:0] w_mode_d = w_take ? s_axil_wdata[`BS_MODE_BITS:1] : w_mode;
   wire       in_width_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_WIDTH) &&
       (s_axil_wdata <= MAX_WIDTH);
   wire       in_height_ok = (s_axil_wdata[1:0] == 2'b00) && (s_axil_wdata >= BS_MIN_HEIGHT) &&
@@ -169,11 +153,8 @@ module bs_axil_regs #(
   wire       in_theta_l_ok = (s_axil_wdata >= 32'd1) && (s_axil_wdata <= BS_MAX_THETA_L);
   // THETA_B is 8 bits: a larger value is rejected, not cut to its low bits (300 would become 44)
   wire       in_theta_b_ok = (s_axil_wdata[31:`BS_THETA_B_BITS] == {(32 - `BS_THETA_B_BITS) {1'b0}});
-  // The held write's decode: mapped, its value valid, for the address and data of the next
-  // clock; every use is qualified by do_write_d. (Not guarded by do_write_d as the decode of
-  // session 15 was by do_write, for simulation speed: with the guard, Debian's ABC 0.23 aborts in
-  // `&if` mapping this module alone, berkeley-abc/abc issue 55. Its inputs change only with a
-  // write, so the Verilated model evaluates it rarely anyway.)
+  // A write's decode: mapped, its value valid (used by write_ahead for the next clock's write;
+  // the formal checks compare it on the held address and data).
   function [1:0] write_decode;  // {mapped, valid value}
     input [7:0] addr;
     input [`BS_MODE_BITS-1:0] mode;
@@ -193,8 +174,37 @@ module bs_axil_regs #(
       endcase
     end
   endfunction
-  // (called in the clocked block, in the clocks the write channel is active: as a
-  // combinational block of the AXI inputs the Verilated model evaluated it at every eval)
+  // The next clock's write, from the slots' next values (the same assignments as in the clocked
+  // block): {do_write, ok, rejected, the one-hot target: COMMAND, STATUS, THETA_L, THETA_B,
+  // HEIGHT, WIDTH, CONTROL}. One function called in the clocked block, in the clocks the write
+  // channel is active (simulation speed: as combinational logic of the AXI inputs the Verilated
+  // model evaluated it at every eval, a tenth of its clock rate).
+  function [9:0] write_ahead;
+    input aw_take_i, w_take_i, do_write_i, bvalid_i, bready_i, aw_full_i, w_full_i;
+    input [7:2] awaddr_i, aw_addr_i;  // word addresses
+    input [`BS_MODE_BITS-1:0] wmode_i, w_mode_i;
+    input [3:0] wstrb_i, w_strb_i;
+    input [3:0] in_ok_i, w_ok_i;  // {theta_b, theta_l, height, width} checks: incoming, held
+    reg do_write_n;
+    reg [7:0] addr;
+    reg [`BS_MODE_BITS-1:0] mode;
+    reg [3:0] ok;
+    reg [1:0] dec;
+    reg strb_ok;
+    begin
+      do_write_n = ((aw_full_i | aw_take_i) & ~do_write_i) & ((w_full_i | w_take_i) & ~do_write_i) &
+          ~(do_write_i | (bvalid_i & ~bready_i));
+      addr = {aw_take_i ? awaddr_i : aw_addr_i, 2'b00};
+      mode = w_take_i ? wmode_i : w_mode_i;
+      ok = w_take_i ? in_ok_i : w_ok_i;
+      strb_ok = ((w_take_i ? wstrb_i : w_strb_i) == 4'hF);
+      dec = write_decode(addr, mode, ok[0], ok[1], ok[2], ok[3]);
+      write_ahead = {do_write_n, do_write_n & strb_ok & (dec == 2'b11),
+                     do_write_n & strb_ok & (dec == 2'b10), addr == BS_REG_COMMAND,
+                     addr == BS_REG_STATUS, addr == BS_REG_THETA_L, addr == BS_REG_THETA_B,
+                     addr == BS_REG_HEIGHT, addr == BS_REG_WIDTH, addr == BS_REG_CONTROL};
+    end
+  endfunction
   wire w_ok = w_ok_q;
   wire w_rejected = w_rejected_q;
   wire w_clear = w_ok & w_sel_command_q & w_data_q[0];
@@ -307,11 +317,11 @@ module bs_axil_regs #(
     end else begin
       core_busy_q <= core_busy_i;
       // write channel
-      if (aw_take) begin
+      if (s_axil_awvalid && !aw_full_q) begin
         aw_full_q <= 1'b1;
         aw_addr_q <= s_axil_awaddr;
       end
-      if (w_take) begin
+      if (s_axil_wvalid && !w_full_q) begin
         w_full_q <= 1'b1;
         w_data_q <= s_axil_wdata;
         w_strb_q <= s_axil_wstrb;
@@ -330,21 +340,14 @@ module bs_axil_regs #(
       end
       // Updated while the write channel is active only (simulation speed: in the other clocks
       // every value below equals what it holds, as the formal check's equalities confirm).
-      if (w_channel_active) begin
-        do_write_q      <= do_write_d;
-        w_ok_q          <= do_write_d & strb_ok_d &
-            (write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
-                          w_theta_b_ok_d) == 2'b11);
-        w_rejected_q    <= do_write_d & strb_ok_d &
-            (write_decode(waddr_d, w_mode_d, w_width_ok_d, w_height_ok_d, w_theta_l_ok_d,
-                          w_theta_b_ok_d) == 2'b10);
-        w_sel_control_q <= (waddr_d == BS_REG_CONTROL);
-        w_sel_width_q   <= (waddr_d == BS_REG_WIDTH);
-        w_sel_height_q  <= (waddr_d == BS_REG_HEIGHT);
-        w_sel_theta_b_q <= (waddr_d == BS_REG_THETA_B);
-        w_sel_theta_l_q <= (waddr_d == BS_REG_THETA_L);
-        w_sel_status_q  <= (waddr_d == BS_REG_STATUS);
-        w_sel_command_q <= (waddr_d == BS_REG_COMMAND);
+      if (s_axil_awvalid || s_axil_wvalid || aw_full_q || w_full_q || s_axil_bvalid ||
+          do_write_q) begin
+        {do_write_q, w_ok_q, w_rejected_q, w_sel_command_q, w_sel_status_q, w_sel_theta_l_q,
+         w_sel_theta_b_q, w_sel_height_q, w_sel_width_q, w_sel_control_q} <= write_ahead(
+            s_axil_awvalid & ~aw_full_q, s_axil_wvalid & ~w_full_q, do_write, s_axil_bvalid, s_axil_bready, aw_full_q, w_full_q,
+            s_axil_awaddr[7:2], aw_addr_q[7:2], s_axil_wdata[`BS_MODE_BITS:1], w_mode, s_axil_wstrb,
+            w_strb_q, {in_theta_b_ok, in_theta_l_ok, in_height_ok, in_width_ok},
+            {w_theta_b_ok_q, w_theta_l_ok_q, w_height_ok_q, w_width_ok_q});
       end
       if (w_ok && w_sel_control_q) begin
         cfg_enable_o <= w_data_q[0];

@@ -268,9 +268,17 @@ STEPS = [
      "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.u_p_b.mem_q.0.1, 7.85 ns"),
     ("session 15: the labeler's fifth timing round (docs/labeler.md): every RAM read registered before its logic (the P_a read one stage later, from registers; P_a and P_b read data registered, forwarded over three writes; three pipeline stages, 9 clocks more per cell row); median of 10 seeds", "146.5 MHz",
      "u_labeler.u_acc.mem_q.0.13 -> u_labeler.item_m00_o_TRELLIS_FF_Q_2, 6.82 ns"),
-    ("session 15: the complete phase's acc read a stage earlier and its REGION from `facc_q` (same item, same clock; the acc read data have one load); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 15: the complete phase's acc read a stage earlier and its REGION from `facc_q` (same item, same clock; the acc read data have one load); median of 10 seeds", "147.8 MHz",
+     "u_labeler.s7_e_q_TRELLIS_FF_Q_17 -> u_labeler.run_x1_q_TRELLIS_FF_Q_4, 6.77 ns"),
+    ("session 16: the register block's STATUS update a clock later (same values read), the record builder's room test a clock ahead (`room_*_q`), the labeler's run totals as a carry-save sum; median of 10 seeds", "147.3 MHz",
+     "u_labeler.wr_prev_addr_q_TRELLIS_FF_Q_8 -> u_labeler.u_p_b.mem_q.0.2, 6.79 ns"),
+    ("session 16: the labeler's S7 comparisons and the newest-write hits of S4 / S6 a clock ahead, the second P read's older forwarding in S5, the register block's write decided a clock ahead (same cycles); median of 10 seeds", "151.5 MHz",
+     "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.s4_pa_q_TRELLIS_FF_Q_3, 6.60 ns"),
+    ("session 16: the same with the simulation-speed guards of the register block (its write decode and STATUS fold registers updated only while the write channel is active); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
+# The last run's figures for the Session 16 paragraph below (written by hand after the run).
+S16_FINAL = "PLACEHOLDER"
 lines = []
 lines.append("# Synthesis results\n")
 lines.append("Written by `scripts/synth.sh` (do not edit by hand). blinkspot_top with its default")
@@ -591,11 +599,29 @@ lines.append("the accumulator read -> REGION item registers, in one each the fol
 lines.append("the first read's newest forwarding comparison -> P_b read address, and the cell write pointer")
 lines.append("-> the end queue (a distributed RAM). Last step: the complete phase reads acc[rho] a stage")
 lines.append("earlier and takes its REGION from `facc_q` (the same item in the same clock; the acc read data")
-lines.append("have one load): this run, the median above, 144.0-151.4 MHz; worst paths the fold (`ffold_q` ->")
+lines.append("have one load): that run, 147.8 MHz, 144.0-151.4 MHz; worst paths the fold (`ffold_q` ->")
 lines.append("run totals' adders) in 4 placements, the register block's write-address flag -> `status_q` in 2,")
 lines.append("the output FIFO's free count -> the record builder's thresholds / region count in 2, the labeler's")
 lines.append("S6/S7 recurrence (`s6_p_q` -> `s7_e_q`, `s7_e_q` -> run x1) in 2. The gate-level simulation of")
-lines.append("this netlist is in docs/results/verification.md, Session 15.\n")
+lines.append("that netlist is in docs/results/verification.md, Session 15.\n")
+lines.append("Session 16 (2026-12-13, same machine): the paths outside the labeler's recurrence, then its head.")
+lines.append("Each new register is a value made a clock ahead and asserted equal to what it replaces")
+lines.append("(docs/results/verification.md, Formal checks, Session 16); the same cycles on every interface but")
+lines.append("one rule (the record builder's room test, a clock ahead, may drop an entry one clock early with")
+lines.append("the output FIFO within a word of full; docs/pipeline.md). First steps: the register block folds a")
+lines.append("STATUS write's effect in a clock later (the same values read), the record builder tests room a")
+lines.append("clock ahead (`room_*_q`), the labeler's run + cell + fold is a carry-save sum in synthesis: seeds")
+lines.append("1-10 147.3 MHz (142.7-158.2; 147.8 before), the fold, status and threshold paths gone, in 7 of")
+lines.append("10 placements the labeler's newest-write comparison -> P_b read address. Then the labeler's S7")
+lines.append("comparisons (fwd4s, e's column against the stamp column) and the newest-write hits of S4 / S6 made")
+lines.append("a clock ahead for every source pair and selected by the decision, the second read's older")
+lines.append("forwarding in S5, and the register block's write decided a clock ahead (docs/labeler.md, Timing,")
+lines.append("sixth round; docs/pipeline.md): 151.5 MHz (136.6-158.8), the worst paths spread over eight kinds")
+lines.append("(the data selector's output register enables, the labeler's free FIFO read address, P_a read data")
+lines.append("-> register routing, S7 -> P write data, the new flags, the cell's product row x m00). Last, the")
+lines.append("register block's new registers updated only while its write channel is active (simulation speed):")
+lines.append("this run, %s. The gate-level simulation of this netlist is in" % S16_FINAL)
+lines.append("docs/results/verification.md, Session 16.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
 lines.append("Command: `" + ("OUTREG=1 " if outreg_summary else "") + "SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")

@@ -278,7 +278,13 @@ STEPS = [
 ]
 
 # The last run's figures for the Session 16 paragraph below (written by hand after the run).
-S16_FINAL = "PLACEHOLDER"
+S16_FINAL = ("the median above, 154.7 MHz (148.9-160.2; the mean of the two middle placements "
+             "155.0), above 131.07 MHz (512 x 512 at 2000 fps without blanking) in every placement; "
+             "worst paths the accumulator's read data -> `facc_q` (the DP16KD's 4.26 ns clock-to-out "
+             "and routing) in 3 placements and one each the register block's write decided ahead "
+             "(`aw_full_q` -> `w_ok_q`), the cell's row x m00 product, the data selector's output "
+             "register enable, the run box -> accumulator write data, S7 -> P write data, the cell "
+             "FIFO's write pointer -> the end queue (a distributed RAM) and S5's hit made ahead")
 lines = []
 lines.append("# Synthesis results\n")
 lines.append("Written by `scripts/synth.sh` (do not edit by hand). blinkspot_top with its default")

@@ -780,7 +780,7 @@ module bs_labeler #(
   reg [CB-1:0] run_col_d;
   reg [1:0] rc_src;  // where run_col_d comes from (RC_*)
   reg [2:0] wa_src;  // where p_waddr comes from (WA_*)
-  reg n_fwd4s, n_ecol_eq, n_ecol_lt;  // the next clock's s7_fwd4s_q, s7_ecol_eq_q, s7_ecol_lt_q
+  reg n_ecol_eq, n_ecol_lt;  // the next clock's s7_ecol_eq_q, s7_ecol_lt_q
   reg [`BS_M00_BITS-1:0] run_m00_d;
   reg [`BS_M10_BITS-1:0] run_m10_d;
   reg [`BS_M01_BITS-1:0] run_m01_d;
@@ -1149,38 +1149,30 @@ module bs_labeler #(
 
   // The next clock's S7 comparisons: e's source (S6's forwarding) picks a row of candidates, this
   // clock's decision (rc_src, wa_src, p_we) the entry.
+  // Whether the P write decided now (p_we, wa_src) hits the label whose comparisons with the five
+  // candidate write addresses are v (bit WA_*)
+  function wa_hit;
+    input [4:0] v;
+    input [2:0] src;
+    input we;
+    case (src)
+      WA_FLAT: wa_hit = we && v[0];
+      WA_COMP: wa_hit = we && v[1];
+      WA_ALLOC: wa_hit = we && v[2];
+      WA_RUN: wa_hit = we && v[3];
+      default: wa_hit = we && v[4];
+    endcase
+  endfunction
   wire [4:0] n_wa3 = lab_eq5(s3_lab_q, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
                              alloc_new_q[LB-1:0]);
   wire [4:0] n_wa5 = lab_eq5(s5_p_q, e_lab, run_lab_q, s7_p_q, s7_lab_q, alloc_pop_q, free_head_q,
                            alloc_new_q[LB-1:0]);
-  reg n_s4_hit1, n_s6_hit1;
-  always @* begin
-    case (wa_src)
-      WA_FLAT: begin
-        n_s4_hit1 = p_we && n_wa3[0];
-        n_s6_hit1 = p_we && n_wa5[0];
-      end
-      WA_COMP: begin
-        n_s4_hit1 = p_we && n_wa3[1];
-        n_s6_hit1 = p_we && n_wa5[1];
-      end
-      WA_ALLOC: begin
-        n_s4_hit1 = p_we && n_wa3[2];
-        n_s6_hit1 = p_we && n_wa5[2];
-      end
-      WA_RUN: begin
-        n_s4_hit1 = p_we && n_wa3[3];
-        n_s6_hit1 = p_we && n_wa5[3];
-      end
-      default: begin
-        n_s4_hit1 = p_we && n_wa3[4];
-        n_s6_hit1 = p_we && n_wa5[4];
-      end
-    endcase
-  end
   wire [2:0] n_eq = s6_hit1 ? n_eq0 : s6_hit23_q ? n_eq1 : n_eq2;
   wire [2:0] n_lt = s6_hit1 ? n_lt0 : s6_hit23_q ? n_lt1 : n_lt2;
   wire [4:0] n_wa = s6_hit1 ? n_wa0 : s6_hit23_q ? n_wa1 : n_wa2;
+  wire n_fwd4s = wa_hit(n_wa, wa_src, p_we);
+  wire n_s4_hit1 = wa_hit(n_wa3, wa_src, p_we);
+  wire n_s6_hit1 = wa_hit(n_wa5, wa_src, p_we);
   always @* begin
     case (rc_src)
       RC_CELL: begin
@@ -1195,13 +1187,6 @@ module bs_labeler #(
         n_ecol_eq = n_eq[0];
         n_ecol_lt = n_lt[0];
       end
-    endcase
-    case (wa_src)
-      WA_FLAT: n_fwd4s = p_we && n_wa[0];
-      WA_COMP: n_fwd4s = p_we && n_wa[1];
-      WA_ALLOC: n_fwd4s = p_we && n_wa[2];
-      WA_RUN: n_fwd4s = p_we && n_wa[3];
-      default: n_fwd4s = p_we && n_wa[4];
     endcase
   end
 

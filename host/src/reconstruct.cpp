@@ -480,11 +480,14 @@ struct Reconstructor::Impl {
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
-  // Spots of column c: by_column[c column_room .. col_end[c]), each column with room for the
-  // most regions a column has had (and a margin), so that the regions are bucketed as they are
-  // assigned: no counting pass before a scatter pass. (Room for every region of the frame in
-  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
+  // Spots of column c: by_column[c column_stride() + 1 .. col_end[c]), each column with room for
+  // the most regions a column has had (and a margin), so that the regions are bucketed as they
+  // are assigned: no counting pass before a scatter pass. (Room for every region of the frame in
+  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.) The
+  // slot before each column's first holds the key -inf (by_column_y), so that the order test of
+  // a region against the one before it needs no case for the column's first.
   std::size_t column_room = 0;
+  std::size_t column_stride() const { return column_room + 1; }
   std::vector<int> col_end;
   // Whether a column's regions came out of Y order (then its bucket is sorted).
   std::vector<std::uint8_t> col_unsorted;
@@ -515,12 +518,14 @@ struct Reconstructor::Impl {
   // Spot arrays handed back by recycle(), reused by finalize() with their old size and
   // contents (every field of every record is written again). At most kMaxSpareResults.
   std::vector<std::vector<SpotResult>> spare_results;
-  // Duplicate-ID detection without clearing a table per frame.
+  // Per column: bit η set when a region of the frame being finalized claimed row η (L_Y <= 64;
+  // cleared per frame: one word per column). final_ids() only tests and sets it (an ID claimed
+  // twice is rare); the claims are counted, in IdClaims, only in a frame where some ID was
+  // claimed twice. (A word per column instead of a frame stamp per spot ID: no multiply for the
+  // ID's index and no stamp to compare, four instructions fewer per identified region.)
+  std::vector<std::uint64_t> rows_claimed;
+  // withdraw_duplicates()'s claims without clearing a table per frame: IdClaims::stamp.
   std::uint64_t serial = 0;
-  // Per spot ID: the serial of the latest frame in which a region claimed it. final_ids() only
-  // tests and sets it (an ID claimed twice is rare); the claims are counted, in IdClaims, only
-  // in a frame where some ID was claimed twice.
-  std::vector<std::uint64_t> id_stamp;
   // Per spot ID: the claims in the frame being finalized (valid when stamp == serial).
   struct IdClaims {
     std::uint64_t stamp = 0;
@@ -592,7 +597,7 @@ struct Reconstructor::Impl {
             "given: set tracking.row_order to 1 or -1");
       order = derive_row_order(*calib);
     }
-    id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
+    rows_claimed.assign(static_cast<std::size_t>(lx), 0);
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
     col_end.assign(static_cast<std::size_t>(lx), 0);
@@ -680,18 +685,21 @@ struct Reconstructor::Impl {
       // again, and the frame bucketed again.
       std::size_t most = 0;
       for (int c = 0; c < lx; ++c)
-        most = std::max(most, static_cast<std::size_t>(col_end[c]) - c * column_room);
+        most = std::max(most, static_cast<std::size_t>(col_end[c]) - (c * column_stride() + 1));
       column_room = most + most / 2 + kMinColumnMargin;
     }
   }
 
   // assign_columns()'s pass over the regions, with the columns' room as it is; false if a
-  // column outgrew it (its regions beyond the room not stored).
+  // column outgrew it (then its regions beyond the room overwrote the next column's: the frame
+  // is bucketed again with more room). Whether a column fits is tested once per column after
+  // the pass, not per region: the arrays have room for all n regions past the last column's
+  // start, so that an overflowing region is still written inside them.
   bool bucket_regions(std::size_t n, int rows_limit, double merged_size) {
-    const std::size_t room = column_room;
-    if (by_column.size() < lx * room) {
-      by_column.resize(lx * room);
-      by_column_y.resize(lx * room);
+    const std::size_t room = column_room, stride = column_stride();
+    if (by_column.size() < lx * stride + n) {
+      by_column.resize(lx * stride + n);
+      by_column_y.resize(lx * stride + n);
     }
     const double* const sz = in_size.data();
     const double* const uy = in_uy.data();
@@ -705,11 +713,11 @@ struct Reconstructor::Impl {
     std::uint8_t* const unsorted = col_unsorted.data();
     std::uint8_t* const excluded = col_excluded.data();
     for (int c = 0; c < lx; ++c) {
-      end[c] = static_cast<int>(c * room);
+      key[c * stride] = -std::numeric_limits<double>::infinity();
+      end[c] = static_cast<int>(c * stride + 1);
       unsorted[c] = 0;
       excluded[c] = 0;
     }
-    bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
@@ -729,19 +737,17 @@ struct Reconstructor::Impl {
       store_y_size(w, uy[i], sz[i]);
       if (c == kNone) continue;
       const int pos = end[c]++;
-      const std::size_t begin = static_cast<std::size_t>(c) * room;
-      if (static_cast<std::size_t>(pos) < begin + room) {
-        idx[pos] = static_cast<int>(i);
-        key[pos] = uy[i];
-        // Out of Y order (the sort's test, made here where the key is at hand).
-        if (static_cast<std::size_t>(pos) > begin && key[pos - 1] > uy[i]) unsorted[c] = 1;
-        // A region that continues no track (T16, T20; match_column()).
-        excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
-      } else {
-        fit = false;
-      }
+      idx[pos] = static_cast<int>(i);
+      key[pos] = uy[i];
+      // Out of Y order (the sort's test, made here where the key is at hand; the column's first
+      // region is compared with the slot before it, -inf: never above).
+      if (key[pos - 1] > uy[i]) unsorted[c] = 1;
+      // A region that continues no track (T16, T20; match_column()).
+      excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
     }
-    return fit;
+    for (int c = 0; c < lx; ++c)
+      if (static_cast<std::size_t>(end[c]) - (c * stride + 1) > room) return false;
+    return true;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -1541,19 +1547,17 @@ struct Reconstructor::Impl {
     const bool check_cycle = tp.check_cycle && tp.check_blink_state >= 1;
     const std::int8_t* const state_row =
         tau_f == kNone ? nullptr : state_of.data() + static_cast<std::size_t>(tau_f * ly);
-    const std::uint64_t stamp = ++serial;
-    std::uint64_t* const claimed = id_stamp.data();
+    std::uint64_t* const claimed = rows_claimed.data();
+    std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
-    const double* const sizes = pf.size.data();
     const VotePool::Reader vote_modes = votes.reader();
-    const int nx = lx;
     std::uint64_t inconsistent = 0;
     std::size_t listed = 0;
     bool shared = false;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = vote_modes.mode_at(track, kk);
       if (eta == kNone || tau_f == kNone) return eta;
-      const double size = sizes[i];
+      const double size = st[i].size;
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
       // the ID.
@@ -1585,7 +1589,7 @@ struct Reconstructor::Impl {
       r.region = static_cast<int>(i);
       r.x_c = x_c[i];
       r.y_c = y_c[i];
-      r.size = sizes[i];
+      r.size = st[i].size;
       r.xi = column;
       r.has_point = false;
       r.point = cv::Vec3d();
@@ -1599,9 +1603,10 @@ struct Reconstructor::Impl {
       r.eta = eta;
       if (eta == kNone) continue;
       identified[listed++] = static_cast<int>(i);
-      std::uint64_t& c = claimed[static_cast<std::size_t>(eta * nx + column)];
-      shared |= c == stamp;  // a second claim
-      c = stamp;
+      const std::uint64_t row = std::uint64_t{1} << eta;
+      std::uint64_t& c = claimed[static_cast<std::size_t>(column)];
+      shared |= (c & row) != 0;  // a second claim
+      c |= row;
     }
     stats.inconsistent_ids += inconsistent;
     m = listed;
@@ -1734,7 +1739,7 @@ struct Reconstructor::Impl {
     const MatchFrame mf = match_frame();
     assign_columns(n, mf.merged_size);
     for (int col = 0; col < lx; ++col) {
-      const std::size_t begin = static_cast<std::size_t>(col) * column_room;
+      const std::size_t begin = static_cast<std::size_t>(col) * column_stride() + 1;
       int* const cs = by_column.data() + begin;
       int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the

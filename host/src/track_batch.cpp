@@ -148,11 +148,36 @@ bool predict_tracks_on(TrackPath path, std::size_t n, const std::int64_t* last_f
   return predict_tracks_scalar(n, last_frame, y, vy, k, gap_max, predict, pred, unsorted);
 }
 
+namespace {
+
+using PredictTracks = bool (*)(std::size_t, const std::int64_t*, const double*, const double*,
+                               std::int64_t, int, bool, double*, bool&);
+// The widest path's function, chosen once at load time: predict_tracks() runs once per column
+// and frame, and the choice through predict_tracks_on() (its guard variable, the comparisons
+// and the arguments passed on) took 35 instructions a call, 0.4 % of a 16 x 16 frame's
+// (callgrind).
+const PredictTracks kPredictTracks = [] {
+#if BLINKSPOT_TRACKS_AVX2
+  // (A static initializer may run before the CPU detection's own: track_batch_path() asks it.)
+  __builtin_cpu_init();
+  switch (track_batch_path()) {
+    case TrackPath::kAvx512:
+      return &predict_tracks_avx512;
+    case TrackPath::kAvx2:
+      return &predict_tracks_avx2;
+    case TrackPath::kScalar:
+      break;
+  }
+#endif
+  return &predict_tracks_scalar;
+}();
+
+}  // namespace
+
 bool predict_tracks(std::size_t n, const std::int64_t* last_frame, const double* y,
                     const double* vy, std::int64_t k, int gap_max, bool predict, double* pred,
                     bool& unsorted) {
-  return predict_tracks_on(TrackPath::kAvx512, n, last_frame, y, vy, k, gap_max, predict, pred,
-                           unsorted);
+  return kPredictTracks(n, last_frame, y, vy, k, gap_max, predict, pred, unsorted);
 }
 
 }  // namespace blinkspot::host

@@ -74,6 +74,12 @@ struct BitCounts {
 };
 constexpr BitCounts kBitCounts{};
 inline int count_bits(std::uint32_t small_word) { return kBitCounts.n[small_word]; }
+// Set bits of a 64-bit word (a column's claimed rows), byte by byte from the same table.
+inline int count_row_bits(std::uint64_t w) {
+  int n = 0;
+  for (; w != 0; w >>= kSmallWordBits) n += kBitCounts.n[w & ((1u << kSmallWordBits) - 1)];
+  return n;
+}
 static_assert(kBitCounts.n[0] == 0 && kBitCounts.n[0xFF] == 8 && kBitCounts.n[0x50] == 2);
 
 // A range of spot indices (one column's spots in Y order).
@@ -338,7 +344,7 @@ struct ColumnTracks {
 struct SpotState {
   int column = kNone;
   int track = kNone;
-  std::int8_t q2 = kNone;      // q'' (Eq. 4.22)
+  std::int8_t q2 = kNone;      // q (Eq. 4.19-4.20) from the matching, then q'' (Eq. 4.22)
   std::int8_t obs = kNoCheck;  // observed blink state for the consistency check (T13)
   bool shifted = false;        // off its track's prediction by more than shift_gate (T19)
   bool tall = false;           // taller than one spot can be (T20)
@@ -346,12 +352,15 @@ struct SpotState {
 
 // One region of the frame being tracked (per-frame scratch, reused): the array of these goes to
 // the pending frame whole (a swap, not a copy), where finalize() reads its SpotState part.
+// Its blink-word ID q (Eq. 4.19-4.20) is held in q2 from the matching until check_column()
+// replaces it with q'' (Eq. 4.21-4.22; the same value in a column whose IDs are complete and
+// monotone): a record of 32 bytes, two to a cache line.
 struct WorkSpot : SpotState {
-  double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
+  int near = kNone;  // nearest track slot during matching (in SpotState's tail padding)
+  double uy = 0.0;   // undistorted centroid Y (X is in the frame's ux array)
   double size = 0.0;
-  int near = kNone;  // nearest track slot during matching
-  int q = kNone;     // Eq. 4.19-4.20
 };
+static_assert(sizeof(WorkSpot) == 32);
 
 // A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
 // store where the CPU has SSE2 (Impl::bucket_regions(): two stores fewer per region, 2 % of a
@@ -522,7 +531,7 @@ struct Reconstructor::Impl {
   // cleared per frame: one word per column). final_ids() only tests and sets it (an ID claimed
   // twice is rare); the claims are counted, in IdClaims, only in a frame where some ID was
   // claimed twice. (A word per column instead of a frame stamp per spot ID: no multiply for the
-  // ID's index and no stamp to compare, four instructions fewer per identified region.)
+  // ID's index and no stamp to load and compare.)
   std::vector<std::uint64_t> rows_claimed;
   // withdraw_duplicates()'s claims without clearing a table per frame: IdClaims::stamp.
   std::uint64_t serial = 0;
@@ -721,11 +730,11 @@ struct Reconstructor::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
-      // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column. The column and track go as one 8-byte store, Y and size
-      // as one 16-byte one (a region without a size, in no column, has its Y written but never
-      // read). (Eight records built in AVX-512 registers and written with byte-masked stores,
-      // the same bytes: no faster.)
+      // (finalize() skips it), and the matching writes q (into q2), obs and shifted, check_column()
+      // q'' of every region in a column. The column and track go as one 8-byte store, Y and size as
+      // one 16-byte one (a region without a size, in no column, has its Y written but never read).
+      // (Eight records built in AVX-512 registers and written with byte-masked stores, the same
+      // bytes: no faster.)
       WorkSpot& w = ws[i];
       const int c = sz[i] > 0 ? col[i] : kNone;
       store_column_track(w, c, kNone);
@@ -903,7 +912,7 @@ struct Reconstructor::Impl {
       (void)seen_before;
       (void)prev_size;
       s.obs = static_cast<std::int8_t>(kNoCheck);
-      s.q = kNone;
+      s.q2 = kNone;
       return;
     }
     constexpr bool start = kOrder == FrameOrder::kStart, end = kOrder == FrameOrder::kEnd;
@@ -969,11 +978,12 @@ struct Reconstructor::Impl {
         word |= pos;
       t.word_bits = static_cast<std::uint8_t>(word);
       t.unknown_bits = static_cast<std::uint8_t>(unknown);
-      s.q = decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word);
+      s.q2 = static_cast<std::int8_t>(
+          decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
       return;
     }
-    s.q = decode(t, s.track, t.seen_since <= f.window_start, t.word_bits, t.unknown_bits,
-                 f.row_of_word);
+    s.q2 = static_cast<std::int8_t>(decode(t, s.track, t.seen_since <= f.window_start, t.word_bits,
+                                           t.unknown_bits, f.row_of_word));
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -1080,7 +1090,7 @@ struct Reconstructor::Impl {
         const double prev_size = lv.last_size[i];
         lv.last_size[i] = s.size;
         update_blink_state<kOrder>(s, t, dt == 1, prev_size, bf);
-        const int v = s.q;
+        const int v = s.q2;
         if (v == kNone) {
           ids.complete = false;
           continue;
@@ -1134,7 +1144,7 @@ struct Reconstructor::Impl {
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       update_blink_state<kOrder>(s, t, prev_frame == kk - 1, prev_size, bf);
-      const int v = s.q;
+      const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
         continue;
@@ -1383,14 +1393,13 @@ struct Reconstructor::Impl {
       // Through a local pointer (the vote stores are bytes, which may alias the vector's own).
       WorkSpot* const ws = work.data();
       for (const int i : spots) {
-        WorkSpot& s = ws[i];
-        s.q2 = static_cast<std::int8_t>(s.q);
-        votes.add(s.track, kk, s.q);
+        const WorkSpot& s = ws[i];
+        votes.add(s.track, kk, s.q2);
       }
       return;
     }
     col_q.resize(n);
-    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q;
+    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q2;
     if (monotone)
       col_q1 = col_q;
     else
@@ -1553,7 +1562,6 @@ struct Reconstructor::Impl {
     const VotePool::Reader vote_modes = votes.reader();
     std::uint64_t inconsistent = 0;
     std::size_t listed = 0;
-    bool shared = false;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = vote_modes.mode_at(track, kk);
       if (eta == kNone || tau_f == kNone) return eta;
@@ -1603,14 +1611,16 @@ struct Reconstructor::Impl {
       r.eta = eta;
       if (eta == kNone) continue;
       identified[listed++] = static_cast<int>(i);
-      const std::uint64_t row = std::uint64_t{1} << eta;
-      std::uint64_t& c = claimed[static_cast<std::size_t>(column)];
-      shared |= (c & row) != 0;  // a second claim
-      c |= row;
+      claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
     }
     stats.inconsistent_ids += inconsistent;
     m = listed;
-    return shared;
+    // Some ID was claimed twice where the columns' claimed rows are fewer than the regions
+    // listed (counted once per frame; a flag set per region, GCC kept on the stack: a read and a
+    // write per region, each waiting for the one before).
+    std::size_t rows = 0;
+    for (int c = 0; c < lx; ++c) rows += count_row_bits(claimed[c]);
+    return rows < listed;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
@@ -1680,7 +1690,8 @@ struct Reconstructor::Impl {
     for (std::size_t j = 0; j < m; ++j) {
       const std::size_t i = static_cast<std::size_t>(tri_spot[j]);
       tri_cx[j] = pf.ux[i];
-      tri_cy[j] = pf.uy[i];
+      // pf.uy[i] as the region's record holds it: a line final_ids() has just read.
+      tri_cy[j] = pf.state[i].uy;
       tri_px[j] = proj_x[static_cast<std::size_t>(pf.state[i].column)];
       tri_py[j] = proj_y[static_cast<std::size_t>(rs[i].eta)];
     }

@@ -74,6 +74,12 @@ struct BitCounts {
 };
 constexpr BitCounts kBitCounts{};
 inline int count_bits(std::uint32_t small_word) { return kBitCounts.n[small_word]; }
+// Set bits of a 64-bit word (a column's claimed rows), byte by byte from the same table.
+inline int count_row_bits(std::uint64_t w) {
+  int n = 0;
+  for (; w != 0; w >>= kSmallWordBits) n += kBitCounts.n[w & ((1u << kSmallWordBits) - 1)];
+  return n;
+}
 static_assert(kBitCounts.n[0] == 0 && kBitCounts.n[0xFF] == 8 && kBitCounts.n[0x50] == 2);
 
 // A range of spot indices (one column's spots in Y order).
@@ -338,7 +344,7 @@ struct ColumnTracks {
 struct SpotState {
   int column = kNone;
   int track = kNone;
-  std::int8_t q2 = kNone;      // q'' (Eq. 4.22)
+  std::int8_t q2 = kNone;      // q (Eq. 4.19-4.20) from the matching, then q'' (Eq. 4.22)
   std::int8_t obs = kNoCheck;  // observed blink state for the consistency check (T13)
   bool shifted = false;        // off its track's prediction by more than shift_gate (T19)
   bool tall = false;           // taller than one spot can be (T20)
@@ -346,12 +352,15 @@ struct SpotState {
 
 // One region of the frame being tracked (per-frame scratch, reused): the array of these goes to
 // the pending frame whole (a swap, not a copy), where finalize() reads its SpotState part.
+// Its blink-word ID q (Eq. 4.19-4.20) is held in q2 from the matching until check_column()
+// replaces it with q'' (Eq. 4.21-4.22; the same value in a column whose IDs are complete and
+// monotone): a record of 32 bytes, two to a cache line.
 struct WorkSpot : SpotState {
-  double uy = 0.0;  // undistorted centroid Y (X is in the frame's ux array)
+  int near = kNone;  // nearest track slot during matching (in SpotState's tail padding)
+  double uy = 0.0;   // undistorted centroid Y (X is in the frame's ux array)
   double size = 0.0;
-  int near = kNone;  // nearest track slot during matching
-  int q = kNone;     // Eq. 4.19-4.20
 };
+static_assert(sizeof(WorkSpot) == 32);
 
 // A WorkSpot's column and track, and its Y and size: adjacent fields, each pair written as one
 // store where the CPU has SSE2 (Impl::bucket_regions(): two stores fewer per region, 2 % of a
@@ -480,11 +489,14 @@ struct Reconstructor::Impl {
   std::vector<double> in_ux, in_uy;         // undistorted
   std::vector<int> in_col;                  // column of each undistorted centroid (Eq. 4.13)
   std::vector<WorkSpot> work;
-  // Spots of column c: by_column[c column_room .. col_end[c]), each column with room for the
-  // most regions a column has had (and a margin), so that the regions are bucketed as they are
-  // assigned: no counting pass before a scatter pass. (Room for every region of the frame in
-  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.)
+  // Spots of column c: by_column[c column_stride() + 1 .. col_end[c]), each column with room for
+  // the most regions a column has had (and a margin), so that the regions are bucketed as they
+  // are assigned: no counting pass before a scatter pass. (Room for every region of the frame in
+  // each column: at 64 x 64 spots, 64 buckets 32 kB apart, slower than the counting sort.) The
+  // slot before each column's first holds the key -inf (by_column_y), so that the order test of
+  // a region against the one before it needs no case for the column's first.
   std::size_t column_room = 0;
+  std::size_t column_stride() const { return column_room + 1; }
   std::vector<int> col_end;
   // Whether a column's regions came out of Y order (then its bucket is sorted).
   std::vector<std::uint8_t> col_unsorted;
@@ -515,12 +527,14 @@ struct Reconstructor::Impl {
   // Spot arrays handed back by recycle(), reused by finalize() with their old size and
   // contents (every field of every record is written again). At most kMaxSpareResults.
   std::vector<std::vector<SpotResult>> spare_results;
-  // Duplicate-ID detection without clearing a table per frame.
+  // Per column: bit η set when a region of the frame being finalized claimed row η (L_Y <= 64;
+  // cleared per frame: one word per column). final_ids() only tests and sets it (an ID claimed
+  // twice is rare); the claims are counted, in IdClaims, only in a frame where some ID was
+  // claimed twice. (A word per column instead of a frame stamp per spot ID: no multiply for the
+  // ID's index and no stamp to load and compare.)
+  std::vector<std::uint64_t> rows_claimed;
+  // withdraw_duplicates()'s claims without clearing a table per frame: IdClaims::stamp.
   std::uint64_t serial = 0;
-  // Per spot ID: the serial of the latest frame in which a region claimed it. final_ids() only
-  // tests and sets it (an ID claimed twice is rare); the claims are counted, in IdClaims, only
-  // in a frame where some ID was claimed twice.
-  std::vector<std::uint64_t> id_stamp;
   // Per spot ID: the claims in the frame being finalized (valid when stamp == serial).
   struct IdClaims {
     std::uint64_t stamp = 0;
@@ -592,7 +606,7 @@ struct Reconstructor::Impl {
             "given: set tracking.row_order to 1 or -1");
       order = derive_row_order(*calib);
     }
-    id_stamp.assign(static_cast<std::size_t>(lx * ly), 0);
+    rows_claimed.assign(static_cast<std::size_t>(lx), 0);
     id_claims.assign(static_cast<std::size_t>(lx * ly), IdClaims{});
     column_tracks.assign(lx, {});
     col_end.assign(static_cast<std::size_t>(lx), 0);
@@ -680,18 +694,21 @@ struct Reconstructor::Impl {
       // again, and the frame bucketed again.
       std::size_t most = 0;
       for (int c = 0; c < lx; ++c)
-        most = std::max(most, static_cast<std::size_t>(col_end[c]) - c * column_room);
+        most = std::max(most, static_cast<std::size_t>(col_end[c]) - (c * column_stride() + 1));
       column_room = most + most / 2 + kMinColumnMargin;
     }
   }
 
   // assign_columns()'s pass over the regions, with the columns' room as it is; false if a
-  // column outgrew it (its regions beyond the room not stored).
+  // column outgrew it (then its regions beyond the room overwrote the next column's: the frame
+  // is bucketed again with more room). Whether a column fits is tested once per column after
+  // the pass, not per region: the arrays have room for all n regions past the last column's
+  // start, so that an overflowing region is still written inside them.
   bool bucket_regions(std::size_t n, int rows_limit, double merged_size) {
-    const std::size_t room = column_room;
-    if (by_column.size() < lx * room) {
-      by_column.resize(lx * room);
-      by_column_y.resize(lx * room);
+    const std::size_t room = column_room, stride = column_stride();
+    if (by_column.size() < lx * stride + n) {
+      by_column.resize(lx * stride + n);
+      by_column_y.resize(lx * stride + n);
     }
     const double* const sz = in_size.data();
     const double* const uy = in_uy.data();
@@ -705,19 +722,19 @@ struct Reconstructor::Impl {
     std::uint8_t* const unsorted = col_unsorted.data();
     std::uint8_t* const excluded = col_excluded.data();
     for (int c = 0; c < lx; ++c) {
-      end[c] = static_cast<int>(c * room);
+      key[c * stride] = -std::numeric_limits<double>::infinity();
+      end[c] = static_cast<int>(c * stride + 1);
       unsorted[c] = 0;
       excluded[c] = 0;
     }
-    bool fit = true;
     for (std::size_t i = 0; i < n; ++i) {
       // Only the fields read before the later steps write them (the records are reused frame to
       // frame): no track, no nearest track yet; a region in no column has nothing else read
-      // (finalize() skips it), and the matching writes q, obs and shifted, check_column() q''
-      // of every region in a column. The column and track go as one 8-byte store, Y and size
-      // as one 16-byte one (a region without a size, in no column, has its Y written but never
-      // read). (Eight records built in AVX-512 registers and written with byte-masked stores,
-      // the same bytes: no faster.)
+      // (finalize() skips it), and the matching writes q (into q2), obs and shifted, check_column()
+      // q'' of every region in a column. The column and track go as one 8-byte store, Y and size as
+      // one 16-byte one (a region without a size, in no column, has its Y written but never read).
+      // (Eight records built in AVX-512 registers and written with byte-masked stores, the same
+      // bytes: no faster.)
       WorkSpot& w = ws[i];
       const int c = sz[i] > 0 ? col[i] : kNone;
       store_column_track(w, c, kNone);
@@ -729,19 +746,17 @@ struct Reconstructor::Impl {
       store_y_size(w, uy[i], sz[i]);
       if (c == kNone) continue;
       const int pos = end[c]++;
-      const std::size_t begin = static_cast<std::size_t>(c) * room;
-      if (static_cast<std::size_t>(pos) < begin + room) {
-        idx[pos] = static_cast<int>(i);
-        key[pos] = uy[i];
-        // Out of Y order (the sort's test, made here where the key is at hand).
-        if (static_cast<std::size_t>(pos) > begin && key[pos - 1] > uy[i]) unsorted[c] = 1;
-        // A region that continues no track (T16, T20; match_column()).
-        excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
-      } else {
-        fit = false;
-      }
+      idx[pos] = static_cast<int>(i);
+      key[pos] = uy[i];
+      // Out of Y order (the sort's test, made here where the key is at hand; the column's first
+      // region is compared with the slot before it, -inf: never above).
+      if (key[pos - 1] > uy[i]) unsorted[c] = 1;
+      // A region that continues no track (T16, T20; match_column()).
+      excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
     }
-    return fit;
+    for (int c = 0; c < lx; ++c)
+      if (static_cast<std::size_t>(end[c]) - (c * stride + 1) > room) return false;
+    return true;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -897,7 +912,7 @@ struct Reconstructor::Impl {
       (void)seen_before;
       (void)prev_size;
       s.obs = static_cast<std::int8_t>(kNoCheck);
-      s.q = kNone;
+      s.q2 = kNone;
       return;
     }
     constexpr bool start = kOrder == FrameOrder::kStart, end = kOrder == FrameOrder::kEnd;
@@ -963,11 +978,12 @@ struct Reconstructor::Impl {
         word |= pos;
       t.word_bits = static_cast<std::uint8_t>(word);
       t.unknown_bits = static_cast<std::uint8_t>(unknown);
-      s.q = decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word);
+      s.q2 = static_cast<std::int8_t>(
+          decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
       return;
     }
-    s.q = decode(t, s.track, t.seen_since <= f.window_start, t.word_bits, t.unknown_bits,
-                 f.row_of_word);
+    s.q2 = static_cast<std::int8_t>(decode(t, s.track, t.seen_since <= f.window_start, t.word_bits,
+                                           t.unknown_bits, f.row_of_word));
   }
 
   // Matches the spots of one column (sorted by y) to its live tracks (Eq. 4.15-4.16, run along
@@ -1074,7 +1090,7 @@ struct Reconstructor::Impl {
         const double prev_size = lv.last_size[i];
         lv.last_size[i] = s.size;
         update_blink_state<kOrder>(s, t, dt == 1, prev_size, bf);
-        const int v = s.q;
+        const int v = s.q2;
         if (v == kNone) {
           ids.complete = false;
           continue;
@@ -1128,7 +1144,7 @@ struct Reconstructor::Impl {
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       update_blink_state<kOrder>(s, t, prev_frame == kk - 1, prev_size, bf);
-      const int v = s.q;
+      const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
         continue;
@@ -1377,14 +1393,13 @@ struct Reconstructor::Impl {
       // Through a local pointer (the vote stores are bytes, which may alias the vector's own).
       WorkSpot* const ws = work.data();
       for (const int i : spots) {
-        WorkSpot& s = ws[i];
-        s.q2 = static_cast<std::int8_t>(s.q);
-        votes.add(s.track, kk, s.q);
+        const WorkSpot& s = ws[i];
+        votes.add(s.track, kk, s.q2);
       }
       return;
     }
     col_q.resize(n);
-    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q;
+    for (std::size_t j = 0; j < n; ++j) col_q[j] = work[spots.b[j]].q2;
     if (monotone)
       col_q1 = col_q;
     else
@@ -1541,19 +1556,16 @@ struct Reconstructor::Impl {
     const bool check_cycle = tp.check_cycle && tp.check_blink_state >= 1;
     const std::int8_t* const state_row =
         tau_f == kNone ? nullptr : state_of.data() + static_cast<std::size_t>(tau_f * ly);
-    const std::uint64_t stamp = ++serial;
-    std::uint64_t* const claimed = id_stamp.data();
+    std::uint64_t* const claimed = rows_claimed.data();
+    std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
-    const double* const sizes = pf.size.data();
     const VotePool::Reader vote_modes = votes.reader();
-    const int nx = lx;
     std::uint64_t inconsistent = 0;
     std::size_t listed = 0;
-    bool shared = false;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = vote_modes.mode_at(track, kk);
       if (eta == kNone || tau_f == kNone) return eta;
-      const double size = sizes[i];
+      const double size = st[i].size;
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
       // the ID.
@@ -1585,7 +1597,7 @@ struct Reconstructor::Impl {
       r.region = static_cast<int>(i);
       r.x_c = x_c[i];
       r.y_c = y_c[i];
-      r.size = sizes[i];
+      r.size = st[i].size;
       r.xi = column;
       r.has_point = false;
       r.point = cv::Vec3d();
@@ -1599,13 +1611,16 @@ struct Reconstructor::Impl {
       r.eta = eta;
       if (eta == kNone) continue;
       identified[listed++] = static_cast<int>(i);
-      std::uint64_t& c = claimed[static_cast<std::size_t>(eta * nx + column)];
-      shared |= c == stamp;  // a second claim
-      c = stamp;
+      claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
     }
     stats.inconsistent_ids += inconsistent;
     m = listed;
-    return shared;
+    // Some ID was claimed twice where the columns' claimed rows are fewer than the regions
+    // listed (counted once per frame; a flag set per region, GCC kept on the stack: a read and a
+    // write per region, each waiting for the one before).
+    std::size_t rows = 0;
+    for (int c = 0; c < lx; ++c) rows += count_row_bits(claimed[c]);
+    return rows < listed;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
@@ -1675,7 +1690,8 @@ struct Reconstructor::Impl {
     for (std::size_t j = 0; j < m; ++j) {
       const std::size_t i = static_cast<std::size_t>(tri_spot[j]);
       tri_cx[j] = pf.ux[i];
-      tri_cy[j] = pf.uy[i];
+      // pf.uy[i] as the region's record holds it: a line final_ids() has just read.
+      tri_cy[j] = pf.state[i].uy;
       tri_px[j] = proj_x[static_cast<std::size_t>(pf.state[i].column)];
       tri_py[j] = proj_y[static_cast<std::size_t>(rs[i].eta)];
     }
@@ -1734,7 +1750,7 @@ struct Reconstructor::Impl {
     const MatchFrame mf = match_frame();
     assign_columns(n, mf.merged_size);
     for (int col = 0; col < lx; ++col) {
-      const std::size_t begin = static_cast<std::size_t>(col) * column_room;
+      const std::size_t begin = static_cast<std::size_t>(col) * column_stride() + 1;
       int* const cs = by_column.data() + begin;
       int* const ce = by_column.data() + col_end[col];
       // Eq. 4.14: order along the column by Y, an insertion sort (stable) on the keys beside the

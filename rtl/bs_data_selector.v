@@ -61,7 +61,8 @@ module bs_data_selector #(
 
   wire is_image = beat_valid_i & (beat_mode_i != BS_MODE_RECORDS);
   wire active = img_active_q & ~img_abort_i;
-  wire room = fifo_free_i > {{(FREE_WIDTH - 1) {1'b0}}, out_valid_o};
+  // fifo_free_i > out_valid_o as an OR of its bits (timing: no carry chain)
+  wire room = (|fifo_free_i[FREE_WIDTH-1:1]) | (fifo_free_i[0] & ~out_valid_o);
   wire rec_pending = rec_busy_i | lab_busy_i | rec_valid_i;
   wire first_ok = is_image & beat_first_i & ~rec_pending & room;
   wire first_drop = is_image & beat_first_i & ~first_ok;
@@ -98,14 +99,17 @@ module bs_data_selector #(
       rec_ready_o  <= ~active_d;
       img_drop_o   <= first_drop | cont_drop;
       out_valid_o  <= img_write | rec_take;
-      if (img_write) begin
-        out_data_o <= (beat_mode_i == BS_MODE_BINARY) ? binary : beat_data_i;
-        out_last_o <= beat_last_col_i;
-        out_user_o <= beat_first_i;
-      end else if (rec_take) begin
+      // The output register loads in every clock, the record word when one is taken, else the
+      // image beat; the FIFO stores it only with out_valid_o (timing: its enable was the room
+      // test, which now reaches four flip-flops instead of thirty-four).
+      if (rec_take) begin
         out_data_o <= rec_data_i;
         out_last_o <= rec_last_i;
         out_user_o <= 1'b0;
+      end else begin
+        out_data_o <= (beat_mode_i == BS_MODE_BINARY) ? binary : beat_data_i;
+        out_last_o <= beat_last_col_i;
+        out_user_o <= beat_first_i;
       end
     end
   end

@@ -36,7 +36,9 @@
 // decided before the use, and the registered e of S7 from the write of S6's clock. The row buffer, merge list and free FIFO write ports are registered too
 // (lb_*_q, mrg_*_q, fr_*_q: the S7 decision does not reach a RAM port); each of them is read at
 // least two clocks after the write lands (row buffer: next row; merge list: after the scan's
-// drain; free FIFO: the argument at free_head_q). Between phases the pipeline drains.
+// drain; free FIFO: the argument at free_head_q). So is the acc write port (acc_*_q: the run
+// totals do not reach it); the one read that can fall in the clock its write lands takes the
+// write's data instead (acc_hit, facc). Between phases the pipeline drains.
 //
 // Phases of row r:
 //   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
@@ -145,7 +147,9 @@ module bs_labeler #(
   localparam integer FA = CB + 1;  // cell FIFO address bits: two cell rows
   localparam integer QA = 2;  // frame queue address bits: 4 frames queued at most
   localparam integer QDEPTH = 1 << QA;  // frames in the descriptor / end queues
+  /* verilator lint_off UNUSEDPARAM */  // the formal checks' bound of the fill (cells_used)
   localparam integer FDEPTH = 1 << FA;  // cells in the cell FIFO
+  /* verilator lint_on UNUSEDPARAM */
   localparam integer PW = LB + 1 + CB;  // P entry: {parent, stamp parity, stamp column}
   localparam integer CELL_SHIFT = $clog2(BS_CELL_SIZE);  // pixels -> cells: 2 bits
   localparam integer END_W = FA + 3;  // {aborted, overrun, cell write pointer FA+1}
@@ -295,6 +299,10 @@ module bs_labeler #(
   reg s6_hit23_q;
   reg [PW-1:0] s6_fwd23_q;
   reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
+  // row_q a clock late, the S5 product's own copy (timing: row_q's low bit, the row parity, has
+  // loads all over the labeler, and the multiplier's input came from afar); row_q is constant
+  // for more than five clocks before a row's first cell reaches S5 and until its last leaves
+  reg [YB-1:0] s5_row_q;
   reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
   // S7's comparisons of e, made in S6 for the e of the next clock (timing: they were the head of
   // the scan's one-cell-per-clock recurrence, e -> comparison -> merge decision -> run registers
@@ -447,14 +455,32 @@ module bs_labeler #(
   // acc read data, registered as they come (timing; no reset, see the read registers' always
   // block): the fold of the scan, and the REGION item of the complete phase
   reg [ACC_W-1:0] facc_q;
+  // The acc write is registered (timing: the run registers reach the write data through the run
+  // totals' comparisons and adders, t_*, a worst path of session 16's placements): the write
+  // decided in clock w (accw_q) lands at the end of w + 1, from acc_*_q. A read in w + 1 at that
+  // address returns the memory before it (acc_hit), so its data are taken from the write instead:
+  // in w + 2 acc_wdata_q still holds them (writes are decided at least two clocks apart: a run has
+  // a cell), and fhit_q registers them. Each of facc_q and fhit_q is cleared when it does not
+  // carry the data of a fold or a complete-phase read (flip-flops with a synchronous clear, no
+  // logic in front of them), so facc_q | fhit_q is the read's data as of every write decided
+  // before it, and zero when no fold arrives: the run totals' sums need no fold gate (timing:
+  // the sums' bits stay 4-input functions).
+  reg acc_we_q;
+  reg [LB-1:0] acc_waddr_q;
+  reg [ACC_W-1:0] acc_wdata_q;  // loaded when a write is decided (accw_q), held until the next
+  reg acc_hit_q;  // the acc read data arriving now missed the registered write landing before
+  reg [ACC_W-1:0] fhit_q;  // that write's data for a read that missed it, else zero
+  wire acc_hit = acc_we_q && (acc_raddr == acc_waddr_q);
+  // the acc read data arriving now belong to a fold or to a complete-phase entry (its REGION)
+  wire acc_rd_used = fold_q || (s7_v_q && s7_op_q == OP_COMP);
   bs_sdp_ram #(
       .DATA_WIDTH(ACC_W),
       .ADDR_WIDTH(LB)
   ) u_acc (
       .clk(clk),
-      .we_i(acc_we),
-      .waddr_i(acc_waddr),
-      .wdata_i(acc_wdata),
+      .we_i(acc_we_q),
+      .waddr_i(acc_waddr_q),
+      .wdata_i(acc_wdata_q),
       .re_i(1'b1),
       .raddr_i(acc_raddr),
       .rdata_o(acc_rdata)
@@ -677,17 +703,21 @@ module bs_labeler #(
   // REGION is loaded from facc_q in the clock after the decision (emit_q), as the unregistered
   // read data of an S7 read would be: the same item in the same clock, and the acc read data
   // have one load (timing). No acc write can fall between: the complete phase writes no acc.
-  wire [CO-1:0] fa_y1 = facc_q[ACC_Y1_LSB+:CO];
-  wire [`BS_M00_BITS-1:0] fa_m00 = facc_q[ACC_M00_LSB+:`BS_M00_BITS];
-  wire [`BS_M10_BITS-1:0] fa_m10 = facc_q[ACC_M10_LSB+:`BS_M10_BITS];
-  wire [`BS_M01_BITS-1:0] fa_m01 = facc_q[ACC_M01_LSB+:`BS_M01_BITS];
-  wire [CO-1:0] fa_x0 = facc_q[ACC_X0_LSB+:CO];
-  wire [CO-1:0] fa_y0 = facc_q[ACC_Y0_LSB+:CO];
-  wire [CO-1:0] fa_x1 = facc_q[ACC_X1_LSB+:CO];
+  // The read's data as of every write decided before it, zero without a fold (see acc_we_q).
+  wire [ACC_W-1:0] facc = facc_q | fhit_q;
+  wire [CO-1:0] fa_y1 = facc[ACC_Y1_LSB+:CO];
+  wire [`BS_M00_BITS-1:0] fa_m00 = facc[ACC_M00_LSB+:`BS_M00_BITS];
+  wire [`BS_M10_BITS-1:0] fa_m10 = facc[ACC_M10_LSB+:`BS_M10_BITS];
+  wire [`BS_M01_BITS-1:0] fa_m01 = facc[ACC_M01_LSB+:`BS_M01_BITS];
+  wire [CO-1:0] fa_x0 = facc[ACC_X0_LSB+:CO];
+  wire [CO-1:0] fa_y0 = facc[ACC_Y0_LSB+:CO];
+  wire [CO-1:0] fa_x1 = facc[ACC_X1_LSB+:CO];
   // Run totals: run registers plus the registered fold (registers only).
-  wire [`BS_M00_BITS-1:0] f_m00 = ffold_q ? fa_m00 : {`BS_M00_BITS{1'b0}};
-  wire [`BS_M10_BITS-1:0] f_m10 = ffold_q ? fa_m10 : {`BS_M10_BITS{1'b0}};
-  wire [`BS_M01_BITS-1:0] f_m01 = ffold_q ? fa_m01 : {`BS_M01_BITS{1'b0}};
+  // (In the scan facc is zero without a fold, ffold_q = 0. In the complete phase it holds the
+  // entries' REGIONs and the run registers take sums of no use: no run, no acc write there.)
+  wire [`BS_M00_BITS-1:0] f_m00 = fa_m00;
+  wire [`BS_M10_BITS-1:0] f_m10 = fa_m10;
+  wire [`BS_M01_BITS-1:0] f_m01 = fa_m01;
   // run + cell + fold for the scan's active cells. Synthesis gets a carry-save form, one LUT
   // level (each bit's sum and carry of the three operands) in front of one carry chain (timing:
   // as (run + cell) + fold, Yosys shared the run + fold adder of t_* and put two 32-bit carry
@@ -707,24 +737,38 @@ module bs_labeler #(
   wire [`BS_M00_BITS-1:0] t_m00 = run_m00_q + f_m00;
   wire [`BS_M10_BITS-1:0] t_m10 = run_m10_q + f_m10;
   wire [`BS_M01_BITS-1:0] t_m01 = run_m01_q + f_m01;
-  wire [CO-1:0] t_x0 = (ffold_q && fa_x0 < run_x0_q) ? fa_x0 : run_x0_q;
-  wire [CO-1:0] t_y0 = (ffold_q && fa_y0 < run_y0_q) ? fa_y0 : run_y0_q;
-  wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
+  // The bounding box's comparisons of the fold against a register, made on facc_q and fhit_q
+  // apart (timing: no OR in front of the carry chains), exact because one of the two is zero:
+  // (a | b) < r exactly when a < r and b < r, (a | b) > r when a > r or b > r, for a = 0 or b = 0.
+  function fold_lt;
+    input [CO-1:0] a, b, r;
+    fold_lt = (a < r) && (b < r);
+  endfunction
+  function fold_gt;
+    input [CO-1:0] a, b, r;
+    fold_gt = (a > r) || (b > r);
+  endfunction
+  wire fx0_lt_run = fold_lt(facc_q[ACC_X0_LSB+:CO], fhit_q[ACC_X0_LSB+:CO], run_x0_q);
+  wire fy0_lt_run = fold_lt(facc_q[ACC_Y0_LSB+:CO], fhit_q[ACC_Y0_LSB+:CO], run_y0_q);
+  wire [CO-1:0] t_x0 = (ffold_q && fx0_lt_run) ? fa_x0 : run_x0_q;
+  wire [CO-1:0] t_y0 = (ffold_q && fy0_lt_run) ? fa_y0 : run_y0_q;
   // The cell at S5 (products), S6 (moments, registered for S7) and at S7 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
   wire [EXT_W-1:0] col5_ext = {{(EXT_W - CB) {1'b0}}, s5_col_q};
   wire [EXT_W-1:0] col_ext = {{(EXT_W - CB) {1'b0}}, s7_col_q};
   wire [EXT_W-1:0] row_ext = {{(EXT_W - YB) {1'b0}}, row_q};
+  wire [EXT_W-1:0] row5_ext = {{(EXT_W - YB) {1'b0}}, s5_row_q};
   /* verilator lint_on UNUSEDSIGNAL */
   wire [CO-1:0] c5_x = col5_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
+  wire [CO-1:0] c5_y = row5_ext[CO-1:0];
   // {cx, 00} = 4 * cx (CELL_SHIFT zero bits: the cell's left pixel column), times m00; both
   // operands zero-extended to PM_W, the width of the product
   wire [PM_W-1:0] c5_m00_ext = {{(PM_W - `BS_CELL_M00_BITS) {1'b0}}, s5_m00_q};
   wire [PM_W-1:0] c5_pm10 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c5_x, {CELL_SHIFT{1'b0}}} *
                             c5_m00_ext;
-  wire [PM_W-1:0] c5_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c_y, {CELL_SHIFT{1'b0}}} *
+  wire [PM_W-1:0] c5_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c5_y, {CELL_SHIFT{1'b0}}} *
                             c5_m00_ext;
   wire [`BS_M10_BITS-1:0] c6_m10 = {{(`BS_M10_BITS - PM_W) {1'b0}}, s6_pm10_q} +
                                    {{(`BS_M10_BITS - `BS_CELL_SX_BITS) {1'b0}}, s6_sx_q};
@@ -747,8 +791,9 @@ module bs_labeler #(
   // (timing: no comparison depends on another's result; the fold wins only when it exceeds
   // both, otherwise the larger of cell and run).
   wire cx_gt_run = (c_x > run_x1_q);
-  wire fx_gt_run = (fa_x1 > run_x1_q);
-  wire fx_gt_cx = (fa_x1 > c_x);
+  wire fx_gt_run = fold_gt(facc_q[ACC_X1_LSB+:CO], fhit_q[ACC_X1_LSB+:CO], run_x1_q);
+  wire fx_gt_cx = fold_gt(facc_q[ACC_X1_LSB+:CO], fhit_q[ACC_X1_LSB+:CO], c_x);
+  wire [CO-1:0] t_x1 = (ffold_q && fx_gt_run) ? fa_x1 : run_x1_q;
   wire [CO-1:0] tc_x1 = (ffold_q && fx_gt_run && fx_gt_cx) ? fa_x1 : cx_gt_run ? c_x : run_x1_q;
   // cells available >= fr_wc_q, for 1 <= fr_wc_q <= 2^CB and at most 2^FA cells available
   // (the FIFO's depth): (available - fr_wc_q) mod 2^(FA+1) is below 2^FA exactly then, so the
@@ -814,7 +859,9 @@ module bs_labeler #(
     dq_we = 1'b0;
     eq_we = 1'b0;
     if (in_frame_q && cell_valid_i && !in_overrun_q) begin
-      if (cells_used == FDEPTH[FA:0]) in_overrun_d = 1'b1;
+      // cells_used <= FDEPTH = 2^FA, so it equals FDEPTH exactly when its top bit is set (timing:
+      // the subtraction's carry out, no comparison behind it)
+      if (cells_used[FA]) in_overrun_d = 1'b1;
       else begin
         cf_we = 1'b1;
         cell_wr_ptr_d = cell_wr_ptr_q + 1'b1;
@@ -991,7 +1038,8 @@ module bs_labeler #(
     p_we = 1'b0;
     p_wdata = {e_lab, row_par, s7_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
-    // the run's last active cell, is in facc_q): the acc write is built from registers only.
+    // the run's last active cell, is in facc_q): the acc write is decided then and lands a clock
+    // later, from acc_*_q (see acc_we_q).
     acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
@@ -1267,6 +1315,7 @@ module bs_labeler #(
       s6_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s6_pm10_q <= {PM_W{1'b0}};
       s6_pm01_q <= {PM_W{1'b0}};
+      s5_row_q <= {YB{1'b0}};
       s4_hit23_q <= 1'b0;
       s4_hit1_q <= 1'b0;
       s6_hit1_q <= 1'b0;
@@ -1301,6 +1350,8 @@ module bs_labeler #(
       fold_q <= 1'b0;
       emit_q <= 1'b0;
       accw_q <= 1'b0;
+      acc_we_q <= 1'b0;
+      acc_hit_q <= 1'b0;
       ffold_q <= 1'b0;
       run_q <= 1'b0;
       run_lab_q <= {LB{1'b0}};
@@ -1408,6 +1459,7 @@ module bs_labeler #(
       s6_sy_q <= s5_sy_q;
       s6_pm10_q <= c5_pm10;
       s6_pm01_q <= c5_pm01;
+      s5_row_q <= row_q;
       s6_p_q <= s5_p_q;
       s6_hit23_q <= s5_hit2 || s5_hit3;
 `ifndef BS_SIM_FAST  // (the simulation form uses the direct comparisons)
@@ -1448,6 +1500,8 @@ module bs_labeler #(
       fold_q <= fold_d;
       emit_q <= emit_d;
       accw_q <= accw_d;
+      acc_we_q <= acc_we;
+      acc_hit_q <= acc_hit;
       ffold_q <= fold_q;
       run_q <= run_d;
       run_lab_q <= run_lab_d;
@@ -1499,7 +1553,10 @@ module bs_labeler #(
     s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
     s4_pa_q <= pa_rdata;
     s6_pb_q <= pb_rdata;
-    facc_q <= acc_rdata;
+    facc_q <= (acc_rd_used && !acc_hit_q) ? acc_rdata : {ACC_W{1'b0}};
+    fhit_q <= (acc_rd_used && acc_hit_q) ? acc_wdata_q : {ACC_W{1'b0}};
+    acc_waddr_q <= acc_waddr;
+    if (accw_q) acc_wdata_q <= acc_wdata;
   end
 
 `ifdef BS_LABELER_CHECKS
@@ -1540,6 +1597,17 @@ module bs_labeler #(
         (run_q ? (sc_lose != (chk_v_touched && v_col < run_col_q)) :
                  (fwd4s || v_lab != e_lab))) begin
       $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s7_col_q);
+      $stop;
+    end
+    // S5's product takes its own row copy: the row of the cell in S5.
+    if (rst_n && s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) begin
+      $display("bs_labeler: s5_row_q != row_q at row %0d", row_q);
+      $stop;
+    end
+    // The fold's comparisons made on facc_q and fhit_q apart (fold_lt, fold_gt): one is zero.
+    if (rst_n && facc_q != {ACC_W{1'b0}} && fhit_q != {ACC_W{1'b0}}) begin
+      $display("bs_labeler: facc_q and fhit_q both carry data at row %0d col %0d", row_q,
+               s7_col_q);
       $stop;
     end
   end
@@ -1757,6 +1825,15 @@ module bs_labeler #(
       end
       // at most one item source per clock (HEADER in IDLE, REGION from COMP, TRAILER in END)
       assert ({2'd0, hdr_now} + {2'd0, trl_now} + {2'd0, emit_q} <= 3'd1);
+      // the registered acc write: writes land at least two clocks apart, so one copy of the
+      // write data (acc_hitd_q) serves the one read that misses each
+      assert (!(accw_q && acc_we_q));
+      // ... and at most one of facc_q, fhit_q carries the read's data (fold_lt, fold_gt)
+      assert (facc_q == {ACC_W{1'b0}} || fhit_q == {ACC_W{1'b0}});
+      // the S5 product's row copy is the row of the cell in S5; the cell FIFO's fill is at most
+      // its depth (the overrun test reads its top bit)
+      if (s5_v_q && s5_op_q == OP_CELL) assert (s5_row_q == row_q);
+      assert (cells_used <= FDEPTH[FA:0]);
 
       // label bookkeeping: the counters within range; every label handed out from the fresh
       // pool is in use or in the free FIFO; a label handed out is not in use (never twice), a

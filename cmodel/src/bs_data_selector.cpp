@@ -61,14 +61,15 @@ void bs_data_selector::step(const Inputs& in) {
   rec_ready_q = !active_d;
   img_drop_q = first_drop || cont_drop;
   out_valid_q = img_write || rec_take;
-  if (img_write) {
-    out_data_q = in.beat.mode == static_cast<std::uint32_t>(kModeBinary) ? binary : in.beat.data;
-    out_last_q = in.beat.last_col;
-    out_user_q = in.beat.first;
-  } else if (rec_take) {
+  // loaded in every clock, as the RTL (the FIFO stores it only with out_valid_q)
+  if (rec_take) {
     out_data_q = in.rec_data;
     out_last_q = in.rec_last;
     out_user_q = false;
+  } else {
+    out_data_q = in.beat.mode == static_cast<std::uint32_t>(kModeBinary) ? binary : in.beat.data;
+    out_last_q = in.beat.last_col;
+    out_user_q = in.beat.first;
   }
 }
 

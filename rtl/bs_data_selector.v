@@ -56,6 +56,13 @@ module bs_data_selector #(
 `include "bs_defs.vh"
   // verilator lint_on UNUSEDPARAM
 
+  initial begin
+    if (FREE_WIDTH < 2) begin
+      $display("bs_data_selector: FREE_WIDTH must be >= 2 (the room test reads bits 1 and up)");
+      $finish;
+    end
+  end
+
   reg img_active_q;  // an accepted image frame is being sent
   assign hold_o = img_active_q;
 

@@ -36,9 +36,7 @@
 // decided before the use, and the registered e of S7 from the write of S6's clock. The row buffer, merge list and free FIFO write ports are registered too
 // (lb_*_q, mrg_*_q, fr_*_q: the S7 decision does not reach a RAM port); each of them is read at
 // least two clocks after the write lands (row buffer: next row; merge list: after the scan's
-// drain; free FIFO: the argument at free_head_q). So is the acc write port (acc_*_q: the run
-// totals do not reach it); the one read that can fall in the clock its write lands takes the
-// write's data instead (acc_hit, facc). Between phases the pipeline drains.
+// drain; free FIFO: the argument at free_head_q). Between phases the pipeline drains.
 //
 // Phases of row r:
 //   SCAN   left to right. Run label L: at a run's first cell the root v of the cell above, or a
@@ -455,32 +453,14 @@ module bs_labeler #(
   // acc read data, registered as they come (timing; no reset, see the read registers' always
   // block): the fold of the scan, and the REGION item of the complete phase
   reg [ACC_W-1:0] facc_q;
-  // The acc write is registered (timing: the run registers reach the write data through the run
-  // totals' comparisons and adders, t_*, a worst path of session 16's placements): the write
-  // decided in clock w (accw_q) lands at the end of w + 1, from acc_*_q. A read in w + 1 at that
-  // address returns the memory before it (acc_hit), so its data are taken from the write instead:
-  // in w + 2 acc_wdata_q still holds them (writes are decided at least two clocks apart: a run has
-  // a cell), and fhit_q registers them. Each of facc_q and fhit_q is cleared when it does not
-  // carry the data of a fold or a complete-phase read (flip-flops with a synchronous clear, no
-  // logic in front of them), so facc_q | fhit_q is the read's data as of every write decided
-  // before it, and zero when no fold arrives: the run totals' sums need no fold gate (timing:
-  // the sums' bits stay 4-input functions).
-  reg acc_we_q;
-  reg [LB-1:0] acc_waddr_q;
-  reg [ACC_W-1:0] acc_wdata_q;  // loaded when a write is decided (accw_q), held until the next
-  reg acc_hit_q;  // the acc read data arriving now missed the registered write landing before
-  reg [ACC_W-1:0] fhit_q;  // that write's data for a read that missed it, else zero
-  wire acc_hit = acc_we_q && (acc_raddr == acc_waddr_q);
-  // the acc read data arriving now belong to a fold or to a complete-phase entry (its REGION)
-  wire acc_rd_used = fold_q || (s7_v_q && s7_op_q == OP_COMP);
   bs_sdp_ram #(
       .DATA_WIDTH(ACC_W),
       .ADDR_WIDTH(LB)
   ) u_acc (
       .clk(clk),
-      .we_i(acc_we_q),
-      .waddr_i(acc_waddr_q),
-      .wdata_i(acc_wdata_q),
+      .we_i(acc_we),
+      .waddr_i(acc_waddr),
+      .wdata_i(acc_wdata),
       .re_i(1'b1),
       .raddr_i(acc_raddr),
       .rdata_o(acc_rdata)
@@ -703,21 +683,17 @@ module bs_labeler #(
   // REGION is loaded from facc_q in the clock after the decision (emit_q), as the unregistered
   // read data of an S7 read would be: the same item in the same clock, and the acc read data
   // have one load (timing). No acc write can fall between: the complete phase writes no acc.
-  // The read's data as of every write decided before it, zero without a fold (see acc_we_q).
-  wire [ACC_W-1:0] facc = facc_q | fhit_q;
-  wire [CO-1:0] fa_y1 = facc[ACC_Y1_LSB+:CO];
-  wire [`BS_M00_BITS-1:0] fa_m00 = facc[ACC_M00_LSB+:`BS_M00_BITS];
-  wire [`BS_M10_BITS-1:0] fa_m10 = facc[ACC_M10_LSB+:`BS_M10_BITS];
-  wire [`BS_M01_BITS-1:0] fa_m01 = facc[ACC_M01_LSB+:`BS_M01_BITS];
-  wire [CO-1:0] fa_x0 = facc[ACC_X0_LSB+:CO];
-  wire [CO-1:0] fa_y0 = facc[ACC_Y0_LSB+:CO];
-  wire [CO-1:0] fa_x1 = facc[ACC_X1_LSB+:CO];
+  wire [CO-1:0] fa_y1 = facc_q[ACC_Y1_LSB+:CO];
+  wire [`BS_M00_BITS-1:0] fa_m00 = facc_q[ACC_M00_LSB+:`BS_M00_BITS];
+  wire [`BS_M10_BITS-1:0] fa_m10 = facc_q[ACC_M10_LSB+:`BS_M10_BITS];
+  wire [`BS_M01_BITS-1:0] fa_m01 = facc_q[ACC_M01_LSB+:`BS_M01_BITS];
+  wire [CO-1:0] fa_x0 = facc_q[ACC_X0_LSB+:CO];
+  wire [CO-1:0] fa_y0 = facc_q[ACC_Y0_LSB+:CO];
+  wire [CO-1:0] fa_x1 = facc_q[ACC_X1_LSB+:CO];
   // Run totals: run registers plus the registered fold (registers only).
-  // (In the scan facc is zero without a fold, ffold_q = 0. In the complete phase it holds the
-  // entries' REGIONs and the run registers take sums of no use: no run, no acc write there.)
-  wire [`BS_M00_BITS-1:0] f_m00 = fa_m00;
-  wire [`BS_M10_BITS-1:0] f_m10 = fa_m10;
-  wire [`BS_M01_BITS-1:0] f_m01 = fa_m01;
+  wire [`BS_M00_BITS-1:0] f_m00 = ffold_q ? fa_m00 : {`BS_M00_BITS{1'b0}};
+  wire [`BS_M10_BITS-1:0] f_m10 = ffold_q ? fa_m10 : {`BS_M10_BITS{1'b0}};
+  wire [`BS_M01_BITS-1:0] f_m01 = ffold_q ? fa_m01 : {`BS_M01_BITS{1'b0}};
   // run + cell + fold for the scan's active cells. Synthesis gets a carry-save form, one LUT
   // level (each bit's sum and carry of the three operands) in front of one carry chain (timing:
   // as (run + cell) + fold, Yosys shared the run + fold adder of t_* and put two 32-bit carry
@@ -737,21 +713,9 @@ module bs_labeler #(
   wire [`BS_M00_BITS-1:0] t_m00 = run_m00_q + f_m00;
   wire [`BS_M10_BITS-1:0] t_m10 = run_m10_q + f_m10;
   wire [`BS_M01_BITS-1:0] t_m01 = run_m01_q + f_m01;
-  // The bounding box's comparisons of the fold against a register, made on facc_q and fhit_q
-  // apart (timing: no OR in front of the carry chains), exact because one of the two is zero:
-  // (a | b) < r exactly when a < r and b < r, (a | b) > r when a > r or b > r, for a = 0 or b = 0.
-  function fold_lt;
-    input [CO-1:0] a, b, r;
-    fold_lt = (a < r) && (b < r);
-  endfunction
-  function fold_gt;
-    input [CO-1:0] a, b, r;
-    fold_gt = (a > r) || (b > r);
-  endfunction
-  wire fx0_lt_run = fold_lt(facc_q[ACC_X0_LSB+:CO], fhit_q[ACC_X0_LSB+:CO], run_x0_q);
-  wire fy0_lt_run = fold_lt(facc_q[ACC_Y0_LSB+:CO], fhit_q[ACC_Y0_LSB+:CO], run_y0_q);
-  wire [CO-1:0] t_x0 = (ffold_q && fx0_lt_run) ? fa_x0 : run_x0_q;
-  wire [CO-1:0] t_y0 = (ffold_q && fy0_lt_run) ? fa_y0 : run_y0_q;
+  wire [CO-1:0] t_x0 = (ffold_q && fa_x0 < run_x0_q) ? fa_x0 : run_x0_q;
+  wire [CO-1:0] t_y0 = (ffold_q && fa_y0 < run_y0_q) ? fa_y0 : run_y0_q;
+  wire [CO-1:0] t_x1 = (ffold_q && fa_x1 > run_x1_q) ? fa_x1 : run_x1_q;
   // The cell at S5 (products), S6 (moments, registered for S7) and at S7 in frame coordinates.
   /* verilator lint_off UNUSEDSIGNAL */
   wire [EXT_W-1:0] col5_ext = {{(EXT_W - CB) {1'b0}}, s5_col_q};
@@ -791,9 +755,8 @@ module bs_labeler #(
   // (timing: no comparison depends on another's result; the fold wins only when it exceeds
   // both, otherwise the larger of cell and run).
   wire cx_gt_run = (c_x > run_x1_q);
-  wire fx_gt_run = fold_gt(facc_q[ACC_X1_LSB+:CO], fhit_q[ACC_X1_LSB+:CO], run_x1_q);
-  wire fx_gt_cx = fold_gt(facc_q[ACC_X1_LSB+:CO], fhit_q[ACC_X1_LSB+:CO], c_x);
-  wire [CO-1:0] t_x1 = (ffold_q && fx_gt_run) ? fa_x1 : run_x1_q;
+  wire fx_gt_run = (fa_x1 > run_x1_q);
+  wire fx_gt_cx = (fa_x1 > c_x);
   wire [CO-1:0] tc_x1 = (ffold_q && fx_gt_run && fx_gt_cx) ? fa_x1 : cx_gt_run ? c_x : run_x1_q;
   // cells available >= fr_wc_q, for 1 <= fr_wc_q <= 2^CB and at most 2^FA cells available
   // (the FIFO's depth): (available - fr_wc_q) mod 2^(FA+1) is below 2^FA exactly then, so the
@@ -1038,8 +1001,7 @@ module bs_labeler #(
     p_we = 1'b0;
     p_wdata = {e_lab, row_par, s7_col_q};
     // In the clock after the run's end the run totals hold the whole class (the last fold, of
-    // the run's last active cell, is in facc_q): the acc write is decided then and lands a clock
-    // later, from acc_*_q (see acc_we_q).
+    // the run's last active cell, is in facc_q): the acc write is built from registers only.
     acc_we = accw_q;
     acc_waddr = run_lab_q;
     acc_wdata = {t_m00, t_m10, t_m01, t_x0, t_y0, t_x1, c_y};
@@ -1350,8 +1312,6 @@ module bs_labeler #(
       fold_q <= 1'b0;
       emit_q <= 1'b0;
       accw_q <= 1'b0;
-      acc_we_q <= 1'b0;
-      acc_hit_q <= 1'b0;
       ffold_q <= 1'b0;
       run_q <= 1'b0;
       run_lab_q <= {LB{1'b0}};
@@ -1500,8 +1460,6 @@ module bs_labeler #(
       fold_q <= fold_d;
       emit_q <= emit_d;
       accw_q <= accw_d;
-      acc_we_q <= acc_we;
-      acc_hit_q <= acc_hit;
       ffold_q <= fold_q;
       run_q <= run_d;
       run_lab_q <= run_lab_d;
@@ -1553,10 +1511,7 @@ module bs_labeler #(
     s2_sy_q <= cf_rdata[CF_SY_LSB+:`BS_CELL_SY_BITS];
     s4_pa_q <= pa_rdata;
     s6_pb_q <= pb_rdata;
-    facc_q <= (acc_rd_used && !acc_hit_q) ? acc_rdata : {ACC_W{1'b0}};
-    fhit_q <= (acc_rd_used && acc_hit_q) ? acc_wdata_q : {ACC_W{1'b0}};
-    acc_waddr_q <= acc_waddr;
-    if (accw_q) acc_wdata_q <= acc_wdata;
+    facc_q <= acc_rdata;
   end
 
 `ifdef BS_LABELER_CHECKS
@@ -1599,15 +1554,14 @@ module bs_labeler #(
       $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s7_col_q);
       $stop;
     end
+    // The cell FIFO's fill is at most its depth (the overrun test reads its top bit).
+    if (rst_n && cells_used > FDEPTH[FA:0]) begin
+      $display("bs_labeler: cell FIFO fill %0d above its depth", cells_used);
+      $stop;
+    end
     // S5's product takes its own row copy: the row of the cell in S5.
     if (rst_n && s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) begin
       $display("bs_labeler: s5_row_q != row_q at row %0d", row_q);
-      $stop;
-    end
-    // The fold's comparisons made on facc_q and fhit_q apart (fold_lt, fold_gt): one is zero.
-    if (rst_n && facc_q != {ACC_W{1'b0}} && fhit_q != {ACC_W{1'b0}}) begin
-      $display("bs_labeler: facc_q and fhit_q both carry data at row %0d col %0d", row_q,
-               s7_col_q);
       $stop;
     end
   end
@@ -1825,11 +1779,6 @@ module bs_labeler #(
       end
       // at most one item source per clock (HEADER in IDLE, REGION from COMP, TRAILER in END)
       assert ({2'd0, hdr_now} + {2'd0, trl_now} + {2'd0, emit_q} <= 3'd1);
-      // the registered acc write: writes land at least two clocks apart, so one copy of the
-      // write data (acc_hitd_q) serves the one read that misses each
-      assert (!(accw_q && acc_we_q));
-      // ... and at most one of facc_q, fhit_q carries the read's data (fold_lt, fold_gt)
-      assert (facc_q == {ACC_W{1'b0}} || fhit_q == {ACC_W{1'b0}});
       // the S5 product's row copy is the row of the cell in S5; the cell FIFO's fill is at most
       // its depth (the overrun test reads its top bit)
       if (s5_v_q && s5_op_q == OP_CELL) assert (s5_row_q == row_q);

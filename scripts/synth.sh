@@ -274,10 +274,22 @@ STEPS = [
      "u_labeler.wr_prev_addr_q_TRELLIS_FF_Q_8 -> u_labeler.u_p_b.mem_q.0.2, 6.79 ns"),
     ("session 16: the labeler's S7 comparisons and the newest-write hits of S4 / S6 a clock ahead, the second P read's older forwarding in S5, the register block's write decided a clock ahead (same cycles); median of 10 seeds", "151.5 MHz",
      "u_labeler.u_p_a.mem_q.0.0 -> u_labeler.s4_pa_q_TRELLIS_FF_Q_3, 6.60 ns"),
-    ("session 16: the same with the simulation-speed guards of the register block (its write decode and STATUS fold registers updated only while the write channel is active); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 16: the same with the simulation-speed guards of the register block (its write decode and STATUS fold registers updated only while the write channel is active); median of 10 seeds", "154.7 MHz",
+     "u_labeler.u_acc.mem_q.0.11 -> u_labeler.facc_q_TRELLIS_FF_Q_21, 6.46 ns"),
+    ("session 17, tried and not kept: the labeler's acc write registered, with the read that misses it served from the write's data (`fhit_q`; +264 FF, +108 LUT4); median of 10 seeds", "154.0 MHz",
+     "u_labeler.s6_fwd23_q_TRELLIS_FF_Q_18 -> u_labeler.s7_ecol_eq_q_TRELLIS_FF_Q, 6.49 ns"),
+    ("session 17: the labeler's S5 product from its own row copy and its cell FIFO full test from the fill's top bit, the data selector's output register loaded every clock and its room test as an OR (same cycles); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
-# The last run's figures for the Session 16 paragraph below (written by hand after the run).
+# The last run's figures for the Session 17 paragraph below (written by hand after the run).
+S17_FINAL = ("the median above, 155.2 MHz (150.7-159.9; the mean of the two middle placements "
+             "155.4; 154.7 before, within the seeds' spread), 2000 fps at 512 x 512 (131.07 MHz) "
+             "in every placement; worst paths the accumulator's read data -> `facc_q` in 3 "
+             "placements (6.25-6.40 ns), one each the run totals -> accumulator write data, S5's "
+             "newest-write hit, S7 -> the free FIFO's write pointer, P_b read data -> `s7_fwd4s_q`, "
+             "the fold -> `run_m01_q`, the row parity -> P write data and the frame sync's column "
+             "count -> beat data (6.64 ns, 5.15 of it routing)")
+# The session-16 run's figures for its paragraph below.
 S16_FINAL = ("the median above, 154.7 MHz (148.9-160.2; the mean of the two middle placements "
              "155.0), above 131.07 MHz (512 x 512 at 2000 fps without blanking) in every placement; "
              "worst paths the accumulator's read data -> `facc_q` (the DP16KD's 4.26 ns clock-to-out "
@@ -628,6 +640,15 @@ lines.append("-> register routing, S7 -> P write data, the new flags, the cell's
 lines.append("register block's new registers updated only while its write channel is active (simulation speed):")
 lines.append("this run, %s. The gate-level simulation of this netlist is in" % S16_FINAL)
 lines.append("docs/results/verification.md, Session 16.\n")
+lines.append("Session 17 (2026-12-13, same machine): the seventh labeler round and the data selector")
+lines.append("(docs/labeler.md, Timing; docs/pipeline.md), the same cycles on every interface. First tried: the")
+lines.append("labeler's acc write registered, the read that misses it served from the write's data: seeds 1-10")
+lines.append("154.0 MHz (146.5-160.5), 3694 LUT4 / 2976 FF, the worst paths the S6 candidates' selection ->")
+lines.append("`s7_fwd4s_q` / `s7_ecol_*_q` in 8 placements and the accumulator's read data -> `facc_q` in 2: not")
+lines.append("kept. Kept: S5's product from its own row copy, the cell FIFO's full test from the fill's top bit,")
+lines.append("the data selector's output register loaded in every clock and its room test as an OR of bits:")
+lines.append("this run, %s. The gate-level simulation of this netlist is in" % S17_FINAL)
+lines.append("docs/results/verification.md, Session 17.\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
 lines.append("Command: `" + ("OUTREG=1 " if outreg_summary else "") + "SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")

@@ -132,8 +132,7 @@ void bs_labeler::reset() {
   lb_we_q = lb_val_q = mrg_we_q = fr_we_q = false;
   lb_waddr_q = mrg_waddr_q = mrg_wdata_q = fr_waddr_q = fr_wdata_q = 0;
   fold_q = emit_q = accw_q = ffold_q = false;
-  acc_we_q = acc_hit_q = false;
-  // facc_q, fhit_q, acc_waddr_q and acc_wdata_q have no reset (as in the RTL)
+  // facc_q has no reset (as in the RTL)
   run_q = false;
   run_lab_q = run_col_q = 0;
   run_m00_q = run_m10_q = run_m01_q = 0;
@@ -212,15 +211,12 @@ void bs_labeler::step(const Inputs& in) {
   const bool sc_lose = !fwd4s && e_touched && e_col < run_col_q;
   const Acc a = u_acc.rdata();
   // Run totals: run registers plus the registered fold (a fold requested in S7 of clock n is in
-  // facc_q in clock n + 2), as of every acc write decided before the read: facc_q | fhit_q, of
-  // which the one that does not carry the read's data is zero, and both are zero without a fold
-  // in the scan (so the sums take no fold gate; in the complete phase the run registers take
-  // sums of no use, as in the RTL).
-  const Acc fa = acc_or(facc_q, fhit_q);
+  // facc_q in clock n + 2).
+  const Acc& fa = facc_q;
   Acc t;
-  t.m00 = (run_m00_q + fa.m00) & m00_mask;
-  t.m10 = run_m10_q + fa.m10;
-  t.m01 = run_m01_q + fa.m01;
+  t.m00 = (run_m00_q + (ffold_q ? fa.m00 : 0)) & m00_mask;
+  t.m10 = run_m10_q + (ffold_q ? fa.m10 : 0);
+  t.m01 = run_m01_q + (ffold_q ? fa.m01 : 0);
   t.x0 = (ffold_q && fa.x0 < run_x0_q) ? fa.x0 : run_x0_q;
   t.y0 = (ffold_q && fa.y0 < run_y0_q) ? fa.y0 : run_y0_q;
   t.x1 = (ffold_q && fa.x1 > run_x1_q) ? fa.x1 : run_x1_q;
@@ -460,33 +456,22 @@ void bs_labeler::step(const Inputs& in) {
   if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
     ++two_hop_violations_;
-  // ... and two of session 17: the fold's bounding-box comparisons made on facc_q and fhit_q apart
-  // (rtl fold_lt, fold_gt) need one of them zero; S5's product takes its own row copy
-  const auto acc_zero = [](const Acc& a) {
-    return (a.m00 | a.m10 | a.m01 | a.x0 | a.y0 | a.x1 | a.y1) == 0;
-  };
-  if (!acc_zero(facc_q) && !acc_zero(fhit_q)) ++two_hop_violations_;
+  // ... and two of session 17's: S5's product takes its own row copy (the row of the cell in S5),
+  // and the overrun test reads the cell FIFO fill's top bit (the fill is at most the depth)
   if (s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) ++two_hop_violations_;
+  if (((cell_wr_ptr_q - cell_rd_ptr_q) & fmask_) > (1u << fa_)) ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = e_lab;
   p_in.wdata = pent(e_lab, row_par, s7_col_q);
-  // The acc write of a run is decided in the clock after its end, from the run totals
-  // (registers), and lands a clock later from acc_*_q (timing, as the RTL).
-  const bool acc_we = accw_q;
-  const std::uint32_t acc_waddr = run_lab_q;
-  const Acc acc_wdata{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
+  // The acc write of a run comes in the clock after its end, from the run totals (registers).
   bs_sdp_ram<Acc>::Inputs acc_in;
-  acc_in.we = acc_we_q;
-  acc_in.waddr = acc_waddr_q;
-  acc_in.wdata = acc_wdata_q;
+  acc_in.we = accw_q;
+  acc_in.waddr = run_lab_q;
+  acc_in.wdata = Acc{t.m00, t.m10, t.m01, t.x0, t.y0, t.x1, c_y};
   // from registers only, as the RTL (timing): the complete phase always reads at rho
   // (the complete phase at rho in S6, a clock before its decision, so that its REGION comes from
   // facc_q: the acc read data have one load, as in the RTL; the scan at e's label in S7)
   acc_in.raddr = s6_op_q == OP_COMP ? s6_p_q : e_lab;
-  // this read returns the memory before the registered write landing now (see fhit_q)
-  const bool acc_hit = acc_we_q && acc_in.raddr == acc_waddr_q;
-  // the acc read data arriving now belong to a fold or to a complete-phase entry
-  const bool acc_rd_used = fold_q || (s7_v_q && s7_op_q == OP_COMP);
   bs_sdp_ram<std::uint32_t>::Inputs live_in;
   live_in.waddr = ((row_q & 1u) << rb_) | (live_cnt_cur_q & rb_mask);
   live_in.wdata = run_lab_q;
@@ -645,13 +630,13 @@ void bs_labeler::step(const Inputs& in) {
   if (emit_q) out_d.item_kind = static_cast<std::uint32_t>(kItemRegion);
   if (trl_now) out_d.item_kind = static_cast<std::uint32_t>(kItemTrailer);
   if (hdr_now || trl_now || emit_q) {
-    out_d.item_m00 = emit_q ? fa.m00 : 0;
-    out_d.item_m10 = emit_q ? fa.m10 : 0;
-    out_d.item_m01 = emit_q ? fa.m01 : 0;
-    out_d.item_cell_x0 = emit_q ? fa.x0 : 0;
-    out_d.item_cell_y0 = emit_q ? fa.y0 : 0;
-    out_d.item_cell_x1 = emit_q ? fa.x1 : 0;
-    out_d.item_cell_y1 = emit_q ? fa.y1 : 0;
+    out_d.item_m00 = emit_q ? facc_q.m00 : 0;
+    out_d.item_m10 = emit_q ? facc_q.m10 : 0;
+    out_d.item_m01 = emit_q ? facc_q.m01 : 0;
+    out_d.item_cell_x0 = emit_q ? facc_q.x0 : 0;
+    out_d.item_cell_y0 = emit_q ? facc_q.y0 : 0;
+    out_d.item_cell_x1 = emit_q ? facc_q.x1 : 0;
+    out_d.item_cell_y1 = emit_q ? facc_q.y1 : 0;
     out_d.item_flags = trl_now ? trl_flags : 0;
   }
   out_d.busy = desc_wr_ptr_d != cur_ptr_d || trl_now;
@@ -829,13 +814,7 @@ void bs_labeler::step(const Inputs& in) {
   fr_waddr_q = static_cast<std::uint32_t>(fr_in.waddr);
   fr_wdata_q = fr_in.wdata;
   ffold_q = fold_q;  // before fold_q is overwritten
-  // cleared when not carrying the read's data (synchronous clears in the RTL)
-  facc_q = acc_rd_used && !acc_hit_q ? a : Acc{};
-  fhit_q = acc_rd_used && acc_hit_q ? acc_wdata_q : Acc{};  // before acc_wdata_q is overwritten
-  acc_hit_q = acc_hit;
-  acc_we_q = acc_we;
-  acc_waddr_q = acc_waddr;
-  if (accw_q) acc_wdata_q = acc_wdata;  // held until the next write is decided
+  facc_q = a;
   fold_q = fold_d;
   emit_q = emit_d;
   accw_q = accw_d;

@@ -78,11 +78,6 @@ class bs_labeler {
   struct Acc {
     std::uint32_t m00 = 0, m10 = 0, m01 = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   };
-  // field by field OR (the RTL's facc_q | fhit_q, one of which is zero)
-  static Acc acc_or(const Acc& a, const Acc& b) {
-    return Acc{a.m00 | b.m00, a.m10 | b.m10, a.m01 | b.m01, a.x0 | b.x0,
-               a.y0 | b.y0,   a.x1 | b.x1,   a.y1 | b.y1};
-  }
 
   // Sizes (derived from the parameters exactly as in the RTL).
   int max_width_, max_height_, max_labels_;
@@ -166,13 +161,7 @@ class bs_labeler {
   bool emit_q = false;
   bool accw_q = false;   // the run that ended in the clock before: acc write now
   bool ffold_q = false;  // facc_q holds a fold for the run
-  Acc facc_q;            // acc read data of a fold or REGION, registered, else zero (no reset)
-  // The registered acc write (lands a clock after its decision) and the one read that misses it.
-  bool acc_we_q = false;
-  std::uint32_t acc_waddr_q = 0;  // no reset
-  Acc acc_wdata_q;                // loaded when a write is decided, held until the next (no reset)
-  bool acc_hit_q = false;         // the acc read data of this clock missed the write landing before
-  Acc fhit_q;  // that write's data for the read that missed it, else zero (no reset)
+  Acc facc_q;            // acc read data, registered (fold, REGION; no reset)
   // Run registers.
   bool run_q = false;
   std::uint32_t run_lab_q = 0;

@@ -145,7 +145,9 @@ module bs_labeler #(
   localparam integer FA = CB + 1;  // cell FIFO address bits: two cell rows
   localparam integer QA = 2;  // frame queue address bits: 4 frames queued at most
   localparam integer QDEPTH = 1 << QA;  // frames in the descriptor / end queues
+  /* verilator lint_off UNUSEDPARAM */  // the formal checks' bound of the fill (cells_used)
   localparam integer FDEPTH = 1 << FA;  // cells in the cell FIFO
+  /* verilator lint_on UNUSEDPARAM */
   localparam integer PW = LB + 1 + CB;  // P entry: {parent, stamp parity, stamp column}
   localparam integer CELL_SHIFT = $clog2(BS_CELL_SIZE);  // pixels -> cells: 2 bits
   localparam integer END_W = FA + 3;  // {aborted, overrun, cell write pointer FA+1}
@@ -295,6 +297,10 @@ module bs_labeler #(
   reg s6_hit23_q;
   reg [PW-1:0] s6_fwd23_q;
   reg [LB-1:0] s5_p_q, s6_p_q, s7_p_q;  // P[x].parent, forwarded (S4), the P_b read address
+  // row_q a clock late, the S5 product's own copy (timing: row_q's low bit, the row parity, has
+  // loads all over the labeler, and the multiplier's input came from afar); row_q is constant
+  // for more than five clocks before a row's first cell reaches S5 and until its last leaves
+  reg [YB-1:0] s5_row_q;
   reg [PW-1:0] s7_e_q;  // P[p], forwarded (S6)
   // S7's comparisons of e, made in S6 for the e of the next clock (timing: they were the head of
   // the scan's one-cell-per-clock recurrence, e -> comparison -> merge decision -> run registers
@@ -715,16 +721,18 @@ module bs_labeler #(
   wire [EXT_W-1:0] col5_ext = {{(EXT_W - CB) {1'b0}}, s5_col_q};
   wire [EXT_W-1:0] col_ext = {{(EXT_W - CB) {1'b0}}, s7_col_q};
   wire [EXT_W-1:0] row_ext = {{(EXT_W - YB) {1'b0}}, row_q};
+  wire [EXT_W-1:0] row5_ext = {{(EXT_W - YB) {1'b0}}, s5_row_q};
   /* verilator lint_on UNUSEDSIGNAL */
   wire [CO-1:0] c5_x = col5_ext[CO-1:0];
   wire [CO-1:0] c_x = col_ext[CO-1:0];
   wire [CO-1:0] c_y = row_ext[CO-1:0];
+  wire [CO-1:0] c5_y = row5_ext[CO-1:0];
   // {cx, 00} = 4 * cx (CELL_SHIFT zero bits: the cell's left pixel column), times m00; both
   // operands zero-extended to PM_W, the width of the product
   wire [PM_W-1:0] c5_m00_ext = {{(PM_W - `BS_CELL_M00_BITS) {1'b0}}, s5_m00_q};
   wire [PM_W-1:0] c5_pm10 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c5_x, {CELL_SHIFT{1'b0}}} *
                             c5_m00_ext;
-  wire [PM_W-1:0] c5_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c_y, {CELL_SHIFT{1'b0}}} *
+  wire [PM_W-1:0] c5_pm01 = {{(PM_W - CO - CELL_SHIFT) {1'b0}}, c5_y, {CELL_SHIFT{1'b0}}} *
                             c5_m00_ext;
   wire [`BS_M10_BITS-1:0] c6_m10 = {{(`BS_M10_BITS - PM_W) {1'b0}}, s6_pm10_q} +
                                    {{(`BS_M10_BITS - `BS_CELL_SX_BITS) {1'b0}}, s6_sx_q};
@@ -814,7 +822,9 @@ module bs_labeler #(
     dq_we = 1'b0;
     eq_we = 1'b0;
     if (in_frame_q && cell_valid_i && !in_overrun_q) begin
-      if (cells_used == FDEPTH[FA:0]) in_overrun_d = 1'b1;
+      // cells_used <= FDEPTH = 2^FA, so it equals FDEPTH exactly when its top bit is set (timing:
+      // the subtraction's carry out, no comparison behind it)
+      if (cells_used[FA]) in_overrun_d = 1'b1;
       else begin
         cf_we = 1'b1;
         cell_wr_ptr_d = cell_wr_ptr_q + 1'b1;
@@ -1267,6 +1277,7 @@ module bs_labeler #(
       s6_sy_q <= {`BS_CELL_SY_BITS{1'b0}};
       s6_pm10_q <= {PM_W{1'b0}};
       s6_pm01_q <= {PM_W{1'b0}};
+      s5_row_q <= {YB{1'b0}};
       s4_hit23_q <= 1'b0;
       s4_hit1_q <= 1'b0;
       s6_hit1_q <= 1'b0;
@@ -1408,6 +1419,7 @@ module bs_labeler #(
       s6_sy_q <= s5_sy_q;
       s6_pm10_q <= c5_pm10;
       s6_pm01_q <= c5_pm01;
+      s5_row_q <= row_q;
       s6_p_q <= s5_p_q;
       s6_hit23_q <= s5_hit2 || s5_hit3;
 `ifndef BS_SIM_FAST  // (the simulation form uses the direct comparisons)
@@ -1540,6 +1552,16 @@ module bs_labeler #(
         (run_q ? (sc_lose != (chk_v_touched && v_col < run_col_q)) :
                  (fwd4s || v_lab != e_lab))) begin
       $display("bs_labeler: scan decision from e != from v at row %0d col %0d", row_q, s7_col_q);
+      $stop;
+    end
+    // The cell FIFO's fill is at most its depth (the overrun test reads its top bit).
+    if (rst_n && cells_used > FDEPTH[FA:0]) begin
+      $display("bs_labeler: cell FIFO fill %0d above its depth", cells_used);
+      $stop;
+    end
+    // S5's product takes its own row copy: the row of the cell in S5.
+    if (rst_n && s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) begin
+      $display("bs_labeler: s5_row_q != row_q at row %0d", row_q);
       $stop;
     end
   end
@@ -1757,6 +1779,10 @@ module bs_labeler #(
       end
       // at most one item source per clock (HEADER in IDLE, REGION from COMP, TRAILER in END)
       assert ({2'd0, hdr_now} + {2'd0, trl_now} + {2'd0, emit_q} <= 3'd1);
+      // the S5 product's row copy is the row of the cell in S5; the cell FIFO's fill is at most
+      // its depth (the overrun test reads its top bit)
+      if (s5_v_q && s5_op_q == OP_CELL) assert (s5_row_q == row_q);
+      assert (cells_used <= FDEPTH[FA:0]);
 
       // label bookkeeping: the counters within range; every label handed out from the fresh
       // pool is in use or in the free FIFO; a label handed out is not in use (never twice), a

@@ -115,6 +115,7 @@ void bs_labeler::reset() {
   s4_hit23_q = false;
   s4_fwd23_q = 0;
   s6_pm10_q = s6_pm01_q = 0;
+  s5_row_q = 0;
   // s4_pa_q and s6_pb_q have no reset (as in the RTL)
   s5_p_q = s6_p_q = s7_p_q = 0;
   s7_e_q = 0;
@@ -226,7 +227,8 @@ void bs_labeler::step(const Inputs& in) {
   cell_math::CellSums cs5;
   cs5.m00 = s5_m00_q;
   const std::uint32_t c5_pm10 = cell_math::cell_m10(cs5, s5_col_q & coord_mask);
-  const std::uint32_t c5_pm01 = cell_math::cell_m01(cs5, c_y);
+  // (S5's row: its own copy of row_q, a clock late, as the RTL; the same row, checked below)
+  const std::uint32_t c5_pm01 = cell_math::cell_m01(cs5, s5_row_q & coord_mask);
   const std::uint32_t c6_m10 = s6_pm10_q + s6_sx_q;
   const std::uint32_t c6_m01 = s6_pm01_q + s6_sy_q;
   const bool s6_active = s6_op_q == OP_CELL && cell_math::cell_active(s6_m00_q, fr_theta_l_q);
@@ -266,7 +268,8 @@ void bs_labeler::step(const Inputs& in) {
   bs_sdp_ram<Desc>::Inputs dq_in;
   bs_sdp_ram<std::uint32_t>::Inputs eq_in;
   if (in_frame_q && in.cell_valid && !in_overrun_q) {
-    if (cells_used == fdepth) {
+    // cells_used <= fdepth = 2^fa: its top bit is the full test, as the RTL forms it
+    if ((cells_used >> fa_) & 1u) {
       in_overrun_d = true;
     } else {
       cf_in.we = true;
@@ -453,6 +456,10 @@ void bs_labeler::step(const Inputs& in) {
   if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
     ++two_hop_violations_;
+  // ... and two of session 17's: S5's product takes its own row copy (the row of the cell in S5),
+  // and the overrun test reads the cell FIFO fill's top bit (the fill is at most the depth)
+  if (s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) ++two_hop_violations_;
+  if (((cell_wr_ptr_q - cell_rd_ptr_q) & fmask_) > (1u << fa_)) ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = e_lab;
   p_in.wdata = pent(e_lab, row_par, s7_col_q);
@@ -710,6 +717,7 @@ void bs_labeler::step(const Inputs& in) {
   }
   malformed_q = malformed_d;
   exhausted_q = exhausted_d;
+  s5_row_q = row_q;  // before row_q is overwritten
   row_q = row_d;
   idx_q = idx_d;
   live_cnt_cur_q = live_cnt_cur_d;

@@ -128,6 +128,7 @@ class bs_labeler {
   std::uint32_t s2_sx_q = 0, s3_sx_q = 0, s4_sx_q = 0, s5_sx_q = 0, s6_sx_q = 0;
   std::uint32_t s2_sy_q = 0, s3_sy_q = 0, s4_sy_q = 0, s5_sy_q = 0, s6_sy_q = 0;
   std::uint32_t s6_pm10_q = 0, s6_pm01_q = 0;  // 4*cx*m00, 4*cy*m00 (formed in S5)
+  std::uint32_t s5_row_q = 0;                  // row_q a clock late: S5's product's row
   // The P RAMs' read data as they came (no reset in the RTL; reset() leaves them): P_a's of S2's
   // read in S4, P_b's of S4's read in S6.
   std::uint64_t s4_pa_q = 0;

@@ -906,11 +906,16 @@ struct Reconstructor::Impl {
   // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
   // `prev_size` its size.
   template <FrameOrder kOrder>
-  void update_blink_state(WorkSpot& s, Track& t, bool seen_before, double prev_size,
-                          const BlinkFrame& f) {
+  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot, located by the
+  // caller: in its loop, one pointer fewer to hold than the vector and the slot).
+  // `track`: s.track, as the caller holds it.
+  void update_blink_state(WorkSpot& s, int track, Track& t, bool seen_before, double prev_size,
+                          const BlinkFrame& f, CycleStates* cycles) {
     if constexpr (kOrder == FrameOrder::kUnknown) {
       (void)seen_before;
       (void)prev_size;
+      (void)cycles;
+      (void)track;
       s.obs = static_cast<std::int8_t>(kNoCheck);
       s.q2 = kNone;
       return;
@@ -939,7 +944,7 @@ struct Reconstructor::Impl {
     }
     s.obs = static_cast<std::int8_t>(obs);
     if (id_frame && obs >= 0) {
-      CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
+      CycleStates& c = cycles[static_cast<std::size_t>(track) * f.slots];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
       c.large |= static_cast<std::uint32_t>(obs) << ta;
@@ -979,10 +984,10 @@ struct Reconstructor::Impl {
       t.word_bits = static_cast<std::uint8_t>(word);
       t.unknown_bits = static_cast<std::uint8_t>(unknown);
       s.q2 = static_cast<std::int8_t>(
-          decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
+          decode(t, track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
       return;
     }
-    s.q2 = static_cast<std::int8_t>(decode(t, s.track, t.seen_since <= f.window_start, t.word_bits,
+    s.q2 = static_cast<std::int8_t>(decode(t, track, t.seen_since <= f.window_start, t.word_bits,
                                            t.unknown_bits, f.row_of_word));
   }
 
@@ -1048,15 +1053,16 @@ struct Reconstructor::Impl {
   // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
   // `aligned`: in_place, and candidate i is entry i of the column's list (every track of it a
   // candidate, in its order): then spot i updates entry i, without the candidates' `pos`.
-  // `ys`: the spots' undistorted Y, in the order of `spots`.
   ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
-                          bool in_place, bool aligned, const double* ys) {
+                          bool in_place, bool aligned) {
     ColumnTracks& list = column_tracks[col];
     WorkSpot* const ws = work.data();
-    const std::int64_t kk = mf.k;
     const double shift_limit = mf.shift_limit;  // T19
     const double gain = mf.gain;
     const BlinkFrame bf = mf.blink;
+    // The frame (mf.k) as bf's copy: update_blink_state() reads bf.k, and GCC, not knowing the
+    // two equal, held both (one of them on the stack, reloaded per region).
+    const std::int64_t kk = bf.k;
     const int row_order = mf.row_order;
     ColumnIds ids;
     // The last known q times the row order: the IDs are strictly monotone while it grows.
@@ -1067,15 +1073,17 @@ struct Reconstructor::Impl {
     ColumnTracks::View lv = list.view();
     if (aligned) {
       // Spot i on entry i: no candidate index to follow, the entries in order.
-      Track* const tr = tracks.data();  // (no new track here)
+      Track* const tr = tracks.data();                            // (no new track here)
+      CycleStates* const cycles = cycle_states.data() + bf.slot;  // (nor a resize)
       const double* const cy = cd.y;
       for (std::size_t i = 0; i < ns; ++i) {
         WorkSpot& s = ws[spots.b[i]];
         const int id = lv.id[i];
         s.track = id;
         Track& t = tr[static_cast<std::size_t>(id)];
-        // As below, with entry i for the candidate's entry.
-        const double uy = ys[i];
+        // As below, with entry i for the candidate's entry. (The record's Y, not the column's
+        // sort keys, which hold the same values: one pointer fewer to hold in the loop.)
+        const double uy = s.uy;
         const std::int64_t last = lv.last_frame[i];
         s.shifted = std::fabs(uy - cy[i]) > shift_limit && lv.prev_frame[i] != kNever;
         const std::int64_t dt = kk - last;
@@ -1089,7 +1097,7 @@ struct Reconstructor::Impl {
         lv.last_frame[i] = kk;
         const double prev_size = lv.last_size[i];
         lv.last_size[i] = s.size;
-        update_blink_state<kOrder>(s, t, dt == 1, prev_size, bf);
+        update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
         const int v = s.q2;
         if (v == kNone) {
           ids.complete = false;
@@ -1143,7 +1151,9 @@ struct Reconstructor::Impl {
       lv.last_size[p] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
-      update_blink_state<kOrder>(s, t, prev_frame == kk - 1, prev_size, bf);
+      // (new_track() may have resized cycle_states: located per region.)
+      update_blink_state<kOrder>(s, s.track, t, prev_frame == kk - 1, prev_size, bf,
+                                 cycle_states.data() + bf.slot);
       const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
@@ -1264,16 +1274,16 @@ struct Reconstructor::Impl {
     ColumnIds ids;
     switch (mf.order) {
       case FrameOrder::kUnknown:
-        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kStart:
-        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kEnd:
-        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kId:
-        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place, aligned);
         break;
     }
     // The list is already in the order of the tracks' new Y when every track of it was a
@@ -1561,7 +1571,9 @@ struct Reconstructor::Impl {
     const std::int64_t kk = k;
     const VotePool::Reader vote_modes = votes.reader();
     std::uint64_t inconsistent = 0;
-    std::size_t listed = 0;
+    // The list's end as one pointer: a count beside `identified` was one value more in a loop
+    // that has no register to spare (GCC keeps either on the stack; one reload fewer per region).
+    int* listed = identified;
     auto q_star = [&](std::size_t i, int track) {
       const int eta = vote_modes.mode_at(track, kk);
       if (eta == kNone || tau_f == kNone) return eta;
@@ -1610,17 +1622,17 @@ struct Reconstructor::Impl {
       const int eta = q_star(i, track);
       r.eta = eta;
       if (eta == kNone) continue;
-      identified[listed++] = static_cast<int>(i);
+      *listed++ = static_cast<int>(i);
       claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
     }
     stats.inconsistent_ids += inconsistent;
-    m = listed;
+    m = static_cast<std::size_t>(listed - identified);
     // Some ID was claimed twice where the columns' claimed rows are fewer than the regions
     // listed (counted once per frame; a flag set per region, GCC kept on the stack: a read and a
     // write per region, each waiting for the one before).
     std::size_t rows = 0;
     for (int c = 0; c < lx; ++c) rows += count_row_bits(claimed[c]);
-    return rows < listed;
+    return rows < m;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for

@@ -1574,9 +1574,13 @@ struct Reconstructor::Impl {
     // The list's end as one pointer: a count beside `identified` was one value more in a loop
     // that has no register to spare (GCC keeps either on the stack; one reload fewer per region).
     int* listed = identified;
-    auto q_star = [&](std::size_t i, int track) {
+    // `kUsual`: τ known and the T17 check on (every frame but those before the lock, with the
+    // default configuration): the loop's instance with both as constants, which GCC would
+    // otherwise test per region from the stack.
+    auto q_star = [&](std::size_t i, int track, auto usual) {
+      constexpr bool kUsual = decltype(usual)::value;
       const int eta = vote_modes.mode_at(track, kk);
-      if (eta == kNone || tau_f == kNone) return eta;
+      if (eta == kNone || (!kUsual && tau_f == kNone)) return eta;
       const double size = st[i].size;
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
@@ -1596,35 +1600,41 @@ struct Reconstructor::Impl {
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
       // (Evaluated together, without a branch each: they are cheap and usually all false.)
       if ((contradicts | fragment | merged | partial | tall) ||
-          (check_cycle && cycle_contradicts(track, pf, eta))) {
+          ((kUsual || check_cycle) && cycle_contradicts(track, pf, eta))) {
         ++inconsistent;
         return kNone;
       }
       return eta;
     };
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      const int track = st[i].track;
-      const int column = st[i].column;
-      r.region = static_cast<int>(i);
-      r.x_c = x_c[i];
-      r.y_c = y_c[i];
-      r.size = st[i].size;
-      r.xi = column;
-      r.has_point = false;
-      r.point = cv::Vec3d();
-      r.residual = 0.0;
-      // (A region in no column has no track.)
-      if (track == kNone) {
-        r.eta = kNone;
-        continue;
+    const auto all_regions = [&](auto usual) {
+      for (std::size_t i = 0; i < n; ++i) {
+        SpotResult& r = rs[i];
+        const int track = st[i].track;
+        const int column = st[i].column;
+        r.region = static_cast<int>(i);
+        r.x_c = x_c[i];
+        r.y_c = y_c[i];
+        r.size = st[i].size;
+        r.xi = column;
+        r.has_point = false;
+        r.point = cv::Vec3d();
+        r.residual = 0.0;
+        // (A region in no column has no track.)
+        if (track == kNone) {
+          r.eta = kNone;
+          continue;
+        }
+        const int eta = q_star(i, track, usual);
+        r.eta = eta;
+        if (eta == kNone) continue;
+        *listed++ = static_cast<int>(i);
+        claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
       }
-      const int eta = q_star(i, track);
-      r.eta = eta;
-      if (eta == kNone) continue;
-      *listed++ = static_cast<int>(i);
-      claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
-    }
+    };
+    if (tau_f != kNone && check_cycle)
+      all_regions(std::true_type{});
+    else
+      all_regions(std::false_type{});
     stats.inconsistent_ids += inconsistent;
     m = static_cast<std::size_t>(listed - identified);
     // Some ID was claimed twice where the columns' claimed rows are fewer than the regions

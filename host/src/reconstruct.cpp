@@ -1570,6 +1570,8 @@ struct Reconstructor::Impl {
     std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
     const VotePool::Reader vote_modes = votes.reader();
+    const CycleStates* const cycles = cycle_states.data() + pf.cycle_slot;  // T17
+    const std::int64_t cycle_start = pf.cycle_start;
     std::uint64_t inconsistent = 0;
     // The list's end as one pointer: a count beside `identified` was one value more in a loop
     // that has no register to spare (GCC keeps either on the stack; one reload fewer per region).
@@ -1600,7 +1602,7 @@ struct Reconstructor::Impl {
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
       // (Evaluated together, without a branch each: they are cheap and usually all false.)
       if ((contradicts | fragment | merged | partial | tall) ||
-          ((kUsual || check_cycle) && cycle_contradicts(track, pf, eta))) {
+          ((kUsual || check_cycle) && cycle_contradicts(cycles, cycle_start, track, eta))) {
         ++inconsistent;
         return kNone;
       }
@@ -1694,10 +1696,13 @@ struct Reconstructor::Impl {
   // frames and in more frames than they agree with it. Rows next to each other differ in at
   // least n - 2 of the n bits (docs/host.md P2), so a neighbour's spot on the track contradicts
   // most frames, while a right ID with a frame or two of a partly hidden spot does not.
-  bool cycle_contradicts(int track, const PendingFrame& pf, int eta) const {
-    const CycleStates& c =
-        cycle_states[static_cast<std::size_t>(track) * cycle_slots + pf.cycle_slot];
-    if (c.start != pf.cycle_start) return false;
+  // `cycles`: cycle_states' entries of the pending frame's slot (cycle_states.data() +
+  // pf.cycle_slot), `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
+  // the caller, not through the pending frame per region.
+  bool cycle_contradicts(const CycleStates* cycles, std::int64_t cycle_start, int track,
+                         int eta) const {
+    const CycleStates& c = cycles[static_cast<std::size_t>(track) * cycle_slots];
+    if (c.start != cycle_start) return false;
     const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;

@@ -906,8 +906,9 @@ struct Reconstructor::Impl {
   // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
   // `prev_size` its size.
   template <FrameOrder kOrder>
-  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot, located by the
-  // caller: in its loop, one pointer fewer to hold than the vector and the slot).
+  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot), located by the
+  // caller (the aligned loop's once per column, where no new track can resize the vector; GCC
+  // folds the slot back into each region's index, docs/results/performance.md).
   // `track`: s.track, as the caller holds it.
   void update_blink_state(WorkSpot& s, int track, Track& t, bool seen_before, double prev_size,
                           const BlinkFrame& f, CycleStates* cycles) {

@@ -906,11 +906,17 @@ struct Reconstructor::Impl {
   // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
   // `prev_size` its size.
   template <FrameOrder kOrder>
-  void update_blink_state(WorkSpot& s, Track& t, bool seen_before, double prev_size,
-                          const BlinkFrame& f) {
+  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot), located by the
+  // caller (the aligned loop's once per column, where no new track can resize the vector; GCC
+  // folds the slot back into each region's index, docs/results/performance.md).
+  // `track`: s.track, as the caller holds it.
+  void update_blink_state(WorkSpot& s, int track, Track& t, bool seen_before, double prev_size,
+                          const BlinkFrame& f, CycleStates* cycles) {
     if constexpr (kOrder == FrameOrder::kUnknown) {
       (void)seen_before;
       (void)prev_size;
+      (void)cycles;
+      (void)track;
       s.obs = static_cast<std::int8_t>(kNoCheck);
       s.q2 = kNone;
       return;
@@ -939,7 +945,7 @@ struct Reconstructor::Impl {
     }
     s.obs = static_cast<std::int8_t>(obs);
     if (id_frame && obs >= 0) {
-      CycleStates& c = cycle_states[static_cast<std::size_t>(s.track) * f.slots + f.slot];
+      CycleStates& c = cycles[static_cast<std::size_t>(track) * f.slots];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
       c.large |= static_cast<std::uint32_t>(obs) << ta;
@@ -979,10 +985,10 @@ struct Reconstructor::Impl {
       t.word_bits = static_cast<std::uint8_t>(word);
       t.unknown_bits = static_cast<std::uint8_t>(unknown);
       s.q2 = static_cast<std::int8_t>(
-          decode(t, s.track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
+          decode(t, track, t.seen_since <= f.window_start, word, unknown, f.row_of_word));
       return;
     }
-    s.q2 = static_cast<std::int8_t>(decode(t, s.track, t.seen_since <= f.window_start, t.word_bits,
+    s.q2 = static_cast<std::int8_t>(decode(t, track, t.seen_since <= f.window_start, t.word_bits,
                                            t.unknown_bits, f.row_of_word));
   }
 
@@ -1048,15 +1054,16 @@ struct Reconstructor::Impl {
   // not set); else each spot's `track` is its candidate's index, or kNone for a new track.
   // `aligned`: in_place, and candidate i is entry i of the column's list (every track of it a
   // candidate, in its order): then spot i updates entry i, without the candidates' `pos`.
-  // `ys`: the spots' undistorted Y, in the order of `spots`.
   ColumnIds update_tracks(const MatchFrame& mf, int col, Span spots, const Candidates& cd,
-                          bool in_place, bool aligned, const double* ys) {
+                          bool in_place, bool aligned) {
     ColumnTracks& list = column_tracks[col];
     WorkSpot* const ws = work.data();
-    const std::int64_t kk = mf.k;
     const double shift_limit = mf.shift_limit;  // T19
     const double gain = mf.gain;
     const BlinkFrame bf = mf.blink;
+    // The frame (mf.k) as bf's copy: update_blink_state() reads bf.k, and GCC, not knowing the
+    // two equal, held both (one of them on the stack, reloaded per region).
+    const std::int64_t kk = bf.k;
     const int row_order = mf.row_order;
     ColumnIds ids;
     // The last known q times the row order: the IDs are strictly monotone while it grows.
@@ -1067,15 +1074,17 @@ struct Reconstructor::Impl {
     ColumnTracks::View lv = list.view();
     if (aligned) {
       // Spot i on entry i: no candidate index to follow, the entries in order.
-      Track* const tr = tracks.data();  // (no new track here)
+      Track* const tr = tracks.data();                            // (no new track here)
+      CycleStates* const cycles = cycle_states.data() + bf.slot;  // (nor a resize)
       const double* const cy = cd.y;
       for (std::size_t i = 0; i < ns; ++i) {
         WorkSpot& s = ws[spots.b[i]];
         const int id = lv.id[i];
         s.track = id;
         Track& t = tr[static_cast<std::size_t>(id)];
-        // As below, with entry i for the candidate's entry.
-        const double uy = ys[i];
+        // As below, with entry i for the candidate's entry. (The record's Y, not the column's
+        // sort keys, which hold the same values: one pointer fewer to hold in the loop.)
+        const double uy = s.uy;
         const std::int64_t last = lv.last_frame[i];
         s.shifted = std::fabs(uy - cy[i]) > shift_limit && lv.prev_frame[i] != kNever;
         const std::int64_t dt = kk - last;
@@ -1089,7 +1098,7 @@ struct Reconstructor::Impl {
         lv.last_frame[i] = kk;
         const double prev_size = lv.last_size[i];
         lv.last_size[i] = s.size;
-        update_blink_state<kOrder>(s, t, dt == 1, prev_size, bf);
+        update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
         const int v = s.q2;
         if (v == kNone) {
           ids.complete = false;
@@ -1143,7 +1152,9 @@ struct Reconstructor::Impl {
       lv.last_size[p] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
-      update_blink_state<kOrder>(s, t, prev_frame == kk - 1, prev_size, bf);
+      // (new_track() may have resized cycle_states: located per region.)
+      update_blink_state<kOrder>(s, s.track, t, prev_frame == kk - 1, prev_size, bf,
+                                 cycle_states.data() + bf.slot);
       const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
@@ -1264,16 +1275,16 @@ struct Reconstructor::Impl {
     ColumnIds ids;
     switch (mf.order) {
       case FrameOrder::kUnknown:
-        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kUnknown>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kStart:
-        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kStart>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kEnd:
-        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kEnd>(mf, col, spots, cd, in_place, aligned);
         break;
       case FrameOrder::kId:
-        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place, aligned, ys);
+        ids = update_tracks<FrameOrder::kId>(mf, col, spots, cd, in_place, aligned);
         break;
     }
     // The list is already in the order of the tracks' new Y when every track of it was a
@@ -1560,11 +1571,19 @@ struct Reconstructor::Impl {
     std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
     const VotePool::Reader vote_modes = votes.reader();
+    const CycleStates* const cycles = cycle_states.data() + pf.cycle_slot;  // T17
+    const std::int64_t cycle_start = pf.cycle_start;
     std::uint64_t inconsistent = 0;
-    std::size_t listed = 0;
-    auto q_star = [&](std::size_t i, int track) {
+    // The list's end as one pointer: a count beside `identified` was one value more in a loop
+    // that has no register to spare (GCC keeps either on the stack; one reload fewer per region).
+    int* listed = identified;
+    // `kUsual`: τ known and the T17 check on (every frame but those before the lock, with the
+    // default configuration): the loop's instance with both as constants, which GCC would
+    // otherwise test per region from the stack.
+    auto q_star = [&](std::size_t i, int track, auto usual) {
+      constexpr bool kUsual = decltype(usual)::value;
       const int eta = vote_modes.mode_at(track, kk);
-      if (eta == kNone || tau_f == kNone) return eta;
+      if (eta == kNone || (!kUsual && tau_f == kNone)) return eta;
       const double size = st[i].size;
       // T13: a region whose size contradicts the blink state of its ID in its frame (a
       // fragment cut by a depth edge, or a neighbouring row's spot continuing the track) loses
@@ -1584,43 +1603,49 @@ struct Reconstructor::Impl {
       const bool contradicts = obs >= 0 ? obs != expected : obs != kNoCheck && level2;
       // (Evaluated together, without a branch each: they are cheap and usually all false.)
       if ((contradicts | fragment | merged | partial | tall) ||
-          (check_cycle && cycle_contradicts(track, pf, eta))) {
+          ((kUsual || check_cycle) && cycle_contradicts(cycles, cycle_start, track, eta))) {
         ++inconsistent;
         return kNone;
       }
       return eta;
     };
-    for (std::size_t i = 0; i < n; ++i) {
-      SpotResult& r = rs[i];
-      const int track = st[i].track;
-      const int column = st[i].column;
-      r.region = static_cast<int>(i);
-      r.x_c = x_c[i];
-      r.y_c = y_c[i];
-      r.size = st[i].size;
-      r.xi = column;
-      r.has_point = false;
-      r.point = cv::Vec3d();
-      r.residual = 0.0;
-      // (A region in no column has no track.)
-      if (track == kNone) {
-        r.eta = kNone;
-        continue;
+    const auto all_regions = [&](auto usual) {
+      for (std::size_t i = 0; i < n; ++i) {
+        SpotResult& r = rs[i];
+        const int track = st[i].track;
+        const int column = st[i].column;
+        r.region = static_cast<int>(i);
+        r.x_c = x_c[i];
+        r.y_c = y_c[i];
+        r.size = st[i].size;
+        r.xi = column;
+        r.has_point = false;
+        r.point = cv::Vec3d();
+        r.residual = 0.0;
+        // (A region in no column has no track.)
+        if (track == kNone) {
+          r.eta = kNone;
+          continue;
+        }
+        const int eta = q_star(i, track, usual);
+        r.eta = eta;
+        if (eta == kNone) continue;
+        *listed++ = static_cast<int>(i);
+        claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
       }
-      const int eta = q_star(i, track);
-      r.eta = eta;
-      if (eta == kNone) continue;
-      identified[listed++] = static_cast<int>(i);
-      claimed[static_cast<std::size_t>(column)] |= std::uint64_t{1} << eta;
-    }
+    };
+    if (tau_f != kNone && check_cycle)
+      all_regions(std::true_type{});
+    else
+      all_regions(std::false_type{});
     stats.inconsistent_ids += inconsistent;
-    m = listed;
+    m = static_cast<std::size_t>(listed - identified);
     // Some ID was claimed twice where the columns' claimed rows are fewer than the regions
     // listed (counted once per frame; a flag set per region, GCC kept on the stack: a read and a
     // write per region, each waiting for the one before).
     std::size_t rows = 0;
     for (int c = 0; c < lx; ++c) rows += count_row_bits(claimed[c]);
-    return rows < listed;
+    return rows < m;
   }
 
   // Two regions with one ID (a split spot, a ghost): keep the one whose own frame voted for
@@ -1672,10 +1697,13 @@ struct Reconstructor::Impl {
   // frames and in more frames than they agree with it. Rows next to each other differ in at
   // least n - 2 of the n bits (docs/host.md P2), so a neighbour's spot on the track contradicts
   // most frames, while a right ID with a frame or two of a partly hidden spot does not.
-  bool cycle_contradicts(int track, const PendingFrame& pf, int eta) const {
-    const CycleStates& c =
-        cycle_states[static_cast<std::size_t>(track) * cycle_slots + pf.cycle_slot];
-    if (c.start != pf.cycle_start) return false;
+  // `cycles`: cycle_states' entries of the pending frame's slot (cycle_states.data() +
+  // pf.cycle_slot), `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
+  // the caller, not through the pending frame per region.
+  bool cycle_contradicts(const CycleStates* cycles, std::int64_t cycle_start, int track,
+                         int eta) const {
+    const CycleStates& c = cycles[static_cast<std::size_t>(track) * cycle_slots];
+    if (c.start != cycle_start) return false;
     const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;

@@ -269,7 +269,7 @@ void bs_labeler::step(const Inputs& in) {
   bs_sdp_ram<std::uint32_t>::Inputs eq_in;
   if (in_frame_q && in.cell_valid && !in_overrun_q) {
     // cells_used <= fdepth = 2^fa: its top bit is the full test, as the RTL forms it
-    if ((cells_used >> fa_) & 1u) {
+    if ((cells_used & fdepth) != 0) {
       in_overrun_d = true;
     } else {
       cf_in.we = true;
@@ -459,7 +459,7 @@ void bs_labeler::step(const Inputs& in) {
   // ... and two of session 17's: S5's product takes its own row copy (the row of the cell in S5),
   // and the overrun test reads the cell FIFO fill's top bit (the fill is at most the depth)
   if (s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) ++two_hop_violations_;
-  if (((cell_wr_ptr_q - cell_rd_ptr_q) & fmask_) > (1u << fa_)) ++two_hop_violations_;
+  if (cells_used > fdepth) ++two_hop_violations_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = e_lab;
   p_in.wdata = pent(e_lab, row_par, s7_col_q);

@@ -599,7 +599,7 @@ module bs_labeler #(
   // {run_lab_q, row_par, run_col_q}: v = L, no merge, no stamp. The scan therefore decides from e
   // alone, gated by !fwd4s (sc_*, timing: no forwarded candidate in the recurrence), and a run's
   // first cell (no P write in the clock before) uses e directly. The twin checks all three
-  // equivalences (two_hop_violations()), the RTL too under BS_LABELER_CHECKS.
+  // equivalences (timing_form_mismatches()), the RTL too under BS_LABELER_CHECKS.
   wire row_par = row_q[0];
   wire [LB-1:0] e_lab = s7_e_q[PW-1-:LB];
   wire [LB-1:0] w_lab = wr_prev_data_q[PW-1-:LB];

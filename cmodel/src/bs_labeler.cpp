@@ -444,22 +444,23 @@ void bs_labeler::step(const Inputs& in) {
                                      : u_p_a.peek(x);
     return parent == x;
   };
-  // The same check covers the two timing equivalences the RTL relies on: in the scan (for a valid
-  // label above) and the complete phase fwd4s == fwd4; where the scan compares v with L (inside a
-  // run, or a run starting right after one ended) the stamp test sc_ne_run == (v != L); the scan's
-  // decision from e (sc_lose inside a run, e itself at a run's first cell) equals the one from v.
+  // The timing forms the RTL relies on, each against the direct value it stands for: in the scan
+  // (for a valid label above) and the complete phase fwd4s == fwd4; where the scan compares v with
+  // L (inside a run, or a run starting right after one ended) the stamp test sc_ne_run == (v != L);
+  // the scan's decision from e (sc_lose inside a run, e itself at a run's first cell) equals the
+  // one from v.
   if (s7_v_q && (s7_op_q == OP_COMP || (s7_op_q == OP_CELL && s7_lab_v_q)) && fwd4s != fwd4)
-    ++two_hop_violations_;
+    ++timing_form_mismatches_;
   if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q || accw_q) && sc_ne_run != (v_lab != run_lab_q))
-    ++two_hop_violations_;
+    ++timing_form_mismatches_;
   if (s7_v_q && !exhausted_q && s7_op_q == OP_CELL && s7_active_q && s7_lab_v_q &&
       (run_q ? sc_lose != (v_touched && v_col < run_col_q) : (fwd4s || v_lab != e_lab)))
-    ++two_hop_violations_;
+    ++timing_form_mismatches_;
   // ... and two of session 17's: S5's product takes its own row copy (the row of the cell in S5),
   // and the overrun test reads the cell FIFO fill's top bit (the fill is at most the depth)
-  if (s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) ++two_hop_violations_;
-  if (cells_used > fdepth) ++two_hop_violations_;
+  if (s5_v_q && s5_op_q == OP_CELL && s5_row_q != row_q) ++timing_form_mismatches_;
+  if (cells_used > fdepth) ++timing_form_mismatches_;
   bs_sdp_ram<std::uint64_t>::Inputs p_in;
   p_in.waddr = e_lab;
   p_in.wdata = pent(e_lab, row_par, s7_col_q);

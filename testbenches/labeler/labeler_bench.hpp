@@ -274,7 +274,8 @@ struct RunResult {
   std::size_t clocks = 0;
   std::string mismatch;  // empty: RTL and model agreed on every output every clock
   std::uint64_t two_hop_violations = 0;
-  std::uint64_t prefetch_violations = 0;  // the twin's free-FIFO head check
+  std::uint64_t timing_form_mismatches = 0;  // the twin's checks of the RTL's timing forms
+  std::uint64_t prefetch_violations = 0;     // the twin's free-FIFO head check
   std::uint64_t max_row_cycles = 0;
   std::uint64_t max_labels_in_use = 0;
   std::string protocol_error;      // item stream not HEADER, REGION*, TRAILER
@@ -282,13 +283,16 @@ struct RunResult {
 };
 
 // What every run must satisfy whatever its frames: RTL == model on every clock, a well-formed
-// item stream, no breach of the two design arguments the twin checks (two reads of P, the
-// prefetched free-FIFO head), and one item list per frame. Empty, or the first failure.
+// item stream, no breach of the design arguments the twin checks (two reads of P, the RTL's
+// timing forms, the prefetched free-FIFO head), and one item list per frame. Empty, or the first
+// failure.
 inline std::string run_failure(const RunResult& r, std::size_t frames) {
   if (!r.mismatch.empty()) return "RTL and model differ: " + r.mismatch;
   if (!r.protocol_error.empty()) return "protocol: " + r.protocol_error;
   if (r.two_hop_violations != 0)
     return std::to_string(r.two_hop_violations) + " two-hop violations";
+  if (r.timing_form_mismatches != 0)
+    return std::to_string(r.timing_form_mismatches) + " timing-form mismatches";
   if (r.prefetch_violations != 0)
     return std::to_string(r.prefetch_violations) + " free-FIFO prefetch violations";
   if (r.frames.size() != frames)
@@ -386,6 +390,7 @@ inline RunResult run(const Schedule& sch, int max_w, int max_h, int max_labels, 
   }
   r.clocks = clk;
   r.two_hop_violations = model.two_hop_violations();
+  r.timing_form_mismatches = model.timing_form_mismatches();
   r.prefetch_violations = model.prefetch_violations();
   r.max_row_cycles = model.max_row_cycles();
   r.max_labels_in_use = model.max_labels_in_use();

@@ -61,6 +61,10 @@ class bs_labeler {
   // Instrumentation for tests (not part of the RTL).
   // Scans whose root v = P[P[l]] was not a root in P (the two-hop argument; must stay 0).
   std::uint64_t two_hop_violations() const { return two_hop_violations_; }
+  // Clocks where a comparison or test that the RTL makes a clock early, or in a cheaper form, for
+  // timing disagreed with the direct value it stands for (the RTL asserts the same under FORMAL
+  // and stops on it under BS_LABELER_CHECKS; must stay 0).
+  std::uint64_t timing_form_mismatches() const { return timing_form_mismatches_; }
   // Allocations where the registered free-FIFO head was not the FIFO's head, or the registered
   // allocator flags were not the allocator's current state (must be 0).
   std::uint64_t prefetch_violations() const { return prefetch_violations_; }
@@ -185,6 +189,7 @@ class bs_labeler {
 
   // Instrumentation.
   std::uint64_t two_hop_violations_ = 0;
+  std::uint64_t timing_form_mismatches_ = 0;
   std::uint64_t prefetch_violations_ = 0;
   std::uint64_t max_row_cycles_ = 0;
   std::uint64_t row_cycles_ = 0;

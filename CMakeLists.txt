@@ -28,6 +28,9 @@ include(CTest)
 include(Catch)
 
 set(BLINKSPOT_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/rtl)
+if(BLINKSPOT_WITH_RTL)
+  blinkspot_rtl_digest(BLINKSPOT_RTL_DIGEST_DEFINE)
+endif()
 
 add_subdirectory(cmodel)
 add_subdirectory(host)

@@ -21,6 +21,29 @@ function(blinkspot_catch_test)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# blinkspot_rtl_digest(OUT_VAR)
+# A Verilator define whose value is a digest of every RTL source (rtl/*.v, rtl/include/*.vh), for
+# the command line of every verilate() call, with those sources as configure dependencies. Why:
+# Verilator's CMake package (5.006) runs Verilator at configure time only when the command line
+# changes, and takes the list of generated C++ files from that run; the build re-runs Verilator
+# after an RTL edit but keeps compiling the old list. An edit that changes the list (Verilator
+# splits a large module into a number of files that varies with its code) then failed the next
+# build once, on a stale file of the old list, until a second build had re-run CMake. With the
+# digest, the first build after an edit re-runs CMake, and Verilator with it, and the list is the
+# new one.
+function(blinkspot_rtl_digest out_var)
+  file(GLOB sources CONFIGURE_DEPENDS ${BLINKSPOT_RTL_DIR}/*.v ${BLINKSPOT_RTL_DIR}/include/*.vh)
+  list(SORT sources)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${sources})
+  set(hashes "")
+  foreach(source IN LISTS sources)
+    file(SHA1 ${source} hash)
+    string(APPEND hashes "${hash}")
+  endforeach()
+  string(SHA1 digest "${hashes}")
+  set(${out_var} +define+BLINKSPOT_RTL_DIGEST=${digest} PARENT_SCOPE)
+endfunction()
+
 # blinkspot_verilator_flags(OUT_VAR)
 # The Verilator options of every blinkspot_top build, from sim/verilator_flags.vc (also read by
 # scripts/rtl_speed_probe.sh), as a list: its lines without the // comment lines. CMake runs

@@ -32,7 +32,7 @@ function(blinkspot_verilate_top target prefix)
   verilate(${target} ${extra} TRACE_FST PREFIX ${prefix}
            DIRECTORY ${dir}
            SOURCES ${BLINKSPOT_RTL_DIR}/blinkspot_top.v
-           VERILATOR_ARGS ${BLINKSPOT_VERILATOR_ARGS} ${V_PARAMS})
+           VERILATOR_ARGS ${BLINKSPOT_VERILATOR_ARGS} ${BLINKSPOT_RTL_DIGEST_DEFINE} ${V_PARAMS})
 endfunction()
 
 set(BLINKSPOT_COSIM_SOURCES src/targets.cpp src/lockstep.cpp)

@@ -23,7 +23,8 @@ function(labeler_test name src)
       SOURCES ${BLINKSPOT_RTL_DIR}/bs_labeler.v ${BLINKSPOT_RTL_DIR}/bs_sdp_ram.v
       TOP_MODULE bs_labeler PREFIX Vbs_labeler
       INCLUDE_DIRS ${BLINKSPOT_RTL_DIR}/include
-      VERILATOR_ARGS -DBS_LABELER_CHECKS -Wno-fatal ${T_VERILATOR_ARGS})
+      VERILATOR_ARGS -DBS_LABELER_CHECKS -Wno-fatal ${BLINKSPOT_RTL_DIGEST_DEFINE}
+                     ${T_VERILATOR_ARGS})
   endif()
   # Without the RTL the same cases check the twin against the oracle only: their CTest names say
   # so, since many of them name the RTL-against-twin comparison they then skip.

@@ -283,60 +283,46 @@ struct alignas(64) Track {
 static_assert(sizeof(Track) == 128);
 
 // The live tracks of one column, in the order of their last Y (after each frame's matching), as
-// arrays of their motion fields (structure of arrays): the matching's passes over a column read
-// and write them in that order, and the usual case, each spot continuing the track at its own
-// place, runs over contiguous entries (a slot's blink-state part stays in `Track`).
+// blocks of their motion fields (TrackBlock, track_batch.hpp: a structure of arrays in blocks of
+// kLanes tracks): the matching's passes over a column read and write them in that order, and
+// the usual case, each spot continuing the track at its own place, runs over contiguous
+// entries with one pointer for all their fields (a slot's blink-state part stays in `Track`).
 struct ColumnTracks {
-  std::vector<int> id;     // the track slot
-  std::vector<double> y;   // last undistorted Y
-  std::vector<double> vy;  // velocity along the column, pixels per frame
-  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
-  // an established track (MatchFrame::established_gate).
-  std::vector<double> gate;
-  // The latest observation's frame and size (which the next frame's blink-state step receives
-  // as the one before: the end-bit size picked up retroactively), and the frame of the one
-  // before it (T19: kNever while the track has been seen once).
-  std::vector<double> last_size;
-  std::vector<std::int64_t> last_frame, prev_frame;
+  static constexpr std::size_t kLanes = TrackBlock::kLanes;
+  std::vector<TrackBlock> blocks;  // entry a in lane a % kLanes of blocks[a / kLanes]
+  std::size_t count = 0;
   // One entry, to move it (the list's sorts and its compaction).
   struct Entry {
     int id;
     double y, vy, gate, last_size;
     std::int64_t last_frame, prev_frame;
   };
-  std::size_t size() const { return id.size(); }
+  std::size_t size() const { return count; }
+  int id(std::size_t a) const { return blocks[a / kLanes].id[a % kLanes]; }
+  double y(std::size_t a) const { return blocks[a / kLanes].y[a % kLanes]; }
   Entry get(std::size_t a) const {
-    return {id[a], y[a], vy[a], gate[a], last_size[a], last_frame[a], prev_frame[a]};
+    const TrackBlock& b = blocks[a / kLanes];
+    const std::size_t l = a % kLanes;
+    return {b.id[l], b.y[l], b.vy[l], b.gate[l], b.last_size[l], b.last_frame[l], b.prev_frame[l]};
   }
   void set(std::size_t a, const Entry& e) {
-    id[a] = e.id;
-    y[a] = e.y;
-    vy[a] = e.vy;
-    gate[a] = e.gate;
-    last_size[a] = e.last_size;
-    last_frame[a] = e.last_frame;
-    prev_frame[a] = e.prev_frame;
+    TrackBlock& b = blocks[a / kLanes];
+    const std::size_t l = a % kLanes;
+    b.id[l] = e.id;
+    b.y[l] = e.y;
+    b.vy[l] = e.vy;
+    b.gate[l] = e.gate;
+    b.last_size[l] = e.last_size;
+    b.last_frame[l] = e.last_frame;
+    b.prev_frame[l] = e.prev_frame;
   }
   void push(const Entry& e) {
     resize(size() + 1);
     set(size() - 1, e);
   }
   void resize(std::size_t n) {
-    id.resize(n);
-    for (auto* v : {&y, &vy, &gate, &last_size}) v->resize(n);
-    last_frame.resize(n);
-    prev_frame.resize(n);
-  }
-  // The arrays' storage, as local pointers for a pass (the byte stores to the regions' records
-  // would otherwise reload each vector's own); valid until the next push() or resize().
-  struct View {
-    int* id;
-    double *y, *vy, *gate, *last_size;
-    std::int64_t *last_frame, *prev_frame;
-  };
-  View view() {
-    return {id.data(),        y.data(),          vy.data(),        gate.data(),
-            last_size.data(), last_frame.data(), prev_frame.data()};
+    blocks.resize((n + kLanes - 1) / kLanes);
+    count = n;
   }
 };
 
@@ -1071,42 +1057,47 @@ struct Reconstructor::Impl {
     const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
     const double established_gate = mf.established_gate;
     const double first_gate = mf.theta_g;
-    ColumnTracks::View lv = list.view();
     if (aligned) {
-      // Spot i on entry i: no candidate index to follow, the entries in order.
+      // Spot i on entry i: no candidate index to follow, the entries in order, a block at a time
+      // (one pointer for all of an entry's fields).
       Track* const tr = tracks.data();                            // (no new track here)
       CycleStates* const cycles = cycle_states.data() + bf.slot;  // (nor a resize)
-      const double* const cy = cd.y;
-      for (std::size_t i = 0; i < ns; ++i) {
-        WorkSpot& s = ws[spots.b[i]];
-        const int id = lv.id[i];
-        s.track = id;
-        Track& t = tr[static_cast<std::size_t>(id)];
-        // As below, with entry i for the candidate's entry. (The record's Y, not the column's
-        // sort keys, which hold the same values: one pointer fewer to hold in the loop.)
-        const double uy = s.uy;
-        const std::int64_t last = lv.last_frame[i];
-        s.shifted = std::fabs(uy - cy[i]) > shift_limit && lv.prev_frame[i] != kNever;
-        const std::int64_t dt = kk - last;
-        const double ty = lv.y[i];
-        const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
-        lv.vy[i] += gain * (step - lv.vy[i]);
-        if (dt != 1) t.seen_since = kk;
-        lv.gate[i] = established_gate;
-        lv.y[i] = uy;
-        lv.prev_frame[i] = last;
-        lv.last_frame[i] = kk;
-        const double prev_size = lv.last_size[i];
-        lv.last_size[i] = s.size;
-        update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
-        const int v = s.q2;
-        if (v == kNone) {
-          ids.complete = false;
-          continue;
+      TrackBlock* block = list.blocks.data();
+      for (std::size_t first = 0; first < ns; first += ColumnTracks::kLanes, ++block) {
+        const std::size_t lanes = std::min(ColumnTracks::kLanes, ns - first);
+        const int* const block_spots = spots.b + first;
+        const double* const cy = cd.y + first;
+        for (std::size_t j = 0; j < lanes; ++j) {
+          WorkSpot& s = ws[block_spots[j]];
+          const int id = block->id[j];
+          s.track = id;
+          Track& t = tr[static_cast<std::size_t>(id)];
+          // As below, with lane j of the block for the candidate's entry. (The record's Y, not
+          // the column's sort keys, which hold the same values: one pointer fewer to hold.)
+          const double uy = s.uy;
+          const std::int64_t last = block->last_frame[j];
+          s.shifted = std::fabs(uy - cy[j]) > shift_limit && block->prev_frame[j] != kNever;
+          const std::int64_t dt = kk - last;
+          const double ty = block->y[j];
+          const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
+          block->vy[j] += gain * (step - block->vy[j]);
+          if (dt != 1) t.seen_since = kk;
+          block->gate[j] = established_gate;
+          block->y[j] = uy;
+          block->prev_frame[j] = last;
+          block->last_frame[j] = kk;
+          const double prev_size = block->last_size[j];
+          block->last_size[j] = s.size;
+          update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
+          const int v = s.q2;
+          if (v == kNone) {
+            ids.complete = false;
+            continue;
+          }
+          const int key = v * row_order;
+          if (key <= last_key) ids.monotone = false;
+          last_key = key;
         }
-        const int key = v * row_order;
-        if (key <= last_key) ids.monotone = false;
-        last_key = key;
       }
       return ids;
     }
@@ -1114,42 +1105,46 @@ struct Reconstructor::Impl {
       WorkSpot& s = ws[spots.b[i]];
       const int candidate = in_place ? static_cast<int>(i) : s.track;
       // The region's track, located once (new_track() may move the tracks: after it, again),
-      // and its entry in the column's list.
+      // and its entry in the column's list (lane l of its block; new_track() and the list's
+      // push may move those too).
       Track* tp;
       std::size_t p;
       if (candidate != kNone) {
         const std::size_t c = static_cast<std::size_t>(candidate);
         p = static_cast<std::size_t>(cd.pos[c]);
-        s.track = lv.id[p];
+        TrackBlock& b = list.blocks[p / ColumnTracks::kLanes];
+        const std::size_t l = p % ColumnTracks::kLanes;
+        s.track = b.id[l];
         tp = &tracks[static_cast<std::size_t>(s.track)];
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && lv.prev_frame[p] != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && b.prev_frame[l] != kNever;
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
-        const std::int64_t dt = kk - lv.last_frame[p];
-        const double ty = lv.y[p];
+        const std::int64_t dt = kk - b.last_frame[l];
+        const double ty = b.y[l];
         const double step = dt == 1 ? s.uy - ty : (s.uy - ty) / static_cast<double>(dt);
-        lv.vy[p] += gain * (step - lv.vy[p]);
+        b.vy[l] += gain * (step - b.vy[l]);
         if (dt != 1) tp->seen_since = kk;
         // A candidate has a last frame, which becomes its prev_frame below.
-        lv.gate[p] = established_gate;
+        b.gate[l] = established_gate;
       } else {
         s.track = new_track();
         p = list.size();
         // (Its prev_frame stays kNever below; its sizes are read only after a frame with one.)
         list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, kNever});
-        lv = list.view();
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
       }
       Track& t = *tp;
-      const std::int64_t prev_frame = lv.last_frame[p];
-      const double prev_size = lv.last_size[p];
-      lv.y[p] = s.uy;
-      lv.prev_frame[p] = prev_frame;
-      lv.last_frame[p] = kk;
-      lv.last_size[p] = s.size;
+      TrackBlock& b = list.blocks[p / ColumnTracks::kLanes];
+      const std::size_t l = p % ColumnTracks::kLanes;
+      const std::int64_t prev_frame = b.last_frame[l];
+      const double prev_size = b.last_size[l];
+      b.y[l] = s.uy;
+      b.prev_frame[l] = prev_frame;
+      b.last_frame[l] = kk;
+      b.last_size[l] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       // (new_track() may have resized cycle_states: located per region.)
@@ -1195,9 +1190,9 @@ struct Reconstructor::Impl {
     // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
     bool unsorted = false;
     double last_y = -std::numeric_limits<double>::infinity();
-    // Usually every track of the list is a candidate: their predictions in one batch.
-    const bool all = predict_tracks(list.size(), list.last_frame.data(), list.y.data(),
-                                    list.vy.data(), kk, gap_max, predict, cd.y, unsorted);
+    // Usually every track of the list is a candidate: their predictions and gates in one batch.
+    const bool all = predict_tracks(list.size(), list.blocks.data(), kk, gap_max, predict, cd.y,
+                                    cd.gate, unsorted);
     // Candidate a is entry a then: `pos` is written only where it is read (the sort below, and
     // the update of a column not matched in place).
     bool pos_written = !all;
@@ -1207,38 +1202,31 @@ struct Reconstructor::Impl {
     };
     if (all) {
       nt = w = list.size();
-      // In the list's order the candidates' gates are the list's own (read before the update
-      // below writes them); sorted, a copy.
-      if (unsorted) {
-        std::copy(list.gate.begin(), list.gate.end(), cd.gate);
-        write_pos();
-      } else {
-        cd.gate = list.gate.data();
-      }
+      if (unsorted) write_pos();
     } else {
       unsorted = false;
-      // Through local pointers (the stores to the candidates and the list would otherwise reload
-      // the vectors' own).
+      // Through a local pointer (the stores to the candidates and the list would otherwise
+      // reload the vector's own).
       const std::size_t nl = list.size();
-      const std::int64_t* const lf = list.last_frame.data();
-      const double* const ly_ = list.y.data();
-      const double* const lvy = list.vy.data();
-      const double* const lg = list.gate.data();
+      const TrackBlock* const blocks = list.blocks.data();
       for (std::size_t a = 0; a < nl; ++a) {
-        const std::int64_t age = kk - lf[a];
+        const TrackBlock& b = blocks[a / ColumnTracks::kLanes];
+        const std::size_t l = a % ColumnTracks::kLanes;
+        const std::int64_t age = kk - b.last_frame[l];
         if (age > keep) {
-          free_tracks.push_back(list.id[a]);
+          free_tracks.push_back(b.id[l]);
           continue;
         }
-        // The list closes up behind a forgotten track (rare: else every entry stays).
+        // The list closes up behind a forgotten track (rare: else every entry stays; an entry
+        // before this one, so b's lane l stays as it is).
         if (w != a) list.set(w, list.get(a));
         if (age <= gap_max) {
           cd.pos[nt] = static_cast<int>(w);
-          const double y = predict ? ly_[a] + lvy[a] * static_cast<double>(age) : ly_[a];
+          const double y = predict ? b.y[l] + b.vy[l] * static_cast<double>(age) : b.y[l];
           unsorted |= last_y > y;
           last_y = y;
           cd.y[nt] = y;
-          cd.gate[nt] = lg[a];
+          cd.gate[nt] = b.gate[l];
           ++nt;
         }
         ++w;
@@ -1291,20 +1279,19 @@ struct Reconstructor::Impl {
     // candidate, the candidates were in its order, and each took the next spot in Y order.
     if (in_place && !unsorted && nt == list.size() && nt == spots_count) return ids;
     // Insertion sort by y: the order changes little from frame to frame.
-    const double* const ys_ = list.y.data();
     const std::size_t nl = list.size();
     // `top`: the largest y of the sorted prefix, held across the loop (an insertion below it
     // leaves it at the prefix's end).
-    double top = nl > 0 ? ys_[0] : 0.0;
+    double top = nl > 0 ? list.y(0) : 0.0;
     for (std::size_t a = 1; a < nl; ++a) {
-      const double y = ys_[a];
+      const double y = list.y(a);
       if (!(top > y)) {
         top = y;
         continue;
       }
       const ColumnTracks::Entry e = list.get(a);
       std::size_t b = a;
-      while (b > 0 && ys_[b - 1] > y) {
+      while (b > 0 && list.y(b - 1) > y) {
         list.set(b, list.get(b - 1));
         --b;
       }
@@ -1890,7 +1877,7 @@ struct Reconstructor::Impl {
     med_small = med_large = 0;
     med_rows_large = 0;
     for (auto& l : column_tracks) {
-      for (int id : l.id) free_tracks.push_back(id);
+      for (std::size_t a = 0; a < l.size(); ++a) free_tracks.push_back(l.id(a));
       l.resize(0);
     }
   }

@@ -1,8 +1,10 @@
-// The tracker's batch over a column's tracks held as arrays of their fields (track_batch.hpp:
-// the candidates' predictions) against its scalar definition, bit for bit, on every path this
-// CPU runs (scalar, AVX2, AVX-512): random columns of 0 to 70 tracks (no multiple of four or
-// eight, so that every tail runs), ages at and beyond the limits (and a track of this frame),
-// with and without motion prediction, in order and out of it, NaN and infinite positions.
+// The tracker's batch over a column's tracks held in blocks of their fields (track_batch.hpp:
+// the candidates' predictions and gates) against its scalar definition, bit for bit, on every
+// path this CPU runs (scalar, AVX2, AVX-512): random columns of 0 to 70 tracks (no multiple of
+// four or eight, so that every tail runs), ages at and beyond the limits (and a track of this
+// frame), with and without motion prediction, in order and out of it, NaN and infinite
+// positions; the last block's lanes past the column's tracks hold values that would fail the
+// age test or the order test (stale entries of a shorter list), which the batch must ignore.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -39,9 +41,33 @@ bool predict_reference(std::size_t n, const std::int64_t* last, const double* y,
 }
 
 struct Column {
-  std::vector<double> y, vy;
+  std::vector<double> y, vy, gate;
   std::vector<std::int64_t> last;
 };
+
+// The column's tracks as the tracker holds them: track i in lane i % kLanes of block
+// i / kLanes, the lanes past the last track filled with an age of 0 (a track of this frame) and
+// a Y and gate below every track's.
+std::vector<TrackBlock> to_blocks(const Column& c, std::int64_t k) {
+  constexpr std::size_t lanes = TrackBlock::kLanes;
+  const std::size_t n = c.y.size();
+  std::vector<TrackBlock> blocks((n + lanes - 1) / lanes);
+  for (std::size_t i = n; i < blocks.size() * lanes; ++i) {
+    TrackBlock& b = blocks[i / lanes];
+    b.last_frame[i % lanes] = k;
+    b.y[i % lanes] = -1e9;
+    b.vy[i % lanes] = 0.0;
+    b.gate[i % lanes] = -1.0;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    TrackBlock& b = blocks[i / lanes];
+    b.y[i % lanes] = c.y[i];
+    b.vy[i % lanes] = c.vy[i];
+    b.gate[i % lanes] = c.gate[i];
+    b.last_frame[i % lanes] = c.last[i];
+  }
+  return blocks;
+}
 
 // Bitwise equality of two double arrays (NaN payloads included).
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
@@ -72,6 +98,7 @@ Column random_column(std::mt19937_64& rng, std::size_t n, std::int64_t k, int ga
     y += 5 + pos(rng) * 0.05;
     c.y.push_back(odd_value(rng, y));
     c.vy.push_back(odd_value(rng, vel(rng)));
+    c.gate.push_back(odd_value(rng, 1 + pos(rng) * 0.01));
     const std::int64_t age = rng() % 4 == 0 ? 1 + static_cast<std::int64_t>(rng() % gap_max) : 1;
     c.last.push_back(k - age);
   }
@@ -81,8 +108,9 @@ Column random_column(std::mt19937_64& rng, std::size_t n, std::int64_t k, int ga
 }  // namespace
 
 TEST_CASE(
-    "track batch: the candidates' predictions on every path bit for bit the scalar definition, "
-    "false whenever some age is out of 1..gap_max, the order test as the scalar one's") {
+    "track batch: the candidates' predictions and gates on every path bit for bit the scalar "
+    "definition, false whenever some age is out of 1..gap_max, the order test as the scalar "
+    "one's, the last block's unused lanes ignored") {
   std::mt19937_64 rng(7);
   int accepted = 0, refused = 0, unordered = 0;
   for (int trial = 0; trial < 4000; ++trial) {
@@ -106,19 +134,24 @@ TEST_CASE(
                                            predict, want, want_unsorted);
     (want_ok ? accepted : refused)++;
     unordered += want_ok && want_unsorted ? 1 : 0;
+    const std::vector<TrackBlock> blocks = to_blocks(c, k);
     for (TrackPath path : {TrackPath::kScalar, TrackPath::kAvx2, TrackPath::kAvx512}) {
       if (path > track_batch_path()) continue;
       INFO("trial " << trial << ", path " << static_cast<int>(path) << ", " << n << " tracks");
-      std::vector<double> pred(n + 1, -7.0);
+      std::vector<double> pred(n + 1, -7.0), gate(n + 1, -7.0);
       bool unsorted = !want_unsorted;
-      const bool ok = predict_tracks_on(path, n, c.last.data(), c.y.data(), c.vy.data(), k, gap_max,
-                                        predict, pred.data(), unsorted);
+      const bool ok = predict_tracks_on(path, n, blocks.data(), k, gap_max, predict, pred.data(),
+                                        gate.data(), unsorted);
       REQUIRE(ok == want_ok);
       // Nothing written past the n tracks.
       REQUIRE(pred[n] == -7.0);
+      REQUIRE(gate[n] == -7.0);
       if (!ok) continue;
       pred.resize(n);
+      gate.resize(n);
       REQUIRE(same_bits(pred, want));
+      // The gates copied as they are.
+      REQUIRE(same_bits(gate, c.gate));
       REQUIRE(unsorted == want_unsorted);
     }
   }

@@ -295,7 +295,8 @@ struct ColumnTracks {
   struct Entry {
     int id;
     double y, vy, gate, last_size;
-    std::int64_t last_frame, prev_frame;
+    std::int64_t last_frame;
+    bool established;
   };
   std::size_t size() const { return count; }
   int id(std::size_t a) const { return blocks[a / kLanes].id[a % kLanes]; }
@@ -303,7 +304,7 @@ struct ColumnTracks {
   Entry get(std::size_t a) const {
     const TrackBlock& b = blocks[a / kLanes];
     const std::size_t l = a % kLanes;
-    return {b.id[l], b.y[l], b.vy[l], b.gate[l], b.last_size[l], b.last_frame[l], b.prev_frame[l]};
+    return {b.id[l], b.y[l], b.vy[l], b.gate[l], b.last_size[l], b.last_frame[l], b.established[l]};
   }
   void set(std::size_t a, const Entry& e) {
     TrackBlock& b = blocks[a / kLanes];
@@ -314,7 +315,7 @@ struct ColumnTracks {
     b.gate[l] = e.gate;
     b.last_size[l] = e.last_size;
     b.last_frame[l] = e.last_frame;
-    b.prev_frame[l] = e.prev_frame;
+    b.established[l] = e.established;
   }
   void push(const Entry& e) {
     resize(size() + 1);
@@ -458,7 +459,12 @@ struct Reconstructor::Impl {
     std::uint32_t known = 0, large = 0;
   };
   std::size_t cycle_slots = 0;
+  // By slot, then track: slot s's row at s * cycle_tracks, track t's entry t of it (room for
+  // cycle_tracks tracks per row). A frame's passes touch one slot: located once, a region's
+  // entry is its row's entry `track` (no multiply by the slots, and four tracks to a line).
+  std::size_t cycle_tracks = 0;
   std::vector<CycleStates> cycle_states;
+  CycleStates* cycle_row(std::size_t slot) { return cycle_states.data() + slot * cycle_tracks; }
   std::vector<std::uint32_t> row_bits;
   std::int64_t cycle_start = kNever;  // of the current frame (τ known)
   std::size_t cycle_slot = 0;
@@ -745,6 +751,18 @@ struct Reconstructor::Impl {
     return true;
   }
 
+  // Room for `count` tracks in each slot's row of cycle_states (the rows copied to their new
+  // places; the room doubled, so that this is rare).
+  void reserve_cycle_tracks(std::size_t count) {
+    if (count <= cycle_tracks) return;
+    const std::size_t room = std::max(count, 2 * cycle_tracks);
+    std::vector<CycleStates> grown(room * cycle_slots);
+    for (std::size_t s = 0; s < cycle_slots; ++s)
+      std::copy_n(cycle_row(s), cycle_tracks, grown.data() + s * room);
+    cycle_states.swap(grown);
+    cycle_tracks = room;
+  }
+
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
   int new_track() {
     int id;
@@ -755,10 +773,10 @@ struct Reconstructor::Impl {
       id = static_cast<int>(tracks.size());
       tracks.emplace_back();
       votes.reserve_tracks(tracks.size());
-      cycle_states.resize(tracks.size() * cycle_slots);
+      reserve_cycle_tracks(tracks.size());
     }
-    std::fill_n(cycle_states.begin() + static_cast<std::ptrdiff_t>(id * cycle_slots), cycle_slots,
-                CycleStates{});
+    for (std::size_t s = 0; s < cycle_slots; ++s)
+      cycle_row(s)[static_cast<std::size_t>(id)] = CycleStates{};
     Track& t = tracks[id];
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
@@ -855,7 +873,7 @@ struct Reconstructor::Impl {
     double theta_i;
     SizeRange small_sizes, large_sizes;  // T18 by the latest start- and end-bit frames
     std::int64_t cycle_start;
-    std::size_t slots, slot;
+    std::size_t slot;
     // Whether the track has the reference sizes of Eq. 4.18 for this frame: the start-bit
     // frame of this cycle and the end-bit frame before it (or, when the track missed those, the
     // ones a cycle earlier).
@@ -876,7 +894,6 @@ struct Reconstructor::Impl {
     f.small_sizes = reference_sizes(med_small);
     f.large_sizes = reference_sizes(med_large);
     f.cycle_start = cycle_start;
-    f.slots = cycle_slots;
     f.slot = cycle_slot;
     f.small_min = k - tau - q_count;
     f.large_min = k - tau - 1 - q_count;
@@ -892,9 +909,8 @@ struct Reconstructor::Impl {
   // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
   // `prev_size` its size.
   template <FrameOrder kOrder>
-  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot), located by the
-  // caller (the aligned loop's once per column, where no new track can resize the vector; GCC
-  // folds the slot back into each region's index, docs/results/performance.md).
+  // `cycles`: cycle_states' row of slot f.slot (cycle_row(f.slot)), located by the caller (the
+  // aligned loop's once per column, where no new track can move the rows).
   // `track`: s.track, as the caller holds it.
   void update_blink_state(WorkSpot& s, int track, Track& t, bool seen_before, double prev_size,
                           const BlinkFrame& f, CycleStates* cycles) {
@@ -931,7 +947,7 @@ struct Reconstructor::Impl {
     }
     s.obs = static_cast<std::int8_t>(obs);
     if (id_frame && obs >= 0) {
-      CycleStates& c = cycles[static_cast<std::size_t>(track) * f.slots];
+      CycleStates& c = cycles[static_cast<std::size_t>(track)];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
       c.large |= static_cast<std::uint32_t>(obs) << ta;
@@ -1060,8 +1076,8 @@ struct Reconstructor::Impl {
     if (aligned) {
       // Spot i on entry i: no candidate index to follow, the entries in order, a block at a time
       // (one pointer for all of an entry's fields).
-      Track* const tr = tracks.data();                            // (no new track here)
-      CycleStates* const cycles = cycle_states.data() + bf.slot;  // (nor a resize)
+      Track* const tr = tracks.data();                 // (no new track here)
+      CycleStates* const cycles = cycle_row(bf.slot);  // (nor a resize)
       TrackBlock* block = list.blocks.data();
       for (std::size_t first = 0; first < ns; first += ColumnTracks::kLanes, ++block) {
         const std::size_t lanes = std::min(ColumnTracks::kLanes, ns - first);
@@ -1076,15 +1092,19 @@ struct Reconstructor::Impl {
           // the column's sort keys, which hold the same values: one pointer fewer to hold.)
           const double uy = s.uy;
           const std::int64_t last = block->last_frame[j];
-          s.shifted = std::fabs(uy - cy[j]) > shift_limit && block->prev_frame[j] != kNever;
+          const bool established = block->established[j];
+          s.shifted = std::fabs(uy - cy[j]) > shift_limit && established;
           const std::int64_t dt = kk - last;
           const double ty = block->y[j];
           const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
           block->vy[j] += gain * (step - block->vy[j]);
           if (dt != 1) t.seen_since = kk;
-          block->gate[j] = established_gate;
+          // (An established track has the established gate already.)
+          if (!established) {
+            block->established[j] = true;
+            block->gate[j] = established_gate;
+          }
           block->y[j] = uy;
-          block->prev_frame[j] = last;
           block->last_frame[j] = kk;
           const double prev_size = block->last_size[j];
           block->last_size[j] = s.size;
@@ -1118,20 +1138,21 @@ struct Reconstructor::Impl {
         tp = &tracks[static_cast<std::size_t>(s.track)];
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && b.prev_frame[l] != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && b.established[l];
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
         const std::int64_t dt = kk - b.last_frame[l];
         const double ty = b.y[l];
         const double step = dt == 1 ? s.uy - ty : (s.uy - ty) / static_cast<double>(dt);
         b.vy[l] += gain * (step - b.vy[l]);
         if (dt != 1) tp->seen_since = kk;
-        // A candidate has a last frame, which becomes its prev_frame below.
+        // A candidate has a last frame: continued, it is established.
+        b.established[l] = true;
         b.gate[l] = established_gate;
       } else {
         s.track = new_track();
         p = list.size();
-        // (Its prev_frame stays kNever below; its sizes are read only after a frame with one.)
-        list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, kNever});
+        // (Its sizes are read only after a frame with one.)
+        list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, false});
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
@@ -1142,14 +1163,13 @@ struct Reconstructor::Impl {
       const std::int64_t prev_frame = b.last_frame[l];
       const double prev_size = b.last_size[l];
       b.y[l] = s.uy;
-      b.prev_frame[l] = prev_frame;
       b.last_frame[l] = kk;
       b.last_size[l] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       // (new_track() may have resized cycle_states: located per region.)
       update_blink_state<kOrder>(s, s.track, t, prev_frame == kk - 1, prev_size, bf,
-                                 cycle_states.data() + bf.slot);
+                                 cycle_row(bf.slot));
       const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
@@ -1558,7 +1578,7 @@ struct Reconstructor::Impl {
     std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
     const VotePool::Reader vote_modes = votes.reader();
-    const CycleStates* const cycles = cycle_states.data() + pf.cycle_slot;  // T17
+    const CycleStates* const cycles = cycle_row(pf.cycle_slot);  // T17
     const std::int64_t cycle_start = pf.cycle_start;
     std::uint64_t inconsistent = 0;
     // The list's end as one pointer: a count beside `identified` was one value more in a loop
@@ -1684,14 +1704,19 @@ struct Reconstructor::Impl {
   // frames and in more frames than they agree with it. Rows next to each other differ in at
   // least n - 2 of the n bits (docs/host.md P2), so a neighbour's spot on the track contradicts
   // most frames, while a right ID with a frame or two of a partly hidden spot does not.
-  // `cycles`: cycle_states' entries of the pending frame's slot (cycle_states.data() +
-  // pf.cycle_slot), `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
+  // `cycles`: cycle_states' row of the pending frame's slot (cycle_row(pf.cycle_slot)),
+  // `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
   // the caller, not through the pending frame per region.
   bool cycle_contradicts(const CycleStates* cycles, std::int64_t cycle_start, int track,
                          int eta) const {
-    const CycleStates& c = cycles[static_cast<std::size_t>(track) * cycle_slots];
+    const CycleStates& c = cycles[static_cast<std::size_t>(track)];
     if (c.start != cycle_start) return false;
-    const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
+    // The frames that contradict row eta; fewer than two (the usual case: none) cannot be
+    // enough, which a bit test tells without the two counts' table loads.
+    static_assert(kCycleContradictions >= 2);
+    const std::uint32_t contradicting = (c.large ^ row_bits[eta]) & c.known;
+    if ((contradicting & (contradicting - 1)) == 0) return false;
+    const int contradictions = count_bits(contradicting);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;
   }

@@ -20,15 +20,18 @@ struct alignas(64) TrackBlock {
   static constexpr std::size_t kLanes = 8;
   double y[kLanes];   // last undistorted Y
   double vy[kLanes];  // velocity along the column, pixels per frame
-  // The matching gate: θ_G while the track has been seen once (prev_frame = kNever), else the
-  // gate of an established track.
+  // The matching gate: θ_G while the track has been seen once, else the gate of an
+  // established track (the same for every established track of the stream).
   double gate[kLanes];
   // The latest observation's size (which the next frame's blink-state step receives as the one
-  // before) and frame, and the frame of the one before it (T19: kNever while seen once).
+  // before) and frame.
   double last_size[kLanes];
   std::int64_t last_frame[kLanes];
-  std::int64_t prev_frame[kLanes];
   int id[kLanes];  // the track slot
+  // Whether the track has been seen more than once (T19: only an established track's region
+  // can be off its prediction). Set once, with the established gate: a continued track that
+  // is already established needs neither store.
+  bool established[kLanes];
 };
 
 // The batch's paths, widest last: one track at a time, four per step (AVX2), eight (AVX-512F

@@ -743,8 +743,9 @@ struct Reconstructor::Impl {
       // Out of Y order (the sort's test, made here where the key is at hand; the column's first
       // region is compared with the slot before it, -inf: never above).
       if (key[pos - 1] > uy[i]) unsorted[c] = 1;
-      // A region that continues no track (T16, T20; match_column()).
-      excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
+      // A region that continues no track (T16, T20; match_column()). Rare: a branch, not a
+      // read and write of the column's flag per region.
+      if ((sz[i] > merged_size) | w.tall) excluded[c] = 1;
     }
     for (int c = 0; c < lx; ++c)
       if (static_cast<std::size_t>(end[c]) - (c * stride + 1) > room) return false;

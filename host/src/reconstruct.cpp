@@ -727,25 +727,29 @@ struct Reconstructor::Impl {
       // one 16-byte one (a region without a size, in no column, has its Y written but never read).
       // (Eight records built in AVX-512 registers and written with byte-masked stores, the same
       // bytes: no faster.)
+      // (The size and Y in locals: the stores below may alias the arrays, and GCC read each
+      // of them twice.)
       WorkSpot& w = ws[i];
-      const int c = sz[i] > 0 ? col[i] : kNone;
+      const double size = sz[i], y = uy[i];
+      const int c = size > 0 ? col[i] : kNone;
       store_column_track(w, c, kNone);
       w.near = kNone;
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
-      w.tall = rows[i] > rows_limit;
-      store_y_size(w, uy[i], sz[i]);
+      const bool tall = rows[i] > rows_limit;
+      w.tall = tall;
+      store_y_size(w, y, size);
       if (c == kNone) continue;
       const int pos = end[c]++;
       idx[pos] = static_cast<int>(i);
-      key[pos] = uy[i];
+      key[pos] = y;
       // Out of Y order (the sort's test, made here where the key is at hand; the column's first
       // region is compared with the slot before it, -inf: never above).
-      if (key[pos - 1] > uy[i]) unsorted[c] = 1;
+      if (key[pos - 1] > y) unsorted[c] = 1;
       // A region that continues no track (T16, T20; match_column()). Rare: a branch, not a
       // read and write of the column's flag per region.
-      if ((sz[i] > merged_size) | w.tall) excluded[c] = 1;
+      if ((size > merged_size) | tall) excluded[c] = 1;
     }
     for (int c = 0; c < lx; ++c)
       if (static_cast<std::size_t>(end[c]) - (c * stride + 1) > room) return false;

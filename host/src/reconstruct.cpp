@@ -1079,50 +1079,51 @@ struct Reconstructor::Impl {
     const double established_gate = mf.established_gate;
     const double first_gate = mf.theta_g;
     if (aligned) {
-      // Spot i on entry i: no candidate index to follow, the entries in order, a block at a time
-      // (one pointer for all of an entry's fields).
+      // Spot i on entry i: no candidate index to follow, the entries in order, lane j of a block
+      // (one pointer for all of an entry's fields; one loop with the lane beside the index, not
+      // a loop per block: GCC kept the inner loop's index on the stack).
       Track* const tr = tracks.data();                 // (no new track here)
       CycleStates* const cycles = cycle_row(bf.slot);  // (nor a resize)
       TrackBlock* block = list.blocks.data();
-      for (std::size_t first = 0; first < ns; first += ColumnTracks::kLanes, ++block) {
-        const std::size_t lanes = std::min(ColumnTracks::kLanes, ns - first);
-        const int* const block_spots = spots.b + first;
-        const double* const cy = cd.y + first;
-        for (std::size_t j = 0; j < lanes; ++j) {
-          WorkSpot& s = ws[block_spots[j]];
-          const int id = block->id[j];
-          s.track = id;
-          Track& t = tr[static_cast<std::size_t>(id)];
-          // As below, with lane j of the block for the candidate's entry. (The record's Y, not
-          // the column's sort keys, which hold the same values: one pointer fewer to hold.)
-          const double uy = s.uy;
-          const std::int64_t last = block->last_frame[j];
-          const bool established = block->established[j];
-          s.shifted = std::fabs(uy - cy[j]) > shift_limit && established;
-          const std::int64_t dt = kk - last;
-          const double ty = block->y[j];
-          const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
-          block->vy[j] += gain * (step - block->vy[j]);
-          if (dt != 1) t.seen_since = kk;
-          // (An established track has the established gate already.)
-          if (!established) {
-            block->established[j] = true;
-            block->gate[j] = established_gate;
-          }
-          block->y[j] = uy;
-          block->last_frame[j] = kk;
-          const double prev_size = block->last_size[j];
-          block->last_size[j] = s.size;
-          update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
-          const int v = s.q2;
-          if (v == kNone) {
-            ids.complete = false;
-            continue;
-          }
-          const int key = v * row_order;
-          if (key <= last_key) ids.monotone = false;
-          last_key = key;
+      const double* const cy = cd.y;
+      for (std::size_t i = 0, j = 0; i < ns; ++i, ++j) {
+        if (j == ColumnTracks::kLanes) {
+          j = 0;
+          ++block;
         }
+        WorkSpot& s = ws[spots.b[i]];
+        const int id = block->id[j];
+        s.track = id;
+        Track& t = tr[static_cast<std::size_t>(id)];
+        // As below, with lane j of the block for the candidate's entry. (The record's Y, not
+        // the column's sort keys, which hold the same values: one pointer fewer to hold.)
+        const double uy = s.uy;
+        const std::int64_t last = block->last_frame[j];
+        const bool established = block->established[j];
+        s.shifted = std::fabs(uy - cy[i]) > shift_limit && established;
+        const std::int64_t dt = kk - last;
+        const double ty = block->y[j];
+        const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
+        block->vy[j] += gain * (step - block->vy[j]);
+        if (dt != 1) t.seen_since = kk;
+        // (An established track has the established gate already.)
+        if (!established) {
+          block->established[j] = true;
+          block->gate[j] = established_gate;
+        }
+        block->y[j] = uy;
+        block->last_frame[j] = kk;
+        const double prev_size = block->last_size[j];
+        block->last_size[j] = s.size;
+        update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
+        const int v = s.q2;
+        if (v == kNone) {
+          ids.complete = false;
+          continue;
+        }
+        const int key = v * row_order;
+        if (key <= last_key) ids.monotone = false;
+        last_key = key;
       }
       return ids;
     }

@@ -283,60 +283,47 @@ struct alignas(64) Track {
 static_assert(sizeof(Track) == 128);
 
 // The live tracks of one column, in the order of their last Y (after each frame's matching), as
-// arrays of their motion fields (structure of arrays): the matching's passes over a column read
-// and write them in that order, and the usual case, each spot continuing the track at its own
-// place, runs over contiguous entries (a slot's blink-state part stays in `Track`).
+// blocks of their motion fields (TrackBlock, track_batch.hpp: a structure of arrays in blocks of
+// kLanes tracks): the matching's passes over a column read and write them in that order, and
+// the usual case, each spot continuing the track at its own place, runs over contiguous
+// entries with one pointer for all their fields (a slot's blink-state part stays in `Track`).
 struct ColumnTracks {
-  std::vector<int> id;     // the track slot
-  std::vector<double> y;   // last undistorted Y
-  std::vector<double> vy;  // velocity along the column, pixels per frame
-  // Its matching gate: θ_G while it has been seen once (prev_frame = kNever), else the gate of
-  // an established track (MatchFrame::established_gate).
-  std::vector<double> gate;
-  // The latest observation's frame and size (which the next frame's blink-state step receives
-  // as the one before: the end-bit size picked up retroactively), and the frame of the one
-  // before it (T19: kNever while the track has been seen once).
-  std::vector<double> last_size;
-  std::vector<std::int64_t> last_frame, prev_frame;
+  static constexpr std::size_t kLanes = TrackBlock::kLanes;
+  std::vector<TrackBlock> blocks;  // entry a in lane a % kLanes of blocks[a / kLanes]
+  std::size_t count = 0;
   // One entry, to move it (the list's sorts and its compaction).
   struct Entry {
     int id;
     double y, vy, gate, last_size;
-    std::int64_t last_frame, prev_frame;
+    std::int64_t last_frame;
+    bool established;
   };
-  std::size_t size() const { return id.size(); }
+  std::size_t size() const { return count; }
+  int id(std::size_t a) const { return blocks[a / kLanes].id[a % kLanes]; }
+  double y(std::size_t a) const { return blocks[a / kLanes].y[a % kLanes]; }
   Entry get(std::size_t a) const {
-    return {id[a], y[a], vy[a], gate[a], last_size[a], last_frame[a], prev_frame[a]};
+    const TrackBlock& b = blocks[a / kLanes];
+    const std::size_t l = a % kLanes;
+    return {b.id[l], b.y[l], b.vy[l], b.gate[l], b.last_size[l], b.last_frame[l], b.established[l]};
   }
   void set(std::size_t a, const Entry& e) {
-    id[a] = e.id;
-    y[a] = e.y;
-    vy[a] = e.vy;
-    gate[a] = e.gate;
-    last_size[a] = e.last_size;
-    last_frame[a] = e.last_frame;
-    prev_frame[a] = e.prev_frame;
+    TrackBlock& b = blocks[a / kLanes];
+    const std::size_t l = a % kLanes;
+    b.id[l] = e.id;
+    b.y[l] = e.y;
+    b.vy[l] = e.vy;
+    b.gate[l] = e.gate;
+    b.last_size[l] = e.last_size;
+    b.last_frame[l] = e.last_frame;
+    b.established[l] = e.established;
   }
   void push(const Entry& e) {
     resize(size() + 1);
     set(size() - 1, e);
   }
   void resize(std::size_t n) {
-    id.resize(n);
-    for (auto* v : {&y, &vy, &gate, &last_size}) v->resize(n);
-    last_frame.resize(n);
-    prev_frame.resize(n);
-  }
-  // The arrays' storage, as local pointers for a pass (the byte stores to the regions' records
-  // would otherwise reload each vector's own); valid until the next push() or resize().
-  struct View {
-    int* id;
-    double *y, *vy, *gate, *last_size;
-    std::int64_t *last_frame, *prev_frame;
-  };
-  View view() {
-    return {id.data(),        y.data(),          vy.data(),        gate.data(),
-            last_size.data(), last_frame.data(), prev_frame.data()};
+    blocks.resize((n + kLanes - 1) / kLanes);
+    count = n;
   }
 };
 
@@ -472,7 +459,12 @@ struct Reconstructor::Impl {
     std::uint32_t known = 0, large = 0;
   };
   std::size_t cycle_slots = 0;
+  // By slot, then track: slot s's row at s * cycle_tracks, track t's entry t of it (room for
+  // cycle_tracks tracks per row). A frame's passes touch one slot: located once, a region's
+  // entry is its row's entry `track` (no multiply by the slots, and four tracks to a line).
+  std::size_t cycle_tracks = 0;
   std::vector<CycleStates> cycle_states;
+  CycleStates* cycle_row(std::size_t slot) { return cycle_states.data() + slot * cycle_tracks; }
   std::vector<std::uint32_t> row_bits;
   std::int64_t cycle_start = kNever;  // of the current frame (τ known)
   std::size_t cycle_slot = 0;
@@ -735,28 +727,45 @@ struct Reconstructor::Impl {
       // one 16-byte one (a region without a size, in no column, has its Y written but never read).
       // (Eight records built in AVX-512 registers and written with byte-masked stores, the same
       // bytes: no faster.)
+      // (The size and Y in locals: the stores below may alias the arrays, and GCC read each
+      // of them twice.)
       WorkSpot& w = ws[i];
-      const int c = sz[i] > 0 ? col[i] : kNone;
+      const double size = sz[i], y = uy[i];
+      const int c = size > 0 ? col[i] : kNone;
       store_column_track(w, c, kNone);
       w.near = kNone;
       // T20: taller than one spot can be (its cell bounding box spans more cell rows along Y):
       // the parts of a spot cut by a depth edge onto two surfaces (or a spot and its
       // neighbour) joined into one region, its centroid between them. 0 rows: unknown.
-      w.tall = rows[i] > rows_limit;
-      store_y_size(w, uy[i], sz[i]);
+      const bool tall = rows[i] > rows_limit;
+      w.tall = tall;
+      store_y_size(w, y, size);
       if (c == kNone) continue;
       const int pos = end[c]++;
       idx[pos] = static_cast<int>(i);
-      key[pos] = uy[i];
+      key[pos] = y;
       // Out of Y order (the sort's test, made here where the key is at hand; the column's first
       // region is compared with the slot before it, -inf: never above).
-      if (key[pos - 1] > uy[i]) unsorted[c] = 1;
-      // A region that continues no track (T16, T20; match_column()).
-      excluded[c] |= static_cast<std::uint8_t>((sz[i] > merged_size) | w.tall);
+      if (key[pos - 1] > y) unsorted[c] = 1;
+      // A region that continues no track (T16, T20; match_column()). Rare: a branch, not a
+      // read and write of the column's flag per region.
+      if ((size > merged_size) | tall) excluded[c] = 1;
     }
     for (int c = 0; c < lx; ++c)
       if (static_cast<std::size_t>(end[c]) - (c * stride + 1) > room) return false;
     return true;
+  }
+
+  // Room for `count` tracks in each slot's row of cycle_states (the rows copied to their new
+  // places; the room doubled, so that this is rare).
+  void reserve_cycle_tracks(std::size_t count) {
+    if (count <= cycle_tracks) return;
+    const std::size_t room = std::max(count, 2 * cycle_tracks);
+    std::vector<CycleStates> grown(room * cycle_slots);
+    for (std::size_t s = 0; s < cycle_slots; ++s)
+      std::copy_n(cycle_row(s), cycle_tracks, grown.data() + s * room);
+    cycle_states.swap(grown);
+    cycle_tracks = room;
   }
 
   // A track slot for a new track (its column's list holds it; a slot no list holds is free).
@@ -769,10 +778,10 @@ struct Reconstructor::Impl {
       id = static_cast<int>(tracks.size());
       tracks.emplace_back();
       votes.reserve_tracks(tracks.size());
-      cycle_states.resize(tracks.size() * cycle_slots);
+      reserve_cycle_tracks(tracks.size());
     }
-    std::fill_n(cycle_states.begin() + static_cast<std::ptrdiff_t>(id * cycle_slots), cycle_slots,
-                CycleStates{});
+    for (std::size_t s = 0; s < cycle_slots; ++s)
+      cycle_row(s)[static_cast<std::size_t>(id)] = CycleStates{};
     Track& t = tracks[id];
     t.small_frame = t.large_frame = kNever;
     t.bit.fill(kNone);
@@ -869,7 +878,7 @@ struct Reconstructor::Impl {
     double theta_i;
     SizeRange small_sizes, large_sizes;  // T18 by the latest start- and end-bit frames
     std::int64_t cycle_start;
-    std::size_t slots, slot;
+    std::size_t slot;
     // Whether the track has the reference sizes of Eq. 4.18 for this frame: the start-bit
     // frame of this cycle and the end-bit frame before it (or, when the track missed those, the
     // ones a cycle earlier).
@@ -890,7 +899,6 @@ struct Reconstructor::Impl {
     f.small_sizes = reference_sizes(med_small);
     f.large_sizes = reference_sizes(med_large);
     f.cycle_start = cycle_start;
-    f.slots = cycle_slots;
     f.slot = cycle_slot;
     f.small_min = k - tau - q_count;
     f.large_min = k - tau - 1 - q_count;
@@ -906,9 +914,8 @@ struct Reconstructor::Impl {
   // `seen_before`: the track's observation before this one (ColumnTracks) was in frame k - 1,
   // `prev_size` its size.
   template <FrameOrder kOrder>
-  // `cycles`: cycle_states' entries of slot f.slot (cycle_states.data() + f.slot), located by the
-  // caller (the aligned loop's once per column, where no new track can resize the vector; GCC
-  // folds the slot back into each region's index, docs/results/performance.md).
+  // `cycles`: cycle_states' row of slot f.slot (cycle_row(f.slot)), located by the caller (the
+  // aligned loop's once per column, where no new track can move the rows).
   // `track`: s.track, as the caller holds it.
   void update_blink_state(WorkSpot& s, int track, Track& t, bool seen_before, double prev_size,
                           const BlinkFrame& f, CycleStates* cycles) {
@@ -945,7 +952,7 @@ struct Reconstructor::Impl {
     }
     s.obs = static_cast<std::int8_t>(obs);
     if (id_frame && obs >= 0) {
-      CycleStates& c = cycles[static_cast<std::size_t>(track) * f.slots];
+      CycleStates& c = cycles[static_cast<std::size_t>(track)];
       if (c.start != f.cycle_start) c = CycleStates{f.cycle_start, 0, 0};
       c.known |= 1u << ta;
       c.large |= static_cast<std::uint32_t>(obs) << ta;
@@ -1071,33 +1078,43 @@ struct Reconstructor::Impl {
     const std::size_t ns = static_cast<std::size_t>(spots.e - spots.b);
     const double established_gate = mf.established_gate;
     const double first_gate = mf.theta_g;
-    ColumnTracks::View lv = list.view();
     if (aligned) {
-      // Spot i on entry i: no candidate index to follow, the entries in order.
-      Track* const tr = tracks.data();                            // (no new track here)
-      CycleStates* const cycles = cycle_states.data() + bf.slot;  // (nor a resize)
+      // Spot i on entry i: no candidate index to follow, the entries in order, lane j of a block
+      // (one pointer for all of an entry's fields; one loop with the lane beside the index, not
+      // a loop per block: GCC kept the inner loop's index on the stack).
+      Track* const tr = tracks.data();                 // (no new track here)
+      CycleStates* const cycles = cycle_row(bf.slot);  // (nor a resize)
+      TrackBlock* block = list.blocks.data();
       const double* const cy = cd.y;
-      for (std::size_t i = 0; i < ns; ++i) {
+      for (std::size_t i = 0, j = 0; i < ns; ++i, ++j) {
+        if (j == ColumnTracks::kLanes) {
+          j = 0;
+          ++block;
+        }
         WorkSpot& s = ws[spots.b[i]];
-        const int id = lv.id[i];
+        const int id = block->id[j];
         s.track = id;
         Track& t = tr[static_cast<std::size_t>(id)];
-        // As below, with entry i for the candidate's entry. (The record's Y, not the column's
-        // sort keys, which hold the same values: one pointer fewer to hold in the loop.)
+        // As below, with lane j of the block for the candidate's entry. (The record's Y, not
+        // the column's sort keys, which hold the same values: one pointer fewer to hold.)
         const double uy = s.uy;
-        const std::int64_t last = lv.last_frame[i];
-        s.shifted = std::fabs(uy - cy[i]) > shift_limit && lv.prev_frame[i] != kNever;
+        const std::int64_t last = block->last_frame[j];
+        const bool established = block->established[j];
+        s.shifted = std::fabs(uy - cy[i]) > shift_limit && established;
         const std::int64_t dt = kk - last;
-        const double ty = lv.y[i];
+        const double ty = block->y[j];
         const double step = dt == 1 ? uy - ty : (uy - ty) / static_cast<double>(dt);
-        lv.vy[i] += gain * (step - lv.vy[i]);
+        block->vy[j] += gain * (step - block->vy[j]);
         if (dt != 1) t.seen_since = kk;
-        lv.gate[i] = established_gate;
-        lv.y[i] = uy;
-        lv.prev_frame[i] = last;
-        lv.last_frame[i] = kk;
-        const double prev_size = lv.last_size[i];
-        lv.last_size[i] = s.size;
+        // (An established track has the established gate already.)
+        if (!established) {
+          block->established[j] = true;
+          block->gate[j] = established_gate;
+        }
+        block->y[j] = uy;
+        block->last_frame[j] = kk;
+        const double prev_size = block->last_size[j];
+        block->last_size[j] = s.size;
         update_blink_state<kOrder>(s, id, t, dt == 1, prev_size, bf, cycles);
         const int v = s.q2;
         if (v == kNone) {
@@ -1114,47 +1131,51 @@ struct Reconstructor::Impl {
       WorkSpot& s = ws[spots.b[i]];
       const int candidate = in_place ? static_cast<int>(i) : s.track;
       // The region's track, located once (new_track() may move the tracks: after it, again),
-      // and its entry in the column's list.
+      // and its entry in the column's list (lane l of its block; new_track() and the list's
+      // push may move those too).
       Track* tp;
       std::size_t p;
       if (candidate != kNone) {
         const std::size_t c = static_cast<std::size_t>(candidate);
         p = static_cast<std::size_t>(cd.pos[c]);
-        s.track = lv.id[p];
+        TrackBlock& b = list.blocks[p / ColumnTracks::kLanes];
+        const std::size_t l = p % ColumnTracks::kLanes;
+        s.track = b.id[l];
         tp = &tracks[static_cast<std::size_t>(s.track)];
         // T19: how far an established track's region landed from its prediction (the
         // candidate's y; a new track is not established).
-        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && lv.prev_frame[p] != kNever;
+        s.shifted = std::fabs(s.uy - cd.y[c]) > shift_limit && b.established[l];
         // A candidate was seen within max_gap frames, so it has a last frame to step from.
-        const std::int64_t dt = kk - lv.last_frame[p];
-        const double ty = lv.y[p];
+        const std::int64_t dt = kk - b.last_frame[l];
+        const double ty = b.y[l];
         const double step = dt == 1 ? s.uy - ty : (s.uy - ty) / static_cast<double>(dt);
-        lv.vy[p] += gain * (step - lv.vy[p]);
+        b.vy[l] += gain * (step - b.vy[l]);
         if (dt != 1) tp->seen_since = kk;
-        // A candidate has a last frame, which becomes its prev_frame below.
-        lv.gate[p] = established_gate;
+        // A candidate has a last frame: continued, it is established.
+        b.established[l] = true;
+        b.gate[l] = established_gate;
       } else {
         s.track = new_track();
         p = list.size();
-        // (Its prev_frame stays kNever below; its sizes are read only after a frame with one.)
-        list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, kNever});
-        lv = list.view();
+        // (Its sizes are read only after a frame with one.)
+        list.push({s.track, 0.0, 0.0, first_gate, 0.0, kNever, false});
         s.shifted = false;
         tp = &tracks[static_cast<std::size_t>(s.track)];
         tp->seen_since = kk;
       }
       Track& t = *tp;
-      const std::int64_t prev_frame = lv.last_frame[p];
-      const double prev_size = lv.last_size[p];
-      lv.y[p] = s.uy;
-      lv.prev_frame[p] = prev_frame;
-      lv.last_frame[p] = kk;
-      lv.last_size[p] = s.size;
+      TrackBlock& b = list.blocks[p / ColumnTracks::kLanes];
+      const std::size_t l = p % ColumnTracks::kLanes;
+      const std::int64_t prev_frame = b.last_frame[l];
+      const double prev_size = b.last_size[l];
+      b.y[l] = s.uy;
+      b.last_frame[l] = kk;
+      b.last_size[l] = s.size;
       // Each region has a track of its own, so its blink state can follow at once, while its
       // record and track are at hand.
       // (new_track() may have resized cycle_states: located per region.)
       update_blink_state<kOrder>(s, s.track, t, prev_frame == kk - 1, prev_size, bf,
-                                 cycle_states.data() + bf.slot);
+                                 cycle_row(bf.slot));
       const int v = s.q2;
       if (v == kNone) {
         ids.complete = false;
@@ -1195,9 +1216,9 @@ struct Reconstructor::Impl {
     // Whether the candidates' predicted Y are out of order (in the list's order of last Y).
     bool unsorted = false;
     double last_y = -std::numeric_limits<double>::infinity();
-    // Usually every track of the list is a candidate: their predictions in one batch.
-    const bool all = predict_tracks(list.size(), list.last_frame.data(), list.y.data(),
-                                    list.vy.data(), kk, gap_max, predict, cd.y, unsorted);
+    // Usually every track of the list is a candidate: their predictions and gates in one batch.
+    const bool all = predict_tracks(list.size(), list.blocks.data(), kk, gap_max, predict, cd.y,
+                                    cd.gate, unsorted);
     // Candidate a is entry a then: `pos` is written only where it is read (the sort below, and
     // the update of a column not matched in place).
     bool pos_written = !all;
@@ -1207,38 +1228,31 @@ struct Reconstructor::Impl {
     };
     if (all) {
       nt = w = list.size();
-      // In the list's order the candidates' gates are the list's own (read before the update
-      // below writes them); sorted, a copy.
-      if (unsorted) {
-        std::copy(list.gate.begin(), list.gate.end(), cd.gate);
-        write_pos();
-      } else {
-        cd.gate = list.gate.data();
-      }
+      if (unsorted) write_pos();
     } else {
       unsorted = false;
-      // Through local pointers (the stores to the candidates and the list would otherwise reload
-      // the vectors' own).
+      // Through a local pointer (the stores to the candidates and the list would otherwise
+      // reload the vector's own).
       const std::size_t nl = list.size();
-      const std::int64_t* const lf = list.last_frame.data();
-      const double* const ly_ = list.y.data();
-      const double* const lvy = list.vy.data();
-      const double* const lg = list.gate.data();
+      const TrackBlock* const blocks = list.blocks.data();
       for (std::size_t a = 0; a < nl; ++a) {
-        const std::int64_t age = kk - lf[a];
+        const TrackBlock& b = blocks[a / ColumnTracks::kLanes];
+        const std::size_t l = a % ColumnTracks::kLanes;
+        const std::int64_t age = kk - b.last_frame[l];
         if (age > keep) {
-          free_tracks.push_back(list.id[a]);
+          free_tracks.push_back(b.id[l]);
           continue;
         }
-        // The list closes up behind a forgotten track (rare: else every entry stays).
+        // The list closes up behind a forgotten track (rare: else every entry stays; an entry
+        // before this one, so b's lane l stays as it is).
         if (w != a) list.set(w, list.get(a));
         if (age <= gap_max) {
           cd.pos[nt] = static_cast<int>(w);
-          const double y = predict ? ly_[a] + lvy[a] * static_cast<double>(age) : ly_[a];
+          const double y = predict ? b.y[l] + b.vy[l] * static_cast<double>(age) : b.y[l];
           unsorted |= last_y > y;
           last_y = y;
           cd.y[nt] = y;
-          cd.gate[nt] = lg[a];
+          cd.gate[nt] = b.gate[l];
           ++nt;
         }
         ++w;
@@ -1291,20 +1305,19 @@ struct Reconstructor::Impl {
     // candidate, the candidates were in its order, and each took the next spot in Y order.
     if (in_place && !unsorted && nt == list.size() && nt == spots_count) return ids;
     // Insertion sort by y: the order changes little from frame to frame.
-    const double* const ys_ = list.y.data();
     const std::size_t nl = list.size();
     // `top`: the largest y of the sorted prefix, held across the loop (an insertion below it
     // leaves it at the prefix's end).
-    double top = nl > 0 ? ys_[0] : 0.0;
+    double top = nl > 0 ? list.y(0) : 0.0;
     for (std::size_t a = 1; a < nl; ++a) {
-      const double y = ys_[a];
+      const double y = list.y(a);
       if (!(top > y)) {
         top = y;
         continue;
       }
       const ColumnTracks::Entry e = list.get(a);
       std::size_t b = a;
-      while (b > 0 && ys_[b - 1] > y) {
+      while (b > 0 && list.y(b - 1) > y) {
         list.set(b, list.get(b - 1));
         --b;
       }
@@ -1571,7 +1584,7 @@ struct Reconstructor::Impl {
     std::fill(claimed, claimed + lx, 0);
     const std::int64_t kk = k;
     const VotePool::Reader vote_modes = votes.reader();
-    const CycleStates* const cycles = cycle_states.data() + pf.cycle_slot;  // T17
+    const CycleStates* const cycles = cycle_row(pf.cycle_slot);  // T17
     const std::int64_t cycle_start = pf.cycle_start;
     std::uint64_t inconsistent = 0;
     // The list's end as one pointer: a count beside `identified` was one value more in a loop
@@ -1697,14 +1710,19 @@ struct Reconstructor::Impl {
   // frames and in more frames than they agree with it. Rows next to each other differ in at
   // least n - 2 of the n bits (docs/host.md P2), so a neighbour's spot on the track contradicts
   // most frames, while a right ID with a frame or two of a partly hidden spot does not.
-  // `cycles`: cycle_states' entries of the pending frame's slot (cycle_states.data() +
-  // pf.cycle_slot), `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
+  // `cycles`: cycle_states' row of the pending frame's slot (cycle_row(pf.cycle_slot)),
+  // `cycle_start` its cycle's start (pf.cycle_start): located once per frame by
   // the caller, not through the pending frame per region.
   bool cycle_contradicts(const CycleStates* cycles, std::int64_t cycle_start, int track,
                          int eta) const {
-    const CycleStates& c = cycles[static_cast<std::size_t>(track) * cycle_slots];
+    const CycleStates& c = cycles[static_cast<std::size_t>(track)];
     if (c.start != cycle_start) return false;
-    const int contradictions = count_bits((c.large ^ row_bits[eta]) & c.known);
+    // The frames that contradict row eta; fewer than two (the usual case: none) cannot be
+    // enough, which a bit test tells without the two counts' table loads.
+    static_assert(kCycleContradictions >= 2);
+    const std::uint32_t contradicting = (c.large ^ row_bits[eta]) & c.known;
+    if ((contradicting & (contradicting - 1)) == 0) return false;
+    const int contradictions = count_bits(contradicting);
     const int agreements = count_bits(c.known) - contradictions;
     return contradictions >= kCycleContradictions && contradictions > agreements;
   }
@@ -1890,7 +1908,7 @@ struct Reconstructor::Impl {
     med_small = med_large = 0;
     med_rows_large = 0;
     for (auto& l : column_tracks) {
-      for (int id : l.id) free_tracks.push_back(id);
+      for (std::size_t a = 0; a < l.size(); ++a) free_tracks.push_back(l.id(a));
       l.resize(0);
     }
   }

@@ -452,8 +452,8 @@ struct Reconstructor::Impl {
   std::vector<Track> tracks;
   VotePool votes;
   // T17: the definite blink states each track showed in the ID frames of its recent projector
-  // cycles, cycle_slots per track, by cycle: bit τ of `known` set when frame τ of the cycle had
-  // one, of `large` when it was large. row_bits[η]: bit τ set where b_τ^η = 1.
+  // cycles, in cycle_slots slots (the layout below): bit τ of `known` set when frame τ of the cycle
+  // had one, of `large` when it was large. row_bits[η]: bit τ set where b_τ^η = 1.
   struct CycleStates {
     std::int64_t start = kNever;  // the cycle's start-bit frame
     std::uint32_t known = 0, large = 0;
@@ -1040,6 +1040,8 @@ struct Reconstructor::Impl {
     f.keep = std::max<std::int64_t>(max_gap, tp.k_f);
     f.predict = tp.predict_motion;
     f.theta_g = tp.theta_g;
+    // From the configuration only, so the same in every frame of a stream: the aligned update
+    // loop writes an established track's gate once (TrackBlock::established).
     f.established_gate = tp.theta_j > 0 ? std::min(tp.theta_g, tp.theta_j) : tp.theta_g;
     f.merged_size = tp.max_size_ratio > 0 && med_large > 0 ? tp.max_size_ratio * med_large : inf;
     f.shift_limit = tp.shift_gate > 0 ? tp.shift_gate : inf;

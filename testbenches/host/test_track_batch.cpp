@@ -1,10 +1,11 @@
 // The tracker's batch over a column's tracks held in blocks of their fields (track_batch.hpp:
 // the candidates' predictions and gates) against its scalar definition, bit for bit, on every
-// path this CPU runs (scalar, AVX2, AVX-512): random columns of 0 to 70 tracks (no multiple of
-// four or eight, so that every tail runs), ages at and beyond the limits (and a track of this
-// frame), with and without motion prediction, in order and out of it, NaN and infinite
+// path this CPU runs (scalar, AVX2, AVX-512): random columns of 0 to 70 tracks (multiples of
+// four and eight among them, and every tail length), ages at and beyond the limits (and a track of
+// this frame), with and without motion prediction, in order and out of it, NaN and infinite
 // positions; the last block's lanes past the column's tracks hold values that would fail the
-// age test or the order test (stale entries of a shorter list), which the batch must ignore.
+// age test or the order test (stale entries of the list before it shrank), which the batch must
+// ignore.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -47,7 +48,7 @@ struct Column {
 
 // The column's tracks as the tracker holds them: track i in lane i % kLanes of block
 // i / kLanes, the lanes past the last track filled with an age of 0 (a track of this frame) and
-// a Y and gate below every track's.
+// a very low Y and gate (a read of one fails the age test in any case).
 std::vector<TrackBlock> to_blocks(const Column& c, std::int64_t k) {
   constexpr std::size_t lanes = TrackBlock::kLanes;
   const std::size_t n = c.y.size();

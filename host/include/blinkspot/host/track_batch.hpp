@@ -6,7 +6,7 @@
 // the scalar expressions' operations in their order).
 #pragma once
 
-#include <cstddef>
+#include <cstddef>  // offsetof
 #include <cstdint>
 
 namespace blinkspot::host {
@@ -29,10 +29,17 @@ struct alignas(64) TrackBlock {
   std::int64_t last_frame[kLanes];
   int id[kLanes];  // the track slot
   // Whether the track has been seen more than once (T19: only an established track's region
-  // can be off its prediction). Set once, with the established gate: a continued track that
-  // is already established needs neither store.
+  // can be off its prediction). Set with the established gate at a track's first continuation;
+  // the aligned update loop skips both stores for a track already established (the gate is
+  // fixed for the stream), the other path repeats them.
   bool established[kLanes];
 };
+// predict_tracks() loads y, vy, gate and last_frame as whole aligned vectors (AVX2 halves,
+// AVX-512 blocks): each must start a cache line of the block.
+static_assert(offsetof(TrackBlock, y) % 64 == 0 && offsetof(TrackBlock, vy) % 64 == 0 &&
+                  offsetof(TrackBlock, gate) % 64 == 0 &&
+                  offsetof(TrackBlock, last_frame) % 64 == 0,
+              "the fields predict_tracks() loads must be cache-line aligned in TrackBlock");
 
 // The batch's paths, widest last: one track at a time, four per step (AVX2), eight (AVX-512F
 // and DQ).

@@ -20,7 +20,6 @@ endif()
 message(STATUS "sim/board: SystemC ${SYSTEMC_VERSION} found, building the virtual board")
 
 # The same Verilator arguments as sim/cosim's builds of blinkspot_top, here for `--sc`.
-file(GLOB BLINKSPOT_BOARD_RTL_SOURCES CONFIGURE_DEPENDS ${BLINKSPOT_RTL_DIR}/*.v)
 blinkspot_verilator_flags(BLINKSPOT_BOARD_VERILATOR_FLAGS)
 set(BLINKSPOT_BOARD_VERILATOR_ARGS
     --top-module blinkspot_top -I${BLINKSPOT_RTL_DIR}/include -y ${BLINKSPOT_RTL_DIR}

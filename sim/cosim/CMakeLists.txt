@@ -5,7 +5,6 @@ if(NOT BLINKSPOT_WITH_RTL)
   return()
 endif()
 
-file(GLOB BLINKSPOT_RTL_SOURCES CONFIGURE_DEPENDS ${BLINKSPOT_RTL_DIR}/*.v)
 blinkspot_verilator_flags(BLINKSPOT_VERILATOR_FLAGS)
 set(BLINKSPOT_VERILATOR_ARGS
     --top-module blinkspot_top -I${BLINKSPOT_RTL_DIR}/include -y ${BLINKSPOT_RTL_DIR}

@@ -31,6 +31,17 @@ foreach(variant register address_mux register_outreg address_mux_outreg)
                    -y ${CMAKE_SOURCE_DIR}/rtl --top-module ram_ceiling
                    ${CMAKE_SOURCE_DIR}/testbenches/synth/ram_ceiling.v)
 endforeach()
+# The timing-only RAM stand-in of scripts/labeler_ceiling.sh, both variants.
+foreach(variant read_pipelined read_write_pipelined)
+  set(define)
+  if(variant STREQUAL "read_write_pipelined")
+    set(define -DBS_CEILING_WRITE_REGISTER)
+  endif()
+  add_test(NAME synth_probe_pipelined_ram_${variant}_lint_clean
+           COMMAND verilator --lint-only -Wall ${define} -I${CMAKE_SOURCE_DIR}/rtl/include
+                   --top-module bs_sdp_ram
+                   ${CMAKE_SOURCE_DIR}/testbenches/synth/bs_sdp_ram_pipelined.v)
+endforeach()
 # scripts/ecp5_outreg.py's rules on small hand-made netlists: what it absorbs into a DP16KD's
 # output register and what it must refuse (reset, power-up 1, other clock, two clock enables,
 # read data used elsewhere, RST used, GSR, the 36-bit mode, ...).

@@ -191,6 +191,7 @@ module blinkspot_top #(
   wire [          33:0] of_data;
   // verilator lint_off UNUSEDSIGNAL
   wire [FREE_WIDTH-1:0] of_count;  // (observed by tests through the hierarchy only)
+  wire                  of_room2;  // (the selector and the record builder test of_free itself)
   // verilator lint_on UNUSEDSIGNAL
   wire                  of_nonempty;
 
@@ -471,6 +472,7 @@ module blinkspot_top #(
       .out_data_o (of_data),
       .count_o    (of_count),
       .free_o     (of_free),
+      .room2_o    (of_room2),
       .nonempty_o (of_nonempty)
   );
 

@@ -8,6 +8,13 @@
 // pushes of every clock before the current one, which is what the producers' room checks use.
 // A push into a full RAM is ignored (producers never do it; see the FORMAL property).
 //
+// Timing (session 19): the push decision reaches the RAM's write enable (on ECP5 the byte
+// enables of every DP16KD the RAM spans) through as little logic as possible. "RAM full" is
+// count_o's top bit (count_o <= DEPTH), not a comparison, and the producer's usual room test,
+// free_o >= 2 (an item and the slot it keeps for its frame's last item), is a register,
+// room2_o, computed a clock ahead from the counts (asserted under FORMAL to equal the direct
+// test), so a producer's push needs no comparator either.
+//
 // C++ twin: blinkspot::model::bs_fifo.
 `default_nettype none
 
@@ -24,6 +31,7 @@ module bs_fifo #(
     output reg  [    DATA_WIDTH-1:0] out_data_o,
     output reg  [$clog2(DEPTH):0]    count_o,      // words in the RAM
     output reg  [$clog2(DEPTH):0]    free_o,       // DEPTH - count_o
+    output reg                       room2_o,      // free_o >= 2 (a register, see above)
     output wire                      nonempty_o    // any word anywhere in the FIFO
 `ifdef FORMAL
 `ifdef BS_FORMAL_RAM_PEEK
@@ -59,6 +67,10 @@ module bs_fifo #(
   wire          active = push_i | nonempty_o;
   reg           pop, move, re, we;
   reg  [AW:0]   count_d, free_d;
+  reg           room2_d;
+  // free_o >= 3 and >= 1, from the register alone: room2_o's next value after a word in or out
+  wire          free_ge3 = (|free_o[AW:2]) | (&free_o[1:0]);
+  wire          free_ge1 = ~count_o[AW];
   always @* begin
     pop = 1'b0;
     move = 1'b0;
@@ -66,17 +78,22 @@ module bs_fifo #(
     we = 1'b0;
     count_d = count_o;
     free_d = free_o;
+    room2_d = room2_o;
     if (active) begin
       pop = out_valid_o & pop_i;
       move = mid_valid_q & (~out_valid_o | pop);
       re = (count_o != 0) & (~mid_valid_q | move);
-      we = push_i & (count_o != DEPTH[AW:0]);
+      // the RAM is full exactly when count_o's top bit is set (count_o <= DEPTH): no
+      // comparator between the push and the RAM's write enable (timing)
+      we = push_i & ~count_o[AW];
       if (we & ~re) begin
         count_d = count_o + 1'b1;
         free_d = free_o - 1'b1;
+        room2_d = free_ge3;
       end else if (re & ~we) begin
         count_d = count_o - 1'b1;
         free_d = free_o + 1'b1;
+        room2_d = free_ge1;
       end
     end
   end
@@ -111,6 +128,7 @@ module bs_fifo #(
       out_data_o  <= {DATA_WIDTH{1'b0}};
       count_o     <= {(AW + 1) {1'b0}};
       free_o      <= DEPTH[AW:0];
+      room2_o     <= 1'b1;  // DEPTH >= 4
     end else if (active) begin
       if (we) wptr_q <= wptr_q + 1'b1;
       if (re) rptr_q <= rptr_q + 1'b1;
@@ -124,6 +142,7 @@ module bs_fifo #(
       end
       count_o <= count_d;
       free_o  <= free_d;  // = DEPTH - count_d
+      room2_o <= room2_d;  // = free_d >= 2
     end
   end
 
@@ -149,6 +168,9 @@ module bs_fifo #(
       cover (count_o == DEPTH[AW:0]);  // reachability: the RAM full
       assert (count_o + free_o == DEPTH[AW:0]);
       assert (count_o <= DEPTH[AW:0]);
+      // the registered room test is the direct one, and "full" is the top bit
+      assert (room2_o == (free_o >= 2));
+      assert (count_o[AW] == (count_o == DEPTH[AW:0]));
       // the RAM's words are the count_o from the read pointer on (k-induction of the queues'
       // contents)
       assert (wptr_q == rptr_q + count_o[AW-1:0]);

@@ -123,7 +123,7 @@ module bs_record_builder #(
   reg         in_drop_flag_q;  // ... at least one
 
   // verilator lint_off UNUSEDSIGNAL
-  wire [IAW:0] ififo_free;  // (bit 0 not needed: only free >= 2 is asked)
+  wire [IAW:0] ififo_free;  // (FORMAL only: the room test is the FIFO's room2_o register)
   // verilator lint_on UNUSEDSIGNAL
   // verilator lint_off UNUSEDSIGNAL
   wire [IAW:0] ififo_count;  // (not needed: free and nonempty say it all)
@@ -131,7 +131,11 @@ module bs_record_builder #(
   wire         ififo_valid;
   wire [ITEM_W-1:0] ififo_data;
   wire         ififo_nonempty;
-  wire         ififo_room2 = |ififo_free[IAW:1];  // free >= 2, without a carry chain (timing)
+  // free >= 2, the FIFO's register (computed a clock ahead, bs_fifo): the push into the item
+  // FIFO, and through it the RAM's write enable, has no comparison in front of it (timing: the
+  // free count's test -> push -> write enable was the worst path in 2 of 3 placements of
+  // the module as session 18 left it, 5.5-5.9 ns)
+  wire         ififo_room2;
 
   wire [PAYLOAD_W-1:0] hdr_payload = {
     {(PAYLOAD_W - HDR_W) {1'b0}}, item_theta_l_i, item_theta_b_i, item_height_i, item_width_i,
@@ -356,6 +360,7 @@ module bs_record_builder #(
       .out_data_o (ififo_data),
       .count_o    (ififo_count),
       .free_o     (ififo_free),
+      .room2_o    (ififo_room2),
       .nonempty_o (ififo_nonempty)
 `ifdef FORMAL
 `ifdef BS_FORMAL_OUTPUT_PATH

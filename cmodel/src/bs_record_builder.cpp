@@ -71,7 +71,7 @@ void bs_record_builder::step(const Inputs& in) {
   const std::uint32_t kind = in.item.kind;
 
   // enqueue side
-  const bool room2 = fo.free >= 2;
+  const bool room2 = fo.room2;  // free >= 2, the FIFO's register (the RTL's room2_o)
   bool push = false;
   RecordItem push_item = in.item;
   if (in.item_valid) {

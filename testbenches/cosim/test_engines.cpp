@@ -52,6 +52,7 @@ TEST_CASE(
   std::uint64_t next = 0;
   auto check_counts = [&](const model::bs_fifo<std::uint64_t>::Outputs& o) {
     REQUIRE(o.count + o.free == kDepth);
+    REQUIRE(o.room2 == (o.free >= 2));  // the registered room test is the direct one
     // count covers the RAM only: the other words held are the output register's and at most
     // one in the read stage between them
     const std::size_t outside_ram = o.out_valid ? 1u : 0u;

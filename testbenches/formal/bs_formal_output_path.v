@@ -59,7 +59,7 @@ module bs_formal_output_path #(
   wire [31:0] ds_data;
   wire [FREE_WIDTH-1:0] of_free, of_count;
   wire [33:0] of_data;
-  wire of_nonempty;
+  wire of_nonempty, of_room2;
 `ifdef BS_FORMAL_OUTPUT_PATH
   wire ds_f_rec_open;  // the selector's record tracker (formal-only port)
   wire [2:0] rb_f_phase;  // the record builder's format monitor (formal-only port)
@@ -98,7 +98,7 @@ module bs_formal_output_path #(
   bs_fifo #(.DATA_WIDTH(34), .DEPTH(OUT_FIFO_DEPTH)) u_out_fifo (
       .clk(clk), .rst_n(rst_n), .push_i(ds_valid), .push_data_i({ds_user, ds_last, ds_data}),
       .pop_i(m_axis_tready), .out_valid_o(m_axis_tvalid), .out_data_o(of_data),
-      .count_o(of_count), .free_o(of_free), .nonempty_o(of_nonempty));
+      .count_o(of_count), .free_o(of_free), .room2_o(of_room2), .nonempty_o(of_nonempty));
 
   assign m_axis_tdata = of_data[31:0];
   assign m_axis_tlast = of_data[32];

@@ -1,6 +1,7 @@
 // bs_fifo: C++ twin of rtl/bs_fifo.v. Synchronous FIFO on a bs_sdp_ram with two prefetch
 // registers (the RAM's read register "mid" and the first-word-fall-through output register).
-// count/free count the words in the RAM only. Word is the stored type (any copyable value).
+// count/free count the words in the RAM only; room2 is the RTL's room2_o register (free >= 2,
+// computed a clock ahead from the counts). Word is the stored type (any copyable value).
 #pragma once
 
 #include <cstddef>
@@ -24,6 +25,7 @@ class bs_fifo {
     Word out_data{};
     std::uint32_t count = 0;
     std::uint32_t free = 0;
+    bool room2 = false;  // free >= 2 (a register)
     bool nonempty = false;
   };
 
@@ -38,6 +40,7 @@ class bs_fifo {
     out_data_q = Word{};
     count_q = 0;
     free_q = depth_;
+    room2_q = true;  // depth >= 4
   }
 
   Outputs outputs() const {
@@ -46,6 +49,7 @@ class bs_fifo {
     o.out_data = out_data_q;
     o.count = count_q;
     o.free = free_q;
+    o.room2 = room2_q;
     o.nonempty = count_q != 0 || mid_valid_q || out_valid_q;
     return o;
   }
@@ -54,7 +58,7 @@ class bs_fifo {
     const bool pop = out_valid_q && in.pop;
     const bool move = mid_valid_q && (!out_valid_q || pop);
     const bool re = count_q != 0 && (!mid_valid_q || move);
-    const bool we = in.push && count_q != depth_;
+    const bool we = in.push && count_q != depth_;  // the RTL: count_o's top bit
     if (in.push && !we) ++lost_pushes_;
     const std::uint32_t count_d = count_q + (we ? 1 : 0) - (re ? 1 : 0);
     const Word ram_rdata = ram_.rdata();
@@ -78,6 +82,12 @@ class bs_fifo {
     } else if (pop) {
       out_valid_q = false;
     }
+    // room2's next value from the registers: after a word in, free >= 3; after a word out,
+    // free >= 1; else unchanged
+    if (we && !re)
+      room2_q = free_q >= 3;
+    else if (re && !we)
+      room2_q = free_q >= 1;
     count_q = count_d;
     free_q = depth_ - count_d;
   }
@@ -105,6 +115,7 @@ class bs_fifo {
   Word out_data_q{};
   std::uint32_t count_q = 0;
   std::uint32_t free_q = 0;
+  bool room2_q = false;
   std::uint64_t lost_pushes_ = 0;
 };
 

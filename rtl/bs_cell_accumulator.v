@@ -128,6 +128,14 @@ module bs_cell_accumulator #(
   wire [`BS_CELL_SX_BITS-1:0] sum_sx = prev_sx + {{(`BS_CELL_SX_BITS - B_SX_W) {1'b0}}, s1_sx_q};
   wire [`BS_CELL_SY_BITS-1:0] sum_sy = prev_sy + {{(`BS_CELL_SY_BITS - B_SY_W) {1'b0}}, s1_sy_q};
   wire        lb_we = s1_valid_q & (s1_line_q != 2'd3);
+  // the write registered (lb_*_q), landing one clock after stage 1: no path from lb_q (the
+  // DP16KD's output register in the OUTREG flow) through the adders into the RAM's write port
+  // in one clock. Safe because a column is read again only a line (>= 4 beats) after it was
+  // written: see the header, and the FORMAL assertion below that the read stage 1 uses missed
+  // no write to its column.
+  reg             lb_we_q;
+  reg [COL_WIDTH-1:0] lb_waddr_q;
+  reg [LB_W-1:0] lb_wdata_q;
 `ifdef FORMAL
 `ifdef BS_FORMAL_FRONT_END
   wire [LB_W*(1<<COL_WIDTH)-1:0] f_lb_mem;  // the line buffer's words (FORMAL block below)
@@ -139,9 +147,9 @@ module bs_cell_accumulator #(
       .ADDR_WIDTH(COL_WIDTH)
   ) u_line_buffer (
       .clk    (clk),
-      .we_i   (lb_we),
-      .waddr_i(s1_col_q),
-      .wdata_i({sum_sy, sum_sx, sum_m00}),
+      .we_i   (lb_we_q),
+      .waddr_i(lb_waddr_q),
+      .wdata_i(lb_wdata_q),
       .re_i   (1'b1),
       .raddr_i(lb_raddr),
       .rdata_o(lb_rdata)
@@ -159,9 +167,17 @@ module bs_cell_accumulator #(
   // which takes the RAM's 4.26 ns clock-to-output off the fabric path.
   always @(posedge clk) lb_q <= lb_rdata;
 
+  // the write's address and data need no reset: the RAM takes them only with lb_we_q (0 after a
+  // reset); they load in every clock, so no enable reaches them either
+  always @(posedge clk) begin
+    lb_waddr_q <= s1_col_q;
+    lb_wdata_q <= {sum_sy, sum_sx, sum_m00};
+  end
+
   always @(posedge clk) begin
     if (!rst_n) begin
       s1_valid_q         <= 1'b0;
+      lb_we_q            <= 1'b0;
       next_col_q         <= {COL_WIDTH{1'b0}};
       s1_m00_q           <= {B_M00_W{1'b0}};
       s1_sx_q            <= {B_SX_W{1'b0}};
@@ -190,6 +206,7 @@ module bs_cell_accumulator #(
       abort_o            <= 1'b0;
     end else begin
       s1_valid_q <= in_valid;
+      lb_we_q    <= lb_we;
       if (in_valid) next_col_q <= beat_next_col;
       s1_m00_q   <= b_m00;
       s1_sx_q    <= b_sx;
@@ -256,6 +273,24 @@ module bs_cell_accumulator #(
       .cells_per_row_o(f_c_w4),
       .cell_rows_o   (f_c_h4)
   );
+  // The registered write (lb_*_q): the read in lb_q that a stage-1 beat of lines 1..3 adds is
+  // of its column and missed no write to it. f_rd_*: the read issued in the clock before, its
+  // address and whether a write to it was pending then (the registered one, which lands at the
+  // read's edge and so is not seen, or stage 1's, a clock later); f_lb_*: the read in lb_q, and
+  // whether it also missed the write of the stage-1 beat of the clock after the read (which
+  // lands before the beat's own and would be overwritten).
+  reg [COL_WIDTH-1:0] f_rd_addr_q = 0, f_lb_addr_q = 0;
+  reg f_rd_miss_q = 1'b0, f_lb_miss_q = 1'b0;
+  always @(posedge clk) begin
+    f_rd_addr_q <= lb_raddr;
+    f_rd_miss_q <= (lb_we_q && lb_waddr_q == lb_raddr) || (lb_we && s1_col_q == lb_raddr);
+    f_lb_addr_q <= f_rd_addr_q;
+    f_lb_miss_q <= f_rd_miss_q || (lb_we && s1_col_q == f_rd_addr_q);
+  end
+  always @(posedge clk) begin
+    if (f_past_valid && s1_valid_q && s1_line_q != 2'd0)
+      assert (f_lb_addr_q == s1_col_q && !f_lb_miss_q);
+  end
   localparam integer F_S = `BS_IMAGE_SIZE_BITS;
   wire f_c_in;  // the cell stream's tracker: in a frame, next cell, cells per row, cell rows
   wire [F_S-1:0] f_c_cx, f_c_cy, f_c_w4, f_c_h4;
@@ -350,8 +385,19 @@ module bs_cell_accumulator #(
   // from c on lines 0..L-1; line 3 writes nothing. On line 0 the columns from c on are not
   // bounded: they hold an earlier row's (or an aborted frame's) sums, or whatever stage 1
   // wrote during a reset (the RAM is not reset), and line 0 never reads them.
-  wire [1:0] f_w_line = s1_valid_q ? s1_line_q : f_a_line[1:0];
-  wire [F_S-1:0] f_w_col = s1_valid_q ? {{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} : f_a_col;
+  // The next write is the registered one (lb_we_q) if pending: f_pw_line_q is its line.
+  reg [1:0] f_pw_line_q = 2'd0;
+  always @(posedge clk) f_pw_line_q <= s1_line_q;
+  wire [1:0] f_w_line = lb_we_q ? f_pw_line_q : s1_valid_q ? s1_line_q : f_a_line[1:0];
+  wire [F_S-1:0] f_w_col = lb_we_q ? {{(F_S - COL_WIDTH) {1'b0}}, lb_waddr_q} :
+      s1_valid_q ? {{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} : f_a_col;
+  // the pending write's beat is the one before the stage-1 beat, or before the next beat to be
+  // taken (a bubble in stage 1), unless a frame started between them (s1_sof_q: its first line
+  // reads nothing)
+  wire [F_S-1:0] f_pw_col = {{(F_S - COL_WIDTH) {1'b0}}, lb_waddr_q};
+  wire f_pw_end = (f_pw_col == f_a_w4 - 1'b1);
+  wire [F_S-1:0] f_pw_next_col = f_pw_end ? {F_S{1'b0}} : f_pw_col + 1'b1;
+  wire [1:0] f_pw_next_line = f_pw_end ? f_pw_line_q + 2'd1 : f_pw_line_q;
   function f_sums_within;  // at most k lines' worth: m00 <= 4k, sx <= 6k, sy <= 4 (0 + .. + k-1)
     input [LB_W-1:0] w;
     input [2:0] k;
@@ -397,6 +443,15 @@ module bs_cell_accumulator #(
         assert (f_a_line[1:0] == (f_s1_end ? s1_line_q + 2'd1 : s1_line_q));
         assert (s1_eof_q == (f_s1_end && f_a_line == f_a_h));
         assert (f_a_in == !s1_eof_q);
+      end
+      // the registered write (a line 0..2 beat's) and where its beat is
+      if (lb_we_q) assert (f_pw_line_q != 2'd3);
+      if (lb_we_q && !s1_sof_q) begin
+        assert (f_pw_col < f_a_w4);
+        if (s1_valid_q)
+          assert ({{(F_S - COL_WIDTH) {1'b0}}, s1_col_q} == f_pw_next_col &&
+                  s1_line_q == f_pw_next_line);
+        else assert (f_a_col == f_pw_next_col && f_a_line[1:0] == f_pw_next_line);
       end
       // the prefetch address is the next beat's column (except before a frame's first beat,
       // which is on line 0 and reads nothing)

@@ -25,9 +25,12 @@ void bs_cell_accumulator::reset() {
   s1_m00_q = s1_sx_q = s1_sy_q = s1_line_q = s1_col_q = 0;
   s1_eof_q = s1_sof_q = s1_abort_q = false;
   next_col_q = 0;
+  lb_we_q = false;
+  // lb_waddr_q, lb_wdata_q: no reset (as in the RTL; the RAM takes them only with lb_we_q)
   // lb_q: no reset (as in the RTL; it is read only with s1_valid_q, and reloads every clock)
   s1_frame_q = FrameDescriptor{};
   out_q = Outputs{};
+  rd_miss_ = lb_miss_ = false;  // (the stale-read check; its count is kept)
 }
 
 bs_cell_accumulator::Outputs bs_cell_accumulator::outputs() const { return out_q; }
@@ -50,14 +53,25 @@ void bs_cell_accumulator::step(const Inputs& in) {
   const std::uint32_t sum_sy = ((first_line ? 0 : (rd >> kSyShift) & kSyMask) + s1_sy_q) & kSyMask;
   const bool emit = s1_valid_q && s1_line_q == kLastLineInCell;
 
+  // the write is registered (lb_*_q) and lands one clock after stage 1 (the RTL's header)
+  const bool lb_we = s1_valid_q && s1_line_q != kLastLineInCell;
   bs_sdp_ram<std::uint32_t>::Inputs ri;
-  ri.we = s1_valid_q && s1_line_q != kLastLineInCell;
-  ri.waddr = s1_col_q;
-  ri.wdata = sum_m00 | (sum_sx << kSxShift) | (sum_sy << kSyShift);
+  ri.we = lb_we_q;
+  ri.waddr = lb_waddr_q;
+  ri.wdata = lb_wdata_q;
   ri.re = true;
   ri.raddr = lb_raddr;
   const std::uint32_t lb_rdata = line_buffer_.rdata();  // before this edge, as lb_q samples
   line_buffer_.step(ri);
+
+  // the RTL's FORMAL assertion: the read in lb_q, used by a stage-1 beat of lines 1..3, is of
+  // its column and missed no write to it (one landing at the read's edge returns the old word;
+  // one landing later but before the beat's own would be overwritten)
+  if (s1_valid_q && !first_line && (lb_miss_ || lb_addr_ != s1_col_q)) ++stale_reads_;
+  lb_addr_ = rd_addr_;
+  lb_miss_ = rd_miss_ || (lb_we && s1_col_q == rd_addr_);
+  rd_addr_ = lb_raddr;
+  rd_miss_ = (lb_we_q && lb_waddr_q == lb_raddr) || (lb_we && s1_col_q == lb_raddr);
 
   out_q.sof = s1_sof_q;
   out_q.abort = s1_abort_q;
@@ -70,6 +84,9 @@ void bs_cell_accumulator::step(const Inputs& in) {
     out_q.cell_sy = sum_sy;
   }
 
+  lb_we_q = lb_we;
+  lb_waddr_q = s1_col_q;
+  lb_wdata_q = sum_m00 | (sum_sx << kSxShift) | (sum_sy << kSyShift);
   s1_valid_q = in_valid;
   if (in_valid) next_col_q = beat_next_col;
   lb_q = lb_rdata;

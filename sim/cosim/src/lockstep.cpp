@@ -27,6 +27,10 @@ void Lockstep::step(const model::TopInputs& in) {
   // The model's twin of the RTL's formal assertion in bs_crc32 (a restart would lose a fold).
   if (!mismatch_ && model_.top().record_builder().crc().restart_violations() != 0)
     mismatch_ = Mismatch{cycle_, frame, "model: CRC restarted during a fold", 0, 1};
+  // The model's twin of the RTL's formal assertion in bs_cell_accumulator (the line buffer's
+  // registered write is never missed by the read a beat uses).
+  if (!mismatch_ && model_.top().cell_accumulator().stale_reads() != 0)
+    mismatch_ = Mismatch{cycle_, frame, "model: a cell's line-buffer read missed a write", 0, 1};
 }
 
 void Lockstep::compare(const model::TopOutputs& e, const model::TopOutputs& a) {

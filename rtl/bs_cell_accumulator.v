@@ -7,10 +7,24 @@
 // the partial sums read from the line buffer and writes back or emits. For timing the read is
 // issued one clock ahead, for the column the next beat will have (the column after the latest
 // beat's: beats arrive in raster order within a frame), and its data is registered (lb_q)
-// before the add, so that no path runs from the block RAM's output through the adders back into
-// it. A column is read again only a whole line (>= 4 beats) after it was written, so the early
-// read never misses a write. A frame's first beat may find a wrong prefetch (after an abort)
-// but it is line 0, whose partial sums are not read.
+// before the add; the write back is registered too (lb_we_q, lb_waddr_q, lb_wdata_q) and lands
+// one clock after stage 1, so that no path runs from the block RAM's output (or its output
+// register, lb_q in the OUTREG flow) through the adders into its write port in one clock.
+// Why neither misses a write: a beat B taken in clock t has its read at edge t-1 (one clock
+// ahead; an idle clock between re-reads the same column, so only the last read counts), which
+// returns the old word for a write landing at that edge; a beat A's write lands at edge a+2
+// (stage 1 in a+1, registered once more). Every write landing from edge t-1 until B's own
+// (edges t-1 .. t+1: beats taken in clocks t-3 .. t-1) is missed or overwritten. Those are at
+// most the 3 beats before B; if B reads (line 1..3) they are of B's frame (its line 0 came
+// before, >= 4 beats, BS_MIN_WIDTH / 4) and so of the 3 columns before B's, never B's own,
+// as the line is >= 4 beats wide. B's column was written on the line before, a whole line
+// (>= 4 beats, so a >= 4 clocks) earlier: a+2 <= t-2, seen. Idle clocks only widen the gaps;
+// an abort or a new frame restarts at line 0, which reads nothing, and its line 1 finds the new
+// frame's line 0 written a line earlier; a frame's first beat may find a wrong prefetch (after
+// an abort) but it is line 0 too. The FORMAL block asserts it (no write to the beat's column
+// pending or landing from its read's edge on; in the proof also that lb_q is the word an
+// unregistered write would have left, f_sh_q), the C++ twin counts violations (stale_reads,
+// checked by the co-simulation).
 // Events travel with the beats through both stages, so the labeler sees sof, cells and abort in
 // input order: at most one cell per clock, sof never with a cell (a cell row's first line
 // completes none), abort never with a cell (the aborting beat is never forwarded by
@@ -415,12 +429,27 @@ module bs_cell_accumulator #(
       else f_lines_in = {1'b0, f_w_line};
     end
   endfunction
+  // f_sh_q: the line buffer as an unregistered write would leave it (written by stage 1, in
+  // the clock of the beat's sums; not during a reset, when lb_we_q drops the write): the word a
+  // stage-1 beat of lines 1..3 adds (lb_q, read through the RAM and its registered write) is
+  // exactly that column's word there. (In the proof only: in the 22-clock bounded check it made
+  // z3 about six times slower.)
+  reg [LB_W*(1<<COL_WIDTH)-1:0] f_sh_q = 0;
+  always @(posedge clk) if (lb_we && rst_n) f_sh_q[s1_col_q*LB_W+:LB_W] <= {sum_sy, sum_sx, sum_m00};
+  always @(posedge clk)
+    if (f_past_valid && s1_valid_q && s1_line_q != 2'd0) assert (lb_q == f_sh_q[s1_col_q*LB_W+:LB_W]);
   integer f_j;
   always @(*) begin
     if (f_past_valid) begin
-      for (f_j = 0; f_j < (1 << COL_WIDTH); f_j = f_j + 1)
-        if (f_w_line != 2'd0 || f_j < f_w_col)
+      for (f_j = 0; f_j < (1 << COL_WIDTH); f_j = f_j + 1) begin
+        if (f_w_line != 2'd0 || f_j < f_w_col) begin
           assert (f_sums_within(f_lb_mem[f_j*LB_W+:LB_W], f_lines_in(f_j)));
+          // a word of the current cell row is the unregistered write's (f_sh_q), but for the
+          // pending write (the others may differ: what stage 1 wrote during a reset)
+          assert (f_sh_q[f_j*LB_W+:LB_W] == ((lb_we_q && lb_waddr_q == f_j) ? lb_wdata_q :
+                                             f_lb_mem[f_j*LB_W+:LB_W]));
+        end
+      end
     end
   end
 

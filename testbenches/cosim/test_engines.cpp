@@ -1,11 +1,17 @@
 // The model engine (C++ cycle model of blinkspot_top) and the rtl engine (Verilated MAX 2048 x
 // 2048 build) give byte-identical records to the fast path; the twins of bs_crc32 and bs_fifo
-// behave as their contracts say.
+// behave as their contracts say, and the bs_cell_accumulator twin's cells are the cell sums.
+#include <array>
 #include <catch2/catch.hpp>
 #include <deque>
+#include <random>
+#include <utility>
+#include <vector>
 
+#include "blinkspot/cell_math.hpp"
 #include "blinkspot/cosim/rtl_engine.hpp"
 #include "blinkspot/engine.hpp"
+#include "blinkspot/model/bs_cell_accumulator.hpp"
 #include "blinkspot/model/bs_crc32.hpp"
 #include "blinkspot/model/bs_fifo.hpp"
 #include "cosim_helpers.hpp"
@@ -112,6 +118,81 @@ void engines_agree(Engine& e, const EngineConfig& c, int frames, std::uint64_t s
   }
 }
 }  // namespace
+
+namespace {
+// Frames of W4 beats a line and ROWS cell rows into the bs_cell_accumulator twin (records mode,
+// random masks, an idle clock before a beat with probability 1/GAP, none with GAP 0), the first
+// frame aborted after ABORT_AT beats (none if negative): the cells it emits, and the cell sums of
+// the beats, {m00, sx, sy, eof} each.
+using CellRow = std::array<std::uint32_t, 4>;
+std::pair<std::vector<CellRow>, std::vector<CellRow>> accumulate_frames(
+    model::bs_cell_accumulator& acc, std::uint32_t w4, std::uint32_t rows, int frames, unsigned gap,
+    int abort_at, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<CellRow> got, want;
+  auto clock = [&](const model::bs_cell_accumulator::Inputs& in) {
+    acc.step(in);
+    const auto o = acc.outputs();
+    if (o.cell_valid) got.push_back({o.cell_m00, o.cell_sx, o.cell_sy, o.cell_eof ? 1u : 0u});
+  };
+  for (int f = 0; f < frames; ++f) {
+    std::vector<cell_math::CellSums> row(w4);
+    int beats = 0;
+    bool aborted = false;
+    for (std::uint32_t y = 0; y < rows * kCellSize && !aborted; ++y) {
+      for (std::uint32_t x = 0; x < w4; ++x) {
+        if (f == 0 && beats++ == abort_at) {  // (the aborting beat is not forwarded)
+          model::bs_cell_accumulator::Inputs ab;
+          ab.rec_abort = true;
+          clock(ab);
+          aborted = true;
+          break;
+        }
+        while (gap != 0 && rng() % gap == 0) clock({});
+        model::bs_cell_accumulator::Inputs in;
+        in.beat.valid = true;
+        in.beat.mask = static_cast<std::uint32_t>(rng() % 16);
+        in.beat.line = y % kCellSize;
+        in.beat.col = x;
+        in.beat.last_col = x == w4 - 1;
+        in.beat.eof = in.beat.last_col && y == rows * kCellSize - 1;
+        in.beat.mode = static_cast<std::uint32_t>(kModeRecords);
+        in.rec_sof = x == 0 && y == 0;
+        if (y % kCellSize == 0) row[x] = {};
+        cell_math::add_beat(row[x], in.beat.mask, in.beat.line);
+        if (in.beat.line == kCellSize - 1)
+          want.push_back({row[x].m00, row[x].sx, row[x].sy, in.beat.eof ? 1u : 0u});
+        clock(in);
+      }
+    }
+  }
+  for (int i = 0; i < 4; ++i) clock({});
+  return {got, want};
+}
+}  // namespace
+
+TEST_CASE(
+    "the bs_cell_accumulator twin emits each cell's sums, and its registered line-buffer write "
+    "is never missed from the smallest width (4 beats a line) on, with or without idle clocks and "
+    "after an abort; at 3 beats a line the stale-read check counts",
+    "[model]") {
+  for (const unsigned gap : {0u, 2u, 5u}) {
+    for (const int abort_at : {-1, 3, 9, 21}) {
+      model::bs_cell_accumulator acc(7);
+      const auto [got, want] = accumulate_frames(acc, 4, 3, 3, gap, abort_at, 7 + gap);
+      CHECK(got == want);
+      CHECK(acc.stale_reads() == 0);
+    }
+  }
+  model::bs_cell_accumulator wide(7);
+  const auto [got, want] = accumulate_frames(wide, 128, 2, 2, 3, 200, 11);
+  CHECK(got == want);
+  CHECK(wide.stale_reads() == 0);
+  // below the smallest width a line-1 beat's read is issued while its column's write is pending
+  model::bs_cell_accumulator narrow(7);
+  accumulate_frames(narrow, 3, 1, 1, 0, -1, 13);
+  CHECK(narrow.stale_reads() > 0);
+}
 
 TEST_CASE("the model engine gives byte-identical records to the fast path", "[model]") {
   auto m = make_model_engine(kLargestMaxWidth, kLargestMaxHeight, kDefaultMaxLabels);

@@ -174,7 +174,7 @@ std::pair<std::vector<CellRow>, std::vector<CellRow>> accumulate_frames(
 TEST_CASE(
     "the bs_cell_accumulator twin emits each cell's sums, and its registered line-buffer write "
     "is never missed from the smallest width (4 beats a line) on, with or without idle clocks and "
-    "after an abort; at 3 beats a line the stale-read check counts",
+    "after an abort, and at 3 beats a line the stale-read check counts",
     "[model]") {
   for (const unsigned gap : {0u, 2u, 5u}) {
     for (const int abort_at : {-1, 3, 9, 21}) {

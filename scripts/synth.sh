@@ -278,7 +278,9 @@ STEPS = [
      "u_labeler.u_acc.mem_q.0.11 -> u_labeler.facc_q_TRELLIS_FF_Q_21, 6.46 ns"),
     ("session 17, tried and not kept: the labeler's acc write registered, with the read that misses it served from the write's data (`fhit_q`; +264 FF, +108 LUT4); median of 10 seeds", "154.0 MHz",
      "u_labeler.s6_fwd23_q_TRELLIS_FF_Q_18 -> u_labeler.s7_ecol_eq_q_TRELLIS_FF_Q, 6.49 ns"),
-    ("session 17: the labeler's S5 product from its own row copy and its cell FIFO full test from the fill's top bit, the data selector's output register loaded every clock and its room test as an OR (same cycles); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
+    ("session 17: the labeler's S5 product from its own row copy and its cell FIFO full test from the fill's top bit, the data selector's output register loaded every clock and its room test as an OR (same cycles); median of 10 seeds", "155.4 MHz",
+     "u_labeler.row_par_TRELLIS_FF_Q -> u_labeler.wr_prev_data_q_TRELLIS_FF_Q_3, 6.43 ns"),
+    ("session 19: the cell accumulator's line-buffer write registered, bs_fifo's room test for the record builder's item push a register (`room2_o`) and its RAM-full test the count's top bit (same cycles); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
 # The last run's figures for the Session 17 paragraph below (written by hand after the run).
@@ -289,6 +291,8 @@ S17_FINAL = ("the median above, 155.2 MHz (150.7-159.9; the mean of the two midd
              "newest-write hit, S7 -> the free FIFO's write pointer, P_b read data -> `s7_fwd4s_q`, "
              "the fold -> `run_m01_q`, the row parity -> P write data and the frame sync's column "
              "count -> beat data (6.64 ns, 5.15 of it routing)")
+# The last run's figures for the Session 19 paragraph below (written by hand after the run).
+S19_FINAL = ("the median above, 155.4 MHz (153.4-158.4; the mean of the two middle placements 155.9; 155.2 in session 17's run, within the seeds' spread), 3595 LUT4 and 2744 FF; worst paths in the labeler in 9 of 10 placements: S6's candidate selection -> `s7_fwd4s_q` in 4 (from `s7_op_q`, `wr_prev_data_q` in two, `alloc_new_q`), the accumulator's read data -> `facc_q` in 2, one each the fold -> `run_m01_q`, the row parity -> P write data and S5's newest-write hit; outside it the record builder's item FIFO output -> `thr_hdr_sv_q` (6.35 ns, 4.87 of it routing)")
 # The session-16 run's figures for its paragraph below.
 S16_FINAL = ("the median above, 154.7 MHz (148.9-160.2; the mean of the two middle placements "
              "155.0), above 131.07 MHz (512 x 512 at 2000 fps without blanking) in every placement; "
@@ -638,7 +642,7 @@ lines.append("sixth round; docs/pipeline.md): 151.5 MHz (136.6-158.8), the worst
 lines.append("(the data selector's output register enables, the labeler's free FIFO read address, P_a read data")
 lines.append("-> register routing, S7 -> P write data, the new flags, the cell's product row x m00). Last, the")
 lines.append("register block's new registers updated only while its write channel is active (simulation speed):")
-lines.append("this run, %s. The gate-level simulation of this netlist is in" % S16_FINAL)
+lines.append("session 16's run, %s. The gate-level simulation of that netlist is in" % S16_FINAL)
 lines.append("docs/results/verification.md, Session 16.\n")
 lines.append("Session 17 (2026-12-13, same machine): the seventh labeler round and the data selector")
 lines.append("(docs/labeler.md, Timing; docs/pipeline.md), the same cycles on every interface. First tried: the")
@@ -647,8 +651,14 @@ lines.append("154.0 MHz (146.5-160.5), 3694 LUT4 / 2976 FF, the worst paths the 
 lines.append("`s7_fwd4s_q` / `s7_ecol_*_q` in 8 placements and the accumulator's read data -> `facc_q` in 2: not")
 lines.append("kept. Kept: S5's product from its own row copy, the cell FIFO's full test from the fill's top bit,")
 lines.append("the data selector's output register loaded in every clock and its room test as an OR of bits:")
-lines.append("this run, %s. The gate-level simulation of this netlist is in" % S17_FINAL)
+lines.append("session 17's run, %s. The gate-level simulation of that netlist is in" % S17_FINAL)
 lines.append("docs/results/verification.md, Session 17.\n")
+lines.append("Session 19 (2026-12-14, same machine): outside the labeler, the cell accumulator's line-buffer")
+lines.append("write registered and the record builder's item-FIFO push without a comparison (docs/pipeline.md;")
+lines.append("out of context the cell accumulator then meets 200 MHz after `scripts/ecp5_outreg.py`,")
+lines.append("docs/results/synth_modules.md), the same cycles on every interface: this run, %s." % S19_FINAL)
+lines.append("The labeler's own logic, with every block RAM fully pipelined, measured by")
+lines.append("`scripts/labeler_ceiling.sh`: 158.8 and 166.2 MHz out of context (docs/labeler.md, Timing).\n")
 lines.append("Tools: %s; %s. Machine: %s. Synthesis and place-and-route time %s s.\n" % (yv, nv, machine, secs))
 run_seeds = " ".join(str(p[1]) for p in sorted(placed, key=lambda p: p[1]))
 lines.append("Command: `" + ("OUTREG=1 " if outreg_summary else "") + "SEEDS=\"" + run_seeds + "\" scripts/synth.sh` (ECP5: `" + synth_ecp5 + " -top blinkspot_top`; nextpnr: `--85k --package CABGA381 --speed 8 --freq 200 --seed N` for N in SEEDS, default 1 2 3 4 5; Xilinx: `synth_xilinx -family xc7 -flatten -top blinkspot_top`).")

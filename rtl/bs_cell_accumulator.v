@@ -18,7 +18,7 @@
 // most the 3 beats before B; if B reads (line 1..3) they are of B's frame (its line 0 came
 // before, >= 4 beats, BS_MIN_WIDTH / 4) and so of the 3 columns before B's, never B's own,
 // as the line is >= 4 beats wide. B's column was written on the line before, a whole line
-// (>= 4 beats, so a >= 4 clocks) earlier: a+2 <= t-2, seen. Idle clocks only widen the gaps;
+// (>= 4 beats, so a <= t-4) earlier: a+2 <= t-2, seen. Idle clocks only widen the gaps;
 // an abort or a new frame restarts at line 0, which reads nothing, and its line 1 finds the new
 // frame's line 0 written a line earlier; a frame's first beat may find a wrong prefetch (after
 // an abort) but it is line 0 too. The FORMAL block asserts it (no write to the beat's column
@@ -147,9 +147,9 @@ module bs_cell_accumulator #(
   // in one clock. Safe because a column is read again only a line (>= 4 beats) after it was
   // written: see the header, and the FORMAL assertion below that the read stage 1 uses missed
   // no write to its column.
-  reg             lb_we_q;
+  reg                 lb_we_q;
   reg [COL_WIDTH-1:0] lb_waddr_q;
-  reg [LB_W-1:0] lb_wdata_q;
+  reg [     LB_W-1:0] lb_wdata_q;
 `ifdef FORMAL
 `ifdef BS_FORMAL_FRONT_END
   wire [LB_W*(1<<COL_WIDTH)-1:0] f_lb_mem;  // the line buffer's words (FORMAL block below)
@@ -435,9 +435,11 @@ module bs_cell_accumulator #(
   // exactly that column's word there. (In the proof only: in the 22-clock bounded check it made
   // z3 about six times slower.)
   reg [LB_W*(1<<COL_WIDTH)-1:0] f_sh_q = 0;
-  always @(posedge clk) if (lb_we && rst_n) f_sh_q[s1_col_q*LB_W+:LB_W] <= {sum_sy, sum_sx, sum_m00};
   always @(posedge clk)
-    if (f_past_valid && s1_valid_q && s1_line_q != 2'd0) assert (lb_q == f_sh_q[s1_col_q*LB_W+:LB_W]);
+    if (lb_we && rst_n) f_sh_q[s1_col_q*LB_W+:LB_W] <= {sum_sy, sum_sx, sum_m00};
+  always @(posedge clk)
+    if (f_past_valid && s1_valid_q && s1_line_q != 2'd0)
+      assert (lb_q == f_sh_q[s1_col_q*LB_W+:LB_W]);
   integer f_j;
   always @(*) begin
     if (f_past_valid) begin

@@ -134,7 +134,7 @@ module bs_record_builder #(
   // free >= 2, the FIFO's register (computed a clock ahead, bs_fifo): the push into the item
   // FIFO, and through it the RAM's write enable, has no comparison in front of it (timing: the
   // free count's test -> push -> write enable was the worst path in 2 of 3 placements of
-  // the module as session 18 left it, 5.5-5.9 ns)
+  // the module as session 18 left it, 5.5-5.9 ns; no gain measured in the median, docs/pipeline.md)
   wire         ififo_room2;
 
   wire [PAYLOAD_W-1:0] hdr_payload = {

@@ -13,17 +13,21 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$root/build-synth/labeler-ceiling
 out=${1:-$work/ceiling.md}
-mkdir -p "$work"
+mkdir -p "$work" "$(dirname "$out")"
+commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [ "$commit" != unknown ] && ! git -C "$root" diff --quiet -- rtl; then
+  commit="$commit (with uncommitted rtl/ changes)"
+fi
 {
   echo "# Labeler ceiling (scripts/labeler_ceiling.sh, timing-only netlists)"
   echo
-  echo "$(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$root" diff --quiet 2>/dev/null || echo ' (with uncommitted changes)'), seeds ${SEEDS:-1 2 3}."
+  echo "$(date -u '+%Y-%m-%d %H:%M UTC'), commit $commit, seeds ${SEEDS:-1 2 3}."
   echo
 } > "$out"
 for variant in read_pipelined read_write_pipelined; do
   tree=$work/$variant
   rm -rf "$tree"
-  mkdir -p "$tree/testbenches"
+  mkdir -p "$tree"
   cp -r "$root/rtl" "$root/scripts" "$tree/"
   ln -s "$root/.venv" "$tree/.venv"
   {
@@ -31,7 +35,10 @@ for variant in read_pipelined read_write_pipelined; do
     cat "$root/testbenches/synth/bs_sdp_ram_pipelined.v"
   } > "$tree/rtl/bs_sdp_ram.v"
   echo "labeler_ceiling.sh: $variant" >&2
-  MODULES=bs_labeler "$tree/scripts/synth_modules.sh" "$tree/modules.md" >/dev/null 2>&1
+  if ! MODULES=bs_labeler "$tree/scripts/synth_modules.sh" "$tree/modules.md" > "$tree/synth_modules.log" 2>&1; then
+    echo "labeler_ceiling.sh: $variant failed, see $tree/synth_modules.log" >&2
+    exit 1
+  fi
   {
     echo "## $variant"
     echo

@@ -278,8 +278,8 @@ STEPS = [
      "u_labeler.u_acc.mem_q.0.11 -> u_labeler.facc_q_TRELLIS_FF_Q_21, 6.46 ns"),
     ("session 17, tried and not kept: the labeler's acc write registered, with the read that misses it served from the write's data (`fhit_q`; +264 FF, +108 LUT4); median of 10 seeds", "154.0 MHz",
      "u_labeler.s6_fwd23_q_TRELLIS_FF_Q_18 -> u_labeler.s7_ecol_eq_q_TRELLIS_FF_Q, 6.49 ns"),
-    ("session 17: the labeler's S5 product from its own row copy and its cell FIFO full test from the fill's top bit, the data selector's output register loaded every clock and its room test as an OR (same cycles); median of 10 seeds", "155.4 MHz",
-     "u_labeler.row_par_TRELLIS_FF_Q -> u_labeler.wr_prev_data_q_TRELLIS_FF_Q_3, 6.43 ns"),
+    ("session 17: the labeler's S5 product from its own row copy and its cell FIFO full test from the fill's top bit, the data selector's output register loaded every clock and its room test as an OR (same cycles); median of 10 seeds", "155.2 MHz",
+     "u_labeler.s7_p_q_TRELLIS_FF_Q_8 -> u_labeler.free_wr_q_TRELLIS_FF_Q_1, 6.45 ns"),
     ("session 19: the cell accumulator's line-buffer write registered, bs_fifo's room test for the record builder's item push a register (`room2_o`) and its RAM-full test the count's top bit (same cycles); median of 10 seeds (this run)", fmax.split(" (")[0], crit),
 ]
 
@@ -450,7 +450,7 @@ lines.append("`OUTREG=1` places the same netlist (the JSON content is equal): se
 lines.append("placed side by side (2026-12-13 14:50-14:57 UTC, this script's nextpnr command, one CPU).\n")
 lines.append("After the labeler's round the worst path of the full design was outside the labeler (the register")
 lines.append("block's write value checks into the clear of its event counters); with those checks registered")
-lines.append("(last row) the worst path depends on the placement: in this run's slowest seed (1, 120.5 MHz) the")
+lines.append("(last row) the worst path depends on the placement: in that run's slowest seed (1, 120.5 MHz) the")
 lines.append("labeler's P_a read -> forwarded parent -> P_b read address (8.30 ns, a RAM -> multiplexer -> RAM")
 lines.append("address path of the kind below), in the median seed (4) the record builder's CRC-32 fold of one")
 lines.append("word (7.62 ns of XOR trees, `bs_crc32`). The labeler's remaining paths are about 7.3-8.3 ns.")
@@ -593,7 +593,7 @@ lines.append("into its own write port). (4) The register block's counters cleare
 lines.append("`COMMAND` write, from the registered `clear_o`: in 2 of the first run's 10 placements of this")
 lines.append("session (seeds 1 and 4: 105.4 and 126.6 MHz) the worst path had been the write decode into the")
 lines.append("clear of the 160 counter flip-flops, 7.5 ns of routing across the chip.")
-lines.append("With all four (this run, seeds 1-10: 121.5, 127.4, 125.3, 124.5, 139.7, 127.8, 134.3, 131.0,")
+lines.append("With all four (session 14's run, seeds 1-10: 121.5, 127.4, 125.3, 124.5, 139.7, 127.8, 134.3, 131.0,")
 lines.append("124.3, 129.5 MHz; median 127.4, the mean of the two middle 127.6, against session 11's 129.5 /")
 lines.append("130.6 over the same seeds: within the spread) the worst path of every one of the ten placements")
 lines.append("is the labeler's P_a read -> P_b read address (in the first run 2 of 10 had been the register")

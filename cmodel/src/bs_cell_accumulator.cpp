@@ -26,6 +26,9 @@ void bs_cell_accumulator::reset() {
   s1_eof_q = s1_sof_q = s1_abort_q = false;
   next_col_q = 0;
   lb_we_q = false;
+  // (The RTL's write pending at the reset edge still lands, and lb_q reloads during a reset;
+  // neither is modelled: the landed word is in a column that the next line 0 rewrites before
+  // anything reads it, and lb_q is read only with s1_valid_q.)
   // lb_waddr_q, lb_wdata_q: no reset (as in the RTL; the RAM takes them only with lb_we_q)
   // lb_q: no reset (as in the RTL; it is read only with s1_valid_q, and reloads every clock)
   s1_frame_q = FrameDescriptor{};

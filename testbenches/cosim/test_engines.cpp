@@ -122,9 +122,9 @@ void engines_agree(Engine& e, const EngineConfig& c, int frames, std::uint64_t s
 
 namespace {
 // Frames of W4 beats a line and ROWS cell rows into the bs_cell_accumulator twin (records mode,
-// random masks, an idle clock before a beat with probability 1/GAP, none with GAP 0), the first
-// frame aborted after ABORT_AT beats (none if negative): the cells it emits, and the cell sums of
-// the beats, {m00, sx, sy, eof} each.
+// random masks; before each beat idle clocks for as long as a 1-in-GAP draw comes up, none with
+// GAP 0), the first frame aborted after ABORT_AT beats (none if negative): the cells it emits,
+// and the cell sums of the beats, {m00, sx, sy, eof} each.
 using CellRow = std::array<std::uint32_t, 4>;
 std::pair<std::vector<CellRow>, std::vector<CellRow>> accumulate_frames(
     model::bs_cell_accumulator& acc, std::uint32_t w4, std::uint32_t rows, int frames, unsigned gap,
